@@ -1,0 +1,80 @@
+cmake_minimum_required(VERSION 3.25)
+project(drillsim VERSION 0.1.0 DESCRIPTION "Drillstring mechanics from a random viewpoint" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DRILLSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DRILLSIM_TESTS "Build the test suite" ON)
+option(DRILLSIM_BENCH "Build the benchmarks (needs Google Benchmark)" ON)
+set(DRILLSIM_MPI "AUTO" CACHE STRING "Use MPI: AUTO (if found), ON (required), OFF")
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+# Every artefact lands in the install layout already, so build/bin/drillsim finds its plugins at
+# ../lib/drillsim/plugins exactly as an installed copy does.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/lib")
+set(DRILLSIM_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/drillsim/plugins")
+set(DRILLSIM_PLUGIN_OUTPUT_DIR "${PROJECT_BINARY_DIR}/${DRILLSIM_PLUGIN_DIR}")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+find_package(tomlplusplus 3.3 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS CXX)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+if(NOT DRILLSIM_MPI STREQUAL "OFF")
+  if(DRILLSIM_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS CXX)
+  else()
+    find_package(MPI COMPONENTS CXX)
+  endif()
+endif()
+
+add_library(drillsim_warnings INTERFACE)
+target_compile_options(drillsim_warnings INTERFACE -Wall -Wextra -Werror)
+
+if(DRILLSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+execute_process(COMMAND git -C "${PROJECT_SOURCE_DIR}" rev-parse --short=12 HEAD
+                OUTPUT_VARIABLE DRILLSIM_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT DRILLSIM_GIT_REVISION)
+  set(DRILLSIM_GIT_REVISION "unknown")
+endif()
+
+include(DrillsimPlugin)
+
+add_subdirectory(host)
+add_subdirectory(plugins)
+
+if(DRILLSIM_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DRILLSIM_BENCH AND EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
+  add_subdirectory(bench)
+endif()
+
+# Installed CMake package: find_package(drillsim) gives drillsim::sdk and drillsim_add_plugin().
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/drillsimConfig.cmake.in "${PROJECT_BINARY_DIR}/drillsimConfig.cmake"
+                              INSTALL_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/drillsim")
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/drillsimConfigVersion.cmake" COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/drillsimConfig.cmake" "${PROJECT_BINARY_DIR}/drillsimConfigVersion.cmake"
+              cmake/DrillsimPlugin.cmake DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/drillsim")
+install(EXPORT drillsimTargets NAMESPACE drillsim:: DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/drillsim")
+install(DIRECTORY configs/ DESTINATION "${CMAKE_INSTALL_DATADIR}/drillsim/configs")

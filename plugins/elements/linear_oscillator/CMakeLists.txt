@@ -1,0 +1,1 @@
+drillsim_add_plugin(linear_oscillator SOURCES linear_oscillator.cpp)
