@@ -44,6 +44,11 @@ endif()
 
 add_library(drillsim_warnings INTERFACE)
 target_compile_options(drillsim_warnings INTERFACE -Wall -Wextra -Werror)
+# GCC 12 reports -Wrestrict inside std::string's operator+ at -O2 (GCC bug 105329, a false positive in
+# libstdc++ itself); it is the only warning exempted.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(drillsim_warnings INTERFACE -Wno-restrict)
+endif()
 
 if(DRILLSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

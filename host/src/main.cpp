@@ -1,1 +1,170 @@
-int main() { return 0; }
+// drillsim command line: run, check, plugins, version.
+// Exit codes: 0 success, 2 usage / config / plugin errors, 3 a run that started and failed.
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+
+#include <CLI/CLI.hpp>
+
+#include "drillsim/build_info.hpp"
+#include "mpi_layer.hpp"
+#include "plugin_catalogue.hpp"
+#include "study_config.hpp"
+#include "study_runner.hpp"
+
+namespace {
+
+// The one piece of process-wide state: a signal handler can only reach a lock-free global. Solvers poll it
+// through StudyContext::stop_requested().
+std::atomic<bool> stop_requested{false};
+
+extern "C" void on_interrupt(int) { stop_requested.store(true); }
+
+constexpr int exit_usage = 2;
+constexpr int exit_run_failed = 3;
+
+drillsim::host::PluginRegistry load_registry(const std::filesystem::path& config) {
+  using drillsim::host::PluginRegistry;
+  std::vector<std::string> paths;
+  std::filesystem::path dir = std::filesystem::current_path();
+  if (!config.empty()) {
+    paths = drillsim::host::config_plugin_paths(config);
+    dir = std::filesystem::absolute(config).parent_path();
+  }
+  PluginRegistry registry;
+  registry.load_directories(PluginRegistry::search_path(dir, paths));
+  return registry;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  drillsim::host::MpiLayer mpi(&argc, &argv);
+  CLI::App app{"drillsim: drillstring mechanics from a random viewpoint"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(drillsim::build::version));
+
+  std::string config;
+  std::string out_dir;
+  std::vector<std::string> sets;
+  std::size_t threads = 0;
+  std::optional<std::uint64_t> seed;
+  std::size_t sample_block = 64;
+  bool quiet = false, force = false, json = false;
+  std::string plugin_name, kind_name;
+
+  auto* run = app.add_subcommand("run", "run a study");
+  run->add_option("config", config, "study config (TOML)")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", out_dir, "results folder (default results/<study>-<UTC timestamp>)");
+  run->add_option("--set", sets, "override a config value: table.key=value (repeatable)");
+  run->add_option("--threads", threads, "worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--seed", seed, "master seed, overriding [study] seed");
+  run->add_option("--sample-block", sample_block, "samples per work block (tuning only; results do not change)")
+      ->check(CLI::PositiveNumber);
+  run->add_flag("--quiet", quiet, "no progress bar");
+  run->add_flag("--force", force, "replace an existing results folder");
+
+  auto* check = app.add_subcommand("check", "validate a study config without running it");
+  check->add_option("config", config, "study config (TOML)")->required()->check(CLI::ExistingFile);
+  check->add_option("--set", sets, "override a config value: table.key=value (repeatable)");
+
+  auto* plugins = app.add_subcommand("plugins", "list plugins and their parameters");
+  plugins->add_option("name", plugin_name, "show one plugin");
+  plugins->add_option("--kind", kind_name, "only this kind (element_model, bit_rock_law, friction_law, "
+                                           "random_input, solver, post_processor, drag_model)");
+  plugins->add_flag("--json", json, "machine-readable output");
+  plugins->add_option("--config", config, "also search the plugin paths of this config")->check(CLI::ExistingFile);
+
+  auto* version = app.add_subcommand("version", "print version, build and MPI support");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return exit_usage;
+  }
+
+  if (version->parsed()) {
+    std::cout << "drillsim " << drillsim::build::version << " (git " << drillsim::build::git_revision << ", "
+              << drillsim::build::build_type << ")\n"
+              << "plugin ABI " << drillsim::abi_version << ", " << DRILLSIM_COMPILER_ID
+              << ", _GLIBCXX_USE_CXX11_ABI=" << drillsim::glibcxx_cxx11_abi
+              << ", EIGEN_MAX_ALIGN_BYTES=" << drillsim::eigen_max_align_bytes << "\n"
+              << "MPI: " << (drillsim::host::MpiLayer::available() ? "yes" : "no (built without MPI)") << "\n"
+              << "built-in plugins: " << drillsim::host::PluginRegistry::builtin_directory().string() << "\n";
+    return 0;
+  }
+
+  try {
+    if (plugins->parsed()) {
+      const auto registry = load_registry(config);
+      std::optional<drillsim::PluginKind> kind;
+      if (!kind_name.empty()) kind = drillsim::host::parse_kind(kind_name);
+      std::cout << (json ? drillsim::host::plugin_catalogue_json(registry, plugin_name, kind)
+                         : drillsim::host::plugin_catalogue_text(registry, plugin_name, kind));
+      return 0;
+    }
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto registry = load_registry(config);
+    const auto t1 = std::chrono::steady_clock::now();
+    std::vector<drillsim::host::Override> overrides;
+    for (const auto& s : sets) overrides.push_back(drillsim::host::parse_override(s));
+    const auto plan = drillsim::host::load_study(config, registry, overrides, seed);
+    const auto t2 = std::chrono::steady_clock::now();
+
+    if (check->parsed()) {
+      std::size_t points = 0;
+      for (const auto& c : plan.cases) points += c.points.size();
+      std::cout << config << ": OK (study '" << plan.name << "', " << plan.cases.size() << " case"
+                << (plan.cases.size() == 1 ? "" : "s") << ", " << points << " run" << (points == 1 ? "" : "s")
+                << ")\n";
+      return 0;
+    }
+
+    std::signal(SIGINT, on_interrupt);
+    drillsim::host::RunOptions options;
+    options.output = out_dir;
+    options.threads = threads;
+    options.quiet = quiet;
+    options.force = force;
+    options.sample_block = sample_block;
+    options.stop = &stop_requested;
+    options.mpi = &mpi;
+    for (int i = 0; i < argc; ++i) options.command_line += (i ? " " : "") + std::string(argv[i]);
+    options.prior_stages = {{"load_plugins_s", std::chrono::duration<double>(t1 - t0).count()},
+                            {"validate_config_s", std::chrono::duration<double>(t2 - t1).count()}};
+    const auto outcome = drillsim::host::run_study(plan, registry, options);
+    if (!mpi.is_root()) return 0;
+    for (const auto& w : outcome.warnings) std::cerr << "warning: " << w << "\n";
+    bool plots = false;
+    for (const auto& f : outcome.files) plots = plots || f.rfind("plots/", 0) == 0;
+    std::cout << "results: " << outcome.directory.string() << "/ (summary.json, run.json, config.resolved.toml, "
+              << outcome.files.size() << " files)\n";
+    if (plots) std::cout << "plots:   " << (outcome.directory / "plots").string() << "/\n";
+    return 0;
+  } catch (const drillsim::host::ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return exit_usage;
+  } catch (const drillsim::host::PluginError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return exit_usage;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return exit_usage;
+  } catch (const drillsim::host::RunError& e) {
+    std::cerr << "error: run failed: " << e.what() << "\n";
+    return exit_run_failed;
+  } catch (const std::exception& e) {
+    std::cerr << "error: run failed: " << e.what() << "\n";
+    return exit_run_failed;
+  }
+}

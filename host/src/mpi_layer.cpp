@@ -1,0 +1,78 @@
+#include "mpi_layer.hpp"
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+
+#ifdef DRILLSIM_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace drillsim::host {
+
+bool MpiLayer::available() noexcept {
+#ifdef DRILLSIM_HAVE_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
+MpiLayer::MpiLayer([[maybe_unused]] int* argc, [[maybe_unused]] char*** argv) {
+#ifdef DRILLSIM_HAVE_MPI
+  // Only join MPI when a launcher started us: a plain `drillsim run` stays a single, MPI-free process.
+  const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr ||
+                        std::getenv("PMIX_RANK") != nullptr;
+  if (!launched) return;
+  int provided = 0;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  initialised_here_ = true;
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  rank_ = static_cast<std::size_t>(rank);
+  size_ = static_cast<std::size_t>(size);
+#endif
+}
+
+MpiLayer::~MpiLayer() {
+#ifdef DRILLSIM_HAVE_MPI
+  if (initialised_here_) MPI_Finalize();
+#endif
+}
+
+std::vector<std::size_t> MpiLayer::my_blocks(std::size_t blocks) const {
+  std::vector<std::size_t> out;
+  for (std::size_t b = rank_; b < blocks; b += size_) out.push_back(b);
+  return out;
+}
+
+Status MpiLayer::gather_blocks([[maybe_unused]] std::vector<double>& data, [[maybe_unused]] std::size_t blocks,
+                               [[maybe_unused]] std::size_t block_values) const {
+  if (size_ == 1) return Status::ok();
+#ifdef DRILLSIM_HAVE_MPI
+  // Other ranks' blocks are all-zero bits here, so a bitwise OR of the 64-bit patterns merges them exactly
+  // (a floating-point sum would turn -0.0 into +0.0).
+  static_assert(sizeof(double) == sizeof(std::uint64_t));
+  std::vector<std::uint64_t> bits(data.size());
+  std::memcpy(bits.data(), data.data(), data.size() * sizeof(double));
+  const int rc = MPI_Allreduce(MPI_IN_PLACE, bits.data(), static_cast<int>(bits.size()), MPI_UINT64_T, MPI_BOR,
+                               MPI_COMM_WORLD);
+  if (rc != MPI_SUCCESS) return Status::failure("MPI_Allreduce failed while merging sample blocks");
+  std::memcpy(data.data(), bits.data(), data.size() * sizeof(double));
+#endif
+  return Status::ok();
+}
+
+bool MpiLayer::any(bool flag) const {
+  if (size_ == 1) return flag;
+#ifdef DRILLSIM_HAVE_MPI
+  int local = flag ? 1 : 0, global = 0;
+  MPI_Allreduce(&local, &global, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return global != 0;
+#else
+  return flag;
+#endif
+}
+
+}  // namespace drillsim::host

@@ -1,0 +1,38 @@
+// Optional MPI: Monte Carlo sample blocks are dealt round-robin to ranks and merged back in sample order,
+// so a run on N ranks is bit-identical to a run on one. Without MPI (not built, or not started under
+// mpirun) this is a single rank.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "drillsim/status.hpp"
+
+namespace drillsim::host {
+
+class MpiLayer {
+ public:
+  MpiLayer() = default;                  // a single process
+  MpiLayer(int* argc, char*** argv);     // initialises MPI when built with it and started by mpirun
+  ~MpiLayer();
+  MpiLayer(const MpiLayer&) = delete;
+  MpiLayer& operator=(const MpiLayer&) = delete;
+
+  [[nodiscard]] static bool available() noexcept;  // built with MPI
+  [[nodiscard]] std::size_t rank() const noexcept { return rank_; }
+  [[nodiscard]] std::size_t size() const noexcept { return size_; }
+  [[nodiscard]] bool is_root() const noexcept { return rank_ == 0; }
+
+  /// Block indices in [0, blocks) this rank computes.
+  [[nodiscard]] std::vector<std::size_t> my_blocks(std::size_t blocks) const;
+  /// Makes `data` (blocks of `block_values` doubles, only this rank's filled) complete on every rank.
+  Status gather_blocks(std::vector<double>& data, std::size_t blocks, std::size_t block_values) const;
+  /// True on every rank if any rank passes true (used to stop all ranks together).
+  [[nodiscard]] bool any(bool flag) const;
+
+ private:
+  std::size_t rank_ = 0, size_ = 1;
+  bool initialised_here_ = false;
+};
+
+}  // namespace drillsim::host

@@ -1,0 +1,67 @@
+// Finds, checks and loads plugin libraries.
+//
+// Search order: the built-in folder next to the executable, `[plugins] paths` of the config (relative to
+// the config file), then DRILLSIM_PLUGIN_PATH (colon-separated). Every library is opened once with
+// RTLD_NOW | RTLD_LOCAL; its info record is checked (ABI version, kind, fingerprint) before any other
+// symbol is touched. Objects made from a library co-own it, so its code outlives them.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <boost/dll/shared_library.hpp>
+
+#include "drillsim/plugin.hpp"
+
+namespace drillsim::host {
+
+/// A plugin-loading failure; the message names the file.
+class PluginError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct PluginEntry {
+  PluginKind kind;
+  std::string name;
+  std::string version;
+  std::string summary;
+  std::filesystem::path path;
+  std::shared_ptr<boost::dll::shared_library> library;
+  const PluginDescription* description = nullptr;
+  Plugin* (*create)(const ParameterSet&, Status&) noexcept = nullptr;
+};
+
+class PluginRegistry {
+ public:
+  /// Folder of the built-in plugins, found relative to the running executable.
+  static std::filesystem::path builtin_directory();
+
+  /// The folders searched, in order, for a config at `config_dir` with `[plugins] paths`.
+  static std::vector<std::filesystem::path> search_path(const std::filesystem::path& config_dir,
+                                                        const std::vector<std::string>& config_paths);
+
+  /// Loads every *.so in the folders (a missing folder named by the user is an error).
+  void load_directories(const std::vector<std::filesystem::path>& directories);
+  /// Loads one library file; throws PluginError naming the file on any problem.
+  void load_library(const std::filesystem::path& file);
+
+  /// Throws PluginError listing the valid names of that kind and the nearest one.
+  [[nodiscard]] const PluginEntry& find(PluginKind kind, const std::string& name) const;
+  [[nodiscard]] const PluginEntry* find_any_kind(const std::string& name) const;
+  [[nodiscard]] std::vector<std::string> names(PluginKind kind) const;
+  [[nodiscard]] std::vector<const PluginEntry*> entries() const;
+
+  /// Builds an object from a validated parameter set; the object co-owns its library.
+  [[nodiscard]] std::shared_ptr<Plugin> create(const PluginEntry& entry, const ParameterSet& parameters) const;
+
+ private:
+  std::map<std::pair<PluginKind, std::string>, PluginEntry> entries_;
+  std::map<std::string, std::shared_ptr<boost::dll::shared_library>> opened_;  // by canonical path
+};
+
+}  // namespace drillsim::host

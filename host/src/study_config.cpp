@@ -1,0 +1,768 @@
+#include "study_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "nearest_name.hpp"
+
+namespace drillsim::host {
+
+namespace fs = std::filesystem;
+
+const Schema& study_schema() {
+  static const Schema schema = {
+      text("name", "study name; the results folder is results/<name>-<UTC timestamp> unless --out"),
+      integer("seed", "master seed of every random stream (same seed and config: bit-identical results)")
+          .at_least(0)
+          .otherwise(std::int64_t{1}),
+      text("description", "one line shown in run.json").otherwise(std::string{}),
+  };
+  return schema;
+}
+
+const Schema& plugins_schema() {
+  static const Schema schema = {
+      texts("paths", "extra plugin folders, searched after the built-in one (relative to this file)")
+          .otherwise(std::vector<std::string>{}),
+  };
+  return schema;
+}
+
+const Schema& output_schema() {
+  static const Schema schema = {
+      texts("writers", "writer post-processors run at the end of the study")
+          .otherwise(std::vector<std::string>{"csv", "hdf5", "gnuplot"}),
+  };
+  return schema;
+}
+
+namespace {
+
+const std::set<std::string> host_tables = {"study", "plugins", "solver", "post", "output", "cases", "sweep"};
+
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a real number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+
+std::string expected_name(const ParamSpec& spec) {
+  switch (spec.type) {
+    case ParamType::real: return "a real number" + (spec.unit.empty() ? "" : " in " + spec.unit);
+    case ParamType::integer: return "an integer";
+    case ParamType::boolean: return "a boolean (true or false)";
+    case ParamType::text: return "a string";
+    case ParamType::choice: return "a string, " + spec.rule();
+    case ParamType::reals: return "an array of real numbers" + (spec.unit.empty() ? "" : " in " + spec.unit);
+    case ParamType::texts: return "an array of strings";
+    case ParamType::tables: return "an array of tables ([[" + spec.name + "]])";
+  }
+  return "?";
+}
+
+/// Collects issues, filling in the location from a node (or from an override's text when it has none).
+class IssueLog {
+ public:
+  IssueLog(std::string file, std::vector<ConfigIssue>& issues) : file_(std::move(file)), issues_(issues) {}
+
+  void add(const toml::source_region& where, const std::string& table, const std::string& key,
+           const std::string& message) {
+    ConfigIssue issue;
+    issue.file = where.path ? *where.path : file_;
+    if (!where.path && where.begin.line == 0) {
+      auto it = override_origin_.find(table + "." + key);
+      issue.file = it != override_origin_.end() ? "--set " + it->second : file_;
+    }
+    issue.line = static_cast<int>(where.begin.line);
+    issue.column = static_cast<int>(where.begin.column);
+    issue.table = table;
+    issue.key = key;
+    issue.message = message;
+    const std::string text = issue.format();
+    if (seen_.insert(text).second) issues_.push_back(std::move(issue));
+  }
+  void note_override(const std::string& path, const std::string& argument) { override_origin_[path] = argument; }
+  [[nodiscard]] std::size_t count() const { return issues_.size(); }
+
+ private:
+  std::string file_;
+  std::vector<ConfigIssue>& issues_;
+  std::set<std::string> seen_;
+  std::map<std::string, std::string> override_origin_;
+};
+
+bool is_finite_number(double x) { return std::isfinite(x); }
+
+bool in_range(const ParamSpec& spec, double x) {
+  if (spec.minimum && (spec.minimum_exclusive ? !(x > *spec.minimum) : !(x >= *spec.minimum))) return false;
+  if (spec.maximum && (spec.maximum_exclusive ? !(x < *spec.maximum) : !(x <= *spec.maximum))) return false;
+  return true;
+}
+
+std::string number_text(double x) {
+  std::ostringstream out;
+  out.precision(12);
+  out << x;
+  return out.str();
+}
+
+ParameterSet validate_parameters(const toml::table& table, const Schema& schema, const std::string& path,
+                                 const std::set<std::string>& skip, IssueLog& log);
+
+std::optional<Value> convert(const toml::node& node, const ParamSpec& spec, const std::string& path,
+                             const std::string& key, IssueLog& log) {
+  auto wrong_type = [&] {
+    log.add(node.source(), path, key, "expected " + expected_name(spec) + ", found " + type_name(node));
+    return std::nullopt;
+  };
+  auto check_number = [&](double x) -> bool {
+    if (!is_finite_number(x)) {
+      log.add(node.source(), path, key, "must be a finite number, found " + number_text(x));
+      return false;
+    }
+    if (!in_range(spec, x)) {
+      log.add(node.source(), path, key, "out of range: must satisfy " + spec.rule() + " (found " + number_text(x) + ")");
+      return false;
+    }
+    return true;
+  };
+  switch (spec.type) {
+    case ParamType::real: {
+      if (!node.is_number()) return wrong_type();
+      const double x = node.value<double>().value_or(0.0);
+      if (!check_number(x)) return std::nullopt;
+      return Value{x};
+    }
+    case ParamType::integer: {
+      if (!node.is_integer()) {
+        if (node.is_floating_point()) {
+          log.add(node.source(), path, key, "expected an integer, found the real number " +
+                                                number_text(node.value<double>().value_or(0.0)));
+          return std::nullopt;
+        }
+        return wrong_type();
+      }
+      const std::int64_t i = node.as_integer()->get();
+      if (!check_number(static_cast<double>(i))) return std::nullopt;
+      return Value{i};
+    }
+    case ParamType::boolean:
+      if (!node.is_boolean()) return wrong_type();
+      return Value{node.as_boolean()->get()};
+    case ParamType::text:
+      if (!node.is_string()) return wrong_type();
+      return Value{node.as_string()->get()};
+    case ParamType::choice: {
+      if (!node.is_string()) return wrong_type();
+      const std::string& s = node.as_string()->get();
+      if (std::find(spec.choices.begin(), spec.choices.end(), s) == spec.choices.end()) {
+        log.add(node.source(), path, key,
+                "invalid choice '" + s + "'" + did_you_mean(s, spec.choices) + "; expected " + spec.rule());
+        return std::nullopt;
+      }
+      return Value{s};
+    }
+    case ParamType::reals: {
+      if (!node.is_array()) return wrong_type();
+      std::vector<double> out;
+      bool ok = true;
+      for (const auto& item : *node.as_array()) {
+        if (!item.is_number()) {
+          log.add(item.source(), path, key, "expected " + expected_name(spec) + ", found an element that is " +
+                                                type_name(item));
+          ok = false;
+          continue;
+        }
+        const double x = item.value<double>().value_or(0.0);
+        if (!is_finite_number(x) || !in_range(spec, x)) {
+          log.add(item.source(), path, key,
+                  "element out of range: must satisfy " + (spec.rule().empty() ? "finite" : spec.rule()) +
+                      " (found " + number_text(x) + ")");
+          ok = false;
+          continue;
+        }
+        out.push_back(x);
+      }
+      if (!ok) return std::nullopt;
+      return Value{std::move(out)};
+    }
+    case ParamType::texts: {
+      if (!node.is_array()) return wrong_type();
+      std::vector<std::string> out;
+      bool ok = true;
+      for (const auto& item : *node.as_array()) {
+        if (!item.is_string()) {
+          log.add(item.source(), path, key, "expected an array of strings, found an element that is " + type_name(item));
+          ok = false;
+          continue;
+        }
+        out.push_back(item.as_string()->get());
+      }
+      if (!ok) return std::nullopt;
+      return Value{std::move(out)};
+    }
+    case ParamType::tables: {
+      if (!node.is_array() || !node.as_array()->is_array_of_tables()) {
+        if (node.is_array() && node.as_array()->empty()) return Value{std::vector<ParameterSet>{}};
+        return wrong_type();
+      }
+      std::vector<ParameterSet> out;
+      std::size_t index = 0;
+      for (const auto& item : *node.as_array()) {
+        const std::string item_path = path + "." + key + "[" + std::to_string(index++) + "]";
+        out.push_back(validate_parameters(*item.as_table(), spec.fields, item_path, {}, log));
+      }
+      return Value{std::move(out)};
+    }
+  }
+  return std::nullopt;
+}
+
+ParameterSet validate_parameters(const toml::table& table, const Schema& schema, const std::string& path,
+                                 const std::set<std::string>& skip, IssueLog& log) {
+  ParameterSet out;
+  std::vector<std::string> valid;
+  for (const auto& spec : schema) valid.push_back(spec.name);
+  for (const auto& [key, node] : table) {
+    const std::string name(key.str());
+    if (skip.count(name) != 0) continue;
+    auto spec = std::find_if(schema.begin(), schema.end(), [&](const ParamSpec& s) { return s.name == name; });
+    if (spec == schema.end()) {
+      log.add(key.source(), path, name,
+              "unknown key" + did_you_mean(name, valid) + "; valid keys: " + sorted_list(valid));
+      continue;
+    }
+    if (auto value = convert(node, *spec, path, name, log)) out.set(name, std::move(*value));
+  }
+  for (const auto& spec : schema) {
+    if (table.contains(spec.name)) continue;
+    if (spec.required) {
+      std::string what = expected_name(spec);
+      log.add(table.source(), path, spec.name, "missing required key (" + what + ": " + spec.doc + ")");
+    } else {
+      out.set(spec.name, spec.default_value);
+    }
+  }
+  return out;
+}
+
+// --- TOML tree helpers -------------------------------------------------------------------------------
+
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> parts;
+  std::stringstream stream(path);
+  std::string item;
+  while (std::getline(stream, item, '.')) parts.push_back(item);
+  return parts;
+}
+
+/// Deep merge of `overlay` into `base`. A component table whose `plugin` changes is replaced whole: the
+/// old plugin's parameters mean nothing to the new one.
+void deep_merge(toml::table& base, const toml::table& overlay) {
+  for (const auto& [key, node] : overlay) {
+    toml::node* existing = base.get(key.str());
+    if (existing != nullptr && existing->is_table() && node.is_table()) {
+      const toml::table& over = *node.as_table();
+      toml::table& into = *existing->as_table();
+      const auto* new_plugin = over.get_as<std::string>("plugin");
+      const auto* old_plugin = into.get_as<std::string>("plugin");
+      if (new_plugin != nullptr && old_plugin != nullptr && new_plugin->get() != old_plugin->get()) {
+        base.insert_or_assign(key, over);
+      } else {
+        deep_merge(into, over);
+      }
+    } else {
+      base.insert_or_assign(key, node);
+    }
+  }
+}
+
+toml::table* table_at(toml::table& root, const std::vector<std::string>& parts, std::size_t count, bool create) {
+  toml::table* current = &root;
+  for (std::size_t i = 0; i < count; ++i) {
+    toml::node* next = current->get(parts[i]);
+    if (next == nullptr) {
+      if (!create) return nullptr;
+      current->insert(parts[i], toml::table{});
+      next = current->get(parts[i]);
+    }
+    if (!next->is_table()) return nullptr;
+    current = next->as_table();
+  }
+  return current;
+}
+
+/// Schema of the table at `table_path` in `tree`, for typing an override, or null if unknown.
+const ParamSpec* spec_for(const toml::table& tree, const std::vector<std::string>& parts,
+                          const PluginRegistry& registry) {
+  if (parts.size() < 2) return nullptr;
+  const std::string& key = parts.back();
+  auto find_in = [&](const Schema& schema) -> const ParamSpec* {
+    for (const auto& spec : schema)
+      if (spec.name == key) return &spec;
+    return nullptr;
+  };
+  if (parts.size() == 2 && parts[0] == "study") return find_in(study_schema());
+  if (parts.size() == 2 && parts[0] == "plugins") return find_in(plugins_schema());
+  if (parts.size() == 2 && parts[0] == "output") return find_in(output_schema());
+  const toml::node* table = &tree;
+  for (std::size_t i = 0; i + 1 < parts.size() && table != nullptr; ++i)
+    table = table->is_table() ? table->as_table()->get(parts[i]) : nullptr;
+  if (table == nullptr || !table->is_table()) return nullptr;
+  const auto* plugin = table->as_table()->get_as<std::string>("plugin");
+  if (plugin == nullptr) return nullptr;
+  for (const PluginEntry* entry : registry.entries())
+    if (entry->name == plugin->get())
+      if (const ParamSpec* spec = find_in(entry->description->parameters)) return spec;
+  return nullptr;
+}
+
+/// The override's value as a TOML node, typed by the schema where the target is known.
+void apply_override(toml::table& tree, const Override& override, const PluginRegistry& registry) {
+  const auto parts = split_path(override.path);
+  toml::table* table = table_at(tree, parts, parts.size() - 1, true);
+  if (table == nullptr) return;  // a non-table on the path: validation reports the type problem
+  const ParamSpec* spec = spec_for(tree, parts, registry);
+  const bool wants_text = spec != nullptr && (spec->type == ParamType::text || spec->type == ParamType::choice);
+  if (wants_text) {
+    table->insert_or_assign(parts.back(), override.value);
+    return;
+  }
+  try {
+    toml::table parsed = toml::parse("value = " + override.value);
+    toml::node* node = parsed.get("value");
+    if (spec != nullptr && spec->type == ParamType::real && node->is_integer())
+      table->insert_or_assign(parts.back(), static_cast<double>(node->as_integer()->get()));
+    else
+      table->insert_or_assign(parts.back(), *node);
+  } catch (const toml::parse_error&) {
+    table->insert_or_assign(parts.back(), override.value);  // a bare word: a string
+  }
+}
+
+bool has_path(const toml::table& tree, const std::vector<std::string>& parts) {
+  const toml::node* node = &tree;
+  for (const auto& part : parts) {
+    if (!node->is_table()) return false;
+    node = node->as_table()->get(part);
+    if (node == nullptr) return false;
+  }
+  return true;
+}
+
+std::vector<std::pair<std::string, const toml::node*>> in_file_order(const toml::table& table) {
+  std::vector<std::pair<std::string, const toml::node*>> out;
+  for (const auto& [key, node] : table) out.emplace_back(std::string(key.str()), &node);
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    const auto& sa = a.second->source().begin;
+    const auto& sb = b.second->source().begin;
+    return std::tie(sa.line, sa.column) < std::tie(sb.line, sb.column);
+  });
+  return out;
+}
+
+toml::table to_toml_table(const ParameterSet& set);
+
+void insert_value(toml::table& table, const std::string& key, const Value& value) {
+  std::visit(
+      [&](const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, std::monostate>) {
+          // An optional parameter left unset stays absent: "not given" is its resolved value.
+        } else if constexpr (std::is_same_v<T, std::vector<double>> || std::is_same_v<T, std::vector<std::string>>) {
+          toml::array array;
+          for (const auto& item : v) array.push_back(item);
+          table.insert_or_assign(key, std::move(array));
+        } else if constexpr (std::is_same_v<T, std::vector<ParameterSet>>) {
+          toml::array array;
+          for (const auto& item : v) array.push_back(to_toml_table(item));
+          table.insert_or_assign(key, std::move(array));
+        } else {
+          table.insert_or_assign(key, v);
+        }
+      },
+      value);
+}
+
+toml::table to_toml_table(const ParameterSet& set) {
+  toml::table out;
+  for (const auto& [key, value] : set.entries()) insert_value(out, key, value);
+  return out;
+}
+
+// --- validation of one concrete config --------------------------------------------------------------
+
+std::optional<ComponentConfig> validate_component(const toml::node& node, const std::string& table_path,
+                                                  const std::string& role, PluginKind kind,
+                                                  const PluginRegistry& registry, IssueLog& log) {
+  if (!node.is_table()) {
+    log.add(node.source(), table_path, "", "expected a table, found " + type_name(node));
+    return std::nullopt;
+  }
+  const toml::table& table = *node.as_table();
+  const toml::node* plugin_node = table.get("plugin");
+  const std::vector<std::string> valid = registry.names(kind);
+  if (plugin_node == nullptr || !plugin_node->is_string()) {
+    log.add(plugin_node ? plugin_node->source() : table.source(), table_path, "plugin",
+            std::string(plugin_node ? "expected a string" : "missing required key") + " (the name of a " +
+                to_string(kind) + " plugin; valid names: " + sorted_list(valid) + ")");
+    return std::nullopt;
+  }
+  const std::string name = plugin_node->as_string()->get();
+  const PluginEntry* entry = nullptr;
+  try {
+    entry = &registry.find(kind, name);
+  } catch (const PluginError& error) {
+    log.add(plugin_node->source(), table_path, "plugin", error.what());
+    return std::nullopt;
+  }
+  ComponentConfig component;
+  component.table = table_path;
+  component.role = role;
+  component.plugin = entry;
+  component.parameters = validate_parameters(table, entry->description->parameters, table_path, {"plugin"}, log);
+  return component;
+}
+
+ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& registry, IssueLog& log) {
+  ResolvedStudy study;
+  toml::table resolved;
+  std::vector<std::string> allowed(host_tables.begin(), host_tables.end());
+
+  auto host_table = [&](const char* name, const Schema& schema, bool required) {
+    const toml::node* node = tree.get(name);
+    if (node == nullptr) {
+      if (required) log.add(tree.source(), name, "", std::string("missing table [") + name + "]");
+      toml::table empty;
+      return validate_parameters(empty, schema, name, {}, log);
+    }
+    if (!node->is_table()) {
+      log.add(node->source(), name, "", "expected a table, found " + type_name(*node));
+      return ParameterSet{};
+    }
+    return validate_parameters(*node->as_table(), schema, name, {}, log);
+  };
+  resolved.insert("study", to_toml_table(host_table("study", study_schema(), true)));
+  resolved.insert("plugins", to_toml_table(host_table("plugins", plugins_schema(), false)));
+  const ParameterSet output = host_table("output", output_schema(), false);
+  resolved.insert("output", to_toml_table(output));
+
+  std::vector<Slot> slots;
+  if (const toml::node* solver = tree.get("solver")) {
+    if (auto component = validate_component(*solver, "solver", "solver", PluginKind::solver, registry, log)) {
+      study.solver = std::move(*component);
+      slots = study.solver.plugin->description->slots;
+    }
+  } else {
+    log.add(tree.source(), "solver", "", "missing table [solver] (with plugin = the name of a solver plugin; valid names: " +
+                                             sorted_list(registry.names(PluginKind::solver)) + ")");
+  }
+  if (study.solver.plugin != nullptr) {
+    toml::table solver_table = to_toml_table(study.solver.parameters);
+    solver_table.insert("plugin", study.solver.plugin->name);
+    resolved.insert("solver", std::move(solver_table));
+  }
+
+  for (const Slot& slot : slots) {
+    allowed.push_back(slot.role);
+    const toml::node* node = tree.get(slot.role);
+    if (node == nullptr) {
+      if (slot.required)
+        log.add(tree.source(), slot.role, "",
+                "missing table [" + slot.role + "]: solver '" + study.solver.plugin->name + "' needs a " +
+                    to_string(slot.kind) + " plugin here (" + slot.doc + "; valid names: " +
+                    sorted_list(registry.names(slot.kind)) + ")");
+      continue;
+    }
+    if (!slot.multiple) {
+      if (auto component = validate_component(*node, slot.role, slot.role, slot.kind, registry, log)) {
+        toml::table t = to_toml_table(component->parameters);
+        t.insert("plugin", component->plugin->name);
+        resolved.insert(slot.role, std::move(t));
+        study.components.push_back(std::move(*component));
+      }
+      continue;
+    }
+    if (!node->is_table()) {
+      log.add(node->source(), slot.role, "", "expected a table of named sub-tables ([" + slot.role + ".<name>])");
+      continue;
+    }
+    toml::table group;
+    for (const auto& [name, child] : in_file_order(*node->as_table())) {
+      const std::string path = slot.role + "." + name;
+      if (auto component = validate_component(*child, path, slot.role, slot.kind, registry, log)) {
+        toml::table t = to_toml_table(component->parameters);
+        t.insert("plugin", component->plugin->name);
+        group.insert(name, std::move(t));
+        study.components.push_back(std::move(*component));
+      }
+    }
+    resolved.insert(slot.role, std::move(group));
+  }
+
+  if (const toml::node* post = tree.get("post")) {
+    if (!post->is_table()) {
+      log.add(post->source(), "post", "", "expected a table of named sub-tables ([post.<name>])");
+    } else {
+      toml::table group;
+      for (const auto& [name, child] : in_file_order(*post->as_table())) {
+        if (auto component = validate_component(*child, "post." + name, "post", PluginKind::post_processor,
+                                                registry, log)) {
+          toml::table t = to_toml_table(component->parameters);
+          t.insert("plugin", component->plugin->name);
+          group.insert(name, std::move(t));
+          study.post.push_back(std::move(*component));
+        }
+      }
+      resolved.insert("post", std::move(group));
+    }
+  }
+
+  const toml::node* output_node = tree.get("output");
+  for (const auto& writer : output.texts("writers")) {
+    try {
+      const PluginEntry& entry = registry.find(PluginKind::post_processor, writer);
+      ComponentConfig component;
+      component.table = "output";
+      component.role = "writer";
+      component.plugin = &entry;
+      toml::table empty;
+      component.parameters = validate_parameters(empty, entry.description->parameters, "output", {}, log);
+      study.writers.push_back(std::move(component));
+    } catch (const PluginError& error) {
+      const toml::node* writers = output_node && output_node->is_table() ? output_node->as_table()->get("writers") : nullptr;
+      log.add(writers ? writers->source() : tree.source(), "output", "writers", error.what());
+    }
+  }
+
+  for (const auto& [key, node] : tree) {
+    const std::string name(key.str());
+    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+      std::string hint = did_you_mean(name, allowed);
+      log.add(key.source(), name, "",
+              "unknown table" + hint + "; this study uses: " + sorted_list(allowed) +
+                  (study.solver.plugin ? " (solver '" + study.solver.plugin->name + "' declares its slots)" : ""));
+    }
+  }
+  study.tree = std::move(resolved);
+  return study;
+}
+
+toml::table parse_or_throw(const fs::path& file) {
+  try {
+    return toml::parse_file(file.string());
+  } catch (const toml::parse_error& error) {
+    ConfigIssue issue;
+    issue.file = file.string();
+    issue.line = static_cast<int>(error.source().begin.line);
+    issue.column = static_cast<int>(error.source().begin.column);
+    issue.message = "TOML syntax error: " + std::string(error.description());
+    throw ConfigError({issue});
+  }
+}
+
+struct Axis {
+  std::string path;
+  toml::array values;
+};
+
+std::vector<Axis> read_sweep(const toml::table& sweep, IssueLog& log) {
+  std::vector<Axis> axes;
+  for (const auto& [path, node] : in_file_order(sweep)) {
+    Axis axis;
+    axis.path = path;
+    if (node->is_array()) {
+      axis.values = *node->as_array();
+    } else if (node->is_table()) {
+      const toml::table& range = *node->as_table();
+      const auto from = range["from"].value<double>();
+      const auto to = range["to"].value<double>();
+      const auto steps = range["steps"].value<std::int64_t>();
+      const std::string scale = range["scale"].value_or(std::string("linear"));
+      for (const auto& [key, value] : range) {
+        const std::string k(key.str());
+        if (k != "from" && k != "to" && k != "steps" && k != "scale")
+          log.add(key.source(), "sweep", path,
+                  "unknown key '" + k + "' in a range" + did_you_mean(k, {"from", "to", "steps", "scale"}) +
+                      "; a range is { from = a, to = b, steps = n, scale = \"linear\" | \"log\" }");
+      }
+      if (!from || !to || !steps || *steps < 1 || (scale != "linear" && scale != "log") ||
+          (scale == "log" && (*from <= 0 || *to <= 0))) {
+        log.add(node->source(), "sweep", path,
+                "expected an array of values or a range { from = a, to = b, steps = n >= 1, scale = \"linear\" | "
+                "\"log\" } (log needs positive ends)");
+        continue;
+      }
+      for (std::int64_t i = 0; i < *steps; ++i) {
+        const double f = *steps == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(*steps - 1);
+        const double x = scale == "log" ? std::exp(std::log(*from) + f * (std::log(*to) - std::log(*from)))
+                                        : *from + f * (*to - *from);
+        axis.values.push_back(x);
+      }
+    } else {
+      log.add(node->source(), "sweep", path, "expected an array of values or a range table, found " + type_name(*node));
+      continue;
+    }
+    if (axis.values.empty()) {
+      log.add(node->source(), "sweep", path, "a swept value list must not be empty");
+      continue;
+    }
+    axes.push_back(std::move(axis));
+  }
+  return axes;
+}
+
+void set_path(toml::table& tree, const std::string& path, const toml::node& value) {
+  const auto parts = split_path(path);
+  if (toml::table* table = table_at(tree, parts, parts.size() - 1, true)) table->insert_or_assign(parts.back(), value);
+}
+
+}  // namespace
+
+Override parse_override(const std::string& argument) {
+  const auto eq = argument.find('=');
+  const std::string path = eq == std::string::npos ? argument : argument.substr(0, eq);
+  if (eq == std::string::npos || path.find('.') == std::string::npos || path.front() == '.' || path.back() == '.') {
+    ConfigIssue issue;
+    issue.file = "--set " + argument;
+    issue.message = "expected table.key=value (e.g. --set solver.samples=1000)";
+    throw ConfigError({issue});
+  }
+  return {path, argument.substr(eq + 1)};
+}
+
+std::vector<std::string> config_plugin_paths(const fs::path& file) {
+  const toml::table tree = parse_or_throw(file);
+  std::vector<std::string> paths;
+  if (const auto* array = tree.at_path("plugins.paths").as_array())
+    for (const auto& item : *array)
+      if (item.is_string()) paths.push_back(item.as_string()->get());
+  return paths;
+}
+
+StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const std::vector<Override>& overrides,
+                     std::optional<std::uint64_t> seed_override) {
+  toml::table tree = parse_or_throw(file);
+  std::vector<ConfigIssue> issues;
+  IssueLog log(file.string(), issues);
+
+  toml::table cases_table, sweep_table;
+  if (const toml::node* cases = tree.get("cases")) {
+    if (cases->is_table()) cases_table = *cases->as_table();
+    else log.add(cases->source(), "cases", "", "expected a table of named cases ([cases.<name>])");
+  }
+  if (const toml::node* sweep = tree.get("sweep")) {
+    if (sweep->is_table()) sweep_table = *sweep->as_table();
+    else log.add(sweep->source(), "sweep", "", "expected a table of swept paths ([sweep])");
+  }
+  tree.erase("cases");
+  tree.erase("sweep");
+  if (seed_override) {
+    if (toml::table* study = table_at(tree, {"study"}, 1, true))
+      study->insert_or_assign("seed", static_cast<std::int64_t>(*seed_override));
+  }
+  for (const auto& o : overrides) {
+    const auto parts = split_path(o.path);
+    log.note_override(o.path.substr(0, o.path.rfind('.')) + "." + parts.back(), o.path + "=" + o.value);
+  }
+
+  std::vector<std::pair<std::string, toml::table>> case_trees;
+  if (cases_table.empty()) {
+    case_trees.emplace_back("base", tree);
+  } else {
+    for (const auto& [name, node] : in_file_order(cases_table)) {
+      if (!node->is_table()) {
+        log.add(node->source(), "cases." + name, "", "expected a table of overrides");
+        continue;
+      }
+      toml::table merged = tree;
+      deep_merge(merged, *node->as_table());
+      case_trees.emplace_back(name, std::move(merged));
+    }
+  }
+  for (auto& [name, concrete] : case_trees)
+    for (const auto& o : overrides) apply_override(concrete, o, registry);
+
+  const std::vector<Axis> axes = read_sweep(sweep_table, log);
+  StudyPlan plan;
+  plan.config_file = file;
+  plan.has_cases = !cases_table.empty();
+  plan.has_sweep = !axes.empty();
+  for (const auto& axis : axes) {
+    plan.swept_paths.push_back(axis.path);
+    for (const auto& o : overrides)
+      if (o.path == axis.path)
+        log.add(toml::source_region{}, "sweep", axis.path, "is swept in [sweep], so --set " + o.path + " cannot override it");
+  }
+
+  std::size_t point_count = 1;
+  for (const auto& axis : axes) point_count *= axis.values.size();
+  for (auto& [name, concrete] : case_trees) {
+    CasePlan case_plan;
+    case_plan.name = name;
+    for (std::size_t point = 0; point < point_count; ++point) {
+      toml::table swept = concrete;
+      SweepPoint sweep_point;
+      std::size_t rest = point;
+      for (std::size_t a = axes.size(); a-- > 0;) {  // the first axis varies slowest
+        const auto& value = *axes[a].values.get(rest % axes[a].values.size());
+        rest /= axes[a].values.size();
+        set_path(swept, axes[a].path, value);
+        if (value.is_number())
+          sweep_point.numeric.emplace(sweep_point.numeric.begin(), axes[a].path, value.value<double>().value_or(0.0));
+        else
+          sweep_point.labels.emplace(sweep_point.labels.begin(), axes[a].path,
+                                     value.is_string() ? value.as_string()->get() : std::string("?"));
+      }
+      sweep_point.study = validate_tree(swept, registry, log);
+      case_plan.points.push_back(std::move(sweep_point));
+    }
+    plan.cases.push_back(std::move(case_plan));
+  }
+  if (!issues.empty()) throw ConfigError(issues);
+
+  const toml::table& base_resolved = plan.cases.front().points.front().study.tree;
+  plan.name = base_resolved.at_path("study.name").value_or(std::string("study"));
+  plan.description = base_resolved.at_path("study.description").value_or(std::string());
+  plan.seed = static_cast<std::uint64_t>(base_resolved.at_path("study.seed").value_or(std::int64_t{0}));
+
+  // config.resolved.toml: the base with every default filled, then the cases and sweep as given (with the
+  // command-line overrides folded in), so rerunning it rebuilds exactly the same concrete configs.
+  toml::table base = tree;
+  for (const auto& o : overrides) apply_override(base, o, registry);
+  toml::table resolved_base;
+  {
+    std::vector<ConfigIssue> ignored;
+    IssueLog quiet(file.string(), ignored);
+    resolved_base = validate_tree(base, registry, quiet).tree;
+    if (!ignored.empty()) resolved_base = base;  // only cases make the base valid: keep it as written
+  }
+  if (!cases_table.empty()) {
+    for (auto&& [name, node] : cases_table) {
+      if (!node.is_table()) continue;
+      for (const auto& o : overrides)
+        if (has_path(*node.as_table(), split_path(o.path))) apply_override(*node.as_table(), o, registry);
+    }
+    resolved_base.insert("cases", cases_table);
+  }
+  if (!sweep_table.empty()) resolved_base.insert("sweep", sweep_table);
+  std::ostringstream out;
+  out << "# Resolved by drillsim: every default filled in. `drillsim run` on this file reproduces the run.\n"
+      << resolved_base << "\n";
+  plan.resolved_toml = out.str();
+  return plan;
+}
+
+}  // namespace drillsim::host

@@ -1,0 +1,80 @@
+// Reads a study config (TOML), applies --set overrides, expands [cases] and [sweep], and validates every
+// table against its plugin's schema before anything is constructed (see docs/config.md).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "config_error.hpp"
+#include "drillsim/parameters.hpp"
+#include "plugin_registry.hpp"
+
+namespace drillsim::host {
+
+/// One plugin wired to a table, with its validated parameters.
+struct ComponentConfig {
+  std::string table;  // "model", "random.friction", "post.moments"
+  std::string role;   // slot role: "model", "random", "post"
+  const PluginEntry* plugin = nullptr;
+  ParameterSet parameters;
+};
+
+/// A fully resolved, validated configuration of one (case, sweep point).
+struct ResolvedStudy {
+  ComponentConfig solver;
+  std::vector<ComponentConfig> components;  // solver slots, in config order
+  std::vector<ComponentConfig> post;        // analysis post-processors
+  std::vector<ComponentConfig> writers;     // writer post-processors
+  toml::table tree;                         // the concrete config with every default filled
+};
+
+struct SweepPoint {
+  std::vector<std::pair<std::string, double>> numeric;  // swept numeric values (table columns)
+  std::vector<std::pair<std::string, std::string>> labels;  // swept non-numeric values
+  ResolvedStudy study;
+};
+
+struct CasePlan {
+  std::string name;  // "base" without [cases]
+  std::vector<SweepPoint> points;  // one point without [sweep]
+};
+
+struct StudyPlan {
+  std::filesystem::path config_file;
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 0;
+  bool has_cases = false;
+  bool has_sweep = false;
+  std::vector<std::string> swept_paths;
+  std::vector<CasePlan> cases;
+  std::string resolved_toml;  // config.resolved.toml: rerunning it reproduces the run
+};
+
+struct Override {
+  std::string path;   // "solver.samples"
+  std::string value;  // text as typed on the command line
+};
+
+/// Parses the file and returns the plugin folders it names ([plugins] paths), for loading the registry.
+std::vector<std::string> config_plugin_paths(const std::filesystem::path& file);
+
+/// Parses, overrides, expands and validates. Throws ConfigError listing every problem.
+StudyPlan load_study(const std::filesystem::path& file, const PluginRegistry& registry,
+                     const std::vector<Override>& overrides, std::optional<std::uint64_t> seed_override);
+
+/// Parses "table.key=value" (throws ConfigError naming the argument when malformed).
+Override parse_override(const std::string& argument);
+
+/// Host-level schemas ([study], [plugins], [output]) documented like a plugin's.
+const Schema& study_schema();
+const Schema& plugins_schema();
+const Schema& output_schema();
+
+}  // namespace drillsim::host

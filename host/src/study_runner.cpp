@@ -1,0 +1,466 @@
+#include "study_runner.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "drillsim/build_info.hpp"
+#include "drillsim/post_processor.hpp"
+#include "drillsim/random.hpp"
+#include "drillsim/solver.hpp"
+#include "json_writer.hpp"
+#include "mpi_layer.hpp"
+#include "progress_bar.hpp"
+#include "thread_pool.hpp"
+
+namespace drillsim::host {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::string utc_timestamp(std::time_t t, const char* format) {
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buffer[64];
+  std::strftime(buffer, sizeof buffer, format, &tm);
+  return buffer;
+}
+
+/// Collects what one (case, sweep point) produces. Solvers may publish from worker threads.
+class PointSink final : public ResultSink {
+ public:
+  void scalar(const std::string& name, double value) override {
+    std::lock_guard lock(mutex_);
+    for (auto& entry : scalars)
+      if (entry.first == name) {
+        entry.second = value;
+        return;
+      }
+    scalars.emplace_back(name, value);
+  }
+  void table(Table t) override {
+    std::lock_guard lock(mutex_);
+    tables.push_back(std::move(t));
+  }
+  void array(Array a) override {
+    std::lock_guard lock(mutex_);
+    arrays.push_back(std::move(a));
+  }
+  void plot(Plot p) override {
+    std::lock_guard lock(mutex_);
+    plots.push_back(std::move(p));
+  }
+  void samples(SampleSet s) override {
+    std::lock_guard lock(mutex_);
+    sets.push_back(std::move(s));
+  }
+
+  std::vector<std::pair<std::string, double>> scalars;
+  std::vector<Table> tables;
+  std::vector<Array> arrays;
+  std::vector<Plot> plots;
+  std::vector<SampleSet> sets;
+
+ private:
+  std::mutex mutex_;
+};
+
+struct Component {
+  const ComponentConfig* config;
+  std::shared_ptr<Plugin> object;
+};
+
+class Context final : public StudyContext {
+ public:
+  Context(const ResolvedStudy& study, std::vector<Component> components, std::uint64_t seed, ThreadPool& pool,
+          ProgressBar& progress, const RunOptions& options, const std::string& case_name, const std::string& label,
+          const MpiLayer& mpi)
+      : study_(study),
+        components_(std::move(components)),
+        seed_(seed),
+        pool_(pool),
+        progress_(progress),
+        options_(options),
+        case_name_(case_name),
+        label_(label),
+        mpi_(mpi) {}
+
+  const ParameterSet& parameters() const noexcept override { return study_.solver.parameters; }
+
+  Plugin* component(const std::string& role) const noexcept override {
+    for (const auto& c : components_)
+      if (c.config->table == role) return c.object.get();
+    return nullptr;
+  }
+
+  std::vector<std::pair<std::string, Plugin*>> components(const std::string& role) const override {
+    std::vector<std::pair<std::string, Plugin*>> out;
+    for (const auto& c : components_)
+      if (c.config->role == role && c.config->table.size() > role.size())
+        out.emplace_back(c.config->table.substr(role.size() + 1), c.object.get());
+    return out;
+  }
+
+  std::uint64_t stream(const std::string& role) const noexcept override { return stream_id(role.c_str()); }
+  std::uint64_t seed() const noexcept override { return seed_; }
+  std::size_t threads() const noexcept override { return pool_.size(); }
+  const std::string& case_name() const noexcept override { return case_name_; }
+
+  Status map_samples(std::uint64_t sample_count, std::size_t values_per_sample, const SampleKernel& kernel,
+                     std::vector<double>& out) override {
+    out.assign(static_cast<std::size_t>(sample_count) * values_per_sample, 0.0);
+    const std::size_t block = options_.sample_block;
+    const std::size_t blocks = static_cast<std::size_t>((sample_count + block - 1) / block);
+    // Blocks are dealt round-robin to MPI ranks; within a rank, threads claim them dynamically. Each
+    // sample's values depend only on its index, so neither layout changes a single bit.
+    const std::vector<std::size_t> mine = mpi_.my_blocks(blocks);
+    std::mutex error_mutex;
+    std::size_t first_error_block = blocks;
+    Status first_error;
+    std::atomic<std::size_t> finished{0};
+    pool_.run(mine.size(), [&](std::size_t i) {
+      const std::size_t b = mine[i];
+      if (stop_requested()) return;
+      {
+        std::lock_guard lock(error_mutex);
+        if (first_error_block < b) return;
+      }
+      const std::uint64_t first = static_cast<std::uint64_t>(b) * block;
+      const std::size_t count = static_cast<std::size_t>(std::min<std::uint64_t>(block, sample_count - first));
+      Status status;
+      try {
+        status = kernel(first, count, out.data() + first * values_per_sample);
+      } catch (const std::exception& error) {
+        status = Status::failure(std::string("exception in sample kernel: ") + error.what());
+      }
+      if (!status) {
+        std::lock_guard lock(error_mutex);
+        if (b < first_error_block) {
+          first_error_block = b;
+          first_error = status;
+        }
+      }
+      progress(label_, static_cast<double>(finished.fetch_add(1) + 1) / static_cast<double>(mine.size()));
+    });
+    if (!first_error) return first_error;
+    if (stop_requested()) return Status::error(StatusCode::cancelled, "interrupted (Ctrl-C)");
+    return mpi_.gather_blocks(out, blocks, block * values_per_sample);
+  }
+
+  void parallel_for(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) override {
+    if (count == 0) return;
+    const std::size_t chunks = std::min(count, pool_.size() * 8);
+    pool_.run(chunks, [&](std::size_t c) { body(c * count / chunks, (c + 1) * count / chunks); });
+  }
+
+  ResultSink& results() noexcept override { return sink; }
+  void progress(const std::string& stage, double fraction) noexcept override {
+    progress_.update(label_ == stage ? stage : label_ + " " + stage, fraction);
+  }
+  bool stop_requested() const noexcept override { return options_.stop != nullptr && options_.stop->load(); }
+  void warn(const std::string& message) override {
+    std::lock_guard lock(warn_mutex_);
+    warnings.push_back(case_name_ + ": " + message);
+  }
+
+  PointSink sink;
+  std::vector<std::string> warnings;
+
+ private:
+  const ResolvedStudy& study_;
+  std::vector<Component> components_;
+  std::uint64_t seed_;
+  ThreadPool& pool_;
+  ProgressBar& progress_;
+  const RunOptions& options_;
+  std::string case_name_, label_;
+  const MpiLayer& mpi_;
+  std::mutex warn_mutex_;
+};
+
+std::string prefixed(const std::string& prefix, const std::string& name) { return prefix + name; }
+
+Json plugin_record(const PluginEntry& entry) {
+  Json j = Json::object();
+  j["name"] = entry.name;
+  j["kind"] = to_string(entry.kind);
+  j["version"] = entry.version;
+  j["path"] = entry.path.string();
+  return j;
+}
+
+/// Appends `point` rows to the sweep's copy of table `t`, with the swept values as leading columns.
+void append_sweep_rows(std::vector<Table>& tables, const Table& t, const SweepPoint& point) {
+  const std::size_t rows = t.columns.empty() ? 0 : t.columns.front().values.size();
+  Table* target = nullptr;
+  for (auto& existing : tables)
+    if (existing.name == t.name) target = &existing;
+  if (target == nullptr) {
+    Table fresh;
+    fresh.name = t.name;
+    fresh.doc = t.doc;
+    for (const auto& [path, value] : point.numeric) fresh.columns.push_back({path, "", {}});
+    for (const auto& column : t.columns) fresh.columns.push_back({column.name, column.unit, {}});
+    tables.push_back(std::move(fresh));
+    target = &tables.back();
+  }
+  std::size_t c = 0;
+  for (const auto& [path, value] : point.numeric) {
+    auto& values = target->columns[c++].values;
+    values.insert(values.end(), rows, value);
+  }
+  for (const auto& column : t.columns) {
+    if (c >= target->columns.size()) break;
+    auto& values = target->columns[c++].values;
+    values.insert(values.end(), column.values.begin(), column.values.end());
+  }
+}
+
+}  // namespace
+
+fs::path default_output_directory(const std::string& study_name) {
+  return fs::path("results") / (study_name + "-" + utc_timestamp(std::time(nullptr), "%Y%m%dT%H%M%SZ"));
+}
+
+RunOutcome run_study(const StudyPlan& plan, const PluginRegistry& registry, const RunOptions& options) {
+  const MpiLayer serial;
+  const MpiLayer& mpi = options.mpi != nullptr ? *options.mpi : serial;
+  const auto wall_start = Clock::now();
+  const std::time_t start_time = std::time(nullptr);
+  RunOutcome outcome;
+  outcome.directory = options.output.empty() ? default_output_directory(plan.name) : options.output;
+  const fs::path final_dir = outcome.directory;
+  const fs::path partial = final_dir.parent_path() / ("." + final_dir.filename().string() + ".partial");
+  if (mpi.is_root()) {
+    if (fs::exists(final_dir) && !options.force)
+      throw std::invalid_argument("results folder '" + final_dir.string() +
+                                  "' already exists (use --force to replace it, or --out to choose another)");
+    std::error_code ec;
+    fs::remove_all(partial, ec);
+    fs::create_directories(partial, ec);
+    if (ec) throw RunError("cannot create results folder '" + partial.string() + "': " + ec.message());
+  }
+
+  const std::size_t threads =
+      options.threads > 0 ? options.threads : std::max<std::size_t>(1, std::thread::hardware_concurrency());
+  ThreadPool pool(threads);
+  ProgressBar progress(!options.quiet && mpi.is_root());
+
+  Json summary = Json::object();
+  Json stages = Json::object();
+  ResultStore store;
+  std::map<std::string, const PluginEntry*> used;
+  std::vector<std::string> notes;
+
+  for (const CasePlan& case_plan : plan.cases) {
+    const std::string prefix = plan.has_cases ? case_plan.name + "/" : "";
+    Json& case_summary = summary[case_plan.name];
+    if (!case_summary.is_object()) case_summary = Json::object();
+    Json sweep_rows = Json::array();
+    std::vector<std::string> sweep_scalar_names;
+    std::vector<std::vector<std::pair<std::string, double>>> sweep_scalars;
+    std::vector<Table> sweep_tables;
+    const auto case_start = Clock::now();
+
+    for (std::size_t p = 0; p < case_plan.points.size(); ++p) {
+      const SweepPoint& point = case_plan.points[p];
+      const ResolvedStudy& study = point.study;
+      std::vector<Component> components;
+      std::shared_ptr<Plugin> solver_object;
+      std::vector<std::shared_ptr<Plugin>> post_objects;
+      try {
+        solver_object = registry.create(*study.solver.plugin, study.solver.parameters);
+        used[study.solver.plugin->path.string()] = study.solver.plugin;
+        for (const auto& c : study.components) {
+          components.push_back({&c, registry.create(*c.plugin, c.parameters)});
+          used[c.plugin->path.string()] = c.plugin;
+        }
+        for (const auto& c : study.post) {
+          post_objects.push_back(registry.create(*c.plugin, c.parameters));
+          used[c.plugin->path.string()] = c.plugin;
+        }
+      } catch (const PluginError& error) {
+        throw RunError("case '" + case_plan.name + "': " + error.what());
+      }
+      std::string label = case_plan.name;
+      if (plan.has_sweep) label += " point " + std::to_string(p + 1) + "/" + std::to_string(case_plan.points.size());
+      Context context(study, std::move(components), plan.seed, pool, progress, options, case_plan.name, label, mpi);
+      auto* solver = dynamic_cast<Solver*>(solver_object.get());
+      const Status status = solver->run(context);
+      if (!status) {
+        progress.finish();
+        if (status.code() == StatusCode::cancelled) throw RunError("interrupted: " + status.message());
+        throw RunError("case '" + case_plan.name + "'" +
+                       (plan.has_sweep ? " sweep point " + std::to_string(p + 1) : std::string()) + ": solver '" +
+                       study.solver.plugin->name + "' failed: " + status.message());
+      }
+      for (std::size_t i = 0; i < post_objects.size(); ++i) {
+        auto* post = dynamic_cast<PostProcessor*>(post_objects[i].get());
+        const Status s = post->analyse(context.sink.sets, context.sink);
+        if (!s) throw RunError("case '" + case_plan.name + "': post-processor '" + study.post[i].table + "' failed: " + s.message());
+      }
+      for (auto& w : context.warnings) outcome.warnings.push_back(w);
+
+      if (!plan.has_sweep) {
+        for (const auto& [name, value] : context.sink.scalars) case_summary.set_path(name, value);
+        for (auto& t : context.sink.tables) {
+          t.name = prefixed(prefix, t.name);
+          store.tables.push_back(std::move(t));
+        }
+        for (auto& a : context.sink.arrays) {
+          a.name = prefixed(prefix, a.name);
+          store.arrays.push_back(std::move(a));
+        }
+        for (auto& plot : context.sink.plots) {
+          plot.name = prefixed(prefix, plot.name);
+          for (auto& s : plot.series) s.table = prefixed(prefix, s.table);
+          if (!plot.map_array.empty()) plot.map_array = prefixed(prefix, plot.map_array);
+          if (!plot.x_array.empty()) plot.x_array = prefixed(prefix, plot.x_array);
+          if (!plot.y_array.empty()) plot.y_array = prefixed(prefix, plot.y_array);
+          store.plots.push_back(std::move(plot));
+        }
+      } else {
+        Json row = Json::object();
+        for (const auto& [path, value] : point.numeric) row[path] = value;
+        for (const auto& [path, value] : point.labels) row[path] = value;
+        Json quantities = Json::object();
+        for (const auto& [name, value] : context.sink.scalars) {
+          quantities.set_path(name, value);
+          if (std::find(sweep_scalar_names.begin(), sweep_scalar_names.end(), name) == sweep_scalar_names.end())
+            sweep_scalar_names.push_back(name);
+        }
+        row["results"] = quantities;
+        sweep_rows.push_back(row);
+        sweep_scalars.push_back(context.sink.scalars);
+        for (const auto& t : context.sink.tables) append_sweep_rows(sweep_tables, t, point);
+        for (auto& a : context.sink.arrays) {
+          a.name = prefix + "point_" + std::to_string(p + 1) + "/" + a.name;
+          for (const auto& [path, value] : point.numeric) a.attributes.emplace_back(path, std::to_string(value));
+          store.arrays.push_back(std::move(a));
+        }
+        if (!context.sink.plots.empty() && p == 0)
+          notes.push_back("case " + case_plan.name + ": the per-point plots of a sweep are not drawn; the sweep's "
+                          "own plots (every scalar against the swept values) are");
+      }
+    }
+    stages[case_plan.name] = std::chrono::duration<double>(Clock::now() - case_start).count();
+
+    if (plan.has_sweep) {
+      case_summary["sweep"] = sweep_rows;
+      Table sweep_table;
+      sweep_table.name = prefix + "sweep";
+      sweep_table.doc = "one row per sweep point: the swept values, then every scalar result";
+      const auto& first_point = case_plan.points.front();
+      for (const auto& [path, value] : first_point.numeric) sweep_table.columns.push_back({path, "", {}});
+      for (const auto& name : sweep_scalar_names) sweep_table.columns.push_back({name, "", {}});
+      for (std::size_t p = 0; p < case_plan.points.size(); ++p) {
+        std::size_t c = 0;
+        for (const auto& [path, value] : case_plan.points[p].numeric) sweep_table.columns[c++].values.push_back(value);
+        for (const auto& name : sweep_scalar_names) {
+          double value = std::nan("");
+          for (const auto& [n, v] : sweep_scalars[p])
+            if (n == name) value = v;
+          sweep_table.columns[c++].values.push_back(value);
+        }
+      }
+      // One plot per quantity against the first numeric axis; further axes become separate series.
+      if (!first_point.numeric.empty()) {
+        const std::string& x = first_point.numeric.front().first;
+        for (const auto& name : sweep_scalar_names) {
+          if (name.find("stderr") != std::string::npos) continue;
+          Plot plot;
+          plot.name = prefix + "sweep_" + name;
+          plot.title = name + " vs " + x;
+          plot.x_label = x;
+          plot.y_label = name;
+          plot.series.push_back({sweep_table.name, x, name, "", name, SeriesStyle::points});
+          store.plots.push_back(std::move(plot));
+        }
+      }
+      store.tables.push_back(std::move(sweep_table));
+      for (auto& t : sweep_tables) {
+        t.name = prefix + t.name;
+        store.tables.push_back(std::move(t));
+      }
+    }
+  }
+  progress.finish();
+
+  if (!mpi.is_root()) return outcome;  // rank 0 alone writes the results folder
+
+  const auto write_start = Clock::now();
+  const ResolvedStudy& first_study = plan.cases.front().points.front().study;
+  for (const auto& writer_config : first_study.writers) {
+    std::shared_ptr<Plugin> object;
+    try {
+      object = registry.create(*writer_config.plugin, writer_config.parameters);
+    } catch (const PluginError& error) {
+      throw RunError(error.what());
+    }
+    used[writer_config.plugin->path.string()] = writer_config.plugin;
+    WriteReport report;
+    const Status s = dynamic_cast<PostProcessor*>(object.get())->write(store, partial.string(), report);
+    if (!s) throw RunError("writer '" + writer_config.plugin->name + "' failed: " + s.message());
+    outcome.files.insert(outcome.files.end(), report.files.begin(), report.files.end());
+    outcome.warnings.insert(outcome.warnings.end(), report.warnings.begin(), report.warnings.end());
+  }
+  stages["write"] = std::chrono::duration<double>(Clock::now() - write_start).count();
+
+  auto write_text = [&](const std::string& name, const std::string& text) {
+    std::ofstream file(partial / name);
+    file << text;
+    if (!file) throw RunError("cannot write '" + (partial / name).string() + "'");
+    outcome.files.push_back(name);
+  };
+  write_text("config.resolved.toml", plan.resolved_toml);
+  write_text("summary.json", summary.dump());
+
+  Json run = Json::object();
+  run["drillsim_version"] = build::version;
+  run["git_revision"] = build::git_revision;
+  run["build_type"] = build::build_type;
+  run["mpi"] = mpi.available() ? Json(true) : Json(false);
+  run["mpi_ranks"] = static_cast<unsigned long>(mpi.size());
+  run["study"] = plan.name;
+  run["description"] = plan.description;
+  run["config_file"] = fs::absolute(plan.config_file).string();
+  run["command_line"] = options.command_line;
+  run["seed"] = static_cast<unsigned long long>(plan.seed);
+  run["threads"] = static_cast<unsigned long>(threads);
+  run["sample_block"] = static_cast<unsigned long>(options.sample_block);
+  Json plugins = Json::array();
+  for (const auto& [path, entry] : used) plugins.push_back(plugin_record(*entry));
+  run["plugins"] = plugins;
+  run["start_time_utc"] = utc_timestamp(start_time, "%Y-%m-%dT%H:%M:%SZ");
+  run["end_time_utc"] = utc_timestamp(std::time(nullptr), "%Y-%m-%dT%H:%M:%SZ");
+  run["wall_time_s"] = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  Json stage_times = Json::object();
+  for (const auto& [name, seconds] : options.prior_stages) stage_times[name] = seconds;
+  stage_times["cases_s"] = stages;
+  run["stage_wall_time_s"] = stage_times;
+  Json warnings = Json::array();
+  for (const auto& w : outcome.warnings) warnings.push_back(w);
+  run["warnings"] = warnings;
+  Json note_list = Json::array();
+  for (const auto& n : notes) note_list.push_back(n);
+  run["notes"] = note_list;
+  write_text("run.json", run.dump());
+
+  // Publish: the folder appears under its final name only now, complete.
+  std::error_code ec;
+  if (fs::exists(final_dir)) fs::remove_all(final_dir, ec);
+  fs::rename(partial, final_dir, ec);
+  if (ec) throw RunError("cannot rename '" + partial.string() + "' to '" + final_dir.string() + "': " + ec.message());
+  return outcome;
+}
+
+}  // namespace drillsim::host

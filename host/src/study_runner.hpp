@@ -1,0 +1,46 @@
+// Runs a validated StudyPlan: builds the components of each (case, sweep point), runs the solver, the
+// analysis post-processors and the writers, and publishes the results folder atomically.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mpi_layer.hpp"
+#include "plugin_registry.hpp"
+#include "study_config.hpp"
+
+namespace drillsim::host {
+
+struct RunOptions {
+  std::filesystem::path output;  // empty: results/<study>-<UTC timestamp>
+  std::size_t threads = 0;       // 0: all cores
+  bool quiet = false;
+  bool force = false;
+  std::size_t sample_block = 64;  // samples per map_samples block; never changes results
+  std::string command_line;
+  const std::atomic<bool>* stop = nullptr;  // set by the Ctrl-C handler
+  const MpiLayer* mpi = nullptr;            // null: a single process
+  std::vector<std::pair<std::string, double>> prior_stages;  // wall time (s) of loading and validating
+};
+
+/// A run that started but failed (exit code 3); the message says why.
+class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RunOutcome {
+  std::filesystem::path directory;
+  std::vector<std::string> files;
+  std::vector<std::string> warnings;
+};
+
+RunOutcome run_study(const StudyPlan& plan, const PluginRegistry& registry, const RunOptions& options);
+
+/// Default results folder name: results/<study>-<UTC timestamp>.
+std::filesystem::path default_output_directory(const std::string& study_name);
+
+}  // namespace drillsim::host

@@ -1,0 +1,1 @@
+drillsim_add_plugin(linear_monte_carlo SOURCES linear_monte_carlo.cpp)

@@ -1,0 +1,235 @@
+// Solver `linear_monte_carlo`: Monte Carlo of a linear model M u'' + C u' + K u = f(t) driven by a random
+// input at one DOF, integrated by Newmark's average-acceleration rule. For a white-noise input it also
+// computes the exact transient and stationary covariance (Van Loan map, Lyapunov equation) and reports
+// how far the Monte Carlo estimate lies from it in standard errors: the quickstart's self-check.
+#include <cmath>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include <drillsim/linear_response.hpp>
+#include <drillsim/sdk.hpp>
+#include <drillsim/statistics.hpp>
+
+namespace {
+
+using drillsim::Status;
+
+constexpr double two_pi = 6.283185307179586476925286766559;
+
+class LinearMonteCarlo final : public drillsim::Solver {
+ public:
+  static drillsim::Schema schema() {
+    return {
+        drillsim::integer("samples", "number of Monte Carlo samples").at_least(2).otherwise(std::int64_t{4000}),
+        drillsim::real("dt", "s", "time step").above(0.0),
+        drillsim::real("duration", "s", "simulated time span").above(0.0),
+        drillsim::integer("output_points", "output times, evenly spaced over the duration").at_least(1)
+            .otherwise(std::int64_t{200}),
+        drillsim::text("response_dof", "model DOF role whose response is reported").otherwise(std::string("response")),
+        drillsim::text("response_unit", "SI unit of that DOF (names the summary keys)").otherwise(std::string("m")),
+    };
+  }
+  static std::vector<drillsim::Slot> slots() {
+    return {{"model", drillsim::PluginKind::element_model, true, false, "the linear structure"},
+            {"excitation", drillsim::PluginKind::random_input, true, false,
+             "force at the model's 'excitation' DOF (N, or N m for a rotational DOF)"}};
+  }
+
+  explicit LinearMonteCarlo(const drillsim::ParameterSet& p)
+      : samples_(static_cast<std::uint64_t>(p.integer("samples"))),
+        dt_(p.real("dt")),
+        duration_(p.real("duration")),
+        output_points_(static_cast<std::size_t>(p.integer("output_points"))),
+        response_dof_(p.text("response_dof")),
+        unit_(p.text("response_unit")) {
+    const double steps = std::round(duration_ / dt_);
+    if (std::abs(steps * dt_ - duration_) > 1e-9 * duration_)
+      throw std::invalid_argument("[solver] duration (" + std::to_string(duration_) +
+                                  " s) must be a whole number of time steps dt (" + std::to_string(dt_) + " s)");
+    steps_ = static_cast<std::size_t>(steps);
+    if (steps_ % output_points_ != 0)
+      throw std::invalid_argument("[solver] output_points (" + std::to_string(output_points_) +
+                                  ") must divide the number of steps duration/dt (" + std::to_string(steps_) + ")");
+  }
+
+  Status run(drillsim::StudyContext& context) noexcept override {
+    try {
+      return run_checked(context);
+    } catch (const std::exception& error) {
+      return Status::failure(error.what());
+    }
+  }
+
+ private:
+  Status run_checked(drillsim::StudyContext& context) {
+    auto* model = context.get<drillsim::ElementModel>("model");
+    auto* excitation = context.get<drillsim::RandomInput>("excitation");
+    const auto n = static_cast<Eigen::Index>(model->dof_count());
+    Eigen::MatrixXd M(n, n), C(n, n), K(n, n);
+    DRILLSIM_TRY(model->assemble(M.data(), C.data(), K.data()));
+    const std::ptrdiff_t force_dof = model->dof("excitation");
+    const std::ptrdiff_t response_dof = model->dof(response_dof_);
+    if (force_dof < 0) return Status::invalid("[model] this model has no 'excitation' DOF");
+    if (response_dof < 0) return Status::invalid("[solver] response_dof: the model has no DOF named '" + response_dof_ + "'");
+
+    // Newmark average acceleration (beta = 1/4, gamma = 1/2): unconditionally stable, period error
+    // O((omega dt)^2), which the exact comparison below makes visible if dt is too coarse.
+    const double beta = 0.25, gamma = 0.5;
+    const Eigen::MatrixXd effective_inverse = (M + gamma * dt_ * C + beta * dt_ * dt_ * K).inverse();
+    const Eigen::MatrixXd mass_inverse = M.inverse();
+    const std::size_t stride = steps_ / output_points_;
+    const std::size_t values = 2 * output_points_;  // response and its velocity at each output time
+    const std::uint64_t seed = context.seed(), stream = context.stream("excitation");
+    const std::size_t state_size = excitation->state_size();
+
+    auto kernel = [&](std::uint64_t first, std::size_t count, double* out) -> Status {
+      const auto B = static_cast<Eigen::Index>(count);
+      Eigen::MatrixXd u = Eigen::MatrixXd::Zero(n, B), v = u, a = u, rhs(n, B);
+      std::vector<double> force(count), state(count * state_size, 0.0);
+      drillsim::RandomRequest request;
+      request.seed = seed;
+      request.stream = stream;
+      request.first_sample = first;
+      request.sample_count = count;
+      request.dt = dt_;
+      request.state = state.data();
+      request.values = force.data();
+      auto draw = [&](std::uint64_t step) -> Status {
+        request.step = step;
+        return excitation->draw(request);
+      };
+      DRILLSIM_TRY(draw(0));
+      for (Eigen::Index s = 0; s < B; ++s) a.col(s) = mass_inverse.col(force_dof) * force[s];
+      for (std::size_t step = 1; step <= steps_; ++step) {
+        DRILLSIM_TRY(draw(step));
+        u += dt_ * v + (0.5 - beta) * dt_ * dt_ * a;  // predictors
+        v += (1.0 - gamma) * dt_ * a;
+        rhs.noalias() = -C * v - K * u;
+        for (Eigen::Index s = 0; s < B; ++s) rhs(force_dof, s) += force[s];
+        a.noalias() = effective_inverse * rhs;
+        u += beta * dt_ * dt_ * a;
+        v += gamma * dt_ * a;
+        if (step % stride == 0) {
+          const std::size_t j = step / stride - 1;
+          for (Eigen::Index s = 0; s < B; ++s) {
+            out[s * values + j] = u(response_dof, s);
+            out[s * values + output_points_ + j] = v(response_dof, s);
+          }
+          if (!u.allFinite())
+            return Status::error(drillsim::StatusCode::diverged,
+                                 "response not finite at t = " + std::to_string(step * dt_) + " s (step " +
+                                     std::to_string(step) + ")");
+        }
+      }
+      return Status::ok();
+    };
+    std::vector<double> results;
+    DRILLSIM_TRY(context.map_samples(samples_, values, kernel, results));
+
+    // Exact transient covariance from rest, output interval by output interval (only for white noise).
+    const double variance_dt = excitation->variance(dt_), variance_half = excitation->variance(0.5 * dt_);
+    const bool white = excitation->is_process() && state_size == 0 && excitation->mean(dt_) == 0.0 &&
+                       std::abs(variance_half * 0.5 - variance_dt) <= 1e-12 * variance_dt;
+    const double S0 = variance_dt * dt_ / two_pi;
+    Eigen::MatrixXd P, stationary;
+    drillsim::linear::DiscreteMap map;
+    if (white) {
+      const Eigen::MatrixXd A = drillsim::linear::state_matrix(M, C, K);
+      const Eigen::MatrixXd Q = drillsim::linear::force_noise_intensity(M, force_dof, S0);
+      map = drillsim::linear::discrete_covariance_map(A, Q, dt_ * static_cast<double>(stride));
+      stationary = drillsim::linear::stationary_covariance(A, Q);
+      P = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+    } else {
+      context.warn("the excitation is not zero-mean white noise: no exact covariance to compare against");
+    }
+
+    drillsim::Table table;
+    table.name = "response_statistics";
+    table.doc = "Monte Carlo mean and variance of the response vs the exact transient variance";
+    const std::string u2 = unit_ + "^2", v2 = "(" + unit_ + "/s)^2";
+    std::vector<double> time, mean, var, var_se, var_exact, vvar, vvar_exact, low, high;
+    std::vector<double> column(samples_);
+    drillsim::stats::Moments last_x, last_v;
+    for (std::size_t j = 0; j < output_points_; ++j) {
+      for (std::uint64_t s = 0; s < samples_; ++s) column[s] = results[s * values + j];
+      const auto mx = drillsim::stats::moments(column.data(), column.size());
+      for (std::uint64_t s = 0; s < samples_; ++s) column[s] = results[s * values + output_points_ + j];
+      const auto mv = drillsim::stats::moments(column.data(), column.size());
+      time.push_back(static_cast<double>((j + 1) * stride) * dt_);
+      mean.push_back(mx.mean);
+      var.push_back(mx.std * mx.std);
+      var_se.push_back(2.0 * mx.std * mx.std_stderr);  // delta method: SE(s^2) = 2 s SE(s)
+      low.push_back(var.back() - 2.0 * var_se.back());
+      high.push_back(var.back() + 2.0 * var_se.back());
+      vvar.push_back(mv.std * mv.std);
+      if (white) {
+        P = map.transition * P * map.transition.transpose() + map.noise_covariance;
+        var_exact.push_back(P(response_dof, response_dof));
+        vvar_exact.push_back(P(n + response_dof, n + response_dof));
+      }
+      last_x = mx;
+      last_v = mv;
+    }
+    table.columns = {{"time", "s", time},
+                     {"mean", unit_, mean},
+                     {"variance_mc", u2, var},
+                     {"variance_mc_stderr", u2, var_se},
+                     {"variance_mc_minus_2se", u2, low},
+                     {"variance_mc_plus_2se", u2, high},
+                     {"velocity_variance_mc", v2, vvar}};
+    if (white) {
+      table.columns.push_back({"variance_exact", u2, var_exact});
+      table.columns.push_back({"velocity_variance_exact", v2, vvar_exact});
+    }
+    auto& sink = context.results();
+    sink.table(table);
+
+    const std::string su2 = unit_ + "2", sv2 = unit_ + "2_per_s2";
+    sink.scalar("samples", static_cast<double>(samples_));
+    sink.scalar("final_time_s", duration_);
+    sink.scalar("response_variance_mc_" + su2, var.back());
+    sink.scalar("response_variance_mc_stderr_" + su2, var_se.back());
+    sink.scalar("velocity_variance_mc_" + sv2, last_v.std * last_v.std);
+    sink.scalar("velocity_variance_mc_stderr_" + sv2, 2.0 * last_v.std * last_v.std_stderr);
+    if (white) {
+      sink.scalar("excitation_S0", S0);
+      sink.scalar("response_variance_exact_" + su2, var_exact.back());
+      sink.scalar("response_variance_exact_stationary_" + su2, stationary(response_dof, response_dof));
+      sink.scalar("response_variance_z", (var.back() - var_exact.back()) / var_se.back());
+      sink.scalar("velocity_variance_exact_" + sv2, vvar_exact.back());
+      sink.scalar("velocity_variance_z", (last_v.std * last_v.std - vvar_exact.back()) / (2.0 * last_v.std * last_v.std_stderr));
+    }
+    for (const auto& [name, value] : model->derived_quantities()) sink.scalar("model." + name, value);
+
+    drillsim::SampleSet final_response;
+    final_response.name = "response_final_" + unit_;
+    final_response.unit = unit_;
+    final_response.doc = "response at the final time, one value per sample";
+    for (std::uint64_t s = 0; s < samples_; ++s) final_response.values.push_back(results[s * values + output_points_ - 1]);
+    sink.samples(std::move(final_response));
+
+    drillsim::Plot plot;
+    plot.name = "response_variance";
+    plot.title = "Variance of the response: Monte Carlo (+-2 SE band) vs exact";
+    plot.x_label = "time (s)";
+    plot.y_label = "variance (" + u2 + ")";
+    plot.series.push_back({table.name, "time", "variance_mc_minus_2se", "variance_mc_plus_2se",
+                           "Monte Carlo +-2 SE", drillsim::SeriesStyle::band});
+    plot.series.push_back({table.name, "time", "variance_mc", "", "Monte Carlo", drillsim::SeriesStyle::line});
+    if (white)
+      plot.series.push_back({table.name, "time", "variance_exact", "", "exact (Van Loan)", drillsim::SeriesStyle::line});
+    sink.plot(std::move(plot));
+    return Status::ok();
+  }
+
+  std::uint64_t samples_;
+  double dt_, duration_;
+  std::size_t output_points_, steps_ = 0;
+  std::string response_dof_, unit_;
+};
+
+}  // namespace
+
+DRILLSIM_EXPORT_PLUGIN(LinearMonteCarlo, "linear_monte_carlo", "1.0.0",
+                       "Monte Carlo of a linear model under a random force, checked against the exact covariance")
