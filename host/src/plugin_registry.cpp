@@ -1,5 +1,7 @@
 #include "plugin_registry.hpp"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <sstream>
@@ -68,7 +70,14 @@ void PluginRegistry::load_library(const fs::path& file) {
   try {
     library->load(file.string(), boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
   } catch (const std::exception& error) {
-    throw PluginError("cannot load plugin library '" + file.string() + "': " + error.what());
+    // Boost's exception carries only an error code; dlopen's own message says what is wrong.
+    std::string reason = error.what();
+    if (void* handle = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL)) {
+      dlclose(handle);
+    } else if (const char* message = dlerror()) {
+      reason = message;
+    }
+    throw PluginError("cannot load plugin library '" + file.string() + "': " + reason);
   }
   if (!library->has("drillsim_plugin_info"))
     throw PluginError("'" + file.string() + "' is not a drillsim plugin: it exports no drillsim_plugin_info");

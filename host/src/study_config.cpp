@@ -268,23 +268,24 @@ std::vector<std::string> split_path(const std::string& path) {
   return parts;
 }
 
-/// Deep merge of `overlay` into `base`. A component table whose `plugin` changes is replaced whole: the
-/// old plugin's parameters mean nothing to the new one.
-void deep_merge(toml::table& base, const toml::table& overlay) {
-  for (const auto& [key, node] : overlay) {
+/// Deep merge of `overlay` into `base`, moving nodes (toml++ keeps source locations only on a move, and
+/// error messages need them). A component table whose `plugin` changes is replaced whole: the old
+/// plugin's parameters mean nothing to the new one.
+void deep_merge(toml::table& base, toml::table&& overlay) {
+  for (auto&& [key, node] : overlay) {
     toml::node* existing = base.get(key.str());
     if (existing != nullptr && existing->is_table() && node.is_table()) {
-      const toml::table& over = *node.as_table();
+      toml::table& over = *node.as_table();
       toml::table& into = *existing->as_table();
       const auto* new_plugin = over.get_as<std::string>("plugin");
       const auto* old_plugin = into.get_as<std::string>("plugin");
       if (new_plugin != nullptr && old_plugin != nullptr && new_plugin->get() != old_plugin->get()) {
-        base.insert_or_assign(key, over);
+        base.insert_or_assign(key, std::move(over));
       } else {
-        deep_merge(into, over);
+        deep_merge(into, std::move(over));
       }
     } else {
-      base.insert_or_assign(key, node);
+      base.insert_or_assign(key, std::move(node));
     }
   }
 }
@@ -573,60 +574,62 @@ toml::table parse_or_throw(const fs::path& file) {
   }
 }
 
+/// A swept path and how many values it takes; the values themselves are read from a fresh parse for each
+/// point (see below), so their source locations survive for error messages.
 struct Axis {
   std::string path;
-  toml::array values;
+  std::size_t count = 0;
 };
 
-std::vector<Axis> read_sweep(const toml::table& sweep, IssueLog& log) {
-  std::vector<Axis> axes;
-  for (const auto& [path, node] : in_file_order(sweep)) {
-    Axis axis;
-    axis.path = path;
-    if (node->is_array()) {
-      axis.values = *node->as_array();
-    } else if (node->is_table()) {
-      const toml::table& range = *node->as_table();
-      const auto from = range["from"].value<double>();
-      const auto to = range["to"].value<double>();
-      const auto steps = range["steps"].value<std::int64_t>();
-      const std::string scale = range["scale"].value_or(std::string("linear"));
-      for (const auto& [key, value] : range) {
-        const std::string k(key.str());
-        if (k != "from" && k != "to" && k != "steps" && k != "scale")
-          log.add(key.source(), "sweep", path,
-                  "unknown key '" + k + "' in a range" + did_you_mean(k, {"from", "to", "steps", "scale"}) +
-                      "; a range is { from = a, to = b, steps = n, scale = \"linear\" | \"log\" }");
-      }
-      if (!from || !to || !steps || *steps < 1 || (scale != "linear" && scale != "log") ||
-          (scale == "log" && (*from <= 0 || *to <= 0))) {
-        log.add(node->source(), "sweep", path,
-                "expected an array of values or a range { from = a, to = b, steps = n >= 1, scale = \"linear\" | "
-                "\"log\" } (log needs positive ends)");
-        continue;
-      }
-      for (std::int64_t i = 0; i < *steps; ++i) {
-        const double f = *steps == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(*steps - 1);
-        const double x = scale == "log" ? std::exp(std::log(*from) + f * (std::log(*to) - std::log(*from)))
-                                        : *from + f * (*to - *from);
-        axis.values.push_back(x);
-      }
-    } else {
-      log.add(node->source(), "sweep", path, "expected an array of values or a range table, found " + type_name(*node));
-      continue;
+/// The values of one axis, read from `node` (an array, or a range table). Empty on error (logged).
+toml::array sweep_values(const std::string& path, toml::node& node, IssueLog& log) {
+  toml::array values;
+  if (node.is_array()) {
+    values = std::move(*node.as_array());
+  } else if (node.is_table()) {
+    const toml::table& range = *node.as_table();
+    const auto from = range["from"].value<double>();
+    const auto to = range["to"].value<double>();
+    const auto steps = range["steps"].value<std::int64_t>();
+    const std::string scale = range["scale"].value_or(std::string("linear"));
+    for (const auto& [key, value] : range) {
+      const std::string k(key.str());
+      if (k != "from" && k != "to" && k != "steps" && k != "scale")
+        log.add(key.source(), "sweep", path,
+                "unknown key '" + k + "' in a range" + did_you_mean(k, {"from", "to", "steps", "scale"}) +
+                    "; a range is { from = a, to = b, steps = n, scale = \"linear\" | \"log\" }");
     }
-    if (axis.values.empty()) {
-      log.add(node->source(), "sweep", path, "a swept value list must not be empty");
-      continue;
+    if (!from || !to || !steps || *steps < 1 || (scale != "linear" && scale != "log") ||
+        (scale == "log" && (*from <= 0 || *to <= 0))) {
+      log.add(node.source(), "sweep", path,
+              "expected an array of values or a range { from = a, to = b, steps = n >= 1, scale = \"linear\" | "
+              "\"log\" } (log needs positive ends)");
+      return {};
     }
-    axes.push_back(std::move(axis));
+    // Integer ends with integral steps give integers, so a range can sweep an integer parameter.
+    const bool integral = range["from"].is_integer() && range["to"].is_integer() && scale == "linear" &&
+                          (*steps == 1 || static_cast<std::int64_t>(*to - *from) % (*steps - 1) == 0);
+    for (std::int64_t i = 0; i < *steps; ++i) {
+      const double f = *steps == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(*steps - 1);
+      const double x = scale == "log" ? std::exp(std::log(*from) + f * (std::log(*to) - std::log(*from)))
+                                      : *from + f * (*to - *from);
+      if (integral)
+        values.push_back(static_cast<std::int64_t>(std::llround(x)));
+      else
+        values.push_back(x);
+    }
+  } else {
+    log.add(node.source(), "sweep", path, "expected an array of values or a range table, found " + type_name(node));
+    return {};
   }
-  return axes;
+  if (values.empty()) log.add(node.source(), "sweep", path, "a swept value list must not be empty");
+  return values;
 }
 
-void set_path(toml::table& tree, const std::string& path, const toml::node& value) {
+void set_path(toml::table& tree, const std::string& path, toml::node&& value) {
   const auto parts = split_path(path);
-  if (toml::table* table = table_at(tree, parts, parts.size() - 1, true)) table->insert_or_assign(parts.back(), value);
+  if (toml::table* table = table_at(tree, parts, parts.size() - 1, true))
+    table->insert_or_assign(parts.back(), std::move(value));
 }
 
 }  // namespace
@@ -654,79 +657,88 @@ std::vector<std::string> config_plugin_paths(const fs::path& file) {
 
 StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const std::vector<Override>& overrides,
                      std::optional<std::uint64_t> seed_override) {
-  toml::table tree = parse_or_throw(file);
   std::vector<ConfigIssue> issues;
   IssueLog log(file.string(), issues);
+  for (const auto& o : overrides) log.note_override(o.path, o.path + "=" + o.value);
 
-  toml::table cases_table, sweep_table;
-  if (const toml::node* cases = tree.get("cases")) {
-    if (cases->is_table()) cases_table = *cases->as_table();
-    else log.add(cases->source(), "cases", "", "expected a table of named cases ([cases.<name>])");
-  }
-  if (const toml::node* sweep = tree.get("sweep")) {
-    if (sweep->is_table()) sweep_table = *sweep->as_table();
-    else log.add(sweep->source(), "sweep", "", "expected a table of swept paths ([sweep])");
-  }
-  tree.erase("cases");
-  tree.erase("sweep");
-  if (seed_override) {
-    if (toml::table* study = table_at(tree, {"study"}, 1, true))
-      study->insert_or_assign("seed", static_cast<std::int64_t>(*seed_override));
-  }
-  for (const auto& o : overrides) {
-    const auto parts = split_path(o.path);
-    log.note_override(o.path.substr(0, o.path.rfind('.')) + "." + parts.back(), o.path + "=" + o.value);
-  }
-
-  std::vector<std::pair<std::string, toml::table>> case_trees;
-  if (cases_table.empty()) {
-    case_trees.emplace_back("base", tree);
-  } else {
-    for (const auto& [name, node] : in_file_order(cases_table)) {
-      if (!node->is_table()) {
-        log.add(node->source(), "cases." + name, "", "expected a table of overrides");
-        continue;
+  // One parse gives the structure: the case names (in file order) and the sweep axes.
+  toml::table tree = parse_or_throw(file);
+  std::vector<std::string> case_names;
+  std::vector<Axis> axes;
+  if (toml::node* cases = tree.get("cases")) {
+    if (!cases->is_table()) {
+      log.add(cases->source(), "cases", "", "expected a table of named cases ([cases.<name>])");
+    } else {
+      for (const auto& [name, node] : in_file_order(*cases->as_table())) {
+        if (node->is_table()) case_names.push_back(name);
+        else log.add(node->source(), "cases." + name, "", "expected a table of overrides, found " + type_name(*node));
       }
-      toml::table merged = tree;
-      deep_merge(merged, *node->as_table());
-      case_trees.emplace_back(name, std::move(merged));
     }
   }
-  for (auto& [name, concrete] : case_trees)
-    for (const auto& o : overrides) apply_override(concrete, o, registry);
+  if (toml::node* sweep = tree.get("sweep")) {
+    if (!sweep->is_table()) {
+      log.add(sweep->source(), "sweep", "", "expected a table of swept paths ([sweep])");
+    } else {
+      for (const auto& [path, node] : in_file_order(*sweep->as_table())) {
+        toml::table again = parse_or_throw(file);
+        toml::node* fresh = again.at_path("sweep").as_table()->get(path);
+        const std::size_t count = sweep_values(path, *fresh, log).size();
+        if (count > 0) axes.push_back({path, count});
+        for (const auto& o : overrides)
+          if (o.path == path)
+            log.add(node->source(), "sweep", path, "is swept in [sweep], so --set " + o.path + " cannot override it");
+      }
+    }
+  }
+  if (case_names.empty()) case_names.push_back("");
 
-  const std::vector<Axis> axes = read_sweep(sweep_table, log);
+  // Each concrete config comes from a fresh parse with its nodes moved into place, so every value keeps
+  // the line and column it was written at (toml++ drops them on copy).
+  auto concrete = [&](const std::string& case_name, std::size_t point, SweepPoint& sweep_point) {
+    toml::table t = parse_or_throw(file);
+    toml::table cases, sweep;
+    if (toml::node* c = t.get("cases"); c != nullptr && c->is_table()) cases = std::move(*c->as_table());
+    if (toml::node* s = t.get("sweep"); s != nullptr && s->is_table()) sweep = std::move(*s->as_table());
+    t.erase("cases");
+    t.erase("sweep");
+    if (seed_override)
+      if (toml::table* study = table_at(t, {"study"}, 1, true))
+        study->insert_or_assign("seed", static_cast<std::int64_t>(*seed_override));
+    if (!case_name.empty()) deep_merge(t, std::move(*cases.get(case_name)->as_table()));
+    for (const auto& o : overrides) apply_override(t, o, registry);
+    std::size_t rest = point;
+    std::vector<toml::array> values(axes.size());
+    for (std::size_t a = axes.size(); a-- > 0;) {  // the first axis varies slowest
+      const std::size_t index = rest % axes[a].count;
+      rest /= axes[a].count;
+      std::vector<ConfigIssue> ignored;  // already reported while counting
+      IssueLog silent(file.string(), ignored);
+      values[a] = sweep_values(axes[a].path, *sweep.get(axes[a].path), silent);
+      toml::node& value = *values[a].get(index);
+      if (value.is_number())
+        sweep_point.numeric.emplace(sweep_point.numeric.begin(), axes[a].path, value.value<double>().value_or(0.0));
+      else
+        sweep_point.labels.emplace(sweep_point.labels.begin(), axes[a].path,
+                                   value.is_string() ? value.as_string()->get() : std::string("?"));
+      set_path(t, axes[a].path, std::move(value));  // a move keeps the source location
+    }
+    return t;
+  };
+
   StudyPlan plan;
   plan.config_file = file;
-  plan.has_cases = !cases_table.empty();
+  plan.has_cases = !(case_names.size() == 1 && case_names.front().empty());
   plan.has_sweep = !axes.empty();
-  for (const auto& axis : axes) {
-    plan.swept_paths.push_back(axis.path);
-    for (const auto& o : overrides)
-      if (o.path == axis.path)
-        log.add(toml::source_region{}, "sweep", axis.path, "is swept in [sweep], so --set " + o.path + " cannot override it");
-  }
-
+  for (const auto& axis : axes) plan.swept_paths.push_back(axis.path);
   std::size_t point_count = 1;
-  for (const auto& axis : axes) point_count *= axis.values.size();
-  for (auto& [name, concrete] : case_trees) {
+  for (const auto& axis : axes) point_count *= axis.count;
+  for (const auto& name : case_names) {
     CasePlan case_plan;
-    case_plan.name = name;
+    case_plan.name = name.empty() ? "base" : name;
     for (std::size_t point = 0; point < point_count; ++point) {
-      toml::table swept = concrete;
       SweepPoint sweep_point;
-      std::size_t rest = point;
-      for (std::size_t a = axes.size(); a-- > 0;) {  // the first axis varies slowest
-        const auto& value = *axes[a].values.get(rest % axes[a].values.size());
-        rest /= axes[a].values.size();
-        set_path(swept, axes[a].path, value);
-        if (value.is_number())
-          sweep_point.numeric.emplace(sweep_point.numeric.begin(), axes[a].path, value.value<double>().value_or(0.0));
-        else
-          sweep_point.labels.emplace(sweep_point.labels.begin(), axes[a].path,
-                                     value.is_string() ? value.as_string()->get() : std::string("?"));
-      }
-      sweep_point.study = validate_tree(swept, registry, log);
+      const toml::table t = concrete(name, point, sweep_point);
+      sweep_point.study = validate_tree(t, registry, log);
       case_plan.points.push_back(std::move(sweep_point));
     }
     plan.cases.push_back(std::move(case_plan));
@@ -741,13 +753,21 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
   // config.resolved.toml: the base with every default filled, then the cases and sweep as given (with the
   // command-line overrides folded in), so rerunning it rebuilds exactly the same concrete configs.
   toml::table base = tree;
+  toml::table cases_table, sweep_table;
+  if (const auto* c = base.get_as<toml::table>("cases")) cases_table = *c;
+  if (const auto* s = base.get_as<toml::table>("sweep")) sweep_table = *s;
+  base.erase("cases");
+  base.erase("sweep");
+  if (seed_override)
+    if (toml::table* study = table_at(base, {"study"}, 1, true))
+      study->insert_or_assign("seed", static_cast<std::int64_t>(*seed_override));
   for (const auto& o : overrides) apply_override(base, o, registry);
   toml::table resolved_base;
   {
     std::vector<ConfigIssue> ignored;
     IssueLog quiet(file.string(), ignored);
     resolved_base = validate_tree(base, registry, quiet).tree;
-    if (!ignored.empty()) resolved_base = base;  // only cases make the base valid: keep it as written
+    if (!ignored.empty()) resolved_base = base;  // only the cases make the base valid: keep it as written
   }
   if (!cases_table.empty()) {
     for (auto&& [name, node] : cases_table) {

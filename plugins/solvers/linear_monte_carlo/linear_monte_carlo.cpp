@@ -28,6 +28,9 @@ class LinearMonteCarlo final : public drillsim::Solver {
             .otherwise(std::int64_t{200}),
         drillsim::text("response_dof", "model DOF role whose response is reported").otherwise(std::string("response")),
         drillsim::text("response_unit", "SI unit of that DOF (names the summary keys)").otherwise(std::string("m")),
+        drillsim::choice("initial_state", {"rest", "stationary"},
+                         "start from rest, or from the exact stationary distribution (white noise only)")
+            .otherwise(std::string("rest")),
     };
   }
   static std::vector<drillsim::Slot> slots() {
@@ -42,7 +45,8 @@ class LinearMonteCarlo final : public drillsim::Solver {
         duration_(p.real("duration")),
         output_points_(static_cast<std::size_t>(p.integer("output_points"))),
         response_dof_(p.text("response_dof")),
-        unit_(p.text("response_unit")) {
+        unit_(p.text("response_unit")),
+        start_stationary_(p.text("initial_state") == "stationary") {
     const double steps = std::round(duration_ / dt_);
     if (std::abs(steps * dt_ - duration_) > 1e-9 * duration_)
       throw std::invalid_argument("[solver] duration (" + std::to_string(duration_) +
@@ -83,6 +87,29 @@ class LinearMonteCarlo final : public drillsim::Solver {
     const std::uint64_t seed = context.seed(), stream = context.stream("excitation");
     const std::size_t state_size = excitation->state_size();
 
+    // Exact transient covariance from the initial state, output interval by output interval (only for white noise).
+    const double variance_dt = excitation->variance(dt_), variance_half = excitation->variance(0.5 * dt_);
+    const bool white = excitation->is_process() && state_size == 0 && excitation->mean(dt_) == 0.0 &&
+                       std::abs(variance_half * 0.5 - variance_dt) <= 1e-12 * variance_dt;
+    const double S0 = variance_dt * dt_ / two_pi;
+    Eigen::MatrixXd P, stationary;
+    drillsim::linear::DiscreteMap map;
+    if (white) {
+      const Eigen::MatrixXd A = drillsim::linear::state_matrix(M, C, K);
+      const Eigen::MatrixXd Q = drillsim::linear::force_noise_intensity(M, force_dof, S0);
+      map = drillsim::linear::discrete_covariance_map(A, Q, dt_ * static_cast<double>(stride));
+      stationary = drillsim::linear::stationary_covariance(A, Q);
+      P = start_stationary_ ? stationary : Eigen::MatrixXd::Zero(2 * n, 2 * n);
+    } else {
+      context.warn("the excitation is not zero-mean white noise: no exact covariance to compare against");
+    }
+    if (start_stationary_ && !white)
+      return Status::invalid("[solver] initial_state = \"stationary\" needs a zero-mean white-noise excitation");
+    // Initial state drawn as L g with L L^T = P_stationary and g standard normal, from its own stream.
+    Eigen::MatrixXd initial_factor;
+    if (start_stationary_) initial_factor = Eigen::LLT<Eigen::MatrixXd>(stationary).matrixL();
+    const std::uint64_t initial_stream = context.stream("solver.initial_state");
+
     auto kernel = [&](std::uint64_t first, std::size_t count, double* out) -> Status {
       const auto B = static_cast<Eigen::Index>(count);
       Eigen::MatrixXd u = Eigen::MatrixXd::Zero(n, B), v = u, a = u, rhs(n, B);
@@ -99,8 +126,25 @@ class LinearMonteCarlo final : public drillsim::Solver {
         request.step = step;
         return excitation->draw(request);
       };
+      if (start_stationary_) {
+        Eigen::VectorXd g(2 * n);
+        for (Eigen::Index s = 0; s < B; ++s) {
+          for (Eigen::Index k = 0; k < 2 * n; k += 4) {
+            const auto z = drillsim::standard_normals({seed, initial_stream, first + static_cast<std::uint64_t>(s), 0},
+                                                      static_cast<std::uint64_t>(k / 4));
+            for (Eigen::Index r = 0; r < 4 && k + r < 2 * n; ++r) g(k + r) = z[static_cast<std::size_t>(r)];
+          }
+          const Eigen::VectorXd z0 = initial_factor * g;
+          u.col(s) = z0.head(n);
+          v.col(s) = z0.tail(n);
+        }
+      }
       DRILLSIM_TRY(draw(0));
-      for (Eigen::Index s = 0; s < B; ++s) a.col(s) = mass_inverse.col(force_dof) * force[s];
+      for (Eigen::Index s = 0; s < B; ++s) {
+        rhs.col(s) = -C * v.col(s) - K * u.col(s);
+        rhs(force_dof, s) += force[s];
+      }
+      a.noalias() = mass_inverse * rhs;
       for (std::size_t step = 1; step <= steps_; ++step) {
         DRILLSIM_TRY(draw(step));
         u += dt_ * v + (0.5 - beta) * dt_ * dt_ * a;  // predictors
@@ -127,22 +171,6 @@ class LinearMonteCarlo final : public drillsim::Solver {
     std::vector<double> results;
     DRILLSIM_TRY(context.map_samples(samples_, values, kernel, results));
 
-    // Exact transient covariance from rest, output interval by output interval (only for white noise).
-    const double variance_dt = excitation->variance(dt_), variance_half = excitation->variance(0.5 * dt_);
-    const bool white = excitation->is_process() && state_size == 0 && excitation->mean(dt_) == 0.0 &&
-                       std::abs(variance_half * 0.5 - variance_dt) <= 1e-12 * variance_dt;
-    const double S0 = variance_dt * dt_ / two_pi;
-    Eigen::MatrixXd P, stationary;
-    drillsim::linear::DiscreteMap map;
-    if (white) {
-      const Eigen::MatrixXd A = drillsim::linear::state_matrix(M, C, K);
-      const Eigen::MatrixXd Q = drillsim::linear::force_noise_intensity(M, force_dof, S0);
-      map = drillsim::linear::discrete_covariance_map(A, Q, dt_ * static_cast<double>(stride));
-      stationary = drillsim::linear::stationary_covariance(A, Q);
-      P = Eigen::MatrixXd::Zero(2 * n, 2 * n);
-    } else {
-      context.warn("the excitation is not zero-mean white noise: no exact covariance to compare against");
-    }
 
     drillsim::Table table;
     table.name = "response_statistics";
@@ -227,6 +255,7 @@ class LinearMonteCarlo final : public drillsim::Solver {
   double dt_, duration_;
   std::size_t output_points_, steps_ = 0;
   std::string response_dof_, unit_;
+  bool start_stationary_;
 };
 
 }  // namespace

@@ -1,0 +1,151 @@
+// Stick/slip state machine of a frictional contact (the bit on the rock), shared by every model that has one:
+// the single-DOF model of chapter 4 and the torsional FEM of chapter 3 use this code, not copies of it.
+//
+// The contact is described by two signed quantities the model computes at the ends of each time step:
+//   u  relative (sliding) speed, positive in the drilling direction (the seed's omega_0 - omega_b);
+//   r  in stick: the friction torque that would hold the bit stuck (string torque minus cutting torque),
+//      bounded by the static capacity s = W r_b mu_1 (eqs 4.8, 4.21).
+// Phases and transitions (seed eqs 4.10, 4.11, 4.21-4.23, 3.6, 3.7):
+//   stick -> slip   when |r| exceeds s (the bit leaves with the direction of r: +1 lags the ground);
+//   slip  -> stick  when |u| falls to the tolerance e after it has exceeded e since the last leave (a
+//                   contact that just left stick has |u| < e and must not re-stick at once), and only if the
+//                   contact can hold at that instant, |r| <= s; otherwise the bit passes through the band;
+//   slip reversal   when u crosses zero (friction changes sign, eq 4.8's sgn).
+// Every transition is located inside the step by linear interpolation of its event function between the
+// step's end values (error O(dt^2) in time for a smooth event function, the order of the central-difference
+// integrator that feeds it), and the instants of leaving and entering stick are logged per sample.
+//
+// State is kept per sample in structure-of-arrays form, so a solver checks a block of samples in one loop and
+// hands only the few samples with an event to its (scalar) sub-step code.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace drillsim::stick_slip {
+
+inline constexpr double not_available = std::numeric_limits<double>::quiet_NaN();
+
+/// What happens to one sample's contact inside one step.
+enum class Event : std::uint8_t {
+  none = 0,
+  leave_stick,  // |r| > s: stick breaks (eq 4.23)
+  reach_band,   // |u| fell to e (eq 4.10): the caller checks holds() and calls enter_stick() or pass_band()
+  reverse,      // u crossed zero in slip: the friction direction flips
+};
+
+/// A located event: `fraction` in [0, 1] of the step at which it happens (1 when there is none);
+/// `direction` is the slip direction after a leave_stick (+1 or -1).
+struct Located {
+  Event event = Event::none;
+  double fraction = 1.0;
+  int direction = 0;
+};
+
+/// Slip-phase detector. u0, u1: relative speed at the step's start and end; direction: current slip
+/// direction (+1, -1); armed: |u| exceeded e since the last leave or reversal.
+[[nodiscard]] Located locate_in_slip(double u0, double u1, int direction, bool armed, double tolerance) noexcept;
+
+/// Stick-phase detector. r0, r1: required friction at the step's ends; s0, s1: static capacity (>= 0).
+[[nodiscard]] Located locate_in_stick(double r0, double r1, double s0, double s1) noexcept;
+
+/// Whether the contact can hold the bit: |r| <= s (eq 4.21).
+[[nodiscard]] inline bool holds(double required, double capacity) noexcept {
+  return std::abs(required) <= capacity;
+}
+
+/// Linear interpolation a + fraction (b - a).
+[[nodiscard]] inline double lerp(double a, double b, double fraction) noexcept { return a + fraction * (b - a); }
+
+/// Cubic Hermite interpolation of a position from its values and rates at both ends of a step of length h
+/// (O(h^4) for a smooth path; used for the position at a located instant).
+[[nodiscard]] double hermite(double x0, double v0, double x1, double v1, double h, double fraction) noexcept;
+
+/// Kind of a logged transition.
+enum class Transition : std::int8_t { enter_stick = -1, leave_stick = 1 };
+
+/// Stick/slip state and transition log of a block of samples (structure of arrays).
+class ContactBlock {
+ public:
+  /// `tolerance` e > 0 in the unit of the relative speed; `log_capacity` transitions are kept per sample
+  /// (later ones are counted but not stored).
+  ContactBlock(std::size_t samples, double tolerance, std::size_t log_capacity);
+
+  [[nodiscard]] std::size_t size() const noexcept { return sticking_.size(); }
+  [[nodiscard]] double tolerance() const noexcept { return tolerance_; }
+  [[nodiscard]] std::size_t log_capacity() const noexcept { return capacity_; }
+
+  /// Initial phase (no transition is logged).
+  void start_in_stick(std::size_t i) noexcept;
+  void start_in_slip(std::size_t i, int direction, bool armed) noexcept;
+
+  [[nodiscard]] bool sticking(std::size_t i) const noexcept { return sticking_[i] != 0; }
+  [[nodiscard]] int direction(std::size_t i) const noexcept { return direction_[i]; }
+  [[nodiscard]] bool armed(std::size_t i) const noexcept { return armed_[i] != 0; }
+  /// 1 while sticking, per sample: the BitRockRequest::sticking input.
+  [[nodiscard]] const std::uint8_t* sticking_flags() const noexcept { return sticking_.data(); }
+
+  [[nodiscard]] Located locate_slip(std::size_t i, double u0, double u1) const noexcept {
+    return locate_in_slip(u0, u1, direction_[i], armed_[i] != 0, tolerance_);
+  }
+  [[nodiscard]] Located locate_stick(double r0, double r1, double s0, double s1) const noexcept {
+    return locate_in_stick(r0, r1, s0, s1);
+  }
+
+  /// Transitions; `time` and `position` (the bit's displacement) are logged.
+  void leave_stick(std::size_t i, double time, double position, int direction) noexcept;
+  void enter_stick(std::size_t i, double time, double position) noexcept;
+  /// Reached the band but cannot hold: stays in slip, disarmed until |u| exceeds e again.
+  void pass_band(std::size_t i) noexcept { armed_[i] = 0; }
+  /// u crossed zero: the friction direction flips; disarmed until |u| exceeds e.
+  void reverse(std::size_t i) noexcept;
+  /// End-of-step bookkeeping for a slipping sample: arms once |u| > e.
+  void track(std::size_t i, double u) noexcept {
+    if (std::abs(u) > tolerance_) armed_[i] = 1;
+  }
+
+  /// Log of sample i: transitions in time order (at most log_capacity() stored).
+  [[nodiscard]] std::size_t logged(std::size_t i) const noexcept;
+  [[nodiscard]] std::size_t transition_count(std::size_t i) const noexcept { return counts_[i]; }
+  [[nodiscard]] const double* log_times(std::size_t i) const noexcept { return times_.data() + i * capacity_; }
+  [[nodiscard]] const double* log_positions(std::size_t i) const noexcept {
+    return positions_.data() + i * capacity_;
+  }
+  [[nodiscard]] const std::int8_t* log_kinds(std::size_t i) const noexcept { return kinds_.data() + i * capacity_; }
+
+ private:
+  void log(std::size_t i, double time, double position, Transition kind) noexcept;
+
+  double tolerance_;
+  std::size_t capacity_;
+  std::vector<std::uint8_t> sticking_, armed_;
+  std::vector<std::int8_t> direction_;
+  std::vector<std::size_t> counts_;
+  std::vector<double> times_, positions_;
+  std::vector<std::int8_t> kinds_;
+};
+
+/// Stick-slip cycles read from one sample's log. A cycle is leave_k -> enter_k -> leave_{k+1}:
+/// period = leave_{k+1} - leave_k, slip duration (first-passage time) = enter_k - leave_k,
+/// stick duration = leave_{k+1} - enter_k, and R = stick duration / period (eq 4.40).
+struct CycleSummary {
+  std::size_t leaves = 0, entries = 0;
+  std::size_t complete_cycles = 0;
+  double first_leave = not_available, first_entry = not_available;  // first leave, and the first entry after it
+  double first_period = not_available, first_slip_duration = not_available, first_stick_duration = not_available;
+  double mean_period = not_available;  // over complete cycles
+  /// Stick time / elapsed time over the complete cycles (first to last leave). Without a complete cycle, the
+  /// stick fraction of [begin, end] (0 for a sample that never sticks).
+  double stick_ratio = not_available;
+  double stick_time = 0.0;  // total stick time in [begin, end]
+};
+
+/// `times`/`kinds`: the log (n entries, time order); the sample starts at `begin` in stick if
+/// `initially_sticking`; `end` is the end of the simulation.
+[[nodiscard]] CycleSummary summarize_cycles(const double* times, const std::int8_t* kinds, std::size_t n,
+                                            bool initially_sticking, double begin, double end) noexcept;
+
+}  // namespace drillsim::stick_slip

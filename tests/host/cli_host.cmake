@@ -1,0 +1,27 @@
+# Loader fixtures: plugins that must be refused, each in its own folder so a config can point at it.
+set(fixture_root "${PROJECT_BINARY_DIR}/tests/fixtures")
+foreach(field IN ITEMS 1 2 3)
+  set(name_1 abi_version)
+  set(name_2 eigen_align)
+  set(name_3 cxx11_abi)
+  set(target fixture_incompatible_${name_${field}})
+  drillsim_add_plugin(${target} SOURCES ${CMAKE_CURRENT_LIST_DIR}/fixtures/incompatible_plugin.cpp
+                      OUTPUT_DIRECTORY "${fixture_root}/${name_${field}}")
+  target_compile_definitions(${target} PRIVATE DRILLSIM_FIXTURE_FIELD=${field})
+  add_dependencies(drillsim_tests ${target})
+endforeach()
+drillsim_add_plugin(fixture_duplicate SOURCES ${CMAKE_CURRENT_LIST_DIR}/fixtures/duplicate_plugin.cpp
+                    OUTPUT_DIRECTORY "${fixture_root}/duplicate")
+add_dependencies(drillsim_tests fixture_duplicate)
+file(MAKE_DIRECTORY "${fixture_root}/not_a_library")
+string(REPEAT "this is not an ELF file, only text named like a library.\n" 8 garbage_text)
+file(WRITE "${fixture_root}/not_a_library/garbage.so" "${garbage_text}")
+target_compile_definitions(drillsim_tests PRIVATE DRILLSIM_FIXTURE_DIR="${fixture_root}")
+
+# End-to-end scenarios of the command line (exit codes, messages, atomic results, reproducibility).
+foreach(scenario IN ITEMS misspelled_key exit_codes threads_identical existing_dir_refused failed_run_leaves_nothing
+                          set_override quickstart_exact plugins_json)
+  add_test(NAME cli.${scenario}
+           COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/cli_scenarios.sh" ${scenario} "${PROJECT_BINARY_DIR}/bin/drillsim"
+                   "${PROJECT_SOURCE_DIR}")
+endforeach()
