@@ -19,7 +19,11 @@ namespace {
 // through StudyContext::stop_requested().
 std::atomic<bool> stop_requested{false};
 
-extern "C" void on_interrupt(int) { stop_requested.store(true); }
+// The first Ctrl-C asks the solvers to stop at the next block; a second one kills the process as usual.
+extern "C" void on_interrupt(int) {
+  stop_requested.store(true);
+  std::signal(SIGINT, SIG_DFL);
+}
 
 constexpr int exit_usage = 2;
 constexpr int exit_run_failed = 3;

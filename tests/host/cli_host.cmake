@@ -20,7 +20,7 @@ target_compile_definitions(drillsim_tests PRIVATE DRILLSIM_FIXTURE_DIR="${fixtur
 
 # End-to-end scenarios of the command line (exit codes, messages, atomic results, reproducibility).
 foreach(scenario IN ITEMS misspelled_key exit_codes threads_identical existing_dir_refused failed_run_leaves_nothing
-                          set_override quickstart_exact plugins_json)
+                          set_override quickstart_exact plugins_json interrupt_leaves_nothing)
   add_test(NAME cli.${scenario}
            COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/cli_scenarios.sh" ${scenario} "${PROJECT_BINARY_DIR}/bin/drillsim"
                    "${PROJECT_SOURCE_DIR}")

@@ -98,6 +98,16 @@ case $scenario in
     expect_exit 2 "$drillsim" plugins white_nose
     expect_err "did you mean 'white_noise'?"
     ;;
+  interrupt_leaves_nothing)
+    "$drillsim" run small.toml --out stopped --quiet --set solver.samples=2000000 >"$work/out" 2>"$work/err" &
+    pid=$!
+    sleep 1.5
+    kill -INT "$pid"
+    wait "$pid"; code=$?
+    [ "$code" -eq 3 ] || { cat "$work/err" >&2; fail "an interrupted run exited $code, expected 3"; }
+    expect_err "interrupted"
+    [ ! -e stopped ] || fail "an interrupted run left a results folder under its final name"
+    ;;
   *) fail "unknown scenario" ;;
 esac
 echo "PASS [$scenario]"

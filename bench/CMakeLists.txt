@@ -1,0 +1,26 @@
+# Benchmarks (Google Benchmark). Each bench_<name>.cpp is one executable; a bench_<name>.cmake beside it
+# may list extra sources (model code compiled in directly) in BENCH_EXTRA_SOURCES.
+# Figures and the commands that produced them: docs/performance.md.
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "Google Benchmark not found: bench/ skipped")
+  return()
+endif()
+file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
+foreach(source IN LISTS bench_sources)
+  get_filename_component(name "${source}" NAME_WE)
+  set(BENCH_EXTRA_SOURCES "")
+  set(BENCH_EXTRA_LIBRARIES "")
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${name}.cmake")
+    include("${CMAKE_CURRENT_SOURCE_DIR}/${name}.cmake")
+  endif()
+  add_executable(${name} "${source}" ${BENCH_EXTRA_SOURCES})
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}/tests")
+  target_link_libraries(${name} PRIVATE drillsim_host benchmark::benchmark drillsim_warnings ${BENCH_EXTRA_LIBRARIES})
+  target_compile_definitions(${name} PRIVATE DRILLSIM_TEST_PLUGIN_DIR="${DRILLSIM_PLUGIN_OUTPUT_DIR}"
+                                             DRILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  get_property(builtin_plugins GLOBAL PROPERTY DRILLSIM_BUILTIN_PLUGINS)
+  if(builtin_plugins)
+    add_dependencies(${name} ${builtin_plugins})
+  endif()
+endforeach()
