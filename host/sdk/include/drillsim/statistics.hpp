@@ -29,11 +29,15 @@ inline constexpr double not_given = std::numeric_limits<double>::quiet_NaN();
 ///   std_stderr = sqrt((m4 - m2^2) / (4 m2 n))                     (delta method; any distribution with
 ///                                                                 finite fourth moment; sigma/sqrt(2n) for
 ///                                                                 normal data)
-///   skewness_stderr = sqrt(6n(n-1) / ((n-2)(n+1)(n+3)))           NORMAL THEORY: exact for normal data only
-///   kurtosis_stderr = sqrt(4(n^2-1) skewness_stderr^2 / ((n-3)(n+5)))  NORMAL THEORY, likewise
-/// The normal-theory errors say how far skewness and kurtosis of a normal population would scatter at this
-/// n, which is the question the seed asks ("is the surface hoisting drag nearly Gaussian?"); for strongly
-/// non-normal data they understate the scatter.
+///   skewness_stderr = sqrt(6n(n-1) / ((n-2)(n+1)(n+3)))           NORMAL THEORY
+///   kurtosis_stderr = sqrt(4(n^2-1) skewness_stderr^2 / ((n-3)(n+5)))  NORMAL THEORY
+/// The last two are the exact standard errors, for normal data, of the bias-adjusted estimators G1, G2
+/// (the "SES"/"SEK" of common statistics packages). For the moment estimators reported here they are
+/// slightly conservative: the exact normal-theory variances of m3/m2^1.5 and m4/m2^2 are smaller by the
+/// factors (n-2)^2 / (n(n-1)) and (n-2)^2 (n-3)^2 / ((n-1)^2 (n+1)^2), i.e. 0.3 % and 1 % at n = 1000.
+/// They say how far skewness and kurtosis of a normal population would scatter at this n, which is the
+/// question the seed asks ("is the surface hoisting drag nearly Gaussian?"); for strongly non-normal data
+/// they understate the scatter.
 struct Moments {
   std::size_t count = 0;
   double mean = not_given, std = not_given, skewness = not_given, kurtosis = not_given;

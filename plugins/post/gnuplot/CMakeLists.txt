@@ -1,0 +1,1 @@
+drillsim_add_plugin(gnuplot SOURCES gnuplot.cpp gnuplot_script.cpp)

@@ -1,0 +1,161 @@
+// Post-processor `hdf5`: writes every Array of the result store into <results>/results.h5.
+//
+// Layout: one dataset per array at the path given by its name ("density/slip" creates group "density"),
+// 64-bit IEEE little-endian floats, row-major with the array's shape. String attributes on each dataset:
+//   unit             the SI unit ("1" if dimensionless)
+//   doc              one-line description
+//   dimension_names  1-D array of strings, one per dimension (only when the array names its dimensions)
+//   and every extra attribute of the array, as a scalar string.
+// An array with an empty shape is written as a 1-D dataset of its data's length. The file is written under
+// a temporary name and renamed into place, so results.h5 is either complete or absent.
+#include <H5Cpp.h>
+
+#include <drillsim/sdk.hpp>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "../common/files.hpp"
+
+namespace {
+
+/// Silences the HDF5 library's own error printing (failures arrive as exceptions and become a Status)
+/// and restores whatever the host had set on exit.
+class QuietHdf5Errors {
+ public:
+  QuietHdf5Errors() {
+    H5Eget_auto2(H5E_DEFAULT, &function_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, function_, data_); }
+  QuietHdf5Errors(const QuietHdf5Errors&) = delete;
+  QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
+
+ private:
+  H5E_auto2_t function_ = nullptr;
+  void* data_ = nullptr;
+};
+
+const H5::StrType& string_type() {
+  static const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  return type;
+}
+
+void string_attribute(const H5::DataSet& dataset, const std::string& name, const std::string& value) {
+  H5::Attribute attribute = dataset.createAttribute(name, string_type(), H5::DataSpace(H5S_SCALAR));
+  attribute.write(string_type(), value);
+}
+
+void string_list_attribute(const H5::DataSet& dataset, const std::string& name, const std::vector<std::string>& list) {
+  const hsize_t count = list.size();
+  H5::Attribute attribute = dataset.createAttribute(name, string_type(), H5::DataSpace(1, &count));
+  std::vector<const char*> pointers;
+  for (const std::string& s : list) pointers.push_back(s.c_str());
+  attribute.write(string_type(), pointers.data());
+}
+
+drillsim::Status check_array(const drillsim::Array& array) {
+  DRILLSIM_TRY(drillsim::post::check_relative_name("hdf5", "array", array.name));
+  std::size_t elements = 1;
+  for (std::size_t extent : array.shape) elements *= extent;
+  if (array.shape.empty()) elements = array.data.size();
+  if (elements != array.data.size()) {
+    std::string shape;
+    for (std::size_t extent : array.shape) shape += (shape.empty() ? "" : ", ") + std::to_string(extent);
+    return drillsim::Status::invalid("hdf5: array '" + array.name + "' has shape {" + shape + "} (" +
+                                     std::to_string(elements) + " values) but holds " +
+                                     std::to_string(array.data.size()) + " values");
+  }
+  const std::size_t rank = array.shape.empty() ? 1 : array.shape.size();
+  if (!array.dimension_names.empty() && array.dimension_names.size() != rank) {
+    return drillsim::Status::invalid("hdf5: array '" + array.name + "' names " +
+                                     std::to_string(array.dimension_names.size()) + " dimensions but has " +
+                                     std::to_string(rank));
+  }
+  std::set<std::string> attributes = {"unit", "doc", "dimension_names"};
+  for (const auto& [key, value] : array.attributes) {
+    if (!attributes.insert(key).second) {
+      return drillsim::Status::invalid("hdf5: array '" + array.name + "' sets attribute '" + key +
+                                       "' twice (unit, doc and dimension_names are written by the writer)");
+    }
+  }
+  return drillsim::Status::ok();
+}
+
+void write_array(H5::H5File& file, const drillsim::Array& array) {
+  std::vector<hsize_t> dims;
+  for (std::size_t extent : array.shape) dims.push_back(extent);
+  if (dims.empty()) dims.push_back(array.data.size());
+  const H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
+  H5::LinkCreatPropList links;
+  links.setCreateIntermediateGroup(true);
+  H5::DataSet dataset = file.createDataSet(array.name, H5::PredType::IEEE_F64LE, space, H5::DSetCreatPropList::DEFAULT,
+                                           H5::DSetAccPropList::DEFAULT, links);
+  if (!array.data.empty()) dataset.write(array.data.data(), H5::PredType::NATIVE_DOUBLE);
+  string_attribute(dataset, "unit", array.unit);
+  string_attribute(dataset, "doc", array.doc);
+  if (!array.dimension_names.empty()) string_list_attribute(dataset, "dimension_names", array.dimension_names);
+  for (const auto& [key, value] : array.attributes) string_attribute(dataset, key, value);
+}
+
+class Hdf5Writer final : public drillsim::PostProcessor {
+ public:
+  static drillsim::Schema schema() { return {}; }
+  explicit Hdf5Writer(const drillsim::ParameterSet&) {}
+
+  drillsim::Status write(const drillsim::ResultStore& store, const std::string& directory,
+                         drillsim::WriteReport& report) noexcept override {
+    if (store.arrays.empty()) return drillsim::Status::ok();
+    const std::string relative = "results.h5";
+    const std::filesystem::path target = std::filesystem::path(directory) / relative;
+    try {
+      std::set<std::string> names;
+      for (const drillsim::Array& array : store.arrays) {
+        DRILLSIM_TRY(check_array(array));
+        if (!names.insert(array.name).second) {
+          return drillsim::Status::invalid("hdf5: two arrays are named '" + array.name + "'");
+        }
+      }
+      DRILLSIM_TRY(drillsim::post::make_parent("hdf5", target));
+      const std::filesystem::path temporary = drillsim::post::temporary_sibling(target);
+      const drillsim::Status written = write_file(store, temporary, target);
+      if (!written) {
+        std::error_code ignored;
+        std::filesystem::remove(temporary, ignored);
+        return written;
+      }
+      DRILLSIM_TRY(drillsim::post::commit_file("hdf5", temporary, target));
+      report.files.push_back(relative);
+      return drillsim::Status::ok();
+    } catch (const std::exception& error) {
+      return drillsim::Status::failure("hdf5: cannot write '" + target.string() + "': " + error.what());
+    }
+  }
+
+ private:
+  static drillsim::Status write_file(const drillsim::ResultStore& store, const std::filesystem::path& temporary,
+                                     const std::filesystem::path& target) {
+    QuietHdf5Errors quiet;
+    const std::string* current = nullptr;
+    try {
+      H5::H5File file(temporary.string(), H5F_ACC_TRUNC);
+      for (const drillsim::Array& array : store.arrays) {
+        current = &array.name;
+        write_array(file, array);
+      }
+      current = nullptr;
+      file.close();
+    } catch (const H5::Exception& error) {
+      return drillsim::Status::failure("hdf5: cannot write '" + target.string() + "'" +
+                                       (current ? " (dataset '" + *current + "')" : std::string()) + ": " +
+                                       error.getFuncName() + ": " + error.getDetailMsg());
+    }
+    return drillsim::Status::ok();
+  }
+};
+
+}  // namespace
+
+DRILLSIM_EXPORT_PLUGIN(Hdf5Writer, "hdf5", "1.0.0",
+                       "writes every array to results.h5 (dataset = array name; unit, doc, dimension_names attributes)")

@@ -1,0 +1,1 @@
+drillsim_add_plugin(histogram_2d SOURCES histogram_2d.cpp)
