@@ -29,9 +29,11 @@ inline std::array<std::uint64_t, 4> random_words(const VariateKey& key, std::uin
   return {r[0], r[1], r[2], r[3]};
 }
 
-/// Uniform on the open interval (0, 1): never 0, so log() is always safe.
+/// Uniform on the open interval (0, 1): never 0 (log() is safe) and never 1. 52 bits plus a half keep every
+/// value exactly representable: (2^52 - 0.5) 2^-52 = 1 - 2^-53 < 1, whereas 53 bits would round the top
+/// value up to 1.0.
 inline double open_unit(std::uint64_t word) noexcept {
-  return (static_cast<double>(word >> 11) + 0.5) * 0x1.0p-53;
+  return (static_cast<double>(word >> 12) + 0.5) * 0x1.0p-52;
 }
 
 inline std::array<double, 4> uniforms(const VariateKey& key, std::uint64_t draw = 0) noexcept {

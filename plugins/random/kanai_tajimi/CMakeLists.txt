@@ -1,0 +1,1 @@
+drillsim_add_plugin(kanai_tajimi SOURCES kanai_tajimi.cpp)

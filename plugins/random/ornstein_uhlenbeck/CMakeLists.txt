@@ -1,0 +1,1 @@
+drillsim_add_plugin(ornstein_uhlenbeck SOURCES ornstein_uhlenbeck.cpp)
