@@ -113,7 +113,7 @@ TEST_CASE("TOML syntax errors are located", "[host][config]") {
   CHECK(contains(issues[0].message, "TOML syntax error"));
 }
 
-TEST_CASE("--set overrides are typed by the schema and located on the command line", "[host][config]") {
+TEST_CASE("command-line overrides (--set) are typed by the schema and located", "[host][config]") {
   drillsim::test::TempConfig config(small_study());
   const auto& registry = drillsim::test::builtin_registry();
   const auto plan = drillsim::host::load_study(
