@@ -375,8 +375,14 @@ RunOutcome run_study(const StudyPlan& plan, const PluginRegistry& registry, cons
       // One plot per quantity against the first numeric axis; further axes become separate series.
       if (!first_point.numeric.empty()) {
         const std::string& x = first_point.numeric.front().first;
-        for (const auto& name : sweep_scalar_names) {
-          if (name.find("stderr") != std::string::npos) continue;
+        for (std::size_t q = 0; q < sweep_scalar_names.size(); ++q) {
+          const std::string& name = sweep_scalar_names[q];
+          // A quantity that does not change over the sweep (sample counts, fixed model data) or a standard
+          // error has nothing to show against the swept value.
+          const auto& values = sweep_table.columns[first_point.numeric.size() + q].values;
+          bool varies = false;
+          for (double v : values) varies = varies || !(v == values.front());
+          if (!varies || name.find("stderr") != std::string::npos) continue;
           Plot plot;
           plot.name = prefix + "sweep_" + name;
           plot.title = name + " vs " + x;

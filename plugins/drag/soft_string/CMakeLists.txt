@@ -1,0 +1,1 @@
+drillsim_add_plugin(soft_string SOURCES soft_string.cpp soft_string_kernel.cpp)
