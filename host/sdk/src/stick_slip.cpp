@@ -5,35 +5,28 @@
 
 namespace drillsim::stick_slip {
 
-namespace {
-/// Fraction at which a linear function with values g0 (before the event, on the "no event" side) and g1
-/// (after it) crosses zero; 0 if it was already across at the start.
-double crossing(double g0, double g1) noexcept {
-  const double span = g0 - g1;
-  if (!(span > 0.0)) return 0.0;
-  return std::clamp(g0 / span, 0.0, 1.0);
-}
-}  // namespace
-
-Located locate_in_slip(double u0, double u1, int direction, bool armed, double tolerance) noexcept {
-  const double s0 = direction * u0, s1 = direction * u1;  // speeds along the slip direction
-  if (armed) {
-    // The band is entered where the speed along the direction falls to e; a step that jumps across the whole
-    // band still meets that level first.
-    if (s1 <= tolerance) return {Event::reach_band, crossing(s0 - tolerance, s1 - tolerance), direction};
-  } else if (s1 < 0.0) {
-    return {Event::reverse, crossing(std::max(s0, 0.0), s1), -direction};
+double refine_crossing(double g0, double g1, double dg0, double dg1, double fraction) noexcept {
+  if (!(g0 > 0.0 && g1 <= 0.0)) return fraction;
+  const auto value = [&](double t) { return hermite(g0, dg0, g1, dg1, 1.0, t); };
+  const auto slope = [&](double t) {
+    const double t2 = t * t;
+    return (6.0 * t2 - 6.0 * t) * g0 + (3.0 * t2 - 4.0 * t + 1.0) * dg0 + (6.0 * t - 6.0 * t2) * g1 +
+           (3.0 * t2 - 2.0 * t) * dg1;
+  };
+  double lo = 0.0, hi = 1.0, t = std::clamp(fraction, 0.0, 1.0);
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    const double g = value(t);
+    if (g > 0.0)
+      lo = t;
+    else
+      hi = t;
+    const double d = slope(t);
+    double next = d != 0.0 ? t - g / d : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // keep the bracket
+    if (std::abs(next - t) < 1e-15) return next;
+    t = next;
   }
-  return {};
-}
-
-Located locate_in_stick(double r0, double r1, double s0, double s1) noexcept {
-  // Event functions r - s (the string overcomes static friction forwards: the bit lags, u > 0) and -r - s.
-  const bool upper = r1 - s1 > 0.0, lower = -r1 - s1 > 0.0;
-  if (!upper && !lower) return {};
-  const double upper_at = upper ? crossing(s0 - r0, s1 - r1) : 2.0;
-  const double lower_at = lower ? crossing(s0 + r0, s1 + r1) : 2.0;
-  return upper_at <= lower_at ? Located{Event::leave_stick, upper_at, 1} : Located{Event::leave_stick, lower_at, -1};
+  return t;
 }
 
 double hermite(double x0, double v0, double x1, double v1, double h, double fraction) noexcept {
@@ -95,8 +88,8 @@ void ContactBlock::log(std::size_t i, double time, double position, Transition k
 
 namespace {
 /// Stick time inside [a, b] of a sample whose phase starts as `sticking` at `begin`.
-double stick_time_within(const double* times, const std::int8_t* kinds, std::size_t n, bool sticking,
-                         double begin, double a, double b) noexcept {
+double stick_time_within(const double* times, const std::int8_t* kinds, std::size_t n, bool sticking, double begin,
+                         double a, double b) noexcept {
   double total = 0.0, since = begin;
   const auto add = [&](double until) {
     const double lo = std::max(since, a), hi = std::min(until, b);
@@ -139,8 +132,7 @@ CycleSummary summarize_cycles(const double* times, const std::int8_t* kinds, std
     out.complete_cycles = out.leaves - 1;
     const double span = last_leave - out.first_leave;
     out.mean_period = span / static_cast<double>(out.complete_cycles);
-    out.stick_ratio =
-        stick_time_within(times, kinds, n, initially_sticking, begin, out.first_leave, last_leave) / span;
+    out.stick_ratio = stick_time_within(times, kinds, n, initially_sticking, begin, out.first_leave, last_leave) / span;
   } else {
     out.stick_ratio = end > begin ? out.stick_time / (end - begin) : not_available;
   }

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "drillsim/friction_law.hpp"
 #include "drillsim/plugin.hpp"
@@ -20,21 +21,21 @@ namespace drillsim {
 /// static_torque_capacity (eq 4.8).
 struct BitRockRequest {
   std::size_t count = 0;
-  double time = 0.0;                          // s
-  double top_speed = 0.0;                     // rad/s, imposed rotary speed (harmonic excitation frequency)
-  const double* depth_of_cut = nullptr;       // m per revolution
-  const double* axial_velocity = nullptr;     // m/s, positive downwards
-  const double* angular_velocity = nullptr;   // rad/s, bit relative to rock (see above)
-  const std::uint8_t* sticking = nullptr;     // 1 while the bit sticks
-  const FrictionLaw* friction = nullptr;      // for laws with a friction component
-  const double* static_coefficient = nullptr;      // 1, optional: per-sample static friction (random mu1)
-  const double* applied_weight_on_bit = nullptr;   // N, in: for laws that take the WOB as given (eqs 3.6, 4.8, 4.9)
-  double* weight_on_bit = nullptr;            // N, out (null for purely torsional laws)
-  double* torque_on_bit = nullptr;            // N m, out
-  double* weight_on_bit_slope = nullptr;      // N/m, out, optional: d WOB / d depth of cut
-  double* torque_on_bit_slope = nullptr;      // N m/m, out, optional: d TOB / d depth of cut
-  double* torque_on_bit_speed_slope = nullptr;  // N m s/rad, out, optional: d TOB / d angular_velocity in slip
-  double* static_torque_capacity = nullptr;     // N m, out, optional: largest friction torque held in stick
+  double time = 0.0;                              // s
+  double top_speed = 0.0;                         // rad/s, imposed rotary speed (harmonic excitation frequency)
+  const double* depth_of_cut = nullptr;           // m per revolution
+  const double* axial_velocity = nullptr;         // m/s, positive downwards
+  const double* angular_velocity = nullptr;       // rad/s, bit relative to rock (see above)
+  const std::uint8_t* sticking = nullptr;         // 1 while the bit sticks
+  const FrictionLaw* friction = nullptr;          // for laws with a friction component
+  const double* static_coefficient = nullptr;     // 1, optional: per-sample static friction (random mu1)
+  const double* applied_weight_on_bit = nullptr;  // N, in: for laws that take the WOB as given (eqs 3.6, 4.8, 4.9)
+  double* weight_on_bit = nullptr;                // N, out (null for purely torsional laws)
+  double* torque_on_bit = nullptr;                // N m, out
+  double* weight_on_bit_slope = nullptr;          // N/m, out, optional: d WOB / d depth of cut
+  double* torque_on_bit_slope = nullptr;          // N m/m, out, optional: d TOB / d depth of cut
+  double* torque_on_bit_speed_slope = nullptr;    // N m s/rad, out, optional: d TOB / d angular_velocity in slip
+  double* static_torque_capacity = nullptr;       // N m, out, optional: largest friction torque held in stick
 };
 
 /// The periodic part of a law's slip torque, TOB(t) = mean + amplitude sin(angular_frequency t) + friction,
@@ -55,6 +56,12 @@ struct GaussianBitState {
 struct BitRockExpectation {
   double weight_on_bit = 0.0, torque_on_bit = 0.0;              // E[WOB] N, E[TOB] N m
   double weight_on_bit_slope = 0.0, torque_on_bit_slope = 0.0;  // E[dWOB/dd] N/m, E[dTOB/dd] N m/m
+  // Optional, for reports (NaN when a law has no such parts): for a law made of a wear-flat contact part and a
+  // cutting part, each part's equivalent stiffness over its nominal one, k1e/k1 and k3e/k3 (eqs 5.22, 5.26;
+  // Figs 5.6, 5.11), and the mean friction coefficient E(u) the law used (section 5.5.1).
+  double contact_stiffness_ratio = std::numeric_limits<double>::quiet_NaN();
+  double cutting_stiffness_ratio = std::numeric_limits<double>::quiet_NaN();
+  double friction_coefficient = std::numeric_limits<double>::quiet_NaN();
 };
 
 class BitRockLaw : public Plugin {

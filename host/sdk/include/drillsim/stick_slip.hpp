@@ -45,20 +45,51 @@ struct Located {
   int direction = 0;
 };
 
+/// Fraction at which a linear function with values g0 (on the "no event" side, > 0) and g1 (<= 0) crosses
+/// zero; 0 if it was already across at the start.
+[[nodiscard]] inline double crossing_fraction(double g0, double g1) noexcept {
+  const double span = g0 - g1;
+  if (!(span > 0.0)) return 0.0;
+  const double f = g0 / span;
+  return f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
+}
+
 /// Slip-phase detector. u0, u1: relative speed at the step's start and end; direction: current slip
-/// direction (+1, -1); armed: |u| exceeded e since the last leave or reversal.
-[[nodiscard]] Located locate_in_slip(double u0, double u1, int direction, bool armed, double tolerance) noexcept;
+/// direction (+1, -1); armed: |u| exceeded e since the last leave or reversal. Inline: it runs once per
+/// sample and step.
+[[nodiscard]] inline Located locate_in_slip(double u0, double u1, int direction, bool armed,
+                                            double tolerance) noexcept {
+  const double s0 = direction * u0, s1 = direction * u1;  // speeds along the slip direction
+  if (armed) {
+    // The band is entered where the speed along the direction falls to e; a step that jumps across the whole
+    // band still meets that level first.
+    if (s1 <= tolerance) return {Event::reach_band, crossing_fraction(s0 - tolerance, s1 - tolerance), direction};
+  } else if (s1 < 0.0) {
+    return {Event::reverse, crossing_fraction(s0 > 0.0 ? s0 : 0.0, s1), -direction};
+  }
+  return {};
+}
 
 /// Stick-phase detector. r0, r1: required friction at the step's ends; s0, s1: static capacity (>= 0).
-[[nodiscard]] Located locate_in_stick(double r0, double r1, double s0, double s1) noexcept;
+[[nodiscard]] inline Located locate_in_stick(double r0, double r1, double s0, double s1) noexcept {
+  // Event functions r - s (the string overcomes static friction forwards: the bit lags, u > 0) and -r - s.
+  const bool upper = r1 - s1 > 0.0, lower = -r1 - s1 > 0.0;
+  if (!upper && !lower) return {};
+  const double upper_at = upper ? crossing_fraction(s0 - r0, s1 - r1) : 2.0;
+  const double lower_at = lower ? crossing_fraction(s0 + r0, s1 + r1) : 2.0;
+  return upper_at <= lower_at ? Located{Event::leave_stick, upper_at, 1} : Located{Event::leave_stick, lower_at, -1};
+}
 
 /// Whether the contact can hold the bit: |r| <= s (eq 4.21).
-[[nodiscard]] inline bool holds(double required, double capacity) noexcept {
-  return std::abs(required) <= capacity;
-}
+[[nodiscard]] inline bool holds(double required, double capacity) noexcept { return std::abs(required) <= capacity; }
 
 /// Linear interpolation a + fraction (b - a).
 [[nodiscard]] inline double lerp(double a, double b, double fraction) noexcept { return a + fraction * (b - a); }
+
+/// Refines a crossing located by linear interpolation with the cubic Hermite through the event function's end
+/// values g0 > 0 >= g1 and its rates dg0, dg1 per unit fraction (rate x step length): the error of the located
+/// instant drops from O(h^2) to O(h^4), leaving the integrator's own error. Safeguarded Newton in [0, 1].
+[[nodiscard]] double refine_crossing(double g0, double g1, double dg0, double dg1, double fraction) noexcept;
 
 /// Cubic Hermite interpolation of a position from its values and rates at both ends of a step of length h
 /// (O(h^4) for a smooth path; used for the position at a located instant).
@@ -111,9 +142,7 @@ class ContactBlock {
   [[nodiscard]] std::size_t logged(std::size_t i) const noexcept;
   [[nodiscard]] std::size_t transition_count(std::size_t i) const noexcept { return counts_[i]; }
   [[nodiscard]] const double* log_times(std::size_t i) const noexcept { return times_.data() + i * capacity_; }
-  [[nodiscard]] const double* log_positions(std::size_t i) const noexcept {
-    return positions_.data() + i * capacity_;
-  }
+  [[nodiscard]] const double* log_positions(std::size_t i) const noexcept { return positions_.data() + i * capacity_; }
   [[nodiscard]] const std::int8_t* log_kinds(std::size_t i) const noexcept { return kinds_.data() + i * capacity_; }
 
  private:

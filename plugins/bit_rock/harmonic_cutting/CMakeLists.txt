@@ -1,0 +1,1 @@
+drillsim_add_plugin(harmonic_cutting SOURCES harmonic_cutting.cpp)

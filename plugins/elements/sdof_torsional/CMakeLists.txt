@@ -1,0 +1,1 @@
+drillsim_add_plugin(sdof_torsional SOURCES sdof_torsional.cpp drillstring_geometry.cpp)

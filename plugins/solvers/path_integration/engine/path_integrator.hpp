@@ -1,0 +1,152 @@
+// Path integration of a 2-D (x, x') Markov process (seed section 4.5.2, eqs 4.24-4.29, Fig 4.5).
+//
+// One step maps the density p at the Gauss nodes of the grid to
+//     p'(y_i) = sum_j m_j q(y_i | s_j) / Z_j,
+// where the sources s_j are the grid nodes (mass m_j = w_j p(s_j), the Gauss-Legendre quadrature of
+// eq 4.25) and any point masses (a point start, mass released from the stick line). q is the Gaussian
+// transition density (eqs 4.27-4.29) truncated at Mahalanobis radius `truncation` (the seed's +-4 sigma),
+// and Z_j is its quadrature over everything the source can reach: the grid nodes below the stick line,
+// the part above the line (an exact Gaussian tail per x node, dragged parallel to v onto the line, Fig 4.5)
+// and the part leaving the grid. Dividing by Z_j makes the discrete step conserve probability exactly
+// (density + line + stick + outflow = 1 to round-off), whatever the quadrature error of the kernel.
+//
+// Locality: a source only reaches the nodes inside its truncation ellipse, so the step costs
+// O(active sources x ellipse nodes) instead of all pairs; nodes outside every ellipse stay exactly zero,
+// so only the support of the density is ever visited. A linear system's kernel (mean map and covariance) is
+// computed once per step for all sources. Work is split into a fixed number of units whose partial results
+// are summed in unit order, so results are bit-identical for any thread count.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "grid.hpp"
+#include "system.hpp"
+#include "transition.hpp"
+
+namespace drillsim::path_integration {
+
+/// Runs body(begin, end) over sub-ranges of [0, count), possibly concurrently (StudyContext::parallel_for).
+using ParallelFor = std::function<void(std::size_t, const std::function<void(std::size_t, std::size_t)>&)>;
+/// body(0, count) on the calling thread.
+ParallelFor serial_for();
+
+struct Options {
+  double truncation = 4.0;                   // Mahalanobis radius of the transition kernel (seed: +-4 sigma)
+  std::size_t rk4_substeps = 8;              // RK4 sub-steps of the mean (and linearised covariance) per PI step
+  Linearity linearity = Linearity::unknown;  // overrides System::linearity() unless unknown
+  std::size_t work_units = 16;               // fixed partition of the sources (results do not depend on threads)
+  /// windowed: only the nodes inside each source's truncation ellipse, the linear kernel shared by all sources.
+  /// all_pairs: the straightforward implementation of the same method (every source against every node, the
+  /// transition recomputed per source), for cross-checks and the benchmark's baseline.
+  enum class Kernel { windowed, all_pairs } kernel = Kernel::windowed;
+  /// Truncating a Gaussian at Mahalanobis radius R and renormalising shrinks its covariance by the factor
+  /// 1 - delta, delta = R^2 e^{-R^2/2} / (2 (1 - e^{-R^2/2})) (0.27 % at R = 4). With moment matching the
+  /// kernel's covariance is widened by 1 / (1 - delta) first, so the truncated kernel has the exact covariance.
+  bool moment_matched = true;
+};
+
+/// The covariance factor 1 - delta of a 2-D Gaussian truncated at Mahalanobis radius R (see Options).
+double truncated_variance_factor(double radius);
+
+/// A point mass that starts its transition `delay` after the beginning of the next step.
+struct PointSource {
+  double x = 0.0, v = 0.0, mass = 0.0, delay = 0.0;
+};
+
+/// Probability stuck on the stick line at position x. It moves with the line and is released when it reaches
+/// `release` (NaN: the stick line's release_position), e.g. a per-sample threshold of a random static friction.
+struct StuckMass {
+  double x = 0.0, mass = 0.0;
+  double release = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct StepReport {
+  double time = 0.0;
+  double density_mass = 0.0;  // integral of the grid density
+  double line_mass = 0.0;     // point masses about to slip (released from the line, or a point start)
+  double stick_mass = 0.0;    // stuck on the line
+  double outflow = 0.0;       // left the grid, cumulative
+  double total = 0.0;         // sum of the four
+  double step_error = 0.0;    // |total after - total before| of this step
+  std::size_t sources = 0;    // sources the step integrated
+  bool linear = false;        // the exact linear kernel was used
+  /// Resolution of the (linear) kernel: sigma_x and the conditional sigma_v|x over the largest node spacing.
+  /// Below ~1 the Gaussian falls between nodes and the quadrature is poor (NaN for a nonlinear step).
+  double sigma_x_per_node = 0.0, sigma_v_per_node = 0.0;
+};
+
+class PathIntegrator {
+ public:
+  /// The system and grid must outlive the integrator. Throws std::invalid_argument for a stick line outside
+  /// the grid's v range or a non-positive noise intensity.
+  PathIntegrator(const System& system, const Grid& grid, std::optional<StickLine> stick, Options options = {},
+                 ParallelFor parallel = serial_for());
+
+  /// A unit point mass at (x, v) at time t (on the stick line, at its velocity, if v >= its entry velocity).
+  void start_point(double x, double v, double t);
+  /// A Gaussian N(mean_x, std_x) spread along the stick line at time t (seed eq 4.23, Fig 4.4): point masses
+  /// at the grid's x nodes with weights w_A N(x_A), normalised to 1. std_x = 0 is the point start.
+  /// Throws std::invalid_argument if there is no stick line, std_x < 0, the spread is narrower than the node
+  /// spacing, or +-truncation std_x leaves the grid.
+  void start_on_line(double mean_x, double std_x, double t);
+  /// Probability stuck on the stick line (masses normalised to 1), e.g. the starting field one marked interval
+  /// before it leaves stick. Throws without a stick line or with no positive mass.
+  void start_stuck(std::vector<StuckMass> stuck, double t);
+  /// A density given at the nodes (x-major), normalised to probability 1. Throws if it integrates to <= 0.
+  void start_density(const std::vector<double>& nodes, double t);
+
+  /// Advances by tau > 0 and reports the probability balance after the step.
+  StepReport step(double tau);
+
+  [[nodiscard]] double time() const noexcept { return time_; }
+  [[nodiscard]] const Grid& grid() const noexcept { return *grid_; }
+  [[nodiscard]] const std::optional<StickLine>& stick_line() const noexcept { return stick_; }
+  [[nodiscard]] const std::vector<double>& density() const noexcept { return density_; }
+  [[nodiscard]] const std::vector<PointSource>& line_sources() const noexcept { return points_; }
+  [[nodiscard]] const std::vector<StuckMass>& stuck() const noexcept { return stuck_; }
+  [[nodiscard]] double outflow() const noexcept { return outflow_; }
+  [[nodiscard]] StepReport balance() const;
+
+  /// Mean and covariance of the grid density alone, normalised by its own mass.
+  [[nodiscard]] Gaussian density_moments() const;
+  /// Mean and covariance of everything still in the domain: density, line masses and stuck masses (on the line).
+  [[nodiscard]] Gaussian total_moments() const;
+
+  /// Probability on the stick line: stuck mass plus point masses sitting on the line about to slip.
+  [[nodiscard]] double line_total() const;
+  /// Cell-averaged density of the slipping part, shape {v_cells, x_cells} row-major (v-major): the grid
+  /// density plus point masses off the line, binned. Normalised by all probability, so it integrates to
+  /// 1 - line_total() - outflow().
+  [[nodiscard]] std::vector<double> density_map() const;
+  /// Probability on the stick line (stuck and about to slip) per x cell, divided by dx.
+  [[nodiscard]] std::vector<double> line_marginal() const;
+  /// Marginal density of x per cell of everything in the domain (slipping + on the line), and of v of the
+  /// slipping part only (the line is a point mass at the stick velocity, left out).
+  [[nodiscard]] std::vector<double> x_marginal() const;
+  [[nodiscard]] std::vector<double> v_marginal() const;
+
+ private:
+  struct Source;
+  void transitions(const std::vector<Source>& sources, double tau, std::vector<Gaussian>& out) const;
+  [[nodiscard]] bool linear_now(double t, double tau) const;
+  [[nodiscard]] double v_top() const noexcept;
+  [[nodiscard]] bool on_line(const PointSource& p) const noexcept;
+
+  const System* system_;
+  const Grid* grid_;
+  std::optional<StickLine> stick_;
+  Options options_;
+  ParallelFor parallel_;
+  double time_ = 0.0;
+  std::vector<double> density_;
+  std::vector<PointSource> points_;
+  std::vector<StuckMass> stuck_;
+  double outflow_ = 0.0;
+  mutable std::optional<LinearFit> fit_;
+};
+
+}  // namespace drillsim::path_integration

@@ -1,0 +1,515 @@
+// Solver `path_integration`: the response density of the single-DOF stick-slip model over one slip stage by
+// numerical path integration (seed section 4.5, eqs 4.24-4.35, Figs 4.4, 4.5), for comparison with the Monte
+// Carlo solver `stick_slip_monte_carlo` on the same grid and at the same marked instants (docs/stick-slip.md).
+//
+// The equations are the Monte Carlo solver's (its SdofSystem and deterministic reference cycle are compiled in):
+// slip, eq 4.22, as the drift of a general 2-D path integration (engine/, docs/path-integration.md); stick,
+// eq 4.21, as the stick line v = omega~ (entered at omega~ - e~, eq 4.10) that probability is dragged onto and
+// moves along until x reaches x0 = f1 - c omega~ (eq 4.23). With Coulomb friction the slip drift is linear and
+// the Gaussian transition density is exact (eqs 4.30-4.32, Van Loan); a speed-dependent law (exponential) takes
+// the short-time Gaussian with the drift linearised along each mean path, found by sampling the drift.
+//
+// Starting field (Fig 4.4): at t0 = t1 - Delta all probability is stuck on the line at x0(mu1) - omega~ Delta
+// and leaves exactly at t1 from (x0(mu1), omega~): a point for a deterministic mu1, a Gaussian along the line
+// for a random one (mean and variance of the [random.static_friction] input).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <drillsim/sdk.hpp>
+#include <functional>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../stick_slip_monte_carlo/reference_cycle.hpp"
+#include "../stick_slip_monte_carlo/sdof_system.hpp"
+#include "engine/grid.hpp"
+#include "engine/path_integrator.hpp"
+#include "sdof_slip.hpp"
+
+namespace {
+
+using drillsim::Status;
+namespace pi = drillsim::path_integration;
+namespace sdof = drillsim::sdof;
+
+constexpr std::size_t marked_points = 14;   // t0..t13 (seed section 4.6)
+constexpr std::size_t slip_intervals = 12;  // t1 = leave, t13 = entry (docs/stick-slip.md section 4)
+constexpr const char* kinetic_role = "kinetic_friction";
+constexpr const char* static_role = "static_friction";
+
+std::string number(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
+std::string indexed(const char* stem, std::size_t k) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%s_%02zu", stem, k);
+  return buffer;
+}
+
+drillsim::Plot plot(std::string name, std::string title, std::string x_label, std::string y_label) {
+  drillsim::Plot p;
+  p.name = std::move(name);
+  p.title = std::move(title);
+  p.x_label = std::move(x_label);
+  p.y_label = std::move(y_label);
+  return p;
+}
+
+/// One output instant: a marked point or a requested time.
+struct Output {
+  std::string name;
+  double time = 0.0;  // dimensionless absolute
+};
+
+/// What is written for one output instant.
+struct Snapshot {
+  std::vector<double> density, stick_line, marginal_x, marginal_v;
+  double stick_mass = 0.0, outside = 0.0;
+  pi::Gaussian moments;
+};
+
+class PathIntegration final : public drillsim::Solver {
+ public:
+  static drillsim::Schema schema() {
+    using drillsim::integer;
+    using drillsim::real;
+    return {
+        real("time_step", "s",
+             "step of the deterministic reference cycle that fixes t0..t13 (the Monte Carlo solver's time_step, so "
+             "both mark the same instants); stable for omega_n dt < 2")
+            .above(0.0)
+            .otherwise(0.006),
+        integer("settle_periods", "most forcing periods to find the deterministic cycle")
+            .at_least(20)
+            .otherwise(std::int64_t{400}),
+        real("x_min", "1", "density grid: lowest x = phi / 2 pi (seed: 1.0)").otherwise(1.0),
+        real("x_max", "1", "density grid: highest x (seed: 3.5)").otherwise(3.5),
+        integer("x_cells", "density grid cells along x (seed: 200)").at_least(1).otherwise(std::int64_t{200}),
+        real("v_min", "1", "density grid: lowest dimensionless velocity x' (seed: -0.8)").otherwise(-0.8),
+        real("v_max", "1", "density grid: highest x' (seed: 0.8)").otherwise(0.8),
+        integer("v_cells", "density grid cells along x' (seed: 120)").at_least(1).otherwise(std::int64_t{120}),
+        drillsim::reals("output_times", "s", "extra instants for densities, after the deterministic leave t1")
+            .otherwise(std::vector<double>{}),
+        integer("gauss_points", "Gauss-Legendre points per cell and axis (seed: 4)")
+            .within(1, 8)
+            .otherwise(std::int64_t{4}),
+        real("truncation", "1", "transition kernel cut at this many standard deviations, Mahalanobis (seed: 4)")
+            .within(2.0, 8.0)
+            .otherwise(4.0),
+        drillsim::boolean("moment_matched",
+                          "widen the kernel so the truncated kernel keeps the exact covariance (removes a "
+                          "-0.27 % variance bias per step at 4 sigma)")
+            .otherwise(true),
+        integer("substeps", "path-integration steps per marked interval (1 is exact for a linear slip law)")
+            .within(1, 64)
+            .otherwise(std::int64_t{1}),
+        integer("rk4_substeps", "RK4 sub-steps of the transition mean and linearised covariance per PI step")
+            .within(1, 256)
+            .otherwise(std::int64_t{8}),
+    };
+  }
+
+  static std::vector<drillsim::Slot> slots() {
+    using drillsim::PluginKind;
+    return {
+        {"model", PluginKind::element_model, true, false, "one torsional DOF with a weight on bit (sdof_torsional)"},
+        {"bit_rock", PluginKind::bit_rock_law, true, false, "cutting and friction torque (harmonic_cutting)"},
+        {"friction", PluginKind::friction_law, true, false, "mu1, kinetic mu and stick tolerance (coulomb, ...)"},
+        {"random", PluginKind::random_input, true, true,
+         "kinetic_friction: white noise W(t) in slip (eq 4.22, required); static_friction: mu1 as a Gaussian "
+         "random variable (eq 4.23, optional)"},
+    };
+  }
+
+  explicit PathIntegration(const drillsim::ParameterSet& p) : p_(p) {
+    spec_.x_min = p.real("x_min");
+    spec_.x_max = p.real("x_max");
+    spec_.x_cells = static_cast<std::size_t>(p.integer("x_cells"));
+    spec_.v_min = p.real("v_min");
+    spec_.v_max = p.real("v_max");
+    spec_.v_cells = static_cast<std::size_t>(p.integer("v_cells"));
+    spec_.order = static_cast<std::size_t>(p.integer("gauss_points"));
+    if (!(spec_.x_max > spec_.x_min))
+      throw std::invalid_argument("parameter 'x_max' = " + number(spec_.x_max) +
+                                  " is not above 'x_min' = " + number(spec_.x_min) + " (rule: x_min < x_max)");
+    if (!(spec_.v_max > spec_.v_min))
+      throw std::invalid_argument("parameter 'v_max' = " + number(spec_.v_max) +
+                                  " is not above 'v_min' = " + number(spec_.v_min) + " (rule: v_min < v_max)");
+    for (double t : p.reals("output_times"))
+      if (!(t >= 0.0) || !std::isfinite(t))
+        throw std::invalid_argument("parameter 'output_times' holds " + number(t) +
+                                    " (rule: finite times >= 0 s after the deterministic leave t1)");
+  }
+
+  Status run(drillsim::StudyContext& context) noexcept override {
+    try {
+      return run_study(context);
+    } catch (const std::invalid_argument& error) {
+      return Status::invalid(error.what());
+    } catch (const std::exception& error) {
+      return Status::failure(std::string("path_integration: ") + error.what());
+    }
+  }
+
+ private:
+  Status run_study(drillsim::StudyContext& context) {
+    auto* model = context.get<drillsim::ElementModel>("model");
+    auto* bit = context.get<drillsim::BitRockLaw>("bit_rock");
+    auto* friction = context.get<drillsim::FrictionLaw>("friction");
+    if (model == nullptr || bit == nullptr || friction == nullptr)
+      return Status::invalid("path_integration needs [model], [bit_rock] and [friction] tables");
+    const drillsim::RandomInput* noise_input = nullptr;
+    const drillsim::RandomInput* static_input = nullptr;
+    for (const auto& [name, plugin] : context.components("random")) {
+      auto* input = dynamic_cast<const drillsim::RandomInput*>(plugin);
+      if (name == kinetic_role)
+        noise_input = input;
+      else if (name == static_role)
+        static_input = input;
+      else
+        return Status::invalid("[random." + name + "] is not an input of path_integration (valid: random." +
+                               kinetic_role + ", random." + static_role + ")");
+    }
+    if (noise_input == nullptr || !noise_input->is_process())
+      return Status::invalid(
+          "path_integration needs [random.kinetic_friction], a white-noise process (eq 4.22): "
+          "path integration follows a diffusion, and without noise the density is a point");
+    if (static_input != nullptr && static_input->is_process())
+      return Status::invalid(
+          "[random.static_friction] must be a random variable (e.g. gaussian): it is mu1 of one "
+          "sample (eq 4.23)");
+    if (static_input != nullptr && std::string(static_input->unit()) != "1")
+      return Status::invalid(std::string("[random.static_friction] has unit '") + static_input->unit() +
+                             "'; a friction coefficient is dimensionless (unit = \"1\")");
+    const double nominal_static = static_input != nullptr ? static_input->mean(0.0) : friction->static_coefficient();
+    const sdof::SdofSystem system(*model, *bit, *friction, nominal_static);
+    auto& results = context.results();
+
+    const double dt_seconds = p_.real("time_step");
+    const double dt = dt_seconds * system.natural_frequency;
+    if (!(dt < 2.0))
+      return Status::invalid("parameter 'time_step' = " + number(dt_seconds) +
+                             " s is at or above the central-difference stability limit 2 / omega_n = " +
+                             number(2.0 / system.natural_frequency) + " s of the reference cycle");
+
+    // Noise intensity G = 2 pi S0 of eq 4.35 in eq 4.22's units: from any white-noise plugin through
+    // variance(dt) dt (= 2 pi S0, independent of dt for white noise), scaled like the Monte Carlo solver
+    // scales its draws (a torque in N m: divided by 2 pi K, with t = t~ / omega_n).
+    const std::string unit = noise_input->unit();
+    double scale = 1.0, step_unit = 1.0;
+    if (unit == "N m") {
+      scale = 1.0 / system.torque_scale;
+      step_unit = system.time_scale;  // one dimensionless time unit in s
+    } else if (unit != "1") {
+      return Status::invalid("[random.kinetic_friction] has unit '" + unit +
+                             "'; use \"1\" for the dimensionless W(t) of eq 4.22 or \"N m\" for a bit torque");
+    }
+    const double g_coarse = noise_input->variance(1e-2 * step_unit) * 1e-2 * step_unit;
+    const double g_fine = noise_input->variance(1e-4 * step_unit) * 1e-4 * step_unit;
+    if (!(std::abs(g_coarse - g_fine) <= 1e-9 * std::abs(g_coarse)) || !std::isfinite(g_coarse))
+      return Status::invalid("[random.kinetic_friction] is not white: variance(dt) dt changes with dt (" +
+                             number(g_coarse) + " at dt = 0.01, " + number(g_fine) +
+                             " at 1e-4); path integration needs a Markov (x, x') state, i.e. white noise");
+    // E[W(t~) W(t~ + s~)] = G~ delta(s~): a torque of intensity G in N^2 m^2 s gives G~ = G omega_n / (2 pi K)^2.
+    const double G = g_coarse * scale * scale / step_unit;
+    const double noise_mean = noise_input->mean(1e-2 * step_unit) * scale;
+    if (!(G > 0.0))
+      return Status::invalid(
+          "[random.kinetic_friction] has S0 = 0: path integration needs a positive noise "
+          "intensity (run the Monte Carlo solver for the deterministic cycle)");
+
+    for (const auto& [name, value] : model->derived_quantities()) results.scalar(name, value);
+    for (const auto& [name, value] : system.summary()) results.scalar(name, value);
+    results.scalar("pi.noise_intensity", G);
+    results.scalar("pi.S0", G / (2.0 * 3.14159265358979323846));
+
+    // The deterministic cycle and its marked instants (the same search as the Monte Carlo solver's).
+    sdof::CycleSearch search;
+    search.dt = dt;
+    search.max_periods = static_cast<std::size_t>(p_.integer("settle_periods"));
+    context.progress("deterministic cycle", 0.0);
+    const sdof::ReferenceCycle cycle = sdof::find_reference_cycle(system, search);
+    if (!cycle.has_stick)
+      return Status::invalid("the deterministic motion has no stick-slip cycle (no stick in the second half of " +
+                             std::to_string(cycle.simulated_periods) +
+                             " forcing periods), so there is no slip stage to integrate; the Monte Carlo solver "
+                             "covers pure slip");
+    if (cycle.multiplicity == 0)
+      context.warn("the deterministic stick-slip motion did not become periodic within " +
+                   std::to_string(cycle.simulated_periods) + " forcing periods: the marked points use its last cycle");
+    const double delta = cycle.slip_duration / static_cast<double>(slip_intervals);
+    const double t1 = cycle.leave_time, t0 = t1 - delta;
+    results.scalar("pi.leave_time", t1);
+    results.scalar("pi.slip_duration", cycle.slip_duration);
+    results.scalar("pi.marked_interval", delta);
+
+    // Starting field (eq 4.23, Fig 4.4).
+    const double x0 = system.leave_position(system.f_s);
+    double x0_std = 0.0;
+    if (static_input != nullptr) {
+      const double mu_std = std::sqrt(std::max(static_input->variance(0.0), 0.0));
+      std::vector<double> mu = {nominal_static, nominal_static + 1.0}, torque(2), capacity(2), zero(2, 0.0);
+      const std::vector<std::uint8_t> stuck(2, 1);
+      sdof::TorqueScratch scratch;
+      DRILLSIM_TRY(
+          system.torque({2, t0, zero.data(), stuck.data(), mu.data(), torque.data(), capacity.data()}, scratch));
+      x0_std = std::abs(capacity[1] - capacity[0]) * mu_std;  // x0 is linear in mu1 (f_s = W r_b mu1 / 2 pi K)
+    }
+    results.scalar("pi.leave_x", x0);
+    results.scalar("pi.leave_x_std", x0_std);
+    const pi::Grid grid(spec_);
+    const double truncation = p_.real("truncation");
+    if (x0 - truncation * x0_std < spec_.x_min || x0 + truncation * x0_std > spec_.x_max ||
+        !(system.stick_speed > spec_.v_min && system.stick_speed <= spec_.v_max)) {
+      return Status::invalid("the grid x in [" + number(spec_.x_min) + ", " + number(spec_.x_max) +
+                             "] (x_min, x_max), "
+                             "x' in (" +
+                             number(spec_.v_min) + ", " + number(spec_.v_max) +
+                             "] (v_min, v_max) does not "
+                             "contain the starting field: leave point x0 = " +
+                             number(x0) + " +- " + number(truncation) + " x " + number(x0_std) +
+                             " on the stick line x' = " + number(system.stick_speed));
+    }
+    const double spacing = grid.dx() / static_cast<double>(grid.order());
+    if (x0_std > 0.0 && x0_std < spacing)
+      return Status::invalid("the starting spread of x0 (std " + number(x0_std) + ") is below the x node spacing " +
+                             number(spacing) + "; raise x_cells or make mu1 deterministic");
+
+    pi::StickLine line;
+    line.velocity = system.stick_speed;
+    line.entry_velocity = system.stick_speed - system.tolerance;  // eq 4.10: stick is entered at |u| = e~
+    // Probability dragged back onto the line near the leave point slips on (it left stick there: eq 4.21 no
+    // longer holds); the lowest threshold in the starting field keeps a random mu1's samples from re-sticking.
+    line.release_position = x0 - truncation * x0_std;
+    std::vector<pi::StuckMass> start;
+    if (x0_std == 0.0) {
+      start.push_back({x0 - system.stick_speed * delta, 1.0, x0});
+    } else {
+      for (std::size_t a = 0; a < grid.x_nodes(); ++a) {
+        const double z = (grid.x()[a] - x0) / x0_std;
+        if (std::abs(z) > truncation) continue;
+        start.push_back({grid.x()[a] - system.stick_speed * delta, grid.wx()[a] * std::exp(-0.5 * z * z), grid.x()[a]});
+      }
+    }
+
+    const pi::SdofSlip slip(system, G, noise_mean);
+    pi::Options options;
+    options.truncation = truncation;
+    options.moment_matched = p_.boolean("moment_matched");
+    options.rk4_substeps = static_cast<std::size_t>(p_.integer("rk4_substeps"));
+    const pi::ParallelFor parallel = [&context](std::size_t count,
+                                                const std::function<void(std::size_t, std::size_t)>& body) {
+      context.parallel_for(count, body);
+    };
+    pi::PathIntegrator integrator(slip, grid, line, options, parallel);
+    integrator.start_stuck(start, t0);
+
+    // Output instants in time order.
+    std::vector<Output> outputs;
+    for (std::size_t k = 0; k < marked_points; ++k)
+      outputs.push_back({indexed("point", k), t1 + (static_cast<double>(k) - 1.0) * delta});
+    const auto& requested = p_.reals("output_times");
+    for (std::size_t k = 0; k < requested.size(); ++k)
+      outputs.push_back({indexed("time", k), t1 + requested[k] / system.time_scale});
+    std::vector<std::size_t> order(outputs.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return outputs[a].time < outputs[b].time; });
+
+    const auto substeps = static_cast<std::size_t>(p_.integer("substeps"));
+    const double tau = delta / static_cast<double>(substeps);
+    std::vector<Snapshot> snapshots(outputs.size());
+    drillsim::Table balance{"pi/balance",
+                            "probability balance after every path-integration step",
+                            {{"step", "1", {}},
+                             {"t", "1", {}},
+                             {"density", "1", {}},
+                             {"line", "1", {}},
+                             {"stick", "1", {}},
+                             {"outflow", "1", {}},
+                             {"total", "1", {}},
+                             {"step_error", "1", {}}}};
+    std::size_t step_count = 0;
+    double worst_step = 0.0, worst_total = 0.0;
+    bool all_linear = true;
+    double resolution_x = std::numeric_limits<double>::infinity(), resolution_v = resolution_x;
+    auto take = [&](const pi::PathIntegrator& state, Snapshot& snap) {
+      snap.density = state.density_map();
+      snap.stick_line = state.line_marginal();
+      snap.marginal_x = state.x_marginal();
+      snap.marginal_v = state.v_marginal();
+      snap.stick_mass = state.line_total();
+      snap.outside = state.outflow();
+      snap.moments = state.total_moments();
+    };
+    const double end_time = outputs[order.back()].time;
+    std::size_t next = 0;
+    // t0 itself.
+    while (next < order.size() && outputs[order[next]].time <= t0 + 1e-12 * delta)
+      take(integrator, snapshots[order[next++]]);
+    while (next < order.size()) {
+      if (context.stop_requested()) return Status::error(drillsim::StatusCode::cancelled, "path_integration: stopped");
+      const double t_now = integrator.time();
+      double t_next = t_now + tau;
+      // Requested instants inside this step: a partial step from a copy (exact for a linear slip law).
+      while (next < order.size() && outputs[order[next]].time < t_next - 1e-9 * tau) {
+        const double target = outputs[order[next]].time;
+        if (target - t_now > 1e-12 * tau) {
+          pi::PathIntegrator copy = integrator;
+          copy.step(target - t_now);
+          take(copy, snapshots[order[next]]);
+        } else {
+          take(integrator, snapshots[order[next]]);
+        }
+        ++next;
+      }
+      if (next >= order.size()) break;
+      const pi::StepReport report = integrator.step(t_next - t_now);
+      ++step_count;
+      const double values[] = {static_cast<double>(step_count),
+                               report.time,
+                               report.density_mass,
+                               report.line_mass,
+                               report.stick_mass,
+                               report.outflow,
+                               report.total,
+                               report.step_error};
+      for (std::size_t c = 0; c < 8; ++c) balance.columns[c].values.push_back(values[c]);
+      worst_step = std::max(worst_step, report.step_error);
+      worst_total = std::max(worst_total, std::abs(report.total - 1.0));
+      all_linear = all_linear && report.linear;
+      if (report.linear && report.sources > 1) {
+        resolution_x = std::min(resolution_x, report.sigma_x_per_node);
+        resolution_v = std::min(resolution_v, report.sigma_v_per_node);
+      }
+      while (next < order.size() && outputs[order[next]].time <= integrator.time() + 1e-9 * tau)
+        take(integrator, snapshots[order[next++]]);
+      context.progress("path integration", std::min(1.0, (integrator.time() - t0) / (end_time - t0)));
+    }
+
+    results.scalar("pi.steps", static_cast<double>(step_count));
+    results.scalar("pi.linear", all_linear ? 1.0 : 0.0);
+    results.scalar("pi.max_step_error", worst_step);
+    results.scalar("pi.max_total_error", worst_total);
+    if (std::isfinite(resolution_x)) {
+      results.scalar("pi.sigma_x_per_node", resolution_x);
+      results.scalar("pi.sigma_v_per_node", resolution_v);
+      if (resolution_x < 0.5 || resolution_v < 0.5)
+        context.warn("the one-step transition is narrower than half the node spacing (sigma_x / spacing = " +
+                     number(resolution_x) + ", sigma_v|x / spacing = " + number(resolution_v) +
+                     "): refine the grid or lengthen the step (substeps)");
+    }
+    results.table(std::move(balance));
+    report(grid, system, outputs, snapshots, results);
+    return Status::ok();
+  }
+
+  void report(const pi::Grid& grid, const sdof::SdofSystem& system, const std::vector<Output>& outputs,
+              const std::vector<Snapshot>& snapshots, drillsim::ResultSink& results) const {
+    const std::vector<double> xs = grid.x_centres(), vs = grid.v_centres();
+    const std::size_t nx = spec_.x_cells, nv = spec_.v_cells;
+    results.array({"pi/x", "1", "cell centres along x = phi / 2 pi", {xs.size()}, {"x"}, xs, {}});
+    results.array({"pi/v", "1", "cell centres along x'", {vs.size()}, {"v"}, vs, {}});
+    drillsim::Table marginal_x{"pi/marginal_x", "marginal density of x, stick line included", {{"x", "1", xs}}};
+    drillsim::Table marginal_v{"pi/marginal_v", "marginal density of x' of the slipping part", {{"v", "1", vs}}};
+    drillsim::Table table{"pi/marked_points",
+                          "path-integration statistics at the marked instants and output times",
+                          {{"index", "1", {}},
+                           {"t", "1", {}},
+                           {"t_s", "s", {}},
+                           {"stick_mass", "1", {}},
+                           {"outside", "1", {}},
+                           {"mean_x", "1", {}},
+                           {"std_x", "1", {}},
+                           {"mean_v", "1", {}},
+                           {"std_v", "1", {}}}};
+    for (std::size_t r = 0; r < outputs.size(); ++r) {
+      const Snapshot& s = snapshots[r];
+      const std::string& name = outputs[r].name;
+      results.array({"pi/density/" + name,
+                     "1",
+                     "joint density of (x, x') of the slipping part, normalised by all probability",
+                     {nv, nx},
+                     {"v", "x"},
+                     s.density,
+                     {{"time", number(outputs[r].time)}}});
+      results.array({"pi/stick_line/" + name,
+                     "1",
+                     "density along x of the probability on the stick line",
+                     {nx},
+                     {"x"},
+                     s.stick_line,
+                     {}});
+      marginal_x.columns.push_back({name, "1", s.marginal_x});
+      marginal_v.columns.push_back({name, "1", s.marginal_v});
+      const double row[] = {static_cast<double>(r),
+                            outputs[r].time,
+                            outputs[r].time * system.time_scale,
+                            s.stick_mass,
+                            s.outside,
+                            s.moments.mean_x,
+                            std::sqrt(std::max(s.moments.var_x, 0.0)),
+                            s.moments.mean_v,
+                            std::sqrt(std::max(s.moments.var_v, 0.0))};
+      for (std::size_t c = 0; c < 9; ++c) table.columns[c].values.push_back(row[c]);
+      results.scalar("pi.stick_mass." + name, s.stick_mass);
+      results.scalar("pi.outside." + name, s.outside);
+      drillsim::Plot map =
+          plot("pi/density_" + name, "path-integration density at " + name, "x = phi / 2 pi (1)", "x' (1)");
+      map.map_array = "pi/density/" + name;
+      map.x_array = "pi/x";
+      map.y_array = "pi/v";
+      map.colour_label = "density (1)";
+      map.notes = {"stick mass = " + number(s.stick_mass)};
+      results.plot(std::move(map));
+    }
+    // All marked densities in one map, the seed's picture of the evolution (Figs 4.7, 4.8).
+    std::vector<double> evolution(nv * nx, 0.0);
+    for (std::size_t r = 0; r < marked_points && r < snapshots.size(); ++r)
+      for (std::size_t i = 0; i < evolution.size(); ++i) evolution[i] += snapshots[r].density[i];
+    results.array({"pi/density/evolution",
+                   "1",
+                   "sum of the slipping densities at t0..t13 (Figs 4.7, 4.8)",
+                   {nv, nx},
+                   {"v", "x"},
+                   std::move(evolution),
+                   {}});
+    drillsim::Plot evolution_map =
+        plot("pi/density_evolution", "path-integration density evolution, t0..t13", "x = phi / 2 pi (1)", "x' (1)");
+    evolution_map.map_array = "pi/density/evolution";
+    evolution_map.x_array = "pi/x";
+    evolution_map.y_array = "pi/v";
+    evolution_map.colour_label = "density (1)";
+    results.plot(std::move(evolution_map));
+    results.table(std::move(marginal_x));
+    results.table(std::move(marginal_v));
+    results.table(std::move(table));
+    const std::string last = indexed("point", marked_points - 1);
+    drillsim::Plot marginal = plot("pi/marginal_x_" + last, "marginal density of x at " + last + " (Fig 4.11)",
+                                   "x = phi / 2 pi (1)", "density (1)");
+    marginal.series = {{"pi/marginal_x", "x", last, "", "path integration", drillsim::SeriesStyle::steps}};
+    results.plot(std::move(marginal));
+    drillsim::Plot balance =
+        plot("pi/balance", "probability balance of the path integration", "t (1)", "probability (1)");
+    balance.series = {{"pi/balance", "t", "density", "", "slipping density", drillsim::SeriesStyle::line},
+                      {"pi/balance", "t", "stick", "", "stuck", drillsim::SeriesStyle::line},
+                      {"pi/balance", "t", "total", "", "total", drillsim::SeriesStyle::points}};
+    results.plot(std::move(balance));
+  }
+
+  drillsim::ParameterSet p_;
+  pi::GridSpec spec_;
+};
+
+}  // namespace
+
+DRILLSIM_EXPORT_PLUGIN(PathIntegration, "path_integration", "1.0.0",
+                       "path integration of the single-DOF stick-slip density over one slip stage (seed ch. 4)")

@@ -1,0 +1,315 @@
+#include "block_simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace drillsim::sdof {
+
+namespace {
+constexpr double not_set = std::numeric_limits<double>::quiet_NaN();
+}
+
+BlockSimulation::BlockSimulation(const SdofSystem& system, const NoiseSource& noise, std::uint64_t first_sample,
+                                 std::size_t count, const double* static_coefficients, double dt, double t_start,
+                                 std::size_t log_capacity)
+    : system_(system),
+      noise_(noise),
+      first_sample_(first_sample),
+      static_(static_coefficients),
+      dt_(dt),
+      t_start_(t_start),
+      contact_(count, system.tolerance, log_capacity),
+      x_(count, 0.0),
+      v_(count, system.stick_speed),
+      a_(count, 0.0),
+      required_(count, 0.0),
+      capacity_(count, 0.0),
+      x_end_(count),
+      v_half_(count),
+      speed_(count),
+      torque_(count),
+      capacity_end_(count),
+      noise_values_(count, 0.0),
+      noise_previous_(count, 0.0),
+      flags_(count, 0) {
+  if (noise_.process != nullptr) noise_state_.assign(count * noise_.process->state_size(), 0.0);
+}
+
+void BlockSimulation::start_in_stick(std::size_t i, double x) {
+  x_[i] = x;
+  v_[i] = system_.stick_speed;
+  contact_.start_in_stick(i);
+}
+
+void BlockSimulation::start_in_slip(std::size_t i, double x, double v, int direction, bool armed) {
+  x_[i] = x;
+  v_[i] = v;
+  contact_.start_in_slip(i, direction, armed);
+}
+
+Status BlockSimulation::draw_noise(std::uint64_t step, bool all) {
+  if (noise_.process == nullptr) return Status::ok();
+  RandomRequest request;
+  request.seed = noise_.seed;
+  request.stream = noise_.stream;
+  request.step = step;
+  request.dt = noise_.draw_step;
+  const std::size_t n = size();
+  const auto draw = [&](std::size_t begin, std::size_t end) -> Status {
+    request.first_sample = first_sample_ + begin;
+    request.sample_count = end - begin;
+    request.state = noise_state_.empty() ? nullptr : noise_state_.data() + begin * noise_.process->state_size();
+    request.values = noise_values_.data() + begin;
+    DRILLSIM_TRY(noise_.process->draw(request));
+    if (noise_.scale != 1.0)
+      for (std::size_t i = begin; i < end; ++i) noise_values_[i] *= noise_.scale;
+    return Status::ok();
+  };
+  // Noise acts in slip only (eq 4.22), so a memoryless input is drawn for runs of slipping samples.
+  if (all || !noise_state_.empty()) return draw(0, n);
+  for (std::size_t begin = 0; begin < n;) {
+    while (begin < n && contact_.sticking(begin)) ++begin;
+    std::size_t end = begin;
+    while (end < n && !contact_.sticking(end)) ++end;
+    if (end > begin) DRILLSIM_TRY(draw(begin, end));
+    begin = end;
+  }
+  return Status::ok();
+}
+
+Status BlockSimulation::noise_one(std::size_t i, std::uint64_t step, double& value) {
+  value = 0.0;
+  if (noise_.process == nullptr) return Status::ok();
+  if (!noise_state_.empty()) {  // a process with state was drawn for every sample
+    value = step == step_ ? noise_previous_[i] : noise_values_[i];
+    return Status::ok();
+  }
+  RandomRequest request;
+  request.seed = noise_.seed;
+  request.stream = noise_.stream;
+  request.first_sample = first_sample_ + i;
+  request.sample_count = 1;
+  request.step = step;
+  request.dt = noise_.draw_step;
+  request.values = &value;
+  DRILLSIM_TRY(noise_.process->draw(request));
+  value *= noise_.scale;
+  return Status::ok();
+}
+
+Status BlockSimulation::initialise() {
+  const std::size_t n = size();
+  DRILLSIM_TRY(draw_noise(0, true));
+  for (std::size_t i = 0; i < n; ++i)
+    speed_[i] = contact_.sticking(i) ? 0.0 : speed_along(i, system_.stick_speed - v_[i]);
+  DRILLSIM_TRY(system_.torque(
+      {n, t_start_, speed_.data(), contact_.sticking_flags(), static_, torque_.data(), capacity_end_.data()},
+      scratch_));
+  const double c = system_.c, w = system_.stick_speed;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (contact_.sticking(i)) {
+      required_[i] = x_[i] + c * w - torque_[i];  // eq 4.21: friction that holds the bit
+      capacity_[i] = capacity_end_[i];
+      a_[i] = not_set;
+    } else {
+      a_[i] = torque_[i] - c * v_[i] - x_[i] + noise_values_[i];
+    }
+  }
+  return Status::ok();
+}
+
+Status BlockSimulation::torque_one(std::size_t i, double time, double speed, bool stuck, double& torque,
+                                   double* capacity) {
+  const std::uint8_t flag = stuck ? 1 : 0;
+  return system_.torque({1, time, &speed, &flag, static_ != nullptr ? static_ + i : nullptr, &torque, capacity},
+                        scratch_);
+}
+
+Status BlockSimulation::advance(std::uint64_t steps) {
+  const std::size_t n = size();
+  const double c = system_.c, w = system_.stick_speed, dt = dt_, half = 0.5 * dt;
+  const double damping_divisor = 1.0 / (1.0 + c * half);
+  for (std::uint64_t s = 0; s < steps; ++s) {
+    const double t0 = time();
+    const double t1 = t_start_ + static_cast<double>(step_ + 1) * dt;
+    // Predict every sample to the step's end in its current stage.
+    for (std::size_t i = 0; i < n; ++i) {
+      if (contact_.sticking(i)) {
+        x_end_[i] = x_[i] + w * dt;
+        speed_[i] = 0.0;
+      } else {
+        v_half_[i] = v_[i] + half * a_[i];
+        x_end_[i] = x_[i] + dt * v_half_[i];
+        speed_[i] = speed_along(i, w - (v_[i] + dt * a_[i]));
+      }
+    }
+    noise_previous_.swap(noise_values_);
+    DRILLSIM_TRY(draw_noise(step_ + 1, false));
+    DRILLSIM_TRY(system_.torque(
+        {n, t1, speed_.data(), contact_.sticking_flags(), static_, torque_.data(), capacity_end_.data()}, scratch_));
+    // Close the step; flag the samples whose end values show a transition.
+    std::size_t flagged = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (contact_.sticking(i)) {
+        const double required = x_end_[i] + c * w - torque_[i];
+        const stick_slip::Located at = contact_.locate_stick(required_[i], required, capacity_[i], capacity_end_[i]);
+        if (at.event == stick_slip::Event::none) {
+          x_[i] = x_end_[i];
+          required_[i] = required;
+          capacity_[i] = capacity_end_[i];
+          flags_[i] = 0;
+        } else {
+          flags_[i] = 1;
+          ++flagged;
+        }
+      } else {
+        // The smooth part of the step, then the node's noise impulse at t1: a transition in either is resolved.
+        const double v_smooth = (v_half_[i] + half * (torque_[i] - x_end_[i])) * damping_divisor;
+        const double v_end = v_smooth + half * noise_values_[i] * damping_divisor;
+        if (contact_.locate_slip(i, w - v_[i], w - v_smooth).event == stick_slip::Event::none &&
+            contact_.locate_slip(i, w - v_smooth, w - v_end).event == stick_slip::Event::none) {
+          x_[i] = x_end_[i];
+          v_[i] = v_end;
+          a_[i] = torque_[i] - c * v_end - x_end_[i] + noise_values_[i];
+          contact_.track(i, w - v_end);
+          flags_[i] = 0;
+        } else {
+          flags_[i] = 1;
+          ++flagged;
+        }
+      }
+    }
+    if (flagged > 0)
+      for (std::size_t i = 0; i < n; ++i)
+        if (flags_[i] != 0) DRILLSIM_TRY(resolve(i, t0, noise_previous_[i], noise_values_[i]));
+    ++step_;
+  }
+  return Status::ok();
+}
+
+// One step of one sample from its node state at t0, with transitions located and handled in order.
+Status BlockSimulation::resolve(std::size_t i, double t0, double noise_start, double noise_end) {
+  const double c = system_.c, w = system_.stick_speed, dt = dt_;
+  const double t1 = t0 + dt;
+  double tau = t0, x = x_[i], v = v_[i], a = a_[i], required = required_[i], capacity = capacity_[i];
+  double closing_weight = 0.5 * dt;  // of the node impulse at t1 in the closing kick
+  for (int events = 0;; ++events) {
+    const bool may_switch = events < max_events_per_step;
+    if (!may_switch) ++event_limit_hits_;
+    const double h = t1 - tau;
+    if (contact_.sticking(i)) {
+      // Stick: x moves with the ground; the required friction is linear in time, so the leave is exact.
+      const double x_end = x + w * h;
+      double cutting = 0.0, capacity_end = 0.0;
+      DRILLSIM_TRY(torque_one(i, t1, 0.0, true, cutting, &capacity_end));
+      const double required_end = x_end + c * w - cutting;
+      const stick_slip::Located at =
+          may_switch ? contact_.locate_stick(required, required_end, capacity, capacity_end) : stick_slip::Located{};
+      if (at.event == stick_slip::Event::none) {
+        x_[i] = x_end;
+        v_[i] = w;
+        a_[i] = not_set;
+        required_[i] = required_end;
+        capacity_[i] = capacity_end;
+        return Status::ok();
+      }
+      const double t_leave = tau + at.fraction * h;
+      x += w * (t_leave - tau);
+      contact_.leave_stick(i, t_leave, x, at.direction);  // eq 4.23
+      if (tau == t0) {                                    // stuck at the node: its node noise was not drawn
+        DRILLSIM_TRY(noise_one(i, step_, noise_start));
+        DRILLSIM_TRY(noise_one(i, step_ + 1, noise_end));
+        noise_values_[i] = noise_end;  // the next step's node-start noise
+      }
+      // Noise acts in slip only (eq 4.22): now, the rest of node t0's window [t0, t0 + dt/2] after the leave;
+      // at t1, only the part of its half-window [t1 - dt/2, t1] after the leave.
+      v = w + std::max(0.0, t0 + 0.5 * dt - t_leave) * noise_start;
+      closing_weight = std::min(0.5 * dt, t1 - t_leave);
+      double torque = 0.0;
+      DRILLSIM_TRY(torque_one(i, t_leave, speed_along(i, w - v), false, torque, nullptr));
+      a = torque - c * v - x;
+      tau = t_leave;
+      continue;
+    }
+    // Slip sub-step of length h, first without the node's noise impulse at t1 (the smooth path), so that a
+    // transition is located on a smooth path; the impulse (weight dt/2 whatever h is, less after a leave) comes
+    // at t1 itself.
+    const double divisor = 1.0 / (1.0 + 0.5 * c * h);
+    const double v_half = v + 0.5 * h * a;
+    const double x_end = x + h * v_half;
+    double torque_end = 0.0;
+    DRILLSIM_TRY(torque_one(i, t1, speed_along(i, w - (v + h * a)), false, torque_end, nullptr));
+    const double v_smooth = (v_half + 0.5 * h * (torque_end - x_end)) * divisor;
+    const double a_smooth = torque_end - c * v_smooth - x_end;
+    stick_slip::Located at = may_switch ? contact_.locate_slip(i, w - v, w - v_smooth) : stick_slip::Located{};
+    // The speed along the slip direction, d u, has rate -d a: refine the linear location with the cubic
+    // through both ends' speeds and accelerations (O(h^4) location; the integrator's O(h^2) remains).
+    const double d = contact_.direction(i);
+    const auto refine = [&](double level) {
+      at.fraction = stick_slip::refine_crossing(d * (w - v) - level, d * (w - v_smooth) - level, -d * a * h,
+                                                -d * a_smooth * h, at.fraction);
+    };
+    if (at.event == stick_slip::Event::reach_band) {
+      refine(system_.tolerance);
+      const double t_band = tau + at.fraction * h;
+      const double x_band = stick_slip::hermite(x, v, x_end, v_smooth, h, at.fraction);
+      double cutting = 0.0, capacity_band = 0.0;
+      DRILLSIM_TRY(torque_one(i, t_band, 0.0, true, cutting, &capacity_band));
+      const double required_band = x_band + c * w - cutting;
+      if (stick_slip::holds(required_band, capacity_band)) {  // eqs 4.10, 4.21
+        contact_.enter_stick(i, t_band, x_band);
+        x = x_band;
+        v = w;
+        required = required_band;
+        capacity = capacity_band;
+        tau = t_band;
+        continue;
+      }
+      contact_.pass_band(i);
+      at = contact_.locate_slip(i, w - v, w - v_smooth);  // disarmed: does u also cross zero in this step?
+    }
+    if (at.event == stick_slip::Event::reverse) {
+      refine(0.0);
+      const double t_zero = tau + at.fraction * h;
+      x = stick_slip::hermite(x, v, x_end, v_smooth, h, at.fraction);
+      v = stick_slip::lerp(v, v_smooth, at.fraction);
+      contact_.reverse(i);  // the friction changes sign (eq 4.8)
+      double torque = 0.0;
+      DRILLSIM_TRY(torque_one(i, t_zero, speed_along(i, w - v), false, torque, nullptr));
+      a = torque - c * v - x;
+      tau = t_zero;
+      continue;
+    }
+    // The node's noise impulse; a transition it causes happens at t1 exactly.
+    const double v_end = v_smooth + closing_weight * noise_end * divisor;
+    at = may_switch ? contact_.locate_slip(i, w - v_smooth, w - v_end) : stick_slip::Located{};
+    if (at.event == stick_slip::Event::reach_band) {
+      double cutting = 0.0, capacity_end = 0.0;
+      DRILLSIM_TRY(torque_one(i, t1, 0.0, true, cutting, &capacity_end));
+      const double required_end = x_end + c * w - cutting;
+      if (stick_slip::holds(required_end, capacity_end)) {
+        contact_.enter_stick(i, t1, x_end);
+        x_[i] = x_end;
+        v_[i] = w;
+        a_[i] = not_set;
+        required_[i] = required_end;
+        capacity_[i] = capacity_end;
+        return Status::ok();
+      }
+      contact_.pass_band(i);
+      at = contact_.locate_slip(i, w - v_smooth, w - v_end);
+    }
+    if (at.event == stick_slip::Event::reverse) {
+      contact_.reverse(i);
+      DRILLSIM_TRY(torque_one(i, t1, speed_along(i, w - v_end), false, torque_end, nullptr));
+    }
+    x_[i] = x_end;
+    v_[i] = v_end;
+    a_[i] = torque_end - c * v_end - x_end + noise_end;
+    contact_.track(i, w - v_end);
+    return Status::ok();
+  }
+}
+
+}  // namespace drillsim::sdof

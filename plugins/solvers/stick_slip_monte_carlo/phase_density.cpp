@@ -1,0 +1,89 @@
+#include "phase_density.hpp"
+
+#include <cmath>
+
+namespace drillsim::sdof {
+
+namespace {
+long cell(double value, double low, double high, std::size_t cells) noexcept {
+  if (!(value >= low && value < high)) return -1;
+  const auto k = static_cast<long>(std::floor((value - low) / (high - low) * static_cast<double>(cells)));
+  return k < static_cast<long>(cells) ? k : static_cast<long>(cells) - 1;
+}
+std::vector<double> centres(double low, double high, std::size_t cells) {
+  std::vector<double> out(cells);
+  const double d = (high - low) / static_cast<double>(cells);
+  for (std::size_t k = 0; k < cells; ++k) out[k] = low + (static_cast<double>(k) + 0.5) * d;
+  return out;
+}
+}  // namespace
+
+long PhaseGrid::x_cell(double x) const noexcept { return cell(x, x_min, x_max, x_cells); }
+long PhaseGrid::v_cell(double v) const noexcept { return cell(v, v_min, v_max, v_cells); }
+std::vector<double> PhaseGrid::x_centres() const { return centres(x_min, x_max, x_cells); }
+std::vector<double> PhaseGrid::v_centres() const { return centres(v_min, v_max, v_cells); }
+
+PhaseDensity phase_density(const PhaseGrid& grid, std::size_t n, const double* x, const double* v,
+                           const double* sticking, std::size_t stride) {
+  if (n == 0) throw std::invalid_argument("phase_density: no samples");
+  if (grid.x_cells == 0 || grid.v_cells == 0 || !(grid.x_max > grid.x_min) || !(grid.v_max > grid.v_min))
+    throw std::invalid_argument("phase_density: empty grid");
+  const std::size_t nx = grid.x_cells, nv = grid.v_cells;
+  PhaseDensity out;
+  out.joint.assign(nx * nv, 0.0);
+  out.stick_line.assign(nx, 0.0);
+  std::size_t stuck = 0, outside = 0, stuck_outside = 0;
+  double sum_x = 0.0, sum_v = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double xk = x[k * stride], vk = v[k * stride];
+    sum_x += xk;
+    sum_v += vk;
+    const long i = grid.x_cell(xk);
+    if (sticking[k * stride] != 0.0) {
+      ++stuck;
+      if (i < 0) {
+        ++stuck_outside;
+      } else {
+        out.stick_line[static_cast<std::size_t>(i)] += 1.0;
+      }
+      continue;
+    }
+    const long j = grid.v_cell(vk);
+    if (i < 0 || j < 0) {
+      ++outside;
+    } else {
+      out.joint[static_cast<std::size_t>(j) * nx + static_cast<std::size_t>(i)] += 1.0;
+    }
+  }
+  const double total = static_cast<double>(n);
+  out.mean_x = sum_x / total;
+  out.mean_v = sum_v / total;
+  double ss_x = 0.0, ss_v = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    ss_x += (x[k * stride] - out.mean_x) * (x[k * stride] - out.mean_x);
+    ss_v += (v[k * stride] - out.mean_v) * (v[k * stride] - out.mean_v);
+  }
+  out.std_x = n > 1 ? std::sqrt(ss_x / (total - 1.0)) : 0.0;
+  out.std_v = n > 1 ? std::sqrt(ss_v / (total - 1.0)) : 0.0;
+  out.stick_mass = static_cast<double>(stuck) / total;
+  out.outside = static_cast<double>(outside) / total;
+  out.stick_outside = static_cast<double>(stuck_outside) / total;
+
+  const double dx = grid.dx(), dv = grid.dv();
+  out.marginal_x.assign(nx, 0.0);
+  out.marginal_v.assign(nv, 0.0);
+  for (std::size_t j = 0; j < nv; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const double count = out.joint[j * nx + i];
+      out.marginal_x[i] += count / (total * dx);
+      out.marginal_v[j] += count / (total * dv);
+      out.joint[j * nx + i] = count / (total * dx * dv);
+    }
+  for (std::size_t i = 0; i < nx; ++i) {
+    out.stick_line[i] /= total * dx;
+    out.marginal_x[i] += out.stick_line[i];
+  }
+  return out;
+}
+
+}  // namespace drillsim::sdof

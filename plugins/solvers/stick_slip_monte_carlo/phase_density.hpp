@@ -1,0 +1,45 @@
+// Monte Carlo estimate of the response density on the (x, v) grid shared with the path integration
+// (docs/stick-slip.md section 5): the slipping samples as a joint density, the stuck samples apart as a density
+// along the stick line, both normalised by the total number of samples, so that
+//   integral of the joint density + stick mass + outside = 1,
+//   integral of the stick-line density = stick mass - stick_outside.
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <vector>
+
+namespace drillsim::sdof {
+
+struct PhaseGrid {
+  double x_min = 1.0, x_max = 3.5;
+  std::size_t x_cells = 200;
+  double v_min = -0.8, v_max = 0.8;
+  std::size_t v_cells = 120;
+
+  [[nodiscard]] double dx() const noexcept { return (x_max - x_min) / static_cast<double>(x_cells); }
+  [[nodiscard]] double dv() const noexcept { return (v_max - v_min) / static_cast<double>(v_cells); }
+  /// Cell of a value on each axis: [min + k d, min + (k+1) d), or -1 outside [min, max).
+  [[nodiscard]] long x_cell(double x) const noexcept;
+  [[nodiscard]] long v_cell(double v) const noexcept;
+  [[nodiscard]] std::vector<double> x_centres() const;
+  [[nodiscard]] std::vector<double> v_centres() const;
+};
+
+struct PhaseDensity {
+  std::vector<double> joint;       // {v_cells, x_cells} row-major, slipping samples / (N dx dv)
+  std::vector<double> stick_line;  // {x_cells}, stuck samples / (N dx)
+  std::vector<double> marginal_x;  // x marginal of both parts, per unit x
+  std::vector<double> marginal_v;  // v marginal of the slipping part only, per unit v
+  double stick_mass = 0.0;         // fraction of samples stuck (on or off the grid)
+  double outside = 0.0;            // fraction of samples slipping outside the grid
+  double stick_outside = 0.0;      // fraction of samples stuck at an x outside the grid
+  double mean_x = 0.0, std_x = 0.0, mean_v = 0.0, std_v = 0.0;  // over all samples
+};
+
+/// n samples with state (x[k], v[k], sticking[k]) read at stride `stride` (so a sample-major output buffer can
+/// be used directly). Throws std::invalid_argument for n = 0 or an empty grid.
+PhaseDensity phase_density(const PhaseGrid& grid, std::size_t n, const double* x, const double* v,
+                           const double* sticking, std::size_t stride);
+
+}  // namespace drillsim::sdof

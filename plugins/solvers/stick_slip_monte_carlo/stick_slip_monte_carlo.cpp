@@ -1,0 +1,665 @@
+// Solver `stick_slip_monte_carlo`: Monte Carlo simulation of the single-DOF bit stick-slip model with random
+// friction (seed chapter 4; docs/stick-slip.md): stick (eq 4.21) and slip (eq 4.22) integrated by central
+// differences with the white-noise samples of eq 4.39, stick/slip transitions located inside the step, the
+// static coefficient mu1 deterministic or random per sample (eq 4.23, Fig 4.4).
+//
+// Per sample it records the state at the marked instants t0..t13 of the deterministic cycle's slip stage and at
+// requested times, and the instants of every leave and entry (up to a maximum count); from these it reports the
+// densities on the path-integration grid (Figs 4.7-4.11), the stick-slip period (Fig 4.12), the slip duration
+// (first-passage time, Fig 4.13) and R = stick duration / period (eq 4.40, Figs 4.17-4.24).
+#include <algorithm>
+#include <cmath>
+#include <drillsim/sdk.hpp>
+#include <drillsim/statistics.hpp>
+#include <drillsim/stick_slip.hpp>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "block_simulation.hpp"
+#include "phase_density.hpp"
+#include "reference_cycle.hpp"
+#include "sdof_system.hpp"
+
+namespace {
+
+using drillsim::Status;
+namespace sdof = drillsim::sdof;
+namespace stick_slip = drillsim::stick_slip;
+
+constexpr double two_pi = 6.283185307179586476925286766559;
+constexpr std::size_t marked_points = 14;   // t0..t13 (seed section 4.6)
+constexpr std::size_t slip_intervals = 12;  // t1 = leave, t13 = entry
+constexpr std::size_t sub_block = 512;      // samples integrated together (cache-sized state)
+constexpr const char* kinetic_role = "kinetic_friction";
+constexpr const char* static_role = "static_friction";
+
+std::string number(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
+std::string indexed(const std::string& stem, std::size_t k) { return stem + (k < 10 ? "_0" : "_") + std::to_string(k); }
+
+drillsim::Plot make_plot(std::string name, std::string title, std::string x_label, std::string y_label) {
+  drillsim::Plot plot;
+  plot.name = std::move(name);
+  plot.title = std::move(title);
+  plot.x_label = std::move(x_label);
+  plot.y_label = std::move(y_label);
+  return plot;
+}
+
+/// Where a sample's outputs sit in its row of the map_samples buffer.
+struct Layout {
+  std::size_t records = 0, log_capacity = 0;
+  [[nodiscard]] std::size_t record(std::size_t r) const { return 3 * r; }  // x, v, sticking
+  [[nodiscard]] std::size_t static_coefficient() const { return 3 * records; }
+  [[nodiscard]] std::size_t initially_sticking() const { return 3 * records + 1; }
+  [[nodiscard]] std::size_t transitions() const { return 3 * records + 2; }
+  [[nodiscard]] std::size_t limit_hits() const { return 3 * records + 3; }
+  [[nodiscard]] std::size_t log(std::size_t k) const { return 3 * records + 4 + 3 * k; }  // time, x, kind
+  [[nodiscard]] std::size_t width() const { return 3 * records + 4 + 3 * log_capacity; }
+};
+
+/// The run every sample follows.
+struct Plan {
+  bool has_cycle = false;
+  double dt = 0.0;       // dimensionless, commensurate with the marked spacing
+  double t_start = 0.0;  // dimensionless absolute
+  std::uint64_t steps = 0;
+  double delta = 0.0;                       // marked spacing T_slip / 12
+  std::vector<std::uint64_t> record_nodes;  // ascending
+  std::vector<double> record_times;         // dimensionless absolute, of each record
+  std::vector<std::string> record_names;
+  bool leave_per_sample = true;
+  // Start state without a reference cycle.
+  double x0 = 0.0, v0 = 0.0;
+  bool start_sticking = false;
+  int start_direction = 1;
+
+  /// x at t0 of a sample with static capacity f_s: on the stick line, omega~ Delta before its leave point, and a
+  /// further 1e-6 dt back so that at the node t1 every sample is still (just) stuck instead of rounding deciding.
+  [[nodiscard]] double stick_start(const sdof::SdofSystem& system, double capacity) const {
+    return system.leave_position(capacity) - system.stick_speed * (delta + 1e-6 * dt);
+  }
+};
+
+class StickSlipMonteCarlo final : public drillsim::Solver {
+ public:
+  static drillsim::Schema schema() {
+    using drillsim::integer;
+    using drillsim::real;
+    return {
+        integer("samples", "Monte Carlo samples (1 is used when no input is random)")
+            .at_least(1)
+            .otherwise(std::int64_t{10000}),
+        real("time_step", "s", "central-difference step; stable for omega_n dt < 2").above(0.0).otherwise(0.006),
+        integer("cycles", "simulated length in deterministic stick-slip periods (forcing periods without stick)")
+            .at_least(1)
+            .otherwise(std::int64_t{20}),
+        real("duration", "s", "simulated length, instead of cycles").above(0.0).optional_without_default(),
+        drillsim::choice("initial_state", {"leave_stick", "common_state"},
+                         "leave_stick: each sample leaves stick at t1 from its own x0(mu1) (the PI's starting "
+                         "field, Fig 4.4); common_state: all share the deterministic state at t0")
+            .otherwise(std::string("leave_stick")),
+        real("x_min", "1", "density grid: lowest x = phi / 2 pi (seed: 1.0)").otherwise(1.0),
+        real("x_max", "1", "density grid: highest x (seed: 3.5)").otherwise(3.5),
+        integer("x_cells", "density grid cells along x (seed: 200)").at_least(1).otherwise(std::int64_t{200}),
+        real("v_min", "1", "density grid: lowest dimensionless velocity x' (seed: -0.8)").otherwise(-0.8),
+        real("v_max", "1", "density grid: highest x' (seed: 0.8)").otherwise(0.8),
+        integer("v_cells", "density grid cells along x' (seed: 120)").at_least(1).otherwise(std::int64_t{120}),
+        drillsim::reals("output_times", "s", "extra instants for densities, after the deterministic leave t1")
+            .otherwise(std::vector<double>{}),
+        integer("max_recorded_cycles", "leave/entry pairs kept per sample (0: 1.5 x the deterministic count + 4)")
+            .at_least(0)
+            .otherwise(std::int64_t{0}),
+        integer("settle_periods", "most forcing periods to find the deterministic cycle")
+            .at_least(20)
+            .otherwise(std::int64_t{400}),
+        integer("bifurcation_points", "deterministic entries and stroboscopic points reported")
+            .at_least(1)
+            .otherwise(std::int64_t{16}),
+        integer("distribution_bins", "bins of the period, slip-duration and R densities (0: automatic)")
+            .at_least(0)
+            .otherwise(std::int64_t{0}),
+    };
+  }
+
+  static std::vector<drillsim::Slot> slots() {
+    using drillsim::PluginKind;
+    return {
+        {"model", PluginKind::element_model, true, false, "one torsional DOF with a weight on bit (sdof_torsional)"},
+        {"bit_rock", PluginKind::bit_rock_law, true, false, "cutting and friction torque (harmonic_cutting)"},
+        {"friction", PluginKind::friction_law, true, false, "mu1, kinetic mu and stick tolerance (coulomb, ...)"},
+        {"random", PluginKind::random_input, false, true,
+         "kinetic_friction: noise W(t) in slip (eq 4.22); static_friction: mu1 per sample (eq 4.23)"},
+    };
+  }
+
+  explicit StickSlipMonteCarlo(const drillsim::ParameterSet& p) : p_(p) {
+    grid_ = {p.real("x_min"), p.real("x_max"), static_cast<std::size_t>(p.integer("x_cells")),
+             p.real("v_min"), p.real("v_max"), static_cast<std::size_t>(p.integer("v_cells"))};
+    if (!(grid_.x_max > grid_.x_min))
+      throw std::invalid_argument("parameter 'x_max' = " + number(grid_.x_max) +
+                                  " is not above 'x_min' = " + number(grid_.x_min) + " (rule: x_min < x_max)");
+    if (!(grid_.v_max > grid_.v_min))
+      throw std::invalid_argument("parameter 'v_max' = " + number(grid_.v_max) +
+                                  " is not above 'v_min' = " + number(grid_.v_min) + " (rule: v_min < v_max)");
+    for (double t : p.reals("output_times"))
+      if (!std::isfinite(t))
+        throw std::invalid_argument("parameter 'output_times' holds " + number(t) + " (rule: finite times)");
+  }
+
+  Status run(drillsim::StudyContext& context) noexcept override {
+    try {
+      return run_study(context);
+    } catch (const std::invalid_argument& error) {
+      return Status::invalid(error.what());
+    } catch (const std::exception& error) {
+      return Status::failure(std::string("stick_slip_monte_carlo: ") + error.what());
+    }
+  }
+
+ private:
+  Status run_study(drillsim::StudyContext& context) {
+    auto* model = context.get<drillsim::ElementModel>("model");
+    auto* bit = context.get<drillsim::BitRockLaw>("bit_rock");
+    auto* friction = context.get<drillsim::FrictionLaw>("friction");
+    if (model == nullptr || bit == nullptr || friction == nullptr)
+      return Status::invalid("stick_slip_monte_carlo needs [model], [bit_rock] and [friction] tables");
+
+    // Random inputs by name.
+    const drillsim::RandomInput* noise_input = nullptr;
+    const drillsim::RandomInput* static_input = nullptr;
+    for (const auto& [name, plugin] : context.components("random")) {
+      auto* input = dynamic_cast<const drillsim::RandomInput*>(plugin);
+      if (name == kinetic_role) {
+        noise_input = input;
+        if (input != nullptr && !input->is_process())
+          return Status::invalid(
+              "[random.kinetic_friction] must be a random process (e.g. white_noise): it is "
+              "the noise W(t) on the kinetic friction in slip (eq 4.22)");
+      } else if (name == static_role) {
+        static_input = input;
+        if (input != nullptr && input->is_process())
+          return Status::invalid(
+              "[random.static_friction] must be a random variable (e.g. gaussian): it is mu1 "
+              "of one sample (eq 4.23)");
+      } else {
+        return Status::invalid("[random." + name + "] is not an input of stick_slip_monte_carlo (valid: random." +
+                               kinetic_role + ", random." + static_role + ")");
+      }
+    }
+    if (static_input != nullptr && std::string(static_input->unit()) != "1")
+      return Status::invalid(std::string("[random.static_friction] has unit '") + static_input->unit() +
+                             "'; a friction coefficient is dimensionless (unit = \"1\")");
+    const double nominal_static = static_input != nullptr ? static_input->mean(0.0) : friction->static_coefficient();
+
+    const sdof::SdofSystem system(*model, *bit, *friction, nominal_static);
+    auto& results = context.results();
+
+    // Stability of the central-difference scheme (omega_n dt < 2) before anything runs.
+    const double dt_seconds = p_.real("time_step");
+    const double dt = dt_seconds * system.natural_frequency;
+    if (!(dt < 2.0))
+      return Status::invalid("parameter 'time_step' = " + number(dt_seconds) +
+                             " s is at or above the central-difference stability limit 2 / omega_n = " +
+                             number(2.0 / system.natural_frequency) +
+                             " s (omega_n = " + number(system.natural_frequency) + " rad/s)");
+    if (dt > 0.05)
+      context.warn("time_step = " + number(dt_seconds) + " s is omega_n dt = " + number(dt) +
+                   " in dimensionless time: stable, but stick-slip instants carry an O(dt^2) error of about " +
+                   number(0.08 * dt * dt) + " (dimensionless); 0.01-0.02 is the recommended range");
+
+    // Noise in eq 4.22's units ("1", with the dimensionless step) or as a bit torque ("N m", step in s).
+    sdof::NoiseSource noise;
+    if (noise_input != nullptr) {
+      const std::string unit = noise_input->unit();
+      noise.process = noise_input;
+      noise.seed = context.seed();
+      noise.stream = context.stream(std::string("random.") + kinetic_role);
+      // draw_step is set from the plan's step below (the marked spacing makes it slightly below time_step).
+      if (unit == "1") {
+        noise.scale = 1.0;
+      } else if (unit == "N m") {
+        noise.scale = 1.0 / system.torque_scale;
+      } else {
+        return Status::invalid("[random.kinetic_friction] has unit '" + unit +
+                               "'; use \"1\" for the dimensionless W(t) of eq 4.22 or \"N m\" for a bit torque");
+      }
+    }
+
+    for (const auto& [name, value] : model->derived_quantities()) results.scalar(name, value);
+    for (const auto& [name, value] : system.summary()) results.scalar(name, value);
+    results.scalar("time_step_requested_s", dt_seconds);
+
+    // The deterministic cycle (Fig 4.6) and the plan of the run.
+    sdof::CycleSearch search;
+    search.dt = dt;
+    search.max_periods = static_cast<std::size_t>(p_.integer("settle_periods"));
+    search.bifurcation_points = static_cast<std::size_t>(p_.integer("bifurcation_points"));
+    context.progress("deterministic cycle", 0.0);
+    const sdof::ReferenceCycle cycle = sdof::find_reference_cycle(system, search);
+    if (cycle.has_stick && cycle.multiplicity == 0)
+      context.warn("the deterministic stick-slip motion did not become periodic within " +
+                   std::to_string(cycle.simulated_periods) +
+                   " forcing periods (settle_periods): the marked points use its last cycle");
+    const Plan plan = make_plan(system, cycle, dt);
+    results.scalar("time_step", plan.dt);  // the step taken: time_step shortened to divide the marked spacing
+    results.scalar("time_step_s", plan.dt * system.time_scale);
+    // Eq 4.39: W_i = sqrt(2 pi S0 / dt) U_i with the step actually taken, dimensionless for a noise in eq 4.22's
+    // units, in seconds for a torque.
+    if (noise.process != nullptr)
+      noise.draw_step = std::string(noise.process->unit()) == "1" ? plan.dt : plan.dt * system.time_scale;
+    report_deterministic(system, cycle, plan, results);
+
+    // Monte Carlo.
+    const bool random = noise_input != nullptr || static_input != nullptr;
+    const std::uint64_t samples = random ? static_cast<std::uint64_t>(p_.integer("samples")) : 1;
+    Layout layout;
+    layout.records = plan.record_nodes.size();
+    std::size_t kept_cycles = static_cast<std::size_t>(p_.integer("max_recorded_cycles"));
+    if (kept_cycles == 0) {
+      const double length = cycle.has_stick ? cycle.period : system.forcing_period();
+      kept_cycles = static_cast<std::size_t>(std::ceil(1.5 * static_cast<double>(plan.steps) * plan.dt / length)) + 4;
+    }
+    layout.log_capacity = 2 * kept_cycles + 2;
+    const std::uint64_t static_stream = context.stream(std::string("random.") + static_role);
+    const std::uint64_t seed = context.seed();
+    context.progress("monte carlo", 0.0);
+    std::vector<double> out;
+    DRILLSIM_TRY(context.map_samples(
+        samples, layout.width(),
+        [&](std::uint64_t first, std::size_t count, double* row) -> Status {
+          return simulate(system, noise, static_input, seed, static_stream, plan, layout, first, count, row);
+        },
+        out));
+    context.progress("monte carlo", 1.0);
+    report_monte_carlo(system, plan, layout, static_input != nullptr, samples, out, context);
+    return Status::ok();
+  }
+
+  Plan make_plan(const sdof::SdofSystem& system, const sdof::ReferenceCycle& cycle, double dt) const {
+    Plan plan;
+    plan.has_cycle = cycle.has_stick;
+    plan.leave_per_sample = p_.text("initial_state") == "leave_stick";
+    const double length_hint = cycle.has_stick ? cycle.period : system.forcing_period();
+    const double duration = p_.has("duration") ? p_.real("duration") / system.time_scale
+                                               : static_cast<double>(p_.integer("cycles")) * length_hint;
+    double origin = 0.0;  // dimensionless time of "t = 0" for output_times
+    if (cycle.has_stick) {
+      plan.delta = cycle.slip_duration / static_cast<double>(slip_intervals);
+      const auto per_interval = static_cast<std::uint64_t>(std::ceil(plan.delta / dt - 1e-9));
+      plan.dt = plan.delta / static_cast<double>(per_interval);
+      plan.t_start = cycle.leave_time - plan.delta;  // t0
+      origin = cycle.leave_time;                     // t1
+      for (std::size_t k = 0; k < marked_points; ++k) {
+        plan.record_nodes.push_back(k * per_interval);
+        plan.record_names.push_back(indexed("point", k));
+      }
+    } else {
+      plan.dt = dt;
+      plan.t_start = cycle.end_time;
+      origin = cycle.end_time;
+      plan.x0 = cycle.end_x;
+      plan.v0 = cycle.end_v;
+      plan.start_sticking = cycle.end_sticking;
+      plan.start_direction = cycle.end_direction;
+    }
+    plan.steps = static_cast<std::uint64_t>(std::ceil(duration / plan.dt));
+    const auto& requested = p_.reals("output_times");
+    for (std::size_t k = 0; k < requested.size(); ++k) {
+      const double t = origin + requested[k] / system.time_scale;
+      const double node = std::round((t - plan.t_start) / plan.dt);
+      if (node < 0.0)
+        throw std::invalid_argument("parameter 'output_times' holds " + number(requested[k]) +
+                                    " s, before the start of the run (" +
+                                    number((plan.t_start - origin) * system.time_scale) + " s)");
+      plan.record_nodes.push_back(static_cast<std::uint64_t>(node));
+      plan.record_names.push_back(indexed("time", k));
+    }
+    for (std::uint64_t node : plan.record_nodes) {
+      plan.record_times.push_back(plan.t_start + static_cast<double>(node) * plan.dt);
+      plan.steps = std::max(plan.steps, node);  // a run always reaches its last record
+    }
+    return plan;
+  }
+
+  /// Integrates samples [first, first + count) and writes their rows.
+  static Status simulate(const sdof::SdofSystem& system, const sdof::NoiseSource& noise,
+                         const drillsim::RandomInput* static_input, std::uint64_t seed, std::uint64_t static_stream,
+                         const Plan& plan, const Layout& layout, std::uint64_t first, std::size_t count, double* rows) {
+    // Record nodes in time order (requested times may come before marked ones).
+    std::vector<std::size_t> order(plan.record_nodes.size());
+    for (std::size_t r = 0; r < order.size(); ++r) order[r] = r;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return plan.record_nodes[a] < plan.record_nodes[b]; });
+    std::vector<double> mu;
+    for (std::size_t begin = 0; begin < count; begin += sub_block) {
+      const std::size_t n = std::min(sub_block, count - begin);
+      const std::uint64_t first_sample = first + begin;
+      double* block_rows = rows + begin * layout.width();
+      const double* mu_data = nullptr;
+      if (static_input != nullptr) {
+        mu.assign(n, 0.0);
+        drillsim::RandomRequest request;
+        request.seed = seed;
+        request.stream = static_stream;
+        request.first_sample = first_sample;
+        request.sample_count = n;
+        request.step = 0;  // one value per sample
+        request.values = mu.data();
+        DRILLSIM_TRY(static_input->draw(request));
+        mu_data = mu.data();
+      }
+      sdof::BlockSimulation sim(system, noise, first_sample, n, mu_data, plan.dt, plan.t_start, layout.log_capacity);
+      if (plan.has_cycle) {
+        // Everyone on the stick line at t0 (eq 4.21): at x0(mu1) - omega~ Delta, or at the deterministic state.
+        std::vector<double> capacity(n, system.f_s), cutting(n), zero(n, 0.0);
+        const std::vector<std::uint8_t> stuck(n, 1);
+        sdof::TorqueScratch scratch;
+        if (plan.leave_per_sample)
+          DRILLSIM_TRY(system.torque(
+              {n, plan.t_start, zero.data(), stuck.data(), mu_data, cutting.data(), capacity.data()}, scratch));
+        for (std::size_t i = 0; i < n; ++i) sim.start_in_stick(i, plan.stick_start(system, capacity[i]));
+      } else {
+        const bool armed = std::abs(system.stick_speed - plan.v0) > system.tolerance;
+        for (std::size_t i = 0; i < n; ++i) {
+          if (plan.start_sticking)
+            sim.start_in_stick(i, plan.x0);
+          else
+            sim.start_in_slip(i, plan.x0, plan.v0, plan.start_direction, armed);
+        }
+      }
+      for (std::size_t i = 0; i < n; ++i)
+        block_rows[i * layout.width() + layout.initially_sticking()] = sim.sticking(i) ? 1.0 : 0.0;
+      DRILLSIM_TRY(sim.initialise());
+      for (std::size_t r : order) {
+        DRILLSIM_TRY(sim.advance(plan.record_nodes[r] - sim.step()));
+        for (std::size_t i = 0; i < n; ++i) {
+          double* row = block_rows + i * layout.width() + layout.record(r);
+          row[0] = sim.x(i);
+          row[1] = sim.v(i);
+          row[2] = sim.sticking(i) ? 1.0 : 0.0;
+        }
+      }
+      DRILLSIM_TRY(sim.advance(plan.steps - sim.step()));
+      const auto& contact = sim.contact();
+      for (std::size_t i = 0; i < n; ++i) {
+        double* row = block_rows + i * layout.width();
+        row[layout.static_coefficient()] = mu_data != nullptr ? mu_data[i] : system.static_coefficient;
+        row[layout.transitions()] = static_cast<double>(contact.transition_count(i));
+        row[layout.limit_hits()] = i == 0 ? static_cast<double>(sim.event_limit_hits()) : 0.0;
+        const std::size_t logged = contact.logged(i);
+        for (std::size_t k = 0; k < layout.log_capacity; ++k) {
+          double* entry = row + layout.log(k);
+          entry[0] = k < logged ? contact.log_times(i)[k] : 0.0;
+          entry[1] = k < logged ? contact.log_positions(i)[k] : 0.0;
+          entry[2] = k < logged ? contact.log_kinds(i)[k] : 0.0;
+        }
+      }
+    }
+    return Status::ok();
+  }
+
+  void report_deterministic(const sdof::SdofSystem& system, const sdof::ReferenceCycle& cycle, const Plan& plan,
+                            drillsim::ResultSink& results) const {
+    const double ts = system.time_scale;
+    results.scalar("deterministic.has_stick", cycle.has_stick ? 1.0 : 0.0);
+    results.scalar("deterministic.multiplicity", cycle.multiplicity);
+    results.scalar("deterministic.simulated_periods", static_cast<double>(cycle.simulated_periods));
+    // R (eq 4.40) of the settled motion over whole cycles; for a period-p orbit this averages its p cycles.
+    results.scalar("deterministic.stick_ratio", cycle.long_run_stick_ratio);
+    if (cycle.has_stick) {
+      results.scalar("deterministic.period", cycle.period);
+      results.scalar("deterministic.period_s", cycle.period * ts);
+      results.scalar("deterministic.slip_duration", cycle.slip_duration);
+      results.scalar("deterministic.slip_duration_s", cycle.slip_duration * ts);
+      results.scalar("deterministic.stick_duration", cycle.stick_duration);
+      results.scalar("deterministic.stick_duration_s", cycle.stick_duration * ts);
+      results.scalar("deterministic.leave_x", cycle.leave_x);
+      results.scalar("deterministic.entry_x", cycle.entry_x);
+      results.scalar("deterministic.leave_phase_rad", cycle.leave_phase);
+      results.scalar("deterministic.cycle_stick_ratio", cycle.stick_ratio);  // of the last cycle alone
+      results.scalar("deterministic.marked_interval", plan.delta);
+    }
+    // Bifurcation data (Figs 4.14-4.16): a fixed count of points, repeating a short orbit, so a sweep puts
+    // them in columns of sweep.csv.
+    const std::size_t points = static_cast<std::size_t>(p_.integer("bifurcation_points"));
+    drillsim::Table bifurcation{"deterministic/bifurcation",
+                                "x at the last stick entries and at the last forcing periods (stroboscopic)",
+                                {{"k", "1", {}}, {"strobe_x", "1", {}}, {"strobe_v", "1", {}}, {"entry_x", "1", {}}}};
+    for (std::size_t k = 0; k < points && !cycle.strobe_x.empty(); ++k) {
+      const std::size_t s = k % cycle.strobe_x.size();
+      results.scalar(indexed("deterministic.strobe_x", k), cycle.strobe_x[s]);
+      bifurcation.columns[0].values.push_back(static_cast<double>(k));
+      bifurcation.columns[1].values.push_back(cycle.strobe_x[s]);
+      bifurcation.columns[2].values.push_back(cycle.strobe_v[s]);
+      const double entry = cycle.entry_positions.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                                         : cycle.entry_positions[k % cycle.entry_positions.size()];
+      if (std::isfinite(entry)) results.scalar(indexed("deterministic.entry_x", k), entry);
+      bifurcation.columns[3].values.push_back(entry);
+    }
+    if (!bifurcation.columns[0].values.empty()) results.table(std::move(bifurcation));
+    if (!cycle.has_stick) return;
+
+    // Phase plane of one period (Fig 4.6) and the marked points on it.
+    const sdof::Trace trace = sdof::trace_cycle(system, cycle, plan.dt, 2000);
+    drillsim::Table path{"deterministic/cycle",
+                         "deterministic stick-slip cycle from its leave point (Fig 4.6)",
+                         {{"t", "1", trace.time},
+                          {"t_s", "s", {}},
+                          {"x", "1", trace.x},
+                          {"v", "1", trace.v},
+                          {"sticking", "1", trace.sticking}}};
+    for (double t : trace.time) path.columns[1].values.push_back(t * ts);
+    results.table(std::move(path));
+    sdof::BlockSimulation marks(system, sdof::NoiseSource{}, 0, 1, nullptr, plan.dt, plan.t_start, 8);
+    marks.start_in_stick(0, plan.stick_start(system, system.f_s));
+    drillsim::Table points_table{
+        "deterministic/marked_points",
+        "the marked instants t0..t13 (Fig 4.6)",
+        {{"point", "1", {}}, {"t", "1", {}}, {"t_s", "s", {}}, {"x", "1", {}}, {"v", "1", {}}, {"sticking", "1", {}}}};
+    if (!marks.initialise()) return;
+    for (std::size_t k = 0; k < marked_points; ++k) {
+      if (!marks.advance(plan.record_nodes[k] - marks.step())) return;
+      const double values[] = {static_cast<double>(k),       marks.time(), marks.time() * ts, marks.x(0), marks.v(0),
+                               marks.sticking(0) ? 1.0 : 0.0};
+      for (std::size_t c = 0; c < 6; ++c) points_table.columns[c].values.push_back(values[c]);
+    }
+    results.table(std::move(points_table));
+    drillsim::Plot phase =
+        make_plot("deterministic/phase_plane", "deterministic stick-slip cycle", "x = phi / 2 pi (1)", "x' (1)");
+    phase.series = {{"deterministic/cycle", "x", "v", "", "cycle", drillsim::SeriesStyle::line},
+                    {"deterministic/marked_points", "x", "v", "", "t0..t13", drillsim::SeriesStyle::points}};
+    results.plot(std::move(phase));
+  }
+
+  void report_monte_carlo(const sdof::SdofSystem& system, const Plan& plan, const Layout& layout, bool random_static,
+                          std::uint64_t samples, const std::vector<double>& out,
+                          drillsim::StudyContext& context) const {
+    auto& results = context.results();
+    const std::size_t n = static_cast<std::size_t>(samples), width = layout.width();
+    const double ts = system.time_scale;
+    results.scalar("mc.samples", static_cast<double>(n));
+
+    // Densities at the records (Figs 4.7-4.11).
+    if (!plan.record_nodes.empty()) {
+      const std::vector<double> xs = grid_.x_centres(), vs = grid_.v_centres();
+      results.array({"mc/x", "1", "cell centres along x = phi / 2 pi", {xs.size()}, {"x"}, xs, {}});
+      results.array({"mc/v", "1", "cell centres along x'", {vs.size()}, {"v"}, vs, {}});
+      drillsim::Table marginal_x{"mc/marginal_x", "marginal density of x, stick line included", {{"x", "1", xs}}};
+      drillsim::Table marginal_v{"mc/marginal_v", "marginal density of x' of the slipping samples", {{"v", "1", vs}}};
+      drillsim::Table table{"mc/marked_points",
+                            "Monte Carlo statistics at the marked instants and output times",
+                            {{"index", "1", {}},
+                             {"t", "1", {}},
+                             {"t_s", "s", {}},
+                             {"stick_mass", "1", {}},
+                             {"outside", "1", {}},
+                             {"mean_x", "1", {}},
+                             {"std_x", "1", {}},
+                             {"mean_v", "1", {}},
+                             {"std_v", "1", {}}}};
+      for (std::size_t r = 0; r < plan.record_nodes.size(); ++r) {
+        const std::size_t at = layout.record(r);
+        const sdof::PhaseDensity d =
+            sdof::phase_density(grid_, n, out.data() + at, out.data() + at + 1, out.data() + at + 2, width);
+        const std::string& name = plan.record_names[r];
+        results.array({"mc/density/" + name,
+                       "1",
+                       "joint density of (x, x') of the slipping samples, normalised by all samples",
+                       {grid_.v_cells, grid_.x_cells},
+                       {"v", "x"},
+                       d.joint,
+                       {{"time", number(plan.record_times[r])}}});
+        results.array({"mc/stick_line/" + name,
+                       "1",
+                       "density along x of the stuck samples (per unit x)",
+                       {grid_.x_cells},
+                       {"x"},
+                       d.stick_line,
+                       {}});
+        marginal_x.columns.push_back({name, "1", d.marginal_x});
+        marginal_v.columns.push_back({name, "1", d.marginal_v});
+        const double row[] = {static_cast<double>(r),
+                              plan.record_times[r],
+                              plan.record_times[r] * ts,
+                              d.stick_mass,
+                              d.outside,
+                              d.mean_x,
+                              d.std_x,
+                              d.mean_v,
+                              d.std_v};
+        for (std::size_t c = 0; c < 9; ++c) table.columns[c].values.push_back(row[c]);
+        results.scalar("mc.stick_mass." + name, d.stick_mass);
+        results.scalar("mc.outside." + name, d.outside);
+        // Nothing slips on the grid at this instant (t0, t1): no map to draw.
+        if (std::all_of(d.joint.begin(), d.joint.end(), [](double p) { return p == 0.0; })) continue;
+        drillsim::Plot map =
+            make_plot("mc/density_" + name, "Monte Carlo density at " + name, "x = phi / 2 pi (1)", "x' (1)");
+        map.map_array = "mc/density/" + name;
+        map.x_array = "mc/x";
+        map.y_array = "mc/v";
+        map.colour_label = "density (1)";
+        map.notes = {"stick mass = " + number(d.stick_mass)};
+        results.plot(std::move(map));
+      }
+      results.table(std::move(marginal_x));
+      results.table(std::move(marginal_v));
+      results.table(std::move(table));
+      const std::string last = plan.record_names[std::min<std::size_t>(13, plan.record_names.size() - 1)];
+      drillsim::Plot marginal = make_plot("mc/marginal_x_" + last, "marginal density of x at " + last + " (Fig 4.11)",
+                                          "x = phi / 2 pi (1)", "density (1)");
+      marginal.series = {{"mc/marginal_x", "x", last, "", "Monte Carlo", drillsim::SeriesStyle::steps}};
+      results.plot(std::move(marginal));
+    }
+
+    // Cycles per sample (Figs 4.12, 4.13, 4.17-4.24).
+    const double t_end = plan.t_start + static_cast<double>(plan.steps) * plan.dt;
+    std::vector<double> period, slip, stick, mean_period, ratio, entry_x, mu;
+    std::vector<double> times, positions;
+    std::vector<std::int8_t> kinds;
+    std::size_t overflow = 0, with_cycle = 0, never_stuck = 0;
+    double limit_hits = 0.0;
+    for (std::size_t s = 0; s < n; ++s) {
+      const double* row = out.data() + s * width;
+      const auto count = static_cast<std::size_t>(row[layout.transitions()]);
+      const std::size_t logged = std::min(count, layout.log_capacity);
+      overflow += count > layout.log_capacity ? 1 : 0;
+      limit_hits += row[layout.limit_hits()];
+      times.resize(logged);
+      positions.resize(logged);
+      kinds.resize(logged);
+      for (std::size_t k = 0; k < logged; ++k) {
+        times[k] = row[layout.log(k)];
+        positions[k] = row[layout.log(k) + 1];
+        kinds[k] = static_cast<std::int8_t>(row[layout.log(k) + 2]);
+      }
+      const bool initially = row[layout.initially_sticking()] != 0.0;
+      const stick_slip::CycleSummary c =
+          stick_slip::summarize_cycles(times.data(), kinds.data(), logged, initially, plan.t_start, t_end);
+      if (std::isfinite(c.first_period)) period.push_back(c.first_period * ts);
+      if (std::isfinite(c.first_slip_duration)) slip.push_back(c.first_slip_duration * ts);
+      if (std::isfinite(c.first_stick_duration)) stick.push_back(c.first_stick_duration * ts);
+      if (std::isfinite(c.mean_period)) mean_period.push_back(c.mean_period * ts);
+      if (std::isfinite(c.stick_ratio)) ratio.push_back(c.stick_ratio);
+      with_cycle += c.complete_cycles > 0 ? 1 : 0;
+      never_stuck += c.stick_time == 0.0 ? 1 : 0;
+      for (std::size_t k = 0; k < logged; ++k)
+        if (kinds[k] < 0 && std::isfinite(c.first_leave) && times[k] > c.first_leave) {
+          entry_x.push_back(positions[k]);
+          break;
+        }
+      mu.push_back(row[layout.static_coefficient()]);
+    }
+    results.scalar("mc.fraction_with_stick_slip", static_cast<double>(with_cycle) / static_cast<double>(n));
+    results.scalar("mc.fraction_never_stuck", static_cast<double>(never_stuck) / static_cast<double>(n));
+    results.scalar("mc.log_overflow_samples", static_cast<double>(overflow));
+    results.scalar("mc.event_limit_hits", limit_hits);
+    if (overflow > 0)
+      context.warn(std::to_string(overflow) +
+                   " samples had more transitions than max_recorded_cycles keeps; their "
+                   "statistics use the recorded cycles only");
+
+    const auto publish = [&](const std::string& name, const std::string& stem, const std::string& unit,
+                             const std::string& doc, std::vector<double> values, double to_dimensionless) {
+      if (values.empty()) return;
+      const drillsim::stats::Moments m = drillsim::stats::moments(values.data(), values.size());
+      results.scalar("mc." + name + ".mean", m.mean);
+      results.scalar("mc." + name + ".count", static_cast<double>(m.count));
+      if (std::isfinite(m.std)) results.scalar("mc." + name + ".std", m.std);
+      if (std::isfinite(m.mean_stderr)) results.scalar("mc." + name + ".mean_stderr", m.mean_stderr);
+      const auto bins = static_cast<std::size_t>(p_.integer("distribution_bins"));
+      const bool ratio_like = unit == "1" && name == "stick_ratio";
+      const drillsim::stats::Histogram h =
+          ratio_like ? drillsim::stats::histogram_density(values.data(), values.size(), bins == 0 ? 50 : bins, 0.0, 1.0)
+                     : drillsim::stats::histogram_density(values.data(), values.size(), bins);
+      const std::string per = unit == "1" ? "1" : "1/" + unit;
+      drillsim::Table table{
+          "mc/" + stem + "_density",
+          doc,
+          {{name, unit, h.centres}, {"density", per, h.density}, {"density_stderr", per, h.density_stderr}}};
+      if (to_dimensionless != 1.0) {
+        // The seed plots these in dimensionless time: the same histogram in t~ units.
+        std::vector<double> centres, density;
+        for (double c : h.centres) centres.push_back(c * to_dimensionless);
+        for (double p : h.density) density.push_back(p / to_dimensionless);
+        table.columns.push_back({name + "_dimensionless", "1", centres});
+        table.columns.push_back({"density_dimensionless", "1", density});
+      }
+      results.table(std::move(table));
+      drillsim::Plot plot =
+          make_plot("mc/" + stem + "_density", doc, name + " (" + unit + ")", "density (" + per + ")");
+      plot.series = {{"mc/" + stem + "_density", name, "density", "", "Monte Carlo", drillsim::SeriesStyle::boxes}};
+      plot.notes = {"mean = " + number(m.mean), "n = " + std::to_string(m.count)};
+      results.plot(std::move(plot));
+      results.samples({name, unit, doc, std::move(values)});
+    };
+    const double to_t = 1.0 / ts;
+    publish("period_s", "period", "s", "stick-slip period of the first cycle, leave to leave (Fig 4.12)", period, to_t);
+    publish("slip_duration_s", "slip_duration", "s", "first-passage time: first leave to the next entry (Fig 4.13)",
+            slip, to_t);
+    publish("stick_duration_s", "stick_duration", "s", "stick duration of the first cycle", stick, to_t);
+    publish("mean_period_s", "mean_period", "s", "mean stick-slip period over each sample's complete cycles",
+            mean_period, to_t);
+    publish("stick_ratio", "stick_ratio", "1",
+            "R = stick duration / period over complete cycles (eq 4.40; Figs 4.18-4.24)", ratio, 1.0);
+    publish("stick_entry_x", "stick_entry_x", "1",
+            "x = phi / 2 pi at the first entry into stick (random bifurcation, Fig 4.14d)", entry_x, 1.0);
+    if (random_static) results.samples({"static_coefficient", "1", "mu1 of each sample (eq 4.23)", std::move(mu)});
+  }
+
+  drillsim::ParameterSet p_;
+  sdof::PhaseGrid grid_;
+};
+
+}  // namespace
+
+DRILLSIM_EXPORT_PLUGIN(StickSlipMonteCarlo, "stick_slip_monte_carlo", "1.0.0",
+                       "Monte Carlo of single-DOF bit stick-slip with random friction (seed chapter 4)")

@@ -1,0 +1,233 @@
+// The path_integration solver plugin end to end on the chapter-4 base case (through the [sdof] test study):
+// outputs and probability balance, the exact slip Gaussians at the marked points, agreement with the Monte Carlo
+// solver (L1 < 0.1 at every marked point with 10,000 samples, the bound), a nonlinear friction law, and
+// bad inputs naming their key.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "plugins/solvers/path_integration/engine/grid.hpp"
+#include "plugins/solvers/path_integration/engine/transition.hpp"
+#include "sdof/fake_study.hpp"
+#include "sdof/sdof_test_support.hpp"
+
+namespace {
+
+using namespace drillsim::test::sdof;
+using Catch::Matchers::Contains;
+using drillsim::test::make_plugin;
+
+std::string point(std::size_t k) { return std::string("point_") + (k < 10 ? "0" : "") + std::to_string(k); }
+
+struct Run {
+  FakeStudy study;
+  drillsim::Status status;
+};
+
+/// Runs `solver_name` on the base case with white noise S0 (0: none) and a Gaussian mu1 of std `mu1_std`;
+/// `decay` > 0 replaces Coulomb friction by the exponential law with that gamma (s/rad).
+void run(Run& r, const std::string& solver_name, std::map<std::string, drillsim::Value> solver, double noise_s0,
+         double mu1_std = 0.0, double decay = 0.0) {
+  Components c = base_case();
+  r.study.single["model"] = c.model;
+  r.study.single["bit_rock"] = c.bit;
+  r.study.single["friction"] = c.friction;
+  if (decay > 0.0)
+    r.study.single["friction"] = make_plugin<drillsim::FrictionLaw>(
+        "exponential", {{"stick_tolerance", tolerance_rad_s(0.003, text_omega_n())}, {"decay", decay}});
+  if (noise_s0 > 0.0)
+    r.study.random.emplace_back("kinetic_friction",
+                                make_plugin<drillsim::RandomInput>("white_noise", {{"S0", noise_s0}}));
+  if (mu1_std > 0.0)
+    r.study.random.emplace_back("static_friction",
+                                make_plugin<drillsim::RandomInput>("gaussian", {{"mean", 0.3}, {"std", mu1_std}}));
+  r.status = make_plugin<drillsim::Solver>(solver_name, solver)->run(r.study);
+}
+
+}  // namespace
+
+TEST_CASE("path_integration: outputs, probability balance and the exact slip Gaussians at t2..t12", "[pi]") {
+  Run r;
+  run(r, "path_integration", {}, 2e-4);
+  REQUIRE(r.status);
+  const MemoryResults& s = r.study.sink;
+  CHECK(s.at("pi.linear") == 1.0);  // Coulomb friction: the exact kernel (eqs 4.30-4.32)
+  CHECK(s.at("pi.steps") == 13.0);
+  CHECK(s.at("pi.max_step_error") < 1e-12);
+  CHECK(s.at("pi.max_total_error") < 1e-12);
+  CHECK(s.at("pi.noise_intensity") == Approx(2.0 * 3.141592653589793 * 2e-4).epsilon(1e-12));
+  // docs/stick-slip.md section 4: slip duration 3.796053, leave at x0 = 2.598738.
+  CHECK(s.at("pi.slip_duration") == Approx(3.796053).margin(2e-4));
+  CHECK(s.at("pi.leave_x") == Approx(2.598738).margin(1e-5));
+
+  const auto& marks = s.table_named("pi/marked_points");
+  const auto& xs = s.array_named("pi/x").data;
+  const double dx = xs[1] - xs[0], dv = s.array_named("pi/v").data[1] - s.array_named("pi/v").data[0];
+  for (std::size_t k = 0; k < 14; ++k) {
+    INFO(point(k));
+    double density = 0.0, line = 0.0, marginal = 0.0;
+    for (double d : s.array_named("pi/density/" + point(k)).data) density += d * dx * dv;
+    for (double d : s.array_named("pi/stick_line/" + point(k)).data) line += d * dx;
+    for (double d : column(s.table_named("pi/marginal_x"), point(k))) marginal += d * dx;
+    CHECK(density + s.at("pi.stick_mass." + point(k)) + s.at("pi.outside." + point(k)) == Approx(1.0).epsilon(1e-12));
+    CHECK(line == Approx(s.at("pi.stick_mass." + point(k))).margin(1e-12));
+    CHECK(marginal == Approx(1.0).margin(1e-12));
+  }
+  // t0, t1 on the stick line; slip through t12; about half stuck at the deterministic entry t13.
+  CHECK(column(marks, "stick_mass")[0] == Approx(1.0));
+  CHECK(column(marks, "stick_mass")[1] == Approx(1.0));
+  for (std::size_t k = 2; k <= 11; ++k) CHECK(column(marks, "stick_mass")[k] < 1e-9);
+  CHECK(column(marks, "stick_mass")[13] == Approx(0.5).margin(0.05));
+
+  // Inside slip the state is Gaussian: mean = the deterministic slip path, covariance of eqs 4.30-4.32 for
+  // x'' + c x' + x = W (xi = c / 2, omega_n = 1). The mean path is integrated here from eq 4.22 directly.
+  const double c = s.at("c"), f2 = s.at("f2"), f0 = s.at("f0"), w1 = s.at("omega_1");
+  const double G = s.at("pi.noise_intensity"), t1 = column(marks, "t")[1];
+  double x = s.at("pi.leave_x"), v = s.at("omega_tilde"), t = t1;
+  const int per_point = 2000;
+  for (std::size_t k = 2; k <= 10; ++k) {
+    const double h = (column(marks, "t")[k] - column(marks, "t")[k - 1]) / per_point;
+    for (int i = 0; i < per_point; ++i, t += h) {
+      auto rhs = [&](double tt, double xx, double vv) { return f2 + f0 * std::sin(w1 * tt) - c * vv - xx; };
+      const double k1x = v, k1v = rhs(t, x, v);
+      const double k2x = v + h / 2 * k1v, k2v = rhs(t + h / 2, x + h / 2 * k1x, v + h / 2 * k1v);
+      const double k3x = v + h / 2 * k2v, k3v = rhs(t + h / 2, x + h / 2 * k2x, v + h / 2 * k2v);
+      const double k4x = v + h * k3v, k4v = rhs(t + h, x + h * k3x, v + h * k3v);
+      x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+      v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    }
+    const drillsim::path_integration::Gaussian exact =
+        drillsim::path_integration::oscillator_covariance(G, c / 2.0, 1.0, column(marks, "t")[k] - t1);
+    INFO(point(k));
+    CHECK(column(marks, "mean_x")[k] == Approx(x).margin(2e-5));
+    CHECK(column(marks, "mean_v")[k] == Approx(v).margin(2e-5));
+    // The seed's grid: x nodes up to 1.2 sigma_x of one step apart, 0.4 % at t2 falling to 0.01 % (see [pi]
+    // engine tests); 0.5 % on the standard deviation.
+    CHECK(column(marks, "std_x")[k] == Approx(std::sqrt(exact.var_x)).epsilon(5e-3));
+    CHECK(column(marks, "std_v")[k] == Approx(std::sqrt(exact.var_v)).epsilon(5e-3));
+  }
+}
+
+TEST_CASE("path integration and Monte Carlo agree: L1 of the marginals < 0.1 at every marked point", "[pi]") {
+  // The bound with 10,000 Monte Carlo samples. The Monte Carlo histograms carry a sampling L1 of about
+  // sqrt(2 / (pi n)) sum_k sqrt(P_k) ~ 0.03 for the ~15 cells a marginal covers; measured 0.014-0.047.
+  Run pi, mc;
+  run(pi, "path_integration", {}, 2e-4);
+  run(mc, "stick_slip_monte_carlo", {{"samples", std::int64_t{10000}}, {"duration", 1.4}}, 2e-4);
+  REQUIRE(pi.status);
+  REQUIRE(mc.status);
+  const MemoryResults &p = pi.study.sink, &m = mc.study.sink;
+  const double dx = p.array_named("pi/x").data[1] - p.array_named("pi/x").data[0];
+  const double dv = p.array_named("pi/v").data[1] - p.array_named("pi/v").data[0];
+  for (std::size_t k = 0; k < 14; ++k) {
+    INFO(point(k));
+    const double l1_x = drillsim::path_integration::l1_distance(column(p.table_named("pi/marginal_x"), point(k)),
+                                                                column(m.table_named("mc/marginal_x"), point(k)), dx);
+    const double l1_v = drillsim::path_integration::l1_distance(column(p.table_named("pi/marginal_v"), point(k)),
+                                                                column(m.table_named("mc/marginal_v"), point(k)), dv);
+    CHECK(l1_x < 0.1);
+    CHECK(l1_v < 0.1);
+    CHECK(p.at("pi.stick_mass." + point(k)) == Approx(m.at("mc.stick_mass." + point(k))).margin(0.03));
+  }
+}
+
+TEST_CASE("path_integration with random mu1 and with exponential friction (the nonlinear route)", "[pi]") {
+  SECTION("random mu1: the start is Gaussian along the stick line, std W r_b std(mu1) / 2 pi K") {
+    Run r;
+    run(r, "path_integration", {}, 2e-4, 0.01);
+    REQUIRE(r.status);
+    const double expected = 2e5 * 0.22 * 0.01 / (2.0 * 3.141592653589793 * text_stiffness);
+    CHECK(r.study.sink.at("pi.leave_x_std") == Approx(expected).epsilon(1e-9));
+    const auto& marks = r.study.sink.table_named("pi/marked_points");
+    // The start on the nodes: its std to the quadrature accuracy of a Gaussian 17 nodes wide.
+    CHECK(column(marks, "std_x")[1] == Approx(expected).epsilon(1e-3));
+    CHECK(column(marks, "std_v")[1] == 0.0);
+    CHECK(r.study.sink.at("pi.max_step_error") < 1e-12);
+  }
+  SECTION("exponential friction: found nonlinear, integrated by the short-time Gaussian") {
+    Run r;
+    run(r, "path_integration", {{"x_cells", std::int64_t{100}}, {"v_cells", std::int64_t{60}}}, 2e-4, 0.0, 0.3);
+    REQUIRE(r.status);
+    CHECK(r.study.sink.at("pi.linear") == 0.0);
+    CHECK(r.study.sink.at("pi.max_step_error") < 1e-12);
+    const auto& marks = r.study.sink.table_named("pi/marked_points");
+    CHECK(column(marks, "stick_mass")[13] > 0.05);  // still stick-slip
+  }
+}
+
+TEST_CASE("path_integration bad inputs name the key", "[pi]") {
+  SECTION("a grid that does not contain the starting point") {
+    Run r;
+    run(r, "path_integration", {{"x_max", 2.5}}, 2e-4);
+    CHECK_FALSE(r.status);
+    CHECK_THAT(r.status.message(), Contains("x_max") && Contains("leave point x0 = 2.59874"));
+  }
+  SECTION("the stick speed outside the v range") {
+    Run r;
+    run(r, "path_integration", {{"v_max", 0.3}}, 2e-4);
+    CHECK_FALSE(r.status);
+    CHECK_THAT(r.status.message(), Contains("v_max") && Contains("stick line x' = 0.4"));
+  }
+  SECTION("no noise") {
+    Run r;
+    run(r, "path_integration", {}, 0.0);
+    CHECK_FALSE(r.status);
+    CHECK_THAT(r.status.message(), Contains("[random.kinetic_friction]"));
+  }
+  SECTION("a coloured noise") {
+    Run r;
+    r.study.random.emplace_back(
+        "kinetic_friction",
+        make_plugin<drillsim::RandomInput>("ornstein_uhlenbeck", {{"std", 0.01}, {"correlation_time", 1.0}}));
+    run(r, "path_integration", {}, 0.0);
+    CHECK_FALSE(r.status);
+    CHECK_THAT(r.status.message(), Contains("is not white"));
+  }
+  SECTION("time step above the stability limit of the reference cycle") {
+    Run r;
+    run(r, "path_integration", {{"time_step", 0.7}}, 2e-4);
+    CHECK_FALSE(r.status);
+    CHECK_THAT(r.status.message(), Contains("'time_step' = 0.7"));
+  }
+  SECTION("an unknown random input") {
+    Run r;
+    r.study.random.emplace_back("kinetic", make_plugin<drillsim::RandomInput>("white_noise", {{"S0", 1e-4}}));
+    run(r, "path_integration", {}, 2e-4);
+    CHECK_FALSE(r.status);
+    CHECK_THAT(r.status.message(), Contains("[random.kinetic]"));
+  }
+  SECTION("an empty grid or a negative output time") {
+    CHECK_THROWS_WITH(make_plugin<drillsim::Solver>("path_integration", {{"x_min", 2.0}, {"x_max", 1.0}}),
+                      Contains("'x_max' = 1") && Contains("'x_min' = 2"));
+    CHECK_THROWS_WITH(make_plugin<drillsim::Solver>("path_integration", {{"output_times", std::vector<double>{-1.0}}}),
+                      Contains("'output_times'"));
+  }
+}
+
+TEST_CASE("path_integration: a requested time between marked points is a partial step", "[pi]") {
+  // 3.5 marked intervals after t1 (Delta = 0.316337 in t~, t = t~ / omega_n): halfway between t4 and t5, taken by
+  // a partial step from a copy of the state at t4. Its mean lies between theirs and it integrates to 1 like every
+  // output.
+  const double omega_n = text_omega_n(), t_half = 3.5 * 0.316337 / omega_n;
+  Run r;
+  run(r, "path_integration", {{"output_times", std::vector<double>{t_half}}}, 2e-4);
+  REQUIRE(r.status);
+  const auto& table = r.study.sink.table_named("pi/marked_points");
+  REQUIRE(column(table, "t").size() == 15);
+  CHECK(column(table, "t")[14] == Approx(0.5 * (column(table, "t")[4] + column(table, "t")[5])).margin(1e-5));
+  const double mean_v = column(table, "mean_v")[14];
+  CHECK(mean_v < column(table, "mean_v")[4]);
+  CHECK(mean_v > column(table, "mean_v")[5]);
+  CHECK(r.study.sink.at("pi.stick_mass.time_00") == 0.0);
+  const auto& xs = r.study.sink.array_named("pi/x").data;
+  const double dx = xs[1] - xs[0],
+               dv = r.study.sink.array_named("pi/v").data[1] - r.study.sink.array_named("pi/v").data[0];
+  double total = 0.0;
+  for (double d : r.study.sink.array_named("pi/density/time_00").data) total += d * dx * dv;
+  CHECK(total == Approx(1.0).epsilon(1e-12));
+  // The partial step does not disturb the main integration: 13 steps as without the extra instant.
+  CHECK(r.study.sink.at("pi.steps") == 13.0);
+}
