@@ -1,0 +1,1 @@
+drillsim_add_plugin(torsional_bar SOURCES torsional_bar.cpp)

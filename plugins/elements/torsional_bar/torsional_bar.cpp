@@ -1,0 +1,225 @@
+// Element model `torsional_bar`: the drillstring as two-node torsional bar elements (seed section 3.4.1),
+//   K_e = G J / l_e [1 -1; -1 1]            (eq 3.1)
+//   M_e = rho J l_e / 6 [2 1; 1 2]          (eq 3.2, consistent; lumped: rho J l_e / 2 on each node)
+//   C = alpha M + beta K                    (eq 3.4, Rayleigh)
+// assembled from sections listed from the top down (seed: 1000 m of pipe in 20 elements, 200 m of collars in 10,
+// Table 3.1), J = pi (D^4 - d^4) / 32 the polar moment of each section. The top node is clamped and removed, so
+// the free DOFs are the nodes below it, top to bottom; the last is the bit ("bit_torsional").
+//
+// Frames (seed 3.4.1: "the top is clamped, while the ground rotates with a constant speed. This does not change
+// the nature of the problem in terms of the relative motion"):
+//   seed  q = rotation relative to the top (q = top_speed t - theta for an absolute rotation theta): top fixed,
+//         rock turning at top_speed, M q'' + C q' + K q = T at the bit (eq 3.3);
+//   real  theta absolute: top driven at top_speed, rock fixed. The damping acts on the rates relative to the
+//         rigid rotation of the string at top_speed, as in the seed's frame, so both frames describe one model
+//         and give the same relative motion (tests/fem). The solver adds the drive C top_speed 1 + K 1 top_speed t
+//         (from the constrained top) and applies the bit torque with the opposite sign.
+// The frame is reported to the solver as the derived quantity `real_frame` (1 or 0), with `top_speed_rad_s` and
+// `weight_on_bit_N` (the weight on bit is a given load here, eq 3.6; the single-DOF model reports the same keys).
+#include <cmath>
+#include <cstdint>
+#include <drillsim/sdk.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../../friction/common/parameter_checks.hpp"
+
+namespace {
+
+using drillsim::law_checks::number;
+
+constexpr double pi = 3.14159265358979323846;
+
+struct Section {
+  std::string name;
+  double length = 0.0, outer_diameter = 0.0, inner_diameter = 0.0, density = 0.0, shear_modulus = 0.0;
+  std::int64_t elements = 0;
+  [[nodiscard]] double polar_moment() const {  // J = pi (D^4 - d^4) / 32
+    return pi / 32.0 * (std::pow(outer_diameter, 4) - std::pow(inner_diameter, 4));
+  }
+};
+
+drillsim::Schema section_fields() {
+  using drillsim::real;
+  return {
+      drillsim::text("name", "label of the section (pipe, collar, ...)").otherwise(std::string("section")),
+      real("length", "m", "section length (Table 3.1)").above(0.0),
+      real("outer_diameter", "m", "outer diameter (Table 3.1)").above(0.0),
+      real("inner_diameter", "m", "inner diameter (Table 3.1); below the outer one").at_least(0.0).otherwise(0.0),
+      drillsim::integer("elements", "number of equal elements in the section (seed: 20 pipe, 10 collar)").at_least(1),
+      real("density", "kg/m^3", "rho, material density (Table 3.1)").above(0.0).otherwise(7850.0),
+      real("shear_modulus", "Pa", "G, shear modulus (Table 3.1)").above(0.0).otherwise(7.6923e10),
+  };
+}
+
+drillsim::ParameterSet section_set(const std::string& name, double length, double outer, double inner,
+                                   std::int64_t elements) {
+  drillsim::ParameterSet s;
+  s.set("name", name);
+  s.set("length", length);
+  s.set("outer_diameter", outer);
+  s.set("inner_diameter", inner);
+  s.set("elements", elements);
+  s.set("density", 7850.0);
+  s.set("shear_modulus", 7.6923e10);
+  return s;
+}
+
+/// Range checks of one section (the host checks the schema ranges first; a model built directly, as in the
+/// tests, gets the same rules here).
+Section read_section(const drillsim::ParameterSet& p, std::size_t index) {
+  const std::string key = "sections[" + std::to_string(index) + "].";
+  Section s;
+  s.name = p.has("name") ? p.text("name") : std::string("section");
+  s.length = p.real("length");
+  s.outer_diameter = p.real("outer_diameter");
+  s.inner_diameter = p.has("inner_diameter") ? p.real("inner_diameter") : 0.0;
+  s.density = p.has("density") ? p.real("density") : 7850.0;
+  s.shear_modulus = p.has("shear_modulus") ? p.real("shear_modulus") : 7.6923e10;
+  s.elements = p.integer("elements");
+  const auto positive = [&](const char* field, double value, const char* unit) {
+    if (!(value > 0.0) || !std::isfinite(value))
+      throw std::invalid_argument("parameter '" + key + field + "' = " + number(value) + " " + unit +
+                                  " is out of range (rule: " + field + " > 0)");
+  };
+  positive("length", s.length, "m");
+  positive("outer_diameter", s.outer_diameter, "m");
+  positive("density", s.density, "kg/m^3");
+  positive("shear_modulus", s.shear_modulus, "Pa");
+  if (!(s.inner_diameter >= 0.0 && s.inner_diameter < s.outer_diameter))
+    throw std::invalid_argument(
+        "parameter '" + key + "inner_diameter' = " + number(s.inner_diameter) +
+        " m is out of range (rule: 0 <= inner_diameter < outer_diameter = " + number(s.outer_diameter) + " m)");
+  if (s.elements < 1)
+    throw std::invalid_argument("parameter '" + key + "elements' = " + std::to_string(s.elements) +
+                                " is out of range (rule: elements >= 1)");
+  return s;
+}
+
+class TorsionalBar final : public drillsim::ElementModel {
+ public:
+  static drillsim::Schema schema() {
+    using drillsim::real;
+    return {
+        drillsim::tables("sections", section_fields(), "string sections from the top down (Table 3.1)")
+            .otherwise(std::vector<drillsim::ParameterSet>{section_set("pipe", 1000.0, 0.127, 0.095, 20),
+                                                           section_set("collar", 200.0, 0.2286, 0.0762, 10)}),
+        drillsim::choice("mass", {"consistent", "lumped"},
+                         "element mass matrix: consistent (eq 3.2) or lumped (rho J l_e / 2 on each node)")
+            .otherwise(std::string("consistent")),
+        real("rayleigh_alpha", "1/s", "alpha of C = alpha M + beta K (eq 3.4; Table 3.2: 0.03)")
+            .at_least(0.0)
+            .otherwise(0.03),
+        real("rayleigh_beta", "s", "beta of C = alpha M + beta K (eq 3.4; Table 3.2: 0.03)")
+            .at_least(0.0)
+            .otherwise(0.03),
+        drillsim::choice("frame", {"seed", "real"},
+                         "seed: top clamped, rock turning at top_speed (eq 3.3); real: top driven at top_speed, "
+                         "rock fixed (same relative motion)")
+            .otherwise(std::string("seed")),
+        real("top_speed", "rad/s", "omega, the rotary speed (seed 3.6.1: 10 and 35)").above(0.0).otherwise(10.0),
+        real("weight_on_bit", "N", "W of eqs 3.6, 3.7 (Table 3.2: 4e5)").above(0.0).otherwise(4.0e5),
+    };
+  }
+
+  explicit TorsionalBar(const drillsim::ParameterSet& p)
+      : lumped_(p.text("mass") == "lumped"),
+        alpha_(p.real("rayleigh_alpha")),
+        beta_(p.real("rayleigh_beta")),
+        real_frame_(p.text("frame") == "real"),
+        top_speed_(p.real("top_speed")),
+        weight_on_bit_(p.real("weight_on_bit")) {
+    drillsim::law_checks::enforce_ranges(schema(), p);
+    const auto& tables = p.tables("sections");
+    if (tables.empty())
+      throw std::invalid_argument("parameter 'sections' is empty (rule: at least one section, from the top down)");
+    for (std::size_t i = 0; i < tables.size(); ++i) sections_.push_back(read_section(tables[i], i));
+    for (const Section& s : sections_) elements_ += static_cast<std::size_t>(s.elements);
+  }
+
+  std::size_t dof_count() const noexcept override { return elements_; }
+  std::size_t half_bandwidth() const noexcept override { return 1; }
+
+  drillsim::Status assemble(double* mass, double* damping, double* stiffness) const noexcept override {
+    const std::size_t n = elements_;
+    for (std::size_t k = 0; k < n * n; ++k) mass[k] = damping[k] = stiffness[k] = 0.0;
+    // Node a (0 = the clamped top) of the full string is free DOF a - 1; entries of the top are dropped.
+    const auto add = [n](double* matrix, std::size_t a, std::size_t b, double value) {
+      if (a == 0 || b == 0) return;
+      matrix[(b - 1) * n + (a - 1)] += value;  // column-major
+    };
+    std::size_t node = 0;
+    for (const Section& s : sections_) {
+      const double l = s.length / static_cast<double>(s.elements);
+      const double J = s.polar_moment();
+      const double k = s.shear_modulus * J / l;  // eq 3.1
+      const double m = s.density * J * l;        // eq 3.2: m/3 and m/6, or m/2 lumped
+      for (std::int64_t e = 0; e < s.elements; ++e, ++node) {
+        const std::size_t a = node, b = node + 1;
+        add(stiffness, a, a, k);
+        add(stiffness, b, b, k);
+        add(stiffness, a, b, -k);
+        add(stiffness, b, a, -k);
+        if (lumped_) {
+          add(mass, a, a, m / 2.0);
+          add(mass, b, b, m / 2.0);
+        } else {
+          add(mass, a, a, m / 3.0);
+          add(mass, b, b, m / 3.0);
+          add(mass, a, b, m / 6.0);
+          add(mass, b, a, m / 6.0);
+        }
+      }
+    }
+    for (std::size_t k = 0; k < n * n; ++k) damping[k] = alpha_ * mass[k] + beta_ * stiffness[k];  // eq 3.4
+    return drillsim::Status::ok();
+  }
+
+  std::ptrdiff_t dof(const std::string& role) const noexcept override {
+    const auto bit = static_cast<std::ptrdiff_t>(elements_) - 1;
+    if (role == "bit_torsional" || role == "excitation" || role == "response") return bit;
+    return -1;
+  }
+
+  std::vector<drillsim::NamedValue> derived_quantities() const override {
+    double length = 0.0, inertia = 0.0, compliance = 0.0;
+    for (const Section& s : sections_) {
+      length += s.length;
+      inertia += s.density * s.polar_moment() * s.length;
+      compliance += s.length / (s.shear_modulus * s.polar_moment());
+    }
+    std::vector<drillsim::NamedValue> out{
+        {"top_speed_rad_s", top_speed_},
+        {"weight_on_bit_N", weight_on_bit_},
+        {"real_frame", real_frame_ ? 1.0 : 0.0},
+        {"lumped_mass", lumped_ ? 1.0 : 0.0},
+        {"elements", static_cast<double>(elements_)},
+        {"length_m", length},
+        {"rotational_inertia_kg_m2", inertia},                  // sum rho J L
+        {"torsional_stiffness_N_m_per_rad", 1.0 / compliance},  // static: 1 / sum L / (G J)
+    };
+    for (std::size_t i = 0; i < sections_.size(); ++i) {
+      const Section& s = sections_[i];
+      const std::string key = "section_" + std::to_string(i) + "_" + s.name;
+      out.emplace_back(key + ".polar_moment_m4", s.polar_moment());
+      out.emplace_back(key + ".wave_speed_m_s", std::sqrt(s.shear_modulus / s.density));
+      out.emplace_back(key + ".element_length_m", s.length / static_cast<double>(s.elements));
+    }
+    return out;
+  }
+
+ private:
+  std::vector<Section> sections_;
+  std::size_t elements_ = 0;
+  bool lumped_;
+  double alpha_, beta_;
+  bool real_frame_;
+  double top_speed_, weight_on_bit_;
+};
+
+}  // namespace
+
+DRILLSIM_EXPORT_PLUGIN(TorsionalBar, "torsional_bar", "1.0.0",
+                       "torsional bar elements (eqs 3.1, 3.2), pipe/collar sections, Rayleigh damping (eq 3.4)")

@@ -1,0 +1,1 @@
+drillsim_add_plugin(central_difference SOURCES central_difference.cpp)

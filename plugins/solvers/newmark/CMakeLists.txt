@@ -1,0 +1,1 @@
+drillsim_add_plugin(newmark SOURCES newmark.cpp)

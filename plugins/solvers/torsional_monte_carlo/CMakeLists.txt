@@ -1,0 +1,1 @@
+drillsim_add_plugin(torsional_monte_carlo SOURCES torsional_monte_carlo.cpp string_setup.cpp block_run.cpp response_outputs.cpp)

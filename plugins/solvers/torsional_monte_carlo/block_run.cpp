@@ -1,0 +1,487 @@
+#include "block_run.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <drillsim/stick_slip.hpp>
+#include <limits>
+#include <memory>
+#include <string>
+
+namespace drillsim::torsional {
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+namespace ss = stick_slip;
+
+/// A transition decided inside a step; logged after the step, when the bit angle at its end is known.
+struct Pending {
+  std::size_t sample;
+  ss::Transition kind;
+  double time, fraction;
+  int direction;
+};
+
+class BlockSimulation {
+ public:
+  BlockSimulation(const StringSetup& setup, const RunOptions& options, std::uint64_t first_sample, std::size_t count,
+                  bool with_noise)
+      : setup_(setup),
+        options_(options),
+        first_(first_sample),
+        count_(count),
+        with_noise_(with_noise),
+        contact_(count, setup.tolerance > 0.0 ? setup.tolerance : 1.0, options.log_capacity),
+        torque_(count, 0.0),
+        torque_previous_(count, 0.0),
+        speed_(count, 0.0),
+        speed_previous_(count, 0.0),
+        required_previous_(count, nan),
+        capacity_previous_(count, nan),
+        angle_(count, 0.0),
+        angle_previous_(count, 0.0),
+        free_speed_(count),
+        free_lock_(count),
+        predicted_(count),
+        law_speed_(count),
+        law_torque_(count),
+        law_slope_(count),
+        law_capacity_(count),
+        noise_(count, 0.0),
+        weight_(count, setup.weight_on_bit),
+        forces_(count),
+        flags_(count, 0),
+        directions_(count, 1),
+        work_(count) {
+    if (setup.bit_torque != nullptr) noise_state_.assign(count * setup.bit_torque->state_size(), 0.0);
+  }
+
+  Status run(double* out);
+  void copy_log(std::vector<TransitionRecord>& log) const {
+    log.clear();
+    for (std::size_t k = 0; k < contact_.logged(0); ++k)
+      log.push_back({contact_.log_times(0)[k], contact_.log_positions(0)[k],
+                     contact_.log_kinds(0)[k] == static_cast<std::int8_t>(ss::Transition::leave_stick)});
+  }
+
+ private:
+  Status start();
+  Status step(std::size_t j, double tau);
+  Status draw_noise();  // the noise of step noise_step_, once per step
+  Status evaluate_one(std::size_t s, double tau, double speed, bool stuck, double& torque, double& slope,
+                      double& capacity) const noexcept;
+  Status solve_slip(std::size_t s, double tau, int direction);
+  void record(std::size_t output, double* out) const;
+  void summarise(double* out) const;
+
+  const StringSetup& setup_;
+  const RunOptions& options_;
+  std::uint64_t first_;
+  std::size_t count_;
+  bool with_noise_;
+  std::unique_ptr<IntegratorBlock> block_;
+  ss::ContactBlock contact_;
+  bool initially_sticking_ = true;
+  // Per sample: bit torque T (seed sign) and relative speed u at the current / previous force instant, the
+  // required friction and static capacity at the previous instant (stick), the bit angle (seed frame).
+  std::vector<double> torque_, torque_previous_, speed_, speed_previous_, required_previous_, capacity_previous_;
+  std::vector<double> angle_, angle_previous_;
+  // Per-step work arrays.
+  std::vector<double> free_speed_, free_lock_, predicted_, law_speed_, law_torque_, law_slope_, law_capacity_;
+  std::vector<double> noise_, noise_state_, weight_, forces_, static_coefficient_;
+  std::vector<std::uint8_t> flags_;
+  std::vector<std::int8_t> directions_;
+  std::vector<double> work_, load_;
+  std::vector<Pending> pending_;
+  std::size_t noise_step_ = 0;
+  bool noise_drawn_ = false;
+};
+
+Status BlockSimulation::draw_noise() {
+  if (noise_drawn_) return Status::ok();
+  noise_drawn_ = true;
+  if (setup_.bit_torque == nullptr) return Status::ok();
+  if (!with_noise_) {
+    std::fill(noise_.begin(), noise_.end(), setup_.bit_torque->mean(setup_.dt));
+    return Status::ok();
+  }
+  RandomRequest request;
+  request.seed = setup_.seed;
+  request.stream = setup_.bit_torque_stream;
+  request.first_sample = first_;
+  request.sample_count = count_;
+  request.step = noise_step_;
+  request.dt = setup_.dt;
+  request.state = noise_state_.empty() ? nullptr : noise_state_.data();
+  request.values = noise_.data();
+  return setup_.bit_torque->draw(request);
+}
+
+Status BlockSimulation::evaluate_one(std::size_t s, double tau, double speed, bool stuck, double& torque, double& slope,
+                                     double& capacity) const noexcept {
+  const std::uint8_t flag = stuck ? 1 : 0;
+  BitRockRequest r;
+  r.count = 1;
+  r.time = tau;
+  r.top_speed = setup_.top_speed;
+  r.angular_velocity = &speed;
+  r.sticking = &flag;
+  r.friction = setup_.friction;
+  r.static_coefficient = static_coefficient_.empty() ? nullptr : static_coefficient_.data() + s;
+  r.applied_weight_on_bit = weight_.data() + s;
+  r.torque_on_bit = &torque;
+  r.torque_on_bit_speed_slope = &slope;
+  r.static_torque_capacity = &capacity;
+  return setup_.bit_law->evaluate(r);
+}
+
+// The slip torque of one sample in `direction`, solved implicitly with the step (see block_run.hpp).
+Status BlockSimulation::solve_slip(std::size_t s, double tau, int direction) {
+  const double h = setup_.plan->velocity_gain()[0];
+  const double predicted = free_speed_[s] - h * torque_previous_[s];
+  double torque = 0.0, slope = 0.0, capacity = 0.0;
+  DRILLSIM_TRY(evaluate_one(s, tau, std::copysign(std::abs(predicted), static_cast<double>(direction)), false, torque,
+                            slope, capacity));
+  const double denominator = 1.0 + slope * h;
+  const double linear = torque + noise_[s] - slope * predicted;  // T_law(u*) - slope u* + xi
+  torque_[s] = denominator > 0.0 ? (linear + slope * free_speed_[s]) / denominator : torque + noise_[s];
+  speed_[s] = free_speed_[s] - h * torque_[s];
+  return Status::ok();
+}
+
+Status BlockSimulation::start() {
+  const IntegrationPlan& plan = *setup_.plan;
+  DRILLSIM_TRY(plan.make_block(count_, block_));
+  const std::size_t n = setup_.dofs, bit = setup_.bit;
+  const double omega = setup_.top_speed;
+  std::vector<double> y(n * count_, 0.0), v(n * count_, 0.0);
+
+  const bool stuck = options_.initial == InitialState::rest && setup_.bit_law != nullptr;
+  initially_sticking_ = stuck;
+  double start_torque = 0.0, start_speed = 0.0;
+  if (options_.initial == InitialState::rest) {
+    // At rest in the real frame: theta = 0, theta' = 0; in the seed's frame q = Omega t - theta, q' = Omega.
+    if (!setup_.real_frame) std::fill(v.begin(), v.end(), omega);
+    start_speed = 0.0;
+  } else {
+    // Static twist under the slip torque at u = Omega (the cutting torque at t = 0 plus the kinetic friction),
+    // K q = T0 e_bit, rotating rigidly at Omega.
+    if (setup_.bit_law != nullptr) {
+      double slope = 0.0, capacity = 0.0;
+      DRILLSIM_TRY(evaluate_one(0, 0.0, omega, false, start_torque, slope, capacity));
+    } else if (setup_.bit_torque != nullptr) {
+      start_torque = setup_.bit_torque->mean(setup_.dt);
+    }
+    Eigen::VectorXd load = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+    load(static_cast<Eigen::Index>(bit)) = start_torque;
+    const Eigen::VectorXd twist = setup_.system.stiffness.ldlt().solve(load);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t s = 0; s < count_; ++s) {
+        y[i * count_ + s] =
+            setup_.real_frame ? -twist(static_cast<Eigen::Index>(i)) : twist(static_cast<Eigen::Index>(i));
+        v[i * count_ + s] = setup_.real_frame ? omega : 0.0;
+      }
+    start_speed = omega;
+  }
+  // mu1 per sample (after the initial state, which uses the law's nominal mu1).
+  if (setup_.static_friction != nullptr) {
+    static_coefficient_.assign(count_, 0.0);
+    RandomRequest request;
+    request.seed = setup_.seed;
+    request.stream = setup_.static_friction_stream;
+    request.first_sample = first_;
+    request.sample_count = count_;
+    request.step = 0;
+    request.dt = setup_.dt;
+    request.values = static_coefficient_.data();
+    if (with_noise_) {
+      DRILLSIM_TRY(setup_.static_friction->draw(request));
+    } else {
+      std::fill(static_coefficient_.begin(), static_coefficient_.end(), setup_.static_friction->mean(setup_.dt));
+    }
+  }
+
+  if (setup_.real_frame) setup_.drive(0.0, load_);
+  block_->start(y.data(), v.data(), setup_.real_frame ? load_.data() : nullptr);
+  for (std::size_t s = 0; s < count_; ++s) {
+    if (stuck)
+      contact_.start_in_stick(s);
+    else
+      contact_.start_in_slip(s, 1, start_speed > contact_.tolerance());
+    speed_[s] = speed_previous_[s] = start_speed;
+    torque_[s] = torque_previous_[s] = start_torque;
+    angle_[s] = angle_previous_[s] = setup_.seed_angle(y[bit * count_ + s], 0.0);
+  }
+  return Status::ok();
+}
+
+Status BlockSimulation::step(std::size_t j, double tau) {
+  const IntegrationPlan& plan = *setup_.plan;
+  const double dt = setup_.dt, h = plan.velocity_gain()[0], h_lock = plan.lock_gain()[0];
+  const double sign = setup_.sign();
+  const double* load = nullptr;
+  if (setup_.real_frame) {
+    setup_.drive(tau, load_);
+    load = load_.data();
+  }
+  block_->predict(load);
+  const double* free_velocity = block_->free_velocity(0);
+  const double* free_lock = block_->free_lock_speed(0);
+
+  // The noise acts in slip only (unless noise_in_stick); a memoryless input need not be drawn at a step where
+  // every sample sticks (its values are keyed by step, so the other steps' values do not change), unless a
+  // sample leaves stick in it (draw_noise() is then called from the event pass).
+  noise_step_ = j;
+  noise_drawn_ = false;
+  bool any_slip = setup_.bit_law == nullptr || options_.noise_in_stick || !noise_state_.empty();
+  for (std::size_t s = 0; s < count_ && !any_slip; ++s) any_slip = !contact_.sticking(s);
+  if (any_slip) DRILLSIM_TRY(draw_noise());
+
+  for (std::size_t s = 0; s < count_; ++s) {
+    free_speed_[s] = setup_.relative_speed(free_velocity[s]);  // u = u_free - h T
+    free_lock_[s] = setup_.relative_speed(free_lock[s]);       // u_lock = u_lock_free - h_lock T
+  }
+
+  pending_.clear();
+  if (setup_.bit_law == nullptr) {
+    // A linear string: the bit torque is the random input alone.
+    for (std::size_t s = 0; s < count_; ++s) {
+      torque_[s] = noise_[s];
+      speed_[s] = free_speed_[s] - h * torque_[s];
+    }
+  } else {
+    for (std::size_t s = 0; s < count_; ++s) {
+      predicted_[s] = free_speed_[s] - h * torque_previous_[s];
+      law_speed_[s] = contact_.sticking(s)
+                          ? 0.0
+                          : std::copysign(std::abs(predicted_[s]), static_cast<double>(contact_.direction(s)));
+    }
+    BitRockRequest r;
+    r.count = count_;
+    r.time = tau;
+    r.top_speed = setup_.top_speed;
+    r.angular_velocity = law_speed_.data();
+    r.sticking = contact_.sticking_flags();
+    r.friction = setup_.friction;
+    r.static_coefficient = static_coefficient_.empty() ? nullptr : static_coefficient_.data();
+    r.applied_weight_on_bit = weight_.data();
+    r.torque_on_bit = law_torque_.data();
+    r.torque_on_bit_speed_slope = law_slope_.data();
+    r.static_torque_capacity = law_capacity_.data();
+    DRILLSIM_TRY(setup_.bit_law->evaluate(r));
+
+    std::size_t flagged = 0;
+    for (std::size_t s = 0; s < count_; ++s) {
+      flags_[s] = 0;
+      if (contact_.sticking(s)) {
+        const double held = free_lock_[s] / h_lock;  // the torque that keeps u_lock = 0
+        // The friction the rock must transmit: the holding torque less the cutting torque (and less the noise
+        // when it acts in stick: the friction then holds against it too).
+        const double required =
+            held - setup_.stick_cutting(tau, law_torque_[s]) - (options_.noise_in_stick ? noise_[s] : 0.0);
+        const double r0 = std::isnan(required_previous_[s]) ? required : required_previous_[s];
+        const double c0 = std::isnan(capacity_previous_[s]) ? law_capacity_[s] : capacity_previous_[s];
+        const ss::Located at = contact_.locate_stick(r0, required, c0, law_capacity_[s]);
+        torque_[s] = held;
+        speed_[s] = 0.0;
+        required_previous_[s] = required;
+        capacity_previous_[s] = law_capacity_[s];
+        if (at.event != ss::Event::none) {
+          flags_[s] = 1;
+          work_[s] = at.fraction;
+          directions_[s] = static_cast<std::int8_t>(at.direction);
+          ++flagged;
+        }
+      } else {
+        const double slope = law_slope_[s];
+        const double denominator = 1.0 + slope * h;
+        const double linear = law_torque_[s] + noise_[s] + slope * (free_speed_[s] - predicted_[s]);
+        torque_[s] = denominator > 0.0 ? linear / denominator : law_torque_[s] + noise_[s];
+        speed_[s] = free_speed_[s] - h * torque_[s];
+        const ss::Located at = contact_.locate_slip(s, speed_previous_[s], speed_[s]);
+        if (at.event != ss::Event::none) {
+          flags_[s] = 2;
+          ++flagged;
+        }
+      }
+    }
+
+    if (flagged > 0) {
+      for (std::size_t s = 0; s < count_; ++s) {
+        if (flags_[s] == 1) {
+          // Stick breaks (eq 3.6: the friction needed exceeds W r_b mu1): slip from this step on.
+          const int direction = directions_[s];
+          DRILLSIM_TRY(draw_noise());
+          pending_.push_back({s, ss::Transition::leave_stick, tau - dt + work_[s] * dt, work_[s], direction});
+          DRILLSIM_TRY(solve_slip(s, tau, direction));
+          required_previous_[s] = capacity_previous_[s] = nan;
+        } else if (flags_[s] == 2) {
+          ss::Located at = contact_.locate_slip(s, speed_previous_[s], speed_[s]);
+          if (at.event == ss::Event::reach_band) {
+            double cutting = 0.0, slope = 0.0, capacity = 0.0;
+            DRILLSIM_TRY(evaluate_one(s, tau, 0.0, true, cutting, slope, capacity));
+            // Whether the rock can hold the bit: the torque that keeps the bit at a constant speed (zero
+            // acceleration), not the impulse of this step that takes up the remaining |u| <= e.
+            const double sustained = -sign * block_->free_acceleration(0)[s] / plan.acceleration_gain()[0];
+            const double required =
+                sustained - setup_.stick_cutting(tau, cutting) - (options_.noise_in_stick ? noise_[s] : 0.0);
+            if (ss::holds(required, capacity)) {  // eqs 3.7, 4.21: the band is reached and the rock holds the bit
+              pending_.push_back({s, ss::Transition::enter_stick, tau - dt + at.fraction * dt, at.fraction, 0});
+              torque_[s] = free_lock_[s] / h_lock;  // locks the bit (with the impulse)
+              speed_[s] = 0.0;
+              required_previous_[s] = required;
+              capacity_previous_[s] = capacity;
+              continue;
+            }
+            contact_.pass_band(s);
+            at = contact_.locate_slip(s, speed_previous_[s], speed_[s]);
+          }
+          if (at.event == ss::Event::reverse) {
+            contact_.reverse(s);  // the friction changes sign with u (eq 4.8's sgn)
+            DRILLSIM_TRY(solve_slip(s, tau, contact_.direction(s)));
+          }
+        }
+      }
+    }
+  }
+
+  for (std::size_t s = 0; s < count_; ++s) forces_[s] = sign * torque_[s];
+  block_->complete(forces_.data());
+  block_->displacement(setup_.bit, work_.data());
+  for (std::size_t s = 0; s < count_; ++s) {
+    angle_previous_[s] = angle_[s];
+    angle_[s] = setup_.seed_angle(work_[s], tau);
+  }
+  for (const Pending& p : pending_) {
+    const double position = ss::lerp(angle_previous_[p.sample], angle_[p.sample], p.fraction);
+    if (p.kind == ss::Transition::leave_stick)
+      contact_.leave_stick(p.sample, p.time, position, p.direction);
+    else
+      contact_.enter_stick(p.sample, p.time, position);
+  }
+  if (setup_.bit_law != nullptr) block_->hold(0, contact_.sticking_flags());  // held through this step
+  for (std::size_t s = 0; s < count_; ++s) {
+    if (!contact_.sticking(s)) contact_.track(s, speed_[s]);
+    speed_previous_[s] = speed_[s];
+    torque_previous_[s] = torque_[s];
+  }
+  return Status::ok();
+}
+
+void BlockSimulation::record(std::size_t output, double* out) const {
+  const std::size_t values = values_per_sample(options_), points = options_.output_count;
+  for (std::size_t s = 0; s < count_; ++s) {
+    double* row = out + s * values;
+    row[output] = angle_[s];
+    row[points + output] = setup_.top_speed - speed_[s];  // q'_b in the seed's frame
+    row[2 * points + output] = contact_.sticking(s) ? 1.0 : 0.0;
+  }
+}
+
+void BlockSimulation::summarise(double* out) const {
+  const std::size_t values = values_per_sample(options_), points = options_.output_count;
+  const double end = static_cast<double>(options_.steps) * setup_.dt;
+  const double begin = options_.analysis_start;
+  for (std::size_t s = 0; s < count_; ++s) {
+    double* summary = out + s * values + 3 * points;
+    std::fill(summary, summary + summary_size, nan);
+    const std::size_t n = contact_.logged(s);
+    const double* times = contact_.log_times(s);
+    const std::int8_t* kinds = contact_.log_kinds(s);
+    const auto is_leave = [&](std::size_t k) {
+      return kinds[k] == static_cast<std::int8_t>(ss::Transition::leave_stick);
+    };
+    // Phase at the start of the window, then the cycles inside it (the shared cycle reader).
+    std::size_t first = 0;
+    bool sticking = initially_sticking_;
+    while (first < n && times[first] < begin) sticking = !is_leave(first++);
+    const ss::CycleSummary cycles = ss::summarize_cycles(times + first, kinds + first, n - first, sticking, begin, end);
+    summary[stick_time] = cycles.stick_time;
+    summary[stick_fraction] = end > begin ? cycles.stick_time / (end - begin) : nan;
+    summary[stick_ratio] = cycles.complete_cycles > 0 ? cycles.stick_ratio : nan;
+    summary[leaves] = static_cast<double>(cycles.leaves);
+    summary[entries] = static_cast<double>(cycles.entries);
+    summary[lost_transitions] = static_cast<double>(contact_.transition_count(s) - n);
+    // Slips: a leave followed by an entry, and a last leave whose slip is still running at the end (open: it can
+    // mark the end of a period, never a representative slip).
+    std::vector<std::size_t> leave_at;
+    std::vector<double> slip;
+    double longest = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!is_leave(k)) continue;
+      const bool closed = k + 1 < n;  // a leave is followed by an entry or nothing
+      leave_at.push_back(k);
+      slip.push_back((closed ? times[k + 1] : end) - times[k]);
+      if (closed && times[k] >= begin) longest = std::max(longest, slip.back());
+    }
+    const auto is_open = [&](std::size_t c) { return leave_at[c] + 1 >= n; };
+    summary[longest_slip] = longest > 0.0 ? longest : nan;
+    const double threshold =
+        options_.minimum_slip >= 0.0 ? options_.minimum_slip : options_.representative_fraction * longest;
+    std::size_t main = 0;
+    for (std::size_t c = 0; c < leave_at.size(); ++c)
+      if (times[leave_at[c]] >= begin && slip[c] >= threshold && slip[c] > 0.0) ++main;
+    summary[main_slips] = static_cast<double>(main);
+    std::size_t best = leave_at.size();
+    for (std::size_t c = 0; c < leave_at.size(); ++c) {
+      if (is_open(c) || times[leave_at[c]] < begin || !(slip[c] >= threshold) || !(slip[c] > 0.0)) continue;
+      if (best == leave_at.size() || std::abs(times[leave_at[c]] - options_.leave_reference) <
+                                         std::abs(times[leave_at[best]] - options_.leave_reference))
+        best = c;
+    }
+    if (best < leave_at.size()) {
+      const std::size_t k = leave_at[best];
+      summary[leave_near] = times[k];
+      summary[enter_near] = times[k + 1];
+      summary[slip_duration] = slip[best];
+      for (std::size_t c = best + 1; c < leave_at.size(); ++c)
+        if (slip[c] >= threshold) {
+          summary[period] = times[leave_at[c]] - times[k];
+          summary[stick_duration] = times[leave_at[c]] - times[k + 1];
+          break;
+        }
+    }
+  }
+}
+
+Status BlockSimulation::run(double* out) {
+  DRILLSIM_TRY(start());
+  const double dt = setup_.dt;
+  const std::size_t first_step = setup_.plan->force_instant() > 0.5 ? 1 : 0;
+  const std::size_t stride = options_.output_stride;
+  for (std::size_t j = 0; j <= options_.steps; ++j) {
+    const double tau = static_cast<double>(j) * dt;
+    if (j >= first_step) DRILLSIM_TRY(step(j, tau));
+    if (j % stride == 0 && j >= options_.output_first) {
+      const std::size_t output = (j - options_.output_first) / stride;
+      if (output < options_.output_count) {
+        if (!block_->finite())
+          return Status::error(StatusCode::diverged, "the response is not finite at t = " + std::to_string(tau) +
+                                                         " s (samples " + std::to_string(first_) + ".." +
+                                                         std::to_string(first_ + count_ - 1) + ")");
+        record(output, out);
+      }
+    }
+    if ((j & 4095) == 0 && options_.context != nullptr && options_.context->stop_requested())
+      return Status::error(StatusCode::cancelled, "interrupted");
+  }
+  summarise(out);
+  return Status::ok();
+}
+
+}  // namespace
+
+Status run_block(const StringSetup& setup, const RunOptions& options, std::uint64_t first_sample, std::size_t count,
+                 bool with_noise, double* out, std::vector<TransitionRecord>* log) noexcept {
+  try {
+    BlockSimulation simulation(setup, options, first_sample, count, with_noise);
+    DRILLSIM_TRY(simulation.run(out));
+    if (log != nullptr && count > 0) simulation.copy_log(*log);
+    return Status::ok();
+  } catch (const std::exception& error) {
+    return Status::failure(std::string("torsional_monte_carlo: ") + error.what());
+  }
+}
+
+}  // namespace drillsim::torsional

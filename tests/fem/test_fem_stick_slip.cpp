@@ -1,0 +1,328 @@
+// [fem] Stick-slip of the torsional FEM string (seed 3.6): stick-slip at 10 rad/s and none at 35 rad/s, the
+// seed's frame and the real frame give the same relative motion, the central difference and Newmark agree, the
+// single-DOF limit reproduces chapter 4's reference cycle and an independent RK4 integration, vanishing noise
+// gives the deterministic instants, results do not depend on the block size, and the density of eqs 3.18/3.19
+// is normalised over all samples.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "fem/fem_test_support.hpp"
+
+namespace {
+
+using namespace drillsim::test::fem;
+using drillsim::Value;
+using drillsim::test::make_plugin;
+
+/// A deterministic run of the seed's string (dt = 2e-4 s, Table 3.2), analysed over its second half.
+std::map<std::string, Value> short_run(double duration = 40.0) {
+  return {{"samples", std::int64_t{1}},
+          {"dt", 2e-4},
+          {"duration", duration},
+          {"output_interval", 0.01},
+          {"analysis_start", duration / 2},
+          {"leave_reference_time", 0.75 * duration},
+          {"density_start", 0.75 * duration},
+          {"density_end", duration}};
+}
+
+std::unique_ptr<Context> deterministic(double top_speed, const std::string& integrator = "central_difference",
+                                       const std::string& frame = "seed", double duration = 40.0) {
+  auto c = seed_context({{"top_speed", top_speed}, {"frame", frame}}, integrator, -1.0);
+  run_solver(*c, short_run(duration));
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("deterministic: stick-slip at 10 rad/s, none at 35 rad/s (seed 3.6.1)", "[fem]") {
+  auto slow = deterministic(10.0);
+  const Sink& s = slow->sink;
+  CAPTURE(s.scalars);
+  CHECK(s.at("stick_fraction") > 0.1);
+  CHECK(s.at("main_slip_count") == 5.0);  // one main cycle every 3.77 s in the 20 s window
+  // The limit cycle (docs/torsional-fem.md): locked to 18 periods of the cutting harmonic, 18 x 2 pi / (N omega).
+  CHECK(s.at("period_s") == Approx(18.0 * 2.0 * pi / 30.0).margin(1e-4));
+  CHECK(s.at("slip_duration_s") == Approx(3.0407).margin(0.002));
+  const auto& sticking = s.column("deterministic_response", "sticking");
+  const auto& relative = s.column("deterministic_response", "relative_speed");
+  for (std::size_t k = 0; k < sticking.size(); ++k)
+    if (sticking[k] != 0.0) REQUIRE(relative[k] == 0.0);  // stuck: the bit turns with the rock (eq 3.7)
+
+  auto fast = deterministic(35.0);
+  const Sink& f = fast->sink;
+  CAPTURE(f.scalars);
+  CHECK(f.at("stick_fraction") == 0.0);
+  CHECK(f.at("leave_stick_count") == 0.0);
+  CHECK(f.at("main_slip_count") == 0.0);
+  CHECK_FALSE(f.has("slip_duration_s"));
+  // No horizontal line in the phase plane (Fig 3.4b): the bit never turns with the rock after the start.
+  const auto& time35 = f.column("deterministic_response", "time");
+  const auto& relative35 = f.column("deterministic_response", "relative_speed");
+  double slowest = 1e9;
+  for (std::size_t k = 0; k < time35.size(); ++k)
+    if (time35[k] >= 20.0) slowest = std::min(slowest, relative35[k]);
+  CHECK(slowest > 5.0);
+}
+
+TEST_CASE("the seed's frame and the real frame give the same relative motion", "[fem]") {
+  for (const std::string integrator : {"central_difference", "newmark"}) {
+    CAPTURE(integrator);
+    auto seed = deterministic(10.0, integrator, "seed", 20.0);
+    auto real = deterministic(10.0, integrator, "real", 20.0);
+    const auto& ts = seed->sink.column("deterministic_transitions", "time");
+    const auto& tr = real->sink.column("deterministic_transitions", "time");
+    REQUIRE(ts.size() == tr.size());
+    REQUIRE(ts.size() >= 8);
+    for (std::size_t k = 0; k < ts.size(); ++k) CHECK(tr[k] == Approx(ts[k]).margin(1e-8));
+    // Bit angle relative to the top and speed relative to the rock at every output (rounding of the real
+    // frame's absolute angles, ~200 rad at 20 s, is the only difference).
+    double worst_angle = 0.0, worst_speed = 0.0;
+    const auto& as = seed->sink.column("deterministic_response", "bit_angle");
+    const auto& ar = real->sink.column("deterministic_response", "bit_angle");
+    const auto& vs = seed->sink.column("deterministic_response", "relative_speed");
+    const auto& vr = real->sink.column("deterministic_response", "relative_speed");
+    for (std::size_t k = 0; k < as.size(); ++k) {
+      worst_angle = std::max(worst_angle, std::abs(as[k] - ar[k]));
+      worst_speed = std::max(worst_speed, std::abs(vs[k] - vr[k]));
+    }
+    CAPTURE(worst_angle, worst_speed);
+    CHECK(worst_angle < 1e-7);
+    CHECK(worst_speed < 1e-6);
+  }
+}
+
+TEST_CASE("central difference and Newmark agree on the limit cycle", "[fem]") {
+  // Both at the seed's dt = 2e-4 s; the central difference's instants change by < 0.5 ms from 2e-4 s to 5e-5 s.
+  auto cd = deterministic(10.0);
+  auto nm = deterministic(10.0, "newmark");
+  CHECK(nm->sink.at("period_s") == Approx(cd->sink.at("period_s")).margin(1e-4));
+  CHECK(nm->sink.at("slip_duration_s") == Approx(cd->sink.at("slip_duration_s")).margin(0.003));
+  CHECK(nm->sink.at("leave_stick_time_s") == Approx(cd->sink.at("leave_stick_time_s")).margin(0.001));
+  CHECK(nm->sink.at("stick_fraction") == Approx(cd->sink.at("stick_fraction")).margin(0.003));
+}
+
+namespace {
+
+/// The single-DOF stick-slip model of chapter 4 (docs/stick-slip.md) in SI units, integrated by RK4 with
+/// events by bisection (independent of the solver's code): J q'' + C q' + K q = T with, in slip,
+/// T = a + b sin(W t) + W r_b mu2 sgn(u), u = Omega - q'; in stick q' = Omega until K q + C Omega - a > W r_b mu1;
+/// entering when |u| falls to e after exceeding it, if |K q + C Omega - a| <= W r_b mu1.
+struct SdofReference {
+  double J, C, K, a, b, w_h, slip_friction, capacity, omega, e;
+  double leave_time = 0.0, enter_time = 0.0, next_leave = 0.0;
+
+  void run(double h, double t_end) {
+    double t = 0.0, q = 0.0, v = omega;
+    bool stick = true, armed = false;
+    std::vector<double> leaves, entries;
+    const auto accel = [&](double time, double x, double y) {
+      const double u = omega - y;
+      return (a + b * std::sin(w_h * time) + slip_friction * (u >= 0.0 ? 1.0 : -1.0) - C * y - K * x) / J;
+    };
+    while (t < t_end) {
+      if (stick) {
+        // Leave when K (q + Omega dt) + C Omega - a reaches the capacity: linear in time.
+        const double to_leave = ((capacity + a - C * omega) / K - q) / omega;
+        if (to_leave > h) {
+          q += omega * h;
+          t += h;
+          continue;
+        }
+        t += std::max(to_leave, 0.0);
+        q += omega * std::max(to_leave, 0.0);
+        leaves.push_back(t);
+        stick = false;
+        armed = false;
+        continue;
+      }
+      // RK4 step of the slip stage, bisected to the band |u| = e when armed.
+      const auto rk4 = [&](double dt, double& x, double& y, double time) {
+        const double k1x = y, k1v = accel(time, x, y);
+        const double k2x = y + 0.5 * dt * k1v, k2v = accel(time + 0.5 * dt, x + 0.5 * dt * k1x, y + 0.5 * dt * k1v);
+        const double k3x = y + 0.5 * dt * k2v, k3v = accel(time + 0.5 * dt, x + 0.5 * dt * k2x, y + 0.5 * dt * k2v);
+        const double k4x = y + dt * k3v, k4v = accel(time + dt, x + dt * k3x, y + dt * k3v);
+        x += dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        y += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+      };
+      double x = q, y = v;
+      rk4(h, x, y, t);
+      if (armed && std::abs(omega - y) <= e) {
+        double lo = 0.0, hi = h;
+        for (int i = 0; i < 60; ++i) {
+          const double mid = 0.5 * (lo + hi);
+          double xm = q, ym = v;
+          rk4(mid, xm, ym, t);
+          (std::abs(omega - ym) <= e ? hi : lo) = mid;
+        }
+        double xe = q, ye = v;
+        rk4(hi, xe, ye, t);
+        t += hi;
+        q = xe;
+        if (std::abs(K * q + C * omega - a) <= capacity) {
+          entries.push_back(t);
+          stick = true;
+          v = omega;
+        } else {
+          v = ye;
+          armed = false;
+        }
+        continue;
+      }
+      q = x;
+      v = y;
+      t += h;
+      if (std::abs(omega - v) > e) armed = true;
+    }
+    // The last complete cycle: leave, entry, next leave.
+    REQUIRE(leaves.size() >= 3);
+    next_leave = leaves.back();
+    leave_time = leaves[leaves.size() - 2];
+    for (double t_e : entries)
+      if (t_e > leave_time && t_e < next_leave) enter_time = t_e;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("single-DOF limit: one lumped element with the seed's J reproduces chapter 4's cycle", "[fem]") {
+  // Chapter 4's base case (docs/stick-slip.md): J = 137.689 kg m^2, K = 1349.2 N m/rad, alpha = beta = 0.1,
+  // W = 2e5 N, r_b = 0.22 m, a = 1e4 N m, b = 2500 N m, N = 3 with omega_1 = N omega~ (revolution rate),
+  // mu1 = 0.3, mu2 = 0.21 (Coulomb), e = 0.003 dimensionless, omega~ = 0.4.
+  const double J = 137.689, K = 1349.2, omega_n = std::sqrt(K / J);
+  // One element of length L: lumped inertia rho Jp L / 2 at the bit = J, stiffness G Jp / L = K.
+  const double L = 100.0, Jp = polar_moment(0.127, 0.095), G = K * L / Jp, rho = 2.0 * J / (Jp * L);
+  const double omega = 0.4 * 2.0 * pi * omega_n;  // omega~ = (rev/s) / omega_n
+  const double e = 0.003 * 2.0 * pi * omega_n;
+  auto c = std::make_unique<Context>();
+  c->single["model"] = make_plugin<drillsim::ElementModel>(
+      "torsional_bar", {{"sections", std::vector<drillsim::ParameterSet>{section(L, 0.127, 0.095, 1, rho, G)}},
+                        {"mass", std::string("lumped")},
+                        {"rayleigh_alpha", 0.1},
+                        {"rayleigh_beta", 0.1},
+                        {"top_speed", omega},
+                        {"weight_on_bit", 2.0e5}});
+  c->single["integrator"] = make_plugin<drillsim::Solver>("central_difference");
+  c->single["bit_rock"] = seed_bit_law(
+      {{"mean_torque", 1.0e4}, {"harmonic_amplitude", 2500.0}, {"harmonic_frequency", std::string("revolution_rate")}});
+  c->single["friction"] = make_plugin<drillsim::FrictionLaw>(
+      "coulomb", {{"static_coefficient", 0.3}, {"kinetic_coefficient", 0.21}, {"stick_tolerance", e}});
+  const double dt = 1e-4;
+  run_solver(*c, {{"samples", std::int64_t{1}},
+                  {"dt", dt},
+                  {"duration", 60.0},
+                  {"output_interval", 0.01},
+                  {"analysis_start", 30.0},
+                  {"leave_reference_time", 55.0},
+                  {"stick_cutting_torque", std::string("law")},  // chapter 4's eq 4.7: a alone in stick
+                  {"density_start", 50.0},
+                  {"density_end", 60.0}});
+  const Sink& s = c->sink;
+  CAPTURE(s.scalars);
+  CHECK(s.at("model.natural_frequency_1_rad_s") == Approx(omega_n).epsilon(1e-12));
+  // Chapter 4's reference cycle (docs/stick-slip.md, dimensionless times / omega_n). The transitions switch
+  // the stage at the steps of dt = 1e-4 s (omega_n dt = 3e-4): a few dt of timing error per transition.
+  const double tolerance = 5.0 * dt;
+  CHECK(s.at("period_s") == Approx(5.235988 / omega_n).margin(tolerance));
+  CHECK(s.at("slip_duration_s") == Approx(3.796053 / omega_n).margin(tolerance));
+  CHECK(s.at("stick_duration_s") == Approx(1.439935 / omega_n).margin(tolerance));
+  CHECK(s.at("stick_ratio") == Approx(0.27501).margin(5.0 * dt / (5.235988 / omega_n)));
+  // The same cycle from the independent RK4 integration, including its phase (absolute instants).
+  SdofReference rk4{
+      J, 0.1 * J + 0.1 * K, K, 1.0e4, 2500.0, 3.0 * omega / (2.0 * pi), 2.0e5 * 0.22 * 0.21, 2.0e5 * 0.22 * 0.3, omega,
+      e};
+  rk4.run(1e-4, 57.0);
+  CHECK(s.at("leave_stick_time_s") == Approx(rk4.leave_time).margin(tolerance));
+  CHECK(s.at("enter_stick_time_s") == Approx(rk4.enter_time).margin(tolerance));
+}
+
+TEST_CASE("Monte Carlo: vanishing noise gives the deterministic instants; block size does not matter", "[fem]") {
+  auto run = short_run(16.0);
+  run["samples"] = std::int64_t{4};
+  std::vector<double> first;
+  for (std::size_t block : {4, 3, 1}) {
+    auto c = seed_context({{"top_speed", 10.0}}, "central_difference", 1e-10);
+    c->block = block;
+    run_solver(*c, run);
+    const auto& leave = c->sink.find_set("leave_stick_time_s").values;
+    REQUIRE(leave.size() == 4);
+    for (double t : leave) CHECK(t == Approx(c->sink.at("deterministic.leave_stick_time_s")).margin(1e-6));
+    if (first.empty())
+      first = leave;
+    else
+      CHECK(leave == first);  // bit-identical
+  }
+}
+
+TEST_CASE("Monte Carlo at S0 = 15: scattered instants, densities normalised over all samples (eqs 3.18, 3.19)",
+          "[fem]") {
+  auto run = short_run(20.0);
+  run["samples"] = std::int64_t{12};
+  run["density_start"] = 15.0;
+  run["density_end"] = 19.0;
+  auto c = seed_context({{"top_speed", 10.0}}, "central_difference", 15.0);
+  run_solver(*c, run);
+  const Sink& s = c->sink;
+  const auto& leave = s.find_set("leave_stick_time_s").values;
+  const auto& enter = s.find_set("enter_stick_time_s").values;
+  REQUIRE(leave.size() == 12);
+  REQUIRE(enter.size() == 12);
+  double spread = 0.0;
+  for (double t : leave) spread = std::max(spread, std::abs(t - s.at("deterministic.leave_stick_time_s")));
+  CHECK(spread > 1e-5);  // the noise moves the instants...
+  CHECK(spread < 0.1);   // ...by milliseconds (S0 = 15 (N m)^2 s is weak against torques of 4e4 N m)
+  CHECK(s.at("stick_fraction") > 0.1);
+  // Density normalisation at every output: slip cells + stick intervals + outside = 1.
+  const auto array = [&](const std::string& name) -> const drillsim::Array& {
+    for (const auto& a : s.arrays)
+      if (a.name == "density/" + name) return a;
+    throw std::out_of_range(name);
+  };
+  const auto& slip = array("slip");
+  const auto& stick = array("stick");
+  const auto& angle = array("angle").data;
+  const auto& speed = array("speed").data;
+  const auto& outside = array("outside").data;
+  const auto& mass = array("stick_mass").data;
+  const std::size_t nt = slip.shape[0], nv = slip.shape[1], nq = slip.shape[2];
+  REQUIRE(nt == 401);
+  const double dq = angle[1] - angle[0], dv = speed[1] - speed[0];
+  bool some_stick = false, some_slip = false;
+  for (std::size_t t = 0; t < nt; ++t) {
+    double total = outside[t], stuck = 0.0;
+    for (std::size_t c2 = 0; c2 < nv * nq; ++c2) total += slip.data[t * nv * nq + c2] * dq * dv;
+    for (std::size_t c2 = 0; c2 < nq; ++c2) stuck += stick.data[t * nq + c2] * dq;
+    CHECK(total + stuck == Approx(1.0).epsilon(1e-12));
+    CHECK(stuck == Approx(mass[t]).epsilon(1e-12));
+    some_stick = some_stick || mass[t] > 0.0;
+    some_slip = some_slip || mass[t] < 1.0;
+  }
+  CHECK(some_stick);
+  CHECK(some_slip);
+}
+
+TEST_CASE("a random static friction per sample (random.static_friction) moves the cycle", "[fem]") {
+  auto run = short_run(16.0);
+  run["samples"] = std::int64_t{4};
+  for (const double spread : {0.0, 0.005}) {
+    CAPTURE(spread);
+    auto c = seed_context({{"top_speed", 10.0}}, "central_difference", -1.0);
+    c->random.emplace_back("static_friction",
+                           make_plugin<drillsim::RandomInput>("gaussian", {{"mean", 0.3}, {"std", spread}}));
+    run_solver(*c, run);
+    if (spread == 0.0) {  // no variance: one deterministic run, as without the input
+      CHECK_FALSE(c->sink.has("leave_stick_time_s.mean"));
+      CHECK(c->sink.at("samples") == 1.0);
+      CHECK(
+          c->sink.at("leave_stick_time_s") ==
+          Approx(deterministic(10.0, "central_difference", "seed", 16.0)->sink.at("leave_stick_time_s")).margin(1e-12));
+      continue;
+    }
+    // The reference uses the mean mu1; each sample its own, so the instants differ by milliseconds or more.
+    const auto& leave = c->sink.find_set("leave_stick_time_s").values;
+    REQUIRE(leave.size() == 4);
+    const auto [low, high] = std::minmax_element(leave.begin(), leave.end());
+    CHECK(*high - *low > 1e-3);
+  }
+}
