@@ -1,0 +1,1 @@
+drillsim_add_plugin(axial_torsional_bar SOURCES axial_torsional_bar.cpp axial_torsional_string.cpp)

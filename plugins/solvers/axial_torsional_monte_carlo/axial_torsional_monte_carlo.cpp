@@ -1,0 +1,59 @@
+// Solver `axial_torsional_monte_carlo`: Monte Carlo of the nonlinear axial-torsional string with bit-rock
+// interaction (seed eq 5.14, section 5.5), each sample integrated by the Newmark scheme of eqs 5.33, 5.34 with
+// the true bit forces solved implicitly every step (engine/newmark_sampler.hpp): bit bounce and stick included,
+// any random input at the bit (white noise, or a coloured process). Samples are batched through the host's
+// thread pool. docs/axial-torsional.md describes the equations and outputs.
+#include <drillsim/sdk.hpp>
+
+#include "engine/monte_carlo_study.hpp"
+
+namespace {
+
+using drillsim::Status;
+
+class AxialTorsionalMonteCarlo final : public drillsim::Solver {
+ public:
+  static drillsim::Schema schema() {
+    drillsim::Schema s = drillsim::at::common_schema();
+    s.push_back(
+        drillsim::integer("samples", "Monte Carlo samples (seed 5.5: 2000)").at_least(2).otherwise(std::int64_t{2000}));
+    s.push_back(drillsim::integer("block", "samples advanced together by one kernel call")
+                    .within(1, 4096)
+                    .otherwise(std::int64_t{32}));
+    return s;
+  }
+  static std::vector<drillsim::Slot> slots() {
+    return {{"model", drillsim::PluginKind::element_model, true, false, "the string (axial_torsional_bar)"},
+            {"bit_rock", drillsim::PluginKind::bit_rock_law, true, false, "WOB and TOB at the bit (drag_bit)"},
+            {"friction", drillsim::PluginKind::friction_law, false, false, "u of the bit-rock law (eq 5.11)"},
+            {"excitation", drillsim::PluginKind::random_input, true, false,
+             "random force at the bit's axial DOF (N; white_noise for eq 5.14)"}};
+  }
+
+  explicit AxialTorsionalMonteCarlo(const drillsim::ParameterSet& p)
+      : samples_(static_cast<std::uint64_t>(p.integer("samples"))),
+        block_(static_cast<std::size_t>(p.integer("block"))) {
+    (void)drillsim::at::make_time_grid(p);
+  }
+
+  Status run(drillsim::StudyContext& context) noexcept override {
+    try {
+      drillsim::at::Study study;
+      DRILLSIM_TRY(drillsim::at::make_study(context, study));
+      drillsim::at::MonteCarloResult mc;
+      DRILLSIM_TRY(drillsim::at::run_monte_carlo(context, study, samples_, block_, mc));
+      return drillsim::at::publish(context, study, nullptr, &mc);
+    } catch (const std::exception& error) {
+      return Status::failure(error.what());
+    }
+  }
+
+ private:
+  std::uint64_t samples_;
+  std::size_t block_;
+};
+
+}  // namespace
+
+DRILLSIM_EXPORT_PLUGIN(AxialTorsionalMonteCarlo, "axial_torsional_monte_carlo", "1.0.0",
+                       "axial-torsional string with bit-rock interaction: nonlinear Newmark Monte Carlo (ch 5)")

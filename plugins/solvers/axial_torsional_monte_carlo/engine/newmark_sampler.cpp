@@ -1,0 +1,247 @@
+#include "newmark_sampler.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+namespace drillsim::at {
+
+namespace {
+
+constexpr double two_pi = 6.283185307179586476925286766559;
+
+std::string number(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
+}  // namespace
+
+NewmarkSampler::NewmarkSampler(const BitSystem& system, const NewmarkStep& step, const StaticState& initial,
+                               SamplerSettings settings)
+    : system_(system), step_(step), initial_(initial), settings_(std::move(settings)) {
+  const std::size_t n = system_.dofs;
+  const double dt = step_.dt();
+  g_axial_.assign(n, 0.0);
+  g_torsional_.assign(n, 0.0);
+  g_axial_[system_.bit_axial] = 1.0;
+  g_torsional_[system_.bit_torsional] = 1.0;
+  step_.effective_mass().solve(g_axial_.data(), 1);
+  step_.effective_mass().solve(g_torsional_.data(), 1);
+  a_aa_ = 0.25 * dt * dt * g_axial_[system_.bit_axial];
+  a_at_ = 0.25 * dt * dt * g_torsional_[system_.bit_axial];
+  b_ta_ = 0.5 * dt * g_axial_[system_.bit_torsional];
+  b_tt_ = 0.5 * dt * g_torsional_[system_.bit_torsional];
+  coupled_ = std::abs(a_at_) > 1e-13 * std::abs(a_aa_) || std::abs(b_ta_) > 1e-13 * std::abs(b_tt_);
+  bridge_.assign(n, 0.0);
+  bridge_force_.assign(n, 0.0);
+  if (settings_.noise.white && settings_.noise.spectral_density > 0.0) {
+    bridge_[settings_.noise_dof] =
+        std::sqrt(two_pi * settings_.noise.spectral_density) * dt * std::sqrt(dt) / std::sqrt(12.0);  // eq 5.34
+    step_.mass_factor().solve(bridge_.data(), 1);
+    const Eigen::Map<const Eigen::VectorXd> b(bridge_.data(), static_cast<Eigen::Index>(n));
+    Eigen::Map<Eigen::VectorXd>(bridge_force_.data(), static_cast<Eigen::Index>(n)) =
+        step_.damping() * b + 0.5 * dt * (step_.stiffness() * b);
+  }
+}
+
+Status NewmarkSampler::run(std::uint64_t first_sample, std::size_t count, double* out) const {
+  const std::size_t block = std::max<std::size_t>(1, settings_.block);
+  for (std::size_t begin = 0; begin < count; begin += block) {
+    const std::size_t b = std::min(block, count - begin);
+    DRILLSIM_TRY(run_block(first_sample + begin, b, out + begin * values_per_sample()));
+  }
+  return Status::ok();
+}
+
+Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, double* out) const {
+  const std::size_t n = system_.dofs, ba = system_.bit_axial, bt = system_.bit_torsional;
+  const double dt = step_.dt(), half = 0.5 * dt, quarter = 0.25 * dt * dt, omega_top = system_.top_speed;
+  const std::size_t records = settings_.record_steps.size(), values = 2 * records;
+  const bool bridged = bridge_[settings_.noise_dof] != 0.0;
+
+  std::vector<double> q(n * B), v(n * B, 0.0), w(n * B), r(n * B);
+  for (std::size_t i = 0; i < n; ++i)
+    std::fill(q.begin() + static_cast<std::ptrdiff_t>(i * B), q.begin() + static_cast<std::ptrdiff_t>((i + 1) * B),
+              initial_.displacement(static_cast<Eigen::Index>(i)));
+  std::vector<double> wob(B, initial_.bit.weight_on_bit), tob(B, initial_.bit.torque_on_bit);
+  std::vector<double> noise(B), bridge_normal(B), noise_state(B * settings_.excitation->state_size(), 0.0);
+  std::array<std::vector<double>, 4> bridge_draws;
+  for (auto& d : bridge_draws) d.assign(B, 0.0);
+  // Newton scratch.
+  std::vector<double> d_pred(B), w_pred(B), d_try(B), w_try(B), d_acc(B), w_acc(B), r1(B), r2(B), norm(B), dir_d(B),
+      dir_w(B), lambda(B), W(B), T(B), Wd(B), Td(B), Tw(B), speed(B);
+  std::vector<unsigned char> state(B);  // 0: first evaluation, 1: searching, 2: converged
+
+  RandomRequest request;
+  request.seed = settings_.seed;
+  request.stream = settings_.noise_stream;
+  request.first_sample = first_sample;
+  request.sample_count = B;
+  request.dt = dt;
+  request.state = noise_state.empty() ? nullptr : noise_state.data();
+  request.values = noise.data();
+
+  BitRockRequest law;
+  law.count = B;
+  law.top_speed = omega_top;
+  law.depth_of_cut = d_try.data();
+  law.angular_velocity = speed.data();
+  law.friction = system_.friction;
+  law.weight_on_bit = W.data();
+  law.torque_on_bit = T.data();
+  law.weight_on_bit_slope = Wd.data();
+  law.torque_on_bit_slope = Td.data();
+  law.torque_on_bit_speed_slope = Tw.data();
+
+  std::size_t next_record = 0;
+  auto record = [&](std::size_t step) {
+    while (next_record < records && settings_.record_steps[next_record] == step) {
+      for (std::size_t s = 0; s < B; ++s) {
+        out[s * values + next_record] = q[ba * B + s];
+        out[s * values + records + next_record] = omega_top + v[bt * B + s];
+      }
+      ++next_record;
+    }
+  };
+  record(0);
+
+  const double* F0 = system_.load.data();
+  for (std::size_t step = 1; step <= settings_.steps; ++step) {
+    request.step = step;
+    DRILLSIM_TRY(settings_.excitation->draw(request));
+    if (bridged) {
+      if ((step - 1) % 4 == 0)
+        for (std::size_t s = 0; s < B; ++s) {
+          const auto z = standard_normals({settings_.seed, settings_.bridge_stream, first_sample + s, (step - 1) / 4});
+          for (std::size_t k = 0; k < 4; ++k) bridge_draws[k][s] = z[k];
+        }
+      for (std::size_t s = 0; s < B; ++s) bridge_normal[s] = bridge_draws[(step - 1) % 4][s];
+    }
+    // Right side of eq 5.33 in the unknown v' - v, without the end-of-step bit forces.
+    for (std::size_t k = 0; k < n * B; ++k) w[k] = q[k] + half * v[k];
+    step_.damping_impulse().multiply(v.data(), r.data(), B);
+    step_.stiffness_impulse().multiply_add(w.data(), r.data(), B);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double f = dt * F0[i];
+      double* row = r.data() + i * B;
+      for (std::size_t s = 0; s < B; ++s) row[s] += f;
+      if (bridged && bridge_force_[i] != 0.0) {
+        const double c = bridge_force_[i];
+        for (std::size_t s = 0; s < B; ++s) row[s] -= c * bridge_normal[s];
+      }
+    }
+    for (std::size_t s = 0; s < B; ++s) {
+      r[settings_.noise_dof * B + s] += dt * noise[s];
+      r[ba * B + s] -= half * wob[s];
+      r[bt * B + s] -= half * tob[s];
+    }
+    step_.effective_mass().solve(r.data(), B);
+    // Predictor without the new bit forces: v* = v + r, q* = q + dt/2 (v + v*) + b P.
+    for (std::size_t i = 0; i < n; ++i) {
+      double* qi = q.data() + i * B;
+      double* vi = v.data() + i * B;
+      const double* ri = r.data() + i * B;
+      const double bi = bridged ? bridge_[i] : 0.0;
+      for (std::size_t s = 0; s < B; ++s) {
+        qi[s] += half * (2.0 * vi[s] + ri[s]) + bi * bridge_normal[s];
+        vi[s] += ri[s];
+      }
+    }
+    // Implicit bit state: start from the predictor corrected with the previous step's forces.
+    for (std::size_t s = 0; s < B; ++s) {
+      d_pred[s] = q[ba * B + s];
+      w_pred[s] = omega_top + v[bt * B + s];
+      d_try[s] = d_pred[s] - a_aa_ * wob[s] - a_at_ * tob[s];
+      w_try[s] = w_pred[s] - b_ta_ * wob[s] - b_tt_ * tob[s];
+      state[s] = 0;
+      lambda[s] = 1.0;
+    }
+    bool all_done = false;
+    for (std::size_t iteration = 0; iteration < settings_.max_newton_iterations && !all_done; ++iteration) {
+      for (std::size_t s = 0; s < B; ++s) speed[s] = w_try[s] > 0.0 ? w_try[s] : 0.0;  // +0.0: slip torque at rest
+      DRILLSIM_TRY(system_.law->evaluate(law));
+      all_done = true;
+      for (std::size_t s = 0; s < B; ++s) {
+        if (state[s] == 2) continue;
+        const double R1 = d_try[s] - d_pred[s] + a_aa_ * W[s] + a_at_ * T[s];
+        const double R2 = w_try[s] - w_pred[s] + b_ta_ * W[s] + b_tt_ * T[s];
+        // Residual norm in units of 1 nm and 1 micro-rad/s, the scales the tolerances below resolve.
+        const double size = std::hypot(R1 * 1e9, R2 * 1e6);
+        if (state[s] == 0 || size <= (1.0 - 1e-4 * lambda[s]) * norm[s]) {
+          d_acc[s] = d_try[s], w_acc[s] = w_try[s], norm[s] = size;
+          wob[s] = W[s], tob[s] = T[s];
+          if (std::abs(R1) <= 1e-14 + 1e-12 * std::abs(d_try[s]) &&
+              std::abs(R2) <= 1e-11 + 1e-12 * std::abs(w_try[s])) {
+            state[s] = 2;
+            continue;
+          }
+          const double slope_w = w_try[s] > 0.0 ? Tw[s] : 0.0;  // the slip torque is held constant below 0
+          const double j11 = 1.0 + a_aa_ * Wd[s] + a_at_ * Td[s], j12 = a_at_ * slope_w;
+          const double j21 = b_ta_ * Wd[s] + b_tt_ * Td[s], j22 = 1.0 + b_tt_ * slope_w;
+          const double det = j11 * j22 - j12 * j21;
+          dir_d[s] = -(j22 * R1 - j12 * R2) / det;
+          dir_w[s] = -(j11 * R2 - j21 * R1) / det;
+          lambda[s] = 1.0;
+          state[s] = 1;
+        } else {
+          lambda[s] *= 0.5;
+          if (lambda[s] < 1e-12)
+            return Status::error(StatusCode::not_converged,
+                                 "Monte Carlo: the implicit bit-rock solve found no descent at t = " +
+                                     number(static_cast<double>(step) * dt) + " s (sample " +
+                                     std::to_string(first_sample + s) + "); reduce [solver] dt");
+        }
+        d_try[s] = d_acc[s] + lambda[s] * dir_d[s];
+        w_try[s] = w_acc[s] + lambda[s] * dir_w[s];
+        all_done = false;
+      }
+    }
+    if (!all_done)
+      return Status::error(StatusCode::not_converged,
+                           "Monte Carlo: the implicit bit-rock solve did not converge in " +
+                               std::to_string(settings_.max_newton_iterations) + " Newton iterations at t = " +
+                               number(static_cast<double>(step) * dt) + " s; reduce [solver] dt");
+    // Stick (no back-rotation): omega' = 0 and the torque is the reaction that holds the bit.
+    for (std::size_t s = 0; s < B; ++s) {
+      if (w_acc[s] >= 0.0) continue;
+      if (coupled_)
+        return Status::failure(
+            "Monte Carlo: the bit sticks but the model couples the bit's axial and torsional "
+            "DOFs through E0^-1; stick is implemented for decoupled fields only");
+      w_acc[s] = 0.0;
+      tob[s] = (w_pred[s] - b_ta_ * wob[s]) / b_tt_;
+    }
+    // Corrector: add the end-of-step bit forces through the fixed E0^-1 columns.
+    for (std::size_t i = 0; i < n; ++i) {
+      const double ga = g_axial_[i], gt = g_torsional_[i];
+      if (ga == 0.0 && gt == 0.0) continue;
+      double* qi = q.data() + i * B;
+      double* vi = v.data() + i * B;
+      for (std::size_t s = 0; s < B; ++s) {
+        const double response = ga * wob[s] + gt * tob[s];
+        vi[s] -= half * response;
+        qi[s] -= quarter * response;
+      }
+    }
+    // Exact bit values (the corrector reproduces them to rounding).
+    for (std::size_t s = 0; s < B; ++s) {
+      q[ba * B + s] = d_acc[s];
+      v[bt * B + s] = w_acc[s] - omega_top;
+    }
+    if (step % 256 == 0)
+      for (std::size_t s = 0; s < B; ++s)
+        if (!std::isfinite(q[ba * B + s]) || !std::isfinite(v[bt * B + s]))
+          return Status::error(StatusCode::diverged, "Monte Carlo: sample " + std::to_string(first_sample + s) +
+                                                         " diverged by t = " + number(static_cast<double>(step) * dt) +
+                                                         " s; reduce [solver] dt");
+    record(step);
+  }
+  return Status::ok();
+}
+
+}  // namespace drillsim::at

@@ -1,0 +1,73 @@
+// What both chapter-5 solver plugins share: the time grid and its checks, the setup from the study's components
+// (model, bit-rock law, friction, white noise, static state), the stochastic Newmark run, and the tables, plots
+// and summary scalars of Figs 5.5-5.14 for whichever of the two methods ran.
+#pragma once
+
+#include <cstddef>
+#include <drillsim/sdk.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bit_linearisation.hpp"
+#include "bit_system.hpp"
+#include "newmark_step.hpp"
+
+namespace drillsim::at {
+
+/// Parameters both solvers take (dt, duration, output, report time, probe times, static solve).
+Schema common_schema();
+
+struct TimeGrid {
+  double dt = 0.0;
+  std::size_t steps = 0;
+  std::vector<std::size_t> record_steps;  // ascending, unique: outputs, report, probes
+  std::vector<std::size_t> output_steps;
+  std::size_t report_step = 0;
+  std::vector<std::size_t> probe_steps;
+  /// Index of `step` in record_steps.
+  [[nodiscard]] std::size_t record_index(std::size_t step) const;
+};
+/// Throws std::invalid_argument naming the [solver] key (duration not a multiple of dt, report time beyond the
+/// duration, ...).
+TimeGrid make_time_grid(const ParameterSet& p);
+
+/// Everything set up from the components, the static state solved.
+struct Study {
+  BitSystem system;
+  NoiseIntensity noise;
+  const RandomInput* excitation = nullptr;
+  std::size_t noise_dof = 0;
+  StaticState initial;
+  TimeGrid grid;
+  std::unique_ptr<NewmarkStep> step;
+  double critical_depth = 0.0;     // first depth > 0 where the law's WOB slope drops (d* of the drag bit); NaN if none
+  double fastest_frequency = 0.0;  // rad/s, of M and K with the bit's static contact slope
+};
+Status make_study(StudyContext& context, Study& out);
+
+/// The stochastic Newmark moments of the bit at every record step.
+struct BitMoments {
+  GaussianBitState state;
+  BitRockExpectation expectation;
+};
+struct StochasticNewmarkResult {
+  std::vector<BitMoments> records;  // one per TimeGrid::record_steps
+  bool closed_form = true;
+  double seconds = 0.0;
+};
+Status run_stochastic_newmark(StudyContext& context, Study& study, const BitLinearisationOptions& options,
+                              StochasticNewmarkResult& out);
+
+/// Monte Carlo values: per sample, depth of cut then bit speed at every record step.
+struct MonteCarloResult {
+  std::size_t samples = 0;
+  std::vector<double> values;
+  double seconds = 0.0;
+};
+
+/// Tables, plots and summary scalars (see docs/axial-torsional.md, "Outputs").
+Status publish(StudyContext& context, const Study& study, const StochasticNewmarkResult* sn,
+               const MonteCarloResult* mc);
+
+}  // namespace drillsim::at
