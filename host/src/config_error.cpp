@@ -18,6 +18,7 @@ std::string join(const std::vector<ConfigIssue>& issues) {
 }
 }  // namespace
 
-ConfigError::ConfigError(std::vector<ConfigIssue> issues) : std::runtime_error(join(issues)), issues_(std::move(issues)) {}
+ConfigError::ConfigError(std::vector<ConfigIssue> issues)
+    : std::runtime_error(join(issues)), issues_(std::move(issues)) {}
 
 }  // namespace drillsim::host

@@ -28,8 +28,16 @@ struct Json {
   Json(unsigned long long x) : value(static_cast<double>(x)) {}
   Json(const char* s) : value(std::string(s)) {}
   Json(std::string s) : value(std::move(s)) {}
-  static Json object() { Json j; j.value = std::make_shared<JsonObject>(); return j; }
-  static Json array() { Json j; j.value = std::make_shared<JsonArray>(); return j; }
+  static Json object() {
+    Json j;
+    j.value = std::make_shared<JsonObject>();
+    return j;
+  }
+  static Json array() {
+    Json j;
+    j.value = std::make_shared<JsonArray>();
+    return j;
+  }
 
   /// Object access; creates the member (and turns null into an object) when missing.
   Json& operator[](const std::string& key);

@@ -1,15 +1,15 @@
 // drillsim command line: run, check, plugins, version.
 // Exit codes: 0 success, 2 usage / config / plugin errors, 3 a run that started and failed.
+#include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <optional>
 
-#include <CLI/CLI.hpp>
-
 #include "drillsim/build_info.hpp"
 #include "mpi_layer.hpp"
 #include "plugin_catalogue.hpp"
+#include "resume_manifest.hpp"
 #include "study_config.hpp"
 #include "study_runner.hpp"
 
@@ -59,7 +59,9 @@ int main(int argc, char** argv) {
   std::string plugin_name, kind_name;
 
   auto* run = app.add_subcommand("run", "run a study");
-  run->add_option("config", config, "study config (TOML)")->required()->check(CLI::ExistingFile);
+  std::uint64_t checkpoint_every = 0;
+  std::string resume_dir;
+  run->add_option("config", config, "study config (TOML); not with --resume")->check(CLI::ExistingFile);
   run->add_option("--out", out_dir, "results folder (default results/<study>-<UTC timestamp>)");
   run->add_option("--set", sets, "override a config value: table.key=value (repeatable)");
   run->add_option("--threads", threads, "worker threads (default: all cores); results do not depend on it")
@@ -69,6 +71,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "no progress bar");
   run->add_flag("--force", force, "replace an existing results folder");
+  run->add_option("--checkpoint-every", checkpoint_every,
+                  "write finished Monte Carlo samples to a checkpoint every N samples (per MPI rank), so an "
+                  "interrupted run can be resumed")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--resume", resume_dir,
+                  "continue the interrupted, checkpointed run whose results folder (or its .<name>.partial "
+                  "folder) is DIR; same result, bit for bit, as an uninterrupted run");
 
   auto* check = app.add_subcommand("check", "validate a study config without running it");
   check->add_option("config", config, "study config (TOML)")->required()->check(CLI::ExistingFile);
@@ -76,8 +85,9 @@ int main(int argc, char** argv) {
 
   auto* plugins = app.add_subcommand("plugins", "list plugins and their parameters");
   plugins->add_option("name", plugin_name, "show one plugin");
-  plugins->add_option("--kind", kind_name, "only this kind (element_model, bit_rock_law, friction_law, "
-                                           "random_input, solver, post_processor, drag_model)");
+  plugins->add_option("--kind", kind_name,
+                      "only this kind (element_model, bit_rock_law, friction_law, "
+                      "random_input, solver, post_processor, drag_model)");
   plugins->add_flag("--json", json, "machine-readable output");
   plugins->add_option("--config", config, "also search the plugin paths of this config")->check(CLI::ExistingFile);
 
@@ -117,6 +127,31 @@ int main(int argc, char** argv) {
       return 0;
     }
 
+    std::optional<drillsim::host::ResumeManifest> manifest;
+    if (run->parsed()) {
+      if (!resume_dir.empty()) {
+        if (!config.empty())
+          throw std::invalid_argument("--resume takes the study from the interrupted run; give no config file");
+        if (!sets.empty() || seed || run->count("--sample-block") > 0)
+          throw std::invalid_argument(
+              "--resume restarts the run exactly as it was started: --set, --seed and "
+              "--sample-block are taken from it and cannot be given");
+        const auto [final_dir, partial] = drillsim::host::resume_folders(resume_dir);
+        manifest = drillsim::host::read_resume_manifest(partial);
+        if (!std::filesystem::exists(manifest->config_file))
+          throw std::invalid_argument("cannot resume: the study config '" + manifest->config_file.string() +
+                                      "' the run was started with no longer exists");
+        config = manifest->config_file.string();
+        sets = manifest->overrides;
+        seed = manifest->seed;
+        sample_block = manifest->sample_block;
+        out_dir = final_dir.string();
+        if (checkpoint_every == 0) checkpoint_every = manifest->checkpoint_every;
+      } else if (config.empty()) {
+        throw std::invalid_argument("run: a study config file is required (or --resume DIR)");
+      }
+    }
+
     const auto t0 = std::chrono::steady_clock::now();
     const auto registry = load_registry(config);
     const auto t1 = std::chrono::steady_clock::now();
@@ -129,14 +164,19 @@ int main(int argc, char** argv) {
       std::size_t points = 0;
       for (const auto& c : plan.cases) points += c.points.size();
       std::cout << config << ": OK (study '" << plan.name << "', " << plan.cases.size() << " case"
-                << (plan.cases.size() == 1 ? "" : "s") << ", " << points << " run" << (points == 1 ? "" : "s")
-                << ")\n";
+                << (plan.cases.size() == 1 ? "" : "s") << ", " << points << " run" << (points == 1 ? "" : "s") << ")\n";
       return 0;
     }
 
     std::signal(SIGINT, on_interrupt);
     drillsim::host::RunOptions options;
-    options.output = out_dir;
+    // Fixed now, so a checkpointed run records the folder it will resume into.
+    options.output =
+        out_dir.empty() ? drillsim::host::default_output_directory(plan.name) : std::filesystem::path(out_dir);
+    options.checkpoint_every = checkpoint_every;
+    options.resume = manifest.has_value();
+    options.overrides = sets;
+    options.seed_override = seed;
     options.threads = threads;
     options.quiet = quiet;
     options.force = force;

@@ -1,5 +1,6 @@
 #include "mpi_layer.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -56,8 +57,8 @@ Status MpiLayer::gather_blocks([[maybe_unused]] std::vector<double>& data, [[may
   static_assert(sizeof(double) == sizeof(std::uint64_t));
   std::vector<std::uint64_t> bits(data.size());
   std::memcpy(bits.data(), data.data(), data.size() * sizeof(double));
-  const int rc = MPI_Allreduce(MPI_IN_PLACE, bits.data(), static_cast<int>(bits.size()), MPI_UINT64_T, MPI_BOR,
-                               MPI_COMM_WORLD);
+  const int rc =
+      MPI_Allreduce(MPI_IN_PLACE, bits.data(), static_cast<int>(bits.size()), MPI_UINT64_T, MPI_BOR, MPI_COMM_WORLD);
   if (rc != MPI_SUCCESS) return Status::failure("MPI_Allreduce failed while merging sample blocks");
   std::memcpy(data.data(), bits.data(), data.size() * sizeof(double));
 #endif
@@ -73,6 +74,32 @@ bool MpiLayer::any(bool flag) const {
 #else
   return flag;
 #endif
+}
+
+std::vector<std::string> MpiLayer::gather_to_root(const std::string& mine) const {
+  if (size_ == 1) return {mine};
+  std::vector<std::string> out;
+#ifdef DRILLSIM_HAVE_MPI
+  const auto length = static_cast<long long>(mine.size());
+  std::vector<long long> lengths(is_root() ? size_ : 0);
+  MPI_Gather(&length, 1, MPI_LONG_LONG, lengths.data(), 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  // Large results go point-to-point in pieces below 2^31 bytes, which MPI's int counts cannot exceed.
+  constexpr std::size_t piece = std::size_t{1} << 30;
+  if (is_root()) {
+    out.resize(size_);
+    out[0] = mine;
+    for (std::size_t r = 1; r < size_; ++r) {
+      out[r].resize(static_cast<std::size_t>(lengths[r]));
+      for (std::size_t at = 0; at < out[r].size(); at += piece)
+        MPI_Recv(out[r].data() + at, static_cast<int>(std::min(piece, out[r].size() - at)), MPI_CHAR,
+                 static_cast<int>(r), 7, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    }
+  } else {
+    for (std::size_t at = 0; at < mine.size(); at += piece)
+      MPI_Send(mine.data() + at, static_cast<int>(std::min(piece, mine.size() - at)), MPI_CHAR, 0, 7, MPI_COMM_WORLD);
+  }
+#endif
+  return out;
 }
 
 }  // namespace drillsim::host

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "drillsim/status.hpp"
@@ -12,8 +13,8 @@ namespace drillsim::host {
 
 class MpiLayer {
  public:
-  MpiLayer() = default;                  // a single process
-  MpiLayer(int* argc, char*** argv);     // initialises MPI when built with it and started by mpirun
+  MpiLayer() = default;               // a single process
+  MpiLayer(int* argc, char*** argv);  // initialises MPI when built with it and started by mpirun
   ~MpiLayer();
   MpiLayer(const MpiLayer&) = delete;
   MpiLayer& operator=(const MpiLayer&) = delete;
@@ -27,8 +28,10 @@ class MpiLayer {
   [[nodiscard]] std::vector<std::size_t> my_blocks(std::size_t blocks) const;
   /// Makes `data` (blocks of `block_values` doubles, only this rank's filled) complete on every rank.
   Status gather_blocks(std::vector<double>& data, std::size_t blocks, std::size_t block_values) const;
-  /// True on every rank if any rank passes true (used to stop all ranks together).
+  /// True on every rank if any rank passes true (used to stop or fail all ranks together).
   [[nodiscard]] bool any(bool flag) const;
+  /// Rank 0 receives every rank's bytes, in rank order; other ranks receive nothing.
+  [[nodiscard]] std::vector<std::string> gather_to_root(const std::string& mine) const;
 
  private:
   std::size_t rank_ = 0, size_ = 1;

@@ -16,9 +16,12 @@ std::string value_text(const Value& value) {
   std::visit(
       [&](const auto& v) {
         using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, std::monostate>) out << "(not set)";
-        else if constexpr (std::is_same_v<T, bool>) out << (v ? "true" : "false");
-        else if constexpr (std::is_same_v<T, std::string>) out << '"' << v << '"';
+        if constexpr (std::is_same_v<T, std::monostate>)
+          out << "(not set)";
+        else if constexpr (std::is_same_v<T, bool>)
+          out << (v ? "true" : "false");
+        else if constexpr (std::is_same_v<T, std::string>)
+          out << '"' << v << '"';
         else if constexpr (std::is_same_v<T, std::vector<double>>) {
           out << "[";
           for (std::size_t i = 0; i < v.size(); ++i) out << (i ? ", " : "") << v[i];
@@ -27,8 +30,10 @@ std::string value_text(const Value& value) {
           out << "[";
           for (std::size_t i = 0; i < v.size(); ++i) out << (i ? ", " : "") << '"' << v[i] << '"';
           out << "]";
-        } else if constexpr (std::is_same_v<T, std::vector<ParameterSet>>) out << "[" << v.size() << " tables]";
-        else out << v;
+        } else if constexpr (std::is_same_v<T, std::vector<ParameterSet>>)
+          out << "[" << v.size() << " tables]";
+        else
+          out << v;
       },
       value);
   return out.str();
@@ -38,11 +43,16 @@ Json value_json(const Value& value) {
   return std::visit(
       [&](const auto& v) -> Json {
         using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, std::monostate>) return nullptr;
-        else if constexpr (std::is_same_v<T, bool>) return v;
-        else if constexpr (std::is_same_v<T, std::string>) return v;
-        else if constexpr (std::is_same_v<T, double>) return v;
-        else if constexpr (std::is_same_v<T, std::int64_t>) return static_cast<long long>(v);
+        if constexpr (std::is_same_v<T, std::monostate>)
+          return nullptr;
+        else if constexpr (std::is_same_v<T, bool>)
+          return v;
+        else if constexpr (std::is_same_v<T, std::string>)
+          return v;
+        else if constexpr (std::is_same_v<T, double>)
+          return v;
+        else if constexpr (std::is_same_v<T, std::int64_t>)
+          return static_cast<long long>(v);
         else if constexpr (std::is_same_v<T, std::vector<double>>) {
           Json a = Json::array();
           for (double x : v) a.push_back(x);
@@ -118,7 +128,8 @@ PluginKind parse_kind(const std::string& text) {
     names.push_back(n);
     if (text == n || n.rfind(text + "_", 0) == 0) return k;
   }
-  throw PluginError("unknown plugin kind '" + text + "'" + did_you_mean(text, names) + "; kinds: " + sorted_list(names));
+  throw PluginError("unknown plugin kind '" + text + "'" + did_you_mean(text, names) +
+                    "; kinds: " + sorted_list(names));
 }
 
 std::string plugin_catalogue_text(const PluginRegistry& registry, const std::string& name,

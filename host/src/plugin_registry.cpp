@@ -3,10 +3,9 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <boost/dll/runtime_symbol_info.hpp>
 #include <cstdlib>
 #include <sstream>
-
-#include <boost/dll/runtime_symbol_info.hpp>
 
 #include "nearest_name.hpp"
 
@@ -119,8 +118,8 @@ void PluginRegistry::load_library(const fs::path& file) {
 
   const auto id = std::make_pair(entry.kind, entry.name);
   if (auto existing = entries_.find(id); existing != entries_.end())
-    throw PluginError("two " + std::string(to_string(entry.kind)) + " plugins are named '" + entry.name +
-                      "': '" + existing->second.path.string() + "' and '" + file.string() +
+    throw PluginError("two " + std::string(to_string(entry.kind)) + " plugins are named '" + entry.name + "': '" +
+                      existing->second.path.string() + "' and '" + file.string() +
                       "' (remove one from the plugin path)");
   opened_[key] = library;
   entries_.emplace(id, std::move(entry));
@@ -159,8 +158,8 @@ std::shared_ptr<Plugin> PluginRegistry::create(const PluginEntry& entry, const P
   Status status;
   Plugin* raw = entry.create(parameters, status);
   if (raw == nullptr)
-    throw PluginError(std::string(to_string(entry.kind)) + " '" + entry.name + "': " +
-                      (status.message().empty() ? "construction failed" : status.message()));
+    throw PluginError(std::string(to_string(entry.kind)) + " '" + entry.name +
+                      "': " + (status.message().empty() ? "construction failed" : status.message()));
   auto library = entry.library;
   return std::shared_ptr<Plugin>(raw, [library](Plugin* p) { delete p; });
 }

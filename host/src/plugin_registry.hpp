@@ -6,14 +6,13 @@
 // symbol is touched. Objects made from a library co-own it, so its code outlives them.
 #pragma once
 
+#include <boost/dll/shared_library.hpp>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <boost/dll/shared_library.hpp>
 
 #include "drillsim/plugin.hpp"
 

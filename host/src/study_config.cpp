@@ -133,7 +133,8 @@ std::optional<Value> convert(const toml::node& node, const ParamSpec& spec, cons
       return false;
     }
     if (!in_range(spec, x)) {
-      log.add(node.source(), path, key, "out of range: must satisfy " + spec.rule() + " (found " + number_text(x) + ")");
+      log.add(node.source(), path, key,
+              "out of range: must satisfy " + spec.rule() + " (found " + number_text(x) + ")");
       return false;
     }
     return true;
@@ -148,8 +149,8 @@ std::optional<Value> convert(const toml::node& node, const ParamSpec& spec, cons
     case ParamType::integer: {
       if (!node.is_integer()) {
         if (node.is_floating_point()) {
-          log.add(node.source(), path, key, "expected an integer, found the real number " +
-                                                number_text(node.value<double>().value_or(0.0)));
+          log.add(node.source(), path, key,
+                  "expected an integer, found the real number " + number_text(node.value<double>().value_or(0.0)));
           return std::nullopt;
         }
         return wrong_type();
@@ -180,16 +181,16 @@ std::optional<Value> convert(const toml::node& node, const ParamSpec& spec, cons
       bool ok = true;
       for (const auto& item : *node.as_array()) {
         if (!item.is_number()) {
-          log.add(item.source(), path, key, "expected " + expected_name(spec) + ", found an element that is " +
-                                                type_name(item));
+          log.add(item.source(), path, key,
+                  "expected " + expected_name(spec) + ", found an element that is " + type_name(item));
           ok = false;
           continue;
         }
         const double x = item.value<double>().value_or(0.0);
         if (!is_finite_number(x) || !in_range(spec, x)) {
           log.add(item.source(), path, key,
-                  "element out of range: must satisfy " + (spec.rule().empty() ? "finite" : spec.rule()) +
-                      " (found " + number_text(x) + ")");
+                  "element out of range: must satisfy " + (spec.rule().empty() ? "finite" : spec.rule()) + " (found " +
+                      number_text(x) + ")");
           ok = false;
           continue;
         }
@@ -204,7 +205,8 @@ std::optional<Value> convert(const toml::node& node, const ParamSpec& spec, cons
       bool ok = true;
       for (const auto& item : *node.as_array()) {
         if (!item.is_string()) {
-          log.add(item.source(), path, key, "expected an array of strings, found an element that is " + type_name(item));
+          log.add(item.source(), path, key,
+                  "expected an array of strings, found an element that is " + type_name(item));
           ok = false;
           continue;
         }
@@ -467,8 +469,9 @@ ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& regis
       slots = study.solver.plugin->description->slots;
     }
   } else {
-    log.add(tree.source(), "solver", "", "missing table [solver] (with plugin = the name of a solver plugin; valid names: " +
-                                             sorted_list(registry.names(PluginKind::solver)) + ")");
+    log.add(tree.source(), "solver", "",
+            "missing table [solver] (with plugin = the name of a solver plugin; valid names: " +
+                sorted_list(registry.names(PluginKind::solver)) + ")");
   }
   if (study.solver.plugin != nullptr) {
     toml::table solver_table = to_toml_table(study.solver.parameters);
@@ -483,8 +486,8 @@ ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& regis
       if (slot.required)
         log.add(tree.source(), slot.role, "",
                 "missing table [" + slot.role + "]: solver '" + study.solver.plugin->name + "' needs a " +
-                    to_string(slot.kind) + " plugin here (" + slot.doc + "; valid names: " +
-                    sorted_list(registry.names(slot.kind)) + ")");
+                    to_string(slot.kind) + " plugin here (" + slot.doc +
+                    "; valid names: " + sorted_list(registry.names(slot.kind)) + ")");
       continue;
     }
     if (!slot.multiple) {
@@ -519,8 +522,8 @@ ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& regis
     } else {
       toml::table group;
       for (const auto& [name, child] : in_file_order(*post->as_table())) {
-        if (auto component = validate_component(*child, "post." + name, "post", PluginKind::post_processor,
-                                                registry, log)) {
+        if (auto component =
+                validate_component(*child, "post." + name, "post", PluginKind::post_processor, registry, log)) {
           toml::table t = to_toml_table(component->parameters);
           t.insert("plugin", component->plugin->name);
           group.insert(name, std::move(t));
@@ -543,7 +546,8 @@ ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& regis
       component.parameters = validate_parameters(empty, entry.description->parameters, "output", {}, log);
       study.writers.push_back(std::move(component));
     } catch (const PluginError& error) {
-      const toml::node* writers = output_node && output_node->is_table() ? output_node->as_table()->get("writers") : nullptr;
+      const toml::node* writers =
+          output_node && output_node->is_table() ? output_node->as_table()->get("writers") : nullptr;
       log.add(writers ? writers->source() : tree.source(), "output", "writers", error.what());
     }
   }
@@ -670,8 +674,10 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
       log.add(cases->source(), "cases", "", "expected a table of named cases ([cases.<name>])");
     } else {
       for (const auto& [name, node] : in_file_order(*cases->as_table())) {
-        if (node->is_table()) case_names.push_back(name);
-        else log.add(node->source(), "cases." + name, "", "expected a table of overrides, found " + type_name(*node));
+        if (node->is_table())
+          case_names.push_back(name);
+        else
+          log.add(node->source(), "cases." + name, "", "expected a table of overrides, found " + type_name(*node));
       }
     }
   }

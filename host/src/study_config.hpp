@@ -2,14 +2,14 @@
 // table against its plugin's schema before anything is constructed (see docs/config.md).
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "config_error.hpp"
 #include "drillsim/parameters.hpp"
@@ -35,13 +35,13 @@ struct ResolvedStudy {
 };
 
 struct SweepPoint {
-  std::vector<std::pair<std::string, double>> numeric;  // swept numeric values (table columns)
+  std::vector<std::pair<std::string, double>> numeric;      // swept numeric values (table columns)
   std::vector<std::pair<std::string, std::string>> labels;  // swept non-numeric values
   ResolvedStudy study;
 };
 
 struct CasePlan {
-  std::string name;  // "base" without [cases]
+  std::string name;                // "base" without [cases]
   std::vector<SweepPoint> points;  // one point without [sweep]
 };
 

@@ -4,20 +4,26 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 
+#include "checkpoint.hpp"
 #include "drillsim/build_info.hpp"
 #include "drillsim/post_processor.hpp"
 #include "drillsim/random.hpp"
 #include "drillsim/solver.hpp"
 #include "json_writer.hpp"
 #include "mpi_layer.hpp"
+#include "point_result.hpp"
 #include "progress_bar.hpp"
+#include "resume_manifest.hpp"
 #include "thread_pool.hpp"
 
 namespace drillsim::host {
@@ -83,7 +89,7 @@ class Context final : public StudyContext {
  public:
   Context(const ResolvedStudy& study, std::vector<Component> components, std::uint64_t seed, ThreadPool& pool,
           ProgressBar& progress, const RunOptions& options, const std::string& case_name, const std::string& label,
-          const MpiLayer& mpi)
+          const MpiLayer& mpi, CheckpointStore* checkpoint, CheckpointKey key)
       : study_(study),
         components_(std::move(components)),
         seed_(seed),
@@ -92,7 +98,9 @@ class Context final : public StudyContext {
         options_(options),
         case_name_(case_name),
         label_(label),
-        mpi_(mpi) {}
+        mpi_(mpi),
+        checkpoint_(checkpoint),
+        key_(key) {}
 
   const ParameterSet& parameters() const noexcept override { return study_.solver.parameters; }
 
@@ -120,9 +128,21 @@ class Context final : public StudyContext {
     out.assign(static_cast<std::size_t>(sample_count) * values_per_sample, 0.0);
     const std::size_t block = options_.sample_block;
     const std::size_t blocks = static_cast<std::size_t>((sample_count + block - 1) / block);
-    // Blocks are dealt round-robin to MPI ranks; within a rank, threads claim them dynamically. Each
-    // sample's values depend only on its index, so neither layout changes a single bit.
-    const std::vector<std::size_t> mine = mpi_.my_blocks(blocks);
+    CheckpointKey key = key_;
+    key.call_index = calls_++;
+    std::vector<bool> done(blocks, false);
+    if (checkpoint_ != nullptr) {
+      done = checkpoint_->load(key, sample_count, values_per_sample, block, out);
+      // Every rank must see the same finished blocks before any rank appends new ones.
+      (void)mpi_.any(false);
+    }
+    std::vector<std::size_t> todo;
+    for (std::size_t b = 0; b < blocks; ++b)
+      if (!done[b]) todo.push_back(b);
+    // The remaining blocks are dealt round-robin to MPI ranks; within a rank, threads claim them
+    // dynamically. Each sample's values depend only on its index, so neither layout changes a single bit.
+    std::vector<std::size_t> mine;
+    for (std::size_t i = mpi_.rank(); i < todo.size(); i += mpi_.size()) mine.push_back(todo[i]);
     std::mutex error_mutex;
     std::size_t first_error_block = blocks;
     Status first_error;
@@ -139,6 +159,8 @@ class Context final : public StudyContext {
       Status status;
       try {
         status = kernel(first, count, out.data() + first * values_per_sample);
+        if (status && checkpoint_ != nullptr)
+          checkpoint_->add(key, b, first, count, values_per_sample, out.data() + first * values_per_sample);
       } catch (const std::exception& error) {
         status = Status::failure(std::string("exception in sample kernel: ") + error.what());
       }
@@ -151,8 +173,20 @@ class Context final : public StudyContext {
       }
       progress(label_, static_cast<double>(finished.fetch_add(1) + 1) / static_cast<double>(mine.size()));
     });
-    if (!first_error) return first_error;
-    if (stop_requested()) return Status::error(StatusCode::cancelled, "interrupted (Ctrl-C)");
+    if (checkpoint_ != nullptr) {
+      try {
+        checkpoint_->flush();
+      } catch (const std::exception& error) {
+        if (first_error) first_error = Status::failure(error.what());
+      }
+    }
+    // All ranks learn whether any failed or stopped, so none waits forever in the merge.
+    const bool failed_here = !first_error || stop_requested();
+    if (mpi_.any(failed_here)) {
+      if (!first_error) return first_error;
+      if (stop_requested()) return Status::error(StatusCode::cancelled, "interrupted (Ctrl-C)");
+      return Status::failure("another MPI rank failed (its message is on its standard error)");
+    }
     return mpi_.gather_blocks(out, blocks, block * values_per_sample);
   }
 
@@ -184,6 +218,9 @@ class Context final : public StudyContext {
   const RunOptions& options_;
   std::string case_name_, label_;
   const MpiLayer& mpi_;
+  CheckpointStore* checkpoint_;
+  CheckpointKey key_;
+  std::size_t calls_ = 0;
   std::mutex warn_mutex_;
 };
 
@@ -231,7 +268,9 @@ fs::path default_output_directory(const std::string& study_name) {
   return fs::path("results") / (study_name + "-" + utc_timestamp(std::time(nullptr), "%Y%m%dT%H%M%SZ"));
 }
 
-RunOutcome run_study(const StudyPlan& plan, const PluginRegistry& registry, const RunOptions& options) {
+namespace {
+
+RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, const RunOptions& options) {
   const MpiLayer serial;
   const MpiLayer& mpi = options.mpi != nullptr ? *options.mpi : serial;
   const auto wall_start = Clock::now();
@@ -240,15 +279,32 @@ RunOutcome run_study(const StudyPlan& plan, const PluginRegistry& registry, cons
   outcome.directory = options.output.empty() ? default_output_directory(plan.name) : options.output;
   const fs::path final_dir = outcome.directory;
   const fs::path partial = final_dir.parent_path() / ("." + final_dir.filename().string() + ".partial");
-  if (mpi.is_root()) {
+  if (options.resume) {
+    std::ifstream stored(partial / "checkpoint" / "config.resolved.toml");
+    std::stringstream text;
+    text << stored.rdbuf();
+    if (!stored) throw std::invalid_argument("nothing to resume: '" + partial.string() + "' holds no checkpoint");
+    if (text.str() != plan.resolved_toml)
+      throw std::invalid_argument("cannot resume '" + partial.string() +
+                                  "': the config (or a plugin's defaults) "
+                                  "changed since the run was interrupted; its checkpoints belong to '" +
+                                  (partial / "checkpoint" / "config.resolved.toml").string() + "'");
+  } else if (mpi.is_root()) {
     if (fs::exists(final_dir) && !options.force)
       throw std::invalid_argument("results folder '" + final_dir.string() +
                                   "' already exists (use --force to replace it, or --out to choose another)");
+    if (fs::exists(partial / "checkpoint") && !options.force)
+      throw std::invalid_argument("an interrupted run with a checkpoint is in '" + partial.string() +
+                                  "': continue it with `drillsim run --resume " + partial.string() +
+                                  "`, or use --force to start over");
     std::error_code ec;
     fs::remove_all(partial, ec);
     fs::create_directories(partial, ec);
     if (ec) throw RunError("cannot create results folder '" + partial.string() + "': " + ec.message());
+    if (options.checkpoint_every > 0) write_resume_manifest(partial, plan, options);
   }
+  // No rank may look for (or write) checkpoints before rank 0 has prepared the folder.
+  if (mpi.size() > 1) (void)mpi.any(false);
 
   const std::size_t threads =
       options.threads > 0 ? options.threads : std::max<std::size_t>(1, std::thread::hardware_concurrency());
@@ -261,7 +317,66 @@ RunOutcome run_study(const StudyPlan& plan, const PluginRegistry& registry, cons
   std::map<std::string, const PluginEntry*> used;
   std::vector<std::string> notes;
 
-  for (const CasePlan& case_plan : plan.cases) {
+  // Every plugin the plan uses is recorded in run.json, whichever rank ran it.
+  for (const CasePlan& case_plan : plan.cases)
+    for (const SweepPoint& point : case_plan.points) {
+      used[point.study.solver.plugin->path.string()] = point.study.solver.plugin;
+      for (const auto& c : point.study.components) used[c.plugin->path.string()] = c.plugin;
+      for (const auto& c : point.study.post) used[c.plugin->path.string()] = c.plugin;
+    }
+
+  const bool split_points = plan.has_sweep && mpi.size() > 1;
+  std::size_t points_before = 0;
+  std::unique_ptr<CheckpointStore> checkpoint;
+  if (options.checkpoint_every > 0 || options.resume)
+    checkpoint = std::make_unique<CheckpointStore>(partial / "checkpoint", mpi.rank(), options.checkpoint_every);
+
+  // Runs one (case, sweep point): the solver, then the analysis post-processors on its sample sets.
+  auto run_point = [&](std::size_t case_index, const CasePlan& case_plan, std::size_t p, const MpiLayer& point_mpi) {
+    const SweepPoint& point = case_plan.points[p];
+    const ResolvedStudy& study = point.study;
+    std::vector<Component> components;
+    std::shared_ptr<Plugin> solver_object;
+    std::vector<std::shared_ptr<Plugin>> post_objects;
+    try {
+      solver_object = registry.create(*study.solver.plugin, study.solver.parameters);
+      for (const auto& c : study.components) components.push_back({&c, registry.create(*c.plugin, c.parameters)});
+      for (const auto& c : study.post) post_objects.push_back(registry.create(*c.plugin, c.parameters));
+    } catch (const PluginError& error) {
+      throw RunError("case '" + case_plan.name + "': " + error.what());
+    }
+    std::string label = case_plan.name;
+    if (plan.has_sweep) label += " point " + std::to_string(p + 1) + "/" + std::to_string(case_plan.points.size());
+    Context context(study, std::move(components), plan.seed, pool, progress, options, case_plan.name, label, point_mpi,
+                    checkpoint.get(), CheckpointKey{case_index, p, 0});
+    auto* solver = dynamic_cast<Solver*>(solver_object.get());
+    const Status status = solver->run(context);
+    if (!status) {
+      progress.finish();
+      if (status.code() == StatusCode::cancelled) throw RunError(status.message());
+      throw RunError("case '" + case_plan.name + "'" +
+                     (plan.has_sweep ? " sweep point " + std::to_string(p + 1) : std::string()) + ": solver '" +
+                     study.solver.plugin->name + "' failed: " + status.message());
+    }
+    for (std::size_t i = 0; i < post_objects.size(); ++i) {
+      auto* post = dynamic_cast<PostProcessor*>(post_objects[i].get());
+      const Status s = post->analyse(context.sink.sets, context.sink);
+      if (!s)
+        throw RunError("case '" + case_plan.name + "': post-processor '" + study.post[i].table +
+                       "' failed: " + s.message());
+    }
+    PointResult result;
+    result.scalars = std::move(context.sink.scalars);
+    result.tables = std::move(context.sink.tables);
+    result.arrays = std::move(context.sink.arrays);
+    result.had_plots = !context.sink.plots.empty();
+    result.plots = std::move(context.sink.plots);
+    result.warnings = std::move(context.warnings);
+    return result;
+  };
+
+  for (std::size_t case_index = 0; case_index < plan.cases.size(); ++case_index) {
+    const CasePlan& case_plan = plan.cases[case_index];
     const std::string prefix = plan.has_cases ? case_plan.name + "/" : "";
     Json& case_summary = summary[case_plan.name];
     if (!case_summary.is_object()) case_summary = Json::object();
@@ -271,56 +386,67 @@ RunOutcome run_study(const StudyPlan& plan, const PluginRegistry& registry, cons
     std::vector<Table> sweep_tables;
     const auto case_start = Clock::now();
 
+    // Sweep points on several ranks: each rank runs its points alone, rank 0 collects them in point order.
+    std::vector<PointResult> results(case_plan.points.size());
+    std::string encoded_here;
+    for (std::size_t p = 0; p < case_plan.points.size(); ++p) {
+      const std::size_t global_point = points_before + p;
+      if (split_points && global_point % mpi.size() != mpi.rank()) continue;
+      PointResult result;
+      try {
+        result = run_point(case_index, case_plan, p, split_points ? serial : mpi);
+      } catch (const RunError& error) {
+        if (!split_points) throw;
+        result.error = error.what();
+      }
+      if (split_points) {
+        const std::string bytes = encode(result);
+        const std::uint64_t header[2] = {p, bytes.size()};
+        encoded_here.append(reinterpret_cast<const char*>(header), sizeof header);
+        encoded_here += bytes;
+      } else {
+        results[p] = std::move(result);
+      }
+    }
+    points_before += case_plan.points.size();
+    if (split_points) {
+      std::string first_error;
+      for (const std::string& from_rank : mpi.gather_to_root(encoded_here)) {
+        std::size_t at = 0;
+        while (at + 16 <= from_rank.size()) {
+          std::uint64_t header[2];
+          std::memcpy(header, from_rank.data() + at, sizeof header);
+          at += 16;
+          results[header[0]] = decode(std::string_view(from_rank).substr(at, header[1]));
+          at += header[1];
+        }
+      }
+      for (const auto& r : results)
+        if (first_error.empty() && !r.error.empty()) first_error = r.error;
+      if (!mpi.is_root()) encoded_here.clear();
+      if (mpi.any(!first_error.empty())) {
+        progress.finish();
+        throw RunError(first_error.empty() ? "another MPI rank failed (its message is on rank 0's standard error)"
+                                           : first_error);
+      }
+      if (!mpi.is_root()) continue;  // rank 0 alone assembles and writes
+    }
+
     for (std::size_t p = 0; p < case_plan.points.size(); ++p) {
       const SweepPoint& point = case_plan.points[p];
-      const ResolvedStudy& study = point.study;
-      std::vector<Component> components;
-      std::shared_ptr<Plugin> solver_object;
-      std::vector<std::shared_ptr<Plugin>> post_objects;
-      try {
-        solver_object = registry.create(*study.solver.plugin, study.solver.parameters);
-        used[study.solver.plugin->path.string()] = study.solver.plugin;
-        for (const auto& c : study.components) {
-          components.push_back({&c, registry.create(*c.plugin, c.parameters)});
-          used[c.plugin->path.string()] = c.plugin;
-        }
-        for (const auto& c : study.post) {
-          post_objects.push_back(registry.create(*c.plugin, c.parameters));
-          used[c.plugin->path.string()] = c.plugin;
-        }
-      } catch (const PluginError& error) {
-        throw RunError("case '" + case_plan.name + "': " + error.what());
-      }
-      std::string label = case_plan.name;
-      if (plan.has_sweep) label += " point " + std::to_string(p + 1) + "/" + std::to_string(case_plan.points.size());
-      Context context(study, std::move(components), plan.seed, pool, progress, options, case_plan.name, label, mpi);
-      auto* solver = dynamic_cast<Solver*>(solver_object.get());
-      const Status status = solver->run(context);
-      if (!status) {
-        progress.finish();
-        if (status.code() == StatusCode::cancelled) throw RunError("interrupted: " + status.message());
-        throw RunError("case '" + case_plan.name + "'" +
-                       (plan.has_sweep ? " sweep point " + std::to_string(p + 1) : std::string()) + ": solver '" +
-                       study.solver.plugin->name + "' failed: " + status.message());
-      }
-      for (std::size_t i = 0; i < post_objects.size(); ++i) {
-        auto* post = dynamic_cast<PostProcessor*>(post_objects[i].get());
-        const Status s = post->analyse(context.sink.sets, context.sink);
-        if (!s) throw RunError("case '" + case_plan.name + "': post-processor '" + study.post[i].table + "' failed: " + s.message());
-      }
+      PointResult& context = results[p];
       for (auto& w : context.warnings) outcome.warnings.push_back(w);
-
       if (!plan.has_sweep) {
-        for (const auto& [name, value] : context.sink.scalars) case_summary.set_path(name, value);
-        for (auto& t : context.sink.tables) {
+        for (const auto& [name, value] : context.scalars) case_summary.set_path(name, value);
+        for (auto& t : context.tables) {
           t.name = prefixed(prefix, t.name);
           store.tables.push_back(std::move(t));
         }
-        for (auto& a : context.sink.arrays) {
+        for (auto& a : context.arrays) {
           a.name = prefixed(prefix, a.name);
           store.arrays.push_back(std::move(a));
         }
-        for (auto& plot : context.sink.plots) {
+        for (auto& plot : context.plots) {
           plot.name = prefixed(prefix, plot.name);
           for (auto& s : plot.series) s.table = prefixed(prefix, s.table);
           if (!plot.map_array.empty()) plot.map_array = prefixed(prefix, plot.map_array);
@@ -333,22 +459,23 @@ RunOutcome run_study(const StudyPlan& plan, const PluginRegistry& registry, cons
         for (const auto& [path, value] : point.numeric) row[path] = value;
         for (const auto& [path, value] : point.labels) row[path] = value;
         Json quantities = Json::object();
-        for (const auto& [name, value] : context.sink.scalars) {
+        for (const auto& [name, value] : context.scalars) {
           quantities.set_path(name, value);
           if (std::find(sweep_scalar_names.begin(), sweep_scalar_names.end(), name) == sweep_scalar_names.end())
             sweep_scalar_names.push_back(name);
         }
         row["results"] = quantities;
         sweep_rows.push_back(row);
-        sweep_scalars.push_back(context.sink.scalars);
-        for (const auto& t : context.sink.tables) append_sweep_rows(sweep_tables, t, point);
-        for (auto& a : context.sink.arrays) {
+        sweep_scalars.push_back(context.scalars);
+        for (const auto& t : context.tables) append_sweep_rows(sweep_tables, t, point);
+        for (auto& a : context.arrays) {
           a.name = prefix + "point_" + std::to_string(p + 1) + "/" + a.name;
           for (const auto& [path, value] : point.numeric) a.attributes.emplace_back(path, std::to_string(value));
           store.arrays.push_back(std::move(a));
         }
-        if (!context.sink.plots.empty() && p == 0)
-          notes.push_back("case " + case_plan.name + ": the per-point plots of a sweep are not drawn; the sweep's "
+        if (context.had_plots && p == 0)
+          notes.push_back("case " + case_plan.name +
+                          ": the per-point plots of a sweep are not drawn; the sweep's "
                           "own plots (every scalar against the swept values) are");
       }
     }
@@ -461,12 +588,29 @@ RunOutcome run_study(const StudyPlan& plan, const PluginRegistry& registry, cons
   run["notes"] = note_list;
   write_text("run.json", run.dump());
 
-  // Publish: the folder appears under its final name only now, complete.
+  // Publish: the folder appears under its final name only now, complete, and without the checkpoints.
   std::error_code ec;
+  checkpoint.reset();
+  fs::remove_all(partial / "checkpoint", ec);
   if (fs::exists(final_dir)) fs::remove_all(final_dir, ec);
   fs::rename(partial, final_dir, ec);
   if (ec) throw RunError("cannot rename '" + partial.string() + "' to '" + final_dir.string() + "': " + ec.message());
   return outcome;
+}
+
+}  // namespace
+
+RunOutcome run_study(const StudyPlan& plan, const PluginRegistry& registry, const RunOptions& options) {
+  try {
+    return run_checked(plan, registry, options);
+  } catch (const RunError& error) {
+    if (options.checkpoint_every == 0 && !options.resume) throw;
+    const fs::path final_dir = options.output.empty() ? default_output_directory(plan.name) : options.output;
+    const fs::path partial = resume_folders(final_dir).second;
+    throw RunError(std::string(error.what()) +
+                   "\nthe finished samples are checkpointed: continue with `drillsim run --resume " + partial.string() +
+                   "`");
+  }
 }
 
 }  // namespace drillsim::host

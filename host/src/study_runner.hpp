@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,9 +22,13 @@ struct RunOptions {
   bool force = false;
   std::size_t sample_block = 64;  // samples per map_samples block; never changes results
   std::string command_line;
-  const std::atomic<bool>* stop = nullptr;  // set by the Ctrl-C handler
-  const MpiLayer* mpi = nullptr;            // null: a single process
+  const std::atomic<bool>* stop = nullptr;                   // set by the Ctrl-C handler
+  const MpiLayer* mpi = nullptr;                             // null: a single process
   std::vector<std::pair<std::string, double>> prior_stages;  // wall time (s) of loading and validating
+  std::uint64_t checkpoint_every = 0;  // samples per rank between checkpoint writes; 0: no checkpoints
+  bool resume = false;                 // continue the checkpointed run in the output's temporary folder
+  std::vector<std::string> overrides;  // the --set arguments, recorded for --resume
+  std::optional<std::uint64_t> seed_override;
 };
 
 /// A run that started but failed (exit code 3); the message says why.

@@ -25,3 +25,12 @@ foreach(scenario IN ITEMS misspelled_key exit_codes threads_identical existing_d
            COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/cli_scenarios.sh" ${scenario} "${PROJECT_BINARY_DIR}/bin/drillsim"
                    "${PROJECT_SOURCE_DIR}")
 endforeach()
+# Scale-out: MPI ranks (skipped, with the reason printed, when MPI is not built in or mpirun is missing) and
+# checkpoint/resume, each against the single, uninterrupted process.
+foreach(scenario IN ITEMS mpi_ch4_identical mpi_ch6_identical mpi_sweep_points_identical mpi_failure_stops_all_ranks
+                          resume_after_kill resume_refusals)
+  add_test(NAME cli.${scenario}
+           COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/cli_scale_out.sh" ${scenario} "${PROJECT_BINARY_DIR}/bin/drillsim"
+                   "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(cli.${scenario} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endforeach()

@@ -88,10 +88,20 @@ void write_array(H5::H5File& file, const drillsim::Array& array) {
   for (std::size_t extent : array.shape) dims.push_back(extent);
   if (dims.empty()) dims.push_back(array.data.size());
   const H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
-  H5::LinkCreatPropList links;
-  links.setCreateIntermediateGroup(true);
-  H5::DataSet dataset = file.createDataSet(array.name, H5::PredType::IEEE_F64LE, space, H5::DSetCreatPropList::DEFAULT,
-                                           H5::DSetAccPropList::DEFAULT, links);
+  // HDF5 stamps each object with its creation time unless told not to; without the stamps, the same
+  // results give the same file, byte for byte, as every other output does.
+  const hid_t untimed_group = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_obj_track_times(untimed_group, 0);
+  for (std::size_t slash = array.name.find('/'); slash != std::string::npos; slash = array.name.find('/', slash + 1)) {
+    const std::string group = array.name.substr(0, slash);
+    if (group.empty() || H5Lexists(file.getId(), group.c_str(), H5P_DEFAULT) > 0) continue;
+    const hid_t created = H5Gcreate2(file.getId(), group.c_str(), H5P_DEFAULT, untimed_group, H5P_DEFAULT);
+    if (created >= 0) H5Gclose(created);
+  }
+  H5Pclose(untimed_group);
+  H5::DSetCreatPropList untimed;
+  H5Pset_obj_track_times(untimed.getId(), 0);
+  H5::DataSet dataset = file.createDataSet(array.name, H5::PredType::IEEE_F64LE, space, untimed);
   if (!array.data.empty()) dataset.write(array.data.data(), H5::PredType::NATIVE_DOUBLE);
   string_attribute(dataset, "unit", array.unit);
   string_attribute(dataset, "doc", array.doc);
