@@ -77,7 +77,7 @@ class Gaussian final : public drillsim::RandomInput {
         request.values[i] = mean_ + std_ * law_.sample(drillsim::uniforms(key)[0]);
     } else {
       for (std::size_t i = 0; i < request.sample_count; ++i, ++key.sample)
-        request.values[i] = mean_ + std_ * drillsim::standard_normals(key)[0];
+        request.values[i] = mean_ + std_ * drillsim::standard_normal(key);
     }
     return drillsim::Status::ok();
   }

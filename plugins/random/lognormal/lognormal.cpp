@@ -40,7 +40,7 @@ class Lognormal final : public drillsim::RandomInput {
     DRILLSIM_TRY(drillsim::random_inputs::check_request("lognormal", request, 0, false));
     drillsim::VariateKey key{request.seed, request.stream, request.first_sample, request.step};
     for (std::size_t i = 0; i < request.sample_count; ++i, ++key.sample)
-      request.values[i] = std::exp(log_mean_ + log_std_ * drillsim::standard_normals(key)[0]);
+      request.values[i] = std::exp(log_mean_ + log_std_ * drillsim::standard_normal(key));
     return drillsim::Status::ok();
   }
 

@@ -48,7 +48,7 @@ class OrnsteinUhlenbeck final : public drillsim::RandomInput {
     drillsim::VariateKey key{request.seed, request.stream, request.first_sample, request.step};
     if (request.step == 0) {
       for (std::size_t i = 0; i < request.sample_count; ++i, ++key.sample) {
-        request.values[i] = mean_ + std_ * drillsim::standard_normals(key)[0];
+        request.values[i] = mean_ + std_ * drillsim::standard_normal(key);
         request.state[i] = request.values[i];
       }
       return drillsim::Status::ok();
@@ -57,7 +57,7 @@ class OrnsteinUhlenbeck final : public drillsim::RandomInput {
     const double decay = std::exp(-ratio);
     const double innovation = std_ * std::sqrt(-std::expm1(-2.0 * ratio));  // expm1: exact for dt << tau
     for (std::size_t i = 0; i < request.sample_count; ++i, ++key.sample) {
-      request.values[i] = mean_ + (request.state[i] - mean_) * decay + innovation * drillsim::standard_normals(key)[0];
+      request.values[i] = mean_ + (request.state[i] - mean_) * decay + innovation * drillsim::standard_normal(key);
       request.state[i] = request.values[i];
     }
     return drillsim::Status::ok();

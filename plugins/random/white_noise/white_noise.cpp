@@ -45,7 +45,7 @@ class WhiteNoise final : public drillsim::RandomInput {
     const double scale = std::sqrt(two_pi * spectral_density_ / request.dt);
     drillsim::VariateKey key{request.seed, request.stream, request.first_sample, request.step};
     for (std::size_t i = 0; i < request.sample_count; ++i, ++key.sample)
-      request.values[i] = mean_ + scale * drillsim::standard_normals(key)[0];
+      request.values[i] = mean_ + scale * drillsim::standard_normal(key);
     return drillsim::Status::ok();
   }
 

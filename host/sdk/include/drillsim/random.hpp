@@ -52,6 +52,14 @@ inline std::array<double, 4> standard_normals(const VariateKey& key, std::uint64
           r1 * std::sin(two_pi * u[3])};
 }
 
+/// The first of standard_normals(key, draw), bit for bit, at a third of the cost: inputs that need one
+/// normal per (sample, step) skip the three they would throw away.
+inline double standard_normal(const VariateKey& key, std::uint64_t draw = 0) noexcept {
+  const auto u = uniforms(key, draw);
+  constexpr double two_pi = 6.283185307179586476925286766559;
+  return std::sqrt(-2.0 * std::log(u[0])) * std::cos(two_pi * u[1]);
+}
+
 /// Stable 64-bit stream id of a name (FNV-1a), so adding an input never renumbers the others.
 constexpr std::uint64_t stream_id(const char* name) noexcept {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
