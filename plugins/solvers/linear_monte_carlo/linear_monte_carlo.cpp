@@ -2,14 +2,14 @@
 // input at one DOF, integrated by Newmark's average-acceleration rule. For a white-noise input it also
 // computes the exact transient and stationary covariance (Van Loan map, Lyapunov equation) and reports
 // how far the Monte Carlo estimate lies from it in standard errors: the quickstart's self-check.
-#include <cmath>
-#include <string>
-
+// Optionally it stops adaptively (drillsim/adaptive_sampling.hpp) on the final response and velocity.
 #include <Eigen/Dense>
-
+#include <cmath>
+#include <drillsim/adaptive_sampling.hpp>
 #include <drillsim/linear_response.hpp>
 #include <drillsim/sdk.hpp>
 #include <drillsim/statistics.hpp>
+#include <string>
 
 namespace {
 
@@ -20,11 +20,12 @@ constexpr double two_pi = 6.283185307179586476925286766559;
 class LinearMonteCarlo final : public drillsim::Solver {
  public:
   static drillsim::Schema schema() {
-    return {
+    drillsim::Schema schema{
         drillsim::integer("samples", "number of Monte Carlo samples").at_least(2).otherwise(std::int64_t{4000}),
         drillsim::real("dt", "s", "time step").above(0.0),
         drillsim::real("duration", "s", "simulated time span").above(0.0),
-        drillsim::integer("output_points", "output times, evenly spaced over the duration").at_least(1)
+        drillsim::integer("output_points", "output times, evenly spaced over the duration")
+            .at_least(1)
             .otherwise(std::int64_t{200}),
         drillsim::text("response_dof", "model DOF role whose response is reported").otherwise(std::string("response")),
         drillsim::text("response_unit", "SI unit of that DOF (names the summary keys)").otherwise(std::string("m")),
@@ -32,6 +33,8 @@ class LinearMonteCarlo final : public drillsim::Solver {
                          "start from rest, or from the exact stationary distribution (white noise only)")
             .otherwise(std::string("rest")),
     };
+    drillsim::adaptive::add_parameters(schema);
+    return schema;
   }
   static std::vector<drillsim::Slot> slots() {
     return {{"model", drillsim::PluginKind::element_model, true, false, "the linear structure"},
@@ -55,6 +58,7 @@ class LinearMonteCarlo final : public drillsim::Solver {
     if (steps_ % output_points_ != 0)
       throw std::invalid_argument("[solver] output_points (" + std::to_string(output_points_) +
                                   ") must divide the number of steps duration/dt (" + std::to_string(steps_) + ")");
+    adaptive_ = drillsim::adaptive::read_settings(p, samples_, quantity_names());
   }
 
   Status run(drillsim::StudyContext& context) noexcept override {
@@ -75,7 +79,8 @@ class LinearMonteCarlo final : public drillsim::Solver {
     const std::ptrdiff_t force_dof = model->dof("excitation");
     const std::ptrdiff_t response_dof = model->dof(response_dof_);
     if (force_dof < 0) return Status::invalid("[model] this model has no 'excitation' DOF");
-    if (response_dof < 0) return Status::invalid("[solver] response_dof: the model has no DOF named '" + response_dof_ + "'");
+    if (response_dof < 0)
+      return Status::invalid("[solver] response_dof: the model has no DOF named '" + response_dof_ + "'");
 
     // Newmark average acceleration (beta = 1/4, gamma = 1/2): unconditionally stable, period error
     // O((omega dt)^2), which the exact comparison below makes visible if dt is too coarse.
@@ -161,28 +166,41 @@ class LinearMonteCarlo final : public drillsim::Solver {
             out[s * values + output_points_ + j] = v(response_dof, s);
           }
           if (!u.allFinite())
-            return Status::error(drillsim::StatusCode::diverged,
-                                 "response not finite at t = " + std::to_string(step * dt_) + " s (step " +
-                                     std::to_string(step) + ")");
+            return Status::error(
+                drillsim::StatusCode::diverged,
+                "response not finite at t = " + std::to_string(step * dt_) + " s (step " + std::to_string(step) + ")");
         }
       }
       return Status::ok();
     };
+    // Per-sample values the stopping rule can watch. The response starts at rest with a zero-mean force, so
+    // the mean of its square estimates the variance and that mean's standard error is the variance's.
+    const std::size_t final_u = output_points_ - 1, final_v = 2 * output_points_ - 1;
+    const std::vector<std::string> names = quantity_names();
+    const std::vector<drillsim::adaptive::Quantity> quantities = {
+        drillsim::adaptive::column(names[0], final_u),
+        {names[1], [final_u](const double* row) { return row[final_u] * row[final_u]; }},
+        drillsim::adaptive::column(names[2], final_v),
+        {names[3], [final_v](const double* row) { return row[final_v] * row[final_v]; }},
+    };
     std::vector<double> results;
-    DRILLSIM_TRY(context.map_samples(samples_, values, kernel, results));
-
+    drillsim::adaptive::Outcome outcome;
+    DRILLSIM_TRY(
+        drillsim::adaptive::map_samples(context, adaptive_, samples_, values, kernel, quantities, results, outcome));
+    drillsim::adaptive::report(context, outcome);
+    const std::uint64_t samples = outcome.samples;
 
     drillsim::Table table;
     table.name = "response_statistics";
     table.doc = "Monte Carlo mean and variance of the response vs the exact transient variance";
     const std::string u2 = unit_ + "^2", v2 = "(" + unit_ + "/s)^2";
     std::vector<double> time, mean, var, var_se, var_exact, vvar, vvar_exact, low, high;
-    std::vector<double> column(samples_);
+    std::vector<double> column(samples);
     drillsim::stats::Moments last_x, last_v;
     for (std::size_t j = 0; j < output_points_; ++j) {
-      for (std::uint64_t s = 0; s < samples_; ++s) column[s] = results[s * values + j];
+      for (std::uint64_t s = 0; s < samples; ++s) column[s] = results[s * values + j];
       const auto mx = drillsim::stats::moments(column.data(), column.size());
-      for (std::uint64_t s = 0; s < samples_; ++s) column[s] = results[s * values + output_points_ + j];
+      for (std::uint64_t s = 0; s < samples; ++s) column[s] = results[s * values + output_points_ + j];
       const auto mv = drillsim::stats::moments(column.data(), column.size());
       time.push_back(static_cast<double>((j + 1) * stride) * dt_);
       mean.push_back(mx.mean);
@@ -214,7 +232,7 @@ class LinearMonteCarlo final : public drillsim::Solver {
     sink.table(table);
 
     const std::string su2 = unit_ + "2", sv2 = unit_ + "2_per_s2";
-    sink.scalar("samples", static_cast<double>(samples_));
+    sink.scalar("samples", static_cast<double>(samples));
     sink.scalar("final_time_s", duration_);
     sink.scalar("response_variance_mc_" + su2, var.back());
     sink.scalar("response_variance_mc_stderr_" + su2, var_se.back());
@@ -226,7 +244,8 @@ class LinearMonteCarlo final : public drillsim::Solver {
       sink.scalar("response_variance_exact_stationary_" + su2, stationary(response_dof, response_dof));
       sink.scalar("response_variance_z", (var.back() - var_exact.back()) / var_se.back());
       sink.scalar("velocity_variance_exact_" + sv2, vvar_exact.back());
-      sink.scalar("velocity_variance_z", (last_v.std * last_v.std - vvar_exact.back()) / (2.0 * last_v.std * last_v.std_stderr));
+      sink.scalar("velocity_variance_z",
+                  (last_v.std * last_v.std - vvar_exact.back()) / (2.0 * last_v.std * last_v.std_stderr));
     }
     for (const auto& [name, value] : model->derived_quantities()) sink.scalar("model." + name, value);
 
@@ -234,7 +253,8 @@ class LinearMonteCarlo final : public drillsim::Solver {
     final_response.name = "response_final_" + unit_;
     final_response.unit = unit_;
     final_response.doc = "response at the final time, one value per sample";
-    for (std::uint64_t s = 0; s < samples_; ++s) final_response.values.push_back(results[s * values + output_points_ - 1]);
+    for (std::uint64_t s = 0; s < samples; ++s)
+      final_response.values.push_back(results[s * values + output_points_ - 1]);
     sink.samples(std::move(final_response));
 
     drillsim::Plot plot;
@@ -242,13 +262,20 @@ class LinearMonteCarlo final : public drillsim::Solver {
     plot.title = "Variance of the response: Monte Carlo (+-2 SE band) vs exact";
     plot.x_label = "time (s)";
     plot.y_label = "variance (" + u2 + ")";
-    plot.series.push_back({table.name, "time", "variance_mc_minus_2se", "variance_mc_plus_2se",
-                           "Monte Carlo +-2 SE", drillsim::SeriesStyle::band});
+    plot.series.push_back({table.name, "time", "variance_mc_minus_2se", "variance_mc_plus_2se", "Monte Carlo +-2 SE",
+                           drillsim::SeriesStyle::band});
     plot.series.push_back({table.name, "time", "variance_mc", "", "Monte Carlo", drillsim::SeriesStyle::line});
     if (white)
-      plot.series.push_back({table.name, "time", "variance_exact", "", "exact (Van Loan)", drillsim::SeriesStyle::line});
+      plot.series.push_back(
+          {table.name, "time", "variance_exact", "", "exact (Van Loan)", drillsim::SeriesStyle::line});
     sink.plot(std::move(plot));
     return Status::ok();
+  }
+
+  /// Names of the per-sample quantities, in the order of `quantities` in run_checked().
+  [[nodiscard]] std::vector<std::string> quantity_names() const {
+    return {"response_final_" + unit_, "response_squared_final_" + unit_ + "2", "velocity_final_" + unit_ + "_per_s",
+            "velocity_squared_final_" + unit_ + "2_per_s2"};
   }
 
   std::uint64_t samples_;
@@ -256,6 +283,7 @@ class LinearMonteCarlo final : public drillsim::Solver {
   std::size_t output_points_, steps_ = 0;
   std::string response_dof_, unit_;
   bool start_stationary_;
+  drillsim::adaptive::Settings adaptive_;
 };
 
 }  // namespace

@@ -6,9 +6,11 @@
 // Per sample it records the state at the marked instants t0..t13 of the deterministic cycle's slip stage and at
 // requested times, and the instants of every leave and entry (up to a maximum count); from these it reports the
 // densities on the path-integration grid (Figs 4.7-4.11), the stick-slip period (Fig 4.12), the slip duration
-// (first-passage time, Fig 4.13) and R = stick duration / period (eq 4.40, Figs 4.17-4.24).
+// (first-passage time, Fig 4.13) and R = stick duration / period (eq 4.40, Figs 4.17-4.24). Optionally it stops
+// adaptively (drillsim/adaptive_sampling.hpp) on the per-sample cycle statistics.
 #include <algorithm>
 #include <cmath>
+#include <drillsim/adaptive_sampling.hpp>
 #include <drillsim/sdk.hpp>
 #include <drillsim/statistics.hpp>
 #include <drillsim/stick_slip.hpp>
@@ -66,6 +68,12 @@ struct Layout {
   [[nodiscard]] std::size_t width() const { return 3 * records + 4 + 3 * log_capacity; }
 };
 
+/// Per-sample quantities the stopping rule can watch: the mc.<name> statistics, and mu1 of each sample.
+std::vector<std::string> quantity_names() {
+  return {"period_s",    "slip_duration_s", "stick_duration_s",  "mean_period_s",
+          "stick_ratio", "stick_entry_x",   "static_coefficient"};
+}
+
 /// The run every sample follows.
 struct Plan {
   bool has_cycle = false;
@@ -94,7 +102,7 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
   static drillsim::Schema schema() {
     using drillsim::integer;
     using drillsim::real;
-    return {
+    drillsim::Schema schema{
         integer("samples", "Monte Carlo samples (1 is used when no input is random)")
             .at_least(1)
             .otherwise(std::int64_t{10000}),
@@ -128,6 +136,8 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
             .at_least(0)
             .otherwise(std::int64_t{0}),
     };
+    drillsim::adaptive::add_parameters(schema);
+    return schema;
   }
 
   static std::vector<drillsim::Slot> slots() {
@@ -153,6 +163,8 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
     for (double t : p.reals("output_times"))
       if (!std::isfinite(t))
         throw std::invalid_argument("parameter 'output_times' holds " + number(t) + " (rule: finite times)");
+    adaptive_ =
+        drillsim::adaptive::read_settings(p, static_cast<std::uint64_t>(p.integer("samples")), quantity_names());
   }
 
   Status run(drillsim::StudyContext& context) noexcept override {
@@ -271,16 +283,23 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
     layout.log_capacity = 2 * kept_cycles + 2;
     const std::uint64_t static_stream = context.stream(std::string("random.") + static_role);
     const std::uint64_t seed = context.seed();
+    drillsim::adaptive::Settings adaptive = adaptive_;
+    if (adaptive.enabled() && !random) {
+      context.warn("adaptive stopping is off: no input is random, so the one sample run is exact");
+      adaptive = drillsim::adaptive::Settings{};
+    }
     context.progress("monte carlo", 0.0);
     std::vector<double> out;
-    DRILLSIM_TRY(context.map_samples(
-        samples, layout.width(),
+    drillsim::adaptive::Outcome outcome;
+    DRILLSIM_TRY(drillsim::adaptive::map_samples(
+        context, adaptive, samples, layout.width(),
         [&](std::uint64_t first, std::size_t count, double* row) -> Status {
           return simulate(system, noise, static_input, seed, static_stream, plan, layout, first, count, row);
         },
-        out));
+        quantities(plan, layout, system.time_scale), out, outcome));
     context.progress("monte carlo", 1.0);
-    report_monte_carlo(system, plan, layout, static_input != nullptr, samples, out, context);
+    drillsim::adaptive::report(context, outcome);
+    report_monte_carlo(system, plan, layout, static_input != nullptr, outcome.samples, out, context);
     return Status::ok();
   }
 
@@ -480,6 +499,64 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
     results.plot(std::move(phase));
   }
 
+  /// One sample's cycles read back from its row: shared by the report and the stopping rule, so both see the
+  /// same values. The vectors are scratch space, reused across rows.
+  struct SampleCycles {
+    stick_slip::CycleSummary summary;
+    std::size_t transitions = 0;  // all of them, logged or not
+    bool has_entry = false;       // an entry into stick after the first leave was logged
+    double entry_x = std::numeric_limits<double>::quiet_NaN();
+  };
+
+  static SampleCycles read_cycles(const double* row, const Plan& plan, const Layout& layout, std::vector<double>& times,
+                                  std::vector<double>& positions, std::vector<std::int8_t>& kinds) {
+    SampleCycles sample;
+    const double t_end = plan.t_start + static_cast<double>(plan.steps) * plan.dt;
+    sample.transitions = static_cast<std::size_t>(row[layout.transitions()]);
+    const std::size_t logged = std::min(sample.transitions, layout.log_capacity);
+    times.resize(logged);
+    positions.resize(logged);
+    kinds.resize(logged);
+    for (std::size_t k = 0; k < logged; ++k) {
+      times[k] = row[layout.log(k)];
+      positions[k] = row[layout.log(k) + 1];
+      kinds[k] = static_cast<std::int8_t>(row[layout.log(k) + 2]);
+    }
+    const bool initially = row[layout.initially_sticking()] != 0.0;
+    sample.summary = stick_slip::summarize_cycles(times.data(), kinds.data(), logged, initially, plan.t_start, t_end);
+    const stick_slip::CycleSummary& c = sample.summary;
+    for (std::size_t k = 0; k < logged; ++k)
+      if (kinds[k] < 0 && std::isfinite(c.first_leave) && times[k] > c.first_leave) {
+        sample.has_entry = true;
+        sample.entry_x = positions[k];
+        break;
+      }
+    return sample;
+  }
+
+  /// The adaptive quantities, in the order of quantity_names, with the same arithmetic as the mc.* statistics
+  /// (a sample without the quantity gives NaN and is left out, as there).
+  static std::vector<drillsim::adaptive::Quantity> quantities(const Plan& plan, const Layout& layout, double ts) {
+    const std::vector<std::string> names = quantity_names();
+    std::vector<drillsim::adaptive::Quantity> out;
+    for (std::size_t q = 0; q < names.size(); ++q)
+      out.push_back({names[q], [&plan, layout, ts, q](const double* row) {
+                       std::vector<double> times, positions;
+                       std::vector<std::int8_t> kinds;
+                       const SampleCycles s = read_cycles(row, plan, layout, times, positions, kinds);
+                       switch (q) {
+                         case 0: return s.summary.first_period * ts;
+                         case 1: return s.summary.first_slip_duration * ts;
+                         case 2: return s.summary.first_stick_duration * ts;
+                         case 3: return s.summary.mean_period * ts;
+                         case 4: return s.summary.stick_ratio;
+                         case 5: return s.has_entry ? s.entry_x : std::numeric_limits<double>::quiet_NaN();
+                         default: return row[layout.static_coefficient()];
+                       }
+                     }});
+    return out;
+  }
+
   void report_monte_carlo(const sdof::SdofSystem& system, const Plan& plan, const Layout& layout, bool random_static,
                           std::uint64_t samples, const std::vector<double>& out,
                           drillsim::StudyContext& context) const {
@@ -561,7 +638,6 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
     }
 
     // Cycles per sample (Figs 4.12, 4.13, 4.17-4.24).
-    const double t_end = plan.t_start + static_cast<double>(plan.steps) * plan.dt;
     std::vector<double> period, slip, stick, mean_period, ratio, entry_x, mu;
     std::vector<double> times, positions;
     std::vector<std::int8_t> kinds;
@@ -569,21 +645,10 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
     double limit_hits = 0.0;
     for (std::size_t s = 0; s < n; ++s) {
       const double* row = out.data() + s * width;
-      const auto count = static_cast<std::size_t>(row[layout.transitions()]);
-      const std::size_t logged = std::min(count, layout.log_capacity);
-      overflow += count > layout.log_capacity ? 1 : 0;
+      const SampleCycles sample = read_cycles(row, plan, layout, times, positions, kinds);
+      const stick_slip::CycleSummary& c = sample.summary;
+      overflow += sample.transitions > layout.log_capacity ? 1 : 0;
       limit_hits += row[layout.limit_hits()];
-      times.resize(logged);
-      positions.resize(logged);
-      kinds.resize(logged);
-      for (std::size_t k = 0; k < logged; ++k) {
-        times[k] = row[layout.log(k)];
-        positions[k] = row[layout.log(k) + 1];
-        kinds[k] = static_cast<std::int8_t>(row[layout.log(k) + 2]);
-      }
-      const bool initially = row[layout.initially_sticking()] != 0.0;
-      const stick_slip::CycleSummary c =
-          stick_slip::summarize_cycles(times.data(), kinds.data(), logged, initially, plan.t_start, t_end);
       if (std::isfinite(c.first_period)) period.push_back(c.first_period * ts);
       if (std::isfinite(c.first_slip_duration)) slip.push_back(c.first_slip_duration * ts);
       if (std::isfinite(c.first_stick_duration)) stick.push_back(c.first_stick_duration * ts);
@@ -591,11 +656,7 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
       if (std::isfinite(c.stick_ratio)) ratio.push_back(c.stick_ratio);
       with_cycle += c.complete_cycles > 0 ? 1 : 0;
       never_stuck += c.stick_time == 0.0 ? 1 : 0;
-      for (std::size_t k = 0; k < logged; ++k)
-        if (kinds[k] < 0 && std::isfinite(c.first_leave) && times[k] > c.first_leave) {
-          entry_x.push_back(positions[k]);
-          break;
-        }
+      if (sample.has_entry) entry_x.push_back(sample.entry_x);
       mu.push_back(row[layout.static_coefficient()]);
     }
     results.scalar("mc.fraction_with_stick_slip", static_cast<double>(with_cycle) / static_cast<double>(n));
@@ -657,6 +718,7 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
 
   drillsim::ParameterSet p_;
   sdof::PhaseGrid grid_;
+  drillsim::adaptive::Settings adaptive_;
 };
 
 }  // namespace

@@ -13,10 +13,12 @@
 //   both at once.
 // Outputs: profile tables with the Monte Carlo mean, min/max envelope and P5/P50/P95 beside the deterministic
 // line; SampleSets of the surface hook load and torque for the moments / percentiles / histogram
-// post-processors; a buckling check of compressive operations.
+// post-processors; a buckling check of compressive operations. Optionally the Monte Carlo stops adaptively
+// (drillsim/adaptive_sampling.hpp) on the surface hook loads and torques.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <drillsim/adaptive_sampling.hpp>
 #include <drillsim/sdk.hpp>
 #include <drillsim/statistics.hpp>
 #include <sstream>
@@ -56,7 +58,11 @@ constexpr std::size_t diagnostic_count = 5;
 
 class TorqueDragSolver final : public drillsim::Solver {
  public:
-  static drillsim::Schema schema() { return drillsim::torque_drag::torque_drag_schema(); }
+  static drillsim::Schema schema() {
+    drillsim::Schema schema = drillsim::torque_drag::torque_drag_schema();
+    drillsim::adaptive::add_parameters(schema);
+    return schema;
+  }
 
   static std::vector<drillsim::Slot> slots() {
     return {
@@ -77,6 +83,7 @@ class TorqueDragSolver final : public drillsim::Solver {
     geometry_.azimuth_upper = e.azimuth_upper.data();
     geometry_.buoyed_unit_weight = e.buoyed_unit_weight.data();
     geometry_.outer_diameter = e.outer_diameter.data();
+    adaptive_ = drillsim::adaptive::read_settings(p, setup_.samples, quantity_names());
   }
 
   Status run(drillsim::StudyContext& context) noexcept override {
@@ -180,6 +187,28 @@ class TorqueDragSolver final : public drillsim::Solver {
     return in.model->evaluate(request);
   }
 
+  /// The per-sample quantities of adaptive stopping: the surface hook load and torque of each operation, under
+  /// the names of their sample sets.
+  std::vector<std::string> quantity_names() const {
+    std::vector<std::string> names;
+    for (DragOperation op : setup_.operations) {
+      const OperationInfo& info = drillsim::torque_drag::operation_info(op);
+      names.emplace_back(info.hookload_key);
+      if (rotates(op)) names.emplace_back(info.torque_key);
+    }
+    return names;
+  }
+
+  /// The same quantities read from a Monte Carlo record: the last of each operation's `points` nodes is the
+  /// surface, where add_envelope() reads its sample sets.
+  std::vector<drillsim::adaptive::Quantity> quantities(std::size_t points) const {
+    const std::vector<std::string> names = quantity_names();
+    std::vector<drillsim::adaptive::Quantity> out;
+    for (std::size_t q = 0; q < names.size(); ++q)
+      out.push_back(drillsim::adaptive::column(names[q], q * points + points - 1));
+    return out;
+  }
+
   std::vector<std::size_t> profile_nodes(bool monte_carlo) const {
     const std::size_t nodes = setup_.elements.count + 1;
     std::vector<std::size_t> out;
@@ -237,17 +266,25 @@ class TorqueDragSolver final : public drillsim::Solver {
     for (DragOperation op : setup_.operations) values_per_sample += mc_points * (rotates(op) ? 2 : 1);
     std::vector<double> mc;
     std::uint64_t samples = 0;
+    if (!monte_carlo && adaptive_.enabled())
+      context.warn("adaptive stopping is off: solver.strategy = \"deterministic\" runs no Monte Carlo");
     if (monte_carlo) {
       samples = setup_.samples;
-      if (static_cast<double>(samples) * static_cast<double>(values_per_sample) > 4e8)
+      // Adaptive stopping may run up to max_samples: the memory check takes the most it can need.
+      const std::uint64_t most = adaptive_.enabled() ? adaptive_.max_samples : samples;
+      if (static_cast<double>(most) * static_cast<double>(values_per_sample) > 4e8)
         return Status::invalid(
-            "solver.samples x profile nodes needs " +
-            number(8.0 * static_cast<double>(samples) * static_cast<double>(values_per_sample) / 1e9) +
-            " GB; lower solver.samples or solver.profile_points");
+            std::string(adaptive_.enabled() ? "solver.max_samples" : "solver.samples") + " x profile nodes needs " +
+            number(8.0 * static_cast<double>(most) * static_cast<double>(values_per_sample) / 1e9) + " GB; lower " +
+            (adaptive_.enabled() ? "solver.max_samples" : "solver.samples") + " or solver.profile_points");
       const drillsim::SampleKernel kernel = [&](std::uint64_t first, std::size_t count, double* out) -> Status {
         return sample_block(context, in, mc_nodes, values_per_sample, first, count, out);
       };
-      DRILLSIM_TRY(context.map_samples(samples, values_per_sample, kernel, mc));
+      drillsim::adaptive::Outcome outcome;
+      DRILLSIM_TRY(drillsim::adaptive::map_samples(context, adaptive_, samples, values_per_sample, kernel,
+                                                   quantities(mc_points), mc, outcome));
+      drillsim::adaptive::report(context, outcome);
+      samples = outcome.samples;
     }
 
     // --- per-operation results -------------------------------------------------------------------------
@@ -597,6 +634,7 @@ class TorqueDragSolver final : public drillsim::Solver {
 
   TorqueDragSetup setup_;
   drillsim::DragGeometry geometry_;
+  drillsim::adaptive::Settings adaptive_;
 };
 
 }  // namespace
