@@ -64,6 +64,8 @@ int main(int argc, char** argv) {
   run->add_option("config", config, "study config (TOML); not with --resume")->check(CLI::ExistingFile);
   run->add_option("--out", out_dir, "results folder (default results/<study>-<UTC timestamp>)");
   run->add_option("--set", sets, "override a config value: table.key=value (repeatable)");
+  std::vector<std::string> only_cases;
+  run->add_option("--case", only_cases, "run only this case of the config's [cases] (repeatable)");
   run->add_option("--threads", threads, "worker threads (default: all cores); results do not depend on it")
       ->check(CLI::PositiveNumber);
   run->add_option("--seed", seed, "master seed, overriding [study] seed");
@@ -143,6 +145,7 @@ int main(int argc, char** argv) {
                                       "' the run was started with no longer exists");
         config = manifest->config_file.string();
         sets = manifest->overrides;
+        only_cases = manifest->cases;
         seed = manifest->seed;
         sample_block = manifest->sample_block;
         out_dir = final_dir.string();
@@ -157,7 +160,7 @@ int main(int argc, char** argv) {
     const auto t1 = std::chrono::steady_clock::now();
     std::vector<drillsim::host::Override> overrides;
     for (const auto& s : sets) overrides.push_back(drillsim::host::parse_override(s));
-    const auto plan = drillsim::host::load_study(config, registry, overrides, seed);
+    const auto plan = drillsim::host::load_study(config, registry, overrides, seed, only_cases);
     const auto t2 = std::chrono::steady_clock::now();
 
     if (check->parsed()) {
@@ -176,6 +179,7 @@ int main(int argc, char** argv) {
     options.checkpoint_every = checkpoint_every;
     options.resume = manifest.has_value();
     options.overrides = sets;
+    options.cases = only_cases;
     options.seed_override = seed;
     options.threads = threads;
     options.quiet = quiet;

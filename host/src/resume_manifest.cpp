@@ -34,6 +34,8 @@ void write_resume_manifest(const fs::path& partial, const StudyPlan& plan, const
       << "config_file = " << quoted(fs::absolute(plan.config_file).string()) << "\n"
       << "overrides = [";
   for (std::size_t i = 0; i < options.overrides.size(); ++i) out << (i ? ", " : "") << quoted(options.overrides[i]);
+  out << "]\ncases = [";
+  for (std::size_t i = 0; i < options.cases.size(); ++i) out << (i ? ", " : "") << quoted(options.cases[i]);
   out << "]\n";
   // A TOML integer is signed 64-bit; a seed may use all 64 bits, so it is stored as text.
   if (options.seed_override) out << "seed = " << quoted(std::to_string(*options.seed_override)) << "\n";
@@ -68,6 +70,8 @@ ResumeManifest read_resume_manifest(const fs::path& partial) {
   m.output = need("output").value_or(std::string());
   if (auto* list = need("overrides").as_array())
     for (const auto& item : *list) m.overrides.push_back(item.value_or(std::string()));
+  if (auto* list = t.get_as<toml::array>("cases"))
+    for (const auto& item : *list) m.cases.push_back(item.value_or(std::string()));
   if (const auto* seed = t.get("seed")) m.seed = std::stoull(seed->value_or(std::string("0")));
   m.sample_block = static_cast<std::size_t>(need("sample_block").value_or(std::int64_t{0}));
   m.checkpoint_every = static_cast<std::uint64_t>(need("checkpoint_every").value_or(std::int64_t{0}));

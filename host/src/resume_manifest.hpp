@@ -16,6 +16,7 @@ struct RunOptions;
 struct ResumeManifest {
   std::filesystem::path config_file;
   std::vector<std::string> overrides;  // the --set arguments, as given
+  std::vector<std::string> cases;      // the --case arguments
   std::optional<std::uint64_t> seed;   // --seed, if given
   std::size_t sample_block = 64;
   std::uint64_t checkpoint_every = 0;

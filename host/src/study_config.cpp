@@ -41,7 +41,7 @@ const Schema& output_schema() {
 
 namespace {
 
-const std::set<std::string> host_tables = {"study", "plugins", "solver", "post", "output", "cases", "sweep"};
+const std::set<std::string> host_tables = {"study", "plugins", "solver", "post", "output", "cases", "sweep", "compare"};
 
 std::string type_name(const toml::node& node) {
   switch (node.type()) {
@@ -659,8 +659,85 @@ std::vector<std::string> config_plugin_paths(const fs::path& file) {
   return paths;
 }
 
+namespace {
+
+/// [[compare]] entries: names unique, both cases among [cases], table pairs as two-element string arrays.
+std::vector<Comparison> parse_comparisons(const toml::node& node, const std::vector<std::string>& case_names,
+                                          bool has_sweep, IssueLog& log) {
+  std::vector<Comparison> out;
+  const auto* entries = node.as_array();
+  if (entries == nullptr || !entries->is_array_of_tables()) {
+    log.add(node.source(), "compare", "", "expected [[compare]] tables (name, cases, densities, statistics)");
+    return out;
+  }
+  if (has_sweep) {
+    log.add(node.source(), "compare", "", "comparisons set cases side by side; a study with a [sweep] has none");
+    return out;
+  }
+  const std::vector<std::string> keys = {"name", "cases", "densities", "statistics"};
+  for (const auto& item : *entries) {
+    const toml::table& entry = *item.as_table();
+    Comparison c;
+    for (const auto& [key, value] : entry) {
+      const std::string k(key.str());
+      if (std::find(keys.begin(), keys.end(), k) == keys.end())
+        log.add(
+            value.source(), "compare", k,
+            "unknown key (did you mean '" + nearest_name(k, keys) + "'? valid: name, cases, densities, statistics)");
+    }
+    if (const auto* name = entry.get_as<std::string>("name")) {
+      c.name = name->get();
+      for (const auto& other : out)
+        if (other.name == c.name) log.add(name->source(), "compare", "name", "'" + c.name + "' is used twice");
+    } else {
+      log.add(entry.source(), "compare", "name", "expected a string naming the comparison (its summary key)");
+    }
+    const auto* cases = entry.get_as<toml::array>("cases");
+    if (cases == nullptr || cases->size() != 2 || !cases->is_homogeneous(toml::node_type::string)) {
+      log.add(cases ? cases->source() : entry.source(), "compare", "cases",
+              "expected two case names, [\"reference\", \"candidate\"]");
+    } else {
+      for (std::size_t i = 0; i < 2; ++i) {
+        const std::string name = cases->get(i)->as_string()->get();
+        if (std::find(case_names.begin(), case_names.end(), name) == case_names.end())
+          log.add(cases->get(i)->source(), "compare", "cases",
+                  "no case named '" + name + "'" +
+                      (case_names.empty() ? std::string(" (the study has no [cases])")
+                                          : " (did you mean '" + nearest_name(name, case_names) + "'?)"));
+        (i == 0 ? c.reference : c.candidate) = name;
+      }
+    }
+    auto pairs = [&](const char* key, std::vector<std::pair<std::string, std::string>>& target) {
+      const toml::node* n = entry.get(key);
+      if (n == nullptr) return;
+      const auto* list = n->as_array();
+      bool ok = list != nullptr;
+      if (ok)
+        for (const auto& pair : *list) {
+          const auto* two = pair.as_array();
+          if (two == nullptr || two->size() != 2 || !two->is_homogeneous(toml::node_type::string)) {
+            ok = false;
+            break;
+          }
+          target.emplace_back(two->get(0)->as_string()->get(), two->get(1)->as_string()->get());
+        }
+      if (!ok)
+        log.add(n->source(), "compare", key,
+                "expected pairs of table names, [[\"reference table\", \"candidate table\"], ...]");
+    };
+    pairs("densities", c.densities);
+    pairs("statistics", c.statistics);
+    if (c.densities.empty() && c.statistics.empty())
+      log.add(entry.source(), "compare", "densities", "a comparison needs densities or statistics to compare");
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+}  // namespace
+
 StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const std::vector<Override>& overrides,
-                     std::optional<std::uint64_t> seed_override) {
+                     std::optional<std::uint64_t> seed_override, const std::vector<std::string>& only_cases) {
   std::vector<ConfigIssue> issues;
   IssueLog log(file.string(), issues);
   for (const auto& o : overrides) log.note_override(o.path, o.path + "=" + o.value);
@@ -696,6 +773,30 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
       }
     }
   }
+  std::vector<Comparison> comparisons;
+  if (toml::node* compare = tree.get("compare"))
+    comparisons = parse_comparisons(*compare, case_names, !axes.empty(), log);
+  std::vector<std::string> skipped_comparisons;
+  if (!only_cases.empty()) {
+    for (const auto& wanted : only_cases)
+      if (std::find(case_names.begin(), case_names.end(), wanted) == case_names.end()) {
+        ConfigIssue issue;
+        issue.file = "--case " + wanted;
+        issue.message = case_names.empty() ? "the study has no [cases]"
+                                           : "no case named '" + wanted + "' (did you mean '" +
+                                                 nearest_name(wanted, case_names) + "'?)";
+        issues.push_back(issue);
+      }
+    std::erase_if(case_names, [&](const std::string& name) {
+      return std::find(only_cases.begin(), only_cases.end(), name) == only_cases.end();
+    });
+    std::erase_if(comparisons, [&](const Comparison& c) {
+      const bool kept = std::find(case_names.begin(), case_names.end(), c.reference) != case_names.end() &&
+                        std::find(case_names.begin(), case_names.end(), c.candidate) != case_names.end();
+      if (!kept) skipped_comparisons.push_back(c.name);
+      return !kept;
+    });
+  }
   if (case_names.empty()) case_names.push_back("");
 
   // Each concrete config comes from a fresh parse with its nodes moved into place, so every value keeps
@@ -707,6 +808,7 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
     if (toml::node* s = t.get("sweep"); s != nullptr && s->is_table()) sweep = std::move(*s->as_table());
     t.erase("cases");
     t.erase("sweep");
+    t.erase("compare");
     if (seed_override)
       if (toml::table* study = table_at(t, {"study"}, 1, true))
         study->insert_or_assign("seed", static_cast<std::int64_t>(*seed_override));
@@ -749,6 +851,8 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
     }
     plan.cases.push_back(std::move(case_plan));
   }
+  plan.comparisons = std::move(comparisons);
+  plan.skipped_comparisons = std::move(skipped_comparisons);
   if (!issues.empty()) throw ConfigError(issues);
 
   const toml::table& base_resolved = plan.cases.front().points.front().study.tree;
@@ -760,10 +864,13 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
   // command-line overrides folded in), so rerunning it rebuilds exactly the same concrete configs.
   toml::table base = tree;
   toml::table cases_table, sweep_table;
+  toml::array compare_array;
   if (const auto* c = base.get_as<toml::table>("cases")) cases_table = *c;
   if (const auto* s = base.get_as<toml::table>("sweep")) sweep_table = *s;
+  if (const auto* c = base.get_as<toml::array>("compare")) compare_array = *c;
   base.erase("cases");
   base.erase("sweep");
+  base.erase("compare");
   if (seed_override)
     if (toml::table* study = table_at(base, {"study"}, 1, true))
       study->insert_or_assign("seed", static_cast<std::int64_t>(*seed_override));
@@ -775,6 +882,24 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
     resolved_base = validate_tree(base, registry, quiet).tree;
     if (!ignored.empty()) resolved_base = base;  // only the cases make the base valid: keep it as written
   }
+  // --case: the resolved config holds the cases (and comparisons) that ran, so rerunning it reproduces them.
+  if (!only_cases.empty()) {
+    std::vector<std::string> dropped;
+    for (auto&& [name, node] : cases_table)
+      if (std::find(only_cases.begin(), only_cases.end(), std::string(name.str())) == only_cases.end())
+        dropped.emplace_back(name.str());
+    for (const auto& name : dropped) cases_table.erase(name);
+    toml::array kept;
+    for (auto& entry : compare_array) {
+      const auto* t = entry.as_table();
+      const std::string name =
+          t != nullptr ? t->get_as<std::string>("name") ? t->get_as<std::string>("name")->get() : "" : "";
+      if (std::find(plan.skipped_comparisons.begin(), plan.skipped_comparisons.end(), name) ==
+          plan.skipped_comparisons.end())
+        kept.push_back(entry);
+    }
+    compare_array = std::move(kept);
+  }
   if (!cases_table.empty()) {
     for (auto&& [name, node] : cases_table) {
       if (!node.is_table()) continue;
@@ -784,6 +909,7 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
     resolved_base.insert("cases", cases_table);
   }
   if (!sweep_table.empty()) resolved_base.insert("sweep", sweep_table);
+  if (!compare_array.empty()) resolved_base.insert("compare", compare_array);
   std::ostringstream out;
   out << "# Resolved by drillsim: every default filled in. `drillsim run` on this file reproduces the run.\n"
       << resolved_base << "\n";

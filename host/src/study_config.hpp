@@ -45,6 +45,17 @@ struct CasePlan {
   std::vector<SweepPoint> points;  // one point without [sweep]
 };
 
+/// A [[compare]] entry: tables of two cases set side by side after the run (path integration vs Monte Carlo,
+/// statistical linearisation vs Monte Carlo, two friction laws, ...).
+struct Comparison {
+  std::string name;                  // summary key under "comparisons"
+  std::string reference, candidate;  // case names
+  // Density tables (first column the abscissa, the others densities over it): L1 distance per column.
+  std::vector<std::pair<std::string, std::string>> densities;
+  // Statistics tables (same rows): candidate - reference per column and row.
+  std::vector<std::pair<std::string, std::string>> statistics;
+};
+
 struct StudyPlan {
   std::filesystem::path config_file;
   std::string name;
@@ -54,7 +65,9 @@ struct StudyPlan {
   bool has_sweep = false;
   std::vector<std::string> swept_paths;
   std::vector<CasePlan> cases;
-  std::string resolved_toml;  // config.resolved.toml: rerunning it reproduces the run
+  std::vector<Comparison> comparisons;
+  std::vector<std::string> skipped_comparisons;  // [[compare]] entries whose cases --case left out
+  std::string resolved_toml;                     // config.resolved.toml: rerunning it reproduces the run
 };
 
 struct Override {
@@ -66,8 +79,10 @@ struct Override {
 std::vector<std::string> config_plugin_paths(const std::filesystem::path& file);
 
 /// Parses, overrides, expands and validates. Throws ConfigError listing every problem.
+/// `only_cases` (from --case) keeps those [cases] alone, in file order; empty keeps all.
 StudyPlan load_study(const std::filesystem::path& file, const PluginRegistry& registry,
-                     const std::vector<Override>& overrides, std::optional<std::uint64_t> seed_override);
+                     const std::vector<Override>& overrides, std::optional<std::uint64_t> seed_override,
+                     const std::vector<std::string>& only_cases = {});
 
 /// Parses "table.key=value" (throws ConfigError naming the argument when malformed).
 Override parse_override(const std::string& argument);

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "checkpoint.hpp"
+#include "comparison.hpp"
 #include "drillsim/build_info.hpp"
 #include "drillsim/post_processor.hpp"
 #include "drillsim/random.hpp"
@@ -529,6 +530,18 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   progress.finish();
 
   if (!mpi.is_root()) return outcome;  // rank 0 alone writes the results folder
+
+  for (const auto& name : plan.skipped_comparisons)
+    notes.push_back("comparison " + name + " not made: --case left out one of its cases");
+  if (!plan.comparisons.empty()) {
+    Json& all = summary["comparisons"];
+    all = Json::object();
+    for (const auto& comparison : plan.comparisons) {
+      Json& target = all[comparison.name];
+      target = Json::object();
+      compare_cases(comparison, store, target);
+    }
+  }
 
   const auto write_start = Clock::now();
   const ResolvedStudy& first_study = plan.cases.front().points.front().study;

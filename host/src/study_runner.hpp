@@ -28,6 +28,7 @@ struct RunOptions {
   std::uint64_t checkpoint_every = 0;  // samples per rank between checkpoint writes; 0: no checkpoints
   bool resume = false;                 // continue the checkpointed run in the output's temporary folder
   std::vector<std::string> overrides;  // the --set arguments, recorded for --resume
+  std::vector<std::string> cases;      // the --case arguments, recorded for --resume
   std::optional<std::uint64_t> seed_override;
 };
 

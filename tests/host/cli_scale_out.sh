@@ -27,7 +27,7 @@ need_mpi() {
 mpi2() { mpirun --allow-run-as-root --oversubscribe -np 2 "$@"; }
 
 # The chapter configs, with fewer samples so the check costs seconds (the structure, cases and sweeps stay).
-ch4=("$source/configs/ch4_sdof_stick_slip.toml" --set solver.samples=1200)
+ch4=("$source/configs/ch4_sdof_stick_slip.toml" --case deterministic_mu1 --case random_mu1 --set solver.samples=1200)
 ch6=("$source/configs/ch6_hoisting_drag.toml" --set solver.samples=4000)
 ch6_sweep=("$source/configs/ch6_sweep_friction_sigma.toml")
 

@@ -1,0 +1,120 @@
+#include "comparison.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "study_runner.hpp"
+
+namespace drillsim::host {
+
+namespace {
+
+const Table& find_table(const ResultStore& store, const Comparison& c, const std::string& case_name,
+                        const std::string& name) {
+  const std::string full = case_name + "/" + name;
+  std::string available;
+  for (const auto& t : store.tables) {
+    if (t.name == full) return t;
+    if (t.name.rfind(case_name + "/", 0) == 0)
+      available += (available.empty() ? "" : ", ") + t.name.substr(case_name.size() + 1);
+  }
+  throw RunError("comparison '" + c.name + "': case '" + case_name + "' wrote no table '" + name +
+                 "' (it wrote: " + (available.empty() ? std::string("none") : available) + ")");
+}
+
+const Column* find_column(const Table& t, const std::string& name) {
+  for (const auto& column : t.columns)
+    if (column.name == name) return &column;
+  return nullptr;
+}
+
+std::string stem(const std::string& table) {
+  const auto slash = table.rfind('/');
+  return slash == std::string::npos ? table : table.substr(slash + 1);
+}
+
+/// L1 distance of every density column the two tables share, over the shared abscissa (cell centres, each
+/// cell as wide as the spacing to its neighbour).
+void compare_densities(const Comparison& c, const Table& a, const Table& b, const std::string& label,
+                       ResultStore& store, Json& summary) {
+  if (a.columns.empty() || b.columns.empty())
+    throw RunError("comparison '" + c.name + "': density table '" + label + "' is empty");
+  const auto& xa = a.columns.front().values;
+  const auto& xb = b.columns.front().values;
+  bool same = xa.size() == xb.size() && xa.size() >= 2;
+  for (std::size_t i = 0; same && i < xa.size(); ++i)
+    same = std::abs(xa[i] - xb[i]) <= 1e-9 * std::max(1.0, std::abs(xa[i]));
+  if (!same)
+    throw RunError("comparison '" + c.name + "': the density tables of '" + label +
+                   "' are on different grids (first columns differ); give both cases the same grid");
+  Table out{"comparisons/" + c.name + "/l1_" + label,
+            "L1 distance between the two cases' densities, one row per shared column",
+            {{"column", "1", {}}, {"l1", "1", {}}}};
+  double worst = 0.0;
+  Json& by_column = summary["l1_" + label];
+  by_column = Json::object();
+  for (std::size_t k = 1; k < a.columns.size(); ++k) {
+    const Column* other = find_column(b, a.columns[k].name);
+    if (other == nullptr) continue;
+    double l1 = 0.0;
+    for (std::size_t i = 0; i < xa.size(); ++i) {
+      const double width = i + 1 < xa.size() ? xa[i + 1] - xa[i] : xa[i] - xa[i - 1];
+      l1 += std::abs(a.columns[k].values[i] - other->values[i]) * std::abs(width);
+    }
+    by_column[a.columns[k].name] = l1;
+    out.columns[0].values.push_back(static_cast<double>(k));
+    out.columns[1].values.push_back(l1);
+    worst = std::max(worst, l1);
+  }
+  if (out.columns[1].values.empty())
+    throw RunError("comparison '" + c.name + "': the density tables of '" + label + "' share no column");
+  by_column["max"] = worst;
+  Plot plot;
+  plot.name = out.name;
+  plot.title = c.name + ": L1 distance of " + label + " (" + c.candidate + " vs " + c.reference + ")";
+  plot.x_label = "column of " + label + " (output instant)";
+  plot.y_label = "L1 distance";
+  plot.series.push_back({out.name, "column", "l1", "", "L1", SeriesStyle::points});
+  store.tables.push_back(std::move(out));
+  store.plots.push_back(std::move(plot));
+}
+
+/// candidate - reference for every column of equal length the tables share, row by row.
+void compare_statistics(const Comparison& c, const Table& a, const Table& b, const std::string& label,
+                        ResultStore& store, Json& summary) {
+  Table out{"comparisons/" + c.name + "/difference_" + label,
+            "candidate minus reference, row by row, for every shared column",
+            {}};
+  Json& by_column = summary["max_abs_difference_" + label];
+  by_column = Json::object();
+  for (const auto& column : a.columns) {
+    const Column* other = find_column(b, column.name);
+    if (other == nullptr || other->values.size() != column.values.size()) continue;
+    Column difference{column.name, column.unit, {}};
+    double largest = 0.0;
+    for (std::size_t i = 0; i < column.values.size(); ++i) {
+      difference.values.push_back(other->values[i] - column.values[i]);
+      largest = std::max(largest, std::abs(difference.values.back()));
+    }
+    by_column[column.name] = largest;
+    out.columns.push_back(std::move(difference));
+  }
+  if (out.columns.empty())
+    throw RunError("comparison '" + c.name + "': the statistics tables of '" + label + "' share no column");
+  store.tables.push_back(std::move(out));
+}
+
+}  // namespace
+
+void compare_cases(const Comparison& c, ResultStore& store, Json& summary) {
+  summary["reference"] = c.reference;
+  summary["candidate"] = c.candidate;
+  for (const auto& [ta, tb] : c.densities)
+    compare_densities(c, find_table(store, c, c.reference, ta), find_table(store, c, c.candidate, tb), stem(tb), store,
+                      summary);
+  for (const auto& [ta, tb] : c.statistics)
+    compare_statistics(c, find_table(store, c, c.reference, ta), find_table(store, c, c.candidate, tb), stem(tb), store,
+                       summary);
+}
+
+}  // namespace drillsim::host
