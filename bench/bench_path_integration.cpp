@@ -42,6 +42,8 @@ class WeakeningSlip final : public engine::System {
   double noise_intensity() const override { return BaseCase::G(); }
 };
 
+constexpr int slip_steps = 13;  // t0 -> t13: the seed's 14-point PI
+
 engine::GridSpec seed_grid() { return {1.0, 3.5, 200, -0.8, 0.8, 120, 4}; }
 
 /// t0 -> t13: stuck at x0 - omega~ Delta (a point, or N(x0, 0.0519) along the line), released at t1, 12 slip
@@ -63,8 +65,18 @@ std::size_t run_slip_stage(const engine::System& system, const engine::Grid& gri
   }
   pi.start_stuck(start, BaseCase::leave_time - delta);
   std::size_t sources = 0;
-  for (int step = 0; step < 13; ++step) sources += pi.step(delta).sources;
+  for (int step = 0; step < slip_steps; ++step) sources += pi.step(delta).sources;
   return sources;
+}
+
+/// PI steps per second for the suite's table; sources (node-steps) per second for the roofline of
+/// docs/performance.md, whose flop and byte counts are per source and target node.
+void set_rates(benchmark::State& state, std::size_t sources) {
+  state.counters["node_steps"] = static_cast<double>(sources);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(slip_steps), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["node_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(sources), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_BaseCase(benchmark::State& state) {
@@ -74,7 +86,7 @@ void BM_BaseCase(benchmark::State& state) {
   const auto threads = static_cast<std::size_t>(state.range(1));
   std::size_t sources = 0;
   for (auto _ : state) sources = run_slip_stage(system, grid, spread, {}, drillsim::test::pi::thread_for(threads));
-  state.counters["node_steps"] = static_cast<double>(sources);
+  set_rates(state, sources);
   state.SetLabel(spread == 0.0 ? "point start (deterministic mu1)" : "Gaussian start (random mu1)");
 }
 BENCHMARK(BM_BaseCase)
@@ -89,7 +101,7 @@ void BM_Nonlinear(benchmark::State& state) {
   const auto threads = static_cast<std::size_t>(state.range(0));
   std::size_t sources = 0;
   for (auto _ : state) sources = run_slip_stage(system, grid, 0.0, {}, drillsim::test::pi::thread_for(threads));
-  state.counters["node_steps"] = static_cast<double>(sources);
+  set_rates(state, sources);
   state.SetLabel("velocity-weakening friction: short-time Gaussian, per-source RK4");
 }
 BENCHMARK(BM_Nonlinear)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -102,7 +114,7 @@ void BM_SmallGrid(benchmark::State& state) {
   options.kernel = state.range(0) == 0 ? engine::Options::Kernel::windowed : engine::Options::Kernel::all_pairs;
   std::size_t sources = 0;
   for (auto _ : state) sources = run_slip_stage(system, grid, 0.051898, options, engine::serial_for());
-  state.counters["node_steps"] = static_cast<double>(sources);
+  set_rates(state, sources);
   // The all-pairs cost is sources x nodes kernel evaluations; on the seed's grid that is ~1e10 per slip stage
   // for this support and 1.5e11 per step for a density filling the grid.
   state.counters["pairs"] = static_cast<double>(sources) * static_cast<double>(grid.node_count());

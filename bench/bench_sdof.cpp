@@ -8,6 +8,7 @@
 //   BM_Scalar              the same method one sample at a time (one virtual call per sample per step), the
 //                          straightforward implementation, on 1,000 samples (time scales with the count);
 //   BM_NoiseDraw           the white_noise plugin's draws alone, for the same number of values.
+// No MinTime here, so that --benchmark_min_time applies (bench/run_suite.sh: 2 s, or 0.01 s with --quick).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -67,6 +68,14 @@ const Setup& setup() {
   return instance;
 }
 
+/// Sample-steps per second (the unit of the roofline in docs/performance.md) and whole samples per second.
+void set_rates(benchmark::State& state, std::size_t samples, std::uint64_t steps) {
+  state.counters["sample_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(samples * steps), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["samples_per_s"] =
+      benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void BM_Blocked(benchmark::State& state) {
   const Setup& s = setup();
   const auto threads = static_cast<std::size_t>(state.range(0));
@@ -80,19 +89,17 @@ void BM_Blocked(benchmark::State& state) {
       });
     for (auto& thread : pool) thread.join();
   }
-  state.counters["sample_steps_per_s"] =
-      benchmark::Counter(static_cast<double>(samples * s.steps), benchmark::Counter::kIsIterationInvariantRate);
+  set_rates(state, samples, s.steps);
 }
-BENCHMARK(BM_Blocked)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_Blocked)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Scalar(benchmark::State& state) {
   const Setup& s = setup();
   const std::size_t samples = 1000;
   for (auto _ : state) s.simulate(0, samples, 1);
-  state.counters["sample_steps_per_s"] =
-      benchmark::Counter(static_cast<double>(samples * s.steps), benchmark::Counter::kIsIterationInvariantRate);
+  set_rates(state, samples, s.steps);
 }
-BENCHMARK(BM_Scalar)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_Scalar)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_NoiseDraw(benchmark::State& state) {
   const Setup& s = setup();
@@ -115,7 +122,7 @@ void BM_NoiseDraw(benchmark::State& state) {
   state.counters["values_per_s"] =
       benchmark::Counter(static_cast<double>(samples * s.steps), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_NoiseDraw)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_NoiseDraw)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The FakeStudy of the tests with map_samples on two threads.
 class TwoThreadStudy final : public drillsim::StudyContext {
@@ -162,8 +169,10 @@ void BM_SolverBaseCase(benchmark::State& state) {
     study.inner.random.emplace_back("kinetic_friction", s.noise);
     if (!solver->run(study)) state.SkipWithError("solver failed");
   }
+  // Whole samples (20 periods each, plus the solver's reference cycle and statistics), as drillsim's runs count them.
+  state.counters["samples_per_s"] = benchmark::Counter(10000.0, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_SolverBaseCase)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_SolverBaseCase)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -50,7 +50,7 @@ void draw_friction(std::uint64_t first, std::size_t count, std::size_t elements,
   for (std::size_t e = 0; e < elements; ++e) {
     drillsim::VariateKey key{20261214, drillsim::stream_id("random.friction"), first, e};
     for (std::size_t i = 0; i < count; ++i, ++key.sample)
-      mu[i * elements + e] = 0.22 + 0.02 * drillsim::standard_normals(key)[0];
+      mu[i * elements + e] = 0.22 + 0.02 * drillsim::standard_normal(key);
   }
 }
 
@@ -94,10 +94,22 @@ void BM_deterministic_profile_1m(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   state.counters["elements"] = static_cast<double>(w.elements.count);
+  state.counters["profiles_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["element_samples_per_s"] =
+      benchmark::Counter(static_cast<double>(w.elements.count), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_deterministic_profile_1m)->Unit(benchmark::kMicrosecond);
 
 constexpr std::size_t mc_samples = 20000;
+
+// Samples per second for the suite's table; element-samples per second for the roofline of docs/performance.md,
+// whose flop and byte counts are per element and sample.
+void set_sample_rates(benchmark::State& state, std::size_t elements) {
+  state.counters["samples_per_s"] =
+      benchmark::Counter(static_cast<double>(mc_samples), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["element_samples_per_s"] =
+      benchmark::Counter(static_cast<double>(mc_samples * elements), benchmark::Counter::kIsIterationInvariantRate);
+}
 
 /// Random draws plus drag, in blocks of 256 samples (as map_samples hands them out), on `threads` threads.
 void monte_carlo(const SWell& w, std::size_t threads, std::vector<double>& tension) {
@@ -130,6 +142,7 @@ void BM_monte_carlo_20000_seed_elements(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   state.counters["elements"] = static_cast<double>(w.elements.count);
+  set_sample_rates(state, w.elements.count);
 }
 BENCHMARK(BM_monte_carlo_20000_seed_elements)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -147,6 +160,7 @@ void BM_drag_only_20000_seed_elements(benchmark::State& state) {
     benchmark::DoNotOptimize(drillsim::drag::evaluate_soft_string(r, {}));
     benchmark::ClobberMemory();
   }
+  set_sample_rates(state, n);
 }
 BENCHMARK(BM_drag_only_20000_seed_elements)->Unit(benchmark::kMillisecond);
 
@@ -159,6 +173,7 @@ void BM_scalar_reference_drag_only_20000_seed_elements(benchmark::State& state) 
     scalar_hoisting(w.geometry, mc_samples, mu.data(), tension.data());
     benchmark::ClobberMemory();
   }
+  set_sample_rates(state, n);
 }
 BENCHMARK(BM_scalar_reference_drag_only_20000_seed_elements)->Unit(benchmark::kMillisecond);
 
@@ -169,6 +184,9 @@ void BM_scalar_reference_profile_1m(benchmark::State& state) {
     scalar_hoisting(w.geometry, 1, mu.data(), tension.data());
     benchmark::ClobberMemory();
   }
+  state.counters["profiles_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["element_samples_per_s"] =
+      benchmark::Counter(static_cast<double>(w.elements.count), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_scalar_reference_profile_1m)->Unit(benchmark::kMicrosecond);
 
@@ -179,6 +197,8 @@ void BM_draws_only_20000_seed_elements(benchmark::State& state) {
     draw_friction(0, mc_samples, w.elements.count, mu.data());
     benchmark::ClobberMemory();
   }
+  state.counters["values_per_s"] = benchmark::Counter(static_cast<double>(mc_samples * w.elements.count),
+                                                      benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_draws_only_20000_seed_elements)->Unit(benchmark::kMillisecond);
 

@@ -78,8 +78,11 @@ void BM_block_run(benchmark::State& state) {
   const double sample_steps = static_cast<double>(samples) * static_cast<double>(options.steps);
   state.counters["time_per_sample_step"] =
       benchmark::Counter(sample_steps, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["sample_steps_per_s"] =
+      benchmark::Counter(sample_steps, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_block_run)->Arg(64)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(2);
+// Real time, as BM_two_threads, so that the two rates give the thread speed-up.
+BENCHMARK(BM_block_run)->Arg(64)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 
 void BM_two_threads(benchmark::State& state) {
   const SeedCase& c = seed_case();
@@ -95,6 +98,8 @@ void BM_two_threads(benchmark::State& state) {
   // Wall time of the 190 s run: this iteration's wall time (20 s simulated) times 190 / 20.
   state.counters["full_run_estimate"] = benchmark::Counter(
       SeedCase::span / 190.0, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["sample_steps_per_s"] =
+      benchmark::Counter(200.0 * static_cast<double>(options.steps), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_two_threads)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 
@@ -112,6 +117,8 @@ void BM_integrator_only(benchmark::State& state) {
   }
   state.counters["time_per_sample_step"] = benchmark::Counter(
       static_cast<double>(samples), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["sample_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_integrator_only)->Arg(64)->Arg(100);
 
@@ -132,6 +139,8 @@ void BM_white_noise_draw(benchmark::State& state) {
   }
   state.counters["time_per_value"] = benchmark::Counter(
       static_cast<double>(samples), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["values_per_s"] =
+      benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_white_noise_draw)->Arg(100);
 
@@ -188,6 +197,8 @@ void BM_dense_per_sample(benchmark::State& state) {
   }
   state.counters["time_per_sample_step"] = benchmark::Counter(
       static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["sample_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_dense_per_sample)->Unit(benchmark::kMillisecond)->Iterations(3);
 
