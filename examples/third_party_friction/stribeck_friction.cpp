@@ -1,7 +1,6 @@
 // Friction law `stribeck`: mu(v) = mu_c + (mu_s - mu_c) exp(-(v / v_s)^2), the Gaussian Stribeck curve.
 // The whole plugin: one class, one schema, one export line.
 #include <cmath>
-
 #include <drillsim/sdk.hpp>
 
 class StribeckFriction final : public drillsim::FrictionLaw {
@@ -16,8 +15,10 @@ class StribeckFriction final : public drillsim::FrictionLaw {
   }
 
   explicit StribeckFriction(const drillsim::ParameterSet& p)
-      : mu_s_(p.real("static_coefficient")), mu_c_(p.real("coulomb_coefficient")),
-        v_s_(p.real("stribeck_speed")), e_(p.real("stick_tolerance")) {
+      : mu_s_(p.real("static_coefficient")),
+        mu_c_(p.real("coulomb_coefficient")),
+        v_s_(p.real("stribeck_speed")),
+        e_(p.real("stick_tolerance")) {
     if (mu_c_ > mu_s_) throw std::invalid_argument("coulomb_coefficient must not exceed static_coefficient");
   }
 

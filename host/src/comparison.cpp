@@ -1,6 +1,8 @@
 #include "comparison.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "study_runner.hpp"
@@ -104,6 +106,41 @@ void compare_statistics(const Comparison& c, const Table& a, const Table& b, con
   store.tables.push_back(std::move(out));
 }
 
+/// One colour scale (the range of both maps) for every plot drawing a matched pair of map arrays.
+void share_colour_scales(const Comparison& c, const std::string& pattern_a, const std::string& pattern_b,
+                         ResultStore& store, Json& summary) {
+  const bool prefix = !pattern_a.empty() && pattern_a.back() == '*';
+  const std::string a = c.reference + "/" + (prefix ? pattern_a.substr(0, pattern_a.size() - 1) : pattern_a);
+  const std::string b = c.candidate + "/" + (prefix ? pattern_b.substr(0, pattern_b.size() - 1) : pattern_b);
+  std::size_t pairs = 0;
+  for (const auto& first : store.arrays) {
+    if (prefix ? first.name.rfind(a, 0) != 0 : first.name != a) continue;
+    const std::string other_name = b + first.name.substr(a.size());
+    const Array* second = nullptr;
+    for (const auto& candidate : store.arrays)
+      if (candidate.name == other_name) second = &candidate;
+    if (second == nullptr) continue;
+    double low = std::numeric_limits<double>::infinity(), high = -low;
+    for (const auto* array : {&first, second})
+      for (double v : array->data)
+        if (std::isfinite(v)) {
+          low = std::min(low, v);
+          high = std::max(high, v);
+        }
+    if (!(low < high)) continue;  // constant maps: nothing to share
+    for (auto& plot : store.plots)
+      if (plot.map_array == first.name || plot.map_array == other_name) {
+        plot.colour_min = low;
+        plot.colour_max = high;
+      }
+    ++pairs;
+  }
+  if (pairs == 0)
+    throw RunError("comparison '" + c.name + "': no map array pair matches '" + pattern_a + "' (case '" + c.reference +
+                   "') and '" + pattern_b + "' (case '" + c.candidate + "')");
+  summary["shared_colour_scales"] = static_cast<double>(pairs);
+}
+
 }  // namespace
 
 void compare_cases(const Comparison& c, ResultStore& store, Json& summary) {
@@ -115,6 +152,7 @@ void compare_cases(const Comparison& c, ResultStore& store, Json& summary) {
   for (const auto& [ta, tb] : c.statistics)
     compare_statistics(c, find_table(store, c, c.reference, ta), find_table(store, c, c.candidate, tb), stem(tb), store,
                        summary);
+  for (const auto& [ma, mb] : c.maps) share_colour_scales(c, ma, mb, store, summary);
 }
 
 }  // namespace drillsim::host

@@ -64,6 +64,7 @@ std::string expected_name(const ParamSpec& spec) {
     case ParamType::integer: return "an integer";
     case ParamType::boolean: return "a boolean (true or false)";
     case ParamType::text: return "a string";
+    case ParamType::file: return "a file path (a string, relative to the config file)";
     case ParamType::choice: return "a string, " + spec.rule();
     case ParamType::reals: return "an array of real numbers" + (spec.unit.empty() ? "" : " in " + spec.unit);
     case ParamType::texts: return "an array of strings";
@@ -165,6 +166,14 @@ std::optional<Value> convert(const toml::node& node, const ParamSpec& spec, cons
     case ParamType::text:
       if (!node.is_string()) return wrong_type();
       return Value{node.as_string()->get()};
+    case ParamType::file: {
+      // Relative to the file that wrote it, so the study runs the same from any working directory; a
+      // --set value has no file and is taken relative to where drillsim was started.
+      if (!node.is_string()) return wrong_type();
+      fs::path file = node.as_string()->get();
+      if (file.is_relative() && node.source().path) file = fs::path(*node.source().path).parent_path() / file;
+      return Value{fs::absolute(file).lexically_normal().string()};
+    }
     case ParamType::choice: {
       if (!node.is_string()) return wrong_type();
       const std::string& s = node.as_string()->get();
@@ -338,7 +347,8 @@ void apply_override(toml::table& tree, const Override& override, const PluginReg
   toml::table* table = table_at(tree, parts, parts.size() - 1, true);
   if (table == nullptr) return;  // a non-table on the path: validation reports the type problem
   const ParamSpec* spec = spec_for(tree, parts, registry);
-  const bool wants_text = spec != nullptr && (spec->type == ParamType::text || spec->type == ParamType::choice);
+  const bool wants_text = spec != nullptr && (spec->type == ParamType::text || spec->type == ParamType::choice ||
+                                              spec->type == ParamType::file);
   if (wants_text) {
     table->insert_or_assign(parts.back(), override.value);
     return;
@@ -674,16 +684,16 @@ std::vector<Comparison> parse_comparisons(const toml::node& node, const std::vec
     log.add(node.source(), "compare", "", "comparisons set cases side by side; a study with a [sweep] has none");
     return out;
   }
-  const std::vector<std::string> keys = {"name", "cases", "densities", "statistics"};
+  const std::vector<std::string> keys = {"name", "cases", "densities", "statistics", "maps"};
   for (const auto& item : *entries) {
     const toml::table& entry = *item.as_table();
     Comparison c;
     for (const auto& [key, value] : entry) {
       const std::string k(key.str());
       if (std::find(keys.begin(), keys.end(), k) == keys.end())
-        log.add(
-            value.source(), "compare", k,
-            "unknown key (did you mean '" + nearest_name(k, keys) + "'? valid: name, cases, densities, statistics)");
+        log.add(value.source(), "compare", k,
+                "unknown key (did you mean '" + nearest_name(k, keys) +
+                    "'? valid: name, cases, densities, statistics, maps)");
     }
     if (const auto* name = entry.get_as<std::string>("name")) {
       c.name = name->get();
@@ -727,8 +737,13 @@ std::vector<Comparison> parse_comparisons(const toml::node& node, const std::vec
     };
     pairs("densities", c.densities);
     pairs("statistics", c.statistics);
-    if (c.densities.empty() && c.statistics.empty())
-      log.add(entry.source(), "compare", "densities", "a comparison needs densities or statistics to compare");
+    pairs("maps", c.maps);
+    for (const auto& [a, b] : c.maps)
+      if ((!a.empty() && a.back() == '*') != (!b.empty() && b.back() == '*'))
+        log.add(entry.get("maps")->source(), "compare", "maps",
+                "'" + a + "' and '" + b + "': both names end in '*' (a prefix) or neither does");
+    if (c.densities.empty() && c.statistics.empty() && c.maps.empty())
+      log.add(entry.source(), "compare", "densities", "a comparison needs densities, statistics or maps to compare");
     out.push_back(std::move(c));
   }
   return out;

@@ -54,6 +54,9 @@ struct Comparison {
   std::vector<std::pair<std::string, std::string>> densities;
   // Statistics tables (same rows): candidate - reference per column and row.
   std::vector<std::pair<std::string, std::string>> statistics;
+  // Map arrays (a trailing '*' matches every array with that prefix and the same rest in both cases): the
+  // plots drawing them get one colour scale, so the two cases' maps can be read side by side.
+  std::vector<std::pair<std::string, std::string>> maps;
 };
 
 struct StudyPlan {

@@ -34,3 +34,6 @@ foreach(scenario IN ITEMS mpi_ch4_identical mpi_ch6_identical mpi_sweep_points_i
                    "${PROJECT_SOURCE_DIR}")
   set_tests_properties(cli.${scenario} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endforeach()
+# Style: clang-format clean (skipped, with the reason printed, where clang-format is missing).
+add_test(NAME style.clang_format COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/check_format.sh" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(style.clang_format PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,10 +1,11 @@
 // Writes a config to a temporary file and loads it against the built-in plugins.
 #pragma once
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "plugin_registry.hpp"
 #include "study_config.hpp"

@@ -56,7 +56,7 @@ densites = [["a", "b"]]
   for (const auto& issue : issues) all += issue.format() + "\n";
   CHECK(contains(all, "[compare] cases: no case named 'tow' (did you mean 'two'?)"));
   CHECK(contains(all, "[compare] densites: unknown key (did you mean 'densities'?"));
-  CHECK(contains(all, "a comparison needs densities or statistics"));
+  CHECK(contains(all, "a comparison needs densities, statistics or maps"));
   CHECK(contains(all, ":" + std::to_string(line) + ":"));  // the line of the misspelled case
 
   const auto no_cases = issues_of(drillsim::test::small_study() +
@@ -76,7 +76,15 @@ TEST_CASE("comparison arithmetic: L1 of two box densities and row differences", 
       Table{"b/d", "", {{"x", "1", x}, {"p", "1", {0, 0, 1, 1, 1, 1}}, {"q", "1", {0, 0, 0, 0, 0, 4}}}});
   store.tables.push_back(Table{"a/s", "", {{"mean", "m", {1.0, 2.0}}, {"std", "m", {0.5, 0.5}}}});
   store.tables.push_back(Table{"b/s", "", {{"mean", "m", {1.25, 1.5}}, {"std", "m", {0.5, 0.75}}}});
-  drillsim::host::Comparison c{"c", "a", "b", {{"d", "d"}}, {{"s", "s"}}};
+  // Two maps, one per case, and the plots drawing them: one colour scale, the range of both.
+  store.arrays.push_back({"a/map/t1", "1", "", {1, 2}, {}, {0.0, 2.0}, {}});
+  store.arrays.push_back({"b/map/t1", "1", "", {1, 2}, {}, {1.0, 5.0}, {}});
+  for (const char* name : {"a/map/t1", "b/map/t1"}) {
+    drillsim::Plot plot;
+    plot.map_array = name;
+    store.plots.push_back(plot);
+  }
+  drillsim::host::Comparison c{"c", "a", "b", {{"d", "d"}}, {{"s", "s"}}, {{"map/*", "map/*"}}};
   drillsim::host::Json summary = drillsim::host::Json::object();
   drillsim::host::compare_cases(c, store, summary);
   const std::string json = summary.dump();
@@ -85,8 +93,13 @@ TEST_CASE("comparison arithmetic: L1 of two box densities and row differences", 
   CHECK(contains(json, "\"max\": 1"));
   CHECK(contains(json, "\"mean\": 0.5"));  // largest |b - a| over the rows
   CHECK(contains(json, "\"std\": 0.25"));
+  for (const auto& plot : store.plots)
+    if (!plot.map_array.empty()) {
+      CHECK(plot.colour_min == 0.0);
+      CHECK(plot.colour_max == 5.0);
+    }
 
-  drillsim::host::Comparison missing{"m", "a", "b", {{"nope", "d"}}, {}};
+  drillsim::host::Comparison missing{"m", "a", "b", {{"nope", "d"}}, {}, {}};
   try {
     drillsim::host::compare_cases(missing, store, summary);
     FAIL("a missing table was accepted");

@@ -42,7 +42,8 @@ TEST_CASE("built-in plugins load and every library is loaded once", "[host][load
 
 TEST_CASE("an ABI mismatch is refused naming the field", "[host][loader]") {
   const std::string e = load_error({fixtures + "/abi_version"});
-  CHECK(contains(e, "abi_version expected 1, found 2"));
+  CHECK(contains(e, "abi_version expected " + std::to_string(drillsim::abi_version) + ", found " +
+                        std::to_string(drillsim::abi_version + 1)));
   CHECK(contains(e, "fixture_incompatible_abi_version.so"));
 }
 

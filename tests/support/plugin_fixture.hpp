@@ -2,14 +2,12 @@
 // Parameters not given take their schema defaults.
 #pragma once
 
+#include <boost/dll/shared_library.hpp>
+#include <drillsim/sdk.hpp>
 #include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
-
-#include <boost/dll/shared_library.hpp>
-
-#include <drillsim/sdk.hpp>
 
 namespace drillsim::test {
 
@@ -19,8 +17,7 @@ inline std::string plugin_directory() { return DRILLSIM_TEST_PLUGIN_DIR; }
 template <class Interface>
 std::shared_ptr<Interface> make_plugin(const std::string& name, const std::map<std::string, Value>& given = {}) {
   auto library = std::make_shared<boost::dll::shared_library>(
-      plugin_directory() + "/" + name + ".so",
-      boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
+      plugin_directory() + "/" + name + ".so", boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
   const PluginDescription* description =
       library->get_alias<const PluginDescription*() noexcept>("drillsim_plugin_describe")();
   if (description == nullptr) throw std::runtime_error(name + ": describe() failed");
@@ -40,8 +37,8 @@ std::shared_ptr<Interface> make_plugin(const std::string& name, const std::map<s
     if (!known) throw std::runtime_error(name + ": test gave unknown parameter '" + key + "'");
   }
   Status status;
-  Plugin* raw = library->get_alias<Plugin*(const ParameterSet&, Status&) noexcept>("drillsim_plugin_create")(
-      parameters, status);
+  Plugin* raw =
+      library->get_alias<Plugin*(const ParameterSet&, Status&) noexcept>("drillsim_plugin_create")(parameters, status);
   if (raw == nullptr) throw std::runtime_error(name + ": " + status.message());
   auto* typed = dynamic_cast<Interface*>(raw);
   if (typed == nullptr) {

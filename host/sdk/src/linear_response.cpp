@@ -1,10 +1,9 @@
 #include "drillsim/linear_response.hpp"
 
-#include <complex>
-#include <stdexcept>
-
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
+#include <complex>
+#include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace drillsim::linear {
@@ -37,8 +36,9 @@ Eigen::MatrixXd stationary_covariance(const Eigen::MatrixXd& A, const Eigen::Mat
   const Eigen::VectorXcd lambda = eigen.eigenvalues();
   for (Eigen::Index i = 0; i < lambda.size(); ++i)
     if (lambda(i).real() >= 0.0)
-      throw std::runtime_error("stationary_covariance: the system is not asymptotically stable (an eigenvalue has "
-                               "non-negative real part), so no stationary state exists");
+      throw std::runtime_error(
+          "stationary_covariance: the system is not asymptotically stable (an eigenvalue has "
+          "non-negative real part), so no stationary state exists");
   const Eigen::MatrixXcd V = eigen.eigenvectors();
   const Eigen::MatrixXcd Vinv = V.inverse();
   Eigen::MatrixXcd Qt = Vinv * Q.cast<std::complex<double>>() * Vinv.adjoint();

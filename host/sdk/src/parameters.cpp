@@ -12,6 +12,7 @@ const char* to_string(ParamType type) noexcept {
     case ParamType::integer: return "integer";
     case ParamType::boolean: return "boolean";
     case ParamType::text: return "string";
+    case ParamType::file: return "file path";
     case ParamType::choice: return "choice";
     case ParamType::reals: return "array of reals";
     case ParamType::texts: return "array of strings";
@@ -91,9 +92,8 @@ ParamSpec integer(std::string name, std::string doc) {
 ParamSpec boolean(std::string name, std::string doc) {
   return make(std::move(name), ParamType::boolean, "", std::move(doc));
 }
-ParamSpec text(std::string name, std::string doc) {
-  return make(std::move(name), ParamType::text, "", std::move(doc));
-}
+ParamSpec text(std::string name, std::string doc) { return make(std::move(name), ParamType::text, "", std::move(doc)); }
+ParamSpec file(std::string name, std::string doc) { return make(std::move(name), ParamType::file, "", std::move(doc)); }
 ParamSpec choice(std::string name, std::vector<std::string> choices, std::string doc) {
   ParamSpec spec = make(std::move(name), ParamType::choice, "", std::move(doc));
   spec.choices = std::move(choices);

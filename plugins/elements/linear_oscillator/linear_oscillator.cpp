@@ -2,7 +2,6 @@
 // The quickstart's model: under white noise its stationary variance is known exactly,
 // var(x) = pi S0 / (c k) for force noise of two-sided density S0 (shared notes, "exact results").
 #include <cmath>
-
 #include <drillsim/sdk.hpp>
 
 namespace {
@@ -44,4 +43,5 @@ class LinearOscillator final : public drillsim::ElementModel {
 
 }  // namespace
 
-DRILLSIM_EXPORT_PLUGIN(LinearOscillator, "linear_oscillator", "1.0.0", "single-DOF linear oscillator m x'' + c x' + k x = f")
+DRILLSIM_EXPORT_PLUGIN(LinearOscillator, "linear_oscillator", "1.0.0",
+                       "single-DOF linear oscillator m x'' + c x' + k x = f")

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace drillsim::post {
@@ -163,6 +164,23 @@ Status make_map(const Plot& plot, const ResultStore& store, const GnuplotScriptO
   settings << "set xrange [" << x_edges.front() << ":" << x_edges.back() << "]\n";
   settings << "set yrange [" << y_edges.front() << ":" << y_edges.back() << "]\n";
   settings << "set cblabel " << gnuplot_string(plot.colour_label) << "\n";
+  // A shared scale when the plot asks for one; else gnuplot's own, except for a constant map (e.g. a
+  // density before any probability has left the stick line), where gnuplot would warn about an empty range.
+  double low = plot.colour_min, high = plot.colour_max;
+  if (!(std::isfinite(low) && std::isfinite(high) && low < high)) {
+    low = std::numeric_limits<double>::infinity();
+    high = -low;
+    for (double v : map->data)
+      if (std::isfinite(v)) {
+        low = std::min(low, v);
+        high = std::max(high, v);
+      }
+    if (low < high)
+      low = high = std::nan("");  // varies: leave it to gnuplot
+    else if (std::isfinite(low))
+      high = low + 1.0;
+  }
+  if (std::isfinite(low) && std::isfinite(high)) settings << "set cbrange [" << low << ":" << high << "]\n";
   settings << "set grid front lc rgb '#ffffff' lw 0.5\n";
   settings << "set rmargin 16\n";  // room for the colour box and its rotated label
   layer.settings = settings.str();

@@ -97,9 +97,7 @@ Schema torque_drag_schema() {
           .otherwise(std::string("sections")),
       tables("well", well_fields, "trajectory = sections: the planned sections from the surface down")
           .optional_without_default(),
-      text("survey",
-           "trajectory = survey: CSV file (MD m, inclination deg, azimuth deg), relative to the working "
-           "directory")
+      file("survey", "trajectory = survey: CSV file (MD m, inclination deg, azimuth deg), relative to the config file")
           .optional_without_default(),
       real("s_well_top_vertical_length", "m", "S-well part A, vertical (seed 6.5.1: 300)")
           .at_least(0.0)

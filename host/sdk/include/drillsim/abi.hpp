@@ -11,7 +11,8 @@
 namespace drillsim {
 
 /// Bumped whenever an SDK interface changes layout or meaning.
-inline constexpr std::uint32_t abi_version = 1;
+/// 2: BitRockLaw::harmonic_torque, BitRockExpectation's stiffness ratios, Plot's colour range, ParamType::file.
+inline constexpr std::uint32_t abi_version = 2;
 
 #if defined(__clang__)
 #define DRILLSIM_COMPILER_ID "clang " __clang_version__

@@ -12,10 +12,10 @@ namespace drillsim {
 /// random static coefficient per sample reaches laws whose kinetic branch depends on it.
 struct FrictionRequest {
   std::size_t count = 0;
-  const double* sliding_speed = nullptr;        // m/s or rad/s, as the model defines it
-  const double* static_coefficient = nullptr;   // 1, optional
-  double* coefficient = nullptr;                // 1, out: kinetic coefficient
-  double* derivative = nullptr;                 // per unit speed, out, optional: d coefficient / d speed
+  const double* sliding_speed = nullptr;       // m/s or rad/s, as the model defines it
+  const double* static_coefficient = nullptr;  // 1, optional
+  double* coefficient = nullptr;               // 1, out: kinetic coefficient
+  double* derivative = nullptr;                // per unit speed, out, optional: d coefficient / d speed
 };
 
 class FrictionLaw : public Plugin {

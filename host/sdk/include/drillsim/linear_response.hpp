@@ -20,8 +20,8 @@ Eigen::MatrixXd stationary_covariance(const Eigen::MatrixXd& A, const Eigen::Mat
 
 /// Exact one-step map over dt (Van Loan 1978): P(t + dt) = Phi P(t) Phi^T + Qd.
 struct DiscreteMap {
-  Eigen::MatrixXd transition;       // Phi = exp(A dt)
-  Eigen::MatrixXd noise_covariance; // Qd = int_0^dt exp(A s) Q exp(A^T s) ds
+  Eigen::MatrixXd transition;        // Phi = exp(A dt)
+  Eigen::MatrixXd noise_covariance;  // Qd = int_0^dt exp(A s) Q exp(A^T s) ds
 };
 DiscreteMap discrete_covariance_map(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q, double dt);
 

@@ -13,7 +13,9 @@
 
 namespace drillsim {
 
-enum class ParamType { real, integer, boolean, text, choice, reals, texts, tables };
+/// `file`: a path given relative to the config file that names it (or absolute); the host hands the plugin
+/// the absolute path, so a study runs the same from any working directory.
+enum class ParamType { real, integer, boolean, text, choice, reals, texts, tables, file };
 
 const char* to_string(ParamType type) noexcept;
 
@@ -54,6 +56,7 @@ ParamSpec real(std::string name, std::string unit, std::string doc);
 ParamSpec integer(std::string name, std::string doc);
 ParamSpec boolean(std::string name, std::string doc);
 ParamSpec text(std::string name, std::string doc);
+ParamSpec file(std::string name, std::string doc);  // read with ParameterSet::text(): an absolute path
 ParamSpec choice(std::string name, std::vector<std::string> choices, std::string doc);
 ParamSpec reals(std::string name, std::string unit, std::string doc);
 ParamSpec texts(std::string name, std::string doc);

@@ -7,11 +7,10 @@
 // The info record is plain C data so the host can read it safely before it trusts anything else.
 #pragma once
 
+#include <boost/dll/alias.hpp>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <boost/dll/alias.hpp>
 
 #include "drillsim/abi.hpp"
 #include "drillsim/parameters.hpp"
@@ -29,10 +28,9 @@ enum class PluginKind : std::uint32_t {
   drag_model,
 };
 
-inline constexpr PluginKind all_plugin_kinds[] = {PluginKind::element_model, PluginKind::bit_rock_law,
-                                                  PluginKind::friction_law,  PluginKind::random_input,
-                                                  PluginKind::solver,        PluginKind::post_processor,
-                                                  PluginKind::drag_model};
+inline constexpr PluginKind all_plugin_kinds[] = {
+    PluginKind::element_model, PluginKind::bit_rock_law,   PluginKind::friction_law, PluginKind::random_input,
+    PluginKind::solver,        PluginKind::post_processor, PluginKind::drag_model};
 
 /// "element_model", "bit_rock_law", "friction_law", "random_input", "solver", "post_processor", "drag_model".
 const char* to_string(PluginKind kind) noexcept;
@@ -103,33 +101,33 @@ Plugin* create_guarded(const ParameterSet& parameters, Status& status) noexcept 
 /// Exports `Class` (derived from one plugin kind's interface, with a static `schema()`, optionally a static
 /// `slots()`, and a constructor taking `const drillsim::ParameterSet&`) as plugin `name`.
 /// Use once per library, at namespace scope.
-#define DRILLSIM_EXPORT_PLUGIN(Class, plugin_name, plugin_version, plugin_summary)                        \
-  namespace drillsim_export {                                                                             \
-  const ::drillsim::PluginInfo* info() noexcept {                                                         \
-    static const ::drillsim::PluginInfo record{::drillsim::abi_version,                                   \
-                                               sizeof(::drillsim::PluginInfo),                            \
-                                               Class::kind,                                               \
-                                               plugin_name,                                               \
-                                               plugin_version,                                            \
-                                               plugin_summary,                                            \
-                                               DRILLSIM_COMPILER_ID,                                      \
-                                               ::drillsim::glibcxx_cxx11_abi,                             \
-                                               ::drillsim::eigen_max_align_bytes};                        \
-    return &record;                                                                                       \
-  }                                                                                                       \
-  const ::drillsim::PluginDescription* describe() noexcept {                                              \
-    try {                                                                                                 \
-      static const ::drillsim::PluginDescription description{Class::schema(),                             \
-                                                             ::drillsim::detail::slots_of<Class>::get()}; \
-      return &description;                                                                                \
-    } catch (...) {                                                                                       \
-      return nullptr;                                                                                     \
-    }                                                                                                     \
-  }                                                                                                       \
+#define DRILLSIM_EXPORT_PLUGIN(Class, plugin_name, plugin_version, plugin_summary)                              \
+  namespace drillsim_export {                                                                                   \
+  const ::drillsim::PluginInfo* info() noexcept {                                                               \
+    static const ::drillsim::PluginInfo record{::drillsim::abi_version,                                         \
+                                               sizeof(::drillsim::PluginInfo),                                  \
+                                               Class::kind,                                                     \
+                                               plugin_name,                                                     \
+                                               plugin_version,                                                  \
+                                               plugin_summary,                                                  \
+                                               DRILLSIM_COMPILER_ID,                                            \
+                                               ::drillsim::glibcxx_cxx11_abi,                                   \
+                                               ::drillsim::eigen_max_align_bytes};                              \
+    return &record;                                                                                             \
+  }                                                                                                             \
+  const ::drillsim::PluginDescription* describe() noexcept {                                                    \
+    try {                                                                                                       \
+      static const ::drillsim::PluginDescription description{Class::schema(),                                   \
+                                                             ::drillsim::detail::slots_of<Class>::get()};       \
+      return &description;                                                                                      \
+    } catch (...) {                                                                                             \
+      return nullptr;                                                                                           \
+    }                                                                                                           \
+  }                                                                                                             \
   ::drillsim::Plugin* create(const ::drillsim::ParameterSet& parameters, ::drillsim::Status& status) noexcept { \
-    return ::drillsim::detail::create_guarded<Class>(parameters, status);                                \
-  }                                                                                                       \
-  }                                                                                                       \
-  BOOST_DLL_ALIAS(drillsim_export::info, drillsim_plugin_info)                                            \
-  BOOST_DLL_ALIAS(drillsim_export::describe, drillsim_plugin_describe)                                    \
+    return ::drillsim::detail::create_guarded<Class>(parameters, status);                                       \
+  }                                                                                                             \
+  }                                                                                                             \
+  BOOST_DLL_ALIAS(drillsim_export::info, drillsim_plugin_info)                                                  \
+  BOOST_DLL_ALIAS(drillsim_export::describe, drillsim_plugin_describe)                                          \
   BOOST_DLL_ALIAS(drillsim_export::create, drillsim_plugin_create)

@@ -5,11 +5,11 @@
 // `stream` identifies one random input of a study (the host derives it from the input's role name).
 #pragma once
 
+#include <Random123/philox.h>
+
 #include <array>
 #include <cmath>
 #include <cstdint>
-
-#include <Random123/philox.h>
 
 namespace drillsim {
 
@@ -32,9 +32,7 @@ inline std::array<std::uint64_t, 4> random_words(const VariateKey& key, std::uin
 /// Uniform on the open interval (0, 1): never 0 (log() is safe) and never 1. 52 bits plus a half keep every
 /// value exactly representable: (2^52 - 0.5) 2^-52 = 1 - 2^-53 < 1, whereas 53 bits would round the top
 /// value up to 1.0.
-inline double open_unit(std::uint64_t word) noexcept {
-  return (static_cast<double>(word >> 12) + 0.5) * 0x1.0p-52;
-}
+inline double open_unit(std::uint64_t word) noexcept { return (static_cast<double>(word >> 12) + 0.5) * 0x1.0p-52; }
 
 inline std::array<double, 4> uniforms(const VariateKey& key, std::uint64_t draw = 0) noexcept {
   const auto w = random_words(key, draw);

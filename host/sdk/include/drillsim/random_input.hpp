@@ -18,9 +18,9 @@ struct RandomRequest {
   std::uint64_t stream = 0;
   std::uint64_t first_sample = 0;  // global index of values[0]
   std::size_t sample_count = 0;
-  std::uint64_t step = 0;  // time-step index; for a field along measured depth, the element index
-  double dt = 0.0;         // time step in s; for a field along measured depth, the element length in m
-  double* state = nullptr;  // state_size() doubles per sample, sample-major, zeroed by the caller before step 0
+  std::uint64_t step = 0;    // time-step index; for a field along measured depth, the element index
+  double dt = 0.0;           // time step in s; for a field along measured depth, the element length in m
+  double* state = nullptr;   // state_size() doubles per sample, sample-major, zeroed by the caller before step 0
   double* values = nullptr;  // sample_count outputs
 };
 

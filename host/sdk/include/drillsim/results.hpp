@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -54,6 +55,10 @@ struct Plot {
   std::string map_array, x_array, y_array, colour_label;
   bool log_x = false, log_y = false;
   std::vector<std::string> notes;  // printed in the corner, e.g. "mean = 1.2e5 N"
+  // Colour scale of a map; NaN: from the data. Plots meant to be read side by side (path integration and
+  // Monte Carlo densities) share one, so equal colours mean equal densities.
+  double colour_min = std::numeric_limits<double>::quiet_NaN();
+  double colour_max = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// One value per Monte Carlo sample of a named quantity, handed to the analysis post-processors.

@@ -37,9 +37,9 @@ class Status {
 };
 
 /// Returns from the enclosing function when `expr` is not ok.
-#define DRILLSIM_TRY(expr)                         \
-  do {                                             \
-    ::drillsim::Status drillsim_status_ = (expr);  \
+#define DRILLSIM_TRY(expr)                          \
+  do {                                              \
+    ::drillsim::Status drillsim_status_ = (expr);   \
     if (!drillsim_status_) return drillsim_status_; \
   } while (false)
 
