@@ -1,5 +1,5 @@
 # Benchmarks (Google Benchmark). Each bench_<name>.cpp is one executable; a bench_<name>.cmake beside it
-# may list extra sources (model code compiled in directly) in BENCH_EXTRA_SOURCES.
+# may name the plugins' model-code object libraries it calls directly in BENCH_EXTRA_LIBRARIES.
 # Figures and the commands that produced them: docs/performance.md.
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
@@ -9,12 +9,11 @@ endif()
 file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
 foreach(source IN LISTS bench_sources)
   get_filename_component(name "${source}" NAME_WE)
-  set(BENCH_EXTRA_SOURCES "")
   set(BENCH_EXTRA_LIBRARIES "")
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${name}.cmake")
     include("${CMAKE_CURRENT_SOURCE_DIR}/${name}.cmake")
   endif()
-  add_executable(${name} "${source}" ${BENCH_EXTRA_SOURCES})
+  add_executable(${name} "${source}")
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}/tests")
   target_link_libraries(${name} PRIVATE drillsim_host benchmark::benchmark drillsim_warnings ${BENCH_EXTRA_LIBRARIES})
   target_compile_definitions(${name} PRIVATE DRILLSIM_TEST_PLUGIN_DIR="${DRILLSIM_PLUGIN_OUTPUT_DIR}"

@@ -20,3 +20,16 @@ function(drillsim_add_plugin target)
     set_property(GLOBAL APPEND PROPERTY DRILLSIM_BUILTIN_PLUGINS ${target})
   endif()
 endfunction()
+
+# drillsim_add_model_code(<target> SOURCES <files...>)
+#
+# Model or solver code (no export macro) that more than one target needs: a plugin, another plugin, the test
+# binary, a benchmark. It is compiled once as an OBJECT library, and each target that links it gets the objects.
+function(drillsim_add_model_code target)
+  cmake_parse_arguments(MODEL "" "" "SOURCES" ${ARGN})
+  add_library(${target} OBJECT ${MODEL_SOURCES})
+  target_link_libraries(${target} PUBLIC drillsim::sdk)
+  if(TARGET drillsim_warnings)
+    target_link_libraries(${target} PRIVATE drillsim_warnings)
+  endif()
+endfunction()

@@ -2,8 +2,9 @@ find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
 # One Catch2 binary; each area keeps its tests in its own folder (tests/<area>/test_*.cpp).
-# Sources a test needs from inside a plugin (pure model code without the export macro) are added by the
-# area's tests/<area>/sources.cmake, which appends to DRILLSIM_TEST_EXTRA_SOURCES.
+# Model code a test calls directly from inside a plugin (pure code without the export macro) is linked from
+# the plugin's object library (drillsim_add_model_code): the area's tests/<area>/sources.cmake appends the
+# library names to DRILLSIM_TEST_EXTRA_LIBRARIES, so nothing is compiled twice.
 # DRILLSIM_TEST_AREAS (e.g. "host;drag") restricts the build to some areas while iterating on them.
 set(DRILLSIM_TEST_AREAS "" CACHE STRING "Test areas (folders of tests/) to build; empty: all")
 if(DRILLSIM_TEST_AREAS)
@@ -25,14 +26,19 @@ foreach(glob IN LISTS area_globs)
   file(GLOB found CONFIGURE_DEPENDS "${glob}/cli_*.cmake")
   list(APPEND cli_tests ${found})
 endforeach()
-set(DRILLSIM_TEST_EXTRA_SOURCES "")
+set(DRILLSIM_TEST_EXTRA_LIBRARIES "")
 foreach(f IN LISTS area_sources)
   include("${f}")
 endforeach()
 
-add_executable(drillsim_tests main.cpp ${test_sources} ${DRILLSIM_TEST_EXTRA_SOURCES})
+add_executable(drillsim_tests main.cpp ${test_sources})
 target_include_directories(drillsim_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
-target_link_libraries(drillsim_tests PRIVATE drillsim_host Catch2::Catch2 drillsim_warnings)
+# Catch2, Eigen and the SDK are parsed once for the ~40 test files (CI builds the suite twice). main.cpp defines
+# CATCH_CONFIG_MAIN before its include, so it keeps its own.
+target_precompile_headers(drillsim_tests PRIVATE <catch2/catch.hpp> <drillsim/sdk.hpp> <Eigen/Dense> <cmath>
+                          <string> <vector> <map> <sstream> <fstream> <algorithm>)
+set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+target_link_libraries(drillsim_tests PRIVATE drillsim_host Catch2::Catch2 drillsim_warnings ${DRILLSIM_TEST_EXTRA_LIBRARIES})
 target_compile_definitions(drillsim_tests PRIVATE DRILLSIM_TEST_PLUGIN_DIR="${DRILLSIM_PLUGIN_OUTPUT_DIR}"
                                                   DRILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                   DRILLSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -1,11 +1,3 @@
-# Pure chapter-5 model and solver code the [at] tests call directly (no export macro in these files).
-list(APPEND DRILLSIM_TEST_EXTRA_SOURCES
-     ${PROJECT_SOURCE_DIR}/plugins/elements/axial_torsional_bar/axial_torsional_string.cpp
-     ${PROJECT_SOURCE_DIR}/plugins/bit_rock/drag_bit/drag_bit_law.cpp
-     ${PROJECT_SOURCE_DIR}/plugins/solvers/statistical_linearisation/engine/newmark_step.cpp
-     ${PROJECT_SOURCE_DIR}/plugins/solvers/statistical_linearisation/engine/stochastic_newmark.cpp
-     ${PROJECT_SOURCE_DIR}/plugins/solvers/statistical_linearisation/engine/bit_system.cpp
-     ${PROJECT_SOURCE_DIR}/plugins/solvers/statistical_linearisation/engine/bit_linearisation.cpp
-     ${PROJECT_SOURCE_DIR}/plugins/solvers/statistical_linearisation/engine/study.cpp
-     ${PROJECT_SOURCE_DIR}/plugins/solvers/axial_torsional_monte_carlo/engine/newmark_sampler.cpp
-     ${PROJECT_SOURCE_DIR}/plugins/solvers/axial_torsional_monte_carlo/engine/monte_carlo_study.cpp)
+# Pure chapter-5 model and solver code the [at] tests call directly (compiled once, in the plugins' folders).
+list(APPEND DRILLSIM_TEST_EXTRA_LIBRARIES axial_torsional_model drag_bit_model stochastic_newmark_engine
+     axial_torsional_sampler)

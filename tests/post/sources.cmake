@@ -5,4 +5,4 @@ cmake_language(DEFER CALL target_link_libraries drillsim_tests PRIVATE ${HDF5_CX
 cmake_language(DEFER CALL target_include_directories drillsim_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 
 # The Plot -> gnuplot script translation is tested directly, without gnuplot installed.
-list(APPEND DRILLSIM_TEST_EXTRA_SOURCES ${PROJECT_SOURCE_DIR}/plugins/post/gnuplot/gnuplot_script.cpp)
+list(APPEND DRILLSIM_TEST_EXTRA_LIBRARIES gnuplot_script)

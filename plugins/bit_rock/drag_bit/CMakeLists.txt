@@ -1,1 +1,2 @@
-drillsim_add_plugin(drag_bit SOURCES drag_bit.cpp drag_bit_law.cpp)
+drillsim_add_model_code(drag_bit_model SOURCES drag_bit_law.cpp)
+drillsim_add_plugin(drag_bit SOURCES drag_bit.cpp LIBRARIES drag_bit_model)

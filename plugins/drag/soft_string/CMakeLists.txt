@@ -1,1 +1,2 @@
-drillsim_add_plugin(soft_string SOURCES soft_string.cpp soft_string_kernel.cpp)
+drillsim_add_model_code(soft_string_model SOURCES soft_string_kernel.cpp)
+drillsim_add_plugin(soft_string SOURCES soft_string.cpp LIBRARIES soft_string_model)

@@ -1,1 +1,2 @@
-drillsim_add_plugin(axial_torsional_bar SOURCES axial_torsional_bar.cpp axial_torsional_string.cpp)
+drillsim_add_model_code(axial_torsional_model SOURCES axial_torsional_string.cpp)
+drillsim_add_plugin(axial_torsional_bar SOURCES axial_torsional_bar.cpp LIBRARIES axial_torsional_model)

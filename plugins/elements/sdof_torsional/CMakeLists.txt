@@ -1,1 +1,2 @@
-drillsim_add_plugin(sdof_torsional SOURCES sdof_torsional.cpp drillstring_geometry.cpp)
+drillsim_add_model_code(sdof_geometry SOURCES drillstring_geometry.cpp)
+drillsim_add_plugin(sdof_torsional SOURCES sdof_torsional.cpp LIBRARIES sdof_geometry)

@@ -1,1 +1,2 @@
-drillsim_add_plugin(gnuplot SOURCES gnuplot.cpp gnuplot_script.cpp)
+drillsim_add_model_code(gnuplot_script SOURCES gnuplot_script.cpp)
+drillsim_add_plugin(gnuplot SOURCES gnuplot.cpp LIBRARIES gnuplot_script)

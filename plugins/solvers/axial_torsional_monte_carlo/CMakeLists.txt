@@ -1,9 +1,4 @@
-drillsim_add_plugin(axial_torsional_monte_carlo
-  SOURCES axial_torsional_monte_carlo.cpp
-          engine/newmark_sampler.cpp
-          engine/monte_carlo_study.cpp
-          ../statistical_linearisation/engine/newmark_step.cpp
-          ../statistical_linearisation/engine/stochastic_newmark.cpp
-          ../statistical_linearisation/engine/bit_system.cpp
-          ../statistical_linearisation/engine/bit_linearisation.cpp
-          ../statistical_linearisation/engine/study.cpp)
+# The sampler is shared with statistical_linearisation (its optional Monte Carlo beside SN), the tests and the bench.
+drillsim_add_model_code(axial_torsional_sampler SOURCES engine/newmark_sampler.cpp engine/monte_carlo_study.cpp)
+drillsim_add_plugin(axial_torsional_monte_carlo SOURCES axial_torsional_monte_carlo.cpp
+                    LIBRARIES axial_torsional_sampler stochastic_newmark_engine)
