@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <utility>
 
 #ifdef DRILLSIM_HAVE_MPI
 #include <mpi.h>
@@ -42,25 +43,59 @@ MpiLayer::~MpiLayer() {
 #endif
 }
 
-std::vector<std::size_t> MpiLayer::my_blocks(std::size_t blocks) const {
+std::vector<std::size_t> MpiLayer::deal(const std::vector<std::size_t>& work) const {
   std::vector<std::size_t> out;
-  for (std::size_t b = rank_; b < blocks; b += size_) out.push_back(b);
+  for (std::size_t i = rank_; i < work.size(); i += size_) out.push_back(work[i]);
   return out;
 }
 
-Status MpiLayer::gather_blocks([[maybe_unused]] std::vector<double>& data, [[maybe_unused]] std::size_t blocks,
+Status MpiLayer::gather_blocks([[maybe_unused]] std::vector<double>& data,
+                               [[maybe_unused]] const std::vector<std::size_t>& work,
                                [[maybe_unused]] std::size_t block_values) const {
   if (size_ == 1) return Status::ok();
 #ifdef DRILLSIM_HAVE_MPI
-  // Other ranks' blocks are all-zero bits here, so a bitwise OR of the 64-bit patterns merges them exactly
-  // (a floating-point sum would turn -0.0 into +0.0).
-  static_assert(sizeof(double) == sizeof(std::uint64_t));
-  std::vector<std::uint64_t> bits(data.size());
-  std::memcpy(bits.data(), data.data(), data.size() * sizeof(double));
-  const int rc =
-      MPI_Allreduce(MPI_IN_PLACE, bits.data(), static_cast<int>(bits.size()), MPI_UINT64_T, MPI_BOR, MPI_COMM_WORLD);
-  if (rc != MPI_SUCCESS) return Status::failure("MPI_Allreduce failed while merging sample blocks");
-  std::memcpy(data.data(), bits.data(), data.size() * sizeof(double));
+  // Each rank in turn broadcasts its blocks packed end to end; the others copy them into place. Only the
+  // computed values travel (an all-reduce of the whole array moved and combined every rank's zeros too), and
+  // copies keep every bit, -0.0 and NaN payloads included.
+  const auto block_range = [&](std::size_t b) {
+    const std::size_t begin = std::min(data.size(), b * block_values);
+    return std::pair{begin, std::min(data.size(), begin + block_values)};
+  };
+  std::vector<double> packed;
+  for (std::size_t root = 0; root < size_; ++root) {
+    std::size_t length = 0;
+    for (std::size_t i = root; i < work.size(); i += size_) {
+      const auto [begin, end] = block_range(work[i]);
+      length += end - begin;
+    }
+    packed.resize(length);
+    if (root == rank_) {
+      std::size_t at = 0;
+      for (std::size_t i = root; i < work.size(); i += size_) {
+        const auto [begin, end] = block_range(work[i]);
+        std::copy(data.begin() + static_cast<std::ptrdiff_t>(begin), data.begin() + static_cast<std::ptrdiff_t>(end),
+                  packed.begin() + static_cast<std::ptrdiff_t>(at));
+        at += end - begin;
+      }
+    }
+    // MPI counts are int: large shares go in pieces.
+    constexpr std::size_t piece = std::size_t{1} << 27;
+    for (std::size_t at = 0; at < length; at += piece) {
+      const int rc = MPI_Bcast(packed.data() + at, static_cast<int>(std::min(piece, length - at)), MPI_DOUBLE,
+                               static_cast<int>(root), MPI_COMM_WORLD);
+      if (rc != MPI_SUCCESS) return Status::failure("MPI_Bcast failed while merging sample blocks");
+    }
+    if (root != rank_) {
+      std::size_t at = 0;
+      for (std::size_t i = root; i < work.size(); i += size_) {
+        const auto [begin, end] = block_range(work[i]);
+        std::copy(packed.begin() + static_cast<std::ptrdiff_t>(at),
+                  packed.begin() + static_cast<std::ptrdiff_t>(at + end - begin),
+                  data.begin() + static_cast<std::ptrdiff_t>(begin));
+        at += end - begin;
+      }
+    }
+  }
 #endif
   return Status::ok();
 }

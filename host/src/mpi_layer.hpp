@@ -24,10 +24,11 @@ class MpiLayer {
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
   [[nodiscard]] bool is_root() const noexcept { return rank_ == 0; }
 
-  /// Block indices in [0, blocks) this rank computes.
-  [[nodiscard]] std::vector<std::size_t> my_blocks(std::size_t blocks) const;
-  /// Makes `data` (blocks of `block_values` doubles, only this rank's filled) complete on every rank.
-  Status gather_blocks(std::vector<double>& data, std::size_t blocks, std::size_t block_values) const;
+  /// This rank's share of `work` (block indices): entries rank(), rank() + size(), ...
+  [[nodiscard]] std::vector<std::size_t> deal(const std::vector<std::size_t>& work) const;
+  /// Makes `data` (blocks of `block_values` doubles; the blocks of `work` filled on the rank deal() gave them
+  /// to, the others already equal on every rank) complete on every rank, bit for bit.
+  Status gather_blocks(std::vector<double>& data, const std::vector<std::size_t>& work, std::size_t block_values) const;
   /// True on every rank if any rank passes true (used to stop or fail all ranks together).
   [[nodiscard]] bool any(bool flag) const;
   /// Rank 0 receives every rank's bytes, in rank order; other ranks receive nothing.

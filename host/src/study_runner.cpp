@@ -126,6 +126,16 @@ class Context final : public StudyContext {
 
   Status map_samples(std::uint64_t sample_count, std::size_t values_per_sample, const SampleKernel& kernel,
                      std::vector<double>& out) override {
+    const auto call_start = std::chrono::steady_clock::now();
+    struct Clocked {  // the call's wall time, merge included, for run.json's sample rate
+      Context& context;
+      std::chrono::steady_clock::time_point start;
+      std::uint64_t samples;
+      ~Clocked() {
+        context.sampling_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        context.samples_drawn += samples;
+      }
+    } clocked{*this, call_start, sample_count};
     out.assign(static_cast<std::size_t>(sample_count) * values_per_sample, 0.0);
     const std::size_t block = options_.sample_block;
     const std::size_t blocks = static_cast<std::size_t>((sample_count + block - 1) / block);
@@ -142,8 +152,7 @@ class Context final : public StudyContext {
       if (!done[b]) todo.push_back(b);
     // The remaining blocks are dealt round-robin to MPI ranks; within a rank, threads claim them
     // dynamically. Each sample's values depend only on its index, so neither layout changes a single bit.
-    std::vector<std::size_t> mine;
-    for (std::size_t i = mpi_.rank(); i < todo.size(); i += mpi_.size()) mine.push_back(todo[i]);
+    const std::vector<std::size_t> mine = mpi_.deal(todo);
     std::mutex error_mutex;
     std::size_t first_error_block = blocks;
     Status first_error;
@@ -188,7 +197,7 @@ class Context final : public StudyContext {
       if (stop_requested()) return Status::error(StatusCode::cancelled, "interrupted (Ctrl-C)");
       return Status::failure("another MPI rank failed (its message is on its standard error)");
     }
-    return mpi_.gather_blocks(out, blocks, block * values_per_sample);
+    return mpi_.gather_blocks(out, todo, block * values_per_sample);
   }
 
   void parallel_for(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) override {
@@ -209,6 +218,8 @@ class Context final : public StudyContext {
 
   PointSink sink;
   std::vector<std::string> warnings;
+  double sampling_seconds = 0.0;  // wall time inside map_samples, merges across ranks included
+  std::uint64_t samples_drawn = 0;
 
  private:
   const ResolvedStudy& study_;
@@ -333,6 +344,7 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
     checkpoint = std::make_unique<CheckpointStore>(partial / "checkpoint", mpi.rank(), options.checkpoint_every);
 
   // Runs one (case, sweep point): the solver, then the analysis post-processors on its sample sets.
+  std::map<std::string, std::pair<double, std::uint64_t>> sampling;  // case: Monte Carlo wall time, samples
   auto run_point = [&](std::size_t case_index, const CasePlan& case_plan, std::size_t p, const MpiLayer& point_mpi) {
     const SweepPoint& point = case_plan.points[p];
     const ResolvedStudy& study = point.study;
@@ -352,6 +364,11 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
                     checkpoint.get(), CheckpointKey{case_index, p, 0});
     auto* solver = dynamic_cast<Solver*>(solver_object.get());
     const Status status = solver->run(context);
+    if (context.samples_drawn > 0) {
+      auto& [seconds, samples] = sampling[case_plan.name];
+      seconds += context.sampling_seconds;
+      samples += context.samples_drawn;
+    }
     if (!status) {
       progress.finish();
       if (status.code() == StatusCode::cancelled) throw RunError(status.message());
@@ -593,6 +610,17 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   for (const auto& [name, seconds] : options.prior_stages) stage_times[name] = seconds;
   stage_times["cases_s"] = stages;
   run["stage_wall_time_s"] = stage_times;
+  // The sample rate of each case's Monte Carlo (map_samples calls, merges included; with sweep points split over
+  // ranks, rank 0's own points), the figure the thread and rank scaling are judged by (docs/performance.md).
+  Json monte_carlo = Json::object();
+  for (const auto& [name, record] : sampling) {
+    Json entry = Json::object();
+    entry["samples"] = static_cast<unsigned long long>(record.second);
+    entry["wall_time_s"] = record.first;
+    entry["samples_per_s"] = record.first > 0.0 ? static_cast<double>(record.second) / record.first : 0.0;
+    monte_carlo[name] = entry;
+  }
+  run["monte_carlo"] = monte_carlo;
   Json warnings = Json::array();
   for (const auto& w : outcome.warnings) warnings.push_back(w);
   run["warnings"] = warnings;

@@ -43,9 +43,11 @@ class WhiteNoise final : public drillsim::RandomInput {
   drillsim::Status draw(const drillsim::RandomRequest& request) const noexcept override {
     DRILLSIM_TRY(drillsim::random_inputs::check_request("white_noise", request, 0, true));
     const double scale = std::sqrt(two_pi * spectral_density_ / request.dt);
-    drillsim::VariateKey key{request.seed, request.stream, request.first_sample, request.step};
-    for (std::size_t i = 0; i < request.sample_count; ++i, ++key.sample)
-      request.values[i] = mean_ + scale * drillsim::standard_normal(key);
+    // Four neighbouring samples share one Philox call: the draw at every step of every slipping sample is the
+    // hot path of the stick-slip and FEM Monte Carlo.
+    drillsim::standard_normals_across_samples({request.seed, request.stream, request.first_sample, request.step},
+                                              request.sample_count, request.values);
+    for (std::size_t i = 0; i < request.sample_count; ++i) request.values[i] = mean_ + scale * request.values[i];
     return drillsim::Status::ok();
   }
 

@@ -7,8 +7,10 @@
 
 #include <Random123/philox.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 namespace drillsim {
@@ -56,6 +58,21 @@ inline double standard_normal(const VariateKey& key, std::uint64_t draw = 0) noe
   const auto u = uniforms(key, draw);
   constexpr double two_pi = 6.283185307179586476925286766559;
   return std::sqrt(-2.0 * std::log(u[0])) * std::cos(two_pi * u[1]);
+}
+
+/// Standard normals for the samples [first.sample, first.sample + count) at one (seed, stream, step), written
+/// to out[0..count): sample s takes lane s mod 4 of standard_normals({seed, stream, s / 4, step}, draw), so one
+/// Philox call and two Box-Muller pairs serve four neighbouring samples (a third of standard_normal's cost
+/// per value). Each value depends on its sample index only, never on where a block of samples starts or ends.
+inline void standard_normals_across_samples(const VariateKey& first, std::size_t count, double* out,
+                                            std::uint64_t draw = 0) noexcept {
+  const std::uint64_t end = first.sample + count;
+  for (std::uint64_t s = first.sample; s < end;) {
+    const std::uint64_t group = s / 4;
+    const auto z = standard_normals({first.seed, first.stream, group, first.step}, draw);
+    const std::uint64_t group_end = std::min(end, 4 * group + 4);
+    for (; s < group_end; ++s) *out++ = z[s % 4];
+  }
 }
 
 /// Stable 64-bit stream id of a name (FNV-1a), so adding an input never renumbers the others.
