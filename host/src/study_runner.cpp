@@ -150,39 +150,45 @@ class Context final : public StudyContext {
     std::vector<std::size_t> todo;
     for (std::size_t b = 0; b < blocks; ++b)
       if (!done[b]) todo.push_back(b);
-    // The remaining blocks are dealt round-robin to MPI ranks; within a rank, threads claim them
-    // dynamically. Each sample's values depend only on its index, so neither layout changes a single bit.
-    const std::vector<std::size_t> mine = mpi_.deal(todo);
-    std::mutex error_mutex;
+    // The remaining blocks are claimed one at a time by the threads of every rank from one shared counter. Each
+    // sample's values depend only on its index, so who computes a block never changes a single bit.
+    std::mutex mutex;  // guards the error and the list of blocks filled here
     std::size_t first_error_block = blocks;
     Status first_error;
-    std::atomic<std::size_t> finished{0};
-    pool_.run(mine.size(), [&](std::size_t i) {
-      const std::size_t b = mine[i];
-      if (stop_requested()) return;
-      {
-        std::lock_guard lock(error_mutex);
-        if (first_error_block < b) return;
-      }
-      const std::uint64_t first = static_cast<std::uint64_t>(b) * block;
-      const std::size_t count = static_cast<std::size_t>(std::min<std::uint64_t>(block, sample_count - first));
-      Status status;
-      try {
-        status = kernel(first, count, out.data() + first * values_per_sample);
-        if (status && checkpoint_ != nullptr)
-          checkpoint_->add(key, b, first, count, values_per_sample, out.data() + first * values_per_sample);
-      } catch (const std::exception& error) {
-        status = Status::failure(std::string("exception in sample kernel: ") + error.what());
-      }
-      if (!status) {
-        std::lock_guard lock(error_mutex);
-        if (b < first_error_block) {
-          first_error_block = b;
-          first_error = status;
+    std::vector<std::size_t> filled;
+    {
+      SharedCounter counter(mpi_, todo.size());
+      pool_.run(pool_.size(), [&](std::size_t) {
+        for (std::size_t i = counter.claim(); i < todo.size() && !stop_requested(); i = counter.claim()) {
+          const std::size_t b = todo[i];
+          {
+            std::lock_guard lock(mutex);
+            if (first_error_block < b) continue;
+          }
+          const std::uint64_t first = static_cast<std::uint64_t>(b) * block;
+          const std::size_t count = static_cast<std::size_t>(std::min<std::uint64_t>(block, sample_count - first));
+          Status status;
+          try {
+            status = kernel(first, count, out.data() + first * values_per_sample);
+            if (status && checkpoint_ != nullptr)
+              checkpoint_->add(key, b, first, count, values_per_sample, out.data() + first * values_per_sample);
+          } catch (const std::exception& error) {
+            status = Status::failure(std::string("exception in sample kernel: ") + error.what());
+          }
+          {
+            std::lock_guard lock(mutex);
+            if (status) {
+              filled.push_back(b);
+            } else if (b < first_error_block) {
+              first_error_block = b;
+              first_error = status;
+            }
+          }
+          // Claims run in order over all ranks, so the claimed index is the run's progress.
+          progress(label_, static_cast<double>(i + 1) / static_cast<double>(todo.size()));
         }
-      }
-      progress(label_, static_cast<double>(finished.fetch_add(1) + 1) / static_cast<double>(mine.size()));
-    });
+      });
+    }
     if (checkpoint_ != nullptr) {
       try {
         checkpoint_->flush();
@@ -197,7 +203,7 @@ class Context final : public StudyContext {
       if (stop_requested()) return Status::error(StatusCode::cancelled, "interrupted (Ctrl-C)");
       return Status::failure("another MPI rank failed (its message is on its standard error)");
     }
-    return mpi_.gather_blocks(out, todo, block * values_per_sample);
+    return mpi_.gather_blocks(out, filled, block * values_per_sample);
   }
 
   void parallel_for(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) override {
