@@ -102,6 +102,31 @@ TEST_CASE("white_noise: values at different steps are uncorrelated", "[random]")
   check_correlation("white_noise lag 1 along one path", now, next, 0.0);
 }
 
+TEST_CASE("white_noise: neighbouring samples are independent, whatever range a draw covers", "[random]") {
+  // Four neighbouring samples share one Philox call and two Box-Muller pairs (standard_normals_across_samples):
+  // lanes 0 and 1 (and 2 and 3) share a radius. Their values and their squares must still be uncorrelated.
+  auto noise = rt::make("white_noise", {{"S0", 15.0}});
+  const std::size_t n = 4 * path_count;
+  const auto values = rt::draw_values(*noise, n, 2e-4, 5);
+  for (std::size_t lane = 0; lane < 3; ++lane) {
+    std::vector<double> a, b, a2, b2;
+    for (std::size_t g = 0; g < path_count; ++g) {
+      a.push_back(values[4 * g + lane]);
+      b.push_back(values[4 * g + lane + 1]);
+      a2.push_back(a.back() * a.back());
+      b2.push_back(b.back() * b.back());
+    }
+    check_correlation("white_noise lanes " + std::to_string(lane) + "," + std::to_string(lane + 1), a, b, 0.0);
+    check_correlation("white_noise squares, lanes " + std::to_string(lane) + "," + std::to_string(lane + 1), a2, b2,
+                      0.0);
+  }
+  // A draw of samples [13, 13 + 7) gives the values of the whole range's draw, bit for bit.
+  std::vector<double> part(7);
+  drillsim::RandomRequest request{20240611, 7, 13, part.size(), 5, 2e-4, nullptr, part.data()};
+  REQUIRE(noise->draw(request));
+  for (std::size_t i = 0; i < part.size(); ++i) CHECK(part[i] == values[13 + i]);
+}
+
 TEST_CASE("kanai_tajimi: stationary variance and lag-1..5 autocorrelation", "[random]") {
   struct Case {
     double omega, zeta, dt;
