@@ -38,6 +38,18 @@ target_include_directories(drillsim_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" 
 target_precompile_headers(drillsim_tests PRIVATE <catch2/catch.hpp> <drillsim/sdk.hpp> <Eigen/Dense> <cmath>
                           <string> <vector> <map> <sstream> <fstream> <algorithm>)
 set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+# Each area's test files are compiled as one unit (a unity build grouped by folder): the area parses Catch2,
+# Eigen and its support headers once, which halves the suite's compile time (CI builds it twice). Files of one
+# area therefore keep distinct names at file scope. -DDRILLSIM_TEST_UNITY=OFF compiles file by file.
+option(DRILLSIM_TEST_UNITY "Compile each tests/<area> as one unit" ON)
+if(DRILLSIM_TEST_UNITY)
+  set_target_properties(drillsim_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  foreach(source IN LISTS test_sources)
+    get_filename_component(area "${source}" DIRECTORY)
+    get_filename_component(area "${area}" NAME)
+    set_source_files_properties("${source}" PROPERTIES UNITY_GROUP "${area}")
+  endforeach()
+endif()
 target_link_libraries(drillsim_tests PRIVATE drillsim_host Catch2::Catch2 drillsim_warnings ${DRILLSIM_TEST_EXTRA_LIBRARIES})
 target_compile_definitions(drillsim_tests PRIVATE DRILLSIM_TEST_PLUGIN_DIR="${DRILLSIM_PLUGIN_OUTPUT_DIR}"
                                                   DRILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -23,7 +23,8 @@ double buoyed_weight_over_tvd(const Case& c) {
   return total;
 }
 
-std::vector<well::Station> turning_well() {
+/// Build, a turn across north while building, hold, drop and turn (no hold between the build and the turn).
+std::vector<well::Station> build_turn_well() {
   std::vector<well::SectionSpec> s(6);
   s[0] = {"w0", well::SectionType::vertical, 250.0};
   s[1] = {"w1", well::SectionType::build, unset, 2.5, unset, 30.0, unset, 350.0};
@@ -75,7 +76,7 @@ TEST_CASE("straight inclined well: w L BF (cos a +- mu sin a) and torque mu w L 
 
 TEST_CASE("zero friction: the hook load is BF x weight over TVD for any trajectory", "[drag]") {
   const auto m = model();
-  for (const auto& stations : {s_well_stations(), turning_well()}) {
+  for (const auto& stations : {s_well_stations(), build_turn_well()}) {
     for (double length : {100.0, 30.0, 1.0}) {
       const Case c(stations, seed_string_specs(), length, false);
       const double expected = buoyed_weight_over_tvd(c);
@@ -263,7 +264,7 @@ TEST_CASE("contact 0 everywhere gives the static load, contact 1 the determinist
 
 TEST_CASE("a block of samples gives the same profiles as one sample at a time", "[drag]") {
   const auto m = model();
-  const Case c(turning_well(), seed_string_specs(), 30.0, false);
+  const Case c(build_turn_well(), seed_string_specs(), 30.0, false);
   const std::size_t n = c.elements.count, samples = 13;  // one full tile of 8 and a remainder of 5
   std::vector<double> mu(samples * n), gamma(samples * n), t(samples * (n + 1)), q(samples * (n + 1));
   for (std::size_t i = 0; i < mu.size(); ++i) {

@@ -6,12 +6,13 @@
 #include "comparison.hpp"
 #include "host/config_fixture.hpp"
 #include "study_runner.hpp"
+#include "support/text_search.hpp"
+
+using drillsim::test::contains;
 
 namespace {
 
 using drillsim::Table;
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 std::string with_cases(const std::string& compare) {
   return drillsim::test::small_study() + R"(

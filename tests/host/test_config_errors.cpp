@@ -2,14 +2,13 @@
 #include <catch2/catch.hpp>
 
 #include "host/config_fixture.hpp"
+#include "support/text_search.hpp"
 
 using drillsim::test::edit;
 using drillsim::test::issues_of;
 using drillsim::test::small_study;
 
-namespace {
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-}  // namespace
+using drillsim::test::contains;
 
 TEST_CASE("a valid config loads with every default filled", "[host][config]") {
   drillsim::test::TempConfig config(small_study());

@@ -2,9 +2,12 @@
 #include <catch2/catch.hpp>
 
 #include "plugin_registry.hpp"
+#include "support/text_search.hpp"
 
 using drillsim::host::PluginError;
 using drillsim::host::PluginRegistry;
+
+using drillsim::test::contains;
 
 namespace {
 std::string load_error(const std::vector<std::filesystem::path>& dirs) {
@@ -16,7 +19,6 @@ std::string load_error(const std::vector<std::filesystem::path>& dirs) {
   }
   return {};
 }
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 const std::string fixtures = DRILLSIM_FIXTURE_DIR;
 }  // namespace
 

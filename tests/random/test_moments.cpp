@@ -10,7 +10,7 @@ namespace rt = drillsim::test::random;
 
 namespace {
 
-constexpr std::size_t sample_count = 40000;
+constexpr std::size_t moment_sample_count = 40000;
 
 /// Checks the moments of `values` against the input's exact ones at step length dt.
 void check_moments(const std::string& label, const drillsim::RandomInput& input, const std::vector<double>& values,
@@ -39,7 +39,8 @@ TEST_CASE("white_noise: mean and variance 2 pi S0 / dt (eq 3.17)", "[random]") {
   CHECK(std::string(noise->unit()) == "N m");
   for (double dt : {2e-4, 1e-2}) {
     CHECK(noise->variance(dt) == Approx(2.0 * rt::pi * 15.0 / dt).epsilon(1e-15));
-    check_moments("white_noise dt=" + std::to_string(dt), *noise, rt::draw_values(*noise, sample_count, dt, 3), dt);
+    check_moments("white_noise dt=" + std::to_string(dt), *noise, rt::draw_values(*noise, moment_sample_count, dt, 3),
+                  dt);
   }
 }
 
@@ -59,7 +60,7 @@ TEST_CASE("gaussian: plain and truncated moments", "[random]") {
   for (const Case& c : cases) {
     auto law = rt::make("gaussian", c.parameters);
     CHECK_FALSE(law->is_process());
-    check_moments("gaussian " + c.label, *law, rt::draw_values(*law, sample_count), 1.0);
+    check_moments("gaussian " + c.label, *law, rt::draw_values(*law, moment_sample_count), 1.0);
   }
 }
 
@@ -100,7 +101,7 @@ TEST_CASE("gaussian: std = 0 gives the constant mean", "[random]") {
 TEST_CASE("bernoulli: mean p, variance p (1 - p)", "[random]") {
   for (double p : {0.3, 0.02}) {
     auto coin = rt::make("bernoulli", {{"p", p}});
-    check_moments("bernoulli p=" + std::to_string(p), *coin, rt::draw_values(*coin, sample_count), 1.0);
+    check_moments("bernoulli p=" + std::to_string(p), *coin, rt::draw_values(*coin, moment_sample_count), 1.0);
   }
   for (double p : {0.0, 1.0}) {
     auto coin = rt::make("bernoulli", {{"p", p}});
@@ -113,7 +114,7 @@ TEST_CASE("uniform: mean (a + b) / 2, variance (b - a)^2 / 12", "[random]") {
   auto law = rt::make("uniform", {{"lower", 0.2}, {"upper", 0.5}});
   CHECK(law->mean(1.0) == Approx(0.35).epsilon(1e-15));
   CHECK(law->variance(1.0) == Approx(0.09 / 12.0).epsilon(1e-14));
-  check_moments("uniform [0.2, 0.5]", *law, rt::draw_values(*law, sample_count), 1.0);
+  check_moments("uniform [0.2, 0.5]", *law, rt::draw_values(*law, moment_sample_count), 1.0);
 }
 
 TEST_CASE("lognormal: the given mean and std are the variable's own", "[random]") {
@@ -121,14 +122,15 @@ TEST_CASE("lognormal: the given mean and std are the variable's own", "[random]"
     auto law = rt::make("lognormal", {{"mean", 0.3}, {"std", std}});
     CHECK(law->mean(1.0) == 0.3);
     CHECK(law->variance(1.0) == std * std);
-    check_moments("lognormal mean 0.3 std " + std::to_string(std), *law, rt::draw_values(*law, sample_count), 1.0);
+    check_moments("lognormal mean 0.3 std " + std::to_string(std), *law, rt::draw_values(*law, moment_sample_count),
+                  1.0);
   }
 }
 
 TEST_CASE("ornstein_uhlenbeck: stationary moments at every step", "[random]") {
   auto ou = rt::make("ornstein_uhlenbeck", {{"mean", 0.3}, {"std", 0.05}, {"correlation_time", 2.0}});
   CHECK(ou->state_size() == 1);
-  const auto paths = rt::draw_paths(*ou, 11, 3, sample_count, 41, {0.6});
+  const auto paths = rt::draw_paths(*ou, 11, 3, moment_sample_count, 41, {0.6});
   check_moments("ornstein_uhlenbeck step 0", *ou, paths[0], 0.6);
   check_moments("ornstein_uhlenbeck step 40", *ou, paths[40], 0.6);
 }
@@ -138,7 +140,7 @@ TEST_CASE("kanai_tajimi: stationary moments at every step", "[random]") {
   auto kt = rt::make("kanai_tajimi", {{"S0", 0.5}, {"omega_g", 15.6}, {"zeta_g", 0.6}, {"mean", 1.0}});
   CHECK(kt->state_size() == 2);
   CHECK(kt->variance(0.01) == Approx(rt::pi * 0.5 * 15.6 * (1.0 + 4.0 * 0.36) / 1.2).epsilon(1e-14));
-  const auto paths = rt::draw_paths(*kt, 12, 4, sample_count, 41, {0.01});
+  const auto paths = rt::draw_paths(*kt, 12, 4, moment_sample_count, 41, {0.01});
   check_moments("kanai_tajimi step 0", *kt, paths[0], 0.01);
   check_moments("kanai_tajimi step 40", *kt, paths[40], 0.01);
 }
