@@ -6,6 +6,8 @@
 #include <cstring>
 #include <utility>
 
+#include "bulk_buffer.hpp"
+
 #ifdef DRILLSIM_HAVE_MPI
 #include <mpi.h>
 #endif
@@ -78,6 +80,7 @@ Status MpiLayer::gather_blocks([[maybe_unused]] std::vector<double>& data,
       const auto [begin, end] = block_range(*b);
       length += end - begin;
     }
+    reserve_bulk(packed, length);
     packed.resize(length);
     if (root == rank_) {
       std::size_t at = 0;

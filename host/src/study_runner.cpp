@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "bulk_buffer.hpp"
 #include "checkpoint.hpp"
 #include "comparison.hpp"
 #include "drillsim/build_info.hpp"
@@ -136,6 +137,7 @@ class Context final : public StudyContext {
         context.samples_drawn += samples;
       }
     } clocked{*this, call_start, sample_count};
+    reserve_bulk(out, static_cast<std::size_t>(sample_count) * values_per_sample);
     out.assign(static_cast<std::size_t>(sample_count) * values_per_sample, 0.0);
     const std::size_t block = options_.sample_block;
     const std::size_t blocks = static_cast<std::size_t>((sample_count + block - 1) / block);
