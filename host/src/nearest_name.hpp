@@ -1,20 +1,19 @@
-// "Did you mean ...?" suggestions for misspelled keys, tables and plugin names.
+// The host's name hints: the SDK's suggestion rule (drillsim/nearest_name.hpp) and the sorted list of valid names
+// that config and loader errors print.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "drillsim/nearest_name.hpp"
+
 namespace drillsim::host {
 
-std::size_t edit_distance(const std::string& a, const std::string& b);
+using drillsim::did_you_mean;
+using drillsim::edit_distance;
+using drillsim::nearest_name;
 
-/// The candidate closest to `name` (Levenshtein), or "" if none is reasonably close.
-std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates);
-
-/// " (did you mean 'x'?)" or "".
-std::string did_you_mean(const std::string& name, const std::vector<std::string>& candidates);
-
-/// "a, b, c" sorted.
+/// "a, b, c" sorted, duplicates removed; "(none)" when empty.
 std::string sorted_list(std::vector<std::string> names);
 
 }  // namespace drillsim::host

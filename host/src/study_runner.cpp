@@ -149,9 +149,9 @@ class Context final : public StudyContext {
       // Every rank must see the same finished blocks before any rank appends new ones.
       (void)mpi_.any(false);
     }
-    std::vector<std::size_t> todo;
+    std::vector<std::size_t> remaining;
     for (std::size_t b = 0; b < blocks; ++b)
-      if (!done[b]) todo.push_back(b);
+      if (!done[b]) remaining.push_back(b);
     // The remaining blocks are claimed one at a time by the threads of every rank from one shared counter. Each
     // sample's values depend only on its index, so who computes a block never changes a single bit.
     std::mutex mutex;  // guards the error and the list of blocks filled here
@@ -159,10 +159,10 @@ class Context final : public StudyContext {
     Status first_error;
     std::vector<std::size_t> filled;
     {
-      SharedCounter counter(mpi_, todo.size());
+      SharedCounter counter(mpi_, remaining.size());
       pool_.run(pool_.size(), [&](std::size_t) {
-        for (std::size_t i = counter.claim(); i < todo.size() && !stop_requested(); i = counter.claim()) {
-          const std::size_t b = todo[i];
+        for (std::size_t i = counter.claim(); i < remaining.size() && !stop_requested(); i = counter.claim()) {
+          const std::size_t b = remaining[i];
           {
             std::lock_guard lock(mutex);
             if (first_error_block < b) continue;
@@ -187,7 +187,7 @@ class Context final : public StudyContext {
             }
           }
           // Claims run in order over all ranks, so the claimed index is the run's progress.
-          progress(label_, static_cast<double>(i + 1) / static_cast<double>(todo.size()));
+          progress(label_, static_cast<double>(i + 1) / static_cast<double>(remaining.size()));
         }
       });
     }

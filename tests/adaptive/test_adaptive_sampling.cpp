@@ -306,7 +306,7 @@ TEST_CASE("adaptive: bad settings are refused naming the key", "[adaptive]") {
                             {"target_relative_error", 0.01},
                             {"max_samples", std::int64_t{100}}}),
                     Contains("[solver] max_samples (100) is below samples (200)"));
-  CHECK(adaptive::nearest_name("hookload_surfce_N", {"hookload_surface_N", "slackoff_surface_N"}) ==
+  CHECK(drillsim::nearest_name("hookload_surfce_N", {"hookload_surface_N", "slackoff_surface_N"}) ==
         "hookload_surface_N");
 }
 

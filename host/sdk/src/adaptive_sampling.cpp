@@ -2,13 +2,13 @@
 #include "drillsim/adaptive_sampling.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "drillsim/nearest_name.hpp"
 #include "drillsim/statistics.hpp"
 
 namespace drillsim::adaptive {
@@ -25,21 +25,6 @@ std::string joined(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
   return out.empty() ? "(none)" : out;
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> previous(b.size() + 1), current(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) previous[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    current[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const bool same =
-          std::tolower(static_cast<unsigned char>(a[i - 1])) == std::tolower(static_cast<unsigned char>(b[j - 1]));
-      current[j] = std::min({previous[j] + 1, current[j - 1] + 1, previous[j - 1] + (same ? 0 : 1)});
-    }
-    std::swap(previous, current);
-  }
-  return previous[b.size()];
 }
 
 bool all_met(const std::vector<QuantityOutcome>& quantities) {
@@ -90,10 +75,8 @@ Settings read_settings(const ParameterSet& p, std::uint64_t samples, const std::
   for (std::size_t i = 0; i < s.quantities.size(); ++i) {
     const std::string& name = s.quantities[i];
     if (std::find(available.begin(), available.end(), name) == available.end()) {
-      const std::string nearest = nearest_name(name, available);
       throw std::invalid_argument("[solver] adaptive_quantities: unknown quantity '" + name + "'" +
-                                  (nearest.empty() ? std::string() : " (did you mean '" + nearest + "'?)") +
-                                  "; valid: " + joined(available));
+                                  did_you_mean(name, available) + "; valid: " + joined(available));
     }
     if (std::find(s.quantities.begin(), s.quantities.begin() + static_cast<std::ptrdiff_t>(i), name) !=
         s.quantities.begin() + static_cast<std::ptrdiff_t>(i))
@@ -216,20 +199,6 @@ void report(StudyContext& context, const Outcome& outcome) {
     context.warn("adaptive stopping: max_samples = " + std::to_string(outcome.samples) +
                  " reached before the target was met for " + unmet +
                  "; raise max_samples or loosen the target (summary: adaptive.converged = 0)");
-}
-
-std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_distance = std::string::npos;
-  for (const auto& candidate : candidates) {
-    const std::size_t d = edit_distance(name, candidate);
-    if (d < best_distance) {
-      best_distance = d;
-      best = candidate;
-    }
-  }
-  const std::size_t limit = std::max<std::size_t>(2, std::max(name.size(), best.size()) / 3);
-  return best_distance <= limit ? best : std::string{};
 }
 
 }  // namespace drillsim::adaptive

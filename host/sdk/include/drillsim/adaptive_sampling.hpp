@@ -100,8 +100,4 @@ Status map_samples(StudyContext& context, const Settings& settings, std::uint64_
 /// max_samples stopped the run before every target held. Writes nothing when the outcome is not enabled.
 void report(StudyContext& context, const Outcome& outcome);
 
-/// The candidate closest to `name` by case-insensitive edit distance, or "" when none is within a third of the
-/// longer name (at least 2 edits): the host's rule for "did you mean", so plugin messages read alike.
-std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates);
-
 }  // namespace drillsim::adaptive

@@ -5,6 +5,7 @@
 #include "drillsim/drag_model.hpp"
 #include "drillsim/element_model.hpp"
 #include "drillsim/friction_law.hpp"
+#include "drillsim/nearest_name.hpp"
 #include "drillsim/parameters.hpp"
 #include "drillsim/plugin.hpp"
 #include "drillsim/post_processor.hpp"
