@@ -38,6 +38,11 @@ target_include_directories(drillsim_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" 
 target_precompile_headers(drillsim_tests PRIVATE <catch2/catch.hpp> <drillsim/sdk.hpp> <Eigen/Dense> <cmath>
                           <string> <vector> <map> <sstream> <fstream> <algorithm>)
 set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+if(DRILLSIM_SANITIZE)
+  # main.cpp is Catch2's own runner (its whole implementation), not code under test: instrumenting it cost ~75 s of
+  # the sanitizer build's compile time. The test files, the SDK and the plugins stay instrumented.
+  set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "-O0;-fno-sanitize=all")
+endif()
 # Each area's test files are compiled as one unit (a unity build grouped by folder): the area parses Catch2,
 # Eigen and its support headers once, which halves the suite's compile time (CI builds it twice). Files of one
 # area therefore keep distinct names at file scope. -DDRILLSIM_TEST_UNITY=OFF compiles file by file.
