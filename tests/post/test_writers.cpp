@@ -330,6 +330,42 @@ TEST_CASE("gnuplot writer without gnuplot on PATH warns once and writes nothing"
   CHECK(files_under(results) == 0);
 }
 
+TEST_CASE("gnuplot writer: a plot that gnuplot fails on is named, earlier ones kept, none half-written",
+          "[post][gnuplot]") {
+  // A stand-in gnuplot: answers the terminal probe, fails on the script of the plot titled BROKEN, and writes a
+  // small file to every `set output` of the others. The plots are rendered several at a time, so the third one
+  // has its images (under temporary names) by the time the second is found to have failed.
+  ScratchFolder scratch;
+  const fs::path bin = scratch.path() / "bin";
+  const fs::path results = scratch.path() / "results";
+  fs::create_directories(bin);
+  fs::create_directories(results);
+  {
+    std::ofstream fake(bin / "gnuplot");
+    fake << "#!/bin/sh\n"
+            "[ \"$1\" = -e ] && exit 0\n"
+            "if grep -q BROKEN \"$1\"; then echo 'fake gnuplot: cannot draw' >&2; exit 1; fi\n"
+            "sed -n 's/^set output \"\\(.*\\)\"$/\\1/p' \"$1\" | while read -r f; do echo image > \"$f\"; done\n";
+  }
+  fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+  drillsim::ResultStore store = plotting_store();
+  REQUIRE(store.plots.size() == 3);
+  store.plots[1].title = "BROKEN";
+  drillsim::WriteReport report;
+  drillsim::Status status;
+  {
+    ScopedEnvironment path("PATH", bin.string() + ":/usr/bin:/bin");
+    status = make_plugin<PostProcessor>("gnuplot")->write(store, results.string(), report);
+  }
+  CHECK_FALSE(status.is_ok());
+  CHECK_THAT(status.message(), Catch::Contains("rendering plot '" + store.plots[1].name + "'") &&
+                                   Catch::Contains("fake gnuplot: cannot draw"));
+  // As a one-at-a-time loop: the first plot's two images are committed, nothing of the third is left.
+  CHECK(report.files ==
+        std::vector<std::string>{"plots/" + store.plots[0].name + ".png", "plots/" + store.plots[0].name + ".svg"});
+  CHECK(files_under(results) == 2);
+}
+
 TEST_CASE("gnuplot writer rejects unknown formats and plots that read missing data", "[post][gnuplot]") {
   CHECK_THROWS_WITH(make_plugin<PostProcessor>("gnuplot", {{"formats", std::vector<std::string>{"png", "jpeg"}}}),
                     Catch::Contains("'formats'") && Catch::Contains("'jpeg'"));

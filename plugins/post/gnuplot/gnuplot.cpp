@@ -1,18 +1,26 @@
 // Post-processor `gnuplot`: renders every Plot of the result store into <results>/plots/<name>.png and .svg.
 //
 // Each plot becomes a script and data files in a private temporary folder (removed afterwards), run as
-// `gnuplot script.gp` by std::system. PNG uses the cairo terminal when this gnuplot has it, else libgd's
-// png. Series styles: line, points, steps, boxes, and band (grey filledcurves between y and y_high, drawn
-// behind everything else: "all samples as a grey band", seed Fig 6.7a). A density map renders with
-// `with image` on a uniform grid, else as one filled box per cell. Text is printed verbatim (noenhanced),
+// `gnuplot script.gp`, as many at once as the machine has cores (one gnuplot process per plot, ~0.1 s each, was
+// most of a large config's run time when run one after another). Files are committed and reported in plot order:
+// a successful write gives the files and warnings, in the order, of a one-at-a-time loop. PNG uses the cairo terminal
+// when this gnuplot has it, else libgd's png. Series styles: line, points, steps, boxes, and band (grey filledcurves
+// between y and y_high, drawn behind everything else: "all samples as a grey band", seed Fig 6.7a). A density map
+// renders with `with image` on a uniform grid, else as one filled box per cell. Text is printed verbatim (noenhanced),
 // so names with '_' are not turned into subscripts.
 //
 // Without gnuplot on PATH nothing is written and the report carries exactly one warning,
 // "gnuplot not found on PATH: N plots skipped (data is in the CSV/HDF5 files)".
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
+#include <deque>
 #include <drillsim/sdk.hpp>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +29,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../common/files.hpp"
@@ -56,6 +65,34 @@ std::string shell_quote(const std::string& text) {
 }
 
 bool exited_cleanly(int status) { return status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 0; }
+
+/// Starts `program argument` with standard output and error going to `log`; the child's pid, or -1 with `error` set.
+/// posix_spawn rather than std::system: several run at once, and nothing here touches the process's signal state.
+pid_t spawn_logged(const std::string& program, const std::string& argument, const fs::path& log, std::string& error) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  std::string program_text = program, argument_text = argument;
+  char* arguments[] = {program_text.data(), argument_text.data(), nullptr};
+  pid_t pid = -1;
+  const int rc = ::posix_spawn(&pid, program.c_str(), &actions, nullptr, arguments, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) {
+    error = "cannot start '" + program + "': " + std::strerror(rc);
+    return -1;
+  }
+  return pid;
+}
+
+/// The child's wait status (as std::system returns it), or -1 when it cannot be waited for.
+int wait_for(pid_t pid) {
+  int status = 0;
+  while (::waitpid(pid, &status, 0) == -1) {
+    if (errno != EINTR) return -1;
+  }
+  return status;
+}
 
 std::string read_text(const fs::path& file, std::size_t limit) {
   std::ifstream in(file, std::ios::binary);
@@ -137,8 +174,21 @@ class GnuplotWriter final : public drillsim::PostProcessor {
       }
       TemporaryFolder work;
       const std::string png_terminal = has_terminal(gnuplot, "pngcairo", work.path()) ? "pngcairo" : "png";
-      for (std::size_t k = 0; k < store.plots.size(); ++k) {
-        DRILLSIM_TRY(render(gnuplot, png_terminal, store, k, work.path(), directory, report));
+      std::vector<Job> jobs(store.plots.size());
+      for (std::size_t k = 0; k < jobs.size(); ++k) {
+        const drillsim::Status prepared = prepare(png_terminal, store, k, work.path(), directory, jobs[k]);
+        if (!prepared) {
+          discard(jobs);
+          return prepared;
+        }
+      }
+      run_all(gnuplot, jobs);
+      for (std::size_t k = 0; k < jobs.size(); ++k) {
+        const drillsim::Status finished = finish(store.plots[k], jobs[k], report);
+        if (!finished) {
+          discard(jobs);
+          return finished;
+        }
       }
       return drillsim::Status::ok();
     } catch (const std::exception& error) {
@@ -153,15 +203,28 @@ class GnuplotWriter final : public drillsim::PostProcessor {
     return exited_cleanly(std::system(command.c_str()));
   }
 
-  drillsim::Status render(const std::string& gnuplot, const std::string& png_terminal,
-                          const drillsim::ResultStore& store, std::size_t k, const fs::path& work,
-                          const std::string& directory, drillsim::WriteReport& report) const {
-    const drillsim::Plot& plot = store.plots[k];
-    struct Target {
-      std::string relative;
-      fs::path final_path, temporary;
-    };
+  struct Target {
+    std::string relative;
+    fs::path final_path, temporary;
+  };
+  /// One plot's rendering: its script, its images written under temporary names, and how gnuplot ended.
+  struct Job {
     std::vector<Target> targets;
+    fs::path script_file, log_file;
+    std::string skipped;  // why there is nothing to draw (reported as a warning), or empty
+    int status = -1;      // gnuplot's wait status
+    std::string start_error;
+  };
+
+  static void discard(const std::vector<Job>& jobs) {
+    std::error_code ignored;
+    for (const Job& job : jobs)
+      for (const Target& target : job.targets) fs::remove(target.temporary, ignored);
+  }
+
+  drillsim::Status prepare(const std::string& png_terminal, const drillsim::ResultStore& store, std::size_t k,
+                           const fs::path& work, const std::string& directory, Job& job) const {
+    const drillsim::Plot& plot = store.plots[k];
     std::vector<drillsim::post::GnuplotOutput> outputs;
     for (const std::string& format : formats_) {
       Target target;
@@ -170,56 +233,64 @@ class GnuplotWriter final : public drillsim::PostProcessor {
       target.temporary = drillsim::post::temporary_sibling(target.final_path);
       DRILLSIM_TRY(drillsim::post::make_parent("gnuplot", target.final_path));
       outputs.push_back({format == "png" ? png_terminal : "svg", target.temporary});
-      targets.push_back(std::move(target));
+      job.targets.push_back(std::move(target));
     }
-    auto discard = [&] {
-      std::error_code ignored;
-      for (const Target& target : targets) fs::remove(target.temporary, ignored);
-    };
-
     drillsim::post::GnuplotScriptOptions options;
     options.width = width_;
     options.height = height_;
     options.work_folder = work;
     options.file_stem = "plot" + std::to_string(k);
-    std::string script, skipped;
-    DRILLSIM_TRY(drillsim::post::make_gnuplot_script(plot, store, outputs, options, script, skipped));
-    if (!skipped.empty()) {
-      report.warnings.push_back("gnuplot: " + skipped);
+    std::string script;
+    DRILLSIM_TRY(drillsim::post::make_gnuplot_script(plot, store, outputs, options, script, job.skipped));
+    if (!job.skipped.empty()) return drillsim::Status::ok();
+    job.script_file = work / (options.file_stem + ".gp");
+    job.log_file = work / (options.file_stem + ".log");
+    std::ofstream out(job.script_file, std::ios::binary | std::ios::trunc);
+    out << script;
+    out.close();
+    if (!out) return drillsim::Status::failure("gnuplot: cannot write the script '" + job.script_file.string() + "'");
+    return drillsim::Status::ok();
+  }
+
+  /// Runs every prepared job, at most one gnuplot per core at a time, oldest first.
+  static void run_all(const std::string& gnuplot, std::vector<Job>& jobs) {
+    const std::size_t limit = std::max(1u, std::thread::hardware_concurrency());
+    std::deque<std::pair<pid_t, Job*>> running;
+    const auto wait_oldest = [&] {
+      running.front().second->status = wait_for(running.front().first);
+      running.pop_front();
+    };
+    for (Job& job : jobs) {
+      if (!job.skipped.empty()) continue;
+      if (running.size() == limit) wait_oldest();
+      const pid_t pid = spawn_logged(gnuplot, job.script_file.string(), job.log_file, job.start_error);
+      if (pid != -1) running.emplace_back(pid, &job);
+    }
+    while (!running.empty()) wait_oldest();
+  }
+
+  static drillsim::Status finish(const drillsim::Plot& plot, const Job& job, drillsim::WriteReport& report) {
+    if (!job.skipped.empty()) {
+      report.warnings.push_back("gnuplot: " + job.skipped);
       return drillsim::Status::ok();
     }
-    const fs::path script_file = work / (options.file_stem + ".gp");
-    const fs::path log_file = work / (options.file_stem + ".log");
-    {
-      std::ofstream out(script_file, std::ios::binary | std::ios::trunc);
-      out << script;
-      out.close();
-      if (!out) return drillsim::Status::failure("gnuplot: cannot write the script '" + script_file.string() + "'");
-    }
-    const std::string command = shell_quote(gnuplot) + " " + shell_quote(script_file.string()) + " > " +
-                                shell_quote(log_file.string()) + " 2>&1";
-    const int status = std::system(command.c_str());
-    const std::string log = read_text(log_file, 600);
-    if (!exited_cleanly(status)) {
-      discard();
+    if (!job.start_error.empty())
+      return drillsim::Status::failure("gnuplot: plot '" + plot.name + "': " + job.start_error);
+    const std::string log = read_text(job.log_file, 600);
+    if (!exited_cleanly(job.status)) {
       return drillsim::Status::failure("gnuplot: rendering plot '" + plot.name + "' into '" +
-                                       targets.front().final_path.string() +
+                                       job.targets.front().final_path.string() +
                                        "' failed: " + (log.empty() ? "gnuplot exited with an error" : log));
     }
-    for (const Target& target : targets) {
+    for (const Target& target : job.targets) {
       std::error_code error;
       if (!fs::is_regular_file(target.temporary, error) || fs::file_size(target.temporary, error) == 0) {
-        discard();
         return drillsim::Status::failure("gnuplot: plot '" + plot.name + "': gnuplot wrote nothing to '" +
                                          target.final_path.string() + "'" + (log.empty() ? "" : ": " + log));
       }
     }
-    for (const Target& target : targets) {
-      const drillsim::Status committed = drillsim::post::commit_file("gnuplot", target.temporary, target.final_path);
-      if (!committed) {
-        discard();
-        return committed;
-      }
+    for (const Target& target : job.targets) {
+      DRILLSIM_TRY(drillsim::post::commit_file("gnuplot", target.temporary, target.final_path));
       report.files.push_back(target.relative);
     }
     if (!log.empty()) report.warnings.push_back("gnuplot: plot '" + plot.name + "': " + log);
