@@ -28,22 +28,20 @@ using drillsim::test::make_plugin;
 using drillsim::test::sdof::FakeStudy;
 
 /// Like FakeStudy, but map_samples runs its blocks on two threads in an interleaved order and counts its calls.
-class ThreadedStudy final : public StudyContext {
+class ThreadedStudy final : public drillsim::test::SerialStudyContext {
  public:
-  std::size_t block = 64;
   std::size_t calls = 0;
   ParameterSet solver_parameters;
   drillsim::test::sdof::MemoryResults sink;
-  std::vector<std::string> warnings;
   std::string name = "base";
 
   const ParameterSet& parameters() const noexcept override { return solver_parameters; }
   Plugin* component(const std::string&) const noexcept override { return nullptr; }
   std::vector<std::pair<std::string, Plugin*>> components(const std::string&) const override { return {}; }
-  std::uint64_t stream(const std::string& role) const noexcept override { return stream_id(role.c_str()); }
   std::uint64_t seed() const noexcept override { return 7; }
   std::size_t threads() const noexcept override { return 2; }
   const std::string& case_name() const noexcept override { return name; }
+  ResultSink& results() noexcept override { return sink; }
   Status map_samples(std::uint64_t count, std::size_t width, const SampleKernel& kernel,
                      std::vector<double>& out) override {
     ++calls;
@@ -65,13 +63,6 @@ class ThreadedStudy final : public StudyContext {
     if (!status[0]) return status[0];
     return status[1];
   }
-  void parallel_for(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) override {
-    body(0, count);
-  }
-  ResultSink& results() noexcept override { return sink; }
-  void progress(const std::string&, double) noexcept override {}
-  bool stop_requested() const noexcept override { return false; }
-  void warn(const std::string& message) override { warnings.push_back(message); }
 };
 
 /// The adaptive parameters' defaults with `given` on top, as the host would hand them to a solver.

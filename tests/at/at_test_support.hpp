@@ -14,6 +14,7 @@
 
 #include "plugins/solvers/statistical_linearisation/engine/study.hpp"
 #include "support/plugin_fixture.hpp"
+#include "support/serial_study_context.hpp"
 
 namespace drillsim::test::at {
 
@@ -92,11 +93,13 @@ class CapturingSink final : public ResultSink {
 };
 
 /// Serial map_samples in blocks of `block`, components by table name.
-class FakeStudyContext final : public StudyContext {
+class FakeStudyContext final : public SerialStudyContext {
  public:
   FakeStudyContext(ParameterSet parameters, std::vector<std::pair<std::string, std::shared_ptr<Plugin>>> parts,
-                   std::uint64_t seed = 20170406, std::uint64_t block = 64)
-      : parameters_(std::move(parameters)), parts_(std::move(parts)), seed_(seed), block_(block) {}
+                   std::uint64_t seed = 20170406, std::uint64_t sample_block = 64)
+      : parameters_(std::move(parameters)), parts_(std::move(parts)), seed_(seed) {
+    block = sample_block;
+  }
 
   const ParameterSet& parameters() const noexcept override { return parameters_; }
   Plugin* component(const std::string& role) const noexcept override {
@@ -105,34 +108,16 @@ class FakeStudyContext final : public StudyContext {
     return nullptr;
   }
   std::vector<std::pair<std::string, Plugin*>> components(const std::string&) const override { return {}; }
-  std::uint64_t stream(const std::string& role) const noexcept override { return stream_id(role.c_str()); }
   std::uint64_t seed() const noexcept override { return seed_; }
-  std::size_t threads() const noexcept override { return 1; }
   const std::string& case_name() const noexcept override { return case_name_; }
-  Status map_samples(std::uint64_t count, std::size_t values_per_sample, const SampleKernel& kernel,
-                     std::vector<double>& out) override {
-    out.assign(static_cast<std::size_t>(count) * values_per_sample, 0.0);
-    for (std::uint64_t first = 0; first < count; first += block_) {
-      const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(block_, count - first));
-      DRILLSIM_TRY(kernel(first, n, out.data() + first * values_per_sample));
-    }
-    return Status::ok();
-  }
-  void parallel_for(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) override {
-    body(0, count);
-  }
   ResultSink& results() noexcept override { return sink; }
-  void progress(const std::string&, double) noexcept override {}
-  bool stop_requested() const noexcept override { return false; }
-  void warn(const std::string& message) override { warnings.push_back(message); }
 
   CapturingSink sink;
-  std::vector<std::string> warnings;
 
  private:
   ParameterSet parameters_;
   std::vector<std::pair<std::string, std::shared_ptr<Plugin>>> parts_;
-  std::uint64_t seed_, block_;
+  std::uint64_t seed_;
   std::string case_name_ = "test";
 };
 

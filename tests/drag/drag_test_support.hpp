@@ -17,6 +17,7 @@
 #include "plugins/solvers/torque_drag/well/discretisation.hpp"
 #include "plugins/solvers/torque_drag/well/section_builder.hpp"
 #include "support/plugin_fixture.hpp"
+#include "support/serial_study_context.hpp"
 
 namespace drillsim::test::drag {
 
@@ -168,11 +169,13 @@ class CapturingSink final : public ResultSink {
 };
 
 /// Serial map_samples in blocks of 256, components by table name ("model", "random.friction").
-class FakeStudyContext final : public StudyContext {
+class FakeStudyContext final : public SerialStudyContext {
  public:
   FakeStudyContext(const ParameterSet& parameters, std::vector<std::pair<std::string, std::shared_ptr<Plugin>>> parts,
                    std::uint64_t seed = 20261214)
-      : parameters_(parameters), parts_(std::move(parts)), seed_(seed) {}
+      : parameters_(parameters), parts_(std::move(parts)), seed_(seed) {
+    block = 256;
+  }
 
   const ParameterSet& parameters() const noexcept override { return parameters_; }
   Plugin* component(const std::string& role) const noexcept override {
@@ -186,29 +189,11 @@ class FakeStudyContext final : public StudyContext {
       if (name.rfind(role + ".", 0) == 0) out.emplace_back(name.substr(role.size() + 1), plugin.get());
     return out;
   }
-  std::uint64_t stream(const std::string& role) const noexcept override { return stream_id(role.c_str()); }
   std::uint64_t seed() const noexcept override { return seed_; }
-  std::size_t threads() const noexcept override { return 1; }
   const std::string& case_name() const noexcept override { return case_name_; }
-  Status map_samples(std::uint64_t count, std::size_t values_per_sample, const SampleKernel& kernel,
-                     std::vector<double>& out) override {
-    out.assign(static_cast<std::size_t>(count) * values_per_sample, 0.0);
-    for (std::uint64_t first = 0; first < count; first += 256) {
-      const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(256, count - first));
-      DRILLSIM_TRY(kernel(first, n, out.data() + first * values_per_sample));
-    }
-    return Status::ok();
-  }
-  void parallel_for(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) override {
-    body(0, count);
-  }
   ResultSink& results() noexcept override { return sink; }
-  void progress(const std::string&, double) noexcept override {}
-  bool stop_requested() const noexcept override { return false; }
-  void warn(const std::string& message) override { warnings.push_back(message); }
 
   CapturingSink sink;
-  std::vector<std::string> warnings;
 
  private:
   ParameterSet parameters_;

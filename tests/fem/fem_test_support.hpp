@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "support/plugin_fixture.hpp"
+#include "support/serial_study_context.hpp"
 
 namespace drillsim::test::fem {
 
@@ -103,8 +104,8 @@ class Sink final : public ResultSink {
   std::vector<SampleSet> sets;
 };
 
-/// A StudyContext over explicit components, running sample blocks serially in sample order.
-class Context final : public StudyContext {
+/// A serial StudyContext over explicit components: `single` by role, `random` as the random inputs.
+class Context final : public SerialStudyContext {
  public:
   const ParameterSet& parameters() const noexcept override { return parameters_; }
   Plugin* component(const std::string& role) const noexcept override {
@@ -117,33 +118,14 @@ class Context final : public StudyContext {
       if (role == "random") out.emplace_back(name, plugin.get());
     return out;
   }
-  std::uint64_t stream(const std::string& role) const noexcept override { return stream_id(role.c_str()); }
   std::uint64_t seed() const noexcept override { return seed_value; }
-  std::size_t threads() const noexcept override { return 1; }
   const std::string& case_name() const noexcept override { return case_; }
-  Status map_samples(std::uint64_t sample_count, std::size_t values_per_sample, const SampleKernel& kernel,
-                     std::vector<double>& out) override {
-    out.assign(sample_count * values_per_sample, 0.0);
-    for (std::uint64_t first = 0; first < sample_count; first += block) {
-      const std::size_t count = static_cast<std::size_t>(std::min<std::uint64_t>(block, sample_count - first));
-      DRILLSIM_TRY(kernel(first, count, out.data() + first * values_per_sample));
-    }
-    return Status::ok();
-  }
-  void parallel_for(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) override {
-    body(0, count);
-  }
   ResultSink& results() noexcept override { return sink; }
-  void progress(const std::string&, double) noexcept override {}
-  bool stop_requested() const noexcept override { return false; }
-  void warn(const std::string& message) override { warnings.push_back(message); }
 
   std::map<std::string, std::shared_ptr<Plugin>> single;
   std::vector<std::pair<std::string, std::shared_ptr<Plugin>>> random;
   std::uint64_t seed_value = 20261214;
-  std::size_t block = 64;
   Sink sink;
-  std::vector<std::string> warnings;
 
  private:
   ParameterSet parameters_;

@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "support/serial_study_context.hpp"
+
 namespace drillsim::test::sdof {
 
 class MemoryResults final : public ResultSink {
@@ -54,15 +56,15 @@ inline const std::vector<double>& column(const Table& table, const std::string& 
   throw std::out_of_range("table '" + table.name + "' has no column '" + name + "'");
 }
 
-class FakeStudy final : public StudyContext {
+class FakeStudy final : public SerialStudyContext {
  public:
   std::map<std::string, std::shared_ptr<Plugin>> single;
   std::vector<std::pair<std::string, std::shared_ptr<Plugin>>> random;
   std::uint64_t master_seed = 20261214;
-  std::size_t block = 1000;
+  FakeStudy() { block = 1000; }
+
   ParameterSet solver_parameters;
   MemoryResults sink;
-  std::vector<std::string> warnings;
   std::string name = "base";
 
   const ParameterSet& parameters() const noexcept override { return solver_parameters; }
@@ -76,26 +78,9 @@ class FakeStudy final : public StudyContext {
       for (const auto& [n, p] : random) out.emplace_back(n, p.get());
     return out;
   }
-  std::uint64_t stream(const std::string& role) const noexcept override { return stream_id(role.c_str()); }
   std::uint64_t seed() const noexcept override { return master_seed; }
-  std::size_t threads() const noexcept override { return 1; }
   const std::string& case_name() const noexcept override { return name; }
-  Status map_samples(std::uint64_t count, std::size_t width, const SampleKernel& kernel,
-                     std::vector<double>& out) override {
-    out.assign(count * width, 0.0);
-    for (std::uint64_t first = 0; first < count; first += block) {
-      const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(block, count - first));
-      DRILLSIM_TRY(kernel(first, n, out.data() + first * width));
-    }
-    return Status::ok();
-  }
-  void parallel_for(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) override {
-    body(0, count);
-  }
   ResultSink& results() noexcept override { return sink; }
-  void progress(const std::string&, double) noexcept override {}
-  bool stop_requested() const noexcept override { return false; }
-  void warn(const std::string& message) override { warnings.push_back(message); }
 };
 
 }  // namespace drillsim::test::sdof
