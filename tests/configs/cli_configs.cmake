@@ -1,0 +1,13 @@
+# Every config in configs/ and examples/ (found when the test runs): `drillsim check` on each, and a smoke run of
+# each with the reduced settings of reduced_settings.txt in two shards (ctest -j2 runs them side by side).
+add_test(NAME configs.check COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/check_configs.sh" check
+                                    "${PROJECT_BINARY_DIR}/bin/drillsim" "${PROJECT_SOURCE_DIR}")
+foreach(shard IN ITEMS 0 1)
+  add_test(NAME configs.smoke_${shard}
+           COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/check_configs.sh" smoke "${PROJECT_BINARY_DIR}/bin/drillsim"
+                   "${PROJECT_SOURCE_DIR}" ${shard} 2)
+  set_tests_properties(configs.smoke_${shard} PROPERTIES TIMEOUT 900)
+endforeach()
+# The quickstart against var x = pi S0 / (2 zeta omega^3 m^2) and var v = pi S0 / (2 zeta omega m^2).
+add_test(NAME configs.quickstart_closed_form COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/quickstart_closed_form.sh"
+                                                     "${PROJECT_BINARY_DIR}/bin/drillsim" "${PROJECT_SOURCE_DIR}")
