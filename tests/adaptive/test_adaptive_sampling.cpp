@@ -393,10 +393,11 @@ TEST_CASE("adaptive: stick_slip_monte_carlo stops on the stick-slip period", "[a
   CHECK(s.at("adaptive.period_s.mean") == s.at("mc.period_s.mean"));
   CHECK(s.at("adaptive.period_s.count") == s.at("mc.period_s.count"));
   CHECK(s.at("mc.samples") == s.at("adaptive.samples"));
-  if (s.at("adaptive.converged") == 1.0)
-    CHECK(s.at("adaptive.period_s.standard_error") <= s.at("adaptive.period_s.target"));
-  else
-    CHECK(s.at("adaptive.samples") == 600);
+  // A 0.2 % target on the period is out of reach of 600 samples here: the run stops at max_samples, unconverged,
+  // with the standard error still above the target (the converging branch is tested above on linear_monte_carlo).
+  CHECK(s.at("adaptive.converged") == 0.0);
+  CHECK(s.at("adaptive.samples") == 600);
+  CHECK(s.at("adaptive.period_s.standard_error") > s.at("adaptive.period_s.target"));
   CHECK(a.sink.scalars == b.sink.scalars);
   CHECK(a.sink.set_named("period_s").values == b.sink.set_named("period_s").values);
 

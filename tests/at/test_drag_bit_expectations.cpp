@@ -94,7 +94,6 @@ TEST_CASE("drag bit law: the three components of eqs 5.9, 5.12, 5.13 and bit bou
 TEST_CASE("closed forms of eqs 5.22-5.31 equal numerical quadrature on both sides of 0 and d*", "[at]") {
   const drillsim::at::DragBitLaw law{drillsim::at::DragBitParameters{}};
   const double ds = critical_depth;
-  int checked = 0;
   for (double mean : {-1.5 * ds, -0.2 * ds, 0.0, 0.05 * ds, 0.5 * ds, 0.97 * ds, ds, 1.4 * ds, 3.0 * ds})
     for (double std : {0.003 * ds, 0.04 * ds, 0.3 * ds, 1.0 * ds, 4.0 * ds}) {
       CAPTURE(mean / ds, std / ds);
@@ -115,9 +114,7 @@ TEST_CASE("closed forms of eqs 5.22-5.31 equal numerical quadrature on both side
       const double stein =
           gaussian_integral([&](double d) { return (d - mean) * wear_flat(d); }, mean, std) / (std * std);
       CHECK(stein == Approx(k1e).margin(1e-9 * k1));
-      ++checked;
     }
-  CHECK(checked == 45);
   // sigma -> 0 tends to the deterministic slope; sigma = 0 is exactly it.
   CHECK(law.linearise(0.5 * ds, 1e-9 * ds).k1 == Approx(k1).epsilon(1e-12));
   CHECK(law.linearise(2.0 * ds, 0.0).k1 == 0.0);

@@ -181,16 +181,35 @@ TEST_CASE("linear system (medium load): stochastic Newmark covariance vs the exa
       torsional_scale = std::max(torsional_scale, std::abs(exact(i, j)));
     }
   CHECK(torsional_error < 1e-3 * torsional_scale);
-  // The bit's axial velocity is the one quantity dt = 2e-4 does not resolve: beta K makes modes decaying at up to
-  // beta omega_max^2 = 8e4 /s, which the trapezoidal rule (A- but not L-stable) damps with factor -0.78 per step
-  // instead of e^-16, and the DOF the noise hits sees them. Its variance is 2.2 times the exact one here and
-  // converges as dt^2 (1.08 at dt = 5e-5, 1.005 at 1.25e-5; docs/axial-torsional.md). The seed reports none of it.
-  CHECK(state.covariance(n + a, n + a) / exact(n + a, n + a) == Approx(2.2).epsilon(0.1));
   // The same from the statistical linearisation of the real law: at medium load it is linear to 1e-4.
   drillsim::at::StochasticNewmarkResult sl;
   REQUIRE(drillsim::at::run_stochastic_newmark(*lin.seed.context, study, {}, sl));
   CHECK(sl.records.back().state.depth_of_cut_std == Approx(std::sqrt(exact(a, a))).epsilon(1e-3));
   CHECK(sl.records.back().state.angular_velocity_std == Approx(std::sqrt(exact(n + t, n + t))).epsilon(1e-3));
+}
+
+TEST_CASE("regression: the bit's axial velocity variance from stochastic Newmark is 2.2 x exact at dt = 2e-4",
+          "[at][regression]") {
+  // A regression pin, not an independent reference: 2.2 is this scheme's own number, measured when the SN solver
+  // was written (docs/axial-torsional.md), and explained there. The bit's axial velocity is the one quantity
+  // dt = 2e-4 does not resolve: beta K makes modes decaying at up to beta omega_max^2 = 8e4 /s, which the
+  // trapezoidal rule (A- but not L-stable) damps with factor -0.78 per step instead of e^-16, and the DOF the
+  // noise hits sees them. The ratio converges as dt^2 (1.08 at dt = 5e-5, 1.005 at 1.25e-5).
+  const double duration = 1024 * 2e-4;
+  LinearSeed lin = linear_seed(duration);
+  auto& study = lin.seed.study;
+  drillsim::at::StochasticNewmark scheme(*study.step, {study.noise_dof, 1e5});
+  GaussianState state = initial_state(study);
+  auto fixed = [&](const GaussianState&, std::size_t, EquivalentLinearSystem& out) {
+    out = lin.system;
+    return Status::ok();
+  };
+  REQUIRE(scheme.run(state, study.grid.steps, fixed, [](std::size_t, const GaussianState&) { return Status::ok(); }));
+  const Eigen::MatrixXd A = linear::state_matrix(study.system.mass, study.system.damping, lin.stiffness);
+  const Eigen::MatrixXd Q = linear::force_noise_intensity(study.system.mass, study.noise_dof, 1e5);
+  const Eigen::MatrixXd exact = exact_covariance(A, Q, study.grid.dt, study.grid.steps);
+  const auto n = static_cast<Eigen::Index>(study.system.dofs), a = static_cast<Eigen::Index>(study.system.bit_axial);
+  CHECK(state.covariance(n + a, n + a) / exact(n + a, n + a) == Approx(2.2).epsilon(0.1));
 }
 
 TEST_CASE("linear system (medium load): nonlinear Newmark Monte Carlo within its bounds of the exact covariance",

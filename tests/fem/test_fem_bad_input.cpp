@@ -35,7 +35,15 @@ std::string refusal(const std::map<std::string, Value>& changes, std::unique_ptr
 
 }  // namespace
 
-TEST_CASE("the valid short run is accepted", "[fem]") { CHECK(refusal({}) == "accepted"); }
+TEST_CASE("the valid short run (the base of every refusal below) runs and covers [0, duration]", "[fem]") {
+  // The control for the refusals: each of them changes one value of this run, which itself must run in full.
+  auto context = seed_context({}, "central_difference", -1.0);
+  run_solver(*context, valid_run());
+  const auto& time = context->sink.column("deterministic_response", "time");
+  REQUIRE(time.size() == 201);  // 2 s at output_interval 0.01 s, both ends
+  CHECK(time.front() == 0.0);
+  CHECK(time.back() == Approx(2.0).margin(1e-9));
+}
 
 TEST_CASE("a step above the stability limit is refused with both numbers and the key", "[fem]") {
   const std::string m = refusal({{"dt", 4e-3}, {"output_interval", 0.02}});

@@ -40,10 +40,12 @@ TEST_CASE("linear string, white-noise bit torque: MC variance vs the Lyapunov so
                           {"density_end", 10.0}});
     const Sink& sink = context->sink;
 
-    // Exact stationary covariance of z = [q; q'] for the torque density S0 at the bit.
+    // Exact stationary covariance of z = [q; q'] for the torque density S0 at the bit, with the damping written
+    // here (C = alpha M, eq 3.4 with beta = 0), not the model's C: a wrong damping line in the model then shows
+    // as a wrong variance. M and K are checked on their own (test_torsional_bar.cpp: exact frequencies).
     const Assembled a = assemble(*std::dynamic_pointer_cast<drillsim::ElementModel>(context->single["model"]));
     const auto n = a.M.rows(), bit = n - 1;
-    const Eigen::MatrixXd A = drillsim::linear::state_matrix(a.M, a.C, a.K);
+    const Eigen::MatrixXd A = drillsim::linear::state_matrix(a.M, 2.0 * a.M, a.K);
     const Eigen::MatrixXd Q = drillsim::linear::force_noise_intensity(a.M, bit, S0);
     const Eigen::MatrixXd P = drillsim::linear::stationary_covariance(A, Q);
     const double speed_variance = P(n + bit, n + bit), angle_variance = P(bit, bit);

@@ -36,6 +36,14 @@ std::unique_ptr<Context> deterministic(double top_speed, const std::string& inte
 
 }  // namespace
 
+TEST_CASE("regression: the deterministic slip duration at 10 rad/s is 3.0407 s", "[fem][regression]") {
+  // A regression pin, not an independent reference: 3.0407 s is this code's own number (docs/torsional-fem.md,
+  // measured when the solver was written); the seed gives no slip duration to compare with. It guards against an
+  // unnoticed change of the limit cycle; a deliberate change of the numerics updates it and the docs together.
+  auto slow = deterministic(10.0);
+  CHECK(slow->sink.at("slip_duration_s") == Approx(3.0407).margin(0.002));
+}
+
 TEST_CASE("deterministic: stick-slip at 10 rad/s, none at 35 rad/s (seed 3.6.1)", "[fem]") {
   auto slow = deterministic(10.0);
   const Sink& s = slow->sink;
@@ -44,7 +52,6 @@ TEST_CASE("deterministic: stick-slip at 10 rad/s, none at 35 rad/s (seed 3.6.1)"
   CHECK(s.at("main_slip_count") == 5.0);  // one main cycle every 3.77 s in the 20 s window
   // The limit cycle (docs/torsional-fem.md): locked to 18 periods of the cutting harmonic, 18 x 2 pi / (N omega).
   CHECK(s.at("period_s") == Approx(18.0 * 2.0 * pi / 30.0).margin(1e-4));
-  CHECK(s.at("slip_duration_s") == Approx(3.0407).margin(0.002));
   const auto& sticking = s.column("deterministic_response", "sticking");
   const auto& relative = s.column("deterministic_response", "relative_speed");
   for (std::size_t k = 0; k < sticking.size(); ++k)

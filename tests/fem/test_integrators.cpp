@@ -5,7 +5,6 @@
 #include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <complex>
 
 #include "fem/fem_test_support.hpp"
 
@@ -78,27 +77,33 @@ TEST_CASE("central difference: dt above 2 / omega_max is refused naming solver.d
   CHECK(growth(as_integrator(*cd), system, 0.999 * limit, 20000) < 1.01);
 }
 
-TEST_CASE("both stability rules are sharp: the modal recursion's roots cross the unit circle at the limit", "[fem]") {
-  // Largest root modulus of a z^2 + b z + c = 0.
-  const auto spectral_radius = [](double a, double b, double c) {
-    const std::complex<double> d = std::sqrt(std::complex<double>(b * b - 4.0 * a * c));
-    return std::max(std::abs((-b + d) / (2.0 * a)), std::abs((-b - d) / (2.0 * a)));
-  };
+TEST_CASE("one mode at any damping: the integrators' limits are 2 / w (centred) and (2 / w)(sqrt(1 + z^2) - z)",
+          "[fem]") {
+  // A single DOF with w = 100 rad/s, so each integrator's planned limit and its free vibration just below the
+  // limit are those of the modal recursion (centred: (1 + z w dt) x+ - (2 - w^2 dt^2) x + (1 - z w dt) x- = 0;
+  // lagged: x+ - (2 - 2 z w dt - w^2 dt^2) x + (1 - 2 z w dt) x- = 0), whose roots reach the unit circle there.
+  const double w = 100.0;
+  auto centred = integrator_plugin("central_difference");
+  auto lagged = integrator_plugin("central_difference", {{"damping_form", std::string("lagged")}});
   for (double zeta : {0.0, 0.05, 1.0, 4.7}) {
     CAPTURE(zeta);
-    // Centred damping: (1 + z w dt) x+ - (2 - w^2 dt^2) x + (1 - z w dt) x- = 0, limit w dt = 2 for any zeta.
-    const auto centred = [&](double wdt) {
-      return spectral_radius(1.0 + zeta * wdt, -(2.0 - wdt * wdt), 1.0 - zeta * wdt);
-    };
-    CHECK(centred(1.99) <= 1.0 + 1e-12);
-    CHECK(centred(2.01) > 1.0);
-    // Lagged damping: x+ - (2 - 2 z w dt - w^2 dt^2) x + (1 - 2 z w dt) x- = 0, limit 2 (sqrt(1 + z^2) - z).
-    const double limit = 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta);
-    const auto lagged = [&](double wdt) {
-      return spectral_radius(1.0, -(2.0 - 2.0 * zeta * wdt - wdt * wdt), 1.0 - 2.0 * zeta * wdt);
-    };
-    CHECK(lagged(0.995 * limit) <= 1.0 + 1e-12);
-    CHECK(lagged(1.005 * limit) > 1.0);
+    StructuralSystem system;
+    system.mass = Eigen::MatrixXd::Constant(1, 1, 1.0);
+    system.damping = Eigen::MatrixXd::Constant(1, 1, 2.0 * zeta * w);
+    system.stiffness = Eigen::MatrixXd::Constant(1, 1, w * w);
+    system.half_bandwidth = 0;
+    system.interface_dofs = {0};
+    const double centred_limit = plan(as_integrator(*centred), system, 1e-5)->stability().dt_limit;
+    const double lagged_limit = plan(as_integrator(*lagged), system, 1e-5)->stability().dt_limit;
+    CHECK(centred_limit == Approx(2.0 / w).epsilon(1e-12));
+    CHECK(lagged_limit == Approx(2.0 / w * (std::sqrt(1.0 + zeta * zeta) - zeta)).epsilon(1e-12));
+    // Just below each limit the mode stays bounded (undamped) or decays.
+    const double bound = zeta == 0.0 ? 1.01 : 1.0;
+    CHECK(growth(as_integrator(*centred), system, 0.995 * centred_limit, 4000) < bound);
+    CHECK(growth(as_integrator(*lagged), system, 0.995 * lagged_limit, 4000) < bound);
+    std::shared_ptr<const IntegrationPlan> out;
+    CHECK_FALSE(as_integrator(*lagged).plan(system, 1.005 * lagged_limit, "solver.dt", out));
+    CHECK_FALSE(as_integrator(*centred).plan(system, 1.005 * centred_limit, "solver.dt", out));
   }
 }
 

@@ -157,6 +157,32 @@ TEST_CASE("assembly: tridiagonal, symmetric, inertia and Rayleigh damping (eqs 3
   CHECK(k1.tail(29).cwiseAbs().maxCoeff() <= 1e-9 * a.K(0, 0));
 }
 
+TEST_CASE("Rayleigh damping with alpha != beta: modal ratios zeta_k = alpha / (2 w_k) + beta w_k / 2 (eq 3.4)",
+          "[fem]") {
+  // alpha and beta differ by 250x, so a swap, a lost factor or C built from the wrong matrix moves every ratio.
+  // The modes and frequencies come from M and K alone (checked above against the exact stepped bar).
+  const double alpha = 0.5, beta = 0.002;
+  for (const std::string mass : {"consistent", "lumped"}) {
+    CAPTURE(mass);
+    auto model = make_plugin<ElementModel>("torsional_bar",
+                                           {{"rayleigh_alpha", alpha}, {"rayleigh_beta", beta}, {"mass", mass}});
+    const Assembled a = assemble(*model);
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modes(a.K, a.M);
+    const Eigen::MatrixXd& phi = modes.eigenvectors();  // phi^T M phi = I
+    const Eigen::MatrixXd modal = phi.transpose() * a.C * phi;
+    double worst_ratio = 0.0, worst_coupling = 0.0;
+    for (Eigen::Index k = 0; k < modal.rows(); ++k) {
+      const double w = std::sqrt(modes.eigenvalues()(k));
+      const double zeta = alpha / (2.0 * w) + beta * w / 2.0;
+      worst_ratio = std::max(worst_ratio, std::abs(modal(k, k) / (2.0 * w) / zeta - 1.0));
+      for (Eigen::Index j = 0; j < k; ++j)
+        worst_coupling = std::max(worst_coupling, std::abs(modal(k, j)) / std::sqrt(modal(k, k) * modal(j, j)));
+    }
+    CHECK(worst_ratio < 1e-9);
+    CHECK(worst_coupling < 1e-9);  // proportional damping keeps the undamped modes uncoupled
+  }
+}
+
 TEST_CASE("torsional_bar refuses bad sections with messages naming the key", "[fem]") {
   const auto refuses = [](std::vector<drillsim::ParameterSet> sections, const std::string& expected) {
     try {

@@ -55,11 +55,9 @@ TEST_CASE("reserve_bulk marks a large new buffer for transparent huge pages", "[
   drillsim::host::reserve_bulk(buffer, count);
   REQUIRE(buffer.capacity() >= count);
   buffer.assign(count, 0.0);
-  if (!transparent_huge_pages_enabled()) {
-    WARN("transparent huge pages are disabled on this machine: only the allocation is checked");
-    return;
-  }
-  // A 2 MiB-aligned address well inside the array lies in the advised range.
+  // A 2 MiB-aligned address well inside the array lies in the advised range. Where the kernel has huge pages
+  // off ("[never]") the mapping must still be found and say it is not eligible, so the check never passes empty.
   const auto middle = reinterpret_cast<std::uintptr_t>(buffer.data() + count / 2) & ~std::uintptr_t{(2u << 20) - 1};
-  CHECK(huge_page_eligible(reinterpret_cast<const void*>(middle)) == 1);
+  const int eligible = huge_page_eligible(reinterpret_cast<const void*>(middle));
+  CHECK(eligible == (transparent_huge_pages_enabled() ? 1 : 0));
 }

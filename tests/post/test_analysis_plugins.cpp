@@ -1,4 +1,5 @@
 // The analysis post-processors (moments, percentiles, histogram, histogram_2d) loaded as plugins.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <drillsim/sdk.hpp>
@@ -48,21 +49,38 @@ TEST_CASE("moments plugin writes <set>.mean etc. for every set", "[post][moments
   MemorySink sink;
   const drillsim::Status status = plugin->analyse(sets, sink);
   REQUIRE(status.is_ok());
-  const drillsim::stats::Moments m = drillsim::stats::moments(sets[0].values.data(), sets[0].values.size());
-  CHECK(sink.at("hookload_surface_N.mean") == m.mean);
-  CHECK(sink.at("hookload_surface_N.std") == m.std);
-  CHECK(sink.at("hookload_surface_N.skewness") == m.skewness);
-  CHECK(sink.at("hookload_surface_N.kurtosis") == m.kurtosis);
-  CHECK(sink.at("hookload_surface_N.mean_stderr") == m.mean_stderr);
-  CHECK(sink.at("hookload_surface_N.std_stderr") == m.std_stderr);
-  CHECK(sink.at("hookload_surface_N.skewness_stderr") == m.skewness_stderr);
-  CHECK(sink.at("hookload_surface_N.kurtosis_stderr") == m.kurtosis_stderr);
+  // The definitions of drillsim/statistics.hpp written out here, not through the functions the plugin calls.
+  const std::vector<double>& x = sets[0].values;
+  const double n = static_cast<double>(x.size());
+  double sum = 0.0;
+  for (double v : x) sum += v;
+  const double mean = sum / n;
+  double m2 = 0.0, m3 = 0.0, m4 = 0.0;
+  for (double v : x) {
+    m2 += (v - mean) * (v - mean) / n;
+    m3 += std::pow(v - mean, 3) / n;
+    m4 += std::pow(v - mean, 4) / n;
+  }
+  const double std = std::sqrt(m2 * n / (n - 1.0));
+  const double ses = std::sqrt(6.0 * n * (n - 1.0) / ((n - 2.0) * (n + 1.0) * (n + 3.0)));
+  CHECK(sink.at("hookload_surface_N.mean") == Approx(mean).epsilon(1e-13));
+  CHECK(sink.at("hookload_surface_N.std") == Approx(std).epsilon(1e-9));
+  CHECK(sink.at("hookload_surface_N.skewness") == Approx(m3 / std::pow(m2, 1.5)).margin(1e-9));
+  CHECK(sink.at("hookload_surface_N.kurtosis") == Approx(m4 / (m2 * m2)).epsilon(1e-9));
+  CHECK(sink.at("hookload_surface_N.mean_stderr") == Approx(std / std::sqrt(n)).epsilon(1e-9));
+  CHECK(sink.at("hookload_surface_N.std_stderr") == Approx(std::sqrt((m4 - m2 * m2) / (4.0 * m2 * n))).epsilon(1e-9));
+  CHECK(sink.at("hookload_surface_N.skewness_stderr") == Approx(ses).epsilon(1e-12));
+  CHECK(sink.at("hookload_surface_N.kurtosis_stderr") ==
+        Approx(std::sqrt(4.0 * (n * n - 1.0) * ses * ses / ((n - 3.0) * (n + 5.0)))).epsilon(1e-12));
   CHECK(sink.at("hookload_surface_N.samples") == 4000.0);
-  CHECK(sink.at("hookload_surface_N.minimum") == m.minimum);
-  CHECK(sink.at("hookload_surface_N.maximum") == m.maximum);
-  // The data were drawn from N(150 kN, (2 kN)^2).
-  CHECK(std::fabs(m.mean - 1.5e5) < 4.0 * m.mean_stderr);
-  CHECK(std::fabs(m.std - 2.0e3) < 4.0 * m.std_stderr);
+  CHECK(sink.at("hookload_surface_N.minimum") == *std::min_element(x.begin(), x.end()));
+  CHECK(sink.at("hookload_surface_N.maximum") == *std::max_element(x.begin(), x.end()));
+  // The data were drawn from N(150 kN, (2 kN)^2): within k = 4 standard errors (mean 32 N, std 22 N), normal
+  // skewness 0 and kurtosis 3 within 4 of their normal-theory errors (0.039, 0.077).
+  CHECK(std::fabs(mean - 1.5e5) < 4.0 * 2.0e3 / std::sqrt(n));
+  CHECK(std::fabs(std - 2.0e3) < 4.0 * 2.0e3 / std::sqrt(2.0 * n));
+  CHECK(std::fabs(sink.at("hookload_surface_N.skewness")) < 4.0 * ses);
+  CHECK(std::fabs(sink.at("hookload_surface_N.kurtosis") - 3.0) < 4.0 * 2.0 * ses);
   CHECK(sink.has("bit_speed_rad_per_s.mean"));
   CHECK(sink.scalars.size() == 22);
 }
@@ -95,17 +113,30 @@ TEST_CASE("percentiles plugin writes p5/p50/p95 and their standard errors", "[po
                                                  {"quantities", std::vector<std::string>{"hookload_surface_N"}}});
   MemorySink sink;
   REQUIRE(plugin->analyse(sets, sink).is_ok());
-  const drillsim::stats::Percentiles p =
-      drillsim::stats::percentiles(sets[0].values.data(), sets[0].values.size(), {0.05, 0.5, 0.975, 1.0});
-  CHECK(sink.at("hookload_surface_N.p5") == p.values[0]);
-  CHECK(sink.at("hookload_surface_N.p50") == p.values[1]);
-  CHECK(sink.at("hookload_surface_N.p97_5") == p.values[2]);
-  CHECK(sink.at("hookload_surface_N.p100") == p.values[3]);
-  CHECK(sink.at("hookload_surface_N.p50_stderr") == p.standard_errors[1]);
+  // Order statistics sorted here: the level q sits between x_(floor(q (n - 1))) and the next one (0-based).
+  std::vector<double> sorted = sets[0].values;
+  std::sort(sorted.begin(), sorted.end());
+  const auto between = [&](double value, double q) {
+    const double h = q * static_cast<double>(sorted.size() - 1);
+    const auto below = static_cast<std::size_t>(std::floor(h));
+    const double above = sorted[std::min(below + 1, sorted.size() - 1)];
+    return value >= sorted[below] && value <= above &&
+           value == Approx(sorted[below] + (h - std::floor(h)) * (above - sorted[below])).epsilon(1e-14);
+  };
+  CHECK(between(sink.at("hookload_surface_N.p5"), 0.05));
+  CHECK(between(sink.at("hookload_surface_N.p50"), 0.5));
+  CHECK(between(sink.at("hookload_surface_N.p97_5"), 0.975));
+  CHECK(sink.at("hookload_surface_N.p100") == sorted.back());
   CHECK_FALSE(sink.has("hookload_surface_N.p100_stderr"));
-  // Median of N(150 kN, 2 kN): within 4 of its standard errors (about 2 kN * 1.2533 / sqrt(4000) = 40 N).
-  CHECK(std::fabs(p.values[1] - 1.5e5) < 4.0 * p.standard_errors[1]);
-  CHECK(p.standard_errors[1] == Approx(2.0e3 * std::sqrt(3.14159265358979 / 2.0) / std::sqrt(4000.0)).epsilon(0.1));
+  // Median of N(150 kN, 2 kN): its asymptotic standard error is sigma sqrt(pi / 2) / sqrt(n) = 40 N; the
+  // plugin's kernel-density estimate of it within 10 % (the density estimate's own error at n = 4000 is ~3 %),
+  // and the median within k = 4 of it.
+  const double median_se = 2.0e3 * std::sqrt(3.14159265358979 / 2.0) / std::sqrt(4000.0);
+  CHECK(sink.at("hookload_surface_N.p50_stderr") == Approx(median_se).epsilon(0.1));
+  CHECK(std::fabs(sink.at("hookload_surface_N.p50") - 1.5e5) < 4.0 * median_se);
+  // p5 of the normal: mean - 1.6449 sigma, with SE sqrt(0.05 * 0.95 / n) / phi(1.6449) = 2.11 sigma / sqrt(n).
+  CHECK(std::fabs(sink.at("hookload_surface_N.p5") - (1.5e5 - 1.6449 * 2.0e3)) <
+        4.0 * 2.11 * 2.0e3 / std::sqrt(4000.0));
 
   CHECK_THROWS_WITH(make_plugin<PostProcessor>("percentiles", {{"levels", std::vector<double>{0.5, 1.2}}}),
                     Catch::Contains("levels") && Catch::Contains("1.2"));

@@ -278,10 +278,8 @@ TEST_CASE("hdf5 writer reports failures naming the file or the array", "[post][h
 }
 
 TEST_CASE("gnuplot writer renders a band+line profile, a boxes histogram and a density map", "[post][gnuplot]") {
-  if (!gnuplot_on_path()) {
-    WARN("gnuplot is not on PATH: rendering test skipped");
-    return;
-  }
+  // gnuplot-nox is a dependency of the suite (.ci/setup): its absence is a failure, not a silent pass.
+  REQUIRE(gnuplot_on_path());
   ScratchFolder scratch;
   const drillsim::ResultStore store = plotting_store();
   REQUIRE(store.plots.size() == 3);
@@ -369,7 +367,7 @@ TEST_CASE("gnuplot writer: a plot that gnuplot fails on is named, earlier ones k
 TEST_CASE("gnuplot writer rejects unknown formats and plots that read missing data", "[post][gnuplot]") {
   CHECK_THROWS_WITH(make_plugin<PostProcessor>("gnuplot", {{"formats", std::vector<std::string>{"png", "jpeg"}}}),
                     Catch::Contains("'formats'") && Catch::Contains("'jpeg'"));
-  if (!gnuplot_on_path()) return;
+  REQUIRE(gnuplot_on_path());
   ScratchFolder scratch;
   drillsim::ResultStore store;
   drillsim::Plot plot;

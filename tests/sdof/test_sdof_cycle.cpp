@@ -111,7 +111,6 @@ TEST_CASE("deterministic base cycle: locked to the harmonic period, R = 0.275", 
 }
 
 TEST_CASE("deterministic R falls with rotary speed and grows with WOB (Figs 4.17, 4.19)", "[sdof]") {
-  const double omega_n = text_omega_n();
   // Rotary speed, WOB 200 kN (Fig 4.17). Over 50-80 RPM R falls; stick vanishes before 90 RPM. (Below
   // 50 RPM this model's R rises with RPM: 0.26 at 30, 0.42 at 40 -- see docs/stick-slip.md.)
   double previous = 1.0;
@@ -125,7 +124,6 @@ TEST_CASE("deterministic R falls with rotary speed and grows with WOB (Figs 4.17
   const auto fast = cycle_of(base_case({{"top_speed_rpm", 90.0}}));
   CHECK_FALSE(fast.has_stick);
   CHECK(fast.long_run_stick_ratio == 0.0);
-  CHECK(omega_n > 0.0);
   // WOB at 30 RPM (Fig 4.19): R grows from 40 to 100 kN.
   previous = 0.0;
   for (double wob : {40e3, 60e3, 80e3, 100e3}) {
