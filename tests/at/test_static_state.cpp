@@ -30,6 +30,12 @@ TEST_CASE("the seed's string: 31 nodes, 61 free DOFs, matrices of Fig 5.2, loads
   const double mass = rho * (ring_area(0.127, 0.095) * 1000.0 + ring_area(0.2286, 0.0762) * 200.0);
   CHECK(axial.dot(M * axial) == Approx(mass).epsilon(1e-13));
   CHECK((K * axial).cwiseAbs().maxCoeff() < 1e-6);
+  // Torsional mass (consistent, Fig 5.2): 1^T M_t 1 = rho sum J L, less the driven top node's share
+  // of the first pipe element, rho J l (1/3 + 2/6) with l = 50 m.
+  const double Jp = pi / 32.0 * (std::pow(0.127, 4) - std::pow(0.095, 4));
+  const double Jc = pi / 32.0 * (std::pow(0.2286, 4) - std::pow(0.0762, 4));
+  CHECK(torsional.dot(M * torsional) ==
+        Approx(rho * (Jp * 1000.0 + Jc * 200.0 - Jp * 50.0 * 2.0 / 3.0)).epsilon(1e-12));
   CHECK((C - 0.1 * M - 0.1 * K).cwiseAbs().maxCoeff() == 0.0);  // eq 5.2, alpha = beta = 0.1
   CHECK(axial.dot(M * torsional) == 0.0);                       // the fields do not couple
   CHECK(axial.dot(K * torsional) == 0.0);
