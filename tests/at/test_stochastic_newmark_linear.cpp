@@ -212,8 +212,11 @@ TEST_CASE("regression: the bit's axial velocity variance from stochastic Newmark
   CHECK(state.covariance(n + a, n + a) / exact(n + a, n + a) == Approx(2.2).epsilon(0.1));
 }
 
-TEST_CASE("linear system (medium load): nonlinear Newmark Monte Carlo within its bounds of the exact covariance",
-          "[at]") {
+namespace {
+
+/// The nonlinear Newmark Monte Carlo of the linearised system against the exact covariance (Van Loan), within
+/// k = 4 standard errors; `resolution` is the largest relative standard error of the stds the sample size allows.
+void mc_against_exact_covariance(std::uint64_t samples, double resolution) {
   const double duration = 1024 * 2e-4;
   LinearSeed lin = linear_seed(duration);
   const auto& study = lin.seed.study;
@@ -221,7 +224,6 @@ TEST_CASE("linear system (medium load): nonlinear Newmark Monte Carlo within its
   const Eigen::MatrixXd Q = linear::force_noise_intensity(study.system.mass, study.noise_dof, 1e5);
   const Eigen::MatrixXd exact = exact_covariance(A, Q, study.grid.dt, study.grid.steps);
   drillsim::at::MonteCarloResult mc;
-  const std::uint64_t samples = 600;
   REQUIRE(drillsim::at::run_monte_carlo(*lin.seed.context, study, samples, 32, mc));
   const std::size_t records = study.grid.record_steps.size(), last = records - 1;
   std::vector<double> d(samples), w(samples);
@@ -233,13 +235,30 @@ TEST_CASE("linear system (medium load): nonlinear Newmark Monte Carlo within its
   const auto n = static_cast<Eigen::Index>(study.system.dofs);
   const auto a = static_cast<Eigen::Index>(study.system.bit_axial),
              t = static_cast<Eigen::Index>(study.system.bit_torsional);
+  CAPTURE(samples, md.std, std::sqrt(exact(a, a)), md.std_stderr, mw.std, std::sqrt(exact(n + t, n + t)));
   // Means within 4 standard errors of the static state; stds within 4 of theirs (delta method, moments()).
   CHECK(std::abs(md.mean - study.initial.depth_of_cut) < 4.0 * md.mean_stderr);
   CHECK(std::abs(mw.mean - study.system.top_speed) < 4.0 * mw.mean_stderr);
   CHECK(std::abs(md.std - std::sqrt(exact(a, a))) < 4.0 * md.std_stderr);
   CHECK(std::abs(mw.std - std::sqrt(exact(n + t, n + t))) < 4.0 * mw.std_stderr);
-  // And not trivially: the standard errors resolve 6 % of the std.
-  CHECK(md.std_stderr < 0.06 * md.std);
+  // And not trivially: the standard errors resolve the stated fraction of the std.
+  CHECK(md.std_stderr < resolution * md.std);
+  CHECK(mw.std_stderr < resolution * mw.std);
+}
+
+}  // namespace
+
+TEST_CASE("linear system (medium load): nonlinear Newmark Monte Carlo within its bounds of the exact covariance",
+          "[at]") {
+  // 600 samples: standard errors of about 3 % of the stds (the sanitizer build's twin of the test below).
+  mc_against_exact_covariance(600, 0.035);
+}
+
+TEST_CASE("long: linear system (medium load): Newmark Monte Carlo stds resolve a 5 % error (8000 samples)",
+          "[at][long]") {
+  // 8000 samples: standard errors of 0.8 % of the stds, so the k = 4 bound is 3.2 % and a 5 % error in the
+  // noise amplitude or the structure (6 standard errors) fails. About 5 s in a Release build.
+  mc_against_exact_covariance(8000, 0.0085);
 }
 
 }  // namespace
