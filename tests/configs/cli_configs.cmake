@@ -8,6 +8,8 @@ foreach(shard IN ITEMS 0 1)
                    "${PROJECT_SOURCE_DIR}" ${shard} 2)
   set_tests_properties(configs.smoke_${shard} PROPERTIES TIMEOUT 900)
 endforeach()
-# The quickstart against var x = pi S0 / (2 zeta omega^3 m^2) and var v = pi S0 / (2 zeta omega m^2).
-add_test(NAME configs.quickstart_closed_form COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/quickstart_closed_form.sh"
+# The quickstart against var x = pi S0 / (2 zeta omega^3 m^2) and var v = pi S0 / (2 zeta omega m^2): two runs
+# of 32000 samples, ~12 s in Release, so a "long:" test (the sanitizer pass runs the quickstart in
+# cli.quickstart_exact).
+add_test(NAME long:configs.quickstart_closed_form COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/quickstart_closed_form.sh"
                                                      "${PROJECT_BINARY_DIR}/bin/drillsim" "${PROJECT_SOURCE_DIR}")
