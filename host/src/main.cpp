@@ -10,6 +10,7 @@
 #include "mpi_layer.hpp"
 #include "plugin_catalogue.hpp"
 #include "resume_manifest.hpp"
+#include "study_check.hpp"
 #include "study_config.hpp"
 #include "study_runner.hpp"
 
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
   std::size_t threads = 0;
   std::optional<std::uint64_t> seed;
   std::size_t sample_block = 64;
-  bool quiet = false, force = false, json = false;
+  bool quiet = false, force = false, json = false, strict = false;
   std::string plugin_name, kind_name;
 
   auto* run = app.add_subcommand("run", "run a study");
@@ -67,12 +68,22 @@ int main(int argc, char** argv) {
   std::vector<std::string> only_cases;
   run->add_option("--case", only_cases, "run only this case of the config's [cases] (repeatable)");
   run->add_option("--threads", threads, "worker threads (default: all cores); results do not depend on it")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            const bool digits =
+                !text.empty() && text.size() < 7 && text.find_first_not_of("0123456789") == std::string::npos;
+            return digits && std::atoi(text.c_str()) >= 1
+                       ? std::string()
+                       : "--threads takes a whole number of threads from 1 to 999999, found '" + text +
+                             "' (omit --threads to use all cores)";
+          },
+          "N >= 1", "thread count"));
   run->add_option("--seed", seed, "master seed, overriding [study] seed");
   run->add_option("--sample-block", sample_block, "samples per work block (tuning only; results do not change)")
       ->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "no progress bar");
   run->add_flag("--force", force, "replace an existing results folder");
+  run->add_flag("--strict", strict, "treat every warning as an error (exit 3; also [study] strict = true)");
   run->add_option("--checkpoint-every", checkpoint_every,
                   "write finished Monte Carlo samples to a checkpoint every N samples (per MPI rank), so an "
                   "interrupted run can be resumed")
@@ -84,6 +95,8 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "validate a study config without running it");
   check->add_option("config", config, "study config (TOML)")->required()->check(CLI::ExistingFile);
   check->add_option("--set", sets, "override a config value: table.key=value (repeatable)");
+  check->add_option("--case", only_cases, "check only this case of the config's [cases] (repeatable)");
+  check->add_flag("--strict", strict, "treat every warning as an error (exit 3; also [study] strict = true)");
 
   auto* plugins = app.add_subcommand("plugins", "list plugins and their parameters");
   plugins->add_option("name", plugin_name, "show one plugin");
@@ -163,7 +176,18 @@ int main(int argc, char** argv) {
     const auto plan = drillsim::host::load_study(config, registry, overrides, seed, only_cases);
     const auto t2 = std::chrono::steady_clock::now();
 
+    // Every component of every case and point is built and every solver rule checked, in check and in run alike.
+    const std::vector<std::string> validation_warnings = drillsim::host::check_plan(plan, registry);
+    if (mpi.is_root())
+      for (const auto& note : plan.notes) std::cerr << "note: " << note << "\n";
+    strict = strict || plan.strict;
     if (check->parsed()) {
+      for (const auto& w : validation_warnings) std::cerr << "warning: " << w << "\n";
+      if (strict && !validation_warnings.empty()) {
+        std::cerr << "error: --strict: " << validation_warnings.size() << " warning"
+                  << (validation_warnings.size() == 1 ? "" : "s") << " (a strict run would stop)\n";
+        return exit_run_failed;
+      }
       std::size_t points = 0;
       for (const auto& c : plan.cases) points += c.points.size();
       std::cout << config << ": OK (study '" << plan.name << "', " << plan.cases.size() << " case"
@@ -184,6 +208,8 @@ int main(int argc, char** argv) {
     options.threads = threads;
     options.quiet = quiet;
     options.force = force;
+    options.strict = strict;
+    options.validation_warnings = validation_warnings;
     options.sample_block = sample_block;
     options.stop = &stop_requested;
     options.mpi = &mpi;

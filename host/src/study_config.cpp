@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -19,6 +20,7 @@ const Schema& study_schema() {
           .at_least(0)
           .otherwise(std::int64_t{1}),
       text("description", "one line shown in run.json").otherwise(std::string{}),
+      boolean("strict", "treat every warning as an error: the run stops with exit 3 (as --strict)").otherwise(false),
   };
   return schema;
 }
@@ -78,16 +80,30 @@ class IssueLog {
  public:
   IssueLog(std::string file, std::vector<ConfigIssue>& issues) : file_(std::move(file)), issues_(issues) {}
 
-  void add(const toml::source_region& where, const std::string& table, const std::string& key,
-           const std::string& message) {
-    ConfigIssue issue;
-    issue.file = where.path ? *where.path : file_;
+  /// file:line:column of a node, or the --set argument that gave `table.key` (nodes an override made have no
+  /// source).
+  [[nodiscard]] SourceSpot locate(const toml::source_region& where, const std::string& table,
+                                  const std::string& key) const {
+    SourceSpot spot;
+    spot.file = where.path ? *where.path : file_;
     if (!where.path && where.begin.line == 0) {
       auto it = override_origin_.find(table + "." + key);
-      issue.file = it != override_origin_.end() ? "--set " + it->second : file_;
+      spot.file = it != override_origin_.end() ? "--set " + it->second : file_;
     }
-    issue.line = static_cast<int>(where.begin.line);
-    issue.column = static_cast<int>(where.begin.column);
+    spot.line = static_cast<int>(where.begin.line);
+    spot.column = static_cast<int>(where.begin.column);
+    return spot;
+  }
+
+  void add(const toml::source_region& where, const std::string& table, const std::string& key,
+           const std::string& message) {
+    add_at(locate(where, table, key), table, key, message);
+  }
+  void add_at(const SourceSpot& spot, const std::string& table, const std::string& key, const std::string& message) {
+    ConfigIssue issue;
+    issue.file = spot.file;
+    issue.line = spot.line;
+    issue.column = spot.column;
     issue.table = table;
     issue.key = key;
     issue.message = message;
@@ -341,17 +357,18 @@ const ParamSpec* spec_for(const toml::table& tree, const std::vector<std::string
   return nullptr;
 }
 
-/// The override's value as a TOML node, typed by the schema where the target is known.
-void apply_override(toml::table& tree, const Override& override, const PluginRegistry& registry) {
+/// The override's value as a TOML node, typed by the schema where the target is known. False (nothing applied)
+/// when a value that is not a table stands on the path ("solver.samples.x").
+bool apply_override(toml::table& tree, const Override& override, const PluginRegistry& registry) {
   const auto parts = split_path(override.path);
   toml::table* table = table_at(tree, parts, parts.size() - 1, true);
-  if (table == nullptr) return;  // a non-table on the path: validation reports the type problem
+  if (table == nullptr) return false;
   const ParamSpec* spec = spec_for(tree, parts, registry);
   const bool wants_text = spec != nullptr && (spec->type == ParamType::text || spec->type == ParamType::choice ||
                                               spec->type == ParamType::file);
   if (wants_text) {
     table->insert_or_assign(parts.back(), override.value);
-    return;
+    return true;
   }
   try {
     toml::table parsed = toml::parse("value = " + override.value);
@@ -363,6 +380,25 @@ void apply_override(toml::table& tree, const Override& override, const PluginReg
   } catch (const toml::parse_error&) {
     table->insert_or_assign(parts.back(), override.value);  // a bare word: a string
   }
+  return true;
+}
+
+/// An override that a case's table cannot take: the table names a plugin whose schema lacks the key (and the
+/// case does not write it either). With several cases on different solvers, `--set solver.samples=N` applies to
+/// the cases that have `samples` and is skipped, with a note, in the others.
+bool unknown_to_plugin(const toml::table& tree, const Override& override, const PluginRegistry& registry) {
+  const auto parts = split_path(override.path);
+  if (parts.size() < 2 || (host_tables.count(parts[0]) != 0 && parts[0] != "solver" && parts[0] != "post"))
+    return false;
+  const toml::node* table = &tree;
+  for (std::size_t i = 0; i + 1 < parts.size() && table != nullptr; ++i)
+    table = table->is_table() ? table->as_table()->get(parts[i]) : nullptr;
+  if (table == nullptr || !table->is_table() || table->as_table()->contains(parts.back())) return false;
+  const auto* plugin = table->as_table()->get_as<std::string>("plugin");
+  if (plugin == nullptr) return false;
+  for (const PluginEntry* entry : registry.entries())
+    if (entry->name == plugin->get()) return spec_for(tree, parts, registry) == nullptr;
+  return false;
 }
 
 bool has_path(const toml::table& tree, const std::vector<std::string>& parts) {
@@ -446,7 +482,30 @@ std::optional<ComponentConfig> validate_component(const toml::node& node, const 
   component.role = role;
   component.plugin = entry;
   component.parameters = validate_parameters(table, entry->description->parameters, table_path, {"plugin"}, log);
+  component.spot = log.locate(plugin_node->source(), table_path, "plugin");
+  for (const auto& [key, value] : table)
+    component.spots[std::string(key.str())] = log.locate(value.source(), table_path, std::string(key.str()));
   return component;
+}
+
+const char* nature_name(RandomNature nature) {
+  return nature == RandomNature::process ? "a random process (it evolves with time or along measured depth)"
+                                         : "a random variable (drawn once per sample, or once per element or node)";
+}
+
+/// A random input wired where the solver wants the other nature: a Gaussian force redrawn at every step is white
+/// noise whose intensity depends on dt, not a random constant, so the two must never be swapped silently.
+void check_nature(const ComponentConfig& component, RandomNature wanted, const PluginRegistry& registry,
+                  IssueLog& log) {
+  const RandomNature found = component.plugin->description->nature;
+  if (wanted == RandomNature::any || found == RandomNature::any || found == wanted) return;
+  std::vector<std::string> alternatives;
+  for (const PluginEntry* entry : registry.entries())
+    if (entry->kind == PluginKind::random_input && entry->description->nature == wanted)
+      alternatives.push_back(entry->name);
+  log.add_at(component.spot, component.table, "plugin",
+             "'" + component.plugin->name + "' is " + nature_name(found) + ", but this role takes " +
+                 nature_name(wanted) + "; use one of: " + sorted_list(alternatives));
 }
 
 ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& registry, IssueLog& log) {
@@ -467,7 +526,26 @@ ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& regis
     }
     return validate_parameters(*node->as_table(), schema, name, {}, log);
   };
-  resolved.insert("study", to_toml_table(host_table("study", study_schema(), true)));
+  const ParameterSet study_table = host_table("study", study_schema(), true);
+  resolved.insert("study", to_toml_table(study_table));
+  if (study_table.has("name")) {
+    // The name becomes a folder name under results/: it must stay one folder there.
+    const std::string& name = study_table.text("name");
+    std::string problem;
+    if (name.empty()) problem = "is empty";
+    if (name == "." || name == "..") problem = "is '" + name + "', which names a folder, not a study";
+    if (!name.empty() && name.front() == '.') problem = "starts with '.' (drillsim's hidden .partial folders do)";
+    for (const unsigned char c : name) {
+      if (c == '/' || c == '\\') problem = "contains a path separator ('" + std::string(1, static_cast<char>(c)) + "')";
+      if (c < 0x20 || c == 0x7f) problem = "contains a control character";
+    }
+    if (!problem.empty()) {
+      const toml::node* node = tree.at_path("study.name").node();
+      log.add(node != nullptr ? node->source() : tree.source(), "study", "name",
+              "'" + name + "' " + problem + " (rule: a study name is one folder name: no '/', '\\', control " +
+                  "characters or leading '.')");
+    }
+  }
   resolved.insert("plugins", to_toml_table(host_table("plugins", plugins_schema(), false)));
   const ParameterSet output = host_table("output", output_schema(), false);
   resolved.insert("output", to_toml_table(output));
@@ -502,6 +580,7 @@ ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& regis
     }
     if (!slot.multiple) {
       if (auto component = validate_component(*node, slot.role, slot.role, slot.kind, registry, log)) {
+        if (slot.kind == PluginKind::random_input) check_nature(*component, slot.nature, registry, log);
         toml::table t = to_toml_table(component->parameters);
         t.insert("plugin", component->plugin->name);
         resolved.insert(slot.role, std::move(t));
@@ -514,9 +593,26 @@ ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& regis
       continue;
     }
     toml::table group;
+    std::vector<std::string> member_names;
+    for (const auto& member : slot.members) member_names.push_back(member.name);
+    for (const auto& member : slot.members)
+      if (member.required && !node->as_table()->contains(member.name))
+        log.add(node->source(), slot.role + "." + member.name, "",
+                "missing table [" + slot.role + "." + member.name + "]: solver '" + study.solver.plugin->name +
+                    "' needs it (" + member.doc + ")");
     for (const auto& [name, child] : in_file_order(*node->as_table())) {
       const std::string path = slot.role + "." + name;
+      if (!member_names.empty() && std::find(member_names.begin(), member_names.end(), name) == member_names.end()) {
+        // A misspelt role would otherwise be constructed and never read: the study would run without it.
+        log.add(child->source(), path, "",
+                "unknown " + slot.role + " role '" + name + "'" + did_you_mean(name, member_names) + "; solver '" +
+                    study.solver.plugin->name + "' reads: " + sorted_list(member_names));
+        continue;
+      }
       if (auto component = validate_component(*child, path, slot.role, slot.kind, registry, log)) {
+        if (slot.kind == PluginKind::random_input)
+          for (const auto& member : slot.members)
+            if (member.name == name) check_nature(*component, member.nature, registry, log);
         toml::table t = to_toml_table(component->parameters);
         t.insert("plugin", component->plugin->name);
         group.insert(name, std::move(t));
@@ -575,8 +671,10 @@ ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& regis
   return study;
 }
 
-toml::table parse_or_throw(const fs::path& file) {
+/// Parses `text` (the contents of `file`; the whole file is read when `text` is null).
+toml::table parse_or_throw(const fs::path& file, const std::string* text = nullptr) {
   try {
+    if (text != nullptr) return toml::parse(*text, file.string());
     return toml::parse_file(file.string());
   } catch (const toml::parse_error& error) {
     ConfigIssue issue;
@@ -757,8 +855,16 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
   IssueLog log(file.string(), issues);
   for (const auto& o : overrides) log.note_override(o.path, o.path + "=" + o.value);
 
-  // One parse gives the structure: the case names (in file order) and the sweep axes.
+  // One parse gives the structure: the case names (in file order) and the sweep axes. Every later parse reads
+  // the same text from memory.
   toml::table tree = parse_or_throw(file);
+  std::string file_text;
+  {
+    std::ifstream in(file);
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    file_text = buffer.str();
+  }
   std::vector<std::string> case_names;
   std::vector<Axis> axes;
   if (toml::node* cases = tree.get("cases")) {
@@ -778,7 +884,7 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
       log.add(sweep->source(), "sweep", "", "expected a table of swept paths ([sweep])");
     } else {
       for (const auto& [path, node] : in_file_order(*sweep->as_table())) {
-        toml::table again = parse_or_throw(file);
+        toml::table again = parse_or_throw(file, &file_text);
         toml::node* fresh = again.at_path("sweep").as_table()->get(path);
         const std::size_t count = sweep_values(path, *fresh, log).size();
         if (count > 0) axes.push_back({path, count});
@@ -812,12 +918,52 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
       return !kept;
     });
   }
+  // --set cases.<name>.<path>=v sets <path> in that case only (after the case's own values are merged in).
+  const std::vector<std::string> all_cases = case_names;
+  auto case_override = [](const Override& o) -> std::optional<std::pair<std::string, std::string>> {
+    if (o.path.rfind("cases.", 0) != 0) return std::nullopt;
+    const std::size_t dot = o.path.find('.', 6);
+    if (dot == std::string::npos || dot + 1 >= o.path.size()) return std::pair<std::string, std::string>{"", ""};
+    return std::pair<std::string, std::string>{o.path.substr(6, dot - 6), o.path.substr(dot + 1)};
+  };
+  for (const auto& o : overrides)
+    if (const auto target = case_override(o)) {
+      ConfigIssue issue;
+      issue.file = "--set " + o.path + "=" + o.value;
+      if (target->first.empty() || target->second.find('.') == std::string::npos)
+        issue.message = "expected cases.<case>.<table>.<key>=value";
+      else if (std::find(all_cases.begin(), all_cases.end(), target->first) == all_cases.end())
+        issue.message = all_cases.empty() ? "the study has no [cases]"
+                                          : "no case named '" + target->first + "' (did you mean '" +
+                                                nearest_name(target->first, all_cases) + "'?)";
+      else
+        log.note_override(target->second, o.path + "=" + o.value);
+      if (!issue.message.empty()) issues.push_back(issue);
+    }
+  for (const auto& o : overrides) {
+    // TOML would read "5 # five" as 5: a value with trailing text is a typo, not a comment.
+    bool quoted = false;
+    for (const char c : o.value) {
+      if (c == '"' || c == '\'') quoted = !quoted;
+      if ((c == '#' && !quoted) || c == '\n') {
+        ConfigIssue issue;
+        issue.file = "--set " + o.path + "=" + o.value;
+        issue.message = "trailing text after the value (a '#' or a line break); quote a string that holds one";
+        issues.push_back(issue);
+        break;
+      }
+    }
+  }
+  std::vector<toml::array> range_cache(axes.size());
+  std::vector<std::set<std::string>> skipped(overrides.size());
+  std::vector<bool> used(overrides.size(), false), not_a_table(overrides.size(), false);
   if (case_names.empty()) case_names.push_back("");
+  const bool multiple_cases = case_names.size() > 1;
 
   // Each concrete config comes from a fresh parse with its nodes moved into place, so every value keeps
   // the line and column it was written at (toml++ drops them on copy).
   auto concrete = [&](const std::string& case_name, std::size_t point, SweepPoint& sweep_point) {
-    toml::table t = parse_or_throw(file);
+    toml::table t = parse_or_throw(file, &file_text);
     toml::table cases, sweep;
     if (toml::node* c = t.get("cases"); c != nullptr && c->is_table()) cases = std::move(*c->as_table());
     if (toml::node* s = t.get("sweep"); s != nullptr && s->is_table()) sweep = std::move(*s->as_table());
@@ -828,16 +974,52 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
       if (toml::table* study = table_at(t, {"study"}, 1, true))
         study->insert_or_assign("seed", static_cast<std::int64_t>(*seed_override));
     if (!case_name.empty()) deep_merge(t, std::move(*cases.get(case_name)->as_table()));
-    for (const auto& o : overrides) apply_override(t, o, registry);
+    // General overrides first, then the case's own: `cases.<case>.<path>` wins whatever the order on the line.
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < overrides.size(); ++i)
+      if (!case_override(overrides[i])) order.push_back(i);
+    for (std::size_t i = 0; i < overrides.size(); ++i)
+      if (case_override(overrides[i])) order.push_back(i);
+    for (const std::size_t i : order) {
+      const Override& o = overrides[i];
+      Override applied = o;
+      if (const auto target = case_override(o)) {
+        if (target->first != case_name) continue;
+        applied.path = target->second;
+      } else if (multiple_cases && unknown_to_plugin(t, o, registry)) {
+        skipped[i].insert(case_name);
+        continue;
+      }
+      if (!apply_override(t, applied, registry) && !not_a_table[i]) {
+        not_a_table[i] = true;
+        ConfigIssue issue;
+        issue.file = "--set " + o.path + "=" + o.value;
+        issue.message = "a value that is not a table stands on the path '" + applied.path + "' (nothing to set in it)";
+        issues.push_back(issue);
+      }
+      used[i] = true;
+    }
     std::size_t rest = point;
     std::vector<toml::array> values(axes.size());
     for (std::size_t a = axes.size(); a-- > 0;) {  // the first axis varies slowest
       const std::size_t index = rest % axes[a].count;
       rest /= axes[a].count;
-      std::vector<ConfigIssue> ignored;  // already reported while counting
-      IssueLog silent(file.string(), ignored);
-      values[a] = sweep_values(axes[a].path, *sweep.get(axes[a].path), silent);
-      toml::node& value = *values[a].get(index);
+      toml::node* listed = sweep.get(axes[a].path);
+      toml::node* picked = nullptr;
+      if (listed->is_array()) {
+        picked = listed->as_array()->get(index);  // moved below: keeps its line and column
+      } else {
+        // A range: its values are computed once per axis (not once per point, which made big sweeps quadratic).
+        if (range_cache[a].empty()) {
+          std::vector<ConfigIssue> ignored;  // already reported while counting
+          IssueLog silent(file.string(), ignored);
+          toml::table again = parse_or_throw(file, &file_text);
+          range_cache[a] = sweep_values(axes[a].path, *again.at_path("sweep").as_table()->get(axes[a].path), silent);
+        }
+        values[a].push_back(*range_cache[a].get(index));
+        picked = values[a].get(0);
+      }
+      toml::node& value = *picked;
       if (value.is_number())
         sweep_point.numeric.emplace(sweep_point.numeric.begin(), axes[a].path, value.value<double>().value_or(0.0));
       else
@@ -868,12 +1050,27 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
   }
   plan.comparisons = std::move(comparisons);
   plan.skipped_comparisons = std::move(skipped_comparisons);
+  for (std::size_t i = 0; i < overrides.size(); ++i) {
+    if (skipped[i].empty()) continue;
+    std::string names;
+    for (const auto& name : skipped[i]) names += (names.empty() ? "" : ", ") + name;
+    if (!used[i]) {
+      ConfigIssue issue;
+      issue.file = "--set " + overrides[i].path + "=" + overrides[i].value;
+      issue.message = "no case's plugin has this key (cases: " + names + ")";
+      issues.push_back(issue);
+    } else {
+      plan.notes.push_back("--set " + overrides[i].path + " was not applied to case" +
+                           (skipped[i].size() == 1 ? " " : "s ") + names + ": its plugin has no such key");
+    }
+  }
   if (!issues.empty()) throw ConfigError(issues);
 
   const toml::table& base_resolved = plan.cases.front().points.front().study.tree;
   plan.name = base_resolved.at_path("study.name").value_or(std::string("study"));
   plan.description = base_resolved.at_path("study.description").value_or(std::string());
   plan.seed = static_cast<std::uint64_t>(base_resolved.at_path("study.seed").value_or(std::int64_t{0}));
+  plan.strict = base_resolved.at_path("study.strict").value_or(false);
 
   // config.resolved.toml: the base with every default filled, then the cases and sweep as given (with the
   // command-line overrides folded in), so rerunning it rebuilds exactly the same concrete configs.
@@ -889,7 +1086,8 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
   if (seed_override)
     if (toml::table* study = table_at(base, {"study"}, 1, true))
       study->insert_or_assign("seed", static_cast<std::int64_t>(*seed_override));
-  for (const auto& o : overrides) apply_override(base, o, registry);
+  for (const auto& o : overrides)
+    if (!case_override(o)) (void)apply_override(base, o, registry);
   toml::table resolved_base;
   {
     std::vector<ConfigIssue> ignored;
@@ -919,7 +1117,11 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
     for (auto&& [name, node] : cases_table) {
       if (!node.is_table()) continue;
       for (const auto& o : overrides)
-        if (has_path(*node.as_table(), split_path(o.path))) apply_override(*node.as_table(), o, registry);
+        if (!case_override(o) && has_path(*node.as_table(), split_path(o.path)))
+          (void)apply_override(*node.as_table(), o, registry);
+      for (const auto& o : overrides)
+        if (const auto target = case_override(o); target && target->first == std::string(name.str()))
+          (void)apply_override(*node.as_table(), {target->second, o.value}, registry);
     }
     resolved_base.insert("cases", cases_table);
   }

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -17,12 +18,20 @@
 
 namespace drillsim::host {
 
+/// Where a value was written: file:line:column, or the --set argument that gave it (line 0).
+struct SourceSpot {
+  std::string file;
+  int line = 0, column = 0;
+};
+
 /// One plugin wired to a table, with its validated parameters.
 struct ComponentConfig {
   std::string table;  // "model", "random.friction", "post.moments"
   std::string role;   // slot role: "model", "random", "post"
   const PluginEntry* plugin = nullptr;
   ParameterSet parameters;
+  SourceSpot spot;                          // the table's `plugin` key (or the table)
+  std::map<std::string, SourceSpot> spots;  // every key the config wrote, for errors found after validation
 };
 
 /// A fully resolved, validated configuration of one (case, sweep point).
@@ -64,12 +73,14 @@ struct StudyPlan {
   std::string name;
   std::string description;
   std::uint64_t seed = 0;
+  bool strict = false;  // [study] strict: every warning stops the run
   bool has_cases = false;
   bool has_sweep = false;
   std::vector<std::string> swept_paths;
   std::vector<CasePlan> cases;
   std::vector<Comparison> comparisons;
   std::vector<std::string> skipped_comparisons;  // [[compare]] entries whose cases --case left out
+  std::vector<std::string> notes;                // e.g. a --set skipped in cases whose plugin lacks the key
   std::string resolved_toml;                     // config.resolved.toml: rerunning it reproduces the run
 };
 

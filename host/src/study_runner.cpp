@@ -7,6 +7,7 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -137,6 +138,10 @@ class Context final : public StudyContext {
         context.samples_drawn += samples;
       }
     } clocked{*this, call_start, sample_count};
+    // The buffer's size is a product of two counts: refuse one that wraps rather than allocate a wrong size.
+    if (values_per_sample != 0 && sample_count > std::numeric_limits<std::size_t>::max() / 8 / values_per_sample)
+      return Status::failure("map_samples: " + std::to_string(sample_count) + " samples x " +
+                             std::to_string(values_per_sample) + " values do not fit in memory's address range");
     reserve_bulk(out, static_cast<std::size_t>(sample_count) * values_per_sample);
     out.assign(static_cast<std::size_t>(sample_count) * values_per_sample, 0.0);
     const std::size_t block = options_.sample_block;
@@ -296,6 +301,7 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   const auto wall_start = Clock::now();
   const std::time_t start_time = std::time(nullptr);
   RunOutcome outcome;
+  outcome.warnings = options.validation_warnings;
   outcome.directory = options.output.empty() ? default_output_directory(plan.name) : options.output;
   const fs::path final_dir = outcome.directory;
   const fs::path partial = final_dir.parent_path() / ("." + final_dir.filename().string() + ".partial");
@@ -335,7 +341,7 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   Json stages = Json::object();
   ResultStore store;
   std::map<std::string, const PluginEntry*> used;
-  std::vector<std::string> notes;
+  std::vector<std::string> notes = plan.notes;
 
   // Every plugin the plan uses is recorded in run.json, whichever rank ran it.
   for (const CasePlan& case_plan : plan.cases)
@@ -566,6 +572,14 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
       target = Json::object();
       compare_cases(comparison, store, target);
     }
+  }
+
+  // --strict: a warning means a method outside its validity, so nothing that looks like a result is published.
+  if (options.strict && !outcome.warnings.empty()) {
+    std::string list;
+    for (const auto& w : outcome.warnings) list += "\n  " + w;
+    throw RunError("--strict: " + std::to_string(outcome.warnings.size()) + " warning" +
+                   (outcome.warnings.size() == 1 ? "" : "s") + ", no results published:" + list);
   }
 
   const auto write_start = Clock::now();

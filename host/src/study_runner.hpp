@@ -20,7 +20,9 @@ struct RunOptions {
   std::size_t threads = 0;       // 0: all cores
   bool quiet = false;
   bool force = false;
-  std::size_t sample_block = 64;  // samples per map_samples block; never changes results
+  bool strict = false;                           // every warning stops the run (exit 3) before it publishes
+  std::vector<std::string> validation_warnings;  // from check_plan, reported with the run's own
+  std::size_t sample_block = 64;                 // samples per map_samples block; never changes results
   std::string command_line;
   const std::atomic<bool>* stop = nullptr;                   // set by the Ctrl-C handler
   const MpiLayer* mpi = nullptr;                             // null: a single process

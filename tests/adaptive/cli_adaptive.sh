@@ -49,7 +49,8 @@ expect_exit 0 "$drillsim" run "$config" --out o --quiet --set solver.samples=100
 cmp p/summary.json o/summary.json || fail "adaptive off is not the plain run"
 ! grep -q '"adaptive"' p/summary.json || fail "a plain run reports adaptive keys"
 
-expect_exit 3 "$drillsim" run "$config" --out bad --quiet --set 'solver.adaptive_quantities=["response_sqared_final_m2"]' \
+# Refused before the run starts (the solver is built at check time), at the --set argument that gave it.
+expect_exit 2 "$drillsim" run "$config" --out bad --quiet --set 'solver.adaptive_quantities=["response_sqared_final_m2"]' \
   --set solver.target_relative_error=0.03
 grep -qF "[solver] adaptive_quantities: unknown quantity 'response_sqared_final_m2' (did you mean 'response_squared_final_m2'?)" \
   "$work/err" || { cat "$work/err" >&2; fail "a misspelt quantity is not named with the nearest one"; }

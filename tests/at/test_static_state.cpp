@@ -148,7 +148,7 @@ TEST_CASE("bad input: no weight on the bit, non-converging static solve, d* <= 0
     REQUIRE(s.status.code() == StatusCode::invalid_parameter);
     CHECK_THAT(s.status.message(), Contains("[solver] dt = 0.01") && Contains("max_frequency_step"));
     const SeedStudy t = make_seed_study(model_parameters(0.807), 1e5, {{"duration", 1.00001}, {"report_time", 1.0}});
-    CHECK_THAT(t.status.message(), Contains("duration") && Contains("whole number of time steps"));
+    CHECK_THAT(t.status.message(), Contains("duration") && Contains("is not a whole number"));
     const SeedStudy u = make_seed_study(model_parameters(0.807), 1e5, {{"duration", 1.0}, {"report_time", 2.0}});
     CHECK_THAT(u.status.message(), Contains("report_time"));
   }

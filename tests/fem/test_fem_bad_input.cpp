@@ -51,18 +51,18 @@ TEST_CASE("a step above the stability limit is refused with both numbers and the
 }
 
 TEST_CASE("output and reference times outside the run are refused naming the key", "[fem]") {
-  CHECK_THAT(refusal({{"output_start", 3.0}}),
-             Catch::Contains("'solver.output_start' = 3 s is outside the run [0, 2]"));
-  CHECK_THAT(refusal({{"output_end", 2.5}}), Catch::Contains("'solver.output_end' = 2.5 s is outside the run"));
+  CHECK_THAT(refusal({{"output_start", 3.0}}), Catch::Contains("[solver] output_start: 3 s is outside the run [0, 2]"));
+  CHECK_THAT(refusal({{"output_end", 2.5}}), Catch::Contains("[solver] output_end: 2.5 s is outside the run"));
   CHECK_THAT(refusal({{"leave_reference_time", 184.2}}),
-             Catch::Contains("'solver.leave_reference_time' = 184.2 s is outside the run [0, 2]"));
+             Catch::Contains("[solver] leave_reference_time: 184.2 s is outside the run [0, 2]"));
   CHECK_THAT(refusal({{"density_end", 3.0}}),
-             Catch::Contains("'solver.density_end' = 3 s is outside the stored outputs"));
+             Catch::Contains("[solver] density_end: 3 s is outside the stored outputs"));
   CHECK_THAT(refusal({{"analysis_start", 2.0}}),
-             Catch::Contains("'solver.analysis_start' = 2 s leaves no analysis window"));
+             Catch::Contains("[solver] analysis_start: 2 s leaves no analysis window"));
   CHECK_THAT(refusal({{"duration", 2.00003}}),
-             Catch::Contains("'solver.duration' = 2.00003 s is not a whole number of steps"));
-  CHECK_THAT(refusal({{"output_interval", 0.0101}}), Catch::Contains("'solver.output_interval' = 0.0101 s"));
+             Catch::Contains("[solver] duration: 'duration' / 'dt' = 10000.15 is not a whole number"));
+  CHECK_THAT(refusal({{"output_interval", 0.0101}}),
+             Catch::Contains("[solver] output_interval: 'output_interval' / 'dt' = 50.5 is not a whole number"));
 }
 
 TEST_CASE("components that do not fit are refused naming the table", "[fem]") {

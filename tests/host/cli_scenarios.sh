@@ -49,9 +49,11 @@ case $scenario in
     expect_exit 2 "$drillsim"
     expect_exit 2 "$drillsim" run does-not-exist.toml
     expect_exit 2 "$drillsim" run small.toml --threads 0
+    # A rule only the solver knows is found before the run starts (validate): exit 2, at the key's line.
     sed 's/samples = 200/samples = 200\nresponse_dof = "nowhere"/' small.toml >fails.toml
-    expect_exit 3 "$drillsim" run fails.toml --out failed --quiet
-    expect_err "the model has no DOF named 'nowhere'"
+    expect_exit 2 "$drillsim" run fails.toml --out failed --quiet
+    expect_err "fails.toml:8:16: [solver] response_dof: the model has no DOF named 'nowhere'"
+    [ ! -e failed ] || fail "a refused run created its results folder"
     expect_exit 0 "$drillsim" version
     grep -q "MPI:" "$work/out" || fail "version does not say whether MPI is built in"
     ;;
@@ -72,8 +74,11 @@ case $scenario in
     expect_exit 0 "$drillsim" run small.toml --out r --quiet --force
     ;;
   failed_run_leaves_nothing)
-    sed 's/samples = 200/samples = 200\nresponse_dof = "nowhere"/' small.toml >fails.toml
+    # A solver that fails while running (tests/check/fixtures/failing_solver.cpp, built beside the binary).
+    printf '[study]\nname = "fails"\n[plugins]\npaths = ["%s"]\n[solver]\nplugin = "fixture_failing_solver"\n' \
+      "$(dirname "$(dirname "$drillsim")")/tests/fixtures/failing_solver" >fails.toml
     expect_exit 3 "$drillsim" run fails.toml --out failed --quiet
+    expect_err "response not finite"
     [ ! -e failed ] || fail "a failed run left a results folder under its final name"
     [ ! -e failed/summary.json ] || fail "a failed run left summary.json"
     ;;

@@ -13,6 +13,7 @@ DragModel::~DragModel() = default;
 Solver::~Solver() = default;
 PostProcessor::~PostProcessor() = default;
 StudyContext::~StudyContext() = default;
+ConfigReport::~ConfigReport() = default;
 ResultSink::~ResultSink() = default;
 
 Status BitRockLaw::expectation(const GaussianBitState&, const FrictionLaw*, BitRockExpectation&) const noexcept {
@@ -23,6 +24,8 @@ Status ElementModel::static_load(double* force) const noexcept {
   for (std::size_t i = 0; i < dof_count(); ++i) force[i] = 0.0;
   return Status::ok();
 }
+
+Status Solver::validate(StudyContext&, ConfigReport&) noexcept { return Status::ok(); }
 
 Status PostProcessor::analyse(const std::vector<SampleSet>&, ResultSink&) noexcept { return Status::ok(); }
 

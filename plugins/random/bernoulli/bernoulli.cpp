@@ -17,6 +17,7 @@ class Bernoulli final : public drillsim::RandomInput {
     drillsim::random_inputs::enforce_ranges(schema(), parameters);
   }
 
+  static constexpr drillsim::RandomNature nature = drillsim::RandomNature::variable;
   bool is_process() const noexcept override { return false; }
   const char* unit() const noexcept override { return "1"; }
   double mean(double) const noexcept override { return probability_; }

@@ -62,6 +62,7 @@ class Gaussian final : public drillsim::RandomInput {
     }
   }
 
+  static constexpr drillsim::RandomNature nature = drillsim::RandomNature::variable;
   bool is_process() const noexcept override { return false; }
   const char* unit() const noexcept override { return unit_.c_str(); }
   double mean(double) const noexcept override { return truncated_ && std_ > 0.0 ? mean_ + std_ * law_.mean() : mean_; }

@@ -31,6 +31,7 @@ class Lognormal final : public drillsim::RandomInput {
     log_mean_ = std::log(mean_) - 0.5 * log_variance;
   }
 
+  static constexpr drillsim::RandomNature nature = drillsim::RandomNature::variable;
   bool is_process() const noexcept override { return false; }
   const char* unit() const noexcept override { return unit_.c_str(); }
   double mean(double) const noexcept override { return mean_; }

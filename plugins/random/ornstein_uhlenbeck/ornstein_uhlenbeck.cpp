@@ -37,6 +37,7 @@ class OrnsteinUhlenbeck final : public drillsim::RandomInput {
     drillsim::random_inputs::enforce_ranges(schema(), p);
   }
 
+  static constexpr drillsim::RandomNature nature = drillsim::RandomNature::process;
   bool is_process() const noexcept override { return true; }
   std::size_t state_size() const noexcept override { return 1; }
   const char* unit() const noexcept override { return unit_.c_str(); }

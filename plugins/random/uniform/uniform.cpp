@@ -30,6 +30,7 @@ class Uniform final : public drillsim::RandomInput {
     }
   }
 
+  static constexpr drillsim::RandomNature nature = drillsim::RandomNature::variable;
   bool is_process() const noexcept override { return false; }
   const char* unit() const noexcept override { return unit_.c_str(); }
   double mean(double) const noexcept override { return 0.5 * (lower_ + upper_); }

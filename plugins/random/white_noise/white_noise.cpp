@@ -32,6 +32,7 @@ class WhiteNoise final : public drillsim::RandomInput {
     drillsim::random_inputs::enforce_ranges(schema(), p);
   }
 
+  static constexpr drillsim::RandomNature nature = drillsim::RandomNature::process;
   bool is_process() const noexcept override { return true; }
   const char* unit() const noexcept override { return unit_.c_str(); }
   double mean(double) const noexcept override { return mean_; }

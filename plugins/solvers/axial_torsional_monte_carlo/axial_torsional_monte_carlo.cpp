@@ -27,13 +27,31 @@ class AxialTorsionalMonteCarlo final : public drillsim::Solver {
             {"bit_rock", drillsim::PluginKind::bit_rock_law, true, false, "WOB and TOB at the bit (drag_bit)"},
             {"friction", drillsim::PluginKind::friction_law, false, false, "u of the bit-rock law (eq 5.11)"},
             {"excitation", drillsim::PluginKind::random_input, true, false,
-             "random force at the bit's axial DOF (N; white_noise for eq 5.14)"}};
+             "random force at the bit's axial DOF (N; white_noise for eq 5.14)", drillsim::RandomNature::process}};
   }
 
   explicit AxialTorsionalMonteCarlo(const drillsim::ParameterSet& p)
       : samples_(static_cast<std::uint64_t>(p.integer("samples"))),
         block_(static_cast<std::size_t>(p.integer("block"))) {
     (void)drillsim::at::make_time_grid(p);
+  }
+
+  Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
+    try {
+      drillsim::at::Study study;
+      const Status status = drillsim::at::make_study(context, study);
+      if (!status) {
+        report.failed("", status);
+        return Status::ok();
+      }
+      const double values = 2.0 * static_cast<double>(study.grid.record_steps.size());
+      drillsim::require_memory(report, "samples", 8.0 * values * static_cast<double>(samples_),
+                               std::to_string(samples_) + " samples x " +
+                                   std::to_string(2 * study.grid.record_steps.size()) + " recorded values");
+    } catch (const std::exception& error) {
+      return Status::failure(error.what());
+    }
+    return Status::ok();
   }
 
   Status run(drillsim::StudyContext& context) noexcept override {

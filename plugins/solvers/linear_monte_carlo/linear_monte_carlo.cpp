@@ -50,19 +50,28 @@ class LinearMonteCarlo final : public drillsim::Solver {
         response_dof_(p.text("response_dof")),
         unit_(p.text("response_unit")),
         start_stationary_(p.text("initial_state") == "stationary") {
-    const double steps = std::round(duration_ / dt_);
-    if (std::abs(steps * dt_ - duration_) > 1e-9 * duration_)
-      throw std::invalid_argument("[solver] duration (" + std::to_string(duration_) +
-                                  " s) must be a whole number of time steps dt (" + std::to_string(dt_) + " s)");
-    steps_ = static_cast<std::size_t>(steps);
+    steps_ = drillsim::whole_count(duration_, dt_, "dt", "the number of steps duration / dt");
     if (steps_ % output_points_ != 0)
-      throw std::invalid_argument("[solver] output_points (" + std::to_string(output_points_) +
-                                  ") must divide the number of steps duration/dt (" + std::to_string(steps_) + ")");
+      throw drillsim::ParameterError("output_points", "output_points = " + std::to_string(output_points_) +
+                                                          " does not divide the number of steps duration / dt = " +
+                                                          std::to_string(steps_) + " (rule: a whole stride)");
     adaptive_ = drillsim::adaptive::read_settings(p, samples_, quantity_names());
+  }
+
+  Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
+    try {
+      check_rules(context, report);
+      return Status::ok();
+    } catch (const std::exception& error) {
+      return Status::failure(error.what());
+    }
   }
 
   Status run(drillsim::StudyContext& context) noexcept override {
     try {
+      drillsim::RunReport report(context);
+      check_rules(context, report);
+      DRILLSIM_TRY(report.status());
       return run_checked(context);
     } catch (const std::exception& error) {
       return Status::failure(error.what());
@@ -70,6 +79,38 @@ class LinearMonteCarlo final : public drillsim::Solver {
   }
 
  private:
+  /// What run_checked() relies on, stated before any sample is drawn.
+  void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report) const {
+    auto* model = context.get<drillsim::ElementModel>("model");
+    auto* excitation = context.get<drillsim::RandomInput>("excitation");
+    const auto n = static_cast<Eigen::Index>(model->dof_count());
+    Eigen::MatrixXd M(n, n), C(n, n), K(n, n);
+    const Status assembled = model->assemble(M.data(), C.data(), K.data());
+    if (!assembled) return report.failed("model", assembled);
+    if (model->dof("excitation") < 0) report.error_at("model", "plugin", "this model has no 'excitation' DOF");
+    if (model->dof(response_dof_) < 0)
+      report.error("response_dof", "the model has no DOF named '" + response_dof_ + "'");
+    // Newmark's average acceleration is stable for any dt but its period error is (omega dt)^2 / 12: above
+    // omega dt = 1 the response is no longer the model's, however many samples run.
+    const Eigen::VectorXd omega_squared = Eigen::MatrixXd(M.inverse() * K).eigenvalues().real();
+    const double omega_max = std::sqrt(std::max(0.0, omega_squared.maxCoeff()));
+    if (omega_max * dt_ > 1.0)
+      report.warning("dt", "omega_max dt = " + std::to_string(omega_max * dt_) +
+                               " > 1: Newmark's period error (omega dt)^2 / 12 exceeds 8 % (use dt <= " +
+                               std::to_string(1.0 / omega_max) + " s)");
+    const double variance = excitation->variance(dt_), mean = excitation->mean(dt_);
+    if (!std::isfinite(variance) || !std::isfinite(mean) || !std::isfinite(variance * dt_))
+      report.error_at("excitation", "",
+                      "its mean or variance at dt = " + std::to_string(dt_) + " s is not a finite number (mean " +
+                          std::to_string(mean) + ", variance " + std::to_string(variance) + ")");
+    if (start_stationary_ && !(excitation->is_process() && excitation->state_size() == 0 && mean == 0.0))
+      report.error("initial_state", "\"stationary\" needs a zero-mean white-noise excitation");
+    const std::uint64_t most = adaptive_.enabled() ? adaptive_.max_samples : samples_;
+    drillsim::require_memory(report, adaptive_.enabled() ? "max_samples" : "samples",
+                             16.0 * static_cast<double>(most) * static_cast<double>(output_points_),
+                             std::to_string(most) + " samples x " + std::to_string(2 * output_points_) + " outputs");
+  }
+
   Status run_checked(drillsim::StudyContext& context) {
     auto* model = context.get<drillsim::ElementModel>("model");
     auto* excitation = context.get<drillsim::RandomInput>("excitation");
@@ -78,9 +119,6 @@ class LinearMonteCarlo final : public drillsim::Solver {
     DRILLSIM_TRY(model->assemble(M.data(), C.data(), K.data()));
     const std::ptrdiff_t force_dof = model->dof("excitation");
     const std::ptrdiff_t response_dof = model->dof(response_dof_);
-    if (force_dof < 0) return Status::invalid("[model] this model has no 'excitation' DOF");
-    if (response_dof < 0)
-      return Status::invalid("[solver] response_dof: the model has no DOF named '" + response_dof_ + "'");
 
     // Newmark average acceleration (beta = 1/4, gamma = 1/2): unconditionally stable, period error
     // O((omega dt)^2), which the exact comparison below makes visible if dt is too coarse.
@@ -97,6 +135,22 @@ class LinearMonteCarlo final : public drillsim::Solver {
     const bool white = excitation->is_process() && state_size == 0 && excitation->mean(dt_) == 0.0 &&
                        std::abs(variance_half * 0.5 - variance_dt) <= 1e-12 * variance_dt;
     const double S0 = variance_dt * dt_ / two_pi;
+    // A random variable is drawn once per sample and held: a random constant force (docs/config.md). Its exact
+    // response is z(t) = g(t) F with g' = A g + b, g(0) = 0, so var z(t) = g g^T var F: over one output interval
+    // g <- Phi g + A^-1 (Phi - I) b (exact for a constant force; A is invertible for K positive definite).
+    const bool constant_force = !excitation->is_process();
+    Eigen::VectorXd gain, interval_gain;
+    Eigen::MatrixXd interval_transition;
+    if (constant_force) {
+      const Eigen::MatrixXd A = drillsim::linear::state_matrix(M, C, K);
+      const Eigen::MatrixXd no_noise = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+      interval_transition =
+          drillsim::linear::discrete_covariance_map(A, no_noise, dt_ * static_cast<double>(stride)).transition;
+      Eigen::VectorXd b = Eigen::VectorXd::Zero(2 * n);
+      b.tail(n) = M.inverse().col(force_dof);
+      interval_gain = A.fullPivLu().solve((interval_transition - Eigen::MatrixXd::Identity(2 * n, 2 * n)) * b);
+      gain = Eigen::VectorXd::Zero(2 * n);
+    }
     Eigen::MatrixXd P, stationary;
     drillsim::linear::DiscreteMap map;
     if (white) {
@@ -105,7 +159,7 @@ class LinearMonteCarlo final : public drillsim::Solver {
       map = drillsim::linear::discrete_covariance_map(A, Q, dt_ * static_cast<double>(stride));
       stationary = drillsim::linear::stationary_covariance(A, Q);
       P = start_stationary_ ? stationary : Eigen::MatrixXd::Zero(2 * n, 2 * n);
-    } else {
+    } else if (!constant_force) {
       context.warn("the excitation is not zero-mean white noise: no exact covariance to compare against");
     }
     if (start_stationary_ && !white)
@@ -151,7 +205,7 @@ class LinearMonteCarlo final : public drillsim::Solver {
       }
       a.noalias() = mass_inverse * rhs;
       for (std::size_t step = 1; step <= steps_; ++step) {
-        DRILLSIM_TRY(draw(step));
+        if (!constant_force) DRILLSIM_TRY(draw(step));
         u += dt_ * v + (0.5 - beta) * dt_ * dt_ * a;  // predictors
         v += (1.0 - gamma) * dt_ * a;
         rhs.noalias() = -C * v - K * u;
@@ -213,6 +267,10 @@ class LinearMonteCarlo final : public drillsim::Solver {
         P = map.transition * P * map.transition.transpose() + map.noise_covariance;
         var_exact.push_back(P(response_dof, response_dof));
         vvar_exact.push_back(P(n + response_dof, n + response_dof));
+      } else if (constant_force) {
+        gain = interval_transition * gain + interval_gain;
+        var_exact.push_back(gain(response_dof) * gain(response_dof) * variance_dt);
+        vvar_exact.push_back(gain(n + response_dof) * gain(n + response_dof) * variance_dt);
       }
       last_x = mx;
       last_v = mv;
@@ -224,7 +282,8 @@ class LinearMonteCarlo final : public drillsim::Solver {
                      {"variance_mc_minus_2se", u2, low},
                      {"variance_mc_plus_2se", u2, high},
                      {"velocity_variance_mc", v2, vvar}};
-    if (white) {
+    const bool exact = white || constant_force;
+    if (exact) {
       table.columns.push_back({"variance_exact", u2, var_exact});
       table.columns.push_back({"velocity_variance_exact", v2, vvar_exact});
     }
@@ -240,8 +299,10 @@ class LinearMonteCarlo final : public drillsim::Solver {
     sink.scalar("velocity_variance_mc_stderr_" + sv2, 2.0 * last_v.std * last_v.std_stderr);
     if (white) {
       sink.scalar("excitation_S0", S0);
-      sink.scalar("response_variance_exact_" + su2, var_exact.back());
       sink.scalar("response_variance_exact_stationary_" + su2, stationary(response_dof, response_dof));
+    }
+    if (exact) {
+      sink.scalar("response_variance_exact_" + su2, var_exact.back());
       sink.scalar("response_variance_z", (var.back() - var_exact.back()) / var_se.back());
       sink.scalar("velocity_variance_exact_" + sv2, vvar_exact.back());
       sink.scalar("velocity_variance_z",
@@ -265,9 +326,10 @@ class LinearMonteCarlo final : public drillsim::Solver {
     plot.series.push_back({table.name, "time", "variance_mc_minus_2se", "variance_mc_plus_2se", "Monte Carlo +-2 SE",
                            drillsim::SeriesStyle::band});
     plot.series.push_back({table.name, "time", "variance_mc", "", "Monte Carlo", drillsim::SeriesStyle::line});
-    if (white)
-      plot.series.push_back(
-          {table.name, "time", "variance_exact", "", "exact (Van Loan)", drillsim::SeriesStyle::line});
+    if (exact)
+      plot.series.push_back({table.name, "time", "variance_exact", "",
+                             white ? "exact (Van Loan)" : "exact (random constant force)",
+                             drillsim::SeriesStyle::line});
     sink.plot(std::move(plot));
     return Status::ok();
   }

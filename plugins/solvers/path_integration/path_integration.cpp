@@ -123,9 +123,15 @@ class PathIntegration final : public drillsim::Solver {
         {"model", PluginKind::element_model, true, false, "one torsional DOF with a weight on bit (sdof_torsional)"},
         {"bit_rock", PluginKind::bit_rock_law, true, false, "cutting and friction torque (harmonic_cutting)"},
         {"friction", PluginKind::friction_law, true, false, "mu1, kinetic mu and stick tolerance (coulomb, ...)"},
-        {"random", PluginKind::random_input, true, true,
+        {"random",
+         PluginKind::random_input,
+         true,
+         true,
          "kinetic_friction: white noise W(t) in slip (eq 4.22, required); static_friction: mu1 as a Gaussian "
-         "random variable (eq 4.23, optional)"},
+         "random variable (eq 4.23, optional)",
+         drillsim::RandomNature::any,
+         {{"kinetic_friction", drillsim::RandomNature::process, true, "white noise W(t) in slip, eq 4.22"},
+          {"static_friction", drillsim::RandomNature::variable, false, "mu1 as a Gaussian variable, eq 4.23"}}},
     };
   }
 
@@ -149,9 +155,21 @@ class PathIntegration final : public drillsim::Solver {
                                     " (rule: finite times >= 0 s after the deterministic leave t1)");
   }
 
-  Status run(drillsim::StudyContext& context) noexcept override {
+  Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
+    const Status status = guarded(context, true);
+    if (!status) report.failed("", status);
+    return Status::ok();
+  }
+
+  Status run(drillsim::StudyContext& context) noexcept override { return guarded(context, false); }
+
+ private:
+  /// `dry`: everything up to the first path-integration step (the cycle, the grid, the starting field).
+  Status guarded(drillsim::StudyContext& context, bool dry) noexcept {
     try {
-      return run_study(context);
+      return run_study(context, dry);
+    } catch (const drillsim::ParameterError& error) {
+      return Status::invalid_key(error.key(), error.what());
     } catch (const std::invalid_argument& error) {
       return Status::invalid(error.what());
     } catch (const std::exception& error) {
@@ -159,8 +177,7 @@ class PathIntegration final : public drillsim::Solver {
     }
   }
 
- private:
-  Status run_study(drillsim::StudyContext& context) {
+  Status run_study(drillsim::StudyContext& context, bool dry) {
     auto* model = context.get<drillsim::ElementModel>("model");
     auto* bit = context.get<drillsim::BitRockLaw>("bit_rock");
     auto* friction = context.get<drillsim::FrictionLaw>("friction");
@@ -235,6 +252,15 @@ class PathIntegration final : public drillsim::Solver {
     sdof::CycleSearch search;
     search.dt = dt;
     search.max_periods = static_cast<std::size_t>(p_.integer("settle_periods"));
+    // The search integrates up to settle_periods forcing periods of one sample: a step (or a rotary speed) off by
+    // many orders of magnitude would make it run for ever instead of failing.
+    const double search_steps = static_cast<double>(search.max_periods) * system.forcing_period() / dt;
+    if (!(search_steps <= 1e9))
+      return Status::invalid_key("time_step", "the deterministic cycle search needs up to " + number(search_steps) +
+                                                  " steps of " + number(dt_seconds) + " s (settle_periods x the " +
+                                                  "forcing period " +
+                                                  number(system.forcing_period() * system.time_scale) +
+                                                  " s; rule: at most 1e9): check time_step and the rotary speed");
     context.progress("deterministic cycle", 0.0);
     const sdof::ReferenceCycle cycle = sdof::find_reference_cycle(system, search);
     if (!cycle.has_stick)
@@ -300,6 +326,7 @@ class PathIntegration final : public drillsim::Solver {
       }
     }
 
+    if (dry) return Status::ok();
     const pi::SdofSlip slip(system, G, noise_mean);
     pi::Options options;
     options.truncation = truncation;

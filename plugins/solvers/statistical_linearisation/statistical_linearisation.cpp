@@ -30,6 +30,11 @@ class StatisticalLinearisation final : public drillsim::Solver {
     s.push_back(drillsim::integer("quadrature_order", "Gauss-Hermite nodes per Gaussian variable for the fallback")
                     .within(2, 200)
                     .otherwise(std::int64_t{48}));
+    s.push_back(drillsim::real("validity_threshold", "1",
+                               "warn when SL predicts a probability of a stuck or reversing bit, or of bit bounce, "
+                               "above this at any recorded instant (the Gaussian closure's validity)")
+                    .within(0.0, 1.0)
+                    .otherwise(1e-3));
     return s;
   }
   static std::vector<drillsim::Slot> slots() {
@@ -37,17 +42,37 @@ class StatisticalLinearisation final : public drillsim::Solver {
             {"bit_rock", drillsim::PluginKind::bit_rock_law, true, false, "WOB and TOB at the bit (drag_bit)"},
             {"friction", drillsim::PluginKind::friction_law, false, false, "u of the bit-rock law (eq 5.11)"},
             {"excitation", drillsim::PluginKind::random_input, true, false,
-             "white-noise force at the bit's axial DOF (eq 5.14; white_noise, S0 in N^2 s)"}};
+             "white-noise force at the bit's axial DOF (eq 5.14; white_noise, S0 in N^2 s)",
+             drillsim::RandomNature::process}};
   }
 
   explicit StatisticalLinearisation(const drillsim::ParameterSet& p)
       : samples_(static_cast<std::uint64_t>(p.integer("monte_carlo_samples"))),
         block_(static_cast<std::size_t>(p.integer("monte_carlo_block"))) {
     options_.force_quadrature = p.text("expectation") == "quadrature";
+    validity_threshold_ = p.real("validity_threshold");
     options_.quadrature_order = static_cast<std::size_t>(p.integer("quadrature_order"));
     (void)drillsim::at::make_time_grid(p);  // the grid's rules, checked before the run
     if (samples_ == 1)
       throw std::invalid_argument("parameter 'monte_carlo_samples' = 1 (rule: 0 for none, or >= 2 for a spread)");
+  }
+
+  Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
+    try {
+      drillsim::at::Study study;
+      const Status status = drillsim::at::make_study(context, study);
+      if (!status) {
+        report.failed("", status);
+        return Status::ok();
+      }
+      const double values = 2.0 * static_cast<double>(study.grid.record_steps.size());
+      drillsim::require_memory(report, "monte_carlo_samples", 8.0 * values * static_cast<double>(samples_),
+                               std::to_string(samples_) + " samples x " +
+                                   std::to_string(2 * study.grid.record_steps.size()) + " recorded values");
+    } catch (const std::exception& error) {
+      return Status::failure(error.what());
+    }
+    return Status::ok();
   }
 
   Status run(drillsim::StudyContext& context) noexcept override {
@@ -56,6 +81,7 @@ class StatisticalLinearisation final : public drillsim::Solver {
       DRILLSIM_TRY(drillsim::at::make_study(context, study));
       drillsim::at::StochasticNewmarkResult sn;
       DRILLSIM_TRY(drillsim::at::run_stochastic_newmark(context, study, options_, sn));
+      drillsim::at::warn_outside_validity(context, study, sn, validity_threshold_);
       drillsim::at::MonteCarloResult mc;
       if (samples_ > 0) DRILLSIM_TRY(drillsim::at::run_monte_carlo(context, study, samples_, block_, mc));
       return drillsim::at::publish(context, study, &sn, samples_ > 0 ? &mc : nullptr);
@@ -67,6 +93,7 @@ class StatisticalLinearisation final : public drillsim::Solver {
  private:
   std::uint64_t samples_;
   std::size_t block_;
+  double validity_threshold_ = 1e-3;
   drillsim::at::BitLinearisationOptions options_;
 };
 

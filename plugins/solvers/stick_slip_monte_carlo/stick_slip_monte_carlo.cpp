@@ -146,8 +146,14 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
         {"model", PluginKind::element_model, true, false, "one torsional DOF with a weight on bit (sdof_torsional)"},
         {"bit_rock", PluginKind::bit_rock_law, true, false, "cutting and friction torque (harmonic_cutting)"},
         {"friction", PluginKind::friction_law, true, false, "mu1, kinetic mu and stick tolerance (coulomb, ...)"},
-        {"random", PluginKind::random_input, false, true,
-         "kinetic_friction: noise W(t) in slip (eq 4.22); static_friction: mu1 per sample (eq 4.23)"},
+        {"random",
+         PluginKind::random_input,
+         false,
+         true,
+         "kinetic_friction: noise W(t) in slip (eq 4.22); static_friction: mu1 per sample (eq 4.23)",
+         drillsim::RandomNature::any,
+         {{"kinetic_friction", drillsim::RandomNature::process, false, "W(t) in slip, eq 4.22 (white_noise)"},
+          {"static_friction", drillsim::RandomNature::variable, false, "mu1 per sample, eq 4.23 (gaussian)"}}},
     };
   }
 
@@ -167,9 +173,22 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
         drillsim::adaptive::read_settings(p, static_cast<std::uint64_t>(p.integer("samples")), quantity_names());
   }
 
-  Status run(drillsim::StudyContext& context) noexcept override {
+  Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
+    const Status status = guarded(context, true);
+    if (!status) report.failed("", status);
+    return Status::ok();
+  }
+
+  Status run(drillsim::StudyContext& context) noexcept override { return guarded(context, false); }
+
+ private:
+  /// `dry`: everything up to the first Monte Carlo sample (the deterministic cycle, the plan, the memory the
+  /// samples need), for validate().
+  Status guarded(drillsim::StudyContext& context, bool dry) noexcept {
     try {
-      return run_study(context);
+      return run_study(context, dry);
+    } catch (const drillsim::ParameterError& error) {
+      return Status::invalid_key(error.key(), error.what());
     } catch (const std::invalid_argument& error) {
       return Status::invalid(error.what());
     } catch (const std::exception& error) {
@@ -177,8 +196,7 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
     }
   }
 
- private:
-  Status run_study(drillsim::StudyContext& context) {
+  Status run_study(drillsim::StudyContext& context, bool dry) {
     auto* model = context.get<drillsim::ElementModel>("model");
     auto* bit = context.get<drillsim::BitRockLaw>("bit_rock");
     auto* friction = context.get<drillsim::FrictionLaw>("friction");
@@ -254,6 +272,15 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
     sdof::CycleSearch search;
     search.dt = dt;
     search.max_periods = static_cast<std::size_t>(p_.integer("settle_periods"));
+    // The search integrates up to settle_periods forcing periods of one sample: a step (or a rotary speed) off by
+    // many orders of magnitude would make it run for ever instead of failing.
+    const double search_steps = static_cast<double>(search.max_periods) * system.forcing_period() / dt;
+    if (!(search_steps <= 1e9))
+      return Status::invalid_key("time_step", "the deterministic cycle search needs up to " + number(search_steps) +
+                                                  " steps of " + number(dt_seconds) + " s (settle_periods x the " +
+                                                  "forcing period " +
+                                                  number(system.forcing_period() * system.time_scale) +
+                                                  " s; rule: at most 1e9): check time_step and the rotary speed");
     search.bifurcation_points = static_cast<std::size_t>(p_.integer("bifurcation_points"));
     context.progress("deterministic cycle", 0.0);
     const sdof::ReferenceCycle cycle = sdof::find_reference_cycle(system, search);
@@ -287,6 +314,19 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
     if (adaptive.enabled() && !random) {
       context.warn("adaptive stopping is off: no input is random, so the one sample run is exact");
       adaptive = drillsim::adaptive::Settings{};
+    }
+    if (dry) {
+      const std::uint64_t most = adaptive.enabled() ? adaptive.max_samples : samples;
+      const std::uint64_t values = drillsim::checked_product(
+          most, layout.width(), adaptive.enabled() ? "max_samples" : "samples", "samples x values per sample");
+      const double needed = 8.0 * static_cast<double>(values);
+      if (needed > static_cast<double>(drillsim::available_memory_bytes()) && drillsim::available_memory_bytes() > 0)
+        return Status::invalid_key(adaptive.enabled() ? "max_samples" : "samples",
+                                   "needs " + number(needed / 1073741824.0) + " GiB for " + std::to_string(most) +
+                                       " samples x " + std::to_string(layout.width()) + " values, " +
+                                       number(static_cast<double>(drillsim::available_memory_bytes()) / 1073741824.0) +
+                                       " GiB available (rule: the run's memory must fit the machine's)");
+      return Status::ok();
     }
     context.progress("monte carlo", 0.0);
     std::vector<double> out;
@@ -330,7 +370,12 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
       plan.start_sticking = cycle.end_sticking;
       plan.start_direction = cycle.end_direction;
     }
-    plan.steps = static_cast<std::uint64_t>(std::ceil(duration / plan.dt));
+    const double steps = std::ceil(duration / plan.dt);
+    if (!(steps >= 1.0 && steps <= static_cast<double>(drillsim::max_exact_count)))
+      throw drillsim::ParameterError(p_.has("duration") ? "duration" : "cycles",
+                                     "the run would take " + number(steps) + " steps of " +
+                                         number(plan.dt * system.time_scale) + " s (rule: between 1 and 2^53)");
+    plan.steps = static_cast<std::uint64_t>(steps);
     const auto& requested = p_.reals("output_times");
     for (std::size_t k = 0; k < requested.size(); ++k) {
       const double t = origin + requested[k] / system.time_scale;

@@ -67,9 +67,16 @@ class TorqueDragSolver final : public drillsim::Solver {
   static std::vector<drillsim::Slot> slots() {
     return {
         {"model", drillsim::PluginKind::drag_model, true, false, "torque and drag model, e.g. soft_string"},
-        {"random", drillsim::PluginKind::random_input, false, true,
+        {"random",
+         drillsim::PluginKind::random_input,
+         false,
+         true,
          "random.friction: friction coefficient per element (gaussian, or ornstein_uhlenbeck for a field along MD); "
-         "random.contact: uniform on (0, 1) per element, contact where it is <= the section kind's probability"},
+         "random.contact: uniform on (0, 1) per element, contact where it is <= the section kind's probability",
+         drillsim::RandomNature::any,
+         {{"friction", drillsim::RandomNature::any, false,
+           "friction per element: a variable per element (gaussian) or a field along MD (ornstein_uhlenbeck)"},
+          {"contact", drillsim::RandomNature::variable, false, "uniform on (0, 1) per element (uniform)"}}},
     };
   }
 

@@ -192,7 +192,11 @@ TorqueDragSetup make_setup(const ParameterSet& p) {
   if (trajectory == "survey") {
     if (!p.has("survey")) throw std::invalid_argument("solver.survey: required when trajectory = \"survey\"");
     if (p.has("well")) throw std::invalid_argument("solver.well: given with trajectory = \"survey\"; give one of them");
-    stations = well::read_survey_csv(p.text("survey"));
+    try {
+      stations = well::read_survey_csv(p.text("survey"));
+    } catch (const std::invalid_argument& error) {
+      throw ParameterError("survey", error.what());  // reported at the config's `survey` line
+    }
     source = p.text("survey");
   } else if (trajectory == "s_well") {
     if (p.has("well") || p.has("survey"))

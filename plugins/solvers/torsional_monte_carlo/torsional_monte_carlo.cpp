@@ -38,19 +38,23 @@ std::string number(double x) {
   return out.str();
 }
 
-/// n such that n * dt = value, or throws naming the key.
-std::size_t whole_steps(const std::string& key, double value, double dt) {
-  const double steps = std::round(value / dt);
-  if (std::abs(steps * dt - value) > 1e-9 * std::max(1.0, std::abs(value)))
-    throw std::invalid_argument("'solver." + key + "' = " + number(value) + " s is not a whole number of steps of " +
-                                "'solver.dt' = " + number(dt) + " s");
-  return static_cast<std::size_t>(steps);
+/// n such that n * dt = value (>= 1 when `at_least_one`), or an error at the key; 0 after an error.
+std::size_t whole_steps(drillsim::ConfigReport& report, const std::string& key, double value, double dt,
+                        bool at_least_one = true) {
+  if (!at_least_one && value == 0.0) return 0;
+  try {
+    return static_cast<std::size_t>(drillsim::whole_count(value, dt, key, "'" + key + "' / 'dt'"));
+  } catch (const drillsim::ParameterError& error) {
+    report.error(key, error.what());
+    return 0;
+  }
 }
 
-void require_within(const std::string& key, double value, double low, double high, const std::string& what) {
-  if (!(value >= low - 1e-12 && value <= high + 1e-12))
-    throw std::invalid_argument("'solver." + key + "' = " + number(value) + " s is outside " + what + " [" +
-                                number(low) + ", " + number(high) + "] s");
+bool require_within(drillsim::ConfigReport& report, const std::string& key, double value, double low, double high,
+                    const std::string& what) {
+  if (value >= low - 1e-12 && value <= high + 1e-12) return true;
+  report.error(key, number(value) + " s is outside " + what + " [" + number(low) + ", " + number(high) + "] s");
+  return false;
 }
 
 class TorsionalMonteCarlo final : public drillsim::Solver {
@@ -127,56 +131,41 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
         {"bit_rock", PluginKind::bit_rock_law, false, false, "cutting + friction torque at the bit (harmonic_cutting)"},
         {"friction", PluginKind::friction_law, false, false, "friction law of the bit (exponential or coulomb)"},
         {"integrator", PluginKind::solver, true, false, "time integrator (central_difference or newmark)"},
-        {"random", PluginKind::random_input, false, true,
-         "random.bit_torque: xi(t) in N m (white_noise, eq 3.9); random.static_friction: mu1 per sample"},
+        {"random",
+         PluginKind::random_input,
+         false,
+         true,
+         "random.bit_torque: xi(t) in N m (white_noise, eq 3.9); random.static_friction: mu1 per sample",
+         drillsim::RandomNature::any,
+         {{"bit_torque", drillsim::RandomNature::process, false, "xi(t) in N m, eq 3.9 (white_noise)"},
+          {"static_friction", drillsim::RandomNature::variable, false, "mu1 per sample (gaussian)"}}},
     };
   }
 
-  explicit TorsionalMonteCarlo(const drillsim::ParameterSet& p) : p_(p) {
-    dt_ = p.real("dt");
-    duration_ = p.real("duration");
-    steps_ = whole_steps("duration", duration_, dt_);
-    stride_ = whole_steps("output_interval", p.real("output_interval"), dt_);
-    const double output_end = p.has("output_end") ? p.real("output_end") : duration_;
-    require_within("output_start", p.real("output_start"), 0.0, duration_, "the run");
-    require_within("output_end", output_end, p.real("output_start"), duration_, "the run from output_start");
-    const std::size_t first = whole_steps("output_start", p.real("output_start"), dt_);
-    const std::size_t last = static_cast<std::size_t>(std::floor(output_end / dt_ + 1e-9));
-    options_.output_first = (first + stride_ - 1) / stride_ * stride_;
-    options_.output_count = last >= options_.output_first ? (last - options_.output_first) / stride_ + 1 : 0;
-    if (options_.output_count == 0)
-      throw std::invalid_argument(
-          "'solver.output_start' .. 'solver.output_end' holds no output time of spacing "
-          "'solver.output_interval' = " +
-          number(p.real("output_interval")) + " s");
-    options_.steps = steps_;
-    options_.output_stride = stride_;
-    options_.initial =
-        p.text("initial_state") == "steady_slip" ? torsional::InitialState::steady_slip : torsional::InitialState::rest;
-    options_.log_capacity = static_cast<std::size_t>(p.integer("transition_log_capacity"));
-    require_within("analysis_start", p.real("analysis_start"), 0.0, duration_, "the run");
-    if (!(p.real("analysis_start") < duration_))
-      throw std::invalid_argument("'solver.analysis_start' = " + number(p.real("analysis_start")) +
-                                  " s leaves no analysis window before 'solver.duration' = " + number(duration_) +
-                                  " s");
-    options_.analysis_start = p.real("analysis_start");
-    require_within("leave_reference_time", p.real("leave_reference_time"), 0.0, duration_, "the run");
-    options_.representative_fraction = p.real("representative_slip_fraction");
-    options_.noise_in_stick = p.boolean("noise_in_stick");
-    const double output_begin = static_cast<double>(options_.output_first) * dt_;
-    const double output_last = static_cast<double>(options_.output_first + (options_.output_count - 1) * stride_) * dt_;
-    require_within("density_start", p.real("density_start"), output_begin, output_last, "the stored outputs");
-    require_within("density_end", p.real("density_end"), p.real("density_start"), output_last,
-                   "the stored outputs from density_start");
-    for (const char* key : {"density_angle_min", "density_angle_max", "density_speed_min", "density_speed_max"})
-      grid_limit_[key] = p.has(key) ? p.real(key) : std::numeric_limits<double>::quiet_NaN();
-    if (p.has("density_angle_min") != p.has("density_angle_max") ||
-        p.has("density_speed_min") != p.has("density_speed_max"))
-      throw std::invalid_argument("'solver.density_*_min' and 'solver.density_*_max' must be given together");
+  explicit TorsionalMonteCarlo(const drillsim::ParameterSet& p) : p_(p) {}
+
+  Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
+    try {
+      // The components and the stability limit are checked whatever the timing rules found, so that every
+      // broken rule is reported at once.
+      const bool timed = plan_timing(report);
+      const torsional::StringSetup setup =
+          torsional::make_setup(context, dt_, p_.text("stick_cutting_torque") == "harmonic");
+      if (!timed) return Status::ok();
+      const auto samples = static_cast<double>(setup.random() ? p_.integer("samples") : 1);
+      drillsim::require_memory(
+          report, "samples", 8.0 * samples * static_cast<double>(torsional::values_per_sample(options_)),
+          number(samples) + " samples x " + std::to_string(torsional::values_per_sample(options_)) + " stored values");
+    } catch (const std::exception& error) {
+      return Status::invalid(error.what());
+    }
+    return Status::ok();
   }
 
   Status run(drillsim::StudyContext& context) noexcept override {
     try {
+      drillsim::RunReport report(context);
+      if (!plan_timing(report)) return report.status();
       return run_checked(context);
     } catch (const std::exception& error) {
       return Status::invalid(error.what());
@@ -184,6 +173,69 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
   }
 
  private:
+  /// The step counts and output windows from the parameters; every broken rule is reported (not only the first),
+  /// so a config is mended in one edit. False when any rule is broken.
+  bool plan_timing(drillsim::ConfigReport& report) {
+    const drillsim::ParameterSet& p = p_;
+    bool ok = true;
+    const auto fail = [&](const std::string& key, const std::string& message) {
+      report.error(key, message);
+      ok = false;
+    };
+    dt_ = p.real("dt");
+    duration_ = p.real("duration");
+    steps_ = whole_steps(report, "duration", duration_, dt_);
+    stride_ = whole_steps(report, "output_interval", p.real("output_interval"), dt_);
+    if (steps_ == 0 || stride_ == 0) return false;
+    if (stride_ > steps_) fail("output_interval", "is longer than 'duration' (rule: at least one stored output)");
+    const double output_end = p.has("output_end") ? p.real("output_end") : duration_;
+    ok = require_within(report, "output_start", p.real("output_start"), 0.0, duration_, "the run") && ok;
+    ok = require_within(report, "output_end", output_end, p.real("output_start"), duration_,
+                        "the run from output_start") &&
+         ok;
+    const std::size_t first = whole_steps(report, "output_start", p.real("output_start"), dt_, false);
+    if (!ok) return false;
+    const std::size_t last = static_cast<std::size_t>(std::floor(output_end / dt_ + 1e-9));
+    options_.output_first = (first + stride_ - 1) / stride_ * stride_;
+    options_.output_count = last >= options_.output_first ? (last - options_.output_first) / stride_ + 1 : 0;
+    if (options_.output_count == 0)
+      fail("output_interval", "'output_start' .. 'output_end' holds no output time of spacing " +
+                                  number(p.real("output_interval")) + " s");
+    options_.steps = steps_;
+    options_.output_stride = stride_;
+    options_.initial =
+        p.text("initial_state") == "steady_slip" ? torsional::InitialState::steady_slip : torsional::InitialState::rest;
+    options_.log_capacity = static_cast<std::size_t>(p.integer("transition_log_capacity"));
+    if (!(p.real("analysis_start") < duration_))
+      fail("analysis_start", number(p.real("analysis_start")) +
+                                 " s leaves no analysis window before 'duration' = " + number(duration_) + " s");
+    options_.analysis_start = p.real("analysis_start");
+    ok =
+        require_within(report, "leave_reference_time", p.real("leave_reference_time"), 0.0, duration_, "the run") && ok;
+    options_.representative_fraction = p.real("representative_slip_fraction");
+    options_.noise_in_stick = p.boolean("noise_in_stick");
+    if (options_.output_count > 0) {
+      const double output_begin = static_cast<double>(options_.output_first) * dt_;
+      const double output_last =
+          static_cast<double>(options_.output_first + (options_.output_count - 1) * stride_) * dt_;
+      ok = require_within(report, "density_start", p.real("density_start"), output_begin, output_last,
+                          "the stored outputs") &&
+           ok;
+      ok = require_within(report, "density_end", p.real("density_end"), p.real("density_start"), output_last,
+                          "the stored outputs from density_start") &&
+           ok;
+    }
+    for (const char* key : {"density_angle_min", "density_angle_max", "density_speed_min", "density_speed_max"})
+      grid_limit_[key] = p.has(key) ? p.real(key) : std::numeric_limits<double>::quiet_NaN();
+    if (p.has("density_angle_min") != p.has("density_angle_max"))
+      fail(p.has("density_angle_min") ? "density_angle_min" : "density_angle_max",
+           "'density_angle_min' and 'density_angle_max' must be given together");
+    if (p.has("density_speed_min") != p.has("density_speed_max"))
+      fail(p.has("density_speed_min") ? "density_speed_min" : "density_speed_max",
+           "'density_speed_min' and 'density_speed_max' must be given together");
+    return ok;
+  }
+
   Status run_checked(drillsim::StudyContext& context) {
     const torsional::StringSetup setup =
         torsional::make_setup(context, dt_, p_.text("stick_cutting_torque") == "harmonic");

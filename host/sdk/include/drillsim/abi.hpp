@@ -12,7 +12,9 @@ namespace drillsim {
 
 /// Bumped whenever an SDK interface changes layout or meaning.
 /// 2: BitRockLaw::harmonic_torque, BitRockExpectation's stiffness ratios, Plot's colour range, ParamType::file.
-inline constexpr std::uint32_t abi_version = 2;
+/// 3: Solver::validate and ConfigReport (`drillsim check` runs every rule a run would), Status::key and
+///    ParameterError (errors located at their key), Slot::nature / members (random variables vs processes).
+inline constexpr std::uint32_t abi_version = 3;
 
 #if defined(__clang__)
 #define DRILLSIM_COMPILER_ID "clang " __clang_version__

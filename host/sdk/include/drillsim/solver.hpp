@@ -63,10 +63,73 @@ class StudyContext {
   virtual void warn(const std::string& message) = 0;
 };
 
+/// Where `drillsim check` (and `run`, before it computes anything) collects the rules a study breaks. Each
+/// problem names a config table ("" for the solver's own [solver] table, else e.g. "model" or
+/// "random.kinetic_friction") and a key in it ("" for the table as a whole); the host reports it at that
+/// key's file:line:column, or at the --set argument that gave the value.
+class ConfigReport {
+ public:
+  ConfigReport() = default;
+  ConfigReport(const ConfigReport&) = delete;
+  ConfigReport& operator=(const ConfigReport&) = delete;
+  virtual ~ConfigReport();
+
+  virtual void error_at(const std::string& table, const std::string& key, const std::string& message) = 0;
+  /// A method used outside its validity (shown on stderr and in run.json; an error under --strict).
+  virtual void warning_at(const std::string& table, const std::string& key, const std::string& message) = 0;
+
+  /// A rule broken by a key of the solver's own table.
+  void error(const std::string& key, const std::string& message) { error_at("", key, message); }
+  void warning(const std::string& key, const std::string& message) { warning_at("", key, message); }
+  /// A failed Status from set-up code: at its key() in `table` when it names one, else at the table.
+  void failed(const std::string& table, const Status& status) { error_at(table, status.key(), status.message()); }
+};
+
+/// The same checks inside run(): the first error becomes `status()` (its table and key in the message). A solver
+/// writes its rules once, in a function taking a ConfigReport, and calls it from both validate() and run(). The host
+/// has reported validate()'s warnings already, so run() drops them unless `forward_warnings` (for callers that run
+/// a solver without validating it first).
+class RunReport final : public ConfigReport {
+ public:
+  explicit RunReport(StudyContext& context, bool forward_warnings = false)
+      : context_(context), forward_(forward_warnings) {}
+  void error_at(const std::string& table, const std::string& key, const std::string& message) override {
+    if (!status_) return;
+    const std::string where = (table.empty() ? "[solver]" : "[" + table + "]") + (key.empty() ? "" : " " + key);
+    status_ = table.empty() && !key.empty() ? Status::invalid_key(key, where + ": " + message)
+                                            : Status::invalid(where + ": " + message);
+  }
+  void warning_at(const std::string& table, const std::string& key, const std::string& message) override {
+    if (!forward_) return;
+    const std::string where = (table.empty() ? "[solver]" : "[" + table + "]") + (key.empty() ? "" : " " + key);
+    context_.warn(where + ": " + message);
+  }
+  [[nodiscard]] const Status& status() const noexcept { return status_; }
+
+ private:
+  StudyContext& context_;
+  bool forward_;
+  Status status_;
+};
+
+/// Bytes of memory this process may still allocate (MemAvailable of /proc/meminfo, or the cgroup limit if
+/// lower); 0 if unknown. Solvers compare their estimate with it in validate().
+[[nodiscard]] std::uint64_t available_memory_bytes() noexcept;
+/// Reports an error at `key` when `bytes` (a solver's estimate for `what`) exceeds the available memory,
+/// e.g. "needs 41.2 GiB for 2e+07 samples x 270 values, 23.1 GiB available".
+void require_memory(ConfigReport& report, const std::string& key, double bytes, const std::string& what);
+
 class Solver : public Plugin {
  public:
   static constexpr PluginKind kind = PluginKind::solver;
   ~Solver() override;
+
+  /// Every rule the run would find later, checked without computing: stability limits, whole numbers of steps,
+  /// grid sizes, required DOFs and roles, memory. The context's components are constructed; map_samples and
+  /// parallel_for are not available here. `drillsim check` calls it for every case and sweep point, and `run`
+  /// calls it before any case starts, so a config either runs or is refused up front (exit 2). The default
+  /// accepts everything; a solver overrides it with the set-up its run() does before the first sample.
+  virtual Status validate(StudyContext& context, ConfigReport& report) noexcept;
 
   virtual Status run(StudyContext& context) noexcept = 0;
 };

@@ -27,11 +27,7 @@ std::string number(double value) {
 }
 
 std::size_t steps_of(double time, double dt, const std::string& key) {
-  const double steps = std::round(time / dt);
-  if (std::abs(steps * dt - time) > 1e-9 * std::max(time, dt))
-    throw std::invalid_argument("[solver] " + key + " = " + number(time) +
-                                " s is not a whole number of time steps dt = " + number(dt) + " s");
-  return static_cast<std::size_t>(steps);
+  return static_cast<std::size_t>(whole_count(time, dt, key, "'" + key + "' / 'dt'"));
 }
 
 /// P(X < 0) for X ~ N(mean, std^2).
@@ -145,6 +141,8 @@ Status make_study(StudyContext& context, Study& out) {
   const ParameterSet& p = context.parameters();
   try {
     out.grid = make_time_grid(p);
+  } catch (const ParameterError& error) {
+    return Status::invalid_key(error.key(), error.what());
   } catch (const std::exception& error) {
     return Status::invalid(error.what());
   }
@@ -175,11 +173,12 @@ Status make_study(StudyContext& context, Study& out) {
   out.fastest_frequency = std::sqrt(std::max(0.0, modes.eigenvalues().maxCoeff()));
   const double limit = p.real("max_frequency_step");
   if (out.fastest_frequency * out.grid.dt > limit)
-    return Status::invalid("[solver] dt = " + number(out.grid.dt) + " s is too large: the fastest mode of the string " +
-                           "with the bit's contact stiffness has omega_max = " + number(out.fastest_frequency) +
-                           " rad/s, and omega_max dt = " + number(out.fastest_frequency * out.grid.dt) +
-                           " exceeds max_frequency_step = " + number(limit) +
-                           " (rule: dt <= " + number(limit / out.fastest_frequency) + " s)");
+    return Status::invalid_key(
+        "dt", "[solver] dt = " + number(out.grid.dt) + " s is too large: the fastest mode of the string " +
+                  "with the bit's contact stiffness has omega_max = " + number(out.fastest_frequency) +
+                  " rad/s, and omega_max dt = " + number(out.fastest_frequency * out.grid.dt) +
+                  " exceeds max_frequency_step = " + number(limit) +
+                  " (rule: dt <= " + number(limit / out.fastest_frequency) + " s)");
   try {
     out.step = std::make_unique<NewmarkStep>(out.system.mass, out.system.damping, out.system.stiffness,
                                              out.system.half_bandwidth, out.grid.dt);
@@ -235,6 +234,54 @@ Status run_stochastic_newmark(StudyContext& context, Study& study, const BitLine
   DRILLSIM_TRY(scheme.run(state, steps, lineariser, observe));
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return Status::ok();
+}
+
+double operating_point_growth_rate(const Study& study) {
+  const BitSystem& s = study.system;
+  const auto n = static_cast<Eigen::Index>(s.dofs);
+  const auto a = static_cast<Eigen::Index>(s.bit_axial), t = static_cast<Eigen::Index>(s.bit_torsional);
+  Eigen::MatrixXd K = s.stiffness, C = s.damping;
+  K(a, a) += study.initial.bit.weight_slope;        // WOB rises with the depth of cut (eqs 5.9, 5.10)
+  C(t, t) += study.initial.bit.torque_speed_slope;  // TOB's friction part falls with speed for a weakening law
+  const Eigen::MatrixXd inverse_mass = s.mass.inverse();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  A.topRightCorner(n, n).setIdentity();
+  A.bottomLeftCorner(n, n) = -inverse_mass * K;
+  A.bottomRightCorner(n, n) = -inverse_mass * C;
+  const Eigen::EigenSolver<Eigen::MatrixXd> eigen(A, false);
+  if (eigen.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
+  return eigen.eigenvalues().real().maxCoeff();
+}
+
+void warn_outside_validity(StudyContext& context, const Study& study, const StochasticNewmarkResult& sn,
+                           double threshold) {
+  const double growth = operating_point_growth_rate(study);
+  if (growth > 0.0)
+    context.warn(
+        "the operating point is unstable: linearised about the steady rotation, the string's fastest "
+        "growth rate is +" +
+        number(growth) +
+        " 1/s (the bit's torque falls with speed, d TOB / d omega = " + number(study.initial.bit.torque_speed_slope) +
+        " N m s/rad, faster than the damping holds it); statistical linearisation's Gaussian closure "
+        "cannot represent the stick-slip that grows from it: use axial_torsional_monte_carlo");
+  double worst_stick = 0.0, worst_bounce = 0.0, stick_time = 0.0, bounce_time = 0.0;
+  for (std::size_t k = 0; k < sn.records.size(); ++k) {
+    const GaussianBitState& g = sn.records[k].state;
+    const double time = static_cast<double>(study.grid.record_steps[k]) * study.grid.dt;
+    const double stick = probability_below_zero(g.angular_velocity_mean, g.angular_velocity_std);
+    const double bounce = probability_below_zero(g.depth_of_cut_mean, g.depth_of_cut_std);
+    if (stick > worst_stick) worst_stick = stick, stick_time = time;
+    if (bounce > worst_bounce) worst_bounce = bounce, bounce_time = time;
+  }
+  if (worst_stick > threshold)
+    context.warn("statistical linearisation predicts P(bit speed <= 0) = " + number(worst_stick) +
+                 " at t = " + number(stick_time) + " s (above validity_threshold = " + number(threshold) +
+                 "): the bit sticks, which the Gaussian closure cannot represent; use axial_torsional_monte_carlo");
+  if (worst_bounce > threshold)
+    context.warn("statistical linearisation predicts P(depth of cut < 0) = " + number(worst_bounce) +
+                 " at t = " + number(bounce_time) + " s (above validity_threshold = " + number(threshold) +
+                 "): the bit bounces off the rock, which the Gaussian closure cannot represent; use "
+                 "axial_torsional_monte_carlo");
 }
 
 // --- outputs ------------------------------------------------------------------------------------------------------

@@ -66,6 +66,19 @@ struct MonteCarloResult {
   double seconds = 0.0;
 };
 
+/// The fastest growth rate (1/s, the largest real part of the eigenvalues) of the string linearised about its
+/// operating point: M, C plus the bit's torque-speed slope d TOB / d omega at the bit's torsional DOF, K plus the
+/// WOB slope at its axial DOF. Positive when the friction weakens with speed faster than the damping holds the
+/// string (eqs 5.11, 3.8): the steady rotation is unstable and stick-slip grows.
+double operating_point_growth_rate(const Study& study);
+
+/// Warns (stderr, run.json; an error under --strict) where the Gaussian closure of statistical linearisation is
+/// outside its validity: an unstable operating point (velocity weakening), or a predicted probability of a negative
+/// bit speed (the bit sticks or reverses) or of a negative depth of cut (the bit bounces off the rock) above
+/// `threshold` at any recorded instant. SL cannot represent either; the Monte Carlo solver can.
+void warn_outside_validity(StudyContext& context, const Study& study, const StochasticNewmarkResult& sn,
+                           double threshold);
+
 /// Tables, plots and summary scalars (see docs/axial-torsional.md, "Outputs").
 Status publish(StudyContext& context, const Study& study, const StochasticNewmarkResult* sn,
                const MonteCarloResult* mc);

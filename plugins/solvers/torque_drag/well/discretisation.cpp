@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <drillsim/plugin.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -25,6 +26,12 @@ const char* to_string(ElementKind kind) noexcept {
   }
   return "unknown";
 }
+
+namespace {
+// 1e6 elements of a 10 km well are 1 cm each: far below any soft-string model's validity, and 1e6 x samples
+// doubles already fill the memory of a large Monte Carlo run.
+constexpr double max_elements_per_interval = 1e6;
+}  // namespace
 
 Elements discretise(const Trajectory& trajectory, const Drillstring& string, double element_length,
                     bool split_straight) {
@@ -58,8 +65,17 @@ Elements discretise(const Trajectory& trajectory, const Drillstring& string, dou
     const PathPoint a = trajectory.at(top, segment), b = trajectory.at(bottom, segment);
     const bool curved = dogleg(a.tangent, b.tangent) > angle_tolerance;
     std::size_t n = 1;
-    if (curved || split_straight)
-      n = static_cast<std::size_t>(std::max(1.0, std::ceil((bottom - top) / element_length - 1e-9)));
+    if (curved || split_straight) {
+      // A count from a ratio of lengths: a typo such as 1e-300 m must not wrap into a few elements.
+      const double pieces = std::max(1.0, std::ceil((bottom - top) / element_length - 1e-9));
+      if (!(pieces <= max_elements_per_interval)) {
+        std::ostringstream out;
+        out << "element_length = " << element_length << " m cuts the interval " << top << "-" << bottom << " m into "
+            << pieces << " elements (rule: at most " << max_elements_per_interval << " per interval; check the unit)";
+        throw drillsim::ParameterError("element_length", out.str());
+      }
+      n = static_cast<std::size_t>(pieces);
+    }
     for (std::size_t j = 0; j < n; ++j) {
       const double t = j == 0 ? top : top + (bottom - top) * static_cast<double>(j) / static_cast<double>(n);
       const double u = j + 1 == n ? bottom : top + (bottom - top) * static_cast<double>(j + 1) / static_cast<double>(n);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -45,6 +46,10 @@ bool parse_number(const std::string& field, double& value) {
 }  // namespace
 
 std::vector<Station> read_survey_csv(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw std::invalid_argument(path +
+                                ": is a folder, not a survey file (a CSV of MD m, inclination deg, azimuth deg)");
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open the survey file");
   static const char* const column_names[3] = {"measured depth (m)", "inclination (deg)", "azimuth (deg)"};
