@@ -1,12 +1,15 @@
 # drillsim_add_plugin(<target> SOURCES <files...> [LIBRARIES <libs...>] [OUTPUT_DIRECTORY <dir>])
 #
-# Builds one plugin as a MODULE library with hidden visibility (only the three BOOST_DLL_ALIAS symbols
-# are exported). Inside the drillsim tree the library lands in the built-in plugin folder and is installed
-# with the host; a third-party project gets the same function from find_package(drillsim).
+# Builds one plugin as a MODULE library <target>.drillsim.so with hidden visibility (only the three
+# BOOST_DLL_ALIAS symbols are exported). The host opens only files named *.drillsim.so in a plugin folder, so
+# any other library there is left alone. Inside the drillsim tree the library lands in the built-in plugin
+# folder and is installed with the host; a third-party project gets the same function from
+# find_package(drillsim).
 function(drillsim_add_plugin target)
   cmake_parse_arguments(PLUGIN "" "OUTPUT_DIRECTORY" "SOURCES;LIBRARIES" ${ARGN})
   add_library(${target} MODULE ${PLUGIN_SOURCES})
-  set_target_properties(${target} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  set_target_properties(${target} PROPERTIES PREFIX "" SUFFIX ".drillsim.so" CXX_VISIBILITY_PRESET hidden
+                                             VISIBILITY_INLINES_HIDDEN ON)
   target_link_libraries(${target} PRIVATE drillsim::sdk ${PLUGIN_LIBRARIES})
   if(TARGET drillsim_warnings)
     target_link_libraries(${target} PRIVATE drillsim_warnings)

@@ -155,6 +155,13 @@ int main(int argc, char** argv) {
       }
     }
 
+    // The plugin folders are searched before any override is read, and an override written into
+    // config.resolved.toml that did not choose the code that ran would misstate the run: refused, not ignored.
+    for (const auto& s : sets)
+      if (const auto o = drillsim::host::parse_override(s); o.path == "plugins" || o.path.rfind("plugins.", 0) == 0)
+        throw std::invalid_argument("--set " + s +
+                                    ": [plugins] paths cannot be overridden (the plugins are loaded before the "
+                                    "overrides are read); write it in the config, or use DRILLSIM_PLUGIN_PATH");
     const auto t0 = std::chrono::steady_clock::now();
     const auto registry = load_registry(config);
     const auto t1 = std::chrono::steady_clock::now();

@@ -1,10 +1,13 @@
 #include "plugin_registry.hpp"
 
 #include <dlfcn.h>
+#include <link.h>
 
 #include <algorithm>
 #include <boost/dll/runtime_symbol_info.hpp>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 #include "nearest_name.hpp"
@@ -22,6 +25,93 @@ bool valid_kind(PluginKind kind) {
 }
 
 std::string as_text(const char* s) { return s == nullptr ? std::string("(null)") : std::string(s); }
+
+constexpr const char* plugin_suffix = ".drillsim.so";
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+/// The loaded segments of one library, from its program headers: what it may point into.
+class Segments {
+ public:
+  explicit Segments(void* handle) {
+    link_map* map = nullptr;
+    if (dlinfo(handle, RTLD_DI_LINKMAP, &map) != 0 || map == nullptr) return;
+    map_ = map;
+    dl_iterate_phdr(&Segments::collect, this);
+  }
+  /// [address, address + bytes) lies in one segment that is readable (and executable, if asked).
+  [[nodiscard]] bool hold(const void* address, std::size_t bytes, bool executable) const noexcept {
+    const auto a = reinterpret_cast<std::uintptr_t>(address);
+    for (const auto& s : list_)
+      if (a >= s.begin && a <= s.end && bytes <= s.end - a && (s.flags & PF_R) && (!executable || (s.flags & PF_X)))
+        return true;
+    return false;
+  }
+  /// A NUL-terminated string lies wholly in a readable segment.
+  [[nodiscard]] bool hold_text(const char* text) const noexcept {
+    const auto a = reinterpret_cast<std::uintptr_t>(text);
+    for (const auto& s : list_)
+      if (a >= s.begin && a < s.end && (s.flags & PF_R)) return std::memchr(text, 0, s.end - a) != nullptr;
+    return false;
+  }
+
+ private:
+  struct Segment {
+    std::uintptr_t begin, end;
+    ElfW(Word) flags;
+  };
+  static int collect(dl_phdr_info* info, std::size_t, void* data) {
+    auto* self = static_cast<Segments*>(data);
+    if (info->dlpi_addr != self->map_->l_addr || info->dlpi_name == nullptr || self->map_->l_name == nullptr ||
+        std::strcmp(info->dlpi_name, self->map_->l_name) != 0)
+      return 0;
+    for (ElfW(Half) i = 0; i < info->dlpi_phnum; ++i) {
+      const ElfW(Phdr)& h = info->dlpi_phdr[i];
+      if (h.p_type == PT_LOAD)
+        self->list_.push_back({info->dlpi_addr + h.p_vaddr, info->dlpi_addr + h.p_vaddr + h.p_memsz, h.p_flags});
+    }
+    return 1;
+  }
+  const link_map* map_ = nullptr;
+  std::vector<Segment> list_;
+};
+
+/// Calls drillsim_plugin_info only once the ELF symbol has the shape DRILLSIM_EXPORT_PLUGIN gives it (a
+/// pointer-sized object of the library itself, holding the address of code in the library), and returns the
+/// record only if its first two fields (abi_version, info_size) lie in the library. A library whose symbol has
+/// another shape (a function of that name, a plain variable) used to be called anyway and crash the host.
+const PluginInfo* checked_info(const boost::dll::shared_library& library, const Segments& segments,
+                               const fs::path& file) {
+  const std::string name = "'" + file.string() + "': drillsim_plugin_info ";
+  void* symbol = dlsym(library.native(), "drillsim_plugin_info");
+  Dl_info where{};
+  void* extra = nullptr;  // dladdr1 stores a pointer to the symbol's ELF entry here
+  if (symbol == nullptr || dladdr1(symbol, &where, &extra, RTLD_DL_SYMENT) == 0 || extra == nullptr)
+    throw PluginError(name + "cannot be inspected (no ELF symbol entry)");
+  if (!segments.hold(symbol, sizeof(void*), false))
+    throw PluginError(name + "is not defined in this library (it comes from a library it links)");
+  const auto* entry = static_cast<const ElfW(Sym)*>(extra);
+  const unsigned type = ELF64_ST_TYPE(entry->st_info);
+  if (type == STT_FUNC || type == STT_GNU_IFUNC)
+    throw PluginError(name +
+                      "is a function; a plugin exports it as the pointer BOOST_DLL_ALIAS makes (build it with "
+                      "DRILLSIM_EXPORT_PLUGIN): refused without calling it");
+  if (type != STT_OBJECT || entry->st_size != sizeof(void*))
+    throw PluginError(name + "has the wrong shape: expected a pointer (an object of " + std::to_string(sizeof(void*)) +
+                      " bytes), found an ELF symbol of type " + std::to_string(type) + " and " +
+                      std::to_string(entry->st_size) + " bytes (build the plugin with DRILLSIM_EXPORT_PLUGIN)");
+  void* function = nullptr;
+  std::memcpy(&function, symbol, sizeof function);
+  if (!segments.hold(function, 1, true))
+    throw PluginError(name + "does not point to code in the library: refused without calling it");
+  const PluginInfo* info = reinterpret_cast<const PluginInfo* (*)() noexcept>(function)();
+  if (info == nullptr) throw PluginError(name + "returned null");
+  if (!segments.hold(info, 2 * sizeof(std::uint32_t), false))
+    throw PluginError(name + "returned a record outside the library");
+  return info;
+}
 
 }  // namespace
 
@@ -52,8 +142,14 @@ void PluginRegistry::load_directories(const std::vector<fs::path>& directories) 
     if (!fs::is_directory(dir, ec))
       throw PluginError("plugin folder '" + dir.string() + "' does not exist or is not a folder");
     std::vector<fs::path> files;
-    for (const auto& item : fs::directory_iterator(dir))
-      if (item.is_regular_file() && item.path().extension() == ".so") files.push_back(item.path());
+    for (const auto& item : fs::directory_iterator(dir)) {
+      if (!item.is_regular_file()) continue;
+      const std::string name = item.path().filename().string();
+      if (ends_with(name, plugin_suffix))
+        files.push_back(item.path());
+      else if (item.path().extension() == ".so")
+        not_plugins_.push_back(item.path());  // not ours by name: never opened, so never run
+    }
     std::sort(files.begin(), files.end());  // deterministic order, so duplicate errors are stable
     for (const auto& file : files) load_library(file);
   }
@@ -81,8 +177,8 @@ void PluginRegistry::load_library(const fs::path& file) {
   if (!library->has("drillsim_plugin_info"))
     throw PluginError("'" + file.string() + "' is not a drillsim plugin: it exports no drillsim_plugin_info");
 
-  const PluginInfo* info = library->get_alias<const PluginInfo*() noexcept>("drillsim_plugin_info")();
-  if (info == nullptr) throw PluginError("'" + file.string() + "': drillsim_plugin_info returned null");
+  const Segments segments(library->native());
+  const PluginInfo* info = checked_info(*library, segments, file);
   auto mismatch = [&](const std::string& field, const std::string& expected, const std::string& found) {
     return PluginError("plugin '" + file.string() + "' was built incompatibly: " + field + " expected " + expected +
                        ", found " + found + " (rebuild it against this drillsim SDK)");
@@ -91,6 +187,12 @@ void PluginRegistry::load_library(const fs::path& file) {
     throw mismatch("abi_version", std::to_string(abi_version), std::to_string(info->abi_version));
   if (info->info_size != sizeof(PluginInfo))
     throw mismatch("info_size", std::to_string(sizeof(PluginInfo)), std::to_string(info->info_size));
+  if (!segments.hold(info, sizeof(PluginInfo), false))
+    throw PluginError("'" + file.string() + "': its drillsim_plugin_info record does not lie in the library");
+  for (const char* text : {info->name, info->version, info->summary, info->compiler})
+    if (text != nullptr && !segments.hold_text(text))
+      throw PluginError("'" + file.string() +
+                        "': a text of its drillsim_plugin_info record does not lie in the library");
   if (!valid_kind(info->kind))
     throw mismatch("kind", "one of the seven plugin kinds", std::to_string(static_cast<unsigned>(info->kind)));
   if (as_text(info->compiler) != DRILLSIM_COMPILER_ID)
@@ -132,6 +234,11 @@ const PluginEntry& PluginRegistry::find(PluginKind kind, const std::string& name
                         did_you_mean(name, valid) + "; valid names: " + sorted_list(valid);
   if (const PluginEntry* other = find_any_kind(name))
     message += "; note: '" + name + "' is a " + to_string(other->kind) + " plugin";
+  if (!not_plugins_.empty()) {
+    message += "; note: " + std::to_string(not_plugins_.size()) +
+               " .so file(s) in the plugin folders were not opened, as a plugin's file is named <name>" +
+               plugin_suffix + ": '" + not_plugins_.front().string() + "'" + (not_plugins_.size() > 1 ? ", ..." : "");
+  }
   throw PluginError(message);
 }
 

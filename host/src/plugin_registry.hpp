@@ -1,9 +1,13 @@
 // Finds, checks and loads plugin libraries.
 //
 // Search order: the built-in folder next to the executable, `[plugins] paths` of the config (relative to
-// the config file), then DRILLSIM_PLUGIN_PATH (colon-separated). Every library is opened once with
-// RTLD_NOW | RTLD_LOCAL; its info record is checked (ABI version, kind, fingerprint) before any other
-// symbol is touched. Objects made from a library co-own it, so its code outlives them.
+// the config file), then DRILLSIM_PLUGIN_PATH (colon-separated). Only files named *.drillsim.so are opened
+// (a plugin folder may hold other libraries). Every library is opened once with RTLD_NOW | RTLD_LOCAL
+// (which runs its static initialisers: opening a library runs its code). Before drillsim_plugin_info is
+// called, its ELF symbol must be the pointer BOOST_DLL_ALIAS exports, defined in the library and pointing to
+// code in the library; the record it returns must lie in the library, and is checked (ABI version, size,
+// kind, fingerprint) before any other symbol is touched. Objects made from a library co-own it, so its code
+// outlives them.
 #pragma once
 
 #include <boost/dll/shared_library.hpp>
@@ -44,7 +48,8 @@ class PluginRegistry {
   static std::vector<std::filesystem::path> search_path(const std::filesystem::path& config_dir,
                                                         const std::vector<std::string>& config_paths);
 
-  /// Loads every *.so in the folders (a missing folder named by the user is an error).
+  /// Loads every *.drillsim.so in the folders (a missing folder named by the user is an error); other *.so
+  /// files are not opened, and are named if a plugin is then not found.
   void load_directories(const std::vector<std::filesystem::path>& directories);
   /// Loads one library file; throws PluginError naming the file on any problem.
   void load_library(const std::filesystem::path& file);
@@ -61,6 +66,7 @@ class PluginRegistry {
  private:
   std::map<std::pair<PluginKind, std::string>, PluginEntry> entries_;
   std::map<std::string, std::shared_ptr<boost::dll::shared_library>> opened_;  // by canonical path
+  std::vector<std::filesystem::path> not_plugins_;  // *.so files in the folders not named *.drillsim.so
 };
 
 }  // namespace drillsim::host

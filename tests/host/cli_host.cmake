@@ -15,7 +15,7 @@ drillsim_add_plugin(fixture_duplicate SOURCES ${CMAKE_CURRENT_LIST_DIR}/fixtures
 add_dependencies(drillsim_tests fixture_duplicate)
 file(MAKE_DIRECTORY "${fixture_root}/not_a_library")
 string(REPEAT "this is not an ELF file, only text named like a library.\n" 8 garbage_text)
-file(WRITE "${fixture_root}/not_a_library/garbage.so" "${garbage_text}")
+file(WRITE "${fixture_root}/not_a_library/garbage.drillsim.so" "${garbage_text}")
 target_compile_definitions(drillsim_tests PRIVATE DRILLSIM_FIXTURE_DIR="${fixture_root}")
 
 # End-to-end scenarios of the command line (exit codes, messages, atomic results, reproducibility).

@@ -46,13 +46,13 @@ TEST_CASE("an ABI mismatch is refused naming the field", "[host][loader]") {
   const std::string e = load_error({fixtures + "/abi_version"});
   CHECK(contains(e, "abi_version expected " + std::to_string(drillsim::abi_version) + ", found " +
                         std::to_string(drillsim::abi_version + 1)));
-  CHECK(contains(e, "fixture_incompatible_abi_version.so"));
+  CHECK(contains(e, "fixture_incompatible_abi_version.drillsim.so"));
 }
 
 TEST_CASE("a build-fingerprint mismatch is refused naming the field", "[host][loader]") {
   const std::string eigen = load_error({fixtures + "/eigen_align"});
   CHECK(contains(eigen, "EIGEN_MAX_ALIGN_BYTES expected"));
-  CHECK(contains(eigen, "fixture_incompatible_eigen_align.so"));
+  CHECK(contains(eigen, "fixture_incompatible_eigen_align.drillsim.so"));
   const std::string cxx11 = load_error({fixtures + "/cxx11_abi"});
   CHECK(contains(cxx11, "_GLIBCXX_USE_CXX11_ABI expected 1, found 2"));
 }
@@ -60,7 +60,7 @@ TEST_CASE("a build-fingerprint mismatch is refused naming the field", "[host][lo
 TEST_CASE("a library that does not load is refused with the loader's message", "[host][loader]") {
   const std::string e = load_error({fixtures + "/not_a_library"});
   CHECK(contains(e, "cannot load plugin library"));
-  CHECK(contains(e, "garbage.so"));
+  CHECK(contains(e, "garbage.drillsim.so"));
   INFO(e);
   CHECK(contains(e, "invalid ELF header"));  // dlerror's own words
 }
@@ -68,8 +68,8 @@ TEST_CASE("a library that does not load is refused with the loader's message", "
 TEST_CASE("two plugins with the same kind and name are refused naming both files", "[host][loader]") {
   const std::string e = load_error({DRILLSIM_TEST_PLUGIN_DIR, fixtures + "/duplicate"});
   CHECK(contains(e, "two random_input plugins are named 'white_noise'"));
-  CHECK(contains(e, "plugins/white_noise.so"));
-  CHECK(contains(e, "duplicate/fixture_duplicate.so"));
+  CHECK(contains(e, "plugins/white_noise.drillsim.so"));
+  CHECK(contains(e, "duplicate/fixture_duplicate.drillsim.so"));
 }
 
 TEST_CASE("an unknown plugin lists the valid names and the nearest", "[host][loader]") {

@@ -14,7 +14,7 @@ cmake --install "$build" --prefix "$work/prefix" >"$work/install.log" 2>&1 || { 
 cmake -S "$source/examples/third_party_friction" -B "$work/example" -DCMAKE_PREFIX_PATH="$work/prefix" \
       -DCMAKE_BUILD_TYPE=Release >"$work/configure.log" 2>&1 || { cat "$work/configure.log"; fail "configure example"; }
 cmake --build "$work/example" >"$work/build.log" 2>&1 || { cat "$work/build.log"; fail "build example"; }
-[ -f "$work/example/plugins/stribeck_friction.so" ] || fail "example plugin not built"
+[ -f "$work/example/plugins/stribeck_friction.drillsim.so" ] || fail "example plugin not built"
 
 # The base chapter-4 study, shortened, with its friction law swapped for the third-party one.
 sed -e '/^\[study\]/,$!d' -e 's/^samples = .*/samples = 64/' -e 's/^cycles = .*/cycles = 2/' \
@@ -27,7 +27,7 @@ printf '\n[plugins]\npaths = ["example/plugins"]\n' >>"$work/study.toml"
 
 cd "$work" || exit 1
 "$work/prefix/bin/drillsim" plugins stribeck --config study.toml >plugins.txt 2>&1 || { cat plugins.txt; fail "plugins"; }
-grep -q "example/plugins/stribeck_friction.so" plugins.txt || { cat plugins.txt; fail "stribeck not listed from the example folder"; }
+grep -q "example/plugins/stribeck_friction.drillsim.so" plugins.txt || { cat plugins.txt; fail "stribeck not listed from the example folder"; }
 "$work/prefix/bin/drillsim" run study.toml --out out --quiet >run.txt 2>&1 || { cat run.txt study.toml; fail "run with the plugin"; }
 grep -q '"name": "stribeck"' out/run.json || fail "run.json does not list the stribeck plugin"
 grep -q "$work/prefix/lib/drillsim/plugins" out/run.json || fail "the installed host did not use its installed plugins"

@@ -132,7 +132,7 @@ inline double phi_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 
 /// The schema a built plugin exports (copied, so it outlives the library).
 inline Schema schema_of(const std::string& name) {
-  boost::dll::shared_library library(plugin_directory() + "/" + name + ".so",
+  boost::dll::shared_library library(plugin_directory() + "/" + name + ".drillsim.so",
                                      boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
   const PluginDescription* description =
       library.get_alias<const PluginDescription*() noexcept>("drillsim_plugin_describe")();

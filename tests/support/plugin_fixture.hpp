@@ -16,8 +16,9 @@ inline std::string plugin_directory() { return DRILLSIM_TEST_PLUGIN_DIR; }
 
 template <class Interface>
 std::shared_ptr<Interface> make_plugin(const std::string& name, const std::map<std::string, Value>& given = {}) {
-  auto library = std::make_shared<boost::dll::shared_library>(
-      plugin_directory() + "/" + name + ".so", boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
+  auto library =
+      std::make_shared<boost::dll::shared_library>(plugin_directory() + "/" + name + ".drillsim.so",
+                                                   boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
   const PluginDescription* description =
       library->get_alias<const PluginDescription*() noexcept>("drillsim_plugin_describe")();
   if (description == nullptr) throw std::runtime_error(name + ": describe() failed");

@@ -1,0 +1,24 @@
+# Results folders, checkpoints and plugin folders that never lose data or mix runs (issue 13, items 3, 4, 10).
+set(safety_fixtures "${PROJECT_BINARY_DIR}/tests/fixtures")
+# Libraries whose drillsim_plugin_info has the wrong shape, one folder each (see wrong_shape_plugin.cpp).
+foreach(shape IN ITEMS 1 2 3)
+  set(target fixture_wrong_shape_${shape})
+  drillsim_add_plugin(${target} SOURCES ${CMAKE_CURRENT_LIST_DIR}/fixtures/wrong_shape_plugin.cpp
+                      OUTPUT_DIRECTORY "${safety_fixtures}/wrong_shape_${shape}")
+  target_compile_definitions(${target} PRIVATE DRILLSIM_FIXTURE_SHAPE=${shape})
+  add_dependencies(drillsim_tests ${target})
+endforeach()
+# A plugin folder with an ordinary shared library (stray.so) and a text file named x.so: neither may be opened.
+add_library(fixture_stray_library MODULE ${CMAKE_CURRENT_LIST_DIR}/fixtures/stray_library.cpp)
+set_target_properties(fixture_stray_library PROPERTIES PREFIX "" OUTPUT_NAME stray
+                                                       LIBRARY_OUTPUT_DIRECTORY "${safety_fixtures}/stray")
+add_dependencies(drillsim_tests fixture_stray_library)
+file(MAKE_DIRECTORY "${safety_fixtures}/stray")
+file(WRITE "${safety_fixtures}/stray/x.so" "a text file named like a library, in a plugin folder\n")
+
+foreach(scenario IN ITEMS stray_libraries_ignored set_plugins_paths_refused)
+  add_test(NAME cli.${scenario}
+           COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/cli_safety.sh" ${scenario} "${PROJECT_BINARY_DIR}/bin/drillsim"
+                   "${PROJECT_SOURCE_DIR}" "${safety_fixtures}")
+  set_tests_properties(cli.${scenario} PROPERTIES TIMEOUT 600)
+endforeach()
