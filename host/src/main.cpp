@@ -19,10 +19,26 @@ namespace {
 // through StudyContext::stop_requested().
 std::atomic<bool> stop_requested{false};
 
-// The first Ctrl-C asks the solvers to stop at the next block; a second one kills the process as usual.
+// The first SIGINT (Ctrl-C) or SIGTERM (kill, a batch system's time limit) asks the solvers to stop at the next
+// block and the run to publish nothing; a second one of either kills the process as usual.
 extern "C" void on_interrupt(int) {
   stop_requested.store(true);
   std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+// Every rank must name the same default results folder (non-root ranks write their checkpoints into it), so rank
+// 0's stamp is sent to the others, one bit per all-reduce: MpiLayer offers no broadcast, and this runs once.
+drillsim::host::OutputStamp shared_stamp(const drillsim::host::MpiLayer& mpi) {
+  drillsim::host::OutputStamp stamp = drillsim::host::OutputStamp::now();
+  if (mpi.size() == 1) return stamp;
+  std::uint64_t time = mpi.is_root() ? static_cast<std::uint64_t>(stamp.microseconds) : 0, shared_time = 0;
+  std::uint32_t suffix = mpi.is_root() ? stamp.suffix : 0, shared_suffix = 0;
+  for (int bit = 0; bit < 64; ++bit)
+    if (mpi.any(((time >> bit) & 1u) != 0)) shared_time |= std::uint64_t{1} << bit;
+  for (int bit = 0; bit < 24; ++bit)
+    if (mpi.any(((suffix >> bit) & 1u) != 0)) shared_suffix |= std::uint32_t{1} << bit;
+  return {static_cast<std::int64_t>(shared_time), shared_suffix};
 }
 
 constexpr int exit_usage = 2;
@@ -62,7 +78,7 @@ int main(int argc, char** argv) {
   std::uint64_t checkpoint_every = 0;
   std::string resume_dir;
   run->add_option("config", config, "study config (TOML); not with --resume")->check(CLI::ExistingFile);
-  run->add_option("--out", out_dir, "results folder (default results/<study>-<UTC timestamp>)");
+  run->add_option("--out", out_dir, "results folder (default results/<study>-<UTC time>-<random suffix>)");
   run->add_option("--set", sets, "override a config value: table.key=value (repeatable)");
   std::vector<std::string> only_cases;
   run->add_option("--case", only_cases, "run only this case of the config's [cases] (repeatable)");
@@ -72,7 +88,9 @@ int main(int argc, char** argv) {
   run->add_option("--sample-block", sample_block, "samples per work block (tuning only; results do not change)")
       ->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "no progress bar");
-  run->add_flag("--force", force, "replace an existing results folder");
+  run->add_flag("--force", force,
+                "replace an existing results folder that drillsim wrote (never the working folder, the config's "
+                "folder or a folder holding them)");
   run->add_option("--checkpoint-every", checkpoint_every,
                   "write finished Monte Carlo samples to a checkpoint every N samples (per MPI rank), so an "
                   "interrupted run can be resumed")
@@ -179,10 +197,11 @@ int main(int argc, char** argv) {
     }
 
     std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
     drillsim::host::RunOptions options;
     // Fixed now, so a checkpointed run records the folder it will resume into.
-    options.output =
-        out_dir.empty() ? drillsim::host::default_output_directory(plan.name) : std::filesystem::path(out_dir);
+    options.output = out_dir.empty() ? drillsim::host::default_output_directory(plan.name, shared_stamp(mpi))
+                                     : std::filesystem::path(out_dir);
     options.checkpoint_every = checkpoint_every;
     options.resume = manifest.has_value();
     options.overrides = sets;

@@ -282,23 +282,15 @@ void append_sweep_rows(std::vector<Table>& tables, const Table& t, const SweepPo
   }
 }
 
-}  // namespace
-
-fs::path default_output_directory(const std::string& study_name) {
-  return fs::path("results") / (study_name + "-" + utc_timestamp(std::time(nullptr), "%Y%m%dT%H%M%SZ"));
-}
-
-namespace {
-
-RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, const RunOptions& options) {
+RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, const RunOptions& options,
+                       ResultsFolder& folder) {
   const MpiLayer serial;
   const MpiLayer& mpi = options.mpi != nullptr ? *options.mpi : serial;
   const auto wall_start = Clock::now();
   const std::time_t start_time = std::time(nullptr);
   RunOutcome outcome;
-  outcome.directory = options.output.empty() ? default_output_directory(plan.name) : options.output;
-  const fs::path final_dir = outcome.directory;
-  const fs::path partial = final_dir.parent_path() / ("." + final_dir.filename().string() + ".partial");
+  outcome.directory = folder.final_dir();
+  const fs::path partial = folder.partial();
   if (options.resume) {
     std::ifstream stored(partial / "checkpoint" / "config.resolved.toml");
     std::stringstream text;
@@ -309,18 +301,9 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
                                   "': the config (or a plugin's defaults) "
                                   "changed since the run was interrupted; its checkpoints belong to '" +
                                   (partial / "checkpoint" / "config.resolved.toml").string() + "'");
+    if (mpi.is_root()) folder.adopt();
   } else if (mpi.is_root()) {
-    if (fs::exists(final_dir) && !options.force)
-      throw std::invalid_argument("results folder '" + final_dir.string() +
-                                  "' already exists (use --force to replace it, or --out to choose another)");
-    if (fs::exists(partial / "checkpoint") && !options.force)
-      throw std::invalid_argument("an interrupted run with a checkpoint is in '" + partial.string() +
-                                  "': continue it with `drillsim run --resume " + partial.string() +
-                                  "`, or use --force to start over");
-    std::error_code ec;
-    fs::remove_all(partial, ec);
-    fs::create_directories(partial, ec);
-    if (ec) throw RunError("cannot create results folder '" + partial.string() + "': " + ec.message());
+    folder.create(options.force, plan.config_file);
     if (options.checkpoint_every > 0) write_resume_manifest(partial, plan, options);
   }
   // No rank may look for (or write) checkpoints before rank 0 has prepared the folder.
@@ -568,9 +551,16 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
     }
   }
 
+  // A signal that came after the last block (or during a solver that does not poll it) still stops the run: a
+  // results folder is published only complete, and only if nobody asked the run to stop.
+  auto stop_if_requested = [&] {
+    if (options.stop != nullptr && options.stop->load())
+      throw RunError("interrupted (SIGINT or SIGTERM) while writing the results; nothing was published");
+  };
   const auto write_start = Clock::now();
   const ResolvedStudy& first_study = plan.cases.front().points.front().study;
   for (const auto& writer_config : first_study.writers) {
+    stop_if_requested();
     std::shared_ptr<Plugin> object;
     try {
       object = registry.create(*writer_config.plugin, writer_config.parameters);
@@ -638,27 +628,28 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   write_text("run.json", run.dump());
 
   // Publish: the folder appears under its final name only now, complete, and without the checkpoints.
-  std::error_code ec;
+  stop_if_requested();
   checkpoint.reset();
-  fs::remove_all(partial / "checkpoint", ec);
-  if (fs::exists(final_dir)) fs::remove_all(final_dir, ec);
-  fs::rename(partial, final_dir, ec);
-  if (ec) throw RunError("cannot rename '" + partial.string() + "' to '" + final_dir.string() + "': " + ec.message());
+  folder.publish(options.force, plan.config_file);
   return outcome;
 }
 
 }  // namespace
 
 RunOutcome run_study(const StudyPlan& plan, const PluginRegistry& registry, const RunOptions& options) {
+  RunOptions named = options;
+  if (named.output.empty()) named.output = default_output_directory(plan.name, OutputStamp::now());
+  ResultsFolder folder(named.output);
   try {
-    return run_checked(plan, registry, options);
+    return run_checked(plan, registry, named, folder);
   } catch (const RunError& error) {
-    if (options.checkpoint_every == 0 && !options.resume) throw;
-    const fs::path final_dir = options.output.empty() ? default_output_directory(plan.name) : options.output;
-    const fs::path partial = resume_folders(final_dir).second;
+    if (!folder.discard()) throw;
     throw RunError(std::string(error.what()) +
-                   "\nthe finished samples are checkpointed: continue with `drillsim run --resume " + partial.string() +
-                   "`");
+                   "\nthe finished samples are checkpointed: continue with `drillsim run --resume " +
+                   folder.partial().string() + "`");
+  } catch (...) {
+    (void)folder.discard();
+    throw;
   }
 }
 

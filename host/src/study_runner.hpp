@@ -11,18 +11,19 @@
 
 #include "mpi_layer.hpp"
 #include "plugin_registry.hpp"
+#include "results_folder.hpp"
 #include "study_config.hpp"
 
 namespace drillsim::host {
 
 struct RunOptions {
-  std::filesystem::path output;  // empty: results/<study>-<UTC timestamp>
+  std::filesystem::path output;  // empty: default_output_directory (results/<study>-<UTC time>-<suffix>)
   std::size_t threads = 0;       // 0: all cores
   bool quiet = false;
   bool force = false;
   std::size_t sample_block = 64;  // samples per map_samples block; never changes results
   std::string command_line;
-  const std::atomic<bool>* stop = nullptr;                   // set by the Ctrl-C handler
+  const std::atomic<bool>* stop = nullptr;                   // set by the SIGINT / SIGTERM handler
   const MpiLayer* mpi = nullptr;                             // null: a single process
   std::vector<std::pair<std::string, double>> prior_stages;  // wall time (s) of loading and validating
   std::uint64_t checkpoint_every = 0;  // samples per rank between checkpoint writes; 0: no checkpoints
@@ -44,9 +45,7 @@ struct RunOutcome {
   std::vector<std::string> warnings;
 };
 
+/// A failed run removes its temporary folder, unless it holds a checkpoint to resume (the message says so).
 RunOutcome run_study(const StudyPlan& plan, const PluginRegistry& registry, const RunOptions& options);
-
-/// Default results folder name: results/<study>-<UTC timestamp>.
-std::filesystem::path default_output_directory(const std::string& study_name);
 
 }  // namespace drillsim::host

@@ -15,8 +15,12 @@ set_target_properties(fixture_stray_library PROPERTIES PREFIX "" OUTPUT_NAME str
 add_dependencies(drillsim_tests fixture_stray_library)
 file(MAKE_DIRECTORY "${safety_fixtures}/stray")
 file(WRITE "${safety_fixtures}/stray/x.so" "a text file named like a library, in a plugin folder\n")
+# A writer that signals its own process while it writes (only when DRILLSIM_FIXTURE_SIGNAL is set).
+drillsim_add_plugin(fixture_signalling_writer SOURCES ${CMAKE_CURRENT_LIST_DIR}/fixtures/signalling_writer.cpp
+                    OUTPUT_DIRECTORY "${safety_fixtures}/signalling_writer")
+add_dependencies(drillsim_tests fixture_signalling_writer)
 
-foreach(scenario IN ITEMS stray_libraries_ignored set_plugins_paths_refused)
+foreach(scenario IN ITEMS stray_libraries_ignored set_plugins_paths_refused force_refuses_what_drillsim_did_not_write unique_default_names same_out_never_mixed failed_run_removes_partial sigterm_like_sigint signal_while_writing)
   add_test(NAME cli.${scenario}
            COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/cli_safety.sh" ${scenario} "${PROJECT_BINARY_DIR}/bin/drillsim"
                    "${PROJECT_SOURCE_DIR}" "${safety_fixtures}")

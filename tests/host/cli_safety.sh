@@ -14,6 +14,11 @@ expect_exit() {  # expect_exit CODE command...
   [ "$got" -eq "$want" ] || { cat "$work/out" "$work/err" >&2; fail "'$*' exited $got, expected $want"; }
 }
 expect_err() { grep -qF -- "$1" "$work/err" || { cat "$work/err" >&2; fail "stderr lacks: $1"; }; }
+# Every file of two results folders equal, except run.json (times, command line).
+same_results() {
+  diff -rq -x run.json "$1" "$2" >"$work/diff" || { cat "$work/diff" >&2; fail "$1 and $2 differ"; }
+}
+no_partials() { ! ls -a | grep -q '\.partial' || { ls -a >&2; fail "a temporary .partial folder was left: $*"; }; }
 
 cat >small.toml <<'TOML'
 [study]
@@ -36,8 +41,112 @@ damping_ratio = 0.05
 plugin = "white_noise"
 S0 = 0.01
 TOML
+# The same study with a writer that, when DRILLSIM_FIXTURE_SIGNAL is set, signals the run while it writes: every
+# sample is computed (and checkpointed) by then, so the interruption is exact.
+signalling() {
+  cat small.toml
+  printf '\n[plugins]\npaths = ["%s"]\n\n[output]\nwriters = ["csv", "signalling_writer"]\n' \
+    "$fixtures/signalling_writer"
+}
 
 case $scenario in
+  force_refuses_what_drillsim_did_not_write)
+    mkdir -p sub/conf mine && cp small.toml sub/conf/
+    echo "my notes" >mine/notes.txt
+    expect_exit 2 "$drillsim" run small.toml --out . --force --quiet
+    expect_err "is the working folder"
+    [ -f small.toml ] || fail "--out . --force removed the config"
+    cd sub || exit 1
+    expect_exit 2 "$drillsim" run conf/small.toml --out .. --force --quiet
+    expect_err "holds the working folder"
+    expect_exit 2 "$drillsim" run conf/small.toml --out conf --force --quiet
+    expect_err "holds the study config"
+    [ -f conf/small.toml ] || fail "--out CONFIG_DIR --force removed the config"
+    cd .. || exit 1
+    expect_exit 2 "$drillsim" run small.toml --out mine --force --quiet
+    expect_err "holds no run.json written by drillsim"
+    [ -f mine/notes.txt ] || fail "--force removed a folder drillsim did not write"
+    echo '{"drillsim_version": "0.1.0"}' >mine/run.json
+    expect_exit 2 "$drillsim" run small.toml --out mine/.. --force --quiet
+    expect_exit 0 "$drillsim" run small.toml --out r --quiet
+    expect_exit 0 "$drillsim" run small.toml --out r --quiet --force --set solver.samples=100
+    grep -q "samples = 100" r/config.resolved.toml || fail "--force did not replace drillsim's own results folder"
+    no_partials "after --force"
+    ;;
+  unique_default_names)  # two runs started together without --out: two folders, each one run's
+    for round in 1 2 3; do
+      "$drillsim" run small.toml --quiet --seed 1 >"$work/out1" 2>&1 & a=$!
+      "$drillsim" run small.toml --quiet --seed 2 >"$work/out2" 2>&1 & b=$!
+      wait $a || { cat "$work/out1" >&2; fail "round $round: the first run failed"; }
+      wait $b || { cat "$work/out2" >&2; fail "round $round: the second run failed"; }
+    done
+    [ "$(ls results | wc -l)" -eq 6 ] || { ls results >&2; fail "six runs did not publish six folders"; }
+    for d in results/*; do
+      [[ $(basename "$d") =~ ^small-[0-9]{8}T[0-9]{6}\.[0-9]{6}Z-[0-9a-f]{6}$ ]] || fail "unexpected folder name $d"
+    done
+    expect_exit 0 "$drillsim" run small.toml --quiet --seed 1 --out ref1
+    expect_exit 0 "$drillsim" run small.toml --quiet --seed 2 --out ref2
+    for d in results/*; do
+      seed=$(sed -n 's/^seed = //p' "$d/config.resolved.toml")
+      same_results "ref$seed" "$d"
+    done
+    ;;
+  same_out_never_mixed)  # two runs with one --out: one publishes, the other is refused; never a mixed folder
+    expect_exit 0 "$drillsim" run small.toml --quiet --seed 1 --out ref1
+    expect_exit 0 "$drillsim" run small.toml --quiet --seed 2 --out ref2
+    for round in 1 2 3 4 5 6; do
+      force=()
+      [ "$round" -gt 4 ] && force=(--force)  # with --force both may succeed, one replacing the other whole
+      "$drillsim" run small.toml --quiet --seed 1 --out "r$round" "${force[@]}" >"$work/out1" 2>&1 & a=$!
+      "$drillsim" run small.toml --quiet --seed 2 --out "r$round" "${force[@]}" >"$work/out2" 2>&1 & b=$!
+      wait $a; ca=$?
+      wait $b; cb=$?
+      ok=0
+      [ "$ca" -eq 0 ] && ok=$((ok + 1))
+      [ "$cb" -eq 0 ] && ok=$((ok + 1))
+      for c in $ca $cb; do [ "$c" -eq 0 ] || [ "$c" -eq 2 ] || [ "$c" -eq 3 ] || fail "round $round: exit code $c"; done
+      [ "$ok" -ge 1 ] || { cat "$work/out1" "$work/out2" >&2; fail "round $round: neither run published"; }
+      [ "${#force[@]}" -gt 0 ] || [ "$ok" -eq 1 ] || fail "round $round: both runs published into one folder"
+      if [ "$ok" -eq 1 ]; then
+        grep -qE "already exists|another drillsim run is writing|appeared while this run was writing" \
+          "$work/out1" "$work/out2" || { cat "$work/out1" "$work/out2" >&2; fail "round $round: no reason given"; }
+      fi
+      seed=$(sed -n 's/^seed = //p' "r$round/config.resolved.toml")
+      same_results "ref$seed" "r$round"
+      no_partials "round $round"
+    done
+    ;;
+  failed_run_removes_partial)
+    sed 's/samples = 200/samples = 200\nresponse_dof = "nowhere"/' small.toml >fails.toml
+    expect_exit 3 "$drillsim" run fails.toml --out failed --quiet
+    [ ! -e failed ] || fail "a failed run left a results folder"
+    no_partials "after a failed run"
+    ;;
+  sigterm_like_sigint)
+    for sig in TERM INT; do
+      "$drillsim" run small.toml --out stopped --quiet --set solver.samples=2000000 >"$work/out" 2>"$work/err" &
+      pid=$!
+      sleep 1.5
+      kill -$sig "$pid"
+      wait "$pid"; code=$?
+      [ "$code" -eq 3 ] || { cat "$work/err" >&2; fail "a run stopped by SIG$sig exited $code, expected 3"; }
+      expect_err "interrupted"
+      [ ! -e stopped ] || fail "a run stopped by SIG$sig left a results folder"
+      no_partials "after SIG$sig"
+    done
+    ;;
+  signal_while_writing)
+    signalling >signalling.toml
+    for sig in INT TERM; do
+      DRILLSIM_FIXTURE_SIGNAL=$sig "$drillsim" run signalling.toml --out w --quiet >"$work/out" 2>"$work/err"
+      code=$?
+      [ "$code" -eq 3 ] || { cat "$work/err" >&2; fail "SIG$sig while writing: exit $code, expected 3"; }
+      expect_err "while writing the results; nothing was published"
+      [ ! -e w ] || fail "SIG$sig while writing left a results folder"
+      no_partials "after SIG$sig while writing"
+    done
+    expect_exit 0 "$drillsim" run signalling.toml --out w --quiet  # the fixture alone changes nothing
+    ;;
   stray_libraries_ignored)  # an ordinary .so and a text file named x.so in a plugin folder stop nothing
     [ -f "$fixtures/stray/stray.so" ] && [ -f "$fixtures/stray/x.so" ] || fail "fixtures missing"
     DRILLSIM_PLUGIN_PATH="$fixtures/stray" expect_exit 0 "$drillsim" check small.toml
