@@ -152,9 +152,9 @@ int main(int argc, char** argv) {
       if (!resume_dir.empty()) {
         if (!config.empty())
           throw std::invalid_argument("--resume takes the study from the interrupted run; give no config file");
-        if (!sets.empty() || seed || run->count("--sample-block") > 0)
+        if (!sets.empty() || seed || run->count("--sample-block") > 0 || !only_cases.empty())
           throw std::invalid_argument(
-              "--resume restarts the run exactly as it was started: --set, --seed and "
+              "--resume restarts the run exactly as it was started: --set, --seed, --case and "
               "--sample-block are taken from it and cannot be given");
         const auto [final_dir, partial] = drillsim::host::resume_folders(resume_dir);
         manifest = drillsim::host::read_resume_manifest(partial);

@@ -331,8 +331,14 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   const bool split_points = plan.has_sweep && mpi.size() > 1;
   std::size_t points_before = 0;
   std::unique_ptr<CheckpointStore> checkpoint;
-  if (options.checkpoint_every > 0 || options.resume)
-    checkpoint = std::make_unique<CheckpointStore>(partial / "checkpoint", mpi.rank(), options.checkpoint_every);
+  if (options.checkpoint_every > 0 || options.resume) {
+    std::vector<std::pair<std::string, std::string>> plugin_versions;
+    for (const auto& [path, entry] : used) plugin_versions.emplace_back(entry->name, entry->version);
+    std::sort(plugin_versions.begin(), plugin_versions.end());  // not by path: a reinstalled plugin is the same
+    checkpoint = std::make_unique<CheckpointStore>(
+        partial / "checkpoint", mpi.rank(), options.checkpoint_every,
+        study_fingerprint(plan.resolved_toml, plan.seed, options.sample_block, plugin_versions));
+  }
 
   // Runs one (case, sweep point): the solver, then the analysis post-processors on its sample sets.
   std::map<std::string, std::pair<double, std::uint64_t>> sampling;  // case: Monte Carlo wall time, samples
@@ -536,6 +542,8 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
     }
   }
   progress.finish();
+  if (checkpoint != nullptr)
+    for (const auto& w : checkpoint->warnings()) outcome.warnings.push_back(w);
 
   if (!mpi.is_root()) return outcome;  // rank 0 alone writes the results folder
 

@@ -20,7 +20,10 @@ drillsim_add_plugin(fixture_signalling_writer SOURCES ${CMAKE_CURRENT_LIST_DIR}/
                     OUTPUT_DIRECTORY "${safety_fixtures}/signalling_writer")
 add_dependencies(drillsim_tests fixture_signalling_writer)
 
-foreach(scenario IN ITEMS stray_libraries_ignored set_plugins_paths_refused force_refuses_what_drillsim_did_not_write unique_default_names same_out_never_mixed failed_run_removes_partial sigterm_like_sigint signal_while_writing)
+foreach(scenario IN ITEMS force_refuses_what_drillsim_did_not_write unique_default_names same_out_never_mixed
+                          failed_run_removes_partial sigterm_like_sigint signal_while_writing checkpoint_bit_flips
+                          checkpoint_foreign_blocks resume_case_refused stray_libraries_ignored
+                          set_plugins_paths_refused)
   add_test(NAME cli.${scenario}
            COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/cli_safety.sh" ${scenario} "${PROJECT_BINARY_DIR}/bin/drillsim"
                    "${PROJECT_SOURCE_DIR}" "${safety_fixtures}")

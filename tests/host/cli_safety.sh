@@ -48,6 +48,16 @@ signalling() {
   printf '\n[plugins]\npaths = ["%s"]\n\n[output]\nwriters = ["csv", "signalling_writer"]\n' \
     "$fixtures/signalling_writer"
 }
+# A checkpointed run of signalling.toml stopped while writing: its .NAME.partial folder holds every block.
+interrupted_checkpoint() {  # interrupted_checkpoint NAME [extra run arguments...]
+  local name=$1; shift
+  DRILLSIM_FIXTURE_SIGNAL=INT "$drillsim" run signalling.toml --out "$name" --quiet --sample-block 20 \
+    --checkpoint-every 20 "$@" >"$work/out" 2>"$work/err"
+  local code=$?
+  [ "$code" -eq 3 ] || { cat "$work/err" >&2; fail "the interrupted checkpointed run exited $code, expected 3"; }
+  grep -qF -- "--resume" "$work/err" || { cat "$work/err" >&2; fail "the interrupted run does not offer --resume"; }
+  [ -s ".$name.partial/checkpoint/case0-point0-call0-rank0.blocks" ] || fail "no checkpoint in .$name.partial"
+}
 
 case $scenario in
   force_refuses_what_drillsim_did_not_write)
@@ -146,6 +156,54 @@ case $scenario in
       no_partials "after SIG$sig while writing"
     done
     expect_exit 0 "$drillsim" run signalling.toml --out w --quiet  # the fixture alone changes nothing
+    ;;
+  checkpoint_bit_flips)  # a flipped bit anywhere in a checkpoint is recomputed, never merged
+    signalling >signalling.toml
+    expect_exit 0 "$drillsim" run signalling.toml --out whole --quiet --sample-block 20
+    interrupted_checkpoint base
+    file=case0-point0-call0-rank0.blocks
+    size=$(stat -c %s ".base.partial/checkpoint/$file")
+    for k in 0 1 2 3 4 5 6 7 8 9; do
+      cp -a .base.partial ".flip$k.partial"
+      offset=$(( size * (2 * k + 1) / 20 ))
+      byte=$(od -An -t u1 -j "$offset" -N 1 ".flip$k.partial/checkpoint/$file" | tr -d ' ')
+      printf "$(printf '\\%03o' $(( byte ^ (1 << (k % 8)) )))" |
+        dd of=".flip$k.partial/checkpoint/$file" bs=1 seek="$offset" conv=notrunc status=none
+      cmp -s ".base.partial/checkpoint/$file" ".flip$k.partial/checkpoint/$file" && fail "flip $k changed nothing"
+      "$drillsim" run --resume "flip$k" --quiet >"$work/out" 2>"$work/err"
+      code=$?
+      if [ "$code" -eq 0 ]; then
+        same_results whole "flip$k"
+        expect_err "checkpoint"  # the damage is reported, not passed over
+      else
+        [ "$code" -eq 2 ] || [ "$code" -eq 3 ] || fail "flip $k at byte $offset: exit $code"
+        [ ! -e "flip$k" ] || fail "flip $k at byte $offset: refused, yet a results folder appeared"
+      fi
+    done
+    ;;
+  checkpoint_foreign_blocks)  # another run's blocks file planted in a checkpoint is recomputed, never merged
+    signalling >signalling.toml
+    expect_exit 0 "$drillsim" run signalling.toml --out whole --quiet --sample-block 20
+    interrupted_checkpoint mine
+    interrupted_checkpoint other --seed 99
+    cp .other.partial/checkpoint/*.blocks .mine.partial/checkpoint/
+    "$drillsim" run --resume mine --quiet >"$work/out" 2>"$work/err"
+    code=$?
+    if [ "$code" -eq 0 ]; then
+      same_results whole mine
+      expect_err "belong to another run"
+    else
+      [ "$code" -eq 2 ] || [ "$code" -eq 3 ] || fail "exit $code"
+      [ ! -e mine ] || fail "refused, yet a results folder appeared"
+    fi
+    ;;
+  resume_case_refused)
+    signalling >signalling.toml
+    interrupted_checkpoint c
+    expect_exit 2 "$drillsim" run --resume c --case a --quiet
+    expect_err "--case"
+    [ ! -e c ] || fail "--resume --case ran"
+    expect_exit 0 "$drillsim" run --resume c --quiet
     ;;
   stray_libraries_ignored)  # an ordinary .so and a text file named x.so in a plugin folder stop nothing
     [ -f "$fixtures/stray/stray.so" ] && [ -f "$fixtures/stray/x.so" ] || fail "fixtures missing"

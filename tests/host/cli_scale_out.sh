@@ -70,8 +70,8 @@ case $scenario in
     file=.resumed.partial/checkpoint/case0-point0-call0-rank0.blocks
     for _ in $(seq 1 600); do
       if [ -s "$file" ]; then
-        per=$(od -An -t u8 -j 32 -N 8 "$file" | tr -d ' ')  # values per sample, from the first record
-        [ "$(stat -c %s "$file")" -ge $(( 15 * (48 + 40 * per * 8) )) ] && break
+        per=$(od -An -t u8 -j 64 -N 8 "$file" | tr -d ' ')  # values per sample, from the first record
+        [ "$(stat -c %s "$file")" -ge $(( 15 * (88 + 40 * per * 8) )) ] && break
       fi
       kill -0 $pid 2>/dev/null || break
       sleep 0.05
