@@ -152,15 +152,32 @@ void ResultsFolder::create(bool force, const fs::path& config_file) {
     if (ec) throw RunError("cannot remove the leftover temporary folder '" + partial_.string() + "': " + ec.message());
   }
   if (!partial_.parent_path().empty()) fs::create_directories(partial_.parent_path(), ec);
-  // Created exclusively: of two runs with the same --out, the second is refused here instead of sharing it.
-  if (!fs::create_directory(partial_, ec)) {
-    if (ec) throw RunError("cannot create results folder '" + partial_.string() + "': " + ec.message());
-    throw std::invalid_argument("another drillsim run is writing '" + final_.string() + "' (it has just created '" +
-                                partial_.string() + "'): choose another --out");
+  // Made under a name of its own with its lock already held, then renamed into place without replacing: the
+  // folder appears locked, and of two runs with the same --out the second is refused here instead of sharing it.
+  char suffix[16];
+  std::snprintf(suffix, sizeof suffix, ".%06x", static_cast<unsigned>(OutputStamp::now().suffix));
+  const fs::path staging = partial_.string() + suffix;
+  if (!fs::create_directory(staging, ec))
+    throw RunError("cannot create results folder '" + staging.string() +
+                   "': " + (ec ? ec.message() : std::string("it exists")));
+  if (try_lock(staging / lock_name, true, lock_fd_) != Lock::taken) {
+    fs::remove_all(staging, ec);
+    throw RunError("cannot lock '" + (staging / lock_name).string() + "'");
+  }
+  if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, partial_.c_str(), RENAME_NOREPLACE) != 0) {
+    int e = errno;
+    if (rename_failed_unsupported(e)) e = ::rename(staging.c_str(), partial_.c_str()) == 0 ? 0 : errno;
+    if (e != 0) {
+      fs::remove_all(staging, ec);
+      ::close(lock_fd_);
+      lock_fd_ = -1;
+      if (e == EEXIST || e == ENOTEMPTY)
+        throw std::invalid_argument("another drillsim run is writing '" + final_.string() + "' (it has just created '" +
+                                    partial_.string() + "'): choose another --out");
+      throw RunError("cannot create results folder '" + partial_.string() + "': " + errno_text(e));
+    }
   }
   owned_ = true;
-  if (try_lock(partial_ / lock_name, true, lock_fd_) != Lock::taken)
-    throw std::invalid_argument("another drillsim run is writing '" + final_.string() + "': choose another --out");
 }
 
 void ResultsFolder::adopt() {
