@@ -163,9 +163,17 @@ case $scenario in
     interrupted_checkpoint base
     file=case0-point0-call0-rank0.blocks
     size=$(stat -c %s ".base.partial/checkpoint/$file")
+    # One flip per record (ten blocks of 20 samples), each in another field of the record's layout
+    # (docs/scale-out.md): leading magic, fingerprint, case, block index, first sample, count, values per sample,
+    # a value, the checksum, the trailing magic.
+    count=$(od -An -t u8 -j 56 -N 8 ".base.partial/checkpoint/$file" | tr -d ' ')
+    per=$(od -An -t u8 -j 64 -N 8 ".base.partial/checkpoint/$file" | tr -d ' ')
+    record=$(( 88 + count * per * 8 ))
+    [ $(( size % record )) -eq 0 ] && [ $(( size / record )) -ge 10 ] || fail "unexpected checkpoint layout"
+    fields=(0 8 16 40 48 56 64 $(( 72 + 8 * (count * per / 2) + 3 )) $(( record - 16 + 5 )) $(( record - 8 + 7 )))
     for k in 0 1 2 3 4 5 6 7 8 9; do
       cp -a .base.partial ".flip$k.partial"
-      offset=$(( size * (2 * k + 1) / 20 ))
+      offset=$(( k * record + ${fields[k]} ))
       byte=$(od -An -t u1 -j "$offset" -N 1 ".flip$k.partial/checkpoint/$file" | tr -d ' ')
       printf "$(printf '\\%03o' $(( byte ^ (1 << (k % 8)) )))" |
         dd of=".flip$k.partial/checkpoint/$file" bs=1 seek="$offset" conv=notrunc status=none
