@@ -15,7 +15,7 @@ set_target_properties(fixture_stray_library PROPERTIES PREFIX "" OUTPUT_NAME str
 add_dependencies(drillsim_tests fixture_stray_library)
 file(MAKE_DIRECTORY "${safety_fixtures}/stray")
 file(WRITE "${safety_fixtures}/stray/x.so" "a text file named like a library, in a plugin folder\n")
-# A writer that signals its own process while it writes (only when DRILLSIM_FIXTURE_SIGNAL is set).
+# A writer that signals its own process, or fails, while it writes (only when DRILLSIM_FIXTURE_WRITER is set).
 drillsim_add_plugin(fixture_signalling_writer SOURCES ${CMAKE_CURRENT_LIST_DIR}/fixtures/signalling_writer.cpp
                     OUTPUT_DIRECTORY "${safety_fixtures}/signalling_writer")
 add_dependencies(drillsim_tests fixture_signalling_writer)

@@ -41,21 +41,21 @@ damping_ratio = 0.05
 plugin = "white_noise"
 S0 = 0.01
 TOML
-# The same study with a writer that, when DRILLSIM_FIXTURE_SIGNAL is set, signals the run while it writes: every
-# sample is computed (and checkpointed) by then, so the interruption is exact.
+# The same study with a writer that, as DRILLSIM_FIXTURE_WRITER says, signals the run or fails while it writes:
+# every sample is computed (and checkpointed) by then, so the interruption is exact.
 signalling() {
   cat small.toml
   printf '\n[plugins]\npaths = ["%s"]\n\n[output]\nwriters = ["csv", "signalling_writer"]\n' \
     "$fixtures/signalling_writer"
 }
-# A checkpointed run of signalling.toml stopped while writing: its .NAME.partial folder holds every block.
+# A checkpointed run of signalling.toml failed while writing: its .NAME.partial folder holds every block.
 interrupted_checkpoint() {  # interrupted_checkpoint NAME [extra run arguments...]
   local name=$1; shift
-  DRILLSIM_FIXTURE_SIGNAL=INT "$drillsim" run signalling.toml --out "$name" --quiet --sample-block 20 \
+  DRILLSIM_FIXTURE_WRITER=FAIL "$drillsim" run signalling.toml --out "$name" --quiet --sample-block 20 \
     --checkpoint-every 20 "$@" >"$work/out" 2>"$work/err"
   local code=$?
-  [ "$code" -eq 3 ] || { cat "$work/err" >&2; fail "the interrupted checkpointed run exited $code, expected 3"; }
-  grep -qF -- "--resume" "$work/err" || { cat "$work/err" >&2; fail "the interrupted run does not offer --resume"; }
+  [ "$code" -eq 3 ] || { cat "$work/err" >&2; fail "the failed checkpointed run exited $code, expected 3"; }
+  grep -qF -- "--resume" "$work/err" || { cat "$work/err" >&2; fail "the failed run does not offer --resume"; }
   [ -s ".$name.partial/checkpoint/case0-point0-call0-rank0.blocks" ] || fail "no checkpoint in .$name.partial"
 }
 
@@ -148,7 +148,7 @@ case $scenario in
   signal_while_writing)
     signalling >signalling.toml
     for sig in INT TERM; do
-      DRILLSIM_FIXTURE_SIGNAL=$sig "$drillsim" run signalling.toml --out w --quiet >"$work/out" 2>"$work/err"
+      DRILLSIM_FIXTURE_WRITER=$sig "$drillsim" run signalling.toml --out w --quiet >"$work/out" 2>"$work/err"
       code=$?
       [ "$code" -eq 3 ] || { cat "$work/err" >&2; fail "SIG$sig while writing: exit $code, expected 3"; }
       expect_err "while writing the results; nothing was published"
@@ -163,17 +163,14 @@ case $scenario in
     interrupted_checkpoint base
     file=case0-point0-call0-rank0.blocks
     size=$(stat -c %s ".base.partial/checkpoint/$file")
-    # One flip per record (ten blocks of 20 samples), each in another field of the record's layout
-    # (docs/scale-out.md): leading magic, fingerprint, case, block index, first sample, count, values per sample,
-    # a value, the checksum, the trailing magic.
-    count=$(od -An -t u8 -j 56 -N 8 ".base.partial/checkpoint/$file" | tr -d ' ')
-    per=$(od -An -t u8 -j 64 -N 8 ".base.partial/checkpoint/$file" | tr -d ' ')
-    record=$(( 88 + count * per * 8 ))
-    [ $(( size % record )) -eq 0 ] && [ $(( size / record )) -ge 10 ] || fail "unexpected checkpoint layout"
-    fields=(0 8 16 40 48 56 64 $(( 72 + 8 * (count * per / 2) + 3 )) $(( record - 16 + 5 )) $(( record - 8 + 7 )))
+    # Ten positions, each named by what it hits in the record layout (docs/scale-out.md; ten records of 20
+    # samples): the leading magic, the fingerprint, the block index, the count, the values per sample, the last
+    # record's checksum and trailing magic, and three values (a high byte: exponent and leading mantissa bits).
+    mid() { echo $(( size * $1 / 20 / 8 * 8 + 6 )); }  # the middle of record $1/2: a value
+    positions=(0 9 42 56 67 $(( size - 11 )) $(( size - 1 )) "$(mid 7)" "$(mid 11)" "$(mid 15)")
     for k in 0 1 2 3 4 5 6 7 8 9; do
       cp -a .base.partial ".flip$k.partial"
-      offset=$(( k * record + ${fields[k]} ))
+      offset=${positions[k]}
       byte=$(od -An -t u1 -j "$offset" -N 1 ".flip$k.partial/checkpoint/$file" | tr -d ' ')
       printf "$(printf '\\%03o' $(( byte ^ (1 << (k % 8)) )))" |
         dd of=".flip$k.partial/checkpoint/$file" bs=1 seek="$offset" conv=notrunc status=none
