@@ -20,10 +20,26 @@ namespace {
 // through StudyContext::stop_requested().
 std::atomic<bool> stop_requested{false};
 
-// The first Ctrl-C asks the solvers to stop at the next block; a second one kills the process as usual.
+// The first SIGINT (Ctrl-C) or SIGTERM (kill, a batch system's time limit) asks the solvers to stop at the next
+// block and the run to publish nothing; a second one of either kills the process as usual.
 extern "C" void on_interrupt(int) {
   stop_requested.store(true);
   std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+// Every rank must name the same default results folder (non-root ranks write their checkpoints into it), so rank
+// 0's stamp is sent to the others, one bit per all-reduce: MpiLayer offers no broadcast, and this runs once.
+drillsim::host::OutputStamp shared_stamp(const drillsim::host::MpiLayer& mpi) {
+  drillsim::host::OutputStamp stamp = drillsim::host::OutputStamp::now();
+  if (mpi.size() == 1) return stamp;
+  std::uint64_t time = mpi.is_root() ? static_cast<std::uint64_t>(stamp.microseconds) : 0, shared_time = 0;
+  std::uint32_t suffix = mpi.is_root() ? stamp.suffix : 0, shared_suffix = 0;
+  for (int bit = 0; bit < 64; ++bit)
+    if (mpi.any(((time >> bit) & 1u) != 0)) shared_time |= std::uint64_t{1} << bit;
+  for (int bit = 0; bit < 24; ++bit)
+    if (mpi.any(((suffix >> bit) & 1u) != 0)) shared_suffix |= std::uint32_t{1} << bit;
+  return {static_cast<std::int64_t>(shared_time), shared_suffix};
 }
 
 constexpr int exit_usage = 2;
@@ -63,7 +79,7 @@ int main(int argc, char** argv) {
   std::uint64_t checkpoint_every = 0;
   std::string resume_dir;
   run->add_option("config", config, "study config (TOML); not with --resume")->check(CLI::ExistingFile);
-  run->add_option("--out", out_dir, "results folder (default results/<study>-<UTC timestamp>)");
+  run->add_option("--out", out_dir, "results folder (default results/<study>-<UTC time>-<random suffix>)");
   run->add_option("--set", sets, "override a config value: table.key=value (repeatable)");
   std::vector<std::string> only_cases;
   run->add_option("--case", only_cases, "run only this case of the config's [cases] (repeatable)");
@@ -82,7 +98,9 @@ int main(int argc, char** argv) {
   run->add_option("--sample-block", sample_block, "samples per work block (tuning only; results do not change)")
       ->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "no progress bar");
-  run->add_flag("--force", force, "replace an existing results folder");
+  run->add_flag("--force", force,
+                "replace an existing results folder that drillsim wrote (never the working folder, the config's "
+                "folder or a folder holding them)");
   run->add_flag("--strict", strict, "treat every warning as an error (exit 3; also [study] strict = true)");
   run->add_option("--checkpoint-every", checkpoint_every,
                   "write finished Monte Carlo samples to a checkpoint every N samples (per MPI rank), so an "
@@ -147,9 +165,9 @@ int main(int argc, char** argv) {
       if (!resume_dir.empty()) {
         if (!config.empty())
           throw std::invalid_argument("--resume takes the study from the interrupted run; give no config file");
-        if (!sets.empty() || seed || run->count("--sample-block") > 0)
+        if (!sets.empty() || seed || run->count("--sample-block") > 0 || !only_cases.empty())
           throw std::invalid_argument(
-              "--resume restarts the run exactly as it was started: --set, --seed and "
+              "--resume restarts the run exactly as it was started: --set, --seed, --case and "
               "--sample-block are taken from it and cannot be given");
         const auto [final_dir, partial] = drillsim::host::resume_folders(resume_dir);
         manifest = drillsim::host::read_resume_manifest(partial);
@@ -168,6 +186,13 @@ int main(int argc, char** argv) {
       }
     }
 
+    // The plugin folders are searched before any override is read, and an override written into
+    // config.resolved.toml that did not choose the code that ran would misstate the run: refused, not ignored.
+    for (const auto& s : sets)
+      if (const auto o = drillsim::host::parse_override(s); o.path == "plugins" || o.path.rfind("plugins.", 0) == 0)
+        throw std::invalid_argument("--set " + s +
+                                    ": [plugins] paths cannot be overridden (the plugins are loaded before the "
+                                    "overrides are read); write it in the config, or use DRILLSIM_PLUGIN_PATH");
     const auto t0 = std::chrono::steady_clock::now();
     const auto registry = load_registry(config);
     const auto t1 = std::chrono::steady_clock::now();
@@ -196,10 +221,11 @@ int main(int argc, char** argv) {
     }
 
     std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
     drillsim::host::RunOptions options;
     // Fixed now, so a checkpointed run records the folder it will resume into.
-    options.output =
-        out_dir.empty() ? drillsim::host::default_output_directory(plan.name) : std::filesystem::path(out_dir);
+    options.output = out_dir.empty() ? drillsim::host::default_output_directory(plan.name, shared_stamp(mpi))
+                                     : std::filesystem::path(out_dir);
     options.checkpoint_every = checkpoint_every;
     options.resume = manifest.has_value();
     options.overrides = sets;
