@@ -10,6 +10,7 @@
 #include "mpi_layer.hpp"
 #include "plugin_catalogue.hpp"
 #include "resume_manifest.hpp"
+#include "study_check.hpp"
 #include "study_config.hpp"
 #include "study_runner.hpp"
 
@@ -19,10 +20,26 @@ namespace {
 // through StudyContext::stop_requested().
 std::atomic<bool> stop_requested{false};
 
-// The first Ctrl-C asks the solvers to stop at the next block; a second one kills the process as usual.
+// The first SIGINT (Ctrl-C) or SIGTERM (kill, a batch system's time limit) asks the solvers to stop at the next
+// block and the run to publish nothing; a second one of either kills the process as usual.
 extern "C" void on_interrupt(int) {
   stop_requested.store(true);
   std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+// Every rank must name the same default results folder (non-root ranks write their checkpoints into it), so rank
+// 0's stamp is sent to the others, one bit per all-reduce: MpiLayer offers no broadcast, and this runs once.
+drillsim::host::OutputStamp shared_stamp(const drillsim::host::MpiLayer& mpi) {
+  drillsim::host::OutputStamp stamp = drillsim::host::OutputStamp::now();
+  if (mpi.size() == 1) return stamp;
+  std::uint64_t time = mpi.is_root() ? static_cast<std::uint64_t>(stamp.microseconds) : 0, shared_time = 0;
+  std::uint32_t suffix = mpi.is_root() ? stamp.suffix : 0, shared_suffix = 0;
+  for (int bit = 0; bit < 64; ++bit)
+    if (mpi.any(((time >> bit) & 1u) != 0)) shared_time |= std::uint64_t{1} << bit;
+  for (int bit = 0; bit < 24; ++bit)
+    if (mpi.any(((suffix >> bit) & 1u) != 0)) shared_suffix |= std::uint32_t{1} << bit;
+  return {static_cast<std::int64_t>(shared_time), shared_suffix};
 }
 
 constexpr int exit_usage = 2;
@@ -55,24 +72,36 @@ int main(int argc, char** argv) {
   std::size_t threads = 0;
   std::optional<std::uint64_t> seed;
   std::size_t sample_block = 64;
-  bool quiet = false, force = false, json = false;
+  bool quiet = false, force = false, json = false, strict = false;
   std::string plugin_name, kind_name;
 
   auto* run = app.add_subcommand("run", "run a study");
   std::uint64_t checkpoint_every = 0;
   std::string resume_dir;
   run->add_option("config", config, "study config (TOML); not with --resume")->check(CLI::ExistingFile);
-  run->add_option("--out", out_dir, "results folder (default results/<study>-<UTC timestamp>)");
+  run->add_option("--out", out_dir, "results folder (default results/<study>-<UTC time>-<random suffix>)");
   run->add_option("--set", sets, "override a config value: table.key=value (repeatable)");
   std::vector<std::string> only_cases;
   run->add_option("--case", only_cases, "run only this case of the config's [cases] (repeatable)");
   run->add_option("--threads", threads, "worker threads (default: all cores); results do not depend on it")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            const bool digits =
+                !text.empty() && text.size() < 7 && text.find_first_not_of("0123456789") == std::string::npos;
+            return digits && std::atoi(text.c_str()) >= 1
+                       ? std::string()
+                       : "--threads takes a whole number of threads from 1 to 999999, found '" + text +
+                             "' (omit --threads to use all cores)";
+          },
+          "N >= 1", "thread count"));
   run->add_option("--seed", seed, "master seed, overriding [study] seed");
   run->add_option("--sample-block", sample_block, "samples per work block (tuning only; results do not change)")
       ->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "no progress bar");
-  run->add_flag("--force", force, "replace an existing results folder");
+  run->add_flag("--force", force,
+                "replace an existing results folder that drillsim wrote (never the working folder, the config's "
+                "folder or a folder holding them)");
+  run->add_flag("--strict", strict, "treat every warning as an error (exit 3; also [study] strict = true)");
   run->add_option("--checkpoint-every", checkpoint_every,
                   "write finished Monte Carlo samples to a checkpoint every N samples (per MPI rank), so an "
                   "interrupted run can be resumed")
@@ -84,6 +113,8 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "validate a study config without running it");
   check->add_option("config", config, "study config (TOML)")->required()->check(CLI::ExistingFile);
   check->add_option("--set", sets, "override a config value: table.key=value (repeatable)");
+  check->add_option("--case", only_cases, "check only this case of the config's [cases] (repeatable)");
+  check->add_flag("--strict", strict, "treat every warning as an error (exit 3; also [study] strict = true)");
 
   auto* plugins = app.add_subcommand("plugins", "list plugins and their parameters");
   plugins->add_option("name", plugin_name, "show one plugin");
@@ -134,9 +165,9 @@ int main(int argc, char** argv) {
       if (!resume_dir.empty()) {
         if (!config.empty())
           throw std::invalid_argument("--resume takes the study from the interrupted run; give no config file");
-        if (!sets.empty() || seed || run->count("--sample-block") > 0)
+        if (!sets.empty() || seed || run->count("--sample-block") > 0 || !only_cases.empty())
           throw std::invalid_argument(
-              "--resume restarts the run exactly as it was started: --set, --seed and "
+              "--resume restarts the run exactly as it was started: --set, --seed, --case and "
               "--sample-block are taken from it and cannot be given");
         const auto [final_dir, partial] = drillsim::host::resume_folders(resume_dir);
         manifest = drillsim::host::read_resume_manifest(partial);
@@ -155,6 +186,13 @@ int main(int argc, char** argv) {
       }
     }
 
+    // The plugin folders are searched before any override is read, and an override written into
+    // config.resolved.toml that did not choose the code that ran would misstate the run: refused, not ignored.
+    for (const auto& s : sets)
+      if (const auto o = drillsim::host::parse_override(s); o.path == "plugins" || o.path.rfind("plugins.", 0) == 0)
+        throw std::invalid_argument("--set " + s +
+                                    ": [plugins] paths cannot be overridden (the plugins are loaded before the "
+                                    "overrides are read); write it in the config, or use DRILLSIM_PLUGIN_PATH");
     const auto t0 = std::chrono::steady_clock::now();
     const auto registry = load_registry(config);
     const auto t1 = std::chrono::steady_clock::now();
@@ -163,7 +201,18 @@ int main(int argc, char** argv) {
     const auto plan = drillsim::host::load_study(config, registry, overrides, seed, only_cases);
     const auto t2 = std::chrono::steady_clock::now();
 
+    // Every component of every case and point is built and every solver rule checked, in check and in run alike.
+    const std::vector<std::string> validation_warnings = drillsim::host::check_plan(plan, registry);
+    if (mpi.is_root())
+      for (const auto& note : plan.notes) std::cerr << "note: " << note << "\n";
+    strict = strict || plan.strict;
     if (check->parsed()) {
+      for (const auto& w : validation_warnings) std::cerr << "warning: " << w << "\n";
+      if (strict && !validation_warnings.empty()) {
+        std::cerr << "error: --strict: " << validation_warnings.size() << " warning"
+                  << (validation_warnings.size() == 1 ? "" : "s") << " (a strict run would stop)\n";
+        return exit_run_failed;
+      }
       std::size_t points = 0;
       for (const auto& c : plan.cases) points += c.points.size();
       std::cout << config << ": OK (study '" << plan.name << "', " << plan.cases.size() << " case"
@@ -172,10 +221,11 @@ int main(int argc, char** argv) {
     }
 
     std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
     drillsim::host::RunOptions options;
     // Fixed now, so a checkpointed run records the folder it will resume into.
-    options.output =
-        out_dir.empty() ? drillsim::host::default_output_directory(plan.name) : std::filesystem::path(out_dir);
+    options.output = out_dir.empty() ? drillsim::host::default_output_directory(plan.name, shared_stamp(mpi))
+                                     : std::filesystem::path(out_dir);
     options.checkpoint_every = checkpoint_every;
     options.resume = manifest.has_value();
     options.overrides = sets;
@@ -184,6 +234,8 @@ int main(int argc, char** argv) {
     options.threads = threads;
     options.quiet = quiet;
     options.force = force;
+    options.strict = strict;
+    options.validation_warnings = validation_warnings;
     options.sample_block = sample_block;
     options.stop = &stop_requested;
     options.mpi = &mpi;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -137,6 +138,10 @@ class Context final : public StudyContext {
         context.samples_drawn += samples;
       }
     } clocked{*this, call_start, sample_count};
+    // The buffer's size is a product of two counts: refuse one that wraps rather than allocate a wrong size.
+    if (values_per_sample != 0 && sample_count > std::numeric_limits<std::size_t>::max() / 8 / values_per_sample)
+      return Status::failure("map_samples: " + std::to_string(sample_count) + " samples x " +
+                             std::to_string(values_per_sample) + " values do not fit in memory's address range");
     reserve_bulk(out, static_cast<std::size_t>(sample_count) * values_per_sample);
     out.assign(static_cast<std::size_t>(sample_count) * values_per_sample, 0.0);
     const std::size_t block = options_.sample_block;
@@ -282,23 +287,16 @@ void append_sweep_rows(std::vector<Table>& tables, const Table& t, const SweepPo
   }
 }
 
-}  // namespace
-
-fs::path default_output_directory(const std::string& study_name) {
-  return fs::path("results") / (study_name + "-" + utc_timestamp(std::time(nullptr), "%Y%m%dT%H%M%SZ"));
-}
-
-namespace {
-
-RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, const RunOptions& options) {
+RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, const RunOptions& options,
+                       ResultsFolder& folder) {
   const MpiLayer serial;
   const MpiLayer& mpi = options.mpi != nullptr ? *options.mpi : serial;
   const auto wall_start = Clock::now();
   const std::time_t start_time = std::time(nullptr);
   RunOutcome outcome;
-  outcome.directory = options.output.empty() ? default_output_directory(plan.name) : options.output;
-  const fs::path final_dir = outcome.directory;
-  const fs::path partial = final_dir.parent_path() / ("." + final_dir.filename().string() + ".partial");
+  outcome.warnings = options.validation_warnings;
+  outcome.directory = folder.final_dir();
+  const fs::path partial = folder.partial();
   if (options.resume) {
     std::ifstream stored(partial / "checkpoint" / "config.resolved.toml");
     std::stringstream text;
@@ -309,18 +307,9 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
                                   "': the config (or a plugin's defaults) "
                                   "changed since the run was interrupted; its checkpoints belong to '" +
                                   (partial / "checkpoint" / "config.resolved.toml").string() + "'");
+    if (mpi.is_root()) folder.adopt();
   } else if (mpi.is_root()) {
-    if (fs::exists(final_dir) && !options.force)
-      throw std::invalid_argument("results folder '" + final_dir.string() +
-                                  "' already exists (use --force to replace it, or --out to choose another)");
-    if (fs::exists(partial / "checkpoint") && !options.force)
-      throw std::invalid_argument("an interrupted run with a checkpoint is in '" + partial.string() +
-                                  "': continue it with `drillsim run --resume " + partial.string() +
-                                  "`, or use --force to start over");
-    std::error_code ec;
-    fs::remove_all(partial, ec);
-    fs::create_directories(partial, ec);
-    if (ec) throw RunError("cannot create results folder '" + partial.string() + "': " + ec.message());
+    folder.create(options.force, plan.config_file);
     if (options.checkpoint_every > 0) write_resume_manifest(partial, plan, options);
   }
   // No rank may look for (or write) checkpoints before rank 0 has prepared the folder.
@@ -335,7 +324,7 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   Json stages = Json::object();
   ResultStore store;
   std::map<std::string, const PluginEntry*> used;
-  std::vector<std::string> notes;
+  std::vector<std::string> notes = plan.notes;
 
   // Every plugin the plan uses is recorded in run.json, whichever rank ran it.
   for (const CasePlan& case_plan : plan.cases)
@@ -348,8 +337,14 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   const bool split_points = plan.has_sweep && mpi.size() > 1;
   std::size_t points_before = 0;
   std::unique_ptr<CheckpointStore> checkpoint;
-  if (options.checkpoint_every > 0 || options.resume)
-    checkpoint = std::make_unique<CheckpointStore>(partial / "checkpoint", mpi.rank(), options.checkpoint_every);
+  if (options.checkpoint_every > 0 || options.resume) {
+    std::vector<std::pair<std::string, std::string>> plugin_versions;
+    for (const auto& [path, entry] : used) plugin_versions.emplace_back(entry->name, entry->version);
+    std::sort(plugin_versions.begin(), plugin_versions.end());  // not by path: a reinstalled plugin is the same
+    checkpoint = std::make_unique<CheckpointStore>(
+        partial / "checkpoint", mpi.rank(), options.checkpoint_every,
+        study_fingerprint(plan.resolved_toml, plan.seed, options.sample_block, plugin_versions));
+  }
 
   // Runs one (case, sweep point): the solver, then the analysis post-processors on its sample sets.
   std::map<std::string, std::pair<double, std::uint64_t>> sampling;  // case: Monte Carlo wall time, samples
@@ -553,6 +548,8 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
     }
   }
   progress.finish();
+  if (checkpoint != nullptr)
+    for (const auto& w : checkpoint->warnings()) outcome.warnings.push_back(w);
 
   if (!mpi.is_root()) return outcome;  // rank 0 alone writes the results folder
 
@@ -568,9 +565,24 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
     }
   }
 
+  // --strict: a warning means a method outside its validity, so nothing that looks like a result is published.
+  if (options.strict && !outcome.warnings.empty()) {
+    std::string list;
+    for (const auto& w : outcome.warnings) list += "\n  " + w;
+    throw RunError("--strict: " + std::to_string(outcome.warnings.size()) + " warning" +
+                   (outcome.warnings.size() == 1 ? "" : "s") + ", no results published:" + list);
+  }
+
+  // A signal that came after the last block (or during a solver that does not poll it) still stops the run: a
+  // results folder is published only complete, and only if nobody asked the run to stop.
+  auto stop_if_requested = [&] {
+    if (options.stop != nullptr && options.stop->load())
+      throw RunError("interrupted (SIGINT or SIGTERM) while writing the results; nothing was published");
+  };
   const auto write_start = Clock::now();
   const ResolvedStudy& first_study = plan.cases.front().points.front().study;
   for (const auto& writer_config : first_study.writers) {
+    stop_if_requested();
     std::shared_ptr<Plugin> object;
     try {
       object = registry.create(*writer_config.plugin, writer_config.parameters);
@@ -638,27 +650,28 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   write_text("run.json", run.dump());
 
   // Publish: the folder appears under its final name only now, complete, and without the checkpoints.
-  std::error_code ec;
+  stop_if_requested();
   checkpoint.reset();
-  fs::remove_all(partial / "checkpoint", ec);
-  if (fs::exists(final_dir)) fs::remove_all(final_dir, ec);
-  fs::rename(partial, final_dir, ec);
-  if (ec) throw RunError("cannot rename '" + partial.string() + "' to '" + final_dir.string() + "': " + ec.message());
+  folder.publish(options.force, plan.config_file);
   return outcome;
 }
 
 }  // namespace
 
 RunOutcome run_study(const StudyPlan& plan, const PluginRegistry& registry, const RunOptions& options) {
+  RunOptions named = options;
+  if (named.output.empty()) named.output = default_output_directory(plan.name, OutputStamp::now());
+  ResultsFolder folder(named.output);
   try {
-    return run_checked(plan, registry, options);
+    return run_checked(plan, registry, named, folder);
   } catch (const RunError& error) {
-    if (options.checkpoint_every == 0 && !options.resume) throw;
-    const fs::path final_dir = options.output.empty() ? default_output_directory(plan.name) : options.output;
-    const fs::path partial = resume_folders(final_dir).second;
+    if (!folder.discard()) throw;
     throw RunError(std::string(error.what()) +
-                   "\nthe finished samples are checkpointed: continue with `drillsim run --resume " + partial.string() +
-                   "`");
+                   "\nthe finished samples are checkpointed: continue with `drillsim run --resume " +
+                   folder.partial().string() + "`");
+  } catch (...) {
+    (void)folder.discard();
+    throw;
   }
 }
 
