@@ -63,6 +63,23 @@ int draw_order(SeriesStyle style) {
   }
 }
 
+// Bands after the first with a label of their own get the next of these, translucent, so buckled intervals of
+// different modes or operations stay apart and the curves show through; the first keeps the grey of the
+// Monte Carlo envelope (seed Fig 6.7a). An unlabelled band continues the previous labelled one.
+constexpr const char* band_colours[] = {"#c8c8c8", "#f4a582", "#92c5de", "#d6604d", "#4393c3", "#b2abd2"};
+
+std::string band_clause(int band) {
+  if (band == 0) return "with filledcurves fc rgb '#c8c8c8' fs solid 1.0 noborder";
+  return std::string("with filledcurves fc rgb '") + band_colours[band % 6] + "' fs transparent solid 0.5 noborder";
+}
+
+// Depth is drawn downward, as on every well chart: a y column named like a depth.
+bool is_depth(const std::string& column) {
+  const std::string suffix = "_depth";
+  return column == "depth" || column == "measured_depth" || column == "true_vertical_depth" ||
+         (column.size() > suffix.size() && column.compare(column.size() - suffix.size(), suffix.size(), suffix) == 0);
+}
+
 // `curve` counts the line and step series drawn so far: each next one gets the next dash pattern, so two
 // curves that coincide (the Monte Carlo mean on the deterministic line, seed Fig 6.7a) both stay visible,
 // also in grey-scale print.
@@ -191,6 +208,29 @@ Status make_map(const Plot& plot, const ResultStore& store, const GnuplotScriptO
   return Status::ok();
 }
 
+struct Range {
+  double low = std::numeric_limits<double>::infinity(), high = -std::numeric_limits<double>::infinity();
+  void add(double v) {
+    low = std::min(low, v);
+    high = std::max(high, v);
+  }
+  [[nodiscard]] bool degenerate() const { return std::isfinite(low) && low == high; }
+  [[nodiscard]] double span() const { return std::isfinite(low) ? high - low : 0.0; }
+};
+
+// A constant axis (the plan view of a well in one vertical plane, a flat profile) makes gnuplot warn "empty
+// range" and pick [-1:1]; a range as wide as the other axis's, centred on the value, keeps the picture in
+// proportion and the user's terminal quiet.
+std::string degenerate_range(const char* axis, const Range& range, const Range& other, bool downward) {
+  if (!range.degenerate()) return "";
+  const double half = other.span() > 0.0 ? 0.5 * other.span() : std::max(1.0, 0.1 * std::fabs(range.low));
+  std::ostringstream out;
+  out.precision(17);
+  const double low = range.low - half, high = range.low + half;
+  out << "set " << axis << "range [" << (downward ? high : low) << ":" << (downward ? low : high) << "]\n";
+  return out.str();
+}
+
 }  // namespace
 
 std::string gnuplot_string(const std::string& text) {
@@ -218,7 +258,15 @@ Status make_gnuplot_script(const Plot& plot, const ResultStore& store, const std
 
   std::vector<std::string> clauses;
   bool any_data = false, any_title = false;
-  int curves = 0, titles = 0;
+  int curves = 0, titles = 0, bands = -1;
+  Range x_range, y_range;  // of the curves (bands span what the curves need)
+  // Bands (shaded intervals) follow the curves' axes: they decide nothing.
+  bool depth_down = false;
+  for (const PlotSeries& series : plot.series) {
+    if (series.style == SeriesStyle::band) continue;
+    depth_down = is_depth(series.y);
+    if (!depth_down) break;
+  }
   MapLayer map;
   if (!plot.map_array.empty()) {
     bool map_data = false;
@@ -263,6 +311,10 @@ Status make_gnuplot_script(const Plot& plot, const ResultStore& store, const std
       }
       data << '\n';
       finite = finite || row_finite;
+      if (row_finite && series.style != SeriesStyle::band) {
+        x_range.add(columns[0]->values[r]);
+        y_range.add(columns[1]->values[r]);
+      }
     }
     if (!finite) continue;  // gnuplot stops on a series without a single point
     const std::filesystem::path file =
@@ -272,7 +324,10 @@ Status make_gnuplot_script(const Plot& plot, const ResultStore& store, const std
     const std::string title = series.label.empty() ? "notitle" : "title " + gnuplot_string(series.label);
     any_title = any_title || !series.label.empty();
     titles += series.label.empty() ? 0 : 1;
-    clauses.push_back(gnuplot_string(file.string()) + using_clause + style_clause(series.style, curves) + " " + title);
+    if (series.style == SeriesStyle::band && (bands < 0 || !series.label.empty())) ++bands;
+    const std::string style =
+        series.style == SeriesStyle::band ? band_clause(bands) : style_clause(series.style, curves);
+    clauses.push_back(gnuplot_string(file.string()) + using_clause + style + " " + title);
     if (series.style == SeriesStyle::line || series.style == SeriesStyle::steps) ++curves;
     any_data = true;
   }
@@ -293,8 +348,15 @@ Status make_gnuplot_script(const Plot& plot, const ResultStore& store, const std
   out << "set border lw 1.2\n";
   // Plain numbers up to 10 digits (1225000, not 1.225e+06), exponents only where they are shorter.
   out << "set format x '%.10g'\nset format y '%.10g'\nset format cb '%.10g'\n";
+  if (plot.map_array.empty()) {
+    out << degenerate_range("x", x_range, y_range, false);
+    const std::string y = degenerate_range("y", y_range, x_range, depth_down);
+    out << (y.empty() && depth_down ? std::string("set yrange [*:*] reverse\n") : y);
+  }
+  // Well charts carry many curves (every operation, limits, shaded intervals) that fan out over the whole
+  // frame: their key goes outside it, on the right, where it can hide nothing.
   if (any_title)
-    out << "set key top right opaque box\n";
+    out << (depth_down ? "set key outside right top box\n" : "set key top right opaque box\n");
   else
     out << "unset key\n";
   if (plot.log_x) out << "set logscale x\n";
@@ -311,7 +373,7 @@ Status make_gnuplot_script(const Plot& plot, const ResultStore& store, const std
   std::size_t note_lines = 0;
   for (const std::string& note : plot.notes) note_lines += 1 + std::count(note.begin(), note.end(), '\n');
   const std::size_t top_lines = std::max<std::size_t>(note_lines, static_cast<std::size_t>(titles));
-  if (plot.map_array.empty() && top_lines > 0) {
+  if (plot.map_array.empty() && top_lines > 0 && !depth_down) {
     const double band = std::min(0.6, (20.0 * static_cast<double>(top_lines) + 20.0) / (0.85 * options.height));
     out << "set offsets graph 0, graph 0, graph " << band / (1.0 - band) << ", graph 0\n";
   }

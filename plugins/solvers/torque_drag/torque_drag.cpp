@@ -169,10 +169,10 @@ class TorqueDragSolver final : public drillsim::Solver {
   }
 
   /// Deterministic profile of one operation: friction solver.friction, full contact.
-  Status reference_profile(const Inputs& in, DragOperation op, double friction, std::vector<double>& force,
-                           std::vector<double>& torque, std::vector<double>& normal) const {
+  /// `mu` per element: the deterministic values (solver.friction, or the hole section's), or 0 (static).
+  Status reference_profile(const Inputs& in, DragOperation op, const std::vector<double>& mu,
+                           std::vector<double>& force, std::vector<double>& torque, std::vector<double>& normal) const {
     const std::size_t n = setup_.elements.count;
-    std::vector<double> mu(n, friction);
     force.assign(n + 1, 0.0);
     torque.assign(n + 1, 0.0);
     normal.assign(n, 0.0);
@@ -239,12 +239,13 @@ class TorqueDragSolver final : public drillsim::Solver {
     // --- deterministic reference profiles ----------------------------------------------------------------
     std::vector<OperationResult> reference(setup_.operations.size());
     for (std::size_t k = 0; k < setup_.operations.size(); ++k) {
-      Status s = reference_profile(in, setup_.operations[k], setup_.friction, reference[k].force, reference[k].torque,
-                                   reference[k].normal);
+      Status s = reference_profile(in, setup_.operations[k], setup_.element_friction, reference[k].force,
+                                   reference[k].torque, reference[k].normal);
       if (!s) return Status::error(s.code(), std::string("[model]: ") + s.message());
     }
     std::vector<double> static_force, unused_torque, unused_normal;
-    DRILLSIM_TRY(reference_profile(in, DragOperation::hoisting, 0.0, static_force, unused_torque, unused_normal));
+    DRILLSIM_TRY(reference_profile(in, DragOperation::hoisting, std::vector<double>(n_el, 0.0), static_force,
+                                   unused_torque, unused_normal));
 
     const std::string prefix = monte_carlo ? "reference." : "";
     for (std::size_t k = 0; k < setup_.operations.size(); ++k) {
@@ -288,6 +289,7 @@ class TorqueDragSolver final : public drillsim::Solver {
     }
 
     // --- per-operation results -------------------------------------------------------------------------
+    std::vector<std::vector<drillsim::buckling::BuckledRange>> buckled(setup_.operations.size());
     std::size_t offset = 0;
     for (std::size_t k = 0; k < setup_.operations.size(); ++k) {
       const DragOperation op = setup_.operations[k];
@@ -347,10 +349,11 @@ class TorqueDragSolver final : public drillsim::Solver {
       if (rotates(op) && (envelopes || any_torque))
         sink.plot(profile_plot(table.name, info, "torque", "torque (N m)", envelopes));
 
-      if (setup_.buckling) write_buckling(sink, info, reference[k].force);
+      if (setup_.buckling) write_buckling(sink, info, reference[k].force, buckled[k]);
     }
     if (monte_carlo && setup_.diagnostics) write_diagnostics(sink, in, mc, samples, values_per_sample);
     write_elements(sink, reference);
+    write_chart(sink, reference, buckled);
     write_trajectory(sink, static_force);
     return Status::ok();
   }
@@ -360,7 +363,9 @@ class TorqueDragSolver final : public drillsim::Solver {
                       std::size_t values_per_sample, std::uint64_t first, std::size_t count, double* out) const {
     const well::Elements& el = setup_.elements;
     const std::size_t n_el = el.count, n_node = n_el + 1, points = nodes.size();
-    std::vector<double> mu(count * n_el, setup_.friction), gamma, values(count);
+    std::vector<double> mu(count * n_el), gamma, values(count);
+    for (std::size_t i = 0; i < count; ++i)
+      std::copy(setup_.element_friction.begin(), setup_.element_friction.end(), mu.begin() + i * n_el);
     if (in.friction != nullptr) {
       std::vector<double> state(count * in.friction->state_size(), 0.0);
       drillsim::RandomRequest request;
@@ -452,12 +457,9 @@ class TorqueDragSolver final : public drillsim::Solver {
     return plot;
   }
 
-  void write_buckling(drillsim::ResultSink& sink, const OperationInfo& info, const std::vector<double>& force) const {
-    const bool compression = *std::min_element(force.begin(), force.end()) < 0.0;
-    const bool compressive_operation = info.operation == DragOperation::lowering ||
-                                       info.operation == DragOperation::rotating_on_bottom ||
-                                       info.operation == DragOperation::ream_in;
-    if (!compression && !compressive_operation) return;
+  /// The buckling check's view of the elements (from the bit up); the critical loads depend on the hole and
+  /// the string only, not on the operation.
+  std::vector<drillsim::buckling::BucklingElement> buckling_elements() const {
     const well::Elements& el = setup_.elements;
     std::vector<drillsim::buckling::BucklingElement> elements(el.count);
     for (std::size_t i = 0; i < el.count; ++i) {
@@ -471,19 +473,38 @@ class TorqueDragSolver final : public drillsim::Solver {
       b.bending_stiffness = setup_.youngs_modulus * s.second_moment_of_area();
       b.radial_clearance = 0.5 * (setup_.hole_diameter - s.outer_diameter);
     }
-    const auto report = drillsim::buckling::check_buckling(elements, force.data());
+    return elements;
+  }
+
+  /// `buckled` receives the operation's sinusoidal and helical ranges (empty when it is not checked).
+  void write_buckling(drillsim::ResultSink& sink, const OperationInfo& info, const std::vector<double>& force,
+                      std::vector<drillsim::buckling::BuckledRange>& buckled) const {
+    const bool compression = *std::min_element(force.begin(), force.end()) < 0.0;
+    const bool compressive_operation = info.operation == DragOperation::lowering ||
+                                       info.operation == DragOperation::rotating_on_bottom ||
+                                       info.operation == DragOperation::ream_in;
+    if (!compression && !compressive_operation) return;
+    const well::Elements& el = setup_.elements;
+    const auto report = drillsim::buckling::check_buckling(buckling_elements(), force.data());
     Table t;
     t.name = std::string("buckling_") + info.name;
-    t.doc = std::string(info.title) + ": compression at element midpoints against the critical buckling loads";
+    t.doc = std::string(info.title) +
+            ": compression against the critical buckling loads at both ends of every element, surface first (an "
+            "interior station appears twice, once per element: the critical load is constant along an element, the "
+            "compression linear)";
     Column md{"measured_depth", "m", {}}, compression_column{"compression", "N", {}},
         sinusoidal{"critical_sinusoidal", "N", {}}, helical{"critical_helical", "N", {}}, mode{"mode", "1", {}};
     for (std::size_t j = 0; j < el.count; ++j) {
       const std::size_t i = el.count - 1 - j;  // surface first
-      md.values.push_back(0.5 * (el.md_lower[i] + el.md_upper[i]));
-      compression_column.values.push_back(-0.5 * (force[i] + force[i + 1]));
-      sinusoidal.values.push_back(report.critical[i].sinusoidal);
-      helical.values.push_back(report.critical[i].helical);
-      mode.values.push_back(static_cast<double>(report.mode[i]));
+      // Element ends, not midpoints: with one element per straight section a midpoint table would leave
+      // the ends of a 1000 m lateral, where the compression is largest, out of the table and its plot.
+      for (const std::size_t node : {i + 1, i}) {
+        md.values.push_back(node == i ? el.md_lower[i] : el.md_upper[i]);
+        compression_column.values.push_back(-force[node]);
+        sinusoidal.values.push_back(report.critical[i].sinusoidal);
+        helical.values.push_back(report.critical[i].helical);
+        mode.values.push_back(static_cast<double>(report.mode[i]));
+      }
     }
     t.columns = {md, compression_column, sinusoidal, helical, mode};
     sink.table(t);
@@ -496,6 +517,7 @@ class TorqueDragSolver final : public drillsim::Solver {
         top.values.push_back(r.md_top);
         bottom.values.push_back(r.md_bottom);
         range_mode.values.push_back(static_cast<double>(r.mode));
+        buckled.push_back(r);
       }
     ranges.columns = {top, bottom, range_mode};
     sink.table(ranges);
@@ -520,6 +542,127 @@ class TorqueDragSolver final : public drillsim::Solver {
     plot.notes.push_back("sinusoidally buckled: " + number(report.sinusoidal_length) +
                          " m, helically: " + number(report.helical_length) + " m");
     sink.plot(plot);
+  }
+
+  /// The torque-and-drag chart as drilling engineers draw it: every operation's deterministic tension (and
+  /// torque) against depth on one figure, depth downward, in kN and kN m, with the buckling limits as
+  /// (negative) tension lines and the buckled intervals shaded. Rows at both ends of every element, so the
+  /// piecewise-constant critical loads and the linear-in-element forces are drawn exactly as checked.
+  void write_chart(drillsim::ResultSink& sink, const std::vector<OperationResult>& reference,
+                   const std::vector<std::vector<drillsim::buckling::BuckledRange>>& buckled) const {
+    const well::Elements& el = setup_.elements;
+    std::vector<drillsim::buckling::CriticalLoads> critical;
+    if (setup_.buckling)
+      for (const auto& e : buckling_elements()) critical.push_back(drillsim::buckling::critical_loads(e));
+    Table t;
+    t.name = "torque_drag_chart";
+    t.doc =
+        "deterministic tension and torque of every operation and the buckling limits (as tension, < 0) at both "
+        "ends of every element, surface first; kN and kN m";
+    Column md{"measured_depth", "m", {}}, tvd{"true_vertical_depth", "m", {}}, sinusoidal{"sinusoidal_limit", "kN", {}},
+        helical{"helical_limit", "kN", {}};
+    std::vector<Column> tension, torque;
+    for (DragOperation op : setup_.operations) {
+      const char* name = drillsim::torque_drag::operation_info(op).name;
+      tension.push_back({std::string("tension_") + name, "kN", {}});
+      torque.push_back({std::string("torque_") + name, "kN m", {}});
+    }
+    double low = 0.0, high = 0.0, torque_high = 0.0;
+    for (std::size_t j = 0; j < el.count; ++j) {
+      const std::size_t i = el.count - 1 - j;  // surface first
+      for (const std::size_t node : {i + 1, i}) {
+        md.values.push_back(node == i ? el.md_lower[i] : el.md_upper[i]);
+        tvd.values.push_back(node == i ? el.tvd_lower[i] : el.tvd_upper[i]);
+        for (std::size_t k = 0; k < setup_.operations.size(); ++k) {
+          tension[k].values.push_back(reference[k].force[node] / 1e3);
+          torque[k].values.push_back(reference[k].torque[node] / 1e3);
+          low = std::min(low, tension[k].values.back());
+          high = std::max(high, tension[k].values.back());
+          torque_high = std::max(torque_high, torque[k].values.back());
+        }
+        if (setup_.buckling) {
+          sinusoidal.values.push_back(-critical[i].sinusoidal / 1e3);
+          helical.values.push_back(-critical[i].helical / 1e3);
+        }
+      }
+    }
+    t.columns = {md, tvd};
+    std::vector<std::size_t> rotating;
+    for (std::size_t k = 0; k < setup_.operations.size(); ++k) {
+      t.columns.push_back(tension[k]);
+      if (rotates(setup_.operations[k])) {
+        t.columns.push_back(torque[k]);
+        rotating.push_back(k);
+      }
+    }
+    if (setup_.buckling) {
+      t.columns.push_back(sinusoidal);
+      t.columns.push_back(helical);
+      // The limits span the x axis only as far as the compression of the operations needs: a hold's helical
+      // limit of -1000 kN would otherwise squeeze a string in tension into a corner of the chart.
+      for (const Column* limit : {&sinusoidal, &helical})
+        low = std::min(low, *std::min_element(limit->values.begin(), limit->values.end()));
+    }
+    sink.table(t);
+
+    // Buckled intervals as rectangles across the chart: a band over two rows at the x range's ends.
+    Table shaded;
+    shaded.name = "torque_drag_chart_buckled";
+    shaded.doc =
+        "buckled measured-depth intervals of the deterministic profiles (top_K / bottom_K), over the chart's "
+        "tension and torque ranges, for shading";
+    shaded.columns.push_back({"tension_span", "kN", {low, high}});
+    shaded.columns.push_back({"torque_span", "kN m", {0.0, torque_high}});
+    std::vector<PlotSeries> bands, torque_bands;
+    for (std::size_t k = 0; k < setup_.operations.size(); ++k) {
+      const OperationInfo& info = drillsim::torque_drag::operation_info(setup_.operations[k]);
+      bool labelled[3] = {false, false, false};
+      for (const auto& r : buckled[k]) {
+        const std::string id = std::to_string(shaded.columns.size() / 2 - 1);
+        shaded.columns.push_back({"top_" + id, "m", {r.md_top, r.md_top}});
+        shaded.columns.push_back({"bottom_" + id, "m", {r.md_bottom, r.md_bottom}});
+        const int m = static_cast<int>(r.mode);
+        const std::string label =
+            labelled[m] ? std::string()
+                        : std::string(info.title) + ": " +
+                              (r.mode == drillsim::buckling::BucklingMode::helical ? "helically buckled"
+                                                                                   : "sinusoidally buckled");
+        labelled[m] = true;
+        bands.push_back({shaded.name, "tension_span", "top_" + id, "bottom_" + id, label, SeriesStyle::band});
+        torque_bands.push_back({shaded.name, "torque_span", "top_" + id, "bottom_" + id, label, SeriesStyle::band});
+      }
+    }
+    if (!bands.empty()) sink.table(shaded);
+
+    const std::string mu = " (mu = " + number(setup_.friction) + ")";
+    Plot plot;
+    plot.name = "torque_drag_tension";
+    plot.title = "Torque and drag: effective tension" + mu;
+    plot.x_label = "effective tension (kN), compression < 0";
+    plot.y_label = "measured depth (m)";
+    plot.series = bands;
+    for (std::size_t k = 0; k < setup_.operations.size(); ++k)
+      plot.series.push_back({t.name, tension[k].name, "measured_depth", "",
+                             drillsim::torque_drag::operation_info(setup_.operations[k]).title, SeriesStyle::line});
+    if (setup_.buckling) {
+      plot.series.push_back(
+          {t.name, "sinusoidal_limit", "measured_depth", "", "sinusoidal buckling limit", SeriesStyle::line});
+      plot.series.push_back(
+          {t.name, "helical_limit", "measured_depth", "", "helical buckling limit", SeriesStyle::line});
+    }
+    sink.plot(plot);
+    if (rotating.empty()) return;
+    Plot torque_plot;
+    torque_plot.name = "torque_drag_torque";
+    torque_plot.title = "Torque and drag: torque" + mu;
+    torque_plot.x_label = "torque (kN m)";
+    torque_plot.y_label = "measured depth (m)";
+    torque_plot.series = torque_bands;
+    for (std::size_t k : rotating)
+      torque_plot.series.push_back({t.name, torque[k].name, "measured_depth", "",
+                                    drillsim::torque_drag::operation_info(setup_.operations[k]).title,
+                                    SeriesStyle::line});
+    sink.plot(torque_plot);
   }
 
   void write_diagnostics(drillsim::ResultSink& sink, const Inputs& in, const std::vector<double>& mc,
@@ -593,7 +736,13 @@ class TorqueDragSolver final : public drillsim::Solver {
     Column md{"measured_depth", "m", {}}, inc{"inclination", "deg", {}}, az{"azimuth", "deg", {}},
         north{"north", "m", {}}, east{"east", "m", {}}, tvd{"true_vertical_depth", "m", {}},
         horizontal{"horizontal_displacement", "m", {}}, elevation{"elevation", "m", {}},
-        weight{"static_axial_force", "N", {}};
+        weight{"static_axial_force", "N", {}}, section{"vertical_section", "m", {}};
+    // The vertical section is the horizontal displacement projected on the closure azimuth at the bit (the
+    // usual convention of survey reports); the plan view shows what it hides, e.g. an azimuth turn.
+    const well::PathPoint bit = path.at(el.md_lower[0]);
+    const double closure = std::hypot(bit.north, bit.east);
+    const double cos_closure = closure > 0.0 ? bit.north / closure : 1.0;
+    const double sin_closure = closure > 0.0 ? bit.east / closure : 0.0;
     for (std::size_t j = 0; j <= el.count; ++j) {
       const std::size_t node = el.count - j;
       const double at = node == 0 ? el.md_lower[0] : el.md_upper[node - 1];
@@ -607,16 +756,26 @@ class TorqueDragSolver final : public drillsim::Solver {
       horizontal.values.push_back(std::hypot(p.north, p.east));
       elevation.values.push_back(-p.true_vertical_depth);
       weight.values.push_back(static_force[node]);
+      section.values.push_back(p.north * cos_closure + p.east * sin_closure);
     }
-    t.columns = {md, inc, az, north, east, tvd, horizontal, elevation, weight};
+    t.columns = {md, inc, az, north, east, tvd, horizontal, elevation, weight, section};
     sink.table(t);
     Plot plot;
     plot.name = "trajectory";
-    plot.title = "Well path (vertical section)";
-    plot.x_label = "horizontal displacement (m)";
-    plot.y_label = "elevation = -TVD (m)";
-    plot.series.push_back({"trajectory", "horizontal_displacement", "elevation", "", "well path", SeriesStyle::line});
+    plot.title = "Well path: vertical section at azimuth " + number(std::atan2(sin_closure, cos_closure) / degree) +
+                 " deg (closure at the bit)";
+    plot.x_label = "vertical section (m)";
+    plot.y_label = "true vertical depth (m)";
+    plot.series.push_back(
+        {"trajectory", "vertical_section", "true_vertical_depth", "", "well path", SeriesStyle::line});
     sink.plot(plot);
+    Plot plan;
+    plan.name = "trajectory_plan";
+    plan.title = "Well path: plan view";
+    plan.x_label = "east (m)";
+    plan.y_label = "north (m)";
+    plan.series.push_back({"trajectory", "east", "north", "", "well path", SeriesStyle::line});
+    sink.plot(plan);
     if (setup_.write_survey) {
       Table survey;
       survey.name = "survey";

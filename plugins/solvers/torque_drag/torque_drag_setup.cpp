@@ -126,6 +126,13 @@ Schema torque_drag_schema() {
               "cut straight intervals into element_length pieces too (seed: one element "
               "per straight section)")
           .otherwise(false),
+      tables("hole",
+             {text("label", "name of the section, e.g. casing_13_3_8").otherwise(std::string()),
+              real("bottom_md", "m", "measured depth of the section's bottom, e.g. the casing shoe"),
+              real("friction", "1", "friction coefficient in this section (e.g. cased hole)")},
+             "hole sections from the surface down, each with its own friction (e.g. the casing to its shoe); below "
+             "the last one the hole has solver.friction (open hole). Deterministic profile and strategy 2 only")
+          .optional_without_default(),
       boolean("buckling", "check compressive operations for sinusoidal and helical buckling").otherwise(true),
       real("hole_diameter", "m", "hole diameter for the buckling clearance (not in the seed; 12 1/4 in)")
           .above(0.0)
@@ -144,6 +151,19 @@ Schema torque_drag_schema() {
           .otherwise(true),
       boolean("write_survey", "also write the trajectory as a survey table (survey.csv)").otherwise(false),
   };
+}
+
+std::vector<std::size_t> hole_of_elements(const well::Elements& elements, const std::vector<HoleSection>& hole) {
+  std::vector<std::size_t> out(elements.count, hole.size());
+  for (std::size_t i = 0; i < elements.count; ++i) {
+    const double mid = 0.5 * (elements.md_lower[i] + elements.md_upper[i]);
+    for (std::size_t k = 0; k < hole.size(); ++k)
+      if (mid < hole[k].bottom_md) {
+        out[i] = k;
+        break;
+      }
+  }
+  return out;
 }
 
 std::vector<well::SectionSpec> section_specs(const std::vector<ParameterSet>& tables) {
@@ -224,8 +244,28 @@ TorqueDragSetup make_setup(const ParameterSet& p) {
   fluids.gravity = p.real("gravity");
   setup.string = std::make_unique<well::Drillstring>(string_specs(p.tables("string")), fluids,
                                                      setup.trajectory->total_depth(), p.real("bit_depth"));
+  std::vector<double> hole_breaks;
+  if (p.has("hole")) {
+    const std::vector<ParameterSet>& hole = p.tables("hole");
+    for (std::size_t i = 0; i < hole.size(); ++i) {
+      HoleSection h;
+      const std::string key = "solver.hole[" + std::to_string(i) + "]";
+      h.label = hole[i].text("label").empty() ? key : hole[i].text("label");
+      h.bottom_md = hole[i].real("bottom_md");
+      h.friction = hole[i].real("friction");
+      const double above = setup.hole.empty() ? 0.0 : setup.hole.back().bottom_md;
+      if (!std::isfinite(h.bottom_md) || !(h.bottom_md > above))
+        throw std::invalid_argument(key + ".bottom_md = " + number(h.bottom_md) +
+                                    ": the rule is deeper than the section above (" + number(above) + " m)");
+      if (!std::isfinite(h.friction) || h.friction < 0.0)
+        throw std::invalid_argument(key + ".friction = " + number(h.friction) + ": the rule is a finite value >= 0");
+      setup.hole.push_back(h);
+      hole_breaks.push_back(h.bottom_md);
+    }
+  }
+  // A hole-section boundary is an element end, so each element has one friction coefficient.
   setup.elements = well::discretise(*setup.trajectory, *setup.string, p.real("element_length"),
-                                    p.boolean("split_straight_sections"));
+                                    p.boolean("split_straight_sections"), hole_breaks);
 
   for (const std::string& name : p.texts("operations")) {
     const DragOperation op = operation_from(name);
@@ -242,6 +282,15 @@ TorqueDragSetup make_setup(const ParameterSet& p) {
                                                                : Strategy::deterministic;
   setup.samples = static_cast<std::uint64_t>(p.integer("samples"));
   setup.friction = p.real("friction");
+  setup.element_hole = hole_of_elements(setup.elements, setup.hole);
+  for (std::size_t i = 0; i < setup.elements.count; ++i)
+    setup.element_friction.push_back(
+        setup.element_hole[i] < setup.hole.size() ? setup.hole[setup.element_hole[i]].friction : setup.friction);
+  if (!setup.hole.empty() &&
+      (setup.strategy == Strategy::random_friction || setup.strategy == Strategy::random_friction_and_contact))
+    throw std::invalid_argument(
+        "solver.hole: friction per hole section applies to the deterministic profile and strategy 2; strategy = \"" +
+        strategy + "\" draws every element's friction from [random.friction]");
   setup.contact_probability[static_cast<int>(well::ElementKind::vertical)] = p.real("contact_probability_vertical");
   setup.contact_probability[static_cast<int>(well::ElementKind::hold)] = p.real("contact_probability_hold");
   setup.contact_probability[static_cast<int>(well::ElementKind::curved)] = p.real("contact_probability_curved");

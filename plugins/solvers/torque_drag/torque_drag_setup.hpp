@@ -29,6 +29,14 @@ const OperationInfo& operation_info(DragOperation operation) noexcept;
 /// Throws std::invalid_argument naming solver.operations when `name` is not an operation.
 DragOperation operation_from(const std::string& name);
 
+/// A hole section with its own friction coefficient, e.g. the cased hole down to the shoe (from the surface
+/// down; below the last one the hole has solver.friction).
+struct HoleSection {
+  std::string label;
+  double bottom_md = 0.0;  // m
+  double friction = 0.0;   // 1
+};
+
 enum class Strategy { deterministic, random_friction, random_contact, random_friction_and_contact };
 
 struct TorqueDragSetup {
@@ -39,6 +47,9 @@ struct TorqueDragSetup {
   Strategy strategy = Strategy::deterministic;
   std::uint64_t samples = 0;
   double friction = 0.0;
+  std::vector<HoleSection> hole;                    // solver.hole, surface down; empty: solver.friction everywhere
+  std::vector<std::size_t> element_hole;            // per element: index into `hole`, hole.size() below the last one
+  std::vector<double> element_friction;             // per element: the deterministic friction coefficient
   double contact_probability[3] = {0.0, 1.0, 1.0};  // by well::ElementKind: vertical, hold, curved
   DragLoadCase load;                                // WOB, TOB and ream speeds (operation set per run)
   double hole_diameter = 0.0, youngs_modulus = 0.0;
@@ -55,6 +66,9 @@ Schema torque_drag_schema();
 
 /// Builds everything; throws std::invalid_argument naming the key ("solver.string[1].inner_diameter").
 TorqueDragSetup make_setup(const ParameterSet& parameters);
+
+/// Per element of `elements`: the index of the hole section its midpoint lies in (hole.size() below the last).
+std::vector<std::size_t> hole_of_elements(const well::Elements& elements, const std::vector<HoleSection>& hole);
 
 /// Reads the [[solver.well]] / [[solver.string]] sub-tables into specs (labels "solver.well[i]").
 std::vector<well::SectionSpec> section_specs(const std::vector<ParameterSet>& tables);

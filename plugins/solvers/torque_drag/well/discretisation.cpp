@@ -26,8 +26,8 @@ const char* to_string(ElementKind kind) noexcept {
   return "unknown";
 }
 
-Elements discretise(const Trajectory& trajectory, const Drillstring& string, double element_length,
-                    bool split_straight) {
+Elements discretise(const Trajectory& trajectory, const Drillstring& string, double element_length, bool split_straight,
+                    const std::vector<double>& extra_breaks) {
   if (!(element_length > 0.0) || !std::isfinite(element_length)) {
     std::ostringstream out;
     out << "element_length = " << element_length << ": the rule is 0 < element_length (m)";
@@ -40,6 +40,8 @@ Elements discretise(const Trajectory& trajectory, const Drillstring& string, dou
     if (s.measured_depth > 0.0 && s.measured_depth < bit) breaks.push_back(s.measured_depth);
   for (const StringSection& s : string.sections())
     if (s.top_md > 0.0 && s.top_md < bit) breaks.push_back(s.top_md);
+  for (double md : extra_breaks)
+    if (md > 0.0 && md < bit) breaks.push_back(md);
   breaks.push_back(bit);
   std::sort(breaks.begin(), breaks.end());
   breaks.erase(std::unique(breaks.begin(), breaks.end(),

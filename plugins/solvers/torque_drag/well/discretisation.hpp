@@ -33,8 +33,10 @@ struct Elements {
 };
 
 /// Throws std::invalid_argument naming `element_length` if it is not positive and finite.
-Elements discretise(const Trajectory& trajectory, const Drillstring& string, double element_length,
-                    bool split_straight);
+/// `extra_breaks` are further measured depths that must be element ends (e.g. a casing shoe, where the
+/// friction changes); those outside (0, bit depth) are ignored.
+Elements discretise(const Trajectory& trajectory, const Drillstring& string, double element_length, bool split_straight,
+                    const std::vector<double>& extra_breaks = {});
 
 /// Curved: a dogleg over the element; hold: straight and inclined; vertical: straight at inclination 0.
 ElementKind classify(double inclination_lower, double inclination_upper, double dogleg) noexcept;
