@@ -26,6 +26,7 @@
 #include "point_result.hpp"
 #include "progress_bar.hpp"
 #include "resume_manifest.hpp"
+#include "sweep_outputs.hpp"
 #include "thread_pool.hpp"
 
 namespace drillsim::host {
@@ -509,43 +510,7 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
 
     if (plan.has_sweep) {
       case_summary["sweep"] = sweep_rows;
-      Table sweep_table;
-      sweep_table.name = prefix + "sweep";
-      sweep_table.doc = "one row per sweep point: the swept values, then every scalar result";
-      const auto& first_point = case_plan.points.front();
-      for (const auto& [path, value] : first_point.numeric) sweep_table.columns.push_back({path, "", {}});
-      for (const auto& name : sweep_scalar_names) sweep_table.columns.push_back({name, "", {}});
-      for (std::size_t p = 0; p < case_plan.points.size(); ++p) {
-        std::size_t c = 0;
-        for (const auto& [path, value] : case_plan.points[p].numeric) sweep_table.columns[c++].values.push_back(value);
-        for (const auto& name : sweep_scalar_names) {
-          double value = std::nan("");
-          for (const auto& [n, v] : sweep_scalars[p])
-            if (n == name) value = v;
-          sweep_table.columns[c++].values.push_back(value);
-        }
-      }
-      // One plot per quantity against the first numeric axis; further axes become separate series.
-      if (!first_point.numeric.empty()) {
-        const std::string& x = first_point.numeric.front().first;
-        for (std::size_t q = 0; q < sweep_scalar_names.size(); ++q) {
-          const std::string& name = sweep_scalar_names[q];
-          // A quantity that does not change over the sweep (sample counts, fixed model data) or a standard
-          // error has nothing to show against the swept value.
-          const auto& values = sweep_table.columns[first_point.numeric.size() + q].values;
-          bool varies = false;
-          for (double v : values) varies = varies || !(v == values.front());
-          if (!varies || name.find("stderr") != std::string::npos) continue;
-          Plot plot;
-          plot.name = prefix + "sweep_" + name;
-          plot.title = name + " vs " + x;
-          plot.x_label = x;
-          plot.y_label = name;
-          plot.series.push_back({sweep_table.name, x, name, "", name, SeriesStyle::points});
-          store.plots.push_back(std::move(plot));
-        }
-      }
-      store.tables.push_back(std::move(sweep_table));
+      add_sweep_outputs(case_plan, prefix, sweep_scalar_names, sweep_scalars, store);
       for (auto& t : sweep_tables) {
         t.name = prefix + t.name;
         store.tables.push_back(std::move(t));

@@ -1,0 +1,271 @@
+#include "sweep_outputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace drillsim::host {
+namespace {
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  while (std::getline(in, part, separator)) parts.push_back(part);
+  return parts;
+}
+
+bool is_statistic(const std::string& s) {
+  if (s == "mean" || s == "std" || s == "min" || s == "max" || s == "minimum" || s == "maximum" || s == "skewness" ||
+      s == "kurtosis")
+    return true;
+  return s.size() > 1 && s[0] == 'p' &&
+         std::all_of(s.begin() + 1, s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+/// The unit a key's last '_' token(s) name, with how many tokens it took (0: none).
+std::pair<std::string, std::size_t> unit_suffix(const std::vector<std::string>& tokens) {
+  static const std::map<std::string, std::string> two = {{"rad_s", "rad/s"}, {"m_s", "m/s"}, {"N_m", "N/m"}};
+  static const std::map<std::string, std::string> one = {{"1", "1"},    {"s", "s"},   {"m", "m"},   {"N", "N"},
+                                                         {"Nm", "N m"}, {"Pa", "Pa"}, {"Hz", "Hz"}, {"rad", "rad"},
+                                                         {"kg", "kg"},  {"J", "J"},   {"W", "W"},   {"deg", "deg"}};
+  if (tokens.size() >= 3) {
+    const auto it = two.find(tokens[tokens.size() - 2] + "_" + tokens.back());
+    if (it != two.end()) return {it->second, 2};
+  }
+  if (tokens.size() >= 2) {
+    const auto it = one.find(tokens.back());
+    if (it != one.end()) return {it->second, 1};
+  }
+  return {"", 0};
+}
+
+std::string words(const std::vector<std::string>& tokens, std::size_t drop) {
+  std::string out;
+  for (std::size_t i = 0; i + drop < tokens.size(); ++i) out += (i ? " " : "") + tokens[i];
+  return out;
+}
+
+std::string number(double v) {
+  std::ostringstream out;
+  out.precision(6);
+  out << v;
+  return out.str();
+}
+
+bool varies(const std::vector<double>& values) {
+  bool any = false;
+  double first = 0.0;
+  for (double v : values) {
+    if (!std::isfinite(v)) continue;
+    if (!any) {
+      first = v;
+      any = true;
+    } else if (v != first) {
+      return true;
+    }
+  }
+  return false;  // constant, or no finite value at all
+}
+
+std::vector<double> distinct_sorted(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+}  // namespace
+
+QuantityName describe_quantity(const std::string& key) {
+  std::vector<std::string> parts = split(key, '.');
+  if (parts.empty()) return {key, ""};
+  std::string statistic;
+  bool stderr_of = false;
+  std::string last = parts.back();
+  if (last.size() > 7 && last.compare(last.size() - 7, 7, "_stderr") == 0 &&
+      is_statistic(last.substr(0, last.size() - 7))) {
+    stderr_of = true;
+    last = last.substr(0, last.size() - 7);
+  }
+  if (parts.size() >= 2 && is_statistic(last)) {
+    statistic = last;
+    parts.pop_back();
+  }
+  const std::vector<std::string> tokens = split(parts.back(), '_');
+  const auto [unit, taken] = unit_suffix(tokens);
+  std::string label;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) label += words(split(parts[i], '_'), 0) + ", ";
+  label += words(tokens, taken);
+  if (!statistic.empty()) label += ", " + statistic;
+  if (stderr_of) label += ", standard error";
+  const bool dimensionless = statistic == "skewness" || statistic == "kurtosis";
+  return {label, dimensionless ? std::string("1") : unit};
+}
+
+std::string axis_label(const QuantityName& q) { return q.unit.empty() ? q.label : q.label + " (" + q.unit + ")"; }
+
+std::string swept_unit(const ResolvedStudy& study, const std::string& path) {
+  const std::size_t dot = path.rfind('.');
+  if (dot == std::string::npos) return "";
+  const std::string table = path.substr(0, dot), key = path.substr(dot + 1);
+  const ComponentConfig* component = table == "solver" ? &study.solver : nullptr;
+  for (const auto* list : {&study.components, &study.post})
+    for (const ComponentConfig& c : *list)
+      if (c.table == table) component = &c;
+  if (component == nullptr || component->plugin == nullptr || component->plugin->description == nullptr) return "";
+  for (const ParamSpec& spec : component->plugin->description->parameters) {
+    if (spec.name != key) continue;
+    // A random input's values are in the unit its own `unit` parameter names (schema: "(unit)").
+    std::string unit = spec.unit;
+    const std::size_t at = unit.find("(unit)");
+    if (at != std::string::npos && component->parameters.has("unit"))
+      unit.replace(at, 6, component->parameters.text("unit"));
+    return unit;
+  }
+  return "";
+}
+
+void add_sweep_outputs(const CasePlan& case_plan, const std::string& prefix,
+                       const std::vector<std::string>& scalar_names,
+                       const std::vector<std::vector<std::pair<std::string, double>>>& scalars, ResultStore& store) {
+  Table sweep_table;
+  sweep_table.name = prefix + "sweep";
+  sweep_table.doc = "one row per sweep point: the swept values, then every scalar result";
+  const SweepPoint& first_point = case_plan.points.front();
+  const std::size_t axes = first_point.numeric.size();
+  for (const auto& [path, value] : first_point.numeric)
+    sweep_table.columns.push_back({path, swept_unit(first_point.study, path), {}});
+  for (const auto& name : scalar_names) sweep_table.columns.push_back({name, describe_quantity(name).unit, {}});
+  for (std::size_t p = 0; p < case_plan.points.size(); ++p) {
+    std::size_t c = 0;
+    for (const auto& [path, value] : case_plan.points[p].numeric) sweep_table.columns[c++].values.push_back(value);
+    for (const auto& name : scalar_names) {
+      double value = std::nan("");
+      for (const auto& [n, v] : scalars[p])
+        if (n == name) value = v;
+      sweep_table.columns[c++].values.push_back(value);
+    }
+  }
+  auto column = [&](const std::string& name) -> const Column* {
+    for (const Column& c : sweep_table.columns)
+      if (c.name == name) return &c;
+    return nullptr;
+  };
+
+  if (axes > 0) {
+    const std::string& x = first_point.numeric.front().first;
+    const QuantityName x_name{x, swept_unit(first_point.study, x)};
+    // Series: one per combination of the other swept values, in the order the points first show them.
+    std::vector<std::vector<double>> keys;
+    std::vector<std::size_t> group_of(case_plan.points.size());
+    for (std::size_t p = 0; p < case_plan.points.size(); ++p) {
+      std::vector<double> key;
+      for (std::size_t a = 1; a < axes; ++a) key.push_back(case_plan.points[p].numeric[a].second);
+      const auto it = std::find(keys.begin(), keys.end(), key);
+      group_of[p] = static_cast<std::size_t>(it - keys.begin());
+      if (it == keys.end()) keys.push_back(key);
+    }
+    std::vector<std::string> group_labels;
+    for (const auto& key : keys) {
+      std::string label;
+      for (std::size_t a = 1; a < axes; ++a)
+        label += (a > 1 ? ", " : "") + first_point.numeric[a].first + " = " + number(key[a - 1]);
+      group_labels.push_back(label);
+    }
+    // Two swept ranges on a full grid: a colour map per quantity as well.
+    std::vector<double> xs, ys;
+    bool grid = false;
+    if (axes == 2) {
+      std::vector<double> all_x, all_y;
+      for (const SweepPoint& point : case_plan.points) {
+        all_x.push_back(point.numeric[0].second);
+        all_y.push_back(point.numeric[1].second);
+      }
+      xs = distinct_sorted(all_x);
+      ys = distinct_sorted(all_y);
+      grid = xs.size() >= 2 && ys.size() >= 2 && xs.size() * ys.size() == case_plan.points.size();
+      if (grid) {
+        store.arrays.push_back({prefix + "sweep_map/" + x, x_name.unit, "swept values", {xs.size()}, {x}, xs, {}});
+        const std::string& y = first_point.numeric[1].first;
+        store.arrays.push_back(
+            {prefix + "sweep_map/" + y, swept_unit(first_point.study, y), "swept values", {ys.size()}, {y}, ys, {}});
+      }
+    }
+
+    for (std::size_t q = 0; q < scalar_names.size(); ++q) {
+      const std::string& name = scalar_names[q];
+      // A quantity that does not change over the sweep (sample counts, fixed model data), has no finite
+      // value, or is itself a standard error has nothing to show against the swept value.
+      const Column& values = sweep_table.columns[axes + q];
+      if (!varies(values.values) || name.find("stderr") != std::string::npos) continue;
+      const QuantityName quantity = describe_quantity(name);
+      const Column* stderr_column = column(name + "_stderr");
+      Plot plot;
+      plot.name = prefix + "sweep_" + name;
+      plot.title = quantity.label + " against " + x;
+      plot.x_label = axis_label(x_name);
+      plot.y_label = axis_label(quantity);
+      for (std::size_t g = 0; g < keys.size(); ++g) {
+        Table t;
+        t.name = prefix + "sweep_plot/" + name + (keys.size() > 1 ? "_" + std::to_string(g) : std::string());
+        t.doc = "plot data of " + name + (group_labels[g].empty() ? "" : " at " + group_labels[g]) +
+                (stderr_column ? ", with the 95 % band (value -+ 1.96 standard errors)" : "");
+        Column cx{x, x_name.unit, {}}, cy{name, quantity.unit, {}}, low{"low95", quantity.unit, {}},
+            high{"high95", quantity.unit, {}};
+        for (std::size_t p = 0; p < case_plan.points.size(); ++p) {
+          if (group_of[p] != g) continue;
+          cx.values.push_back(case_plan.points[p].numeric[0].second);
+          cy.values.push_back(values.values[p]);
+          if (stderr_column) {
+            low.values.push_back(values.values[p] - 1.96 * stderr_column->values[p]);
+            high.values.push_back(values.values[p] + 1.96 * stderr_column->values[p]);
+          }
+        }
+        t.columns = {cx, cy};
+        if (stderr_column) {
+          t.columns.push_back(low);
+          t.columns.push_back(high);
+          plot.series.push_back({t.name, x, "low95", "high95",
+                                 g == 0 ? "95 % interval (value -+ 1.96 standard errors)" : std::string(),
+                                 SeriesStyle::band});
+        }
+        plot.series.push_back({t.name, x, name, "", group_labels[g].empty() ? quantity.label : group_labels[g],
+                               keys.size() > 1 ? SeriesStyle::line : SeriesStyle::points});
+        store.tables.push_back(std::move(t));
+      }
+      store.plots.push_back(std::move(plot));
+      if (grid) {
+        Array map;
+        map.name = prefix + "sweep_map/" + name;
+        map.unit = quantity.unit;
+        map.doc = name + " over the two swept values";
+        map.shape = {ys.size(), xs.size()};
+        map.dimension_names = {first_point.numeric[1].first, x};
+        map.data.assign(xs.size() * ys.size(), std::nan(""));
+        for (std::size_t p = 0; p < case_plan.points.size(); ++p) {
+          const auto ix = static_cast<std::size_t>(
+              std::lower_bound(xs.begin(), xs.end(), case_plan.points[p].numeric[0].second) - xs.begin());
+          const auto iy = static_cast<std::size_t>(
+              std::lower_bound(ys.begin(), ys.end(), case_plan.points[p].numeric[1].second) - ys.begin());
+          map.data[iy * xs.size() + ix] = values.values[p];
+        }
+        Plot heat;
+        heat.name = prefix + "sweep_map_" + name;
+        heat.title = quantity.label + " over " + x + " and " + first_point.numeric[1].first;
+        heat.x_label = axis_label(x_name);
+        heat.y_label =
+            axis_label({first_point.numeric[1].first, swept_unit(first_point.study, first_point.numeric[1].first)});
+        heat.colour_label = axis_label(quantity);
+        heat.map_array = map.name;
+        heat.x_array = prefix + "sweep_map/" + x;
+        heat.y_array = prefix + "sweep_map/" + first_point.numeric[1].first;
+        store.arrays.push_back(std::move(map));
+        store.plots.push_back(std::move(heat));
+      }
+    }
+  }
+  store.tables.push_back(std::move(sweep_table));
+}
+
+}  // namespace drillsim::host

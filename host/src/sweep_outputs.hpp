@@ -1,0 +1,35 @@
+// The outputs of a sweep: sweep.csv (one row per point: the swept values, then every scalar result, each
+// column with its unit) and the plots that make it readable at a glance: every varying quantity against
+// the first swept value, axis labels from the quantity's name and unit, a 95 % band from its standard error
+// where the summary has one, one labelled series per value of the other swept values, and for two swept
+// ranges on a full grid a colour map of the quantity over both.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "drillsim/results.hpp"
+#include "study_config.hpp"
+
+namespace drillsim::host {
+
+/// A summary key as a reader sees it: "hookload_surface_N.mean" -> {"hookload surface, mean", "N"}. The unit
+/// is the key's SI suffix (drillsim's naming rule: N, Nm, m, s, 1, ...); "" when it has none drillsim knows.
+struct QuantityName {
+  std::string label, unit;
+};
+QuantityName describe_quantity(const std::string& key);
+
+/// "friction (1)" style axis label; the unit alone is dropped when it is empty.
+std::string axis_label(const QuantityName& q);
+
+/// The SI unit of a swept config value (from its plugin's schema, e.g. "solver.friction" -> "1"), or "".
+std::string swept_unit(const ResolvedStudy& study, const std::string& path);
+
+/// Adds sweep.csv's table, the plot tables and the plots of one case to `store` (names after `prefix`).
+void add_sweep_outputs(const CasePlan& case_plan, const std::string& prefix,
+                       const std::vector<std::string>& scalar_names,
+                       const std::vector<std::vector<std::pair<std::string, double>>>& scalars, ResultStore& store);
+
+}  // namespace drillsim::host
