@@ -6,8 +6,12 @@
 //   doc              one-line description
 //   dimension_names  1-D array of strings, one per dimension (only when the array names its dimensions)
 //   and every extra attribute of the array, as a scalar string.
-// An array with an empty shape is written as a 1-D dataset of its data's length. The file is written under
-// a temporary name and renamed into place, so results.h5 is either complete or absent.
+// An array with an empty shape is written as a 1-D dataset of its data's length. Every Table goes in too, so
+// that results.h5 alone holds a run's numbers (a study without arrays, e.g. torque and drag, still gets one):
+// group tables/<table name>, one 1-D dataset per column named after it ('/' in a column name becomes '_', a
+// repeated name gets _2, _3, ...), with `unit` and `doc` (the table's) attributes and a `column` attribute
+// giving the column's position in the CSV. The file is written under a temporary name and renamed into
+// place, so results.h5 is either complete or absent.
 #include <H5Cpp.h>
 
 #include <drillsim/sdk.hpp>
@@ -109,6 +113,31 @@ void write_array(H5::H5File& file, const drillsim::Array& array) {
   for (const auto& [key, value] : array.attributes) string_attribute(dataset, key, value);
 }
 
+/// The tables as 1-D arrays under tables/<name>/<column>.
+std::vector<drillsim::Array> table_arrays(const drillsim::ResultStore& store) {
+  std::vector<drillsim::Array> out;
+  for (const drillsim::Table& table : store.tables) {
+    std::set<std::string> seen;
+    for (std::size_t c = 0; c < table.columns.size(); ++c) {
+      const drillsim::Column& column = table.columns[c];
+      std::string name = column.name.empty() ? "column_" + std::to_string(c) : column.name;
+      for (char& ch : name)
+        if (ch == '/') ch = '_';
+      const std::string base = name;
+      for (int k = 2; !seen.insert(name).second; ++k) name = base + "_" + std::to_string(k);
+      drillsim::Array a;
+      a.name = "tables/" + table.name + "/" + name;
+      a.unit = column.unit;
+      a.doc = table.doc;
+      a.shape = {column.values.size()};
+      a.data = column.values;
+      a.attributes = {{"column", std::to_string(c)}};
+      out.push_back(std::move(a));
+    }
+  }
+  return out;
+}
+
 class Hdf5Writer final : public drillsim::PostProcessor {
  public:
   static drillsim::Schema schema() { return {}; }
@@ -116,12 +145,15 @@ class Hdf5Writer final : public drillsim::PostProcessor {
 
   drillsim::Status write(const drillsim::ResultStore& store, const std::string& directory,
                          drillsim::WriteReport& report) noexcept override {
-    if (store.arrays.empty()) return drillsim::Status::ok();
+    if (store.arrays.empty() && store.tables.empty()) return drillsim::Status::ok();
     const std::string relative = "results.h5";
     const std::filesystem::path target = std::filesystem::path(directory) / relative;
     try {
+      drillsim::ResultStore all;
+      all.arrays = store.arrays;
+      for (drillsim::Array& a : table_arrays(store)) all.arrays.push_back(std::move(a));
       std::set<std::string> names;
-      for (const drillsim::Array& array : store.arrays) {
+      for (const drillsim::Array& array : all.arrays) {
         DRILLSIM_TRY(check_array(array));
         if (!names.insert(array.name).second) {
           return drillsim::Status::invalid("hdf5: two arrays are named '" + array.name + "'");
@@ -129,7 +161,7 @@ class Hdf5Writer final : public drillsim::PostProcessor {
       }
       DRILLSIM_TRY(drillsim::post::make_parent("hdf5", target));
       const std::filesystem::path temporary = drillsim::post::temporary_sibling(target);
-      const drillsim::Status written = write_file(store, temporary, target);
+      const drillsim::Status written = write_file(all, temporary, target);
       if (!written) {
         std::error_code ignored;
         std::filesystem::remove(temporary, ignored);
@@ -168,4 +200,5 @@ class Hdf5Writer final : public drillsim::PostProcessor {
 }  // namespace
 
 DRILLSIM_EXPORT_PLUGIN(Hdf5Writer, "hdf5", "1.0.0",
-                       "writes every array to results.h5 (dataset = array name; unit, doc, dimension_names attributes)")
+                       "writes every array and table to results.h5 (dataset = array name, tables/<table>/<column>; "
+                       "unit, doc, dimension_names attributes)")
