@@ -248,7 +248,7 @@ TEST_CASE("friction_calibration posterior: the random-friction model's mean and 
   given["casing_shoe_depth"] = cal_shoe;
   given["field_data"] = csv.string();
   given["bit_depth_step"] = 400.0;
-  given["posterior_steps"] = std::int64_t{8000};
+  given["samples"] = std::int64_t{8000};
   given["posterior_burn_in"] = std::int64_t{1000};
   const auto solver = make_plugin<Solver>("friction_calibration", given);
   FakeStudyContext context(ParameterSet{}, {{"model", model}});

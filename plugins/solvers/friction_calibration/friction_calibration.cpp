@@ -106,14 +106,15 @@ class FrictionCalibration final : public drillsim::Solver {
         drillsim::boolean("calibrate", "fit the friction factors to the field data's hook loads").otherwise(true));
     schema.push_back(
         drillsim::real("confidence", "1", "level of the confidence intervals").above(0.0).below(1.0).otherwise(0.95));
-    schema.push_back(drillsim::integer("posterior_steps",
-                                       "Metropolis steps of the posterior under the random-friction model "
+    schema.push_back(drillsim::integer("samples",
+                                       "posterior samples: Metropolis steps under the random-friction model "
                                        "(friction N(m, s^2) per element); 0: no posterior")
                          .at_least(0)
                          .otherwise(std::int64_t{0}));
-    schema.push_back(drillsim::integer("posterior_burn_in", "Metropolis steps discarded at the start")
-                         .at_least(0)
-                         .otherwise(std::int64_t{2000}));
+    schema.push_back(
+        drillsim::integer("posterior_burn_in", "Metropolis steps discarded at the start (0: a tenth of solver.samples)")
+            .at_least(0)
+            .otherwise(std::int64_t{0}));
     return schema;
   }
 
@@ -128,11 +129,12 @@ class FrictionCalibration final : public drillsim::Solver {
         frictions_(p.reals("frictions")),
         calibrate_(p.boolean("calibrate")),
         confidence_(p.real("confidence")),
-        posterior_steps_(static_cast<std::size_t>(p.integer("posterior_steps"))),
-        burn_in_(static_cast<std::size_t>(p.integer("posterior_burn_in"))) {
+        posterior_steps_(static_cast<std::size_t>(p.integer("samples"))),
+        burn_in_(p.integer("posterior_burn_in") > 0 ? static_cast<std::size_t>(p.integer("posterior_burn_in"))
+                                                    : posterior_steps_ / 10) {
     if (posterior_steps_ > 0 && burn_in_ >= posterior_steps_)
       throw std::invalid_argument("solver.posterior_burn_in = " + std::to_string(burn_in_) +
-                                  ": the rule is < solver.posterior_steps (" + std::to_string(posterior_steps_) + ")");
+                                  ": the rule is < solver.samples (" + std::to_string(posterior_steps_) + ")");
     for (double f : frictions_)
       if (!(f >= 0.0) || !std::isfinite(f))
         throw std::invalid_argument("solver.frictions: " + number(f) + ": the rule is a finite value >= 0");
