@@ -159,3 +159,43 @@ TEST_CASE("trajectory: vertical section on the closure azimuth, and a plan view"
   REQUIRE(vertical != nullptr);
   CHECK(vertical->series.front().y == "true_vertical_depth");
 }
+
+TEST_CASE("hole sections: friction per section, the shoe an element end, bad tables named", "[drag]") {
+  auto hole = [](double bottom, double friction) {
+    ParameterSet h;
+    h.set("label", std::string("casing"));
+    h.set("bottom_md", bottom);
+    h.set("friction", friction);
+    return h;
+  };
+  const ChartRun plain = run_chart(seed_solver_parameters());
+  const ChartRun same = run_chart(seed_solver_parameters({{"hole", std::vector<ParameterSet>{hole(800.0, 0.22)}}}));
+  REQUIRE(plain.status.is_ok());
+  REQUIRE(same.status.is_ok());
+  // The shoe at 800 m cuts the straight hold in two: one more element, the same loads (a straight element's
+  // balance is exact), whatever friction the cased hole has when it equals the open hole's.
+  CHECK(same.context->sink.scalars.at("elements_1") == plain.context->sink.scalars.at("elements_1") + 1);
+  CHECK(same.context->sink.scalars.at("hookload_surface_N") ==
+        Approx(plain.context->sink.scalars.at("hookload_surface_N")).epsilon(1e-14));
+  // Frictionless casing above the shoe: between the static load and the fully rubbing string.
+  const ChartRun cased = run_chart(seed_solver_parameters({{"hole", std::vector<ParameterSet>{hole(800.0, 0.0)}}}));
+  REQUIRE(cased.status.is_ok());
+  const double h = cased.context->sink.scalars.at("hookload_surface_N");
+  CHECK(h < plain.context->sink.scalars.at("hookload_surface_N"));
+  CHECK(h > plain.context->sink.scalars.at("static_hookload_surface_N"));
+  // All hole friction 0 down to TD: the static load exactly.
+  const ChartRun all =
+      run_chart(seed_solver_parameters({{"friction", 0.3}, {"hole", std::vector<ParameterSet>{hole(1700.0, 0.0)}}}));
+  REQUIRE(all.status.is_ok());
+  CHECK(all.context->sink.scalars.at("hookload_surface_N") ==
+        Approx(all.context->sink.scalars.at("static_hookload_surface_N")).epsilon(1e-14));
+  CHECK_THROWS_WITH(
+      make_plugin<Solver>(
+          "torque_drag",
+          seed_solver_parameters({{"hole", std::vector<ParameterSet>{hole(800.0, 0.2), hole(700.0, 0.2)}}})),
+      Catch::Contains("solver.hole[1].bottom_md = 700: the rule is deeper than the section above (800 m)"));
+  CHECK_THROWS_WITH(make_plugin<Solver>(
+                        "torque_drag", seed_solver_parameters({{"strategy", std::string("random_friction")},
+                                                               {"hole", std::vector<ParameterSet>{hole(800.0, 0.2)}}})),
+                    Catch::Contains("solver.hole: friction per hole section applies to the deterministic profile"));
+}
