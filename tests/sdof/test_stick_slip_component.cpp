@@ -114,3 +114,40 @@ TEST_CASE("cycle statistics: period, first passage, R = stick / period (eq 4.40)
   const ss::CycleSummary stuck = ss::summarize_cycles(nullptr, nullptr, 0, true, 0.0, 10.0);
   CHECK(stuck.stick_ratio == 1.0);
 }
+
+TEST_CASE("a growing transition log keeps every transition of every sample (no silent truncation)", "[sdof]") {
+  // Capacity 2 per sample, 37 transitions on sample 1 and 5 on sample 0, interleaved: the log must grow (several
+  // doublings, each re-laying out both samples) and keep both samples' entries in order.
+  ss::ContactBlock block(2, 0.01, 2, ss::LogGrowth::grow);
+  block.start_in_stick(0);
+  block.start_in_stick(1);
+  for (int k = 0; k < 37; ++k) {
+    const double t = static_cast<double>(k);
+    if (k % 2 == 0)
+      block.leave_stick(1, t, 10.0 + t, 1);
+    else
+      block.enter_stick(1, t, 10.0 + t);
+    if (k < 5) {
+      if (k % 2 == 0)
+        block.leave_stick(0, 100.0 + t, -t, 1);
+      else
+        block.enter_stick(0, 100.0 + t, -t);
+    }
+  }
+  REQUIRE(block.transition_count(1) == 37);
+  REQUIRE(block.logged(1) == 37);
+  REQUIRE(block.logged(0) == 5);
+  CHECK(block.log_capacity() >= 37);
+  for (std::size_t k = 0; k < 37; ++k) {
+    CHECK(block.log_times(1)[k] == static_cast<double>(k));
+    CHECK(block.log_positions(1)[k] == 10.0 + static_cast<double>(k));
+    CHECK(block.log_kinds(1)[k] ==
+          static_cast<std::int8_t>(k % 2 == 0 ? ss::Transition::leave_stick : ss::Transition::enter_stick));
+  }
+  for (std::size_t k = 0; k < 5; ++k) CHECK(block.log_times(0)[k] == 100.0 + static_cast<double>(k));
+  // The cycle reader sees all of them: 19 leaves, 18 entries.
+  const ss::CycleSummary c =
+      ss::summarize_cycles(block.log_times(1), block.log_kinds(1), block.logged(1), true, 0.0, 40.0);
+  CHECK(c.leaves == 19);
+  CHECK(c.entries == 18);
+}

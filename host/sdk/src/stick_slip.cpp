@@ -35,9 +35,10 @@ double hermite(double x0, double v0, double x1, double v1, double h, double frac
          (t3 - t2) * h * v1;
 }
 
-ContactBlock::ContactBlock(std::size_t samples, double tolerance, std::size_t log_capacity)
+ContactBlock::ContactBlock(std::size_t samples, double tolerance, std::size_t log_capacity, LogGrowth growth)
     : tolerance_(tolerance),
       capacity_(log_capacity),
+      growth_(growth),
       sticking_(samples, 0),
       armed_(samples, 0),
       direction_(samples, 1),
@@ -58,14 +59,14 @@ void ContactBlock::start_in_slip(std::size_t i, int direction, bool armed) noexc
   direction_[i] = direction < 0 ? -1 : 1;
 }
 
-void ContactBlock::leave_stick(std::size_t i, double time, double position, int direction) noexcept {
+void ContactBlock::leave_stick(std::size_t i, double time, double position, int direction) {
   sticking_[i] = 0;
   armed_[i] = 0;
   direction_[i] = direction < 0 ? -1 : 1;
   log(i, time, position, Transition::leave_stick);
 }
 
-void ContactBlock::enter_stick(std::size_t i, double time, double position) noexcept {
+void ContactBlock::enter_stick(std::size_t i, double time, double position) {
   sticking_[i] = 1;
   armed_[i] = 0;
   log(i, time, position, Transition::enter_stick);
@@ -78,7 +79,24 @@ void ContactBlock::reverse(std::size_t i) noexcept {
 
 std::size_t ContactBlock::logged(std::size_t i) const noexcept { return std::min(counts_[i], capacity_); }
 
-void ContactBlock::log(std::size_t i, double time, double position, Transition kind) noexcept {
+void ContactBlock::grow() {
+  const std::size_t samples = size(), wider = std::max<std::size_t>(2 * capacity_, 16);
+  std::vector<double> times(samples * wider, not_available), positions(samples * wider, not_available);
+  std::vector<std::int8_t> kinds(samples * wider, 0);
+  for (std::size_t s = 0; s < samples; ++s) {
+    const std::size_t n = logged(s);
+    std::copy_n(times_.data() + s * capacity_, n, times.data() + s * wider);
+    std::copy_n(positions_.data() + s * capacity_, n, positions.data() + s * wider);
+    std::copy_n(kinds_.data() + s * capacity_, n, kinds.data() + s * wider);
+  }
+  times_ = std::move(times);
+  positions_ = std::move(positions);
+  kinds_ = std::move(kinds);
+  capacity_ = wider;
+}
+
+void ContactBlock::log(std::size_t i, double time, double position, Transition kind) {
+  if (counts_[i] >= capacity_ && growth_ == LogGrowth::grow) grow();
   const std::size_t k = counts_[i]++;
   if (k >= capacity_) return;
   times_[i * capacity_ + k] = time;

@@ -32,7 +32,7 @@ class BlockSimulation {
         first_(first_sample),
         count_(count),
         with_noise_(with_noise),
-        contact_(count, setup.tolerance > 0.0 ? setup.tolerance : 1.0, options.log_capacity),
+        contact_(count, setup.tolerance > 0.0 ? setup.tolerance : 1.0, options.log_capacity, ss::LogGrowth::grow),
         torque_(count, 0.0),
         torque_previous_(count, 0.0),
         speed_(count, 0.0),

@@ -114,7 +114,8 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
                           "write the model's and the integrator's constants (model.*, integrator.*) "
                           "to summary.json (off in sweeps, where they would only repeat)")
             .otherwise(true),
-        integer("transition_log_capacity", "stick/slip transitions kept per sample")
+        integer("transition_log_capacity",
+                "stick/slip transitions reserved per sample; the log grows beyond it (nothing is dropped)")
             .at_least(16)
             .otherwise(std::int64_t{4096}),
     };

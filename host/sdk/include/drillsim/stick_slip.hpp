@@ -98,12 +98,21 @@ struct Located {
 /// Kind of a logged transition.
 enum class Transition : std::int8_t { enter_stick = -1, leave_stick = 1 };
 
+/// What the transition log does with a sample's transition beyond its capacity.
+enum class LogGrowth : std::uint8_t {
+  keep_first,  // count it but do not store it: for a caller that keeps only the first cycles and checks
+               // transition_count() against logged() itself
+  grow,        // double every sample's capacity (amortised O(1) per transition), so nothing is lost
+};
+
 /// Stick/slip state and transition log of a block of samples (structure of arrays).
 class ContactBlock {
  public:
-  /// `tolerance` e > 0 in the unit of the relative speed; `log_capacity` transitions are kept per sample
-  /// (later ones are counted but not stored).
-  ContactBlock(std::size_t samples, double tolerance, std::size_t log_capacity);
+  /// `tolerance` e > 0 in the unit of the relative speed; `log_capacity` transitions per sample are reserved.
+  /// Beyond them, `growth` decides: keep_first counts later transitions without storing them, grow enlarges
+  /// the log (the transition functions may then throw std::bad_alloc).
+  ContactBlock(std::size_t samples, double tolerance, std::size_t log_capacity,
+               LogGrowth growth = LogGrowth::keep_first);
 
   [[nodiscard]] std::size_t size() const noexcept { return sticking_.size(); }
   [[nodiscard]] double tolerance() const noexcept { return tolerance_; }
@@ -126,9 +135,10 @@ class ContactBlock {
     return locate_in_stick(r0, r1, s0, s1);
   }
 
-  /// Transitions; `time` and `position` (the bit's displacement) are logged.
-  void leave_stick(std::size_t i, double time, double position, int direction) noexcept;
-  void enter_stick(std::size_t i, double time, double position) noexcept;
+  /// Transitions; `time` and `position` (the bit's displacement) are logged. Not noexcept: a growing log
+  /// allocates.
+  void leave_stick(std::size_t i, double time, double position, int direction);
+  void enter_stick(std::size_t i, double time, double position);
   /// Reached the band but cannot hold: stays in slip, disarmed until |u| exceeds e again.
   void pass_band(std::size_t i) noexcept { armed_[i] = 0; }
   /// u crossed zero: the friction direction flips; disarmed until |u| exceeds e.
@@ -138,7 +148,8 @@ class ContactBlock {
     if (std::abs(u) > tolerance_) armed_[i] = 1;
   }
 
-  /// Log of sample i: transitions in time order (at most log_capacity() stored).
+  /// Log of sample i: transitions in time order (at most log_capacity() stored; the pointers are invalidated
+  /// when a growing log grows).
   [[nodiscard]] std::size_t logged(std::size_t i) const noexcept;
   [[nodiscard]] std::size_t transition_count(std::size_t i) const noexcept { return counts_[i]; }
   [[nodiscard]] const double* log_times(std::size_t i) const noexcept { return times_.data() + i * capacity_; }
@@ -146,10 +157,12 @@ class ContactBlock {
   [[nodiscard]] const std::int8_t* log_kinds(std::size_t i) const noexcept { return kinds_.data() + i * capacity_; }
 
  private:
-  void log(std::size_t i, double time, double position, Transition kind) noexcept;
+  void log(std::size_t i, double time, double position, Transition kind);
+  void grow();
 
   double tolerance_;
   std::size_t capacity_;
+  LogGrowth growth_;
   std::vector<std::uint8_t> sticking_, armed_;
   std::vector<std::int8_t> direction_;
   std::vector<std::size_t> counts_;
