@@ -114,6 +114,16 @@ class PathIntegration final : public drillsim::Solver {
         integer("rk4_substeps", "RK4 sub-steps of the transition mean and linearised covariance per PI step")
             .within(1, 256)
             .otherwise(std::int64_t{8}),
+        drillsim::boolean("stick_line_crossings",
+                          "move the share exp(-2 d0 d1 / (G tau)) of each transition that touches the stick line "
+                          "inside the step onto the line (Brownian bridge, docs/path-integration.md 2.1); off: only "
+                          "probability beyond the line at the step's end is dragged onto it (seed Fig 4.5)")
+            .otherwise(false),
+        real("max_outside", "1",
+             "probability that may leave the grid (cumulative) before the run fails naming the bound to widen "
+             "(1: never fails, e.g. for a grid that covers only the first marked points)")
+            .within(0.0, 1.0)
+            .otherwise(1e-3),
     };
   }
 
@@ -305,6 +315,8 @@ class PathIntegration final : public drillsim::Solver {
     options.truncation = truncation;
     options.moment_matched = p_.boolean("moment_matched");
     options.rk4_substeps = static_cast<std::size_t>(p_.integer("rk4_substeps"));
+    options.bridge_crossings = p_.boolean("stick_line_crossings");
+    results.scalar("pi.stick_line_crossings", options.bridge_crossings ? 1.0 : 0.0);
     const pi::ParallelFor parallel = [&context](std::size_t count,
                                                 const std::function<void(std::size_t, std::size_t)>& body) {
       context.parallel_for(count, body);
@@ -336,7 +348,14 @@ class PathIntegration final : public drillsim::Solver {
                              {"stick", "1", {}},
                              {"outflow", "1", {}},
                              {"total", "1", {}},
-                             {"step_error", "1", {}}}};
+                             {"step_error", "1", {}},
+                             {"step_outflow", "1", {}},
+                             {"outflow_x_min", "1", {}},
+                             {"outflow_x_max", "1", {}},
+                             {"outflow_v_min", "1", {}},
+                             {"outflow_v_max", "1", {}}}};
+    const double max_outside = p_.real("max_outside");
+    double worst_step_outflow = 0.0;
     std::size_t step_count = 0;
     double worst_step = 0.0, worst_total = 0.0;
     bool all_linear = true;
@@ -372,6 +391,7 @@ class PathIntegration final : public drillsim::Solver {
         ++next;
       }
       if (next >= order.size()) break;
+      const double outflow_before = integrator.outflow();
       const pi::StepReport report = integrator.step(t_next - t_now);
       ++step_count;
       const double values[] = {static_cast<double>(step_count),
@@ -381,8 +401,16 @@ class PathIntegration final : public drillsim::Solver {
                                report.stick_mass,
                                report.outflow,
                                report.total,
-                               report.step_error};
-      for (std::size_t c = 0; c < 8; ++c) balance.columns[c].values.push_back(values[c]);
+                               report.step_error,
+                               report.outflow - outflow_before,
+                               report.outflow_by_bound[0],
+                               report.outflow_by_bound[1],
+                               report.outflow_by_bound[2],
+                               report.outflow_by_bound[3]};
+      for (std::size_t c = 0; c < 13; ++c) balance.columns[c].values.push_back(values[c]);
+      worst_step_outflow = std::max(worst_step_outflow, report.outflow - outflow_before);
+      if (max_outside < 1.0 && report.outflow > max_outside)
+        return left_grid(report, t1, delta, system.time_scale, max_outside);
       worst_step = std::max(worst_step, report.step_error);
       worst_total = std::max(worst_total, std::abs(report.total - 1.0));
       all_linear = all_linear && report.linear;
@@ -399,6 +427,12 @@ class PathIntegration final : public drillsim::Solver {
     results.scalar("pi.linear", all_linear ? 1.0 : 0.0);
     results.scalar("pi.max_step_error", worst_step);
     results.scalar("pi.max_total_error", worst_total);
+    results.scalar("pi.outside_total", integrator.outflow());
+    results.scalar("pi.max_step_outflow", worst_step_outflow);
+    results.scalar("pi.unresolved", integrator.balance().unresolved);
+    for (std::size_t side = 0; side < pi::bound_count; ++side)
+      results.scalar(std::string("pi.outflow_") + pi::bound_names[side],
+                     integrator.outflow(static_cast<pi::Bound>(side)));
     if (std::isfinite(resolution_x)) {
       results.scalar("pi.sigma_x_per_node", resolution_x);
       results.scalar("pi.sigma_v_per_node", resolution_v);
@@ -410,6 +444,35 @@ class PathIntegration final : public drillsim::Solver {
     results.table(std::move(balance));
     report(grid, system, outputs, snapshots, results);
     return Status::ok();
+  }
+
+  /// The run fails (exit 3) when more than `max_outside` has left the grid: the density would be normalised
+  /// by probability that is no longer integrated (issue: no silent wrong answers).
+  Status left_grid(const pi::StepReport& report, double t1, double delta, double time_scale, double limit) const {
+    std::size_t side = 0;
+    for (std::size_t b = 1; b < pi::bound_count; ++b)
+      if (report.outflow_by_bound[b] > report.outflow_by_bound[side]) side = b;
+    const double after = (report.time - t1) / delta + 1.0;  // in marked intervals: point k is at k
+    if (report.unresolved >= report.outflow_by_bound[side]) {
+      std::ostringstream message;
+      message << "path_integration: probability " << number(report.outflow)
+              << " is lost by t = " << number((report.time - t1) * time_scale) << " s after the leave t1 (marked point "
+              << number(after) << "), above 'max_outside' = " << number(limit) << "; most of it ("
+              << number(report.unresolved)
+              << ") inside the grid, from transition kernels narrower than the node spacing that fall between the "
+                 "nodes: raise 'x_cells' (or 'gauss_points'), or lower 'substeps'";
+      return Status::error(drillsim::StatusCode::diverged, message.str());
+    }
+    const double bound = side == 0 ? spec_.x_min : side == 1 ? spec_.x_max : side == 2 ? spec_.v_min : spec_.v_max;
+    std::ostringstream message;
+    message << "path_integration: probability " << number(report.outflow)
+            << " has left the grid by t = " << number((report.time - t1) * time_scale)
+            << " s after the leave t1 (marked point " << number(after) << "), above 'max_outside' = " << number(limit)
+            << "; most of it (" << number(report.outflow_by_bound[side]) << ") through '" << pi::bound_names[side]
+            << "' = " << number(bound) << ": widen '" << pi::bound_names[side] << "'";
+    if (side >= 2)
+      message << " (or check that the step resolves the kernel: sigma_v of one step against the v node spacing)";
+    return Status::error(drillsim::StatusCode::diverged, message.str());
   }
 
   void report(const pi::Grid& grid, const sdof::SdofSystem& system, const std::vector<Output>& outputs,

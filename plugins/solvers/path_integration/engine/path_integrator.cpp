@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -99,9 +100,23 @@ void column_tails(const KernelShape& k, const Column& c, double bottom, double t
   below = c.low < bottom ? normal_between(-c.half_chord, std::min((bottom - c.mu) / k.s, c.half_chord)) : 0.0;
 }
 
-/// Mass of N(mean, sx) outside [x_min, x_max]: it leaves the grid sideways.
-double sideways_outflow(const KernelShape& k, double x_min, double x_max) {
-  return normal_below((x_min - k.mean_x) / k.sx) + normal_below(-(x_max - k.mean_x) / k.sx);
+/// Mass of N(mean, sx) below x_min and above x_max: it leaves the grid sideways.
+double outflow_below(const KernelShape& k, double x_min) { return normal_below((x_min - k.mean_x) / k.sx); }
+double outflow_above(const KernelShape& k, double x_max) { return normal_below(-(x_max - k.mean_x) / k.sx); }
+
+/// Brownian-bridge crossing of the line v = top inside a step (Options::bridge_crossings): moves the share
+/// exp(-2 d0 (top - v_b) / (G tau)) of each node value g[b] off the nodes and returns the moved column mass
+/// sum_b wv[b] g[b] p_b. `inv_spread` = 2 d0 / (G tau); nodes are ascending in v and below `top`.
+double bridge_column(double* g, const double* vn, const double* wv, std::size_t count, double top, double inv_spread) {
+  double moved = 0.0;
+  for (std::size_t b = count; b-- > 0;) {
+    const double exponent = inv_spread * (top - vn[b]);
+    if (exponent > 40.0) break;  // e^-40: the nodes further from the line keep everything
+    const double p = std::exp(-exponent);
+    moved += wv[b] * g[b] * p;
+    g[b] *= 1.0 - p;
+  }
+  return moved;
 }
 
 }  // namespace
@@ -148,6 +163,8 @@ void PathIntegrator::start_point(double x, double v, double t) {
   std::fill(density_.begin(), density_.end(), 0.0);
   stuck_.clear();
   outflow_ = 0.0;
+  std::fill(std::begin(outflow_by_bound_), std::end(outflow_by_bound_), 0.0);
+  unresolved_ = 0.0;
   if (stick_ && v >= stick_->entry()) v = stick_->velocity;
   points_.assign(1, PointSource{x, v, 1.0, 0.0});
 }
@@ -179,6 +196,8 @@ void PathIntegrator::start_on_line(double mean_x, double std_x, double t) {
   std::fill(density_.begin(), density_.end(), 0.0);
   stuck_.clear();
   outflow_ = 0.0;
+  std::fill(std::begin(outflow_by_bound_), std::end(outflow_by_bound_), 0.0);
+  unresolved_ = 0.0;
   points_.clear();
   double total = 0.0;
   for (std::size_t a = 0; a < grid_->x_nodes(); ++a) {
@@ -205,6 +224,8 @@ void PathIntegrator::start_stuck(std::vector<StuckMass> stuck, double t) {
   std::fill(density_.begin(), density_.end(), 0.0);
   points_.clear();
   outflow_ = 0.0;
+  std::fill(std::begin(outflow_by_bound_), std::end(outflow_by_bound_), 0.0);
+  unresolved_ = 0.0;
   stuck_ = std::move(stuck);
 }
 
@@ -225,6 +246,8 @@ void PathIntegrator::start_density(const std::vector<double>& nodes, double t) {
   points_.clear();
   stuck_.clear();
   outflow_ = 0.0;
+  std::fill(std::begin(outflow_by_bound_), std::end(outflow_by_bound_), 0.0);
+  unresolved_ = 0.0;
 }
 
 bool PathIntegrator::linear_now(double t, double tau) const {
@@ -341,7 +364,10 @@ StepReport PathIntegrator::step(double tau) {
         sources.push_back(Source{s.x, vs, s.mass, 0.0});
       } else if (moved >= release - slack) {
         const double delay = std::min(tau, (release - s.x) / vs);
-        if (tau - delay > 1e-12 * tau)
+        // A release within rounding of the step's end (a start one marked interval before its release, reached
+        // after `substeps` additions of vs tau) is carried to the next step: a transition of 1e-13 tau would
+        // be a kernel far narrower than any node spacing, its mass lost between the nodes.
+        if (tau - delay > 1e-9 * tau)
           sources.push_back(Source{release, vs, s.mass, delay});
         else
           carried.push_back(PointSource{release, vs, s.mass, 0.0});
@@ -364,6 +390,8 @@ StepReport PathIntegrator::step(double tau) {
     std::size_t a0 = 0, a1 = 0, b0 = 0, b1 = 0;
     std::vector<double> density, line;
     double outflow = 0.0;
+    double out[bound_count] = {};
+    double unresolved = 0.0;
   };
   std::vector<Unit> parts(units);
   const double radius = options_.truncation;
@@ -373,7 +401,7 @@ StepReport PathIntegrator::step(double tau) {
     std::vector<double> scratch;
     struct Col {
       std::size_t a, b0, b1;
-      double fx, above, below;
+      double fx, above, below, bridged;
     };
     std::vector<Col> cols;
     for (std::size_t u = begin; u < end; ++u) {
@@ -413,7 +441,12 @@ StepReport PathIntegrator::step(double tau) {
         const Source& source = sources[j];
         const KernelShape k = shape_of(gauss[j], radius, widen);
         const double curvature = std::exp(-2.0 * dv * dv * k.inv_two_s2);
-        const double out_x = sideways_outflow(k, spec.x_min, spec.x_max);
+        const double out_low = outflow_below(k, spec.x_min), out_high = outflow_above(k, spec.x_max);
+        const double out_x = out_low + out_high;
+        // Bridge crossings: only a source below the line (an armed path, docs/path-integration.md 2.1).
+        const double d0 = top - source.v;
+        const bool bridged = stick_ && options_.bridge_crossings && d0 > 0.0;
+        const double inv_spread = bridged ? 2.0 * d0 / (system_->noise_intensity() * (tau - source.delay)) : 0.0;
         const std::size_t lo = all ? 0 : grid.first_x_node_at_or_above(k.mean_x - radius * k.sx * (1.0 + margin));
         const std::size_t hi = all ? nx : grid.first_x_node_at_or_above(k.mean_x + radius * k.sx * (1.0 + margin));
         scratch.clear();
@@ -443,14 +476,18 @@ StepReport PathIntegrator::step(double tau) {
             if (!column_of(k, grid.x()[a], c)) continue;  // the column's chord (for the tails) is empty
             if (c0 == b_top) c0 = c1 = 0;
             double column = 0.0;
+            const std::size_t offset = scratch.size();
             for (std::size_t b = c0; b < c1; ++b) {
               scratch.push_back(norm * std::exp(-0.5 * distance(b)) / c.fx);
               column += grid.wv()[b] * scratch.back();
             }
+            const double moved = bridged ? bridge_column(scratch.data() + offset, grid.v().data() + c0,
+                                                         grid.wv().data() + c0, c1 - c0, top, inv_spread)
+                                         : 0.0;
             double above, below;
             column_tails(k, c, spec.v_min, top, above, below);
             Z += grid.wx()[a] * c.fx * (column + above + below);
-            cols.push_back(Col{a, c0, c1, c.fx, above, below});
+            cols.push_back(Col{a, c0, c1, c.fx, above, below, moved});
           }
         }
         for (std::size_t a = lo; a < hi && !all; ++a) {
@@ -492,17 +529,31 @@ StepReport PathIntegrator::step(double tau) {
           }
           double column = 0.0;
           for (std::size_t b = 0; b < count; ++b) column += wv[b] * g[b];
+          const double moved = bridged ? bridge_column(g, vn, wv, count, top, inv_spread) : 0.0;
           double above, below;
           column_tails(k, c, spec.v_min, top, above, below);
           Z += grid.wx()[a] * c.fx * (column + above + below);
-          cols.push_back(Col{a, c0, c1, c.fx, above, below});
+          cols.push_back(Col{a, c0, c1, c.fx, above, below, moved});
         }
         if (!(Z > 0.0)) {
+          // No node inside the kernel's ellipse: off the grid (charged to the bound its mean is beyond), or,
+          // with the mean inside, a kernel narrower than the node spacing that falls between the nodes.
           unit.outflow += source.mass;
+          if (k.mean_x >= spec.x_min && k.mean_x <= spec.x_max && k.mean_v >= spec.v_min && k.mean_v <= spec.v_max) {
+            unit.unresolved += source.mass;
+          } else {
+            const Bound side = k.mean_x < spec.x_min   ? Bound::x_min
+                               : k.mean_x > spec.x_max ? Bound::x_max
+                               : k.mean_v < spec.v_min ? Bound::v_min
+                                                       : Bound::v_max;
+            unit.out[static_cast<std::size_t>(side)] += source.mass;
+          }
           continue;
         }
         const double scale = source.mass * (1.0 - out_x) / Z;
         unit.outflow += source.mass * out_x;
+        unit.out[static_cast<std::size_t>(Bound::x_min)] += source.mass * out_low;
+        unit.out[static_cast<std::size_t>(Bound::x_max)] += source.mass * out_high;
         std::size_t offset = 0;
         for (const Col& c : cols) {
           const double f = scale * c.fx;
@@ -512,11 +563,14 @@ StepReport PathIntegrator::step(double tau) {
           for (std::size_t b = 0; b < c.b1 - c.b0; ++b) target[b] += f * g[b];
           offset += c.b1 - c.b0;
           const double w = f * grid.wx()[c.a];
-          if (stick_)
-            unit.line[c.a - a0] += w * c.above;
-          else
+          if (stick_) {
+            unit.line[c.a - a0] += w * (c.above + c.bridged);
+          } else {
             unit.outflow += w * c.above;
+            unit.out[static_cast<std::size_t>(Bound::v_max)] += w * c.above;
+          }
           unit.outflow += w * c.below;
+          unit.out[static_cast<std::size_t>(Bound::v_min)] += w * c.below;
         }
       }
     }
@@ -535,6 +589,8 @@ StepReport PathIntegrator::step(double tau) {
       line[a] += unit.line[a - unit.a0];
     }
     outflow_ += unit.outflow;
+    for (std::size_t side = 0; side < bound_count; ++side) outflow_by_bound_[side] += unit.out[side];
+    unresolved_ += unit.unresolved;
   }
 
   // 5. Mass dragged onto the stick line either slips on (released) or sticks.
@@ -573,6 +629,8 @@ StepReport PathIntegrator::balance() const {
   for (const PointSource& p : points_) r.line_mass += p.mass;
   for (const StuckMass& s : stuck_) r.stick_mass += s.mass;
   r.outflow = outflow_;
+  for (std::size_t side = 0; side < bound_count; ++side) r.outflow_by_bound[side] = outflow_by_bound_[side];
+  r.unresolved = unresolved_;
   r.total = r.density_mass + r.line_mass + r.stick_mass + r.outflow;
   return r;
 }

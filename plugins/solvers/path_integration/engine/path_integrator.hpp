@@ -47,7 +47,18 @@ struct Options {
   /// 1 - delta, delta = R^2 e^{-R^2/2} / (2 (1 - e^{-R^2/2})) (0.27 % at R = 4). With moment matching the
   /// kernel's covariance is widened by 1 / (1 - delta) first, so the truncated kernel has the exact covariance.
   bool moment_matched = true;
+  /// Stick-line crossings inside a step: a path from a source below the entry velocity v_e (distance
+  /// d0 = v_e - v_s > 0) to a node below it (d1 = v_e - v > 0) touched the line in between with the Brownian-bridge
+  /// probability exp(-2 d0 d1 / (G tau)) (the drift drops out of a bridge); that share of the transition is moved
+  /// onto the line at the node's x. Off: only probability above v_e at the step's end reaches the line (seed
+  /// Fig 4.5), which misses the paths that cross and return, an error of order sqrt(tau).
+  bool bridge_crossings = false;
 };
+
+/// The four grid bounds probability can leave through.
+enum class Bound : std::size_t { x_min = 0, x_max = 1, v_min = 2, v_max = 3 };
+inline constexpr std::size_t bound_count = 4;
+inline constexpr const char* bound_names[bound_count] = {"x_min", "x_max", "v_min", "v_max"};
 
 /// The covariance factor 1 - delta of a 2-D Gaussian truncated at Mahalanobis radius R (see Options).
 double truncated_variance_factor(double radius);
@@ -66,14 +77,16 @@ struct StuckMass {
 
 struct StepReport {
   double time = 0.0;
-  double density_mass = 0.0;  // integral of the grid density
-  double line_mass = 0.0;     // point masses about to slip (released from the line, or a point start)
-  double stick_mass = 0.0;    // stuck on the line
-  double outflow = 0.0;       // left the grid, cumulative
-  double total = 0.0;         // sum of the four
-  double step_error = 0.0;    // |total after - total before| of this step
-  std::size_t sources = 0;    // sources the step integrated
-  bool linear = false;        // the exact linear kernel was used
+  double density_mass = 0.0;                  // integral of the grid density
+  double line_mass = 0.0;                     // point masses about to slip (released from the line, or a point start)
+  double stick_mass = 0.0;                    // stuck on the line
+  double outflow = 0.0;                       // left the grid, cumulative
+  double outflow_by_bound[bound_count] = {};  // the part of it that left through each bound (Bound order)
+  double unresolved = 0.0;  // the part of it whose kernel fell between the nodes (no node in its ellipse)
+  double total = 0.0;       // sum of the four
+  double step_error = 0.0;  // |total after - total before| of this step
+  std::size_t sources = 0;  // sources the step integrated
+  bool linear = false;      // the exact linear kernel was used
   /// Resolution of the (linear) kernel: sigma_x and the conditional sigma_v|x over the largest node spacing.
   /// Below ~1 the Gaussian falls between nodes and the quadrature is poor (NaN for a nonlinear step).
   double sigma_x_per_node = 0.0, sigma_v_per_node = 0.0;
@@ -109,6 +122,10 @@ class PathIntegrator {
   [[nodiscard]] const std::vector<PointSource>& line_sources() const noexcept { return points_; }
   [[nodiscard]] const std::vector<StuckMass>& stuck() const noexcept { return stuck_; }
   [[nodiscard]] double outflow() const noexcept { return outflow_; }
+  /// Cumulative outflow through one bound.
+  [[nodiscard]] double outflow(Bound bound) const noexcept {
+    return outflow_by_bound_[static_cast<std::size_t>(bound)];
+  }
   [[nodiscard]] StepReport balance() const;
 
   /// Mean and covariance of the grid density alone, normalised by its own mass.
@@ -146,6 +163,8 @@ class PathIntegrator {
   std::vector<PointSource> points_;
   std::vector<StuckMass> stuck_;
   double outflow_ = 0.0;
+  double outflow_by_bound_[bound_count] = {};
+  double unresolved_ = 0.0;
   mutable std::optional<LinearFit> fit_;
 };
 
