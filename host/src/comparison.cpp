@@ -36,8 +36,12 @@ std::string stem(const std::string& table) {
 }
 
 /// L1 distance of every density column the two tables share, over the shared abscissa (cell centres, each
-/// cell as wide as the spacing to its neighbour).
-void compare_densities(const Comparison& c, const Table& a, const Table& b, const std::string& label,
+/// cell as wide as the spacing to its neighbour). With the reference's sample count N (> 0), also the L1 that
+/// sampling noise alone gives: a histogram of N samples misses p_i dx in cell i by |B - N p_i dx| / N with B
+/// binomial, whose mean is sqrt(2 / pi) sqrt(p_i dx / N) while p_i dx << 1 << N p_i dx, so
+///   floor = sqrt(2 / (pi N)) sum_i sqrt(p_i dx_i),
+/// p the mean of the two densities. An L1 near the floor is noise; well above it, a real difference.
+void compare_densities(const Comparison& c, const Table& a, const Table& b, const std::string& label, double samples,
                        ResultStore& store, Json& summary) {
   if (a.columns.empty() || b.columns.empty())
     throw RunError("comparison '" + c.name + "': density table '" + label + "' is empty");
@@ -52,20 +56,33 @@ void compare_densities(const Comparison& c, const Table& a, const Table& b, cons
   Table out{"comparisons/" + c.name + "/l1_" + label,
             "L1 distance between the two cases' densities, one row per shared column",
             {{"column", "1", {}}, {"l1", "1", {}}}};
+  const bool with_floor = samples > 0.0;
+  if (with_floor) out.columns.push_back({"l1_noise_floor", "1", {}});
   double worst = 0.0;
   Json& by_column = summary["l1_" + label];
   by_column = Json::object();
+  Json* floors = nullptr;
+  if (with_floor) {
+    floors = &summary["l1_noise_floor_" + label];
+    *floors = Json::object();
+  }
   for (std::size_t k = 1; k < a.columns.size(); ++k) {
     const Column* other = find_column(b, a.columns[k].name);
     if (other == nullptr) continue;
-    double l1 = 0.0;
+    double l1 = 0.0, root_sum = 0.0;
     for (std::size_t i = 0; i < xa.size(); ++i) {
-      const double width = i + 1 < xa.size() ? xa[i + 1] - xa[i] : xa[i] - xa[i - 1];
-      l1 += std::abs(a.columns[k].values[i] - other->values[i]) * std::abs(width);
+      const double width = std::abs(i + 1 < xa.size() ? xa[i + 1] - xa[i] : xa[i] - xa[i - 1]);
+      l1 += std::abs(a.columns[k].values[i] - other->values[i]) * width;
+      root_sum += std::sqrt(std::max(0.0, 0.5 * (a.columns[k].values[i] + other->values[i])) * width);
     }
     by_column[a.columns[k].name] = l1;
     out.columns[0].values.push_back(static_cast<double>(k));
     out.columns[1].values.push_back(l1);
+    if (with_floor) {
+      const double floor = std::sqrt(2.0 / (3.14159265358979323846 * samples)) * root_sum;
+      (*floors)[a.columns[k].name] = floor;
+      out.columns[2].values.push_back(floor);
+    }
     worst = std::max(worst, l1);
   }
   if (out.columns[1].values.empty())
@@ -79,6 +96,63 @@ void compare_densities(const Comparison& c, const Table& a, const Table& b, cons
   plot.series.push_back({out.name, "column", "l1", "", "L1", SeriesStyle::points});
   store.tables.push_back(std::move(out));
   store.plots.push_back(std::move(plot));
+}
+
+const Column* stderr_of(const Table& t, const std::string& name) {
+  const Column* column = find_column(t, name + "_stderr");
+  return column;
+}
+
+/// For every shared column X for which either table has a standard-error column X_stderr (a Monte Carlo
+/// estimate), the z-score of the difference row by row, z = (b - a) / sqrt(se_a^2 + se_b^2): |z| <= 2 is what
+/// sampling noise gives 95 % of the time, so a larger |z| is a real difference (or too few samples).
+void compare_z_scores(const Comparison& c, const Table& a, const Table& b, const std::string& label, ResultStore& store,
+                      Json& summary) {
+  Table out{"comparisons/" + c.name + "/z_" + label,
+            "z-score of candidate minus reference, row by row, for every shared column with a standard error",
+            {}};
+  Json worst = Json::object();
+  for (const auto& column : a.columns) {
+    const Column* other = find_column(b, column.name);
+    const Column* se_a = stderr_of(a, column.name);
+    const Column* se_b = stderr_of(b, column.name);
+    if (other == nullptr || other->values.size() != column.values.size() || (se_a == nullptr && se_b == nullptr))
+      continue;
+    if ((se_a != nullptr && se_a->values.size() != column.values.size()) ||
+        (se_b != nullptr && se_b->values.size() != column.values.size()))
+      continue;
+    Column z{column.name, "1", {}};
+    double largest = 0.0;
+    for (std::size_t i = 0; i < column.values.size(); ++i) {
+      const double ea = se_a != nullptr ? se_a->values[i] : 0.0, eb = se_b != nullptr ? se_b->values[i] : 0.0;
+      const double difference = other->values[i] - column.values[i];
+      const double spread = std::sqrt(ea * ea + eb * eb);
+      // No spread: the two agree exactly (0) or differ beyond any noise (infinite, reported as NaN in JSON).
+      const double value = spread > 0.0        ? difference / spread
+                           : difference == 0.0 ? 0.0
+                                               : std::numeric_limits<double>::quiet_NaN();
+      z.values.push_back(value);
+      if (std::isfinite(value)) largest = std::max(largest, std::abs(value));
+    }
+    worst[column.name] = largest;
+    out.columns.push_back(std::move(z));
+  }
+  if (out.columns.empty()) return;
+  summary["max_abs_z_" + label] = std::move(worst);
+  Json rows = Json::object();
+  for (const auto& column : out.columns) {
+    Json values = Json::array();
+    for (double v : column.values) values.push_back(v);
+    rows[column.name] = std::move(values);
+  }
+  summary["z_" + label] = std::move(rows);
+  store.tables.push_back(std::move(out));
+}
+
+/// The sample count N of a statistics table: its `samples` column (first row), or 0 without one.
+double samples_of(const Table& t) {
+  const Column* column = find_column(t, "samples");
+  return column != nullptr && !column->values.empty() && column->values.front() > 0.0 ? column->values.front() : 0.0;
 }
 
 /// candidate - reference for every column of equal length the tables share, row by row.
@@ -104,6 +178,7 @@ void compare_statistics(const Comparison& c, const Table& a, const Table& b, con
   if (out.columns.empty())
     throw RunError("comparison '" + c.name + "': the statistics tables of '" + label + "' share no column");
   store.tables.push_back(std::move(out));
+  compare_z_scores(c, a, b, label, store, summary);
 }
 
 /// One colour scale (the range of both maps) for every plot drawing a matched pair of map arrays.
@@ -146,9 +221,13 @@ void share_colour_scales(const Comparison& c, const std::string& pattern_a, cons
 void compare_cases(const Comparison& c, ResultStore& store, Json& summary) {
   summary["reference"] = c.reference;
   summary["candidate"] = c.candidate;
+  // The reference's sample count, for the L1 noise floor: the `samples` column of a statistics table.
+  double samples = 0.0;
+  for (const auto& [ta, tb] : c.statistics)
+    samples = std::max(samples, samples_of(find_table(store, c, c.reference, ta)));
   for (const auto& [ta, tb] : c.densities)
-    compare_densities(c, find_table(store, c, c.reference, ta), find_table(store, c, c.candidate, tb), stem(tb), store,
-                      summary);
+    compare_densities(c, find_table(store, c, c.reference, ta), find_table(store, c, c.candidate, tb), stem(tb),
+                      samples, store, summary);
   for (const auto& [ta, tb] : c.statistics)
     compare_statistics(c, find_table(store, c, c.reference, ta), find_table(store, c, c.candidate, tb), stem(tb), store,
                        summary);

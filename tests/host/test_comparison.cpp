@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <drillsim/random.hpp>
+#include <vector>
 
 #include "comparison.hpp"
 #include "host/config_fixture.hpp"
@@ -107,4 +109,87 @@ TEST_CASE("comparison arithmetic: L1 of two box densities and row differences", 
   } catch (const drillsim::host::RunError& error) {
     CHECK(contains(error.what(), "case 'a' wrote no table 'nope' (it wrote: d, s)"));
   }
+}
+
+TEST_CASE("comparison z-scores from standard-error columns and the L1 noise floor of N samples", "[host][compare]") {
+  // Reference a (Monte Carlo, N = 400): stick_mass 0.5 +- 0.025 and mean 1.0 +- 0.1 in two rows; candidate b
+  // (no errors): 0.55 and 1.0, then 0.45 and 1.3. z = (b - a) / se: 2, 0; -2, 3.
+  drillsim::ResultStore store;
+  store.tables.push_back(Table{"a/s",
+                               "",
+                               {{"stick_mass", "1", {0.5, 0.5}},
+                                {"mean", "m", {1.0, 1.0}},
+                                {"samples", "1", {400.0, 400.0}},
+                                {"stick_mass_stderr", "1", {0.025, 0.025}},
+                                {"mean_stderr", "m", {0.1, 0.1}}}});
+  store.tables.push_back(Table{"b/s", "", {{"stick_mass", "1", {0.55, 0.45}}, {"mean", "m", {1.0, 1.3}}}});
+  // Densities on 4 cells of width 0.5: p = 0.5 in every cell of both, so sum sqrt(p dx) = 4 sqrt(0.25) = 2 and
+  // the floor is sqrt(2 / (pi 400)) 2 = 0.0564.
+  const std::vector<double> x = {0.25, 0.75, 1.25, 1.75};
+  store.tables.push_back(Table{"a/d", "", {{"x", "1", x}, {"p", "1", {0.5, 0.5, 0.5, 0.5}}}});
+  store.tables.push_back(Table{"b/d", "", {{"x", "1", x}, {"p", "1", {0.5, 0.5, 0.5, 0.5}}}});
+  drillsim::host::Comparison c{"c", "a", "b", {{"d", "d"}}, {{"s", "s"}}, {}};
+  drillsim::host::Json summary = drillsim::host::Json::object();
+  drillsim::host::compare_cases(c, store, summary);
+  const Table* z = nullptr;
+  for (const auto& t : store.tables)
+    if (t.name == "comparisons/c/z_s") z = &t;
+  REQUIRE(z != nullptr);
+  REQUIRE(z->columns.size() == 2);
+  CHECK(z->columns[0].name == "stick_mass");
+  CHECK(z->columns[0].values[0] == Approx(2.0).epsilon(1e-12));
+  CHECK(z->columns[0].values[1] == Approx(-2.0).epsilon(1e-12));
+  CHECK(z->columns[1].values[0] == 0.0);
+  CHECK(z->columns[1].values[1] == Approx(3.0).epsilon(1e-12));
+  const std::string json = summary.dump();
+  CHECK(contains(json, "\"max_abs_z_s\""));
+  CHECK(contains(json, "\"mean\": 3"));
+  const Table* l1 = nullptr;
+  for (const auto& t : store.tables)
+    if (t.name == "comparisons/c/l1_d") l1 = &t;
+  REQUIRE(l1 != nullptr);
+  REQUIRE(l1->columns.size() == 3);
+  CHECK(l1->columns[2].name == "l1_noise_floor");
+  CHECK(l1->columns[2].values[0] == Approx(std::sqrt(2.0 / (3.14159265358979323846 * 400.0)) * 2.0).epsilon(1e-12));
+  CHECK(contains(json, "\"l1_noise_floor_d\""));
+}
+
+TEST_CASE("the L1 noise floor is what N Monte Carlo samples of the same density give", "[host][compare]") {
+  // An independent check of the floor's formula: histograms of N = 2000 draws of a known 40-cell density
+  // against the density itself, averaged over 200 repetitions (counter-based uniforms, inverse CDF of a
+  // triangular density on [0, 1]). The mean L1 (0.105) has a standard error of 0.9 % of itself; the formula
+  // (0.106) neglects the 1 - p dx factor and the cells with N p dx ~ 1, measured 1 % off. 5 % (about 5 standard
+  // errors) still catches a wrong constant (sqrt(2 / pi) missing is 25 %).
+  const std::size_t cells = 40, n = 2000, repetitions = 200;
+  const double dx = 1.0 / static_cast<double>(cells);
+  std::vector<double> centres(cells), p(cells);
+  for (std::size_t i = 0; i < cells; ++i) {
+    centres[i] = (static_cast<double>(i) + 0.5) * dx;
+    p[i] = 2.0 * centres[i];  // density 2 x on [0, 1]; cell mass 2 x_i dx exactly
+  }
+  double mean_l1 = 0.0;
+  for (std::size_t r = 0; r < repetitions; ++r) {
+    std::vector<double> counts(cells, 0.0);
+    for (std::size_t s = 0; s < n; ++s) {
+      const double u = drillsim::uniforms({7, 11, s, r})[0];
+      const auto cell = static_cast<std::size_t>(std::sqrt(u) / dx);  // inverse CDF of F(x) = x^2
+      counts[std::min(cell, cells - 1)] += 1.0;
+    }
+    double l1 = 0.0;
+    for (std::size_t i = 0; i < cells; ++i) l1 += std::abs(counts[i] / (static_cast<double>(n) * dx) - p[i]) * dx;
+    mean_l1 += l1 / static_cast<double>(repetitions);
+  }
+  drillsim::ResultStore store;
+  store.tables.push_back(Table{"a/d", "", {{"x", "1", centres}, {"p", "1", p}}});
+  store.tables.push_back(Table{"b/d", "", {{"x", "1", centres}, {"p", "1", p}}});
+  store.tables.push_back(Table{"a/s", "", {{"q", "1", {0.0}}, {"samples", "1", {static_cast<double>(n)}}}});
+  store.tables.push_back(Table{"b/s", "", {{"q", "1", {0.0}}}});
+  drillsim::host::Comparison c{"c", "a", "b", {{"d", "d"}}, {{"s", "s"}}, {}};
+  drillsim::host::Json summary = drillsim::host::Json::object();
+  drillsim::host::compare_cases(c, store, summary);
+  double floor = 0.0;
+  for (const auto& t : store.tables)
+    if (t.name == "comparisons/c/l1_d") floor = t.columns[2].values[0];
+  CAPTURE(mean_l1, floor);
+  CHECK(floor == Approx(mean_l1).epsilon(0.05));
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <drillsim/random.hpp>
 #include <limits>
 
 namespace drillsim::sdof {
@@ -169,6 +170,25 @@ Status BlockSimulation::advance(std::uint64_t steps) {
         const double v_end = v_smooth + half * noise_values_[i] * damping_divisor;
         if (contact_.locate_slip(i, w - v_[i], w - v_smooth).event == stick_slip::Event::none &&
             contact_.locate_slip(i, w - v_smooth, w - v_end).event == stick_slip::Event::none) {
+          if (bridge_crossed(i, v_end)) {
+            // Touched the band inside the step and came back: placed at the step's end, like a crossing the node
+            // impulse causes (eqs 4.10, 4.21).
+            double cutting = 0.0, capacity_end = 0.0;
+            DRILLSIM_TRY(torque_one(i, t1, 0.0, true, cutting, &capacity_end));
+            const double required_end = x_end_[i] + c * w - cutting;
+            if (stick_slip::holds(required_end, capacity_end)) {
+              contact_.enter_stick(i, t1, x_end_[i]);
+              ++bridge_entries_;
+              x_[i] = x_end_[i];
+              v_[i] = w;
+              a_[i] = not_set;
+              required_[i] = required_end;
+              capacity_[i] = capacity_end;
+              flags_[i] = 0;
+              continue;
+            }
+            contact_.pass_band(i);  // cannot hold: passes through the band, as a located reach_band would
+          }
           x_[i] = x_end_[i];
           v_[i] = v_end;
           a_[i] = torque_[i] - c * v_end - x_end_[i] + noise_values_[i];
@@ -186,6 +206,19 @@ Status BlockSimulation::advance(std::uint64_t steps) {
     ++step_;
   }
   return Status::ok();
+}
+
+bool BlockSimulation::bridge_crossed(std::size_t i, double v_end) const noexcept {
+  if (!noise_.bridge || !contact_.armed(i)) return false;
+  const double w = system_.stick_speed, e = system_.tolerance, d = contact_.direction(i);
+  const double d0 = d * (w - v_[i]) - e, d1 = d * (w - v_end) - e;  // distances to the band, > 0 in slip
+  if (!(d0 > 0.0 && d1 > 0.0)) return false;
+  // Brownian bridge of the speed between its end values (docs/path-integration.md section 2.1): the drift
+  // drops out of a bridge; the variance of the speed increment over the step is G dt to leading order.
+  const double exponent = 2.0 * d0 * d1 / (noise_.intensity * dt_);
+  if (exponent > 40.0) return false;  // e^-40 = 4e-18: far from the line, no uniform is drawn
+  const double u = uniforms({noise_.seed, noise_.bridge_stream, first_sample_ + i, step_ + 1})[0];
+  return u < std::exp(-exponent);
 }
 
 // One step of one sample from its node state at t0, with transitions located and handled in order.

@@ -34,6 +34,14 @@ struct NoiseSource {
   std::uint64_t seed = 0, stream = 0;
   double draw_step = 0.0;  // dt passed to draw(): dimensionless for unit "1", seconds for unit "N m"
   double scale = 1.0;      // multiplies a drawn value into a dimensionless force
+  /// Stick-line crossings inside a step (docs/path-integration.md section 2.1): with a white noise of intensity
+  /// `intensity` (G = 2 pi S0, dimensionless), an armed slipping sample whose speed along its slip direction
+  /// stays above e at both ends of a step, at distances d0 and d1 from the band, touched it in between with the
+  /// Brownian-bridge probability exp(-2 d0 d1 / (G dt)); it is drawn from one uniform of `bridge_stream` at
+  /// (sample, step), and a crossing enters stick at the step's end where the rock can hold the bit (eq 4.21).
+  bool bridge = false;
+  std::uint64_t bridge_stream = 0;
+  double intensity = 0.0;
 };
 
 class BlockSimulation {
@@ -62,6 +70,8 @@ class BlockSimulation {
   [[nodiscard]] bool sticking(std::size_t i) const noexcept { return contact_.sticking(i); }
   [[nodiscard]] const stick_slip::ContactBlock& contact() const noexcept { return contact_; }
   [[nodiscard]] std::uint64_t event_limit_hits() const noexcept { return event_limit_hits_; }
+  /// Entries into stick found by the bridge test alone (no sign change at the step's ends).
+  [[nodiscard]] std::uint64_t bridge_entries() const noexcept { return bridge_entries_; }
 
  private:
   /// Node noise of every slipping sample (of all samples for a process with state, whose steps must all be
@@ -69,6 +79,8 @@ class BlockSimulation {
   [[nodiscard]] Status draw_noise(std::uint64_t step, bool all);
   [[nodiscard]] Status noise_one(std::size_t i, std::uint64_t step, double& value);
   [[nodiscard]] Status resolve(std::size_t i, double t0, double noise_start, double noise_end);
+  /// The bridge test of a slipping sample whose step ends, without a located event, at speed v_end.
+  [[nodiscard]] bool bridge_crossed(std::size_t i, double v_end) const noexcept;
   [[nodiscard]] Status torque_one(std::size_t i, double time, double speed, bool stuck, double& torque,
                                   double* capacity);
   [[nodiscard]] double speed_along(std::size_t i, double u) const noexcept {
@@ -89,7 +101,7 @@ class BlockSimulation {
   std::vector<double> x_end_, v_half_, speed_, torque_, capacity_end_, noise_values_, noise_previous_, noise_state_;
   std::vector<std::uint8_t> flags_;
   TorqueScratch scratch_;
-  std::uint64_t event_limit_hits_ = 0;
+  std::uint64_t event_limit_hits_ = 0, bridge_entries_ = 0;
 };
 
 }  // namespace drillsim::sdof

@@ -64,8 +64,9 @@ struct Layout {
   [[nodiscard]] std::size_t initially_sticking() const { return 3 * records + 1; }
   [[nodiscard]] std::size_t transitions() const { return 3 * records + 2; }
   [[nodiscard]] std::size_t limit_hits() const { return 3 * records + 3; }
-  [[nodiscard]] std::size_t log(std::size_t k) const { return 3 * records + 4 + 3 * k; }  // time, x, kind
-  [[nodiscard]] std::size_t width() const { return 3 * records + 4 + 3 * log_capacity; }
+  [[nodiscard]] std::size_t bridge_entries() const { return 3 * records + 4; }
+  [[nodiscard]] std::size_t log(std::size_t k) const { return 3 * records + 5 + 3 * k; }  // time, x, kind
+  [[nodiscard]] std::size_t width() const { return 3 * records + 5 + 3 * log_capacity; }
 };
 
 /// Per-sample quantities the stopping rule can watch: the mc.<name> statistics, and mu1 of each sample.
@@ -135,6 +136,11 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
         integer("distribution_bins", "bins of the period, slip-duration and R densities (0: automatic)")
             .at_least(0)
             .otherwise(std::int64_t{0}),
+        drillsim::boolean("stick_line_crossings",
+                          "count a slip path that touches the stick band inside a step and returns (Brownian "
+                          "bridge of the speed, white noise only; docs/path-integration.md 2.1); off: the band is "
+                          "tested at the step ends only, an error of order sqrt(time_step)")
+            .otherwise(false),
     };
     drillsim::adaptive::add_parameters(schema);
     return schema;
@@ -268,6 +274,20 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
     // units, in seconds for a torque.
     if (noise.process != nullptr)
       noise.draw_step = std::string(noise.process->unit()) == "1" ? plan.dt : plan.dt * system.time_scale;
+    if (noise.process != nullptr && p_.boolean("stick_line_crossings")) {
+      // G = variance(dt) dt in eq 4.22's units (2 pi S0 for white noise). The bridge needs a white (memoryless,
+      // Markov) speed: a process with state, or one whose variance(dt) dt changes with dt, is refused.
+      const double g = noise.process->variance(noise.draw_step) * noise.draw_step;
+      const double g_half = noise.process->variance(0.5 * noise.draw_step) * 0.5 * noise.draw_step;
+      if (noise.process->state_size() != 0 || !(std::abs(g - g_half) <= 1e-9 * std::abs(g)) || !std::isfinite(g))
+        return Status::invalid(
+            "parameter 'stick_line_crossings' = true needs [random.kinetic_friction] to be a white noise (the "
+            "Brownian-bridge crossing probability holds for a Markov speed); set it to false for this input");
+      noise.bridge = g > 0.0;  // S0 = 0: a smooth speed, whose crossings the step ends already find
+      noise.bridge_stream = context.stream("solver.stick_line_crossings");
+      noise.intensity =
+          noise.process->variance(noise.draw_step) * noise.scale * noise.scale * plan.dt;  // Var W = G / dt
+    }
     report_deterministic(system, cycle, plan, results);
 
     // Monte Carlo.
@@ -414,6 +434,7 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
         row[layout.static_coefficient()] = mu_data != nullptr ? mu_data[i] : system.static_coefficient;
         row[layout.transitions()] = static_cast<double>(contact.transition_count(i));
         row[layout.limit_hits()] = i == 0 ? static_cast<double>(sim.event_limit_hits()) : 0.0;
+        row[layout.bridge_entries()] = i == 0 ? static_cast<double>(sim.bridge_entries()) : 0.0;
         const std::size_t logged = contact.logged(i);
         for (std::size_t k = 0; k < layout.log_capacity; ++k) {
           double* entry = row + layout.log(k);
@@ -582,11 +603,30 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
                              {"mean_x", "1", {}},
                              {"std_x", "1", {}},
                              {"mean_v", "1", {}},
-                             {"std_v", "1", {}}}};
+                             {"std_v", "1", {}},
+                             {"samples", "1", {}},
+                             {"stick_mass_stderr", "1", {}},
+                             {"mean_x_stderr", "1", {}},
+                             {"std_x_stderr", "1", {}},
+                             {"mean_v_stderr", "1", {}},
+                             {"std_v_stderr", "1", {}}}};
       for (std::size_t r = 0; r < plan.record_nodes.size(); ++r) {
         const std::size_t at = layout.record(r);
         const sdof::PhaseDensity d =
             sdof::phase_density(grid_, n, out.data() + at, out.data() + at + 1, out.data() + at + 2, width);
+        // Standard errors, so that [[compare]] can state a difference in them (z-scores): a proportion
+        // sqrt(p (1 - p) / N); a mean s / sqrt(N); a std by the delta method sqrt((m4 - s^4) / (4 s^2 N)).
+        const double count = static_cast<double>(n);
+        const auto std_error = [&](std::size_t offset, double mean, double sd) {
+          double m4 = 0.0;
+          for (std::size_t s = 0; s < n; ++s) {
+            const double d4 = out[s * width + at + offset] - mean;
+            m4 += d4 * d4 * d4 * d4;
+          }
+          m4 /= count;
+          const double var = sd * sd;
+          return var > 0.0 ? std::sqrt(std::max(m4 - var * var, 0.0) / (4.0 * var * count)) : 0.0;
+        };
         const std::string& name = plan.record_names[r];
         results.array({"mc/density/" + name,
                        "1",
@@ -612,8 +652,14 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
                               d.mean_x,
                               d.std_x,
                               d.mean_v,
-                              d.std_v};
-        for (std::size_t c = 0; c < 9; ++c) table.columns[c].values.push_back(row[c]);
+                              d.std_v,
+                              count,
+                              std::sqrt(std::max(d.stick_mass * (1.0 - d.stick_mass), 0.0) / count),
+                              d.std_x / std::sqrt(count),
+                              std_error(0, d.mean_x, d.std_x),
+                              d.std_v / std::sqrt(count),
+                              std_error(1, d.mean_v, d.std_v)};
+        for (std::size_t c = 0; c < 15; ++c) table.columns[c].values.push_back(row[c]);
         results.scalar("mc.stick_mass." + name, d.stick_mass);
         results.scalar("mc.outside." + name, d.outside);
         // Nothing slips on the grid at this instant (t0, t1): no map to draw.
@@ -642,13 +688,14 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
     std::vector<double> times, positions;
     std::vector<std::int8_t> kinds;
     std::size_t overflow = 0, with_cycle = 0, never_stuck = 0;
-    double limit_hits = 0.0;
+    double limit_hits = 0.0, bridge_entries = 0.0;
     for (std::size_t s = 0; s < n; ++s) {
       const double* row = out.data() + s * width;
       const SampleCycles sample = read_cycles(row, plan, layout, times, positions, kinds);
       const stick_slip::CycleSummary& c = sample.summary;
       overflow += sample.transitions > layout.log_capacity ? 1 : 0;
       limit_hits += row[layout.limit_hits()];
+      bridge_entries += row[layout.bridge_entries()];
       if (std::isfinite(c.first_period)) period.push_back(c.first_period * ts);
       if (std::isfinite(c.first_slip_duration)) slip.push_back(c.first_slip_duration * ts);
       if (std::isfinite(c.first_stick_duration)) stick.push_back(c.first_stick_duration * ts);
@@ -663,6 +710,7 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
     results.scalar("mc.fraction_never_stuck", static_cast<double>(never_stuck) / static_cast<double>(n));
     results.scalar("mc.log_overflow_samples", static_cast<double>(overflow));
     results.scalar("mc.event_limit_hits", limit_hits);
+    results.scalar("mc.bridge_entries", bridge_entries);
     if (overflow > 0)
       context.warn(std::to_string(overflow) +
                    " samples had more transitions than max_recorded_cycles keeps; their "
