@@ -127,10 +127,12 @@ void compare_z_scores(const Comparison& c, const Table& a, const Table& b, const
       const double ea = se_a != nullptr ? se_a->values[i] : 0.0, eb = se_b != nullptr ? se_b->values[i] : 0.0;
       const double difference = other->values[i] - column.values[i];
       const double spread = std::sqrt(ea * ea + eb * eb);
-      // No spread: the two agree exactly (0) or differ beyond any noise (infinite, reported as NaN in JSON).
-      const double value = spread > 0.0        ? difference / spread
-                           : difference == 0.0 ? 0.0
-                                               : std::numeric_limits<double>::quiet_NaN();
+      // A spread at rounding level (every sample in one state, e.g. all on the stick line at t1) carries no
+      // statistical meaning: the row's z is 0 if the two agree exactly, NaN (null in JSON) otherwise.
+      const double scale = std::max({std::abs(column.values[i]), std::abs(other->values[i]), 1e-300});
+      const double value = spread > 1e-12 * scale ? difference / spread
+                           : difference == 0.0    ? 0.0
+                                                  : std::numeric_limits<double>::quiet_NaN();
       z.values.push_back(value);
       if (std::isfinite(value)) largest = std::max(largest, std::abs(value));
     }
