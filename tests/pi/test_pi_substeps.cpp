@@ -108,3 +108,20 @@ TEST_CASE("path_integration fails (diverged) when probability is lost, naming wh
     CHECK(column(balance, "step_outflow").size() == 13);
   }
 }
+
+TEST_CASE("stick_slip_monte_carlo: a transition log cut by max_recorded_cycles stops the run, naming it", "[pi]") {
+  // 20 deterministic cycles are simulated, 1 leave/entry pair kept: before, R and the stick time were computed
+  // from the first 4 transitions with exit 0 (mc.log_overflow_samples only counted the cut samples).
+  SubstepRun r;
+  Components c = base_case();
+  r.study.single["model"] = c.model;
+  r.study.single["bit_rock"] = c.bit;
+  r.study.single["friction"] = c.friction;
+  r.study.random.emplace_back("kinetic_friction", make_plugin<drillsim::RandomInput>("white_noise", {{"S0", 2e-4}}));
+  r.status = make_plugin<drillsim::Solver>("stick_slip_monte_carlo",
+                                           {{"samples", std::int64_t{8}}, {"max_recorded_cycles", std::int64_t{1}}})
+                 ->run(r.study);
+  REQUIRE_FALSE(r.status);
+  CHECK_THAT(r.status.message(),
+             Contains("8 samples had more than 4 stick/slip transitions") && Contains("raise 'max_recorded_cycles'"));
+}

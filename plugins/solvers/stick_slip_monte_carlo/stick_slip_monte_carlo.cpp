@@ -318,6 +318,17 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
         },
         quantities(plan, layout, system.time_scale), out, outcome));
     context.progress("monte carlo", 1.0);
+    // Each row keeps the first log_capacity transitions only; statistics from a cut log would be wrong (the
+    // stick time after the last kept transition is misattributed), so a cut log stops the run (issue 13 item 6).
+    std::size_t cut = 0;
+    for (std::uint64_t s = 0; s < outcome.samples; ++s)
+      cut += out[s * layout.width() + layout.transitions()] > static_cast<double>(layout.log_capacity) ? 1 : 0;
+    if (cut > 0)
+      return Status::failure("stick_slip_monte_carlo: " + std::to_string(cut) + " samples had more than " +
+                             std::to_string(layout.log_capacity) + " stick/slip transitions (" +
+                             std::to_string((layout.log_capacity - 2) / 2) +
+                             " leave/entry pairs): raise 'max_recorded_cycles' (0 chooses 1.5 x the deterministic "
+                             "count + 4)");
     drillsim::adaptive::report(context, outcome);
     report_monte_carlo(system, plan, layout, static_input != nullptr, outcome.samples, out, context);
     return Status::ok();
