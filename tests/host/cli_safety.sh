@@ -127,7 +127,10 @@ case $scenario in
     done
     ;;
   failed_run_removes_partial)
-    sed 's/samples = 200/samples = 200\nresponse_dof = "nowhere"/' small.toml >fails.toml
+    # A solver that fails while running (tests/check/fixtures/failing_solver.cpp): config errors no longer reach
+    # the run, they are refused before it starts.
+    printf '[study]\nname = "fails"\n[plugins]\npaths = ["%s"]\n[solver]\nplugin = "fixture_failing_solver"\n' \
+      "$(dirname "$(dirname "$drillsim")")/tests/fixtures/failing_solver" >fails.toml
     expect_exit 3 "$drillsim" run fails.toml --out failed --quiet
     [ ! -e failed ] || fail "a failed run left a results folder"
     no_partials "after a failed run"
