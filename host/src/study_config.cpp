@@ -1122,6 +1122,25 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
       for (const auto& o : overrides)
         if (const auto target = case_override(o); target && target->first == std::string(name.str()))
           (void)apply_override(*node.as_table(), {target->second, o.value}, registry);
+      // A `file` value a case writes is relative to this config: store the absolute path the run used, so the
+      // resolved config reruns from any folder (the base's values are absolute already, from validation).
+      for (const CasePlan& case_plan : plan.cases) {
+        if (case_plan.name != std::string(name.str()) || case_plan.points.empty()) continue;
+        const ResolvedStudy& study = case_plan.points.front().study;
+        std::vector<const ComponentConfig*> used{&study.solver};
+        for (const auto& c : study.components) used.push_back(&c);
+        for (const ComponentConfig* c : used) {
+          if (c->plugin == nullptr) continue;
+          for (const ParamSpec& spec : c->plugin->description->parameters) {
+            if (spec.type != ParamType::file || !c->parameters.has(spec.name)) continue;
+            auto parts = split_path(c->table);
+            parts.push_back(spec.name);
+            if (has_path(*node.as_table(), parts))
+              set_path(*node.as_table(), c->table + "." + spec.name,
+                       toml::value<std::string>(c->parameters.text(spec.name)));
+          }
+        }
+      }
     }
     resolved_base.insert("cases", cases_table);
   }

@@ -162,6 +162,16 @@ case $scenario in
     [ ! -e strict ] || fail "a strict run with a warning published its results"
     expect_err "--strict"
     ;;
+  resolved_reruns_anywhere)  # a survey named in a case is stored as the absolute path the run read
+    cp "$configs/ch6_hoisting_drag.toml" base.toml
+    printf '\n[cases.surveyed.solver]\ntrajectory = "survey"\nsurvey = "well.csv"\n' >>base.toml
+    printf 'md,inc,azi\n0,0,0\n300,0,0\n1000,40,10\n1700,40,10\n' >well.csv
+    expect_exit 0 "$drillsim" run base.toml --case surveyed --out first --quiet
+    mkdir elsewhere && cd elsewhere || fail "cannot enter a folder"
+    expect_exit 0 "$drillsim" run ../first/config.resolved.toml --out ../second --quiet
+    cd .. || fail "cannot leave a folder"
+    cmp first/summary.json second/summary.json || fail "the rerun of config.resolved.toml gave other results"
+    ;;
   shipped_configs_pass)  # every shipped config passes check (a config that runs is never refused)
     for config in "$configs"/*.toml; do
       expect_exit 0 "$drillsim" check "$config"
