@@ -43,14 +43,19 @@ std::string gibibytes(double bytes) {
 }  // namespace
 
 std::uint64_t available_memory_bytes() noexcept {
-  try {
-    const std::uint64_t system = meminfo_available();
-    const std::uint64_t group = cgroup_headroom();
-    if (system == 0) return group;
-    return group != 0 && group < system ? group : system;
-  } catch (...) {
-    return 0;
-  }
+  // Read once per process: `check` asks for every point of a sweep (100,000 of them), and the answer is an
+  // estimate for the run about to start, not a live gauge.
+  static const std::uint64_t bytes = []() noexcept -> std::uint64_t {
+    try {
+      const std::uint64_t system = meminfo_available();
+      const std::uint64_t group = cgroup_headroom();
+      if (system == 0) return group;
+      return group != 0 && group < system ? group : system;
+    } catch (...) {
+      return 0;
+    }
+  }();
+  return bytes;
 }
 
 void require_memory(ConfigReport& report, const std::string& key, double bytes, const std::string& what) {
