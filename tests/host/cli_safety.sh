@@ -127,8 +127,8 @@ case $scenario in
     done
     ;;
   failed_run_removes_partial)
-    # A solver that fails while running (tests/check/fixtures/failing_solver.cpp): a bad response_dof is now
-    # refused before the run starts (exit 2), so it no longer makes a run fail.
+    # A solver that fails while running (tests/check/fixtures/failing_solver.cpp): config errors no longer reach
+    # the run, they are refused before it starts.
     printf '[study]\nname = "fails"\n[plugins]\npaths = ["%s"]\n[solver]\nplugin = "fixture_failing_solver"\n' \
       "$(dirname "$(dirname "$drillsim")")/tests/fixtures/failing_solver" >fails.toml
     expect_exit 3 "$drillsim" run fails.toml --out failed --quiet
