@@ -227,7 +227,7 @@ class Context final : public StudyContext {
   bool stop_requested() const noexcept override { return options_.stop != nullptr && options_.stop->load(); }
   void warn(const std::string& message) override {
     std::lock_guard lock(warn_mutex_);
-    warnings.push_back(case_name_ + ": " + message);
+    warnings.push_back(label_ + ": " + message);  // the case, and the sweep point if any
   }
 
   PointSink sink;
