@@ -172,6 +172,17 @@ case $scenario in
     cd .. || fail "cannot leave a folder"
     cmp first/summary.json second/summary.json || fail "the rerun of config.resolved.toml gave other results"
     ;;
+  sl_outside_validity)  # ch5 at 2 rad/s: velocity weakening makes the steady rotation unstable; SL must say so
+    args=(--case Fh0.807 --set solver.duration=0.5 --set solver.report_time=0.5 --set 'solver.probe_times=[0.5]'
+      --set solver.monte_carlo_samples=0 --quiet)
+    expect_exit 0 "$drillsim" run "$configs/ch5_axial_torsional.toml" "${args[@]}" --set model.rotary_speed=2.0 --out slow
+    expect_err "the operating point is unstable"
+    grep -q "the operating point is unstable" slow/run.json || fail "run.json does not keep the warning"
+    expect_exit 3 "$drillsim" run "$configs/ch5_axial_torsional.toml" "${args[@]}" --set model.rotary_speed=2.0 \
+      --out strict --strict
+    expect_exit 0 "$drillsim" run "$configs/ch5_axial_torsional.toml" "${args[@]}" --out fast  # 10 rad/s
+    ! grep -q "operating point is unstable" "$work/err" || fail "a stable operating point was reported unstable"
+    ;;
   shipped_configs_pass)  # every shipped config passes check (a config that runs is never refused)
     for config in "$configs"/*.toml; do
       expect_exit 0 "$drillsim" check "$config"
