@@ -37,21 +37,7 @@ class AxialTorsionalMonteCarlo final : public drillsim::Solver {
   }
 
   Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
-    try {
-      drillsim::at::Study study;
-      const Status status = drillsim::at::make_study(context, study);
-      if (!status) {
-        report.failed("", status);
-        return Status::ok();
-      }
-      const double values = 2.0 * static_cast<double>(study.grid.record_steps.size());
-      drillsim::require_memory(report, "samples", 8.0 * values * static_cast<double>(samples_),
-                               std::to_string(samples_) + " samples x " +
-                                   std::to_string(2 * study.grid.record_steps.size()) + " recorded values");
-    } catch (const std::exception& error) {
-      return Status::failure(error.what());
-    }
-    return Status::ok();
+    return drillsim::at::validate_study(context, report, samples_, "samples");
   }
 
   Status run(drillsim::StudyContext& context) noexcept override {

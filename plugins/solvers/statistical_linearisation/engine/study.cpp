@@ -236,6 +236,24 @@ Status run_stochastic_newmark(StudyContext& context, Study& study, const BitLine
   return Status::ok();
 }
 
+Status validate_study(StudyContext& context, ConfigReport& report, std::uint64_t samples,
+                      const std::string& samples_key) noexcept {
+  try {
+    Study study;
+    const Status status = make_study(context, study);
+    if (!status) {
+      report.failed("", status);
+      return Status::ok();
+    }
+    const std::size_t values = 2 * study.grid.record_steps.size();  // depth of cut and bit speed per record
+    require_memory(report, samples_key, 8.0 * static_cast<double>(values) * static_cast<double>(samples),
+                   std::to_string(samples) + " samples x " + std::to_string(values) + " recorded values");
+  } catch (const std::exception& error) {
+    return Status::failure(error.what());
+  }
+  return Status::ok();
+}
+
 double operating_point_growth_rate(const Study& study) {
   const BitSystem& s = study.system;
   const auto n = static_cast<Eigen::Index>(s.dofs);

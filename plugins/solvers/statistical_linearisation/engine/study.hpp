@@ -79,6 +79,11 @@ double operating_point_growth_rate(const Study& study);
 void warn_outside_validity(StudyContext& context, const Study& study, const StochasticNewmarkResult& sn,
                            double threshold);
 
+/// The checks of validate() for both chapter-5 solvers: the set-up of make_study, and the memory `samples` Monte
+/// Carlo samples need (reported at `samples_key`).
+Status validate_study(StudyContext& context, ConfigReport& report, std::uint64_t samples,
+                      const std::string& samples_key) noexcept;
+
 /// Tables, plots and summary scalars (see docs/axial-torsional.md, "Outputs").
 Status publish(StudyContext& context, const Study& study, const StochasticNewmarkResult* sn,
                const MonteCarloResult* mc);
