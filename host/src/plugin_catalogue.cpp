@@ -10,6 +10,18 @@ namespace drillsim::host {
 
 namespace {
 
+/// "variable", "process" or "any": what a random input is, or what a slot takes.
+const char* nature_name(RandomNature nature) {
+  return nature == RandomNature::variable ? "variable" : nature == RandomNature::process ? "process" : "any";
+}
+std::string nature_text(RandomNature nature) {
+  return nature == RandomNature::any ? std::string() : std::string(", a random ") + nature_name(nature);
+}
+
+}  // namespace
+
+namespace {
+
 std::string value_text(const Value& value) {
   std::ostringstream out;
   out.precision(12);
@@ -151,12 +163,17 @@ std::string plugin_catalogue_text(const PluginRegistry& registry, const std::str
       if (e->kind != k) continue;
       if (!header) out << "== " << to_string(k) << " ==\n";
       header = true;
-      out << e->name << " " << e->version << "  " << e->summary << "\n    from " << e->path.string() << "\n";
+      out << e->name << " " << e->version << "  " << e->summary << nature_text(e->description->nature) << "\n    from "
+          << e->path.string() << "\n";
       if (!name.empty() || kind) {
         schema_text(out, e->description->parameters, "    ");
-        for (const auto& slot : e->description->slots)
+        for (const auto& slot : e->description->slots) {
           out << "    slot [" << slot.role << (slot.multiple ? ".<name>" : "") << "]: " << to_string(slot.kind)
-              << (slot.required ? "" : ", optional") << "  " << slot.doc << "\n";
+              << nature_text(slot.nature) << (slot.required ? "" : ", optional") << "  " << slot.doc << "\n";
+          for (const auto& member : slot.members)
+            out << "      [" << slot.role << "." << member.name << "]" << nature_text(member.nature)
+                << (member.required ? "" : ", optional") << "  " << member.doc << "\n";
+        }
       }
     }
     if (header) out << "\n";
@@ -185,6 +202,7 @@ std::string plugin_catalogue_json(const PluginRegistry& registry, const std::str
     p["version"] = e->version;
     p["summary"] = e->summary;
     p["path"] = e->path.string();
+    if (e->kind == PluginKind::random_input) p["nature"] = nature_name(e->description->nature);
     p["parameters"] = schema_json(e->description->parameters);
     Json slots = Json::array();
     for (const auto& slot : e->description->slots) {
@@ -194,6 +212,17 @@ std::string plugin_catalogue_json(const PluginRegistry& registry, const std::str
       s["required"] = slot.required;
       s["multiple"] = slot.multiple;
       s["doc"] = slot.doc;
+      s["takes"] = nature_name(slot.nature);
+      Json members = Json::array();
+      for (const auto& member : slot.members) {
+        Json m = Json::object();
+        m["name"] = member.name;
+        m["takes"] = nature_name(member.nature);
+        m["required"] = member.required;
+        m["doc"] = member.doc;
+        members.push_back(m);
+      }
+      s["members"] = members;
       slots.push_back(s);
     }
     p["slots"] = slots;
