@@ -1,7 +1,7 @@
 // The path_integration solver plugin end to end on the chapter-4 base case (through the [sdof] test study):
 // outputs and probability balance, the exact slip Gaussians at the marked points, agreement with the Monte Carlo
-// solver (L1 < 0.1 at every marked point with 10,000 samples, the issue's bound), a nonlinear friction law, and
-// bad inputs naming their key.
+// solver (L1 within the Monte Carlo noise floor + 4 sd of 40,000 samples, plus stated allowances), a nonlinear friction
+// law, and bad inputs naming their key.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
@@ -111,26 +111,64 @@ TEST_CASE("path_integration: outputs, probability balance and the exact slip Gau
   }
 }
 
-TEST_CASE("path integration and Monte Carlo agree: L1 of the marginals < 0.1 at every marked point", "[pi]") {
-  // The issue's bound with 10,000 Monte Carlo samples. The Monte Carlo histograms carry a sampling L1 of about
-  // sqrt(2 / (pi n)) sum_k sqrt(P_k) ~ 0.03 for the ~15 cells a marginal covers; measured 0.014-0.047.
+TEST_CASE("path integration and Monte Carlo agree: L1 of the marginals within the Monte Carlo noise (k = 4)", "[pi]") {
+  // The Monte Carlo histograms (n = 40,000 samples) carry a sampling L1 of their own. The count in a cell of
+  // probability P_i = p_i dx is binomial, so |error| has mean sqrt(2 / pi) sqrt(P_i / n) and variance
+  // (1 - 2 / pi) P_i / n: the L1 to the exact marginal has mean floor = sqrt(2 / (pi n)) sum_i sqrt(P_i) (the
+  // `l1_noise_floor` of host/src/comparison.cpp, 0.004-0.012 here) and, the cells nearly independent, a standard
+  // deviation sd = sqrt((1 - 2 / pi) sum_i P_i / n) = 0.003. The bound is floor + k sd with k = 4, plus two
+  // stated allowances for the path integration's own error, not fitted to the result:
+  //  - 0.01: its standard deviations are within 0.5 % of the exact slip Gaussians (test above), and a scale
+  //    error e in a Gaussian moves the L1 by 0.97 e (0.005 at 0.5 %), doubled for the stick line;
+  //  - binning: the path integration gives nodal densities, the Monte Carlo cell averages, which differ by
+  //    dx^2 p'' / 24, an L1 of sum_i |p_{i+1} - 2 p_i + p_{i-1}| dx / 24 from the PI marginal (the stick node
+  //    of the speed marginal, a point mass, left out). It matters while a marginal is a few nodes wide or
+  //    still mostly a point mass (t2-t3: 0.02-0.15); it shrinks as the slip spreads.
+  // The bound is then 0.038-0.05 from t4 (measured L1 0.008-0.024; 0.036 at t3, 0.047 at t2 against 0.053). A 5 % error
+  // in the path integration's spread fails: stretching its marginals by 1.05 about their mean fails 23 of the 28 L1
+  // checks, by 0.95 fails 8 (L1 0.04-0.14).
   Run pi, mc;
+  const double n = 40000.0;
   run(pi, "path_integration", {}, 2e-4);
-  run(mc, "stick_slip_monte_carlo", {{"samples", std::int64_t{10000}}, {"duration", 1.4}}, 2e-4);
+  run(mc, "stick_slip_monte_carlo", {{"samples", static_cast<std::int64_t>(n)}, {"duration", 1.4}}, 2e-4);
   REQUIRE(pi.status);
   REQUIRE(mc.status);
   const MemoryResults &p = pi.study.sink, &m = mc.study.sink;
   const double dx = p.array_named("pi/x").data[1] - p.array_named("pi/x").data[0];
   const double dv = p.array_named("pi/v").data[1] - p.array_named("pi/v").data[0];
-  for (std::size_t k = 0; k < 14; ++k) {
-    INFO(point(k));
-    const double l1_x = drillsim::path_integration::l1_distance(column(p.table_named("pi/marginal_x"), point(k)),
-                                                                column(m.table_named("mc/marginal_x"), point(k)), dx);
-    const double l1_v = drillsim::path_integration::l1_distance(column(p.table_named("pi/marginal_v"), point(k)),
-                                                                column(m.table_named("mc/marginal_v"), point(k)), dv);
-    CHECK(l1_x < 0.1);
-    CHECK(l1_v < 0.1);
-    CHECK(p.at("pi.stick_mass." + point(k)) == Approx(m.at("mc.stick_mass." + point(k))).margin(0.03));
+  const double pi_c = 3.14159265358979323846, k = 4.0, allowance = 0.01;
+  // The bound for a pair of marginals on cells of width `width`: floor + k sd, with P_i from their mean.
+  const auto bound = [&](const std::vector<double>& a, const std::vector<double>& b, double width, std::size_t skip) {
+    double root_sum = 0.0, mass = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const double cell = std::max(0.0, 0.5 * (a[i] + b[i])) * width;
+      root_sum += std::sqrt(cell);
+      mass += cell;
+    }
+    double binning = 0.0;
+    for (std::size_t i = 1; i + 1 < a.size(); ++i)
+      if (i + 1 < skip || i > skip + 1) binning += std::abs(a[i + 1] - 2.0 * a[i] + a[i - 1]) * width / 24.0;
+    const double floor = std::sqrt(2.0 / (pi_c * n)) * root_sum, sd = std::sqrt((1.0 - 2.0 / pi_c) * mass / n);
+    CAPTURE(floor, sd, binning);
+    return floor + k * sd + allowance + binning;
+  };
+  const auto& vs = p.array_named("pi/v").data;
+  std::size_t stick_node = 0;
+  for (std::size_t i = 1; i < vs.size(); ++i)
+    if (std::abs(vs[i]) < std::abs(vs[stick_node])) stick_node = i;
+  for (std::size_t k_point = 0; k_point < 14; ++k_point) {
+    INFO(point(k_point));
+    const auto &px = column(p.table_named("pi/marginal_x"), point(k_point)),
+               &mx = column(m.table_named("mc/marginal_x"), point(k_point));
+    const auto &pv = column(p.table_named("pi/marginal_v"), point(k_point)),
+               &mv = column(m.table_named("mc/marginal_v"), point(k_point));
+    const double l1_x = drillsim::path_integration::l1_distance(px, mx, dx);
+    const double l1_v = drillsim::path_integration::l1_distance(pv, mv, dv);
+    const double bound_x = bound(px, mx, dx, SIZE_MAX - 2), bound_v = bound(pv, mv, dv, stick_node);
+    CAPTURE(l1_x, bound_x, l1_v, bound_v);
+    CHECK(l1_x < bound_x);
+    CHECK(l1_v < bound_v);
+    CHECK(p.at("pi.stick_mass." + point(k_point)) == Approx(m.at("mc.stick_mass." + point(k_point))).margin(0.03));
   }
 }
 
