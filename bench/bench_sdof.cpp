@@ -7,12 +7,15 @@
 //                          step for the noise and the laws;
 //   BM_Scalar              the same method one sample at a time (one virtual call per sample per step), the
 //                          straightforward implementation, on 1,000 samples (time scales with the count);
-//   BM_NoiseDraw           the white_noise plugin's draws alone, for the same number of values.
+//   BM_NoiseDraw           the white_noise plugin's draws alone, for the same number of values;
+//   BM_Normals/level       the SDK's vectorised normals (drillsim/random_block.hpp) at each instruction-set
+//                          level (0 SSE2, 1 AVX2, 2 AVX-512F; skipped where the CPU lacks it), blocks of 512.
 // No MinTime here, so that --benchmark_min_time applies (bench/run_suite.sh: 2 s, or 0.01 s with --quick).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
+#include <drillsim/random_block.hpp>
 #include <drillsim/sdk.hpp>
 #include <functional>
 #include <thread>
@@ -123,6 +126,29 @@ void BM_NoiseDraw(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(samples * s.steps), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_NoiseDraw)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Normals(benchmark::State& state) {
+  const auto level = static_cast<drillsim::SimdLevel>(state.range(0));
+  if (!drillsim::simd_level_supported(level)) {
+    state.SkipWithError("this CPU lacks the level");
+    return;
+  }
+  state.SetLabel(drillsim::simd_level_name(level));
+  const std::size_t block = 512, blocks = 64;
+  std::vector<double> values(block);
+  std::uint64_t step = 0;
+  for (auto _ : state) {
+    for (std::size_t b = 0; b < blocks; ++b)
+      drillsim::fill_standard_normals(level, {1, 2, b * block, step}, block, values.data());
+    benchmark::DoNotOptimize(values.data());
+    ++step;
+  }
+  state.counters["values_per_s"] =
+      benchmark::Counter(static_cast<double>(block * blocks), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["ns_per_value"] = benchmark::Counter(
+      static_cast<double>(block * blocks), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Normals)->DenseRange(0, 2)->ArgName("level")->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 /// The FakeStudy of the tests with map_samples on two threads.
 class TwoThreadStudy final : public drillsim::StudyContext {

@@ -10,6 +10,8 @@ target_include_directories(drillsim_sdk PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT
 target_include_directories(drillsim_sdk SYSTEM PUBLIC $<BUILD_INTERFACE:${RANDOM123_INCLUDE_DIR}>)
 target_link_libraries(drillsim_sdk PUBLIC Eigen3::Eigen Boost::headers PRIVATE drillsim_warnings)
 target_compile_features(drillsim_sdk PUBLIC cxx_std_20)
+# AVX-512F brings FMA: no contraction, so every instruction-set path of the normals gives the same bits.
+set_source_files_properties(sdk/src/random_block.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 install(TARGETS drillsim_sdk EXPORT drillsimTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY sdk/include/drillsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 

@@ -6,6 +6,7 @@
 // Solvers that already integrate the noise over a step (stochastic Newmark, Appendix A: G = 2 pi S0) take S0
 // from the parameters instead of drawing these values.
 #include <cmath>
+#include <drillsim/random_block.hpp>
 #include <drillsim/sdk.hpp>
 #include <limits>
 #include <string>
@@ -44,10 +45,10 @@ class WhiteNoise final : public drillsim::RandomInput {
   drillsim::Status draw(const drillsim::RandomRequest& request) const noexcept override {
     DRILLSIM_TRY(drillsim::random_inputs::check_request("white_noise", request, 0, true));
     const double scale = std::sqrt(two_pi * spectral_density_ / request.dt);
-    // Four neighbouring samples share one Philox call: the draw at every step of every slipping sample is the
-    // hot path of the stick-slip and FEM Monte Carlo.
-    drillsim::standard_normals_across_samples({request.seed, request.stream, request.first_sample, request.step},
-                                              request.sample_count, request.values);
+    // The draw at every step of every slipping sample is the hot path of the stick-slip and FEM Monte Carlo:
+    // the vectorised Philox4x32 and Box-Muller of drillsim/random_block.hpp, a block of samples per call.
+    drillsim::fill_standard_normals({request.seed, request.stream, request.first_sample, request.step},
+                                    request.sample_count, request.values);
     for (std::size_t i = 0; i < request.sample_count; ++i) request.values[i] = mean_ + scale * request.values[i];
     return drillsim::Status::ok();
   }

@@ -1,0 +1,131 @@
+// Runtime instruction-set dispatch of the vectorised normals (drillsim/random_block.hpp). The kernel
+// (random_block_kernel.inc) is compiled three times in this file, once per `#pragma GCC target`, so one binary
+// runs on any x86-64 and uses AVX2 or AVX-512F where the CPU has them. This file is compiled with
+// -ffp-contract=off (host/CMakeLists.txt): AVX-512F brings FMA instructions, and a fused multiply-add would
+// change the AVX-512 path's bits.
+#include <Random123/philox.h>
+#include <immintrin.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <drillsim/random_block.hpp>
+
+namespace drillsim {
+
+namespace simd_sse2 {
+#define DRILLSIM_LANES 2
+#define DRILLSIM_MUL32(a, b) \
+  reinterpret_cast<u64v>(_mm_mul_epu32(reinterpret_cast<__m128i>(a), reinterpret_cast<__m128i>(b)))
+#define DRILLSIM_SQRT(x) reinterpret_cast<f64v>(_mm_sqrt_pd(reinterpret_cast<__m128d>(x)))
+#include "random_block_kernel.inc"
+#undef DRILLSIM_LANES
+#undef DRILLSIM_MUL32
+#undef DRILLSIM_SQRT
+}  // namespace simd_sse2
+
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace simd_avx2 {
+#define DRILLSIM_LANES 4
+#define DRILLSIM_MUL32(a, b) \
+  reinterpret_cast<u64v>(_mm256_mul_epu32(reinterpret_cast<__m256i>(a), reinterpret_cast<__m256i>(b)))
+#define DRILLSIM_SQRT(x) reinterpret_cast<f64v>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(x)))
+#include "random_block_kernel.inc"
+#undef DRILLSIM_LANES
+#undef DRILLSIM_MUL32
+#undef DRILLSIM_SQRT
+}  // namespace simd_avx2
+#pragma GCC pop_options
+
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+namespace simd_avx512 {
+#define DRILLSIM_LANES 8
+// The zero-masked forms: GCC 12 warns that the unmasked ones' _mm512_undefined_* passthrough "may be used
+// uninitialized" (a false positive, fatal under -Werror); with an all-ones mask both give the same values.
+#define DRILLSIM_MUL32(a, b) \
+  reinterpret_cast<u64v>(_mm512_maskz_mul_epu32(0xff, reinterpret_cast<__m512i>(a), reinterpret_cast<__m512i>(b)))
+#define DRILLSIM_SQRT(x) reinterpret_cast<f64v>(_mm512_maskz_sqrt_pd(0xff, reinterpret_cast<__m512d>(x)))
+#include "random_block_kernel.inc"
+#undef DRILLSIM_LANES
+#undef DRILLSIM_MUL32
+#undef DRILLSIM_SQRT
+}  // namespace simd_avx512
+#pragma GCC pop_options
+
+namespace {
+
+SimdLevel detect_level() noexcept {
+  SimdLevel level = SimdLevel::sse2;
+  if (__builtin_cpu_supports("avx2")) level = SimdLevel::avx2;
+  if (__builtin_cpu_supports("avx512f")) level = SimdLevel::avx512;
+  const char* requested = std::getenv("DRILLSIM_SIMD");
+  if (requested == nullptr) return level;
+  for (const SimdLevel lower : {SimdLevel::sse2, SimdLevel::avx2})
+    if (std::strcmp(requested, simd_level_name(lower)) == 0 && lower < level) return lower;
+  return level;
+}
+
+/// The ten round keys of Philox4x32-10 for (seed, stream, draw).
+struct RoundKeys {
+  std::uint32_t k0[10] = {}, k1[10] = {};
+};
+
+RoundKeys round_keys(const VariateKey& key, std::uint64_t draw) noexcept {
+  r123::Philox4x64 derive;
+  const r123::Philox4x64::key_type k = {{key.seed, key.stream}};
+  const r123::Philox4x64::ctr_type c = {{draw, 0, 0, 0x6b65792d626c6f63ULL}};  // "key-bloc"
+  const std::uint64_t word = derive(c, k)[0];
+  RoundKeys keys;
+  std::uint32_t a = static_cast<std::uint32_t>(word), b = static_cast<std::uint32_t>(word >> 32);
+  for (int round = 0; round < 10; ++round) {
+    keys.k0[round] = a;
+    keys.k1[round] = b;
+    a += 0x9E3779B9u;  // Random123's PHILOX_W32_0
+    b += 0xBB67AE85u;  // PHILOX_W32_1
+  }
+  return keys;
+}
+
+}  // namespace
+
+bool simd_level_supported(SimdLevel level) noexcept {
+  switch (level) {
+    case SimdLevel::sse2: return true;
+    case SimdLevel::avx2: return __builtin_cpu_supports("avx2");
+    case SimdLevel::avx512: return __builtin_cpu_supports("avx512f");
+  }
+  return false;
+}
+
+SimdLevel active_simd_level() noexcept {
+  static const SimdLevel level = detect_level();  // immutable once set: the CPU and environment do not change
+  return level;
+}
+
+const char* simd_level_name(SimdLevel level) noexcept {
+  switch (level) {
+    case SimdLevel::sse2: return "sse2";
+    case SimdLevel::avx2: return "avx2";
+    case SimdLevel::avx512: return "avx512";
+  }
+  return "unknown";
+}
+
+void fill_standard_normals(SimdLevel level, const VariateKey& first, std::size_t count, double* out,
+                           std::uint64_t draw) noexcept {
+  if (count == 0) return;
+  const RoundKeys keys = round_keys(first, draw);
+  switch (level) {
+    case SimdLevel::avx512: simd_avx512::fill(keys.k0, keys.k1, first.sample, first.step, count, out); return;
+    case SimdLevel::avx2: simd_avx2::fill(keys.k0, keys.k1, first.sample, first.step, count, out); return;
+    case SimdLevel::sse2: break;
+  }
+  simd_sse2::fill(keys.k0, keys.k1, first.sample, first.step, count, out);
+}
+
+void fill_standard_normals(const VariateKey& first, std::size_t count, double* out, std::uint64_t draw) noexcept {
+  fill_standard_normals(active_simd_level(), first, count, out, draw);
+}
+
+}  // namespace drillsim
