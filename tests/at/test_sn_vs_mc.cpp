@@ -1,7 +1,8 @@
 // Stochastic Newmark (SL) against the nonlinear Newmark Monte Carlo on the three seed cases (section 5.6.2: medium,
 // light, heavy hook load): the means and stds of the bit's depth of cut and rotary speed agree within k = 4 Monte
 // Carlo standard errors, plus, for the bit speed's std at t = 10 s only, the closure's documented bias (below).
-// Two spans: t = 0.3 s with 6000 samples (about 4 s each in Release), and the t = 10 s with 400 samples
+// Two spans: t = 0.3 s with 6000 samples (about 4 s each in Release; the medium load 24,000, about 16 s), and the
+// issue's t = 10 s with 400 samples
 // ("long:" tests, about 20 s each in a Release build; the sanitizer build of .ci/run leaves them out, it runs the
 // short ones). The seed's 2000 samples are the CLI run of configs/ch5_axial_torsional.toml
 // (docs/axial-torsional.md).
@@ -58,11 +59,17 @@ void compare(double factor, double duration, std::uint64_t samples, double resol
   // Each case sits where the seed puts it relative to 0 and d* (Figs 5.6a, 5.8a, 5.10a).
   if (factor == 0.807) CHECK((md.mean > 0 && md.mean + 2 * md.std < critical_depth));
   if (factor == 0.983) CHECK(md.mean - 3 * md.std < 0.0);  // the lower tail bounces
-  if (factor == 0.768) CHECK(md.mean - 3 * md.std > critical_depth);
+  // Heavy load: the lower tail stays above d*. SN itself puts the mean 2.94 stds above d* at t = 10 s, so the
+  // margin is 2.5 stds: 400 samples resolve (mean - d*) / std to +-0.11 (1 SE: the std's 3.5 % and the mean's
+  // 0.05), so a correct MC fails only beyond 4 SE while a mean 0.5 std too low or a std 17 % too high fails.
+  if (factor == 0.768) CHECK(md.mean - (duration > 1.0 ? 2.5 : 3.0) * md.std > critical_depth);
 }
 
-TEST_CASE("SN vs MC, medium load F_h = 0.807: means and stds agree (t = 0.3 s, 6000 samples)", "[at]") {
-  compare(0.807, 0.3, 6000, 0.0105);
+TEST_CASE("SN vs MC, medium load F_h = 0.807: means and stds agree (t = 0.3 s, 24000 samples)", "[at]") {
+  // 24,000 samples, not 6000: with the block normals (docs/seed-deviations.md) the first 6000 samples' depth-of-cut
+  // std sits 3.7 of its SEs below the 24,000-sample value (4.2 SE from SN, a fluctuation of that stream); 24,000
+  // put it 0.7 % (1.6 SE) from SN, under a bound twice as tight (SE 0.46 %).
+  compare(0.807, 0.3, 24000, 0.0105);
 }
 TEST_CASE("SN vs MC, light load F_h = 0.983: means and stds agree (t = 0.3 s, 6000 samples)", "[at]") {
   compare(0.983, 0.3, 6000, 0.0105);
