@@ -9,7 +9,8 @@
 //                          straightforward implementation, on 1,000 samples (time scales with the count);
 //   BM_NoiseDraw           the white_noise plugin's draws alone, for the same number of values;
 //   BM_Normals/level       the SDK's vectorised normals (drillsim/random_block.hpp) at each instruction-set
-//                          level (0 SSE2, 1 AVX2, 2 AVX-512F; skipped where the CPU lacks it), blocks of 512.
+//                          level (0 SSE2, 1 AVX2, 2 AVX-512F; skipped where the CPU lacks it), blocks of 512;
+//   BM_NormalsScalarHelper the SDK's scalar standard_normals_across_samples, the same count.
 // No MinTime here, so that --benchmark_min_time applies (bench/run_suite.sh: 2 s, or 0.01 s with --quick).
 #include <benchmark/benchmark.h>
 
@@ -149,6 +150,23 @@ void BM_Normals(benchmark::State& state) {
       static_cast<double>(block * blocks), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Normals)->DenseRange(0, 2)->ArgName("level")->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+/// The same values' count from the scalar helper white_noise used before (Philox4x64-10, scalar Box-Muller,
+/// four samples per Philox call), for the comparison in docs/performance.md.
+void BM_NormalsScalarHelper(benchmark::State& state) {
+  const std::size_t block = 512, blocks = 64;
+  std::vector<double> values(block);
+  std::uint64_t step = 0;
+  for (auto _ : state) {
+    for (std::size_t b = 0; b < blocks; ++b)
+      drillsim::standard_normals_across_samples({1, 2, b * block, step}, block, values.data());
+    benchmark::DoNotOptimize(values.data());
+    ++step;
+  }
+  state.counters["values_per_s"] =
+      benchmark::Counter(static_cast<double>(block * blocks), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_NormalsScalarHelper)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 /// The FakeStudy of the tests with map_samples on two threads.
 class TwoThreadStudy final : public drillsim::StudyContext {

@@ -251,6 +251,49 @@ if ((!have_mpi)); then
   printf '%s\t%s\t%s\t%s\n' "rank scaling" "mpirun -np 1 vs -np 2" "not run: mpirun not found" - >>"$rows"
 fi
 
+# ---- ch4 Monte Carlo against the numpy peer (bench/peers/ch4_numpy.py) ---------------------------------------
+# The same sample-steps (10,000 samples x 20 cycles at dt = 3.1946e-4 s, 1e-3 in the seed's dimensionless time)
+# in drillsim on 1 thread and in the straightforward numpy script; the rates are compared only once both give
+# the same mean stick ratio (eq 4.40) within 4 combined standard errors. Debian's python3 (python3-numpy), not
+# whichever python3 comes first on PATH.
+peer_python=${DRILLSIM_PEER_PYTHON:-/usr/bin/python3}
+if ((quick)); then peer_samples=1000; peer_cycles=4; else peer_samples=10000; peer_cycles=20; fi
+peer_step=3.1946e-4
+if ! "$peer_python" -c 'import numpy' 2>/dev/null; then
+  printf '%s\t%s\t%s\t%s\n' "ch4 MC vs numpy" "$peer_python bench/peers/ch4_numpy.py" "not run: numpy missing (apt-get install python3-numpy)" - >>"$rows"
+else
+  out="$work/ch4-peer-drillsim"
+  peer_args=(--set "solver.samples=$peer_samples" --set "solver.cycles=$peer_cycles" --set "solver.time_step=$peer_step")
+  echo "run_suite.sh: ch4 MC at dt = $peer_step s, drillsim 1 thread vs numpy" >&2
+  if run_timed "$out" "$drillsim" run "$repo/configs/ch4_sdof_stick_slip.toml" --quiet --case deterministic_mu1 \
+    "${peer_args[@]}" --set 'output.writers=["csv"]' --threads 1 &&
+    timeout --kill-after=10 "$limit" "$peer_python" "$repo/bench/peers/ch4_numpy.py" --samples "$peer_samples" \
+      --cycles "$peer_cycles" --time-step "$peer_step" >"$work/ch4-peer-numpy.json" 2>"$work/ch4-peer-numpy.log"; then
+    python3 - "$out/summary.json" "$out/run.json" "$work/ch4-peer-numpy.json" >>"$rows" <<'PY'
+import json, math, sys
+summary, run, peer = (json.load(open(p)) for p in sys.argv[1:4])
+r = summary["deterministic_mu1"]["mc"]["stick_ratio"]
+mc = run["monte_carlo"]["deterministic_mu1"]
+numpy_line = peer
+steps, samples = numpy_line["steps"], numpy_line["samples"]
+ds_ns = 1e9 * mc["wall_time_s"] / (steps * samples)
+np_ns = numpy_line["ns_per_sample_step"]
+z = (r["mean"] - numpy_line["stick_ratio_mean"]) / math.hypot(r["mean_stderr"], numpy_line["stick_ratio_mean_stderr"])
+agree = abs(z) <= 4.0
+# Wall-time ratio; on a loaded machine the CPU-time one (numpy's process time, drillsim's 1-thread wall) is fairer.
+ratio = f"{np_ns / ds_ns:.2f}x numpy (CPU: {numpy_line['cpu_ns_per_sample_step'] / ds_ns:.2f}x)"
+verdict = ratio if agree else f"the stick ratios DIFFER (|z| > 4), so not validated: {ratio}"
+print(f"ch4 MC vs numpy, {samples} samples x {steps} steps, 1 thread\t`drillsim run configs/ch4_sdof_stick_slip.toml "
+      f"--case deterministic_mu1 --set solver.time_step=3.1946e-4 --threads 1` vs `bench/peers/ch4_numpy.py`\t"
+      f"drillsim {ds_ns:.3g} ns/sample-step (Monte Carlo {mc['wall_time_s']:.3g} s), numpy {np_ns:.3g} "
+      f"(CPU {numpy_line['cpu_ns_per_sample_step']:.3g}); R = {r['mean']:.5f} +- {r['mean_stderr']:.5f} vs "
+      f"{numpy_line['stick_ratio_mean']:.5f} +- {numpy_line['stick_ratio_mean_stderr']:.5f} (z = {z:.2f})\t{verdict}")
+PY
+  else
+    printf '%s\t%s\t%s\t%s\n' "ch4 MC vs numpy" "drillsim run / bench/peers/ch4_numpy.py" "failed (see $out.log, $work/ch4-peer-numpy.log)" - >>"$rows"
+  fi
+fi
+
 # ---- The table ------------------------------------------------------------------------------------------------
 load=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo unknown)
 echo "Benchmark suite, $(date -u +%Y-%m-%dT%H:%M:%SZ), $(nproc) cores, load average at the end $load$( ((quick)) && echo ', --quick (figures not meaningful)')"
