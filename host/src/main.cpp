@@ -19,10 +19,12 @@ namespace {
 // The one piece of process-wide state: a signal handler can only reach a lock-free global. Solvers poll it
 // through StudyContext::stop_requested().
 std::atomic<bool> stop_requested{false};
+std::atomic<int> stop_signal{0};  // which one, so the message names it
 
 // The first SIGINT (Ctrl-C) or SIGTERM (kill, a batch system's time limit) asks the solvers to stop at the next
 // block and the run to publish nothing; a second one of either kills the process as usual.
-extern "C" void on_interrupt(int) {
+extern "C" void on_interrupt(int signal_number) {
+  stop_signal.store(signal_number);
   stop_requested.store(true);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
@@ -238,6 +240,7 @@ int main(int argc, char** argv) {
     options.validation_warnings = validation_warnings;
     options.sample_block = sample_block;
     options.stop = &stop_requested;
+    options.stop_signal = &stop_signal;
     options.mpi = &mpi;
     for (int i = 0; i < argc; ++i) options.command_line += (i ? " " : "") + std::string(argv[i]);
     options.prior_stages = {{"load_plugins_s", std::chrono::duration<double>(t1 - t0).count()},

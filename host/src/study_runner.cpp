@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -36,6 +37,14 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+// The stop request's cause as a user reads it: a batch system's SIGTERM is not a Ctrl-C.
+std::string signal_name(const std::atomic<int>* stop_signal) {
+  const int number = stop_signal != nullptr ? stop_signal->load() : 0;
+  if (number == SIGTERM) return "SIGTERM";
+  if (number == SIGINT) return "SIGINT, Ctrl-C";
+  return "stop requested";
+}
 
 std::string utc_timestamp(std::time_t t, const char* format) {
   std::tm tm{};
@@ -208,7 +217,8 @@ class Context final : public StudyContext {
     const bool failed_here = !first_error || stop_requested();
     if (mpi_.any(failed_here)) {
       if (!first_error) return first_error;
-      if (stop_requested()) return Status::error(StatusCode::cancelled, "interrupted (Ctrl-C)");
+      if (stop_requested())
+        return Status::error(StatusCode::cancelled, "interrupted (" + signal_name(options_.stop_signal) + ")");
       return Status::failure("another MPI rank failed (its message is on its standard error)");
     }
     return mpi_.gather_blocks(out, filled, block * values_per_sample);
@@ -542,7 +552,8 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   // results folder is published only complete, and only if nobody asked the run to stop.
   auto stop_if_requested = [&] {
     if (options.stop != nullptr && options.stop->load())
-      throw RunError("interrupted (SIGINT or SIGTERM) while writing the results; nothing was published");
+      throw RunError("interrupted (" + signal_name(options.stop_signal) +
+                     ") while writing the results; nothing was published");
   };
   const auto write_start = Clock::now();
   const ResolvedStudy& first_study = plan.cases.front().points.front().study;

@@ -25,8 +25,9 @@ struct RunOptions {
   std::vector<std::string> validation_warnings;  // from check_plan, reported with the run's own
   std::size_t sample_block = 64;                 // samples per map_samples block; never changes results
   std::string command_line;
-  const std::atomic<bool>* stop = nullptr;                   // set by the SIGINT / SIGTERM handler
-  const MpiLayer* mpi = nullptr;                             // null: a single process
+  const std::atomic<bool>* stop = nullptr;        // set by the SIGINT / SIGTERM handler
+  const std::atomic<int>* stop_signal = nullptr;  // which signal it was (SIGINT, SIGTERM), to say so; may be null
+  const MpiLayer* mpi = nullptr;                  // null: a single process
   std::vector<std::pair<std::string, double>> prior_stages;  // wall time (s) of loading and validating
   std::uint64_t checkpoint_every = 0;  // samples per rank between checkpoint writes; 0: no checkpoints
   bool resume = false;                 // continue the checkpointed run in the output's temporary folder

@@ -143,7 +143,7 @@ case $scenario in
       kill -$sig "$pid"
       wait "$pid"; code=$?
       [ "$code" -eq 3 ] || { cat "$work/err" >&2; fail "a run stopped by SIG$sig exited $code, expected 3"; }
-      expect_err "interrupted"
+      expect_err "interrupted (SIG$sig"  # names the signal: a batch system's SIGTERM is not a Ctrl-C
       [ ! -e stopped ] || fail "a run stopped by SIG$sig left a results folder"
       no_partials "after SIG$sig"
     done
