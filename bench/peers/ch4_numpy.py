@@ -119,7 +119,8 @@ def main():
         x = np.where(stuck, x_stick, x_slip)
         v = np.where(slipping, v_slip, w)
         d = np.where(reverse, -d, d)
-        armed = np.where(leave, False, np.where(slipping, armed_now, armed))
+        passed = reach & ~holds  # reached the band but cannot hold: disarmed until |u| exceeds e again
+        armed = np.where(leave | passed, False, np.where(slipping, armed_now, armed))
         stuck = (stuck & ~leave) | enter
         force_end = f_a + f0 * math.sin(omega_1 * t_end) + d * f_k
         acc = np.where(stuck, 0.0, force_end - c * v - x + noise)
