@@ -67,6 +67,8 @@ endif()
 include(DrillsimPlugin)
 
 add_subdirectory(host)
+add_subdirectory(numerics)
+add_subdirectory(engines)
 add_subdirectory(plugins)
 
 if(DRILLSIM_TESTS)
@@ -77,7 +79,7 @@ if(DRILLSIM_BENCH AND EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
   add_subdirectory(bench)
 endif()
 
-# Installed CMake package: find_package(drillsim) gives drillsim::sdk and drillsim_add_plugin().
+# Installed CMake package: find_package(drillsim) gives drillsim::sdk, drillsim::numerics and drillsim_add_plugin().
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/drillsimConfig.cmake.in "${PROJECT_BINARY_DIR}/drillsimConfig.cmake"
                               INSTALL_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/drillsim")

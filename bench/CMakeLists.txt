@@ -15,7 +15,7 @@ foreach(source IN LISTS bench_sources)
   endif()
   add_executable(${name} "${source}")
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}/tests")
-  target_link_libraries(${name} PRIVATE drillsim_host benchmark::benchmark drillsim_warnings ${BENCH_EXTRA_LIBRARIES})
+  target_link_libraries(${name} PRIVATE drillsim_host drillsim::numerics benchmark::benchmark drillsim_warnings ${BENCH_EXTRA_LIBRARIES})
   target_compile_definitions(${name} PRIVATE DRILLSIM_TEST_PLUGIN_DIR="${DRILLSIM_PLUGIN_OUTPUT_DIR}"
                                              DRILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   get_property(builtin_plugins GLOBAL PROPERTY DRILLSIM_BUILTIN_PLUGINS)

@@ -6,7 +6,7 @@
 // for the all-pairs version to finish, with the pair count that sets its cost on the full grid.
 //
 // Build (bench/CMakeLists.txt): bench/bench_path_integration.cmake adds the engine sources
-//   plugins/solvers/path_integration/engine/{grid,transition,path_integrator}.cpp
+//   engines/path_integration/{grid,transition,path_integrator}.cpp
 // include directories ${PROJECT_SOURCE_DIR} and ${PROJECT_SOURCE_DIR}/tests; libraries as every benchmark
 // (drillsim_host, benchmark::benchmark).
 #include <benchmark/benchmark.h>
@@ -14,9 +14,9 @@
 #include <cmath>
 #include <vector>
 
+#include "engines/path_integration/grid.hpp"
+#include "engines/path_integration/path_integrator.hpp"
 #include "pi/pi_test_support.hpp"
-#include "plugins/solvers/path_integration/engine/grid.hpp"
-#include "plugins/solvers/path_integration/engine/path_integrator.hpp"
 
 namespace {
 

@@ -18,8 +18,8 @@
 #include <thread>
 #include <vector>
 
-#include "plugins/solvers/stick_slip_monte_carlo/block_simulation.hpp"
-#include "plugins/solvers/stick_slip_monte_carlo/reference_cycle.hpp"
+#include "engines/stick_slip/block_simulation.hpp"
+#include "engines/stick_slip/reference_cycle.hpp"
 #include "sdof/fake_study.hpp"
 #include "sdof/sdof_test_support.hpp"
 

@@ -17,10 +17,10 @@
 #include <thread>
 #include <vector>
 
-#include "plugins/solvers/axial_torsional_monte_carlo/engine/newmark_sampler.hpp"
-#include "plugins/solvers/statistical_linearisation/engine/bit_linearisation.hpp"
-#include "plugins/solvers/statistical_linearisation/engine/stochastic_newmark.hpp"
-#include "plugins/solvers/statistical_linearisation/engine/study.hpp"
+#include "engines/axial_torsional/bit_linearisation.hpp"
+#include "engines/axial_torsional/newmark_sampler.hpp"
+#include "engines/axial_torsional/stochastic_newmark.hpp"
+#include "engines/axial_torsional/study.hpp"
 #include "support/plugin_fixture.hpp"
 
 namespace {

@@ -11,9 +11,9 @@
 #include <thread>
 #include <vector>
 
+#include "engines/well/discretisation.hpp"
+#include "engines/well/section_builder.hpp"
 #include "plugins/drag/soft_string/soft_string_kernel.hpp"
-#include "plugins/solvers/torque_drag/well/discretisation.hpp"
-#include "plugins/solvers/torque_drag/well/section_builder.hpp"
 
 namespace {
 

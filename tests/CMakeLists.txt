@@ -55,7 +55,7 @@ if(DRILLSIM_TEST_UNITY)
     set_source_files_properties("${source}" PROPERTIES UNITY_GROUP "${area}")
   endforeach()
 endif()
-target_link_libraries(drillsim_tests PRIVATE drillsim_host Catch2::Catch2 drillsim_warnings ${DRILLSIM_TEST_EXTRA_LIBRARIES})
+target_link_libraries(drillsim_tests PRIVATE drillsim_host drillsim::numerics Catch2::Catch2 drillsim_warnings ${DRILLSIM_TEST_EXTRA_LIBRARIES})
 target_compile_definitions(drillsim_tests PRIVATE DRILLSIM_TEST_PLUGIN_DIR="${DRILLSIM_PLUGIN_OUTPUT_DIR}"
                                                   DRILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                   DRILLSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "plugins/solvers/statistical_linearisation/engine/study.hpp"
+#include "engines/axial_torsional/study.hpp"
 #include "support/plugin_fixture.hpp"
 #include "support/serial_study_context.hpp"
 

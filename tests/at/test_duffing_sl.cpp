@@ -6,7 +6,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "plugins/solvers/statistical_linearisation/engine/stochastic_newmark.hpp"
+#include "engines/axial_torsional/stochastic_newmark.hpp"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <drillsim/statistics.hpp>
 
 #include "at/at_test_support.hpp"
-#include "plugins/solvers/axial_torsional_monte_carlo/engine/monte_carlo_study.hpp"
+#include "engines/axial_torsional/monte_carlo_study.hpp"
 
 namespace {
 

@@ -10,8 +10,8 @@
 #include <drillsim/statistics.hpp>
 
 #include "at/at_test_support.hpp"
-#include "plugins/solvers/axial_torsional_monte_carlo/engine/monte_carlo_study.hpp"
-#include "plugins/solvers/statistical_linearisation/engine/stochastic_newmark.hpp"
+#include "engines/axial_torsional/monte_carlo_study.hpp"
+#include "engines/axial_torsional/stochastic_newmark.hpp"
 
 namespace {
 

@@ -13,9 +13,9 @@
 #include <utility>
 #include <vector>
 
+#include "engines/well/discretisation.hpp"
+#include "engines/well/section_builder.hpp"
 #include "plugins/drag/soft_string/soft_string_kernel.hpp"
-#include "plugins/solvers/torque_drag/well/discretisation.hpp"
-#include "plugins/solvers/torque_drag/well/section_builder.hpp"
 #include "support/plugin_fixture.hpp"
 #include "support/serial_study_context.hpp"
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "drag/drag_test_support.hpp"
-#include "plugins/solvers/torque_drag/buckling/buckling.hpp"
+#include "engines/well/buckling.hpp"
 
 namespace {
 

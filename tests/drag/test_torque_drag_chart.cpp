@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "drag/drag_test_support.hpp"
-#include "plugins/solvers/torque_drag/torque_drag_setup.hpp"
+#include "engines/well/torque_drag_setup.hpp"
 
 namespace {
 

@@ -5,8 +5,8 @@
 #include <drillsim/statistics.hpp>
 
 #include "drag/drag_test_support.hpp"
-#include "plugins/solvers/torque_drag/buckling/buckling.hpp"
-#include "plugins/solvers/torque_drag/torque_drag_setup.hpp"
+#include "engines/well/buckling.hpp"
+#include "engines/well/torque_drag_setup.hpp"
 
 namespace {
 

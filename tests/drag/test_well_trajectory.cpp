@@ -6,8 +6,8 @@
 #include <fstream>
 
 #include "drag/drag_test_support.hpp"
-#include "plugins/solvers/torque_drag/torque_drag_setup.hpp"
-#include "plugins/solvers/torque_drag/well/survey.hpp"
+#include "engines/well/survey.hpp"
+#include "engines/well/torque_drag_setup.hpp"
 
 namespace {
 

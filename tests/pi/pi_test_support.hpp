@@ -7,8 +7,8 @@
 #include <thread>
 #include <vector>
 
-#include "plugins/solvers/path_integration/engine/path_integrator.hpp"
-#include "plugins/solvers/path_integration/engine/system.hpp"
+#include "engines/path_integration/path_integrator.hpp"
+#include "engines/path_integration/system.hpp"
 
 namespace drillsim::test::pi {
 

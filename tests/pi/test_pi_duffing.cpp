@@ -4,8 +4,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "engines/path_integration/grid.hpp"
 #include "pi/pi_test_support.hpp"
-#include "plugins/solvers/path_integration/engine/grid.hpp"
 
 namespace engine = drillsim::path_integration;
 using drillsim::test::pi::Duffing;

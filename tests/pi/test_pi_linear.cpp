@@ -5,9 +5,9 @@
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "engines/path_integration/grid.hpp"
+#include "engines/path_integration/transition.hpp"
 #include "pi/pi_test_support.hpp"
-#include "plugins/solvers/path_integration/engine/grid.hpp"
-#include "plugins/solvers/path_integration/engine/transition.hpp"
 
 namespace engine = drillsim::path_integration;
 using drillsim::test::pi::LinearOscillator;

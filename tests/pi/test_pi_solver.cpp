@@ -9,8 +9,8 @@
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "plugins/solvers/path_integration/engine/grid.hpp"
-#include "plugins/solvers/path_integration/engine/transition.hpp"
+#include "engines/path_integration/grid.hpp"
+#include "engines/path_integration/transition.hpp"
 #include "sdof/fake_study.hpp"
 #include "sdof/sdof_test_support.hpp"
 

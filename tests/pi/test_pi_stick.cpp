@@ -5,8 +5,8 @@
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "engines/path_integration/grid.hpp"
 #include "pi/pi_test_support.hpp"
-#include "plugins/solvers/path_integration/engine/grid.hpp"
 
 namespace engine = drillsim::path_integration;
 using drillsim::test::pi::BaseCase;

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "plugins/solvers/stick_slip_monte_carlo/sdof_system.hpp"
+#include "engines/stick_slip/sdof_system.hpp"
 #include "support/plugin_fixture.hpp"
 
 namespace drillsim::test::sdof {

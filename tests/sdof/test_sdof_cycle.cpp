@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "plugins/solvers/stick_slip_monte_carlo/block_simulation.hpp"
-#include "plugins/solvers/stick_slip_monte_carlo/reference_cycle.hpp"
+#include "engines/stick_slip/block_simulation.hpp"
+#include "engines/stick_slip/reference_cycle.hpp"
 #include "sdof_test_support.hpp"
 
 namespace {

@@ -13,10 +13,10 @@
 #include <cmath>
 #include <cstdint>
 #include <drillsim/gauss_hermite.hpp>
+#include <drillsim/parameter_checks.hpp>
 #include <drillsim/sdk.hpp>
 #include <string>
 
-#include "../../friction/common/parameter_checks.hpp"
 #include "drag_bit_law.hpp"
 
 namespace {

@@ -11,10 +11,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <drillsim/parameter_checks.hpp>
 #include <drillsim/sdk.hpp>
 #include <string>
-
-#include "../../friction/common/parameter_checks.hpp"
 
 namespace {
 

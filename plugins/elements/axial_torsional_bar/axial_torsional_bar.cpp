@@ -7,12 +7,12 @@
 // DOFs from a bit-rock law. See axial_torsional_string.hpp for the frame and DOF order, docs/axial-torsional.md.
 #include <cmath>
 #include <cstdint>
+#include <drillsim/parameter_checks.hpp>
 #include <drillsim/sdk.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "../../friction/common/parameter_checks.hpp"
 #include "axial_torsional_string.hpp"
 
 namespace {

@@ -12,11 +12,11 @@
 // alpha = beta = 0.1 give C = 148.69 N m s/rad and c = 0.345; Table 4.1's geometry gives J = 137.86,
 // K = 1342.71 (Table 4.2, group 4).
 #include <cmath>
+#include <drillsim/parameter_checks.hpp>
 #include <drillsim/sdk.hpp>
 #include <stdexcept>
 #include <string>
 
-#include "../../friction/common/parameter_checks.hpp"
 #include "drillstring_geometry.hpp"
 
 namespace {

@@ -18,13 +18,12 @@
 // `weight_on_bit_N` (the weight on bit is a given load here, eq 3.6; the single-DOF model reports the same keys).
 #include <cmath>
 #include <cstdint>
+#include <drillsim/parameter_checks.hpp>
 #include <drillsim/sdk.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include "../../friction/common/parameter_checks.hpp"
 
 namespace {
 

@@ -3,11 +3,10 @@
 //
 // Speeds are those of the model using the law: the relative (sliding) angular speed of the bit on the rock in
 // rad/s for the torsional models (chapters 3-5), or m/s for a sliding contact. e is in the same unit.
+#include <drillsim/parameter_checks.hpp>
 #include <drillsim/sdk.hpp>
 #include <stdexcept>
 #include <string>
-
-#include "../common/parameter_checks.hpp"
 
 namespace {
 

@@ -7,11 +7,10 @@
 // the torsional models (gamma then in s/rad), or m/s for a sliding contact (gamma in s/m).
 // gamma_b is not stated in chapter 3; the default 1 s/rad is chapter 5's value (section 5.5).
 #include <cmath>
+#include <drillsim/parameter_checks.hpp>
 #include <drillsim/sdk.hpp>
 #include <stdexcept>
 #include <string>
-
-#include "../common/parameter_checks.hpp"
 
 namespace {
 

@@ -7,13 +7,12 @@
 // Fields are comma-separated; a header field holding a comma or a quote is quoted RFC 4180 style.
 // A table name with '/' writes into a subfolder ("mc/hookload" -> mc/hookload.csv).
 #include <cstdio>
+#include <drillsim/files.hpp>
 #include <drillsim/sdk.hpp>
 #include <filesystem>
 #include <ostream>
 #include <set>
 #include <string>
-
-#include "../common/files.hpp"
 
 namespace {
 

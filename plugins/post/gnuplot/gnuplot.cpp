@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <deque>
+#include <drillsim/files.hpp>
 #include <drillsim/sdk.hpp>
 #include <filesystem>
 #include <fstream>
@@ -32,7 +33,6 @@
 #include <thread>
 #include <vector>
 
-#include "../common/files.hpp"
 #include "gnuplot_script.hpp"
 
 namespace {

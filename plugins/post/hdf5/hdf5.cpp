@@ -14,13 +14,12 @@
 // place, so results.h5 is either complete or absent.
 #include <H5Cpp.h>
 
+#include <drillsim/files.hpp>
 #include <drillsim/sdk.hpp>
 #include <filesystem>
 #include <set>
 #include <string>
 #include <vector>
-
-#include "../common/files.hpp"
 
 namespace {
 

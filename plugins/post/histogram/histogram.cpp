@@ -8,13 +8,12 @@
 //   plot <set>_density: boxes of the density, the normal curve, and the moments as notes.
 #include <cmath>
 #include <cstdio>
+#include <drillsim/sample_sets.hpp>
 #include <drillsim/sdk.hpp>
 #include <drillsim/statistics.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include "../common/sample_sets.hpp"
 
 namespace {
 

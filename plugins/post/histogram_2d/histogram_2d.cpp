@@ -7,13 +7,12 @@
 //   arrays <base>/x (nx cell centres, ux) and <base>/y (ny cell centres, uy)
 //   plot <base>_density: the density map.
 #include <cmath>
+#include <drillsim/sample_sets.hpp>
 #include <drillsim/sdk.hpp>
 #include <drillsim/statistics.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include "../common/sample_sets.hpp"
 
 namespace {
 

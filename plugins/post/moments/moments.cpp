@@ -10,12 +10,11 @@
 // Statistics that are undefined for the data (the std of one sample, the skewness of constant data) are
 // not written. Formulas: drillsim/statistics.hpp.
 #include <cmath>
+#include <drillsim/sample_sets.hpp>
 #include <drillsim/sdk.hpp>
 #include <drillsim/statistics.hpp>
 #include <string>
 #include <vector>
-
-#include "../common/sample_sets.hpp"
 
 namespace {
 

@@ -6,13 +6,12 @@
 // written for q = 0 or 1, where that formula does not apply). Formulas: drillsim/statistics.hpp.
 #include <cmath>
 #include <cstdio>
+#include <drillsim/sample_sets.hpp>
 #include <drillsim/sdk.hpp>
 #include <drillsim/statistics.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include "../common/sample_sets.hpp"
 
 namespace {
 

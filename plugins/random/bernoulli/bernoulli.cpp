@@ -2,10 +2,9 @@
 // the wellbore (chapter 6, strategy 2: contact with probability p in the curved sections).
 // Value 1 when the key's uniform U (in (0, 1]: open_unit rounds its top word to exactly 1) is at most p, so
 // P(1) = p up to the 2^-53 grid of U, p = 0 never gives 1, p = 1 always does, and each key maps to one value.
+#include <drillsim/parameter_ranges.hpp>
 #include <drillsim/sdk.hpp>
 #include <string>
-
-#include "../common/parameter_ranges.hpp"
 
 namespace {
 

@@ -8,13 +8,13 @@
 // with a = (lower - mean) / std, b = (upper - mean) / std, Z = Phi(b) - Phi(a).
 // Untruncated values come from the SDK's Box-Muller normal; truncated ones from the inverse CDF of one uniform
 // (never rejection), so in both cases each random key maps to exactly one value.
+#include <drillsim/parameter_ranges.hpp>
 #include <drillsim/sdk.hpp>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
-#include "../common/parameter_ranges.hpp"
 #include "normal_distribution.hpp"
 
 namespace {

@@ -16,10 +16,10 @@
 // Phi and L are recomputed once per draw() call (a few hundred flops, amortised over the block) rather than
 // cached: draw() is const and runs concurrently on one object from the host's thread pool.
 #include <cmath>
+#include <drillsim/parameter_ranges.hpp>
 #include <drillsim/sdk.hpp>
 #include <string>
 
-#include "../common/parameter_ranges.hpp"
 #include "filter_discretisation.hpp"
 
 namespace {

@@ -5,10 +5,9 @@
 //   sigma^2 = log(1 + (std / mean)^2),   mu = log(mean) - sigma^2 / 2,
 // so mean() and variance() are exactly the given mean and std^2.
 #include <cmath>
+#include <drillsim/parameter_ranges.hpp>
 #include <drillsim/sdk.hpp>
 #include <string>
-
-#include "../common/parameter_ranges.hpp"
 
 namespace {
 

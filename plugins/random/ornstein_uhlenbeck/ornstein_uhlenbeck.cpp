@@ -12,10 +12,9 @@
 // the elements become independent and as tau -> infinity the field is one random variable.
 // State: the previous value, one double per sample.
 #include <cmath>
+#include <drillsim/parameter_ranges.hpp>
 #include <drillsim/sdk.hpp>
 #include <string>
-
-#include "../common/parameter_ranges.hpp"
 
 namespace {
 

@@ -1,11 +1,10 @@
 // Random input `uniform`: U(lower, upper), e.g. a friction coefficient known only to lie in a range.
 // Value lower + (upper - lower) U with the key's uniform U.
+#include <drillsim/parameter_ranges.hpp>
 #include <drillsim/sdk.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-
-#include "../common/parameter_ranges.hpp"
 
 namespace {
 

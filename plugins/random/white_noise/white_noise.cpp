@@ -6,11 +6,10 @@
 // Solvers that already integrate the noise over a step (stochastic Newmark, Appendix A: G = 2 pi S0) take S0
 // from the parameters instead of drawing these values.
 #include <cmath>
+#include <drillsim/parameter_ranges.hpp>
 #include <drillsim/sdk.hpp>
 #include <limits>
 #include <string>
-
-#include "../common/parameter_ranges.hpp"
 
 namespace {
 

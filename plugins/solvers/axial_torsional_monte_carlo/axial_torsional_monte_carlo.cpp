@@ -5,7 +5,7 @@
 // thread pool. docs/axial-torsional.md describes the equations and outputs.
 #include <drillsim/sdk.hpp>
 
-#include "engine/monte_carlo_study.hpp"
+#include "engines/axial_torsional/monte_carlo_study.hpp"
 
 namespace {
 

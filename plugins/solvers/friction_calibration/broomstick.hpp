@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "../torque_drag/torque_drag_setup.hpp"
+#include "engines/well/torque_drag_setup.hpp"
 
 namespace drillsim::friction_calibration {
 

@@ -24,10 +24,10 @@
 #include <string>
 #include <vector>
 
-#include "../stick_slip_monte_carlo/reference_cycle.hpp"
-#include "../stick_slip_monte_carlo/sdof_system.hpp"
-#include "engine/grid.hpp"
-#include "engine/path_integrator.hpp"
+#include "engines/path_integration/grid.hpp"
+#include "engines/path_integration/path_integrator.hpp"
+#include "engines/stick_slip/reference_cycle.hpp"
+#include "engines/stick_slip/sdof_system.hpp"
 #include "sdof_slip.hpp"
 
 namespace {

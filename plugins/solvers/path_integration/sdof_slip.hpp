@@ -7,8 +7,8 @@
 // with W white noise of intensity G (E[W W] = G delta, G = 2 pi S0, eq 4.35) plus its constant mean.
 #pragma once
 
-#include "../stick_slip_monte_carlo/sdof_system.hpp"
-#include "engine/system.hpp"
+#include "engines/path_integration/system.hpp"
+#include "engines/stick_slip/sdof_system.hpp"
 
 namespace drillsim::path_integration {
 

@@ -6,8 +6,8 @@
 // reports their agreement. docs/axial-torsional.md describes the equations, outputs and checks.
 #include <drillsim/sdk.hpp>
 
-#include "../axial_torsional_monte_carlo/engine/monte_carlo_study.hpp"
-#include "engine/study.hpp"
+#include "engines/axial_torsional/monte_carlo_study.hpp"
+#include "engines/axial_torsional/study.hpp"
 
 namespace {
 

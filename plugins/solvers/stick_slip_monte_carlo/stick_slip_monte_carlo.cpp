@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "block_simulation.hpp"
+#include "engines/stick_slip/block_simulation.hpp"
+#include "engines/stick_slip/reference_cycle.hpp"
+#include "engines/stick_slip/sdof_system.hpp"
 #include "phase_density.hpp"
-#include "reference_cycle.hpp"
-#include "sdof_system.hpp"
 
 namespace {
 

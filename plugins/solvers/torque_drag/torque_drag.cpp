@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "buckling/buckling.hpp"
-#include "torque_drag_setup.hpp"
+#include "engines/well/buckling.hpp"
+#include "engines/well/torque_drag_setup.hpp"
 
 namespace {
 

@@ -19,8 +19,8 @@
 #include <drillsim/sdk.hpp>
 #include <vector>
 
-#include "../../statistical_linearisation/engine/bit_system.hpp"
-#include "../../statistical_linearisation/engine/newmark_step.hpp"
+#include "bit_system.hpp"
+#include "newmark_step.hpp"
 
 namespace drillsim::at {
 

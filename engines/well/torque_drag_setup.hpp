@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "well/discretisation.hpp"
-#include "well/drillstring.hpp"
-#include "well/section_builder.hpp"
-#include "well/trajectory.hpp"
+#include "discretisation.hpp"
+#include "drillstring.hpp"
+#include "section_builder.hpp"
+#include "trajectory.hpp"
 
 namespace drillsim::torque_drag {
 

@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "well/survey.hpp"
+#include "survey.hpp"
 
 namespace drillsim::torque_drag {
 namespace {

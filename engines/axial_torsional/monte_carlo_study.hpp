@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <drillsim/sdk.hpp>
 
-#include "../../statistical_linearisation/engine/study.hpp"
+#include "study.hpp"
 
 namespace drillsim::at {
 

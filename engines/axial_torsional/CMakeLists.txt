@@ -1,0 +1,12 @@
+# Chapter-5 axial-torsional engine: the Newmark step, stochastic Newmark (SN), the bit linearisation and
+# static state (stochastic_newmark_engine), and the Monte Carlo sampler beside SN (axial_torsional_sampler).
+# statistical_linearisation and axial_torsional_monte_carlo link both.
+drillsim_add_model_code(stochastic_newmark_engine
+  SOURCES newmark_step.cpp
+          stochastic_newmark.cpp
+          bit_system.cpp
+          bit_linearisation.cpp
+          study.cpp)
+target_include_directories(stochastic_newmark_engine PUBLIC "${PROJECT_SOURCE_DIR}")
+drillsim_add_model_code(axial_torsional_sampler SOURCES newmark_sampler.cpp monte_carlo_study.cpp)
+target_include_directories(axial_torsional_sampler PUBLIC "${PROJECT_SOURCE_DIR}")
