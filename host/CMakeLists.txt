@@ -21,6 +21,10 @@ add_library(drillsim_host STATIC ${DRILLSIM_HOST_SOURCES})
 target_include_directories(drillsim_host PUBLIC src "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(drillsim_host PUBLIC drillsim::sdk Boost::filesystem tomlplusplus::tomlplusplus CLI11::CLI11
                                            Threads::Threads ${CMAKE_DL_LIBS} PRIVATE drillsim_warnings)
+# results.h5 gets the run's metadata from the host once run.json is known (results_metadata.cpp).
+find_package(HDF5 REQUIRED COMPONENTS CXX)
+target_link_libraries(drillsim_host PRIVATE ${HDF5_CXX_LIBRARIES})
+target_include_directories(drillsim_host SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(drillsim_host PUBLIC DRILLSIM_PLUGIN_RELATIVE_DIR="../${DRILLSIM_PLUGIN_DIR}")
 if(MPI_FOUND)
   target_link_libraries(drillsim_host PUBLIC MPI::MPI_CXX)

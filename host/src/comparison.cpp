@@ -41,6 +41,17 @@ std::string stem(const std::string& table) {
 /// binomial, whose mean is sqrt(2 / pi) sqrt(p_i dx / N) while p_i dx << 1 << N p_i dx, so
 ///   floor = sqrt(2 / (pi N)) sum_i sqrt(p_i dx_i),
 /// p the mean of the two densities. An L1 near the floor is noise; well above it, a real difference.
+/// KK of a column named point_KK (the solvers' name of output instant KK, summary.json's too), so that the L1 table
+/// numbers its rows as every other file does; a column named otherwise gives its position.
+double point_number(const std::string& name, std::size_t position) {
+  const std::string stem = "point_";
+  if (name.size() > stem.size() && name.compare(0, stem.size(), stem) == 0 &&
+      std::all_of(name.begin() + static_cast<std::ptrdiff_t>(stem.size()), name.end(),
+                  [](char c) { return c >= '0' && c <= '9'; }))
+    return std::stod(name.substr(stem.size()));
+  return static_cast<double>(position);
+}
+
 void compare_densities(const Comparison& c, const Table& a, const Table& b, const std::string& label, double samples,
                        ResultStore& store, Json& summary) {
   if (a.columns.empty() || b.columns.empty())
@@ -54,8 +65,9 @@ void compare_densities(const Comparison& c, const Table& a, const Table& b, cons
     throw RunError("comparison '" + c.name + "': the density tables of '" + label +
                    "' are on different grids (first columns differ); give both cases the same grid");
   Table out{"comparisons/" + c.name + "/l1_" + label,
-            "L1 distance between the two cases' densities, one row per shared column",
-            {{"column", "1", {}}, {"l1", "1", {}}}};
+            "L1 distance between the two cases' densities, one row per shared column; `point` is KK of the "
+            "density column point_KK (a column named otherwise: its position after the abscissa, from 0)",
+            {{"point", "1", {}}, {"l1", "1", {}}}};
   const bool with_floor = samples > 0.0;
   if (with_floor) out.columns.push_back({"l1_noise_floor", "1", {}});
   double worst = 0.0;
@@ -76,7 +88,7 @@ void compare_densities(const Comparison& c, const Table& a, const Table& b, cons
       root_sum += std::sqrt(std::max(0.0, 0.5 * (a.columns[k].values[i] + other->values[i])) * width);
     }
     by_column[a.columns[k].name] = l1;
-    out.columns[0].values.push_back(static_cast<double>(k));
+    out.columns[0].values.push_back(point_number(a.columns[k].name, k - 1));
     out.columns[1].values.push_back(l1);
     if (with_floor) {
       const double floor = std::sqrt(2.0 / (3.14159265358979323846 * samples)) * root_sum;
@@ -91,9 +103,9 @@ void compare_densities(const Comparison& c, const Table& a, const Table& b, cons
   Plot plot;
   plot.name = out.name;
   plot.title = c.name + ": L1 distance of " + label + " (" + c.candidate + " vs " + c.reference + ")";
-  plot.x_label = "column of " + label + " (output instant)";
+  plot.x_label = "point KK of " + label + " (output instant point_KK)";
   plot.y_label = "L1 distance";
-  plot.series.push_back({out.name, "column", "l1", "", "L1", SeriesStyle::points});
+  plot.series.push_back({out.name, "point", "l1", "", "L1", SeriesStyle::points});
   store.tables.push_back(std::move(out));
   store.plots.push_back(std::move(plot));
 }

@@ -27,6 +27,7 @@
 #include "mpi_layer.hpp"
 #include "point_result.hpp"
 #include "progress_bar.hpp"
+#include "report_html.hpp"
 #include "resume_manifest.hpp"
 #include "sweep_outputs.hpp"
 #include "thread_pool.hpp"
@@ -281,7 +282,7 @@ void append_sweep_rows(std::vector<Table>& tables, const Table& t, const SweepPo
     Table fresh;
     fresh.name = t.name;
     fresh.doc = t.doc;
-    for (const auto& [path, value] : point.numeric) fresh.columns.push_back({path, "", {}});
+    for (const auto& [path, value] : point.numeric) fresh.columns.push_back({path, swept_unit(point.study, path), {}});
     for (const auto& column : t.columns) fresh.columns.push_back({column.name, column.unit, {}});
     tables.push_back(std::move(fresh));
     target = &tables.back();
@@ -501,7 +502,7 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
         sweep_scalars.push_back(context.scalars);
         for (const auto& t : context.tables) append_sweep_rows(sweep_tables, t, point);
         for (auto& a : context.arrays) {
-          a.name = prefix + "point_" + std::to_string(p + 1) + "/" + a.name;
+          a.name = prefix + sweep_point_name(p) + "/" + a.name;
           for (const auto& [path, value] : point.numeric) a.attributes.emplace_back(path, std::to_string(value));
           store.arrays.push_back(std::move(a));
         }
@@ -624,6 +625,7 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   for (const auto& n : notes) note_list.push_back(n);
   run["notes"] = note_list;
   write_text("run.json", run.dump());
+  document_results_folder(partial, plan, summary, run, outcome.files);  // results.h5's metadata, report.html
 
   // Publish: the folder appears under its final name only now, complete, and without the checkpoints.
   stop_if_requested();

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace drillsim::host {
@@ -26,10 +28,35 @@ bool is_statistic(const std::string& s) {
 
 /// The unit a key's last '_' token(s) name, with how many tokens it took (0: none).
 std::pair<std::string, std::size_t> unit_suffix(const std::vector<std::string>& tokens) {
-  static const std::map<std::string, std::string> two = {{"rad_s", "rad/s"}, {"m_s", "m/s"}, {"N_m", "N/m"}};
-  static const std::map<std::string, std::string> one = {{"1", "1"},    {"s", "s"},   {"m", "m"},   {"N", "N"},
-                                                         {"Nm", "N m"}, {"Pa", "Pa"}, {"Hz", "Hz"}, {"rad", "rad"},
-                                                         {"kg", "kg"},  {"J", "J"},   {"W", "W"},   {"deg", "deg"}};
+  static const std::map<std::string, std::string> two = {
+      {"rad_s", "rad/s"}, {"m_s", "m/s"}, {"N_m", "N/m"}, {"kg_m2", "kg m^2"}};
+  static const std::map<std::string, std::string> one = {
+      {"1", "1"},     {"s", "s"},   {"m", "m"}, {"N", "N"}, {"Nm", "N m"},  {"Pa", "Pa"},  {"Hz", "Hz"},
+      {"rad", "rad"}, {"kg", "kg"}, {"J", "J"}, {"W", "W"}, {"deg", "deg"}, {"m2", "m^2"}, {"rpm", "rpm"}};
+  // "<name>_N_m_per_rad": the unit tokens before `per` over those after it (N m/rad), at least one name token.
+  const auto per = std::find(tokens.begin(), tokens.end(), "per");
+  if (per != tokens.end() && per + 1 != tokens.end()) {
+    std::string denominator, numerator;
+    bool all_units = true;
+    for (auto it = per + 1; it != tokens.end(); ++it) {
+      const auto unit = one.find(*it);
+      if (unit == one.end())
+        all_units = false;
+      else
+        denominator += (denominator.empty() ? "" : " ") + unit->second;
+    }
+    auto first = per;
+    while (first - 1 > tokens.begin() && one.count(*(first - 1)) > 0) --first;
+    for (auto it = first; it != per; ++it) numerator += (numerator.empty() ? "" : " ") + one.at(*it);
+    if (all_units && first != per)
+      return {numerator + "/" + denominator, static_cast<std::size_t>(tokens.end() - first)};
+    if (all_units) return {"", 0};  // "<name>_per_s" with no numerator: not a unit drillsim names
+  }
+  // Counts, fractions and ratios are dimensionless by what they are, whatever their key's suffix.
+  static const std::set<std::string> dimensionless = {"count",       "fraction",  "ratio",  "samples",
+                                                      "probability", "crossings", "hits",   "multiplicity",
+                                                      "entries",     "steps",     "periods"};
+  if (!tokens.empty() && dimensionless.count(tokens.back()) > 0) return {"1", 0};
   if (tokens.size() >= 3) {
     const auto it = two.find(tokens[tokens.size() - 2] + "_" + tokens.back());
     if (it != two.end()) return {it->second, 2};
@@ -76,6 +103,12 @@ std::vector<double> distinct_sorted(std::vector<double> v) {
 }
 
 }  // namespace
+
+std::string sweep_point_name(std::size_t index) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "point_%02zu", index);
+  return buffer;
+}
 
 QuantityName describe_quantity(const std::string& key) {
   std::vector<std::string> parts = split(key, '.');
@@ -131,14 +164,17 @@ void add_sweep_outputs(const CasePlan& case_plan, const std::string& prefix,
                        const std::vector<std::vector<std::pair<std::string, double>>>& scalars, ResultStore& store) {
   Table sweep_table;
   sweep_table.name = prefix + "sweep";
-  sweep_table.doc = "one row per sweep point: the swept values, then every scalar result";
+  sweep_table.doc = "one row per sweep point: its number KK (point_KK), the swept values, then every scalar result";
   const SweepPoint& first_point = case_plan.points.front();
   const std::size_t axes = first_point.numeric.size();
+  // Column `point`: KK of the row's point_KK, its group in results.h5 and its entry in summary.json's sweep.
+  sweep_table.columns.push_back({"point", "1", {}});
   for (const auto& [path, value] : first_point.numeric)
     sweep_table.columns.push_back({path, swept_unit(first_point.study, path), {}});
   for (const auto& name : scalar_names) sweep_table.columns.push_back({name, describe_quantity(name).unit, {}});
   for (std::size_t p = 0; p < case_plan.points.size(); ++p) {
-    std::size_t c = 0;
+    sweep_table.columns[0].values.push_back(static_cast<double>(p));
+    std::size_t c = 1;
     for (const auto& [path, value] : case_plan.points[p].numeric) sweep_table.columns[c++].values.push_back(value);
     for (const auto& name : scalar_names) {
       double value = std::nan("");
@@ -197,7 +233,7 @@ void add_sweep_outputs(const CasePlan& case_plan, const std::string& prefix,
       const std::string& name = scalar_names[q];
       // A quantity that does not change over the sweep (sample counts, fixed model data), has no finite
       // value, or is itself a standard error has nothing to show against the swept value.
-      const Column& values = sweep_table.columns[axes + q];
+      const Column& values = sweep_table.columns[1 + axes + q];
       if (!varies(values.values) || name.find("stderr") != std::string::npos) continue;
       const QuantityName quantity = describe_quantity(name);
       const Column* stderr_column = column(name + "_stderr");

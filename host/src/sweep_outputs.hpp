@@ -27,6 +27,10 @@ std::string axis_label(const QuantityName& q);
 /// The SI unit of a swept config value (from its plugin's schema, e.g. "solver.friction" -> "1"), or "".
 std::string swept_unit(const ResolvedStudy& study, const std::string& path);
 
+/// "point_KK", the one name of sweep point `index` (0-based, two digits at least) in every file: results.h5's
+/// groups, sweep.csv's `point` column, report.html, and summary.json's sweep list (whose entry KK it is).
+std::string sweep_point_name(std::size_t index);
+
 /// Adds sweep.csv's table, the plot tables and the plots of one case to `store` (names after `prefix`).
 void add_sweep_outputs(const CasePlan& case_plan, const std::string& prefix,
                        const std::vector<std::string>& scalar_names,

@@ -149,6 +149,8 @@ TEST_CASE("comparison z-scores from standard-error columns and the L1 noise floo
     if (t.name == "comparisons/c/l1_d") l1 = &t;
   REQUIRE(l1 != nullptr);
   REQUIRE(l1->columns.size() == 3);
+  CHECK(l1->columns[0].name == "point");  // one numbering: column "p" is not point_KK, so its position, 0
+  CHECK(l1->columns[0].values == std::vector<double>{0.0});
   CHECK(l1->columns[2].name == "l1_noise_floor");
   CHECK(l1->columns[2].values[0] == Approx(std::sqrt(2.0 / (3.14159265358979323846 * 400.0)) * 2.0).epsilon(1e-12));
   CHECK(contains(json, "\"l1_noise_floor_d\""));

@@ -36,8 +36,19 @@ TEST_CASE("sweep outputs: a quantity's label and unit come from its summary key"
   CHECK(describe_quantity("buckling.lowering.sinusoidal_length_m").label == "buckling, lowering, sinusoidal length");
   CHECK(describe_quantity("buckling.lowering.sinusoidal_length_m").unit == "m");
   CHECK(describe_quantity("bit_speed_rad_s").unit == "rad/s");
-  CHECK(describe_quantity("samples").unit.empty());
-  CHECK(axis_label(describe_quantity("samples")) == "samples");
+  // "per" divides (the ch4 solver's stiffness and damping keys); the name keeps at least one token.
+  CHECK(describe_quantity("K_N_m_per_rad").unit == "N m/rad");
+  CHECK(describe_quantity("K_N_m_per_rad").label == "K");
+  CHECK(describe_quantity("C_N_m_s_per_rad").unit == "N m s/rad");
+  CHECK(describe_quantity("bit_speed_rad_per_s").unit == "rad/s");
+  CHECK(describe_quantity("J_kg_m2").unit == "kg m^2");
+  CHECK(describe_quantity("samples_per_s").unit.empty());
+  CHECK(describe_quantity("samples").unit == "1");  // counts, fractions and ratios are dimensionless
+  CHECK(describe_quantity("leave_stick_count").unit == "1");
+  CHECK(describe_quantity("stick_fraction").label == "stick fraction");
+  CHECK(describe_quantity("mc.stick_mass.point_03").unit.empty());  // no suffix drillsim knows: no unit claimed
+  CHECK(describe_quantity("S0").unit.empty());
+  CHECK(axis_label(describe_quantity("S0")) == "S0");
   CHECK(axis_label(describe_quantity("stick_ratio_1")) == "stick ratio (1)");
 }
 
@@ -61,9 +72,13 @@ TEST_CASE("sweep outputs: two swept ranges give one series per secondary value, 
   add_sweep_outputs(plan, "", names, scalars, store);
   const Table* sweep = sweep_table_named(store, "sweep");
   REQUIRE(sweep != nullptr);
-  REQUIRE(sweep->columns.size() == 6);
-  CHECK(sweep->columns[2].unit == "N");  // units filled from the keys
-  CHECK(sweep->columns[4].unit == "1");
+  REQUIRE(sweep->columns.size() == 7);
+  CHECK(sweep->columns[0].name == "point");  // point_KK, the sweep point's one number in every file
+  CHECK(sweep->columns[0].values == std::vector<double>{0, 1, 2, 3, 4, 5});
+  CHECK(sweep->columns[3].unit == "N");  // units filled from the keys
+  CHECK(sweep->columns[5].unit == "1");
+  CHECK(sweep_point_name(3) == "point_03");
+  CHECK(sweep_point_name(123) == "point_123");
   // Constant (elements) and all-NaN quantities and standard errors get no plot.
   CHECK(sweep_plot_named(store, "sweep_elements_1") == nullptr);
   CHECK(sweep_plot_named(store, "sweep_nothing_N") == nullptr);

@@ -157,4 +157,41 @@ CycleSummary summarize_cycles(const double* times, const std::int8_t* kinds, std
   return out;
 }
 
+namespace {
+
+/// (max - min) / (2 mean) over samples [first, last] (inclusive), the mean by the trapezoid rule in time.
+double window_severity(const double* times, const double* speeds, std::size_t first, std::size_t last) noexcept {
+  if (last <= first || !(times[last] > times[first])) return not_available;
+  double lowest = speeds[first], highest = speeds[first], integral = 0.0;
+  for (std::size_t k = first + 1; k <= last; ++k) {
+    lowest = std::min(lowest, speeds[k]);
+    highest = std::max(highest, speeds[k]);
+    integral += 0.5 * (speeds[k] + speeds[k - 1]) * (times[k] - times[k - 1]);
+  }
+  const double mean = integral / (times[last] - times[first]);
+  return mean > 0.0 ? (highest - lowest) / (2.0 * mean) : not_available;
+}
+
+}  // namespace
+
+Severity severity_index(const double* times, const double* speeds, const std::uint8_t* sticking,
+                        std::size_t n) noexcept {
+  Severity out;
+  if (n < 2) return out;
+  std::size_t previous_leave = n;  // none yet
+  double sum = 0.0;
+  for (std::size_t k = 1; k < n; ++k) {
+    if (!(sticking[k - 1] != 0 && sticking[k] == 0)) continue;  // a leave: slip after stick
+    if (previous_leave < n) {
+      const double cycle = window_severity(times, speeds, previous_leave, k);
+      if (!std::isfinite(cycle)) return out;  // a cycle whose mean speed is not positive: undefined
+      sum += cycle;
+      ++out.cycles;
+    }
+    previous_leave = k;
+  }
+  out.index = out.cycles > 0 ? sum / static_cast<double>(out.cycles) : window_severity(times, speeds, 0, n - 1);
+  return out;
+}
+
 }  // namespace drillsim::stick_slip

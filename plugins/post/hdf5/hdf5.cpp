@@ -5,7 +5,12 @@
 //   unit             the SI unit ("1" if dimensionless)
 //   doc              one-line description
 //   dimension_names  1-D array of strings, one per dimension (only when the array names its dimensions)
-//   and every extra attribute of the array, as a scalar string.
+//   and every extra attribute of the array: a scalar string, except that an attribute K with a companion
+//   K_unit (e.g. time = "0.3", time_unit = "s") is a number, a scalar IEEE double, with its unit beside it.
+// Dimension scales (HDF5 high-level H5DS): a dimension named d of an array is attached to the 1-D array called
+// d in the array's own group or the nearest enclosing one that has it (density/slip's "time" is density/time,
+// pi/density/point_03's "x" is pi/x), when that array's length is the dimension's extent; such an array is
+// made a dimension scale named d. h5py, xarray (engine h5netcdf) and HDFView then label the axes by themselves.
 // An array with an empty shape is written as a 1-D dataset of its data's length. Every Table goes in too, so
 // that results.h5 alone holds a run's numbers (a study without arrays, e.g. torque and drag, still gets one):
 // group tables/<table name>, one 1-D dataset per column named after it ('/' in a column name becomes '_', a
@@ -13,9 +18,13 @@
 // giving the column's position in the CSV. The file is written under a temporary name and renamed into
 // place, so results.h5 is either complete or absent.
 #include <H5Cpp.h>
+#include <hdf5_hl.h>
 
+#include <cerrno>
+#include <cstdlib>
 #include <drillsim/sdk.hpp>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -59,6 +68,26 @@ void string_list_attribute(const H5::DataSet& dataset, const std::string& name, 
   attribute.write(string_type(), pointers.data());
 }
 
+/// The number an attribute with a unit holds: the whole text must be one (strtod syntax), nothing else.
+bool parse_number(const std::string& text, double& value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && errno != ERANGE;
+}
+
+bool has_attribute(const drillsim::Array& array, const std::string& key) {
+  for (const auto& [name, value] : array.attributes)
+    if (name == key) return true;
+  return false;
+}
+
+void number_attribute(const H5::DataSet& dataset, const std::string& name, double value) {
+  H5::Attribute attribute = dataset.createAttribute(name, H5::PredType::IEEE_F64LE, H5::DataSpace(H5S_SCALAR));
+  attribute.write(H5::PredType::NATIVE_DOUBLE, &value);
+}
+
 drillsim::Status check_array(const drillsim::Array& array) {
   DRILLSIM_TRY(drillsim::post::check_relative_name("hdf5", "array", array.name));
   std::size_t elements = 1;
@@ -83,6 +112,10 @@ drillsim::Status check_array(const drillsim::Array& array) {
       return drillsim::Status::invalid("hdf5: array '" + array.name + "' sets attribute '" + key +
                                        "' twice (unit, doc and dimension_names are written by the writer)");
     }
+    double number = 0.0;
+    if (has_attribute(array, key + "_unit") && !parse_number(value, number))
+      return drillsim::Status::invalid("hdf5: array '" + array.name + "' attribute '" + key + "' has a unit ('" + key +
+                                       "_unit') but its value '" + value + "' is not a number");
   }
   return drillsim::Status::ok();
 }
@@ -110,7 +143,67 @@ void write_array(H5::H5File& file, const drillsim::Array& array) {
   string_attribute(dataset, "unit", array.unit);
   string_attribute(dataset, "doc", array.doc);
   if (!array.dimension_names.empty()) string_list_attribute(dataset, "dimension_names", array.dimension_names);
-  for (const auto& [key, value] : array.attributes) string_attribute(dataset, key, value);
+  for (const auto& [key, value] : array.attributes) {
+    double number = 0.0;
+    if (has_attribute(array, key + "_unit") && parse_number(value, number))
+      number_attribute(dataset, key, number);
+    else
+      string_attribute(dataset, key, value);
+  }
+}
+
+/// For every named dimension, the 1-D array that holds its coordinates: the array called like the dimension in
+/// the array's group or the nearest enclosing group, with the dimension's extent. {array, dimension, scale}.
+struct ScaleLink {
+  std::string array, scale;
+  unsigned dimension = 0;
+};
+
+std::vector<ScaleLink> scale_links(const std::vector<drillsim::Array>& arrays) {
+  std::map<std::string, std::size_t> length;  // 1-D arrays by name
+  for (const drillsim::Array& a : arrays)
+    if (a.shape.size() <= 1) length[a.name] = a.shape.empty() ? a.data.size() : a.shape.front();
+  std::vector<ScaleLink> links;
+  for (const drillsim::Array& a : arrays) {
+    for (std::size_t d = 0; d < a.dimension_names.size(); ++d) {
+      const std::size_t extent = a.shape.empty() ? a.data.size() : a.shape[d];
+      std::string group = a.name.substr(0, a.name.rfind('/') == std::string::npos ? 0 : a.name.rfind('/'));
+      for (;;) {
+        const std::string candidate = (group.empty() ? "" : group + "/") + a.dimension_names[d];
+        const auto it = length.find(candidate);
+        if (it != length.end() && it->second == extent) {
+          if (candidate != a.name) links.push_back({a.name, candidate, static_cast<unsigned>(d)});
+          break;
+        }
+        if (group.empty()) break;
+        const std::size_t slash = group.rfind('/');
+        group = slash == std::string::npos ? std::string() : group.substr(0, slash);
+      }
+    }
+  }
+  // A dimension scale cannot have scales of its own: drop links onto arrays that are themselves scales.
+  std::set<std::string> scales;
+  for (const ScaleLink& link : links) scales.insert(link.scale);
+  std::erase_if(links, [&](const ScaleLink& link) { return scales.count(link.array) > 0; });
+  return links;
+}
+
+/// Makes each scale array a dimension scale named after its dimension and attaches it (H5DS, high-level API).
+void attach_scales(H5::H5File& file, const std::vector<drillsim::Array>& arrays) {
+  const std::vector<ScaleLink> links = scale_links(arrays);
+  std::set<std::string> made;
+  for (const ScaleLink& link : links) {
+    const H5::DataSet scale = file.openDataSet(link.scale);
+    if (made.insert(link.scale).second) {
+      const std::string name = link.scale.substr(link.scale.rfind('/') + 1);
+      if (H5DSset_scale(scale.getId(), name.c_str()) < 0)
+        throw H5::DataSetIException("H5DSset_scale", "cannot make '" + link.scale + "' a dimension scale");
+    }
+    const H5::DataSet target = file.openDataSet(link.array);
+    if (H5DSattach_scale(target.getId(), scale.getId(), link.dimension) < 0)
+      throw H5::DataSetIException("H5DSattach_scale", "cannot attach '" + link.scale + "' to dimension " +
+                                                          std::to_string(link.dimension) + " of '" + link.array + "'");
+  }
 }
 
 /// The tables as 1-D arrays under tables/<name>/<column>.
@@ -187,6 +280,7 @@ class Hdf5Writer final : public drillsim::PostProcessor {
         write_array(file, array);
       }
       current = nullptr;
+      attach_scales(file, store.arrays);
       file.close();
     } catch (const H5::Exception& error) {
       return drillsim::Status::failure("hdf5: cannot write '" + target.string() + "'" +

@@ -45,6 +45,14 @@ std::string number(double value) {
   return out.str();
 }
 
+/// All 17 digits: an attribute that results.h5 stores as a number reads back as the double itself.
+std::string exact(double value) {
+  std::ostringstream out;
+  out.precision(17);
+  out << value;
+  return out.str();
+}
+
 std::string indexed(const std::string& stem, std::size_t k) { return stem + (k < 10 ? "_0" : "_") + std::to_string(k); }
 
 drillsim::Plot make_plot(std::string name, std::string title, std::string x_label, std::string y_label) {
@@ -690,7 +698,11 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
                        {grid_.v_cells, grid_.x_cells},
                        {"v", "x"},
                        d.joint,
-                       {{"time", number(plan.record_times[r])}}});
+                       // The instant in the seed's dimensionless time and in seconds, numbers with units.
+                       {{"time", exact(plan.record_times[r])},
+                        {"time_unit", "1"},
+                        {"time_s", exact(plan.record_times[r] * ts)},
+                        {"time_s_unit", "s"}}});
         results.array({"mc/stick_line/" + name,
                        "1",
                        "density along x of the stuck samples (per unit x)",

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <drillsim/statistics.hpp>
+#include <drillsim/stick_slip.hpp>
 #include <limits>
 
 namespace drillsim::torsional {
@@ -282,6 +283,22 @@ void write_density(ResultSink& sink, const Histories& h, DensityGrid grid, doubl
   p.colour_label = "density (1/(rad rad/s))";
   p.notes.push_back("stick mass " + std::to_string(stick_mass[best]));
   sink.plot(std::move(p));
+}
+
+std::vector<double> severity_per_sample(const Histories& h, double begin, double end) {
+  const std::vector<std::size_t> ks = window(h.times, begin, end);
+  std::vector<double> out(h.samples, std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> times(ks.size()), speeds(ks.size());
+  std::vector<std::uint8_t> sticking(ks.size());
+  for (std::size_t i = 0; i < ks.size(); ++i) times[i] = h.times[ks[i]];
+  for (std::size_t s = 0; s < h.samples; ++s) {
+    for (std::size_t i = 0; i < ks.size(); ++i) {
+      speeds[i] = h.top_speed - h.speed(s, ks[i]);  // the bit's speed over the rock: 0 in stick (q_b' = omega)
+      sticking[i] = h.sticking(s, ks[i]) ? 1 : 0;
+    }
+    out[s] = stick_slip::severity_index(times.data(), speeds.data(), sticking.data(), ks.size()).index;
+  }
+  return out;
 }
 
 }  // namespace drillsim::torsional

@@ -49,4 +49,9 @@ struct DensityGrid {
 void write_density(ResultSink& sink, const Histories& samples, DensityGrid grid, double begin, double end,
                    double snapshot);
 
+/// The stick-slip severity index (max - min) / (2 mean) of the bit speed per cycle (stick_slip::severity_index)
+/// of every sample, from its output history in [begin, end] (sampled at the output interval: a peak between
+/// two outputs is missed by O(interval^2)). NaN for a sample whose mean speed there is not positive.
+std::vector<double> severity_per_sample(const Histories& samples, double begin, double end);
+
 }  // namespace drillsim::torsional

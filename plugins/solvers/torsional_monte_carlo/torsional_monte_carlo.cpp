@@ -287,6 +287,9 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
     put(det + "slip_duration_s", ref_summary[torsional::slip_duration]);
     put(det + "stick_duration_s", ref_summary[torsional::stick_duration]);
     put(det + "period_s", ref_summary[torsional::period]);
+    // Severity over the analysis window, the window of the stick fraction (docs/stick-slip.md).
+    put(det + "stick_slip_severity_1",
+        torsional::severity_per_sample(reference_histories, options_.analysis_start, duration_).front());
     if (ref_summary[torsional::lost_transitions] > 0.0)
       context.warn("the deterministic run had more transitions than solver.transition_log_capacity");
 
@@ -379,6 +382,20 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
     publish("leave_stick_time_s", "start of the main slip nearest the deterministic one (Fig 3.9a)", std::move(leave));
     publish("enter_stick_time_s", "end of that slip, entering stick (Fig 3.9b)", std::move(enter));
     publish("slip_duration_s", "duration of that slip", std::move(slip));
+    // Per-sample stick-slip severity; the analysis post-processors give its moments, percentiles and density.
+    std::vector<double> severity;
+    for (double v : torsional::severity_per_sample(histories, options_.analysis_start, duration_))
+      if (std::isfinite(v)) severity.push_back(v);
+    if (severity.size() < static_cast<std::size_t>(samples))
+      put("stick_slip_severity_undefined_samples", static_cast<double>(samples - severity.size()));
+    if (!severity.empty()) {
+      drillsim::SampleSet set;
+      set.name = "stick_slip_severity_1";
+      set.unit = "1";
+      set.doc = "stick-slip severity (max - min) / (2 mean) of the bit speed per cycle over the analysis window";
+      set.values = std::move(severity);
+      sink.samples(std::move(set));
+    }
     return Status::ok();
   }
 

@@ -190,4 +190,19 @@ struct CycleSummary {
 [[nodiscard]] CycleSummary summarize_cycles(const double* times, const std::int8_t* kinds, std::size_t n,
                                             bool initially_sticking, double begin, double end) noexcept;
 
+/// The stick-slip severity index of one sample, SSI = (max - min) / (2 mean) of the bit speed per cycle (the
+/// drilling industry's index as issue 17 of this project states it; not from the seed): 0 for a steady bit,
+/// a / omega0 for omega0 + a sin(w t), 1 for a speed that swings symmetrically down to zero. `times`, `speeds`,
+/// `sticking` (nonzero in stick): a sampled bit-speed history of n >= 2 points. Per cycle, leave_k -> leave_{k+1} as in
+/// summarize_cycles (a leave is a sample in slip after one in stick), max and min over the samples and the
+/// time mean by the trapezoid rule; the result is the mean over the complete cycles. A history without a
+/// complete cycle (steady slip, or a single slip) gives the index of the whole history. NaN when the mean
+/// speed is not positive (the index is undefined) or n < 2.
+struct Severity {
+  double index = not_available;  // mean over the complete cycles, or of the whole history
+  std::size_t cycles = 0;        // complete cycles it averages (0: the whole history)
+};
+[[nodiscard]] Severity severity_index(const double* times, const double* speeds, const std::uint8_t* sticking,
+                                      std::size_t n) noexcept;
+
 }  // namespace drillsim::stick_slip

@@ -1,0 +1,54 @@
+// The stick-slip severity index (max - min) / (2 mean) of the bit speed per cycle (issue 17, item 5), against
+// closed forms: a steady sinusoid and a periodic stick / half-sine slip history.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "drillsim/stick_slip.hpp"
+
+namespace {
+constexpr double pi = 3.14159265358979323846;
+}
+
+TEST_CASE("severity of omega0 + a sin(w t) without stick is a / omega0", "[post][severity]") {
+  // Whole periods sampled finely: no leave, so the index of the whole history. Trapezoid mean over whole
+  // periods is exact for a sine; max and min are hit to O(dt^2).
+  const double omega0 = 12.0, a = 3.0, w = 2.0 * pi / 1.5;
+  std::vector<double> t, v;
+  std::vector<std::uint8_t> stick;
+  for (int k = 0; k <= 6000; ++k) {
+    t.push_back(k * 4.5 / 6000.0);
+    v.push_back(omega0 + a * std::sin(w * t.back()));
+    stick.push_back(0);
+  }
+  const auto s = drillsim::stick_slip::severity_index(t.data(), v.data(), stick.data(), t.size());
+  CHECK(s.cycles == 0);
+  CHECK(s.index == Approx(a / omega0).epsilon(1e-6));
+}
+
+TEST_CASE("severity of a stick / half-sine slip cycle is pi T / (4 T_slip)", "[post][severity]") {
+  // Period T: stick (speed 0) for T - Ts, then slip A sin(pi (t - t_leave) / Ts). Per cycle max = A, min = 0,
+  // mean = 2 A Ts / (pi T): SSI = A / (2 mean) = pi T / (4 Ts), whatever A. Five periods, four complete cycles.
+  const double T = 2.0, Ts = 0.8, A = 7.0;
+  std::vector<double> t, v;
+  std::vector<std::uint8_t> stick;
+  const int per_period = 4000;
+  for (int k = 0; k <= 5 * per_period; ++k) {
+    const double time = k * T / per_period, phase = std::fmod(time, T);
+    const bool slipping = phase > T - Ts;
+    t.push_back(time);
+    v.push_back(slipping ? A * std::sin(pi * (phase - (T - Ts)) / Ts) : 0.0);
+    stick.push_back(slipping ? 0 : 1);
+  }
+  const auto s = drillsim::stick_slip::severity_index(t.data(), v.data(), stick.data(), t.size());
+  CHECK(s.cycles == 4);
+  CHECK(s.index == Approx(pi * T / (4.0 * Ts)).epsilon(1e-5));  // 1.9635; sampling error O(1e-7)
+}
+
+TEST_CASE("severity is undefined for a non-positive mean speed or too short a history", "[post][severity]") {
+  const std::vector<double> t = {0.0, 1.0, 2.0}, v = {-1.0, 0.0, -1.0};
+  const std::vector<std::uint8_t> stick = {0, 0, 0};
+  CHECK(std::isnan(drillsim::stick_slip::severity_index(t.data(), v.data(), stick.data(), 3).index));
+  CHECK(std::isnan(drillsim::stick_slip::severity_index(t.data(), v.data(), stick.data(), 1).index));
+}
