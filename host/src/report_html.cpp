@@ -224,8 +224,7 @@ std::string report_html(const fs::path& folder, const StudyPlan& plan, const Jso
 
 void document_results_folder(const fs::path& folder, const StudyPlan& plan, const Json& summary, const Json& run,
                              std::vector<std::string>& files) {
-  const Json* start = member(run, "start_time_utc");
-  stamp_results_h5(folder, plan, start != nullptr ? scalar_text(*start) : std::string());
+  stamp_results_h5(folder, plan);
   const std::string page = report_html(folder, plan, summary, run, files);
   std::ofstream out(folder / "report.html", std::ios::binary);
   out << page;

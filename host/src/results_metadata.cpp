@@ -79,7 +79,7 @@ class QuietErrors {
 
 }  // namespace
 
-void stamp_results_h5(const std::filesystem::path& folder, const StudyPlan& plan, const std::string& start_time_utc) {
+void stamp_results_h5(const std::filesystem::path& folder, const StudyPlan& plan) {
   const std::filesystem::path path = folder / "results.h5";
   if (!std::filesystem::exists(path)) return;  // no hdf5 writer in this study
   QuietErrors quiet;
@@ -93,7 +93,6 @@ void stamp_results_h5(const std::filesystem::path& folder, const StudyPlan& plan
   root.text("description", plan.description);
   root.count("seed", plan.seed);
   root.text("config", plan.resolved_toml);
-  root.text("start_time_utc", start_time_utc);
   if (!plan.has_cases && !plan.cases.empty()) root.text("case", plan.cases.front().name);
   for (const CasePlan& case_plan : plan.cases) {
     const std::string prefix = plan.has_cases ? case_plan.name + "/" : "";

@@ -11,10 +11,12 @@
 namespace drillsim::host {
 
 /// Adds to `folder`/results.h5, if the writers made one: on the root group drillsim_version, git_revision,
-/// build_type, study, description, seed, config (the resolved config text), start_time_utc, and `case` when
+/// build_type, study, description, seed, config (the resolved config text), and `case` when
 /// the study has one case; on each case's group (studies with [cases]) its `case`; on each sweep point's group
 /// point_KK its `sweep_point` (KK) and every swept value, numbers with a companion `<path>_unit`. Throws
 /// RunError when the file cannot be written.
-void stamp_results_h5(const std::filesystem::path& folder, const StudyPlan& plan, const std::string& start_time_utc);
+/// No time stamp: the same results give the same file, byte for byte, for any thread count or MPI layout (the
+/// times are in run.json).
+void stamp_results_h5(const std::filesystem::path& folder, const StudyPlan& plan);
 
 }  // namespace drillsim::host

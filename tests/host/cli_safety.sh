@@ -16,7 +16,7 @@ expect_exit() {  # expect_exit CODE command...
 expect_err() { grep -qF -- "$1" "$work/err" || { cat "$work/err" >&2; fail "stderr lacks: $1"; }; }
 # Every file of two results folders equal, except run.json (times, command line).
 same_results() {
-  diff -rq -x run.json "$1" "$2" >"$work/diff" || { cat "$work/diff" >&2; fail "$1 and $2 differ"; }
+  diff -rq -x run.json -x report.html "$1" "$2" >"$work/diff" || { cat "$work/diff" >&2; fail "$1 and $2 differ"; }
 }
 no_partials() { ! ls -a | grep -q '\.partial' || { ls -a >&2; fail "a temporary .partial folder was left: $*"; }; }
 

@@ -13,10 +13,11 @@ run_ok() {  # run_ok command...: must exit 0
   local code=$?
   [ "$code" -eq 0 ] || { cat "$work/out" "$work/err" >&2; fail "'$*' exited $code"; }
 }
-# Every file of two results folders equal, except run.json (times, command line, rank count).
+# Every file of two results folders equal, except run.json (times, command line, rank count) and report.html
+# (which shows run.json).
 same_results() {
   local a=$1 b=$2
-  diff -rq -x run.json "$a" "$b" >"$work/diff" || { cat "$work/diff" >&2; fail "$a and $b differ"; }
+  diff -rq -x run.json -x report.html "$a" "$b" >"$work/diff" || { cat "$work/diff" >&2; fail "$a and $b differ"; }
   cmp -s "$a/summary.json" "$b/summary.json" || fail "summary.json differs"
 }
 need_mpi() {

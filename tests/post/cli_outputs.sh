@@ -58,7 +58,7 @@ case $scenario in
       fail "results.h5's git_revision is not run.json's"
     h5dump -a /seed r/results.h5 | grep -q 'H5T_STD_U64LE' || fail "seed is not an unsigned 64-bit number"
     h5dump -a /seed r/results.h5 | grep -qE '\(0\): [0-9]+' || fail "seed has no value"
-    for a in drillsim_version study config start_time_utc; do
+    for a in drillsim_version study config; do
       h5dump -a "/$a" r/results.h5 >/dev/null 2>&1 || fail "results.h5 has no root attribute $a"
     done
     h5dump -a /config r/results.h5 | grep -qF 'stick_slip_monte_carlo' || fail "the config attribute lacks the config"
@@ -76,18 +76,65 @@ case $scenario in
     ;;
   sweep_numbering)
     command -v h5dump >/dev/null || { echo "SKIP: h5dump is not installed (hdf5-tools; .ci/setup installs it)"; exit 77; }
-    run r "$source/configs/ch3_sweep_gamma.toml" --set solver.samples=4 --set solver.duration=2 \
+    # ch4's damping sweep, 18 points of two cases, each point writing density arrays.
+    run r "$source/configs/ch4_damping.toml" --set solver.samples=20 --set solver.cycles=2 \
+      --set 'output.writers=["csv","hdf5"]'
+    header=$(head -1 r/random/sweep.csv)
+    echo "$header" | grep -q '^point \[1\],model.damping_factor \[1\],' || fail "sweep.csv does not open with point, the swept value and their units: $header"
+    echo "$header" | grep -qF 'K_N_m_per_rad [N m/rad]' || fail "sweep.csv lacks the unit of K_N_m_per_rad: $header"
+    [ "$(sed -n 2p r/random/sweep.csv | cut -d, -f1)" = 0 ] || fail "sweep.csv's first point is not 0"
+    [ "$(tail -1 r/random/sweep.csv | cut -d, -f1)" = 17 ] || fail "sweep.csv's last point is not 17"
+    h5dump -a /random/point_00/sweep_point r/results.h5 | grep -qE '\(0\): 0' || fail "group point_00 has no sweep_point 0"
+    # (a point whose motion has no stick writes no density arrays, so no group: point_03 has them)
+    h5dump -a /random/point_03/model.damping_factor r/results.h5 | grep -qE '\(0\): 0.5' ||
+      fail "point_03 is not model.damping_factor = 0.5"
+    h5dump -a /random/point_03/model.damping_factor_unit r/results.h5 | grep -qF '"1"' ||
+      fail "point_03 has no model.damping_factor_unit"
+    h5dump -a /random/point_03/case r/results.h5 | grep -qF '"random"' || fail "point_03 does not name its case"
+    if h5dump -n r/results.h5 | grep -q '/random/point_18'; then fail "a 19th point group exists for 18 points"; fi
+    h5dump -a /random/point_04/mc/density/point_02/DIMENSION_LIST r/results.h5 | grep -q DATASET ||
+      fail "the densities of a sweep point have no dimension scales"
+    # summary.json's sweep list has the same 18 entries, entry KK of point_KK.
+    python3 -c "import json,sys; s=json.load(open('r/summary.json')); sys.exit(0 if len(s['random']['sweep']) == 18 and s['random']['sweep'][17]['model.damping_factor'] == 1.9 else 1)" ||
+      fail "summary.json's sweep entry 17 is not point_17"
+    ;;
+  severity_reference_cycle)
+    # ch4's reference cycle: x (the twist) is periodic, so the bit's mean speed over the rock u = omega~ - v is
+    # omega~ itself and the severity (max u - min u) / (2 mean u) is (omega~ - min v) / (2 omega~), min u = 0 in
+    # stick. An independent check of the trapezoid mean and the cycle bookkeeping.
+    run r "$source/configs/ch4_sdof_stick_slip.toml" --case deterministic_mu1 --set solver.samples=20 \
+      --set solver.cycles=2 --set 'output.writers=["csv"]'
+    python3 - r <<'PY' || fail "the reference cycle's severity is not (omega~ - min v) / (2 omega~)"
+import csv, json, sys
+folder = sys.argv[1]
+summary = json.load(open(folder + "/summary.json"))["deterministic_mu1"]
+severity, omega = summary["deterministic"]["stick_slip_severity_1"], summary["omega_tilde"]
+rows = list(csv.reader(open(folder + "/deterministic_mu1/deterministic/cycle.csv")))
+v = [float(r[3]) for r in rows[1:]]
+expected = (omega - min(v)) / (2.0 * omega)
+print("severity", severity, "expected", expected)
+sys.exit(0 if abs(severity - expected) <= 2e-4 * expected and severity > 0.5 else 1)
+PY
+    ;;
+  ch3_severity)
+    run r "$source/configs/ch3_torsional_fem.toml" --set solver.samples=4 --set solver.duration=2 \
       --set solver.analysis_start=1 --set solver.leave_reference_time=1.5 --set solver.density_start=1 \
-      --set solver.density_end=2 --set 'output.writers=["csv","hdf5"]'
-    head -1 r/sweep.csv | grep -q '^point \[1\],friction.decay \[' || fail "sweep.csv does not start with point [1], friction.decay: $(head -1 r/sweep.csv)"
-    if head -1 r/sweep.csv | grep -q '\[\]'; then fail "sweep.csv has columns without a unit: $(head -1 r/sweep.csv)"; fi
-    [ "$(sed -n 2p r/sweep.csv | cut -d, -f1)" = 0 ] || fail "sweep.csv's first point is not 0"
-    h5dump -a /point_00/sweep_point r/results.h5 | grep -qE '\(0\): 0' || fail "group point_00 has no sweep_point 0"
-    h5dump -a /point_07/friction.decay r/results.h5 | grep -qE '\(0\): 5' || fail "point_07 is not friction.decay = 5"
-    h5dump -a /point_07/friction.decay_unit r/results.h5 >/dev/null || fail "point_07 has no friction.decay_unit"
-    if h5dump -n r/results.h5 | grep -q 'point_08'; then fail "a ninth point group exists for eight points"; fi
-    h5dump -a /point_03/density/time/CLASS r/results.h5 | grep -qF '"DIMENSION_SCALE"' ||
-      fail "density/time is not a dimension scale"
+      --set solver.density_end=2 --set 'output.writers=["csv"]'
+    python3 - r <<'PY' || fail "ch3 reports no finite stick-slip severity and its moments"
+import json, math, sys
+summary = json.load(open(sys.argv[1] + "/summary.json"))
+found = {}
+def walk(node, path):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            walk(v, path + [k])
+    elif "stick_slip_severity_1" in path:
+        found[".".join(path)] = node
+walk(summary, [])
+print(found)
+ok = any(k.endswith("stick_slip_severity_1.mean") and math.isfinite(v) and v >= 0 for k, v in found.items())
+sys.exit(0 if ok else 1)
+PY
     ;;
   *) fail "unknown scenario" ;;
 esac

@@ -128,13 +128,13 @@ TEST_CASE("results.h5 gets the run's metadata, the case and the sweep point on t
     case_plan.points.push_back(point);
   }
   plan.cases.push_back(case_plan);
-  drillsim::host::stamp_results_h5(scratch.path, plan, "2026-12-17T06:00:00Z");
+  drillsim::host::stamp_results_h5(scratch.path, plan);
 
   H5::H5File file((scratch.path / "results.h5").string(), H5F_ACC_RDONLY);
   const H5::Group root = file.openGroup("/");
   CHECK(text_attribute(root, "study") == "metadata");
   CHECK(text_attribute(root, "config") == plan.resolved_toml);
-  CHECK(text_attribute(root, "start_time_utc") == "2026-12-17T06:00:00Z");
+  CHECK_FALSE(root.attrExists("start_time_utc"));  // byte-identical files for any layout: times are in run.json
   CHECK_FALSE(text_attribute(root, "drillsim_version").empty());
   CHECK(root.attrExists("git_revision"));
   const H5::Attribute seed = root.openAttribute("seed");

@@ -8,13 +8,13 @@
 #include "drillsim/stick_slip.hpp"
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
+constexpr double severity_pi = 3.14159265358979323846;
 }
 
 TEST_CASE("severity of omega0 + a sin(w t) without stick is a / omega0", "[post][severity]") {
   // Whole periods sampled finely: no leave, so the index of the whole history. Trapezoid mean over whole
   // periods is exact for a sine; max and min are hit to O(dt^2).
-  const double omega0 = 12.0, a = 3.0, w = 2.0 * pi / 1.5;
+  const double omega0 = 12.0, a = 3.0, w = 2.0 * severity_pi / 1.5;
   std::vector<double> t, v;
   std::vector<std::uint8_t> stick;
   for (int k = 0; k <= 6000; ++k) {
@@ -38,12 +38,12 @@ TEST_CASE("severity of a stick / half-sine slip cycle is pi T / (4 T_slip)", "[p
     const double time = k * T / per_period, phase = std::fmod(time, T);
     const bool slipping = phase > T - Ts;
     t.push_back(time);
-    v.push_back(slipping ? A * std::sin(pi * (phase - (T - Ts)) / Ts) : 0.0);
+    v.push_back(slipping ? A * std::sin(severity_pi * (phase - (T - Ts)) / Ts) : 0.0);
     stick.push_back(slipping ? 0 : 1);
   }
   const auto s = drillsim::stick_slip::severity_index(t.data(), v.data(), stick.data(), t.size());
   CHECK(s.cycles == 4);
-  CHECK(s.index == Approx(pi * T / (4.0 * Ts)).epsilon(1e-5));  // 1.9635; sampling error O(1e-7)
+  CHECK(s.index == Approx(severity_pi * T / (4.0 * Ts)).epsilon(1e-5));  // 1.9635; sampling error O(1e-7)
 }
 
 TEST_CASE("severity is undefined for a non-positive mean speed or too short a history", "[post][severity]") {

@@ -562,6 +562,28 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
                           {"v", "1", trace.v},
                           {"sticking", "1", trace.sticking}}};
     for (double t : trace.time) path.columns[1].values.push_back(t * ts);
+    {
+      // Stick-slip severity of the reference cycle: the bit's speed over the rock is u = omega~ - v (0 in stick);
+      // the index is scale-free, so the dimensionless speed gives the same number as rad/s. The trace runs a
+      // little past one period: it is cut at leave + period (the last point interpolated), one whole cycle.
+      std::vector<double> time, speed;
+      std::vector<std::uint8_t> stuck;
+      const double cycle_end = trace.time.empty() ? 0.0 : trace.time.front() + cycle.period;
+      for (std::size_t k = 0; k < trace.v.size(); ++k) {
+        double t = trace.time[k], v = trace.v[k];
+        if (t > cycle_end && k > 0) {
+          const double f = (cycle_end - trace.time[k - 1]) / (t - trace.time[k - 1]);
+          t = cycle_end;
+          v = stick_slip::lerp(trace.v[k - 1], v, f);
+        }
+        time.push_back(t);
+        speed.push_back(system.stick_speed - v);
+        stuck.push_back(trace.sticking[k] != 0.0 ? 1 : 0);
+        if (t >= cycle_end) break;
+      }
+      const double severity = stick_slip::severity_index(time.data(), speed.data(), stuck.data(), speed.size()).index;
+      if (std::isfinite(severity)) results.scalar("deterministic.stick_slip_severity_1", severity);
+    }
     results.table(std::move(path));
     sdof::BlockSimulation marks(system, sdof::NoiseSource{}, 0, 1, nullptr, plan.dt, plan.t_start, 8);
     marks.start_in_stick(0, plan.stick_start(system, system.f_s));
