@@ -22,14 +22,13 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <drillsim/files.hpp>
 #include <drillsim/sdk.hpp>
 #include <filesystem>
 #include <map>
 #include <set>
 #include <string>
 #include <vector>
-
-#include "../common/files.hpp"
 
 namespace {
 
