@@ -1,0 +1,141 @@
+#!/usr/bin/env bash
+# End-to-end checks of what a run leaves for its reader (issue 17, items 6 and 7): report.html opened in a real
+# headless browser, and results.h5's run metadata, dimension scales and units read back with h5dump.
+# Usage: cli_outputs.sh SCENARIO DRILLSIM SOURCE_DIR. Exit 77 (ctest: skipped) only when the tool a check needs
+# (chromium, h5dump) is absent; .ci/setup installs both.
+set -u
+scenario=$1 drillsim=$2 source=$3
+work=$(mktemp -d "${TMPDIR:-/tmp}/drillsim-outputs-XXXXXX")
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+
+fail() { echo "FAIL [$scenario]: $*" >&2; exit 1; }
+run() {  # run OUTPUT_DIR drillsim-run-arguments...
+  local out=$1; shift
+  "$drillsim" run "$@" --quiet --out "$out" >"$work/out" 2>"$work/err" || { cat "$work/out" "$work/err" >&2; fail "drillsim run $* failed"; }
+}
+# Two ch4 cases of 20 samples over 2 cycles: arrays (densities on a grid), tables, plots, comparisons.
+ch4=(--case deterministic_mu1 --case random_mu1 --set solver.samples=20 --set solver.cycles=2)
+
+case $scenario in
+  report_html_in_browser)
+    command -v chromium >/dev/null || { echo "SKIP: chromium is not installed (.ci/setup installs it)"; exit 77; }
+    run r "$source/configs/ch4_sdof_stick_slip.toml" "${ch4[@]}" --set 'output.writers=["csv","hdf5","gnuplot"]'
+    [ -f r/report.html ] || fail "no report.html in the published folder"
+    svgs=$(find r/plots -name '*.svg' | wc -l)
+    [ "$svgs" -gt 5 ] || fail "the run drew only $svgs SVG plots"
+    # The DOM as chromium builds it (parse errors would drop elements, not fail): every plot a figure with an
+    # <svg> inside, the summary, provenance and plugin tables, the config text.
+    timeout 180 chromium --headless --no-sandbox --disable-gpu --dump-dom "file://$work/r/report.html" \
+      >dom.html 2>chromium.err || { tail -20 chromium.err >&2; fail "chromium --dump-dom failed"; }
+    figures=$(grep -o '<figure class="plot"' dom.html | wc -l)
+    [ "$figures" -eq "$svgs" ] || fail "the DOM has $figures figures for $svgs SVG plots"
+    inline=$(tr '\n' ' ' <dom.html | grep -o '<figure class="plot"[^>]*>[[:space:]]*<svg' | wc -l)
+    [ "$inline" -eq "$svgs" ] || fail "only $inline of $svgs figures hold an inline <svg>"
+    for stem in $(cd r/plots && find . -name '*.svg' | sed 's|^\./||; s|\.svg$||'); do
+      grep -qF "data-plot=\"$stem\"" dom.html || fail "plot $stem is not in the DOM"
+    done
+    for id in summary-table provenance-table plugins-table config-text; do
+      grep -q "id=\"$id\"" dom.html || fail "the DOM has no #$id"
+    done
+    grep -qF 'mc.fraction_with_stick_slip' dom.html || fail "the summary table lacks mc.fraction_with_stick_slip"
+    grep -qF "$(grep -m1 '"git_revision"' r/run.json | sed -E 's/.*: *"([^"]*)".*/\1/')" dom.html ||
+      fail "the provenance lacks run.json's git revision"
+    grep -qF "plugin = 'stick_slip_monte_carlo'" dom.html || fail "the config text is not in the page"
+    # Readable offline: nothing is fetched from a network (no http(s) source, stylesheet or script).
+    if grep -Eq '(src|href)="https?:' r/report.html; then fail "report.html refers to the network"; fi
+    if grep -q '<script' r/report.html; then fail "report.html holds a script"; fi
+    # Inline SVGs share no id (gnuplot gives every file the same ones).
+    dups=$(grep -o ' id="[^"]*"' r/report.html | sort | uniq -d | head -3)
+    [ -z "$dups" ] || fail "duplicate ids in report.html: $dups"
+    ;;
+  results_h5_metadata)
+    command -v h5dump >/dev/null || { echo "SKIP: h5dump is not installed (hdf5-tools; .ci/setup installs it)"; exit 77; }
+    run r "$source/configs/ch4_sdof_stick_slip.toml" "${ch4[@]}" --set 'output.writers=["csv","hdf5"]'
+    h5dump -A -p r/results.h5 >attrs.txt || fail "h5dump cannot read results.h5"
+    root=$(h5dump -a /git_revision r/results.h5)
+    echo "$root" | grep -qF "$(grep -m1 '"git_revision"' r/run.json | sed -E 's/.*: *"([^"]*)".*/\1/')" ||
+      fail "results.h5's git_revision is not run.json's"
+    h5dump -a /seed r/results.h5 | grep -q 'H5T_STD_U64LE' || fail "seed is not an unsigned 64-bit number"
+    h5dump -a /seed r/results.h5 | grep -qE '\(0\): [0-9]+' || fail "seed has no value"
+    for a in drillsim_version study config; do
+      h5dump -a "/$a" r/results.h5 >/dev/null 2>&1 || fail "results.h5 has no root attribute $a"
+    done
+    h5dump -a /config r/results.h5 | grep -qF 'stick_slip_monte_carlo' || fail "the config attribute lacks the config"
+    h5dump -a /random_mu1/case r/results.h5 | grep -qF '"random_mu1"' || fail "group random_mu1 has no case attribute"
+    # Dimension scales: mc/x is the scale of dimension 1 of every density, mc/v of dimension 0.
+    h5dump -a /random_mu1/mc/x/CLASS r/results.h5 | grep -qF '"DIMENSION_SCALE"' || fail "mc/x is not a dimension scale"
+    h5dump -a /random_mu1/mc/density/point_05/DIMENSION_LIST r/results.h5 >dims.txt ||
+      fail "the density point_05 has no DIMENSION_LIST"
+    grep -q 'DATASET' dims.txt || fail "the DIMENSION_LIST of point_05 holds no references"
+    # Numeric time attributes with their unit.
+    h5dump -a /random_mu1/mc/density/point_05/time r/results.h5 | grep -q 'H5T_IEEE_F64LE' ||
+      fail "the time attribute is not a number"
+    h5dump -a /random_mu1/mc/density/point_05/time_s_unit r/results.h5 | grep -qF '"s"' ||
+      fail "time_s has no unit s"
+    ;;
+  sweep_numbering)
+    command -v h5dump >/dev/null || { echo "SKIP: h5dump is not installed (hdf5-tools; .ci/setup installs it)"; exit 77; }
+    # ch4's damping sweep, 18 points of two cases, each point writing density arrays.
+    run r "$source/configs/ch4_damping.toml" --set solver.samples=20 --set solver.cycles=2 \
+      --set 'output.writers=["csv","hdf5"]'
+    header=$(head -1 r/random/sweep.csv)
+    echo "$header" | grep -q '^point \[1\],model.damping_factor \[1\],' || fail "sweep.csv does not open with point, the swept value and their units: $header"
+    echo "$header" | grep -qF 'K_N_m_per_rad [N m/rad]' || fail "sweep.csv lacks the unit of K_N_m_per_rad: $header"
+    [ "$(sed -n 2p r/random/sweep.csv | cut -d, -f1)" = 0 ] || fail "sweep.csv's first point is not 0"
+    [ "$(tail -1 r/random/sweep.csv | cut -d, -f1)" = 17 ] || fail "sweep.csv's last point is not 17"
+    h5dump -a /random/point_00/sweep_point r/results.h5 | grep -qE '\(0\): 0' || fail "group point_00 has no sweep_point 0"
+    # (a point whose motion has no stick writes no density arrays, so no group: point_03 has them)
+    h5dump -a /random/point_03/model.damping_factor r/results.h5 | grep -qE '\(0\): 0.5' ||
+      fail "point_03 is not model.damping_factor = 0.5"
+    h5dump -a /random/point_03/model.damping_factor_unit r/results.h5 | grep -qF '"1"' ||
+      fail "point_03 has no model.damping_factor_unit"
+    h5dump -a /random/point_03/case r/results.h5 | grep -qF '"random"' || fail "point_03 does not name its case"
+    if h5dump -n r/results.h5 | grep -q '/random/point_18'; then fail "a 19th point group exists for 18 points"; fi
+    h5dump -a /random/point_04/mc/density/point_02/DIMENSION_LIST r/results.h5 | grep -q DATASET ||
+      fail "the densities of a sweep point have no dimension scales"
+    # summary.json's sweep list has the same 18 entries, entry KK of point_KK.
+    python3 -c "import json,sys; s=json.load(open('r/summary.json')); sys.exit(0 if len(s['random']['sweep']) == 18 and s['random']['sweep'][17]['model.damping_factor'] == 1.9 else 1)" ||
+      fail "summary.json's sweep entry 17 is not point_17"
+    ;;
+  severity_reference_cycle)
+    # ch4's reference cycle: x (the twist) is periodic, so the bit's mean speed over the rock u = omega~ - v is
+    # omega~ itself and the severity (max u - min u) / (2 mean u) is (omega~ - min v) / (2 omega~), min u = 0 in
+    # stick. An independent check of the trapezoid mean and the cycle bookkeeping.
+    run r "$source/configs/ch4_sdof_stick_slip.toml" --case deterministic_mu1 --set solver.samples=20 \
+      --set solver.cycles=2 --set 'output.writers=["csv"]'
+    python3 - r <<'PY' || fail "the reference cycle's severity is not (omega~ - min v) / (2 omega~)"
+import csv, json, sys
+folder = sys.argv[1]
+summary = json.load(open(folder + "/summary.json"))["deterministic_mu1"]
+severity, omega = summary["deterministic"]["stick_slip_severity_1"], summary["omega_tilde"]
+rows = list(csv.reader(open(folder + "/deterministic_mu1/deterministic/cycle.csv")))
+v = [float(r[3]) for r in rows[1:]]
+expected = (omega - min(v)) / (2.0 * omega)
+print("severity", severity, "expected", expected)
+sys.exit(0 if abs(severity - expected) <= 2e-4 * expected and severity > 0.5 else 1)
+PY
+    ;;
+  ch3_severity)
+    run r "$source/configs/ch3_torsional_fem.toml" --set solver.samples=4 --set solver.duration=2 \
+      --set solver.analysis_start=1 --set solver.leave_reference_time=1.5 --set solver.density_start=1 \
+      --set solver.density_end=2 --set 'output.writers=["csv"]'
+    python3 - r <<'PY' || fail "ch3 reports no finite stick-slip severity and its moments"
+import json, math, sys
+summary = json.load(open(sys.argv[1] + "/summary.json"))
+found = {}
+def walk(node, path):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            walk(v, path + [k])
+    elif "stick_slip_severity_1" in path:
+        found[".".join(path)] = node
+walk(summary, [])
+print(found)
+ok = any(k.endswith("stick_slip_severity_1.mean") and math.isfinite(v) and v >= 0 for k, v in found.items())
+sys.exit(0 if ok else 1)
+PY
+    ;;
+  *) fail "unknown scenario" ;;
+esac
+echo "PASS [$scenario]"
