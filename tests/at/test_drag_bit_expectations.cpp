@@ -146,6 +146,12 @@ TEST_CASE("expectation(): E(u) by Gauss-Hermite against the exponential law's cl
           Approx(0.143 * e.friction_coefficient * (d.f1 + d.k1 * m) + d.f4 + d.k4 * m).epsilon(1e-14));
     CHECK(e.contact_stiffness_ratio == Approx(d.k1 / k1).epsilon(1e-14));
     CHECK(e.cutting_stiffness_ratio == Approx(d.k3 / k3).epsilon(1e-14));
+    // E[dTOB/d omega] = r R_b E[W_f] dE(u)/dm / 2, with dE(u)/dm of the closed form above (its two density
+    // terms cancel): 0.09 e^{s^2/2} [e^{m} Phi(-m/s - s) - e^{-m} Phi(m/s - s)].
+    const auto Phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+    const double mean_u_slope =
+        0.09 * std::exp(0.5 * ws * ws) * (std::exp(wm) * Phi(-wm / ws - ws) - std::exp(-wm) * Phi(wm / ws - ws));
+    CHECK(e.torque_on_bit_speed_slope == Approx(0.143 * mean_u_slope * (d.f1 + d.k1 * m)).epsilon(1e-11));
   }
 }
 
@@ -158,16 +164,18 @@ TEST_CASE("Gauss-Hermite rule: exact Gaussian moments, and the fallback for a la
   for (int k = 0; k < 12; ++k) CHECK(moments[k] == Approx(exact[k]).margin(1e-11 * exact[k] + 1e-13));
   CHECK_THROWS(quadrature::gauss_hermite(0));
 
-  // A smooth law with no expectation(): WOB = a d + b d^3, TOB = c d^2 (omega-independent). Order 3 integrates
-  // its expectations exactly: E[WOB] = a mu + b (mu^3 + 3 mu s^2), E[dWOB/dd] = a + 3 b (mu^2 + s^2).
+  // A smooth law with no expectation(): WOB = a d + b d^3, TOB = c d^2 + e omega^3. Order 3 integrates its
+  // expectations exactly: E[WOB] = a mu + b (mu^3 + 3 mu s^2), E[dWOB/dd] = a + 3 b (mu^2 + s^2), and by Stein's
+  // lemma E[dTOB/d omega] = 3 e (m^2 + s_w^2).
   struct Cubic final : BitRockLaw {
     Status evaluate(const BitRockRequest& r) const noexcept override {
       for (std::size_t i = 0; i < r.count; ++i) {
-        const double d = r.depth_of_cut[i];
+        const double d = r.depth_of_cut[i], w = r.angular_velocity[i];
         r.weight_on_bit[i] = 2.0 * d + 5.0 * d * d * d;
-        r.torque_on_bit[i] = 7.0 * d * d;
+        r.torque_on_bit[i] = 7.0 * d * d + 3.0 * w * w * w;
         if (r.weight_on_bit_slope) r.weight_on_bit_slope[i] = 2.0 + 15.0 * d * d;
         if (r.torque_on_bit_slope) r.torque_on_bit_slope[i] = 14.0 * d;
+        if (r.torque_on_bit_speed_slope) r.torque_on_bit_speed_slope[i] = 9.0 * w * w;
       }
       return Status::ok();
     }
@@ -179,11 +187,13 @@ TEST_CASE("Gauss-Hermite rule: exact Gaussian moments, and the fallback for a la
   CHECK_FALSE(closed);
   CHECK(e.weight_on_bit == Approx(2.0 * mu + 5.0 * (mu * mu * mu + 3 * mu * s * s)).epsilon(1e-13));
   CHECK(e.weight_on_bit_slope == Approx(2.0 + 15.0 * (mu * mu + s * s)).epsilon(1e-13));
-  CHECK(e.torque_on_bit == Approx(7.0 * (mu * mu + s * s)).epsilon(1e-13));
+  CHECK(e.torque_on_bit == Approx(7.0 * (mu * mu + s * s) + 3.0 * (1.0 + 3.0 * 0.2 * 0.2)).epsilon(1e-13));
   CHECK(e.torque_on_bit_slope == Approx(14.0 * mu).epsilon(1e-13));
+  CHECK(e.torque_on_bit_speed_slope == Approx(9.0 * (1.0 + 0.2 * 0.2)).epsilon(1e-13));
   CHECK(std::isnan(e.contact_stiffness_ratio));
   REQUIRE(quadrature::bit_rock_expectation(cubic, {mu, 0.0, 1.0, 0.0}, nullptr, e, 3, &closed));
   CHECK(e.weight_on_bit_slope == Approx(2.0 + 15.0 * mu * mu).epsilon(1e-14));  // sigma = 0: the law's slope
+  CHECK(e.torque_on_bit_speed_slope == Approx(9.0).epsilon(1e-14));
 
   // The fallback on the drag bit (kinked): error vs the closed forms at the default order 48.
   const auto plugin = make_plugin<BitRockLaw>("drag_bit");

@@ -64,7 +64,7 @@ TEST_CASE("band + Sherman-Morrison stochastic Newmark equals the seed's dense eq
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, n);
   B(study.noise_dof, study.noise_dof) = std::sqrt(two_pi * S0);  // eq A4
-  double worst_cov = 0.0, worst_mean = 0.0, k_first = 0.0, k_last = 0.0;
+  double worst_cov = 0.0, worst_mean = 0.0, k_first = 0.0, k_last = 0.0, worst_speed_slope = 0.0;
   for (int step = 0; step < 300; ++step) {
     EquivalentLinearSystem eq_band, eq_dense;
     REQUIRE(lineariser(band, 0, eq_band));
@@ -72,12 +72,16 @@ TEST_CASE("band + Sherman-Morrison stochastic Newmark equals the seed's dense eq
     REQUIRE(lineariser(dense, 0, eq_dense));
     if (step == 0) k_first = lineariser.expectation().weight_on_bit_slope;
     k_last = lineariser.expectation().weight_on_bit_slope;
-    Eigen::MatrixXd K = study.system.stiffness;
+    Eigen::MatrixXd K = study.system.stiffness, C_eq = C;
     for (const auto& [row, value] : eq_dense.stiffness.entries) K(row, eq_dense.stiffness.column) += value;
+    // TOB's slope with the bit speed, a damping at the bit (our addition; rank two with the stiffness column).
+    C_eq(static_cast<Eigen::Index>(eq_dense.damping.dof), static_cast<Eigen::Index>(eq_dense.damping.dof)) +=
+        eq_dense.damping.value;
+    worst_speed_slope = std::max(worst_speed_slope, std::abs(eq_dense.damping.value));
     Eigen::MatrixXd L(2 * n, 2 * n), Rm(2 * n, 2 * n), Z2 = Eigen::MatrixXd::Zero(2 * n, 2 * n),
                                                        Z3 = Eigen::MatrixXd::Zero(2 * n, 2 * n);
-    L << C + 0.5 * dt * K, M, M, -0.5 * dt * M;  // eq 5.38, left factor
-    Rm << C - 0.5 * dt * K, M, M, 0.5 * dt * M;
+    L << C_eq + 0.5 * dt * K, M, M, -0.5 * dt * M;  // eq 5.38, left factor
+    Rm << C_eq - 0.5 * dt * K, M, M, 0.5 * dt * M;
     Z2.topLeftCorner(n, n) = 0.5 * dt * I;  // eq 5.39
     Z2.topRightCorner(n, n) = 0.5 * dt * I;
     Z3.topLeftCorner(n, n) = std::sqrt(dt) * B;  // eq 5.40 with the shared notes' sqrt(12)
@@ -99,6 +103,7 @@ TEST_CASE("band + Sherman-Morrison stochastic Newmark equals the seed's dense eq
   }
   const auto a = static_cast<Eigen::Index>(study.system.bit_axial);
   CHECK(k_last < 0.95 * k_first);  // the linearisation moved: bounce probability grew from 0
+  CHECK(worst_speed_slope > 0.0);  // the damping update was exercised (the law weakens with speed)
   CHECK(worst_mean < 1e-11);
   // Eq 5.42 subtracts two numbers of size mean^2 (the static twist, ~1 rad) to get the covariance, so the dense
   // correlation form loses ~mean^2 / cov_max digits; 1e-6 of the largest covariance entry is within that.

@@ -80,12 +80,18 @@ Status expectation_by_quadrature(const BitRockLaw& law, const GaussianBitState& 
     request.friction = friction;
     request.weight_on_bit = wob.data();
     request.torque_on_bit = tob.data();
+    std::vector<double> tob_speed_slope;
     if (!random_depth) {
       request.weight_on_bit_slope = wob_slope.data();
       request.torque_on_bit_slope = tob_slope.data();
     }
+    if (!random_speed) {
+      tob_speed_slope.assign(count, 0.0);
+      request.torque_on_bit_speed_slope = tob_speed_slope.data();
+    }
     DRILLSIM_TRY(law.evaluate(request));
     BitRockExpectation e;
+    e.torque_on_bit_speed_slope = 0.0;
     for (std::size_t i = 0; i < nd; ++i)
       for (std::size_t j = 0; j < nw; ++j) {
         const std::size_t k = i * nw + j;
@@ -100,6 +106,12 @@ Status expectation_by_quadrature(const BitRockLaw& law, const GaussianBitState& 
           e.weight_on_bit_slope += w * wob_slope[k];
           e.torque_on_bit_slope += w * tob_slope[k];
         }
+        // The same for the speed: E[dTOB/d omega] = E[(omega - m) TOB] / s^2, which also counts the jump of a
+        // law whose torque changes sign with the direction of rotation.
+        if (random_speed)
+          e.torque_on_bit_speed_slope += w * rw.nodes[j] * tob[k] / state.angular_velocity_std;
+        else
+          e.torque_on_bit_speed_slope += w * tob_speed_slope[k];
       }
     out = e;
     return Status::ok();
@@ -113,7 +125,12 @@ Status bit_rock_expectation(const BitRockLaw& law, const GaussianBitState& state
   const Status status = law.expectation(state, friction, out);
   if (status.code() != StatusCode::not_provided) {
     if (closed_form != nullptr) *closed_form = true;
-    return status;
+    if (!status || !std::isnan(out.torque_on_bit_speed_slope)) return status;
+    // A closed form without the speed slope: that one term by quadrature, the rest as the law gave it.
+    BitRockExpectation integrated;
+    DRILLSIM_TRY(expectation_by_quadrature(law, state, friction, integrated, order));
+    out.torque_on_bit_speed_slope = integrated.torque_on_bit_speed_slope;
+    return Status::ok();
   }
   if (closed_form != nullptr) *closed_form = false;
   return expectation_by_quadrature(law, state, friction, out, order);

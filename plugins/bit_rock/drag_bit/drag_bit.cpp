@@ -129,9 +129,12 @@ class DragBit final : public drillsim::BitRockLaw {
       return Status::invalid("drag_bit: a standard deviation of the Gaussian bit state is negative or NaN");
     // E(u) = E[u(|omega|)], omega ~ N(mean, std^2) (section 5.5.1, eq 5.11).
     const double wm = std::abs(state.angular_velocity_mean), ws = state.angular_velocity_std;
-    double mean_mu = 0.0;
+    // With it E[d u(|omega|) / d omega] = E[u'(|omega|) sgn(omega)]: the folded density's two halves enter with
+    // opposite signs (u(|omega|) is continuous at 0, so there is no jump to add). It makes the friction torque's
+    // equivalent damping at the bit, d TOB / d omega (negative where the law weakens with speed).
+    double mean_mu = 0.0, mean_mu_slope = 0.0;
     constexpr std::size_t capacity = 64 * 8;
-    double speed[capacity], mu[capacity], weight[capacity];
+    double speed[capacity], mu[capacity], mu_slope[capacity], weight[capacity], signed_weight[capacity];
     std::size_t nodes = 0;
     if (ws > 0.0) {
       const double low = std::max(0.0, wm - 12.0 * ws), high = wm + 12.0 * ws, width = (high - low) / panels_;
@@ -139,16 +142,23 @@ class DragBit final : public drillsim::BitRockLaw {
         for (std::size_t k = 0; k < rule_.nodes.size(); ++k, ++nodes) {
           const double x = low + width * (p + 0.5 + 0.5 * rule_.nodes[k]);
           const double z1 = (x - wm) / ws, z2 = (x + wm) / ws;
+          const double forward = std::exp(-0.5 * z1 * z1), backward = std::exp(-0.5 * z2 * z2);
           speed[nodes] = x;
-          weight[nodes] = 0.5 * width * rule_.weights[k] * (std::exp(-0.5 * z1 * z1) + std::exp(-0.5 * z2 * z2));
+          weight[nodes] = 0.5 * width * rule_.weights[k] * (forward + backward);
+          signed_weight[nodes] = 0.5 * width * rule_.weights[k] * (forward - backward);
         }
     } else {
-      speed[0] = wm, weight[0] = 1.0, nodes = 1;
+      speed[0] = wm, weight[0] = 1.0, signed_weight[0] = 1.0, nodes = 1;
     }
-    friction->kinetic({nodes, speed, nullptr, mu, nullptr});
+    friction->kinetic({nodes, speed, nullptr, mu, mu_slope});
     double total = 0.0;
-    for (std::size_t j = 0; j < nodes; ++j) mean_mu += weight[j] * mu[j], total += weight[j];
+    for (std::size_t j = 0; j < nodes; ++j) {
+      mean_mu += weight[j] * mu[j], total += weight[j];
+      mean_mu_slope += signed_weight[j] * mu_slope[j];
+    }
     mean_mu /= total;  // the folded density's integral over the window: 1 to rounding
+    mean_mu_slope /= total;
+    if (state.angular_velocity_mean < 0.0) mean_mu_slope = -mean_mu_slope;  // wm is |mean|: mirror back
 
     const double m = state.depth_of_cut_mean;
     const drillsim::at::DragBitLinearisation e = law_.linearise(m, state.depth_of_cut_std);
@@ -158,6 +168,7 @@ class DragBit final : public drillsim::BitRockLaw {
     out.weight_on_bit_slope = e.k1 + e.k3;
     out.torque_on_bit = arm * friction_weight + e.f4 + e.k4 * m;
     out.torque_on_bit_slope = arm * e.k1 + e.k4;
+    out.torque_on_bit_speed_slope = law_.friction_torque_arm() * mean_mu_slope * friction_weight;
     out.contact_stiffness_ratio = e.k1 / law_.contact_slope();
     out.cutting_stiffness_ratio = law_.cutting_weight_slope() > 0.0 ? e.k3 / law_.cutting_weight_slope() : 0.0;
     out.friction_coefficient = mean_mu;

@@ -30,6 +30,10 @@ class StatisticalLinearisation final : public drillsim::Solver {
     s.push_back(drillsim::integer("quadrature_order", "Gauss-Hermite nodes per Gaussian variable for the fallback")
                     .within(2, 200)
                     .otherwise(std::int64_t{48}));
+    s.push_back(drillsim::boolean("speed_slope",
+                                  "linearise TOB in the bit speed too (E[dTOB/d omega] as a damping at the bit); "
+                                  "false: the seed's linearisation in the depth of cut only (eqs 5.20-5.29)")
+                    .otherwise(true));
     s.push_back(drillsim::real("validity_threshold", "1",
                                "warn when SL predicts a probability of a stuck or reversing bit, or of bit bounce, "
                                "above this at any recorded instant (the Gaussian closure's validity)")
@@ -52,6 +56,7 @@ class StatisticalLinearisation final : public drillsim::Solver {
     options_.force_quadrature = p.text("expectation") == "quadrature";
     validity_threshold_ = p.real("validity_threshold");
     options_.quadrature_order = static_cast<std::size_t>(p.integer("quadrature_order"));
+    options_.speed_slope = p.boolean("speed_slope");
     (void)drillsim::at::make_time_grid(p);  // the grid's rules, checked before the run
     if (samples_ == 1)
       throw std::invalid_argument("parameter 'monte_carlo_samples' = 1 (rule: 0 for none, or >= 2 for a spread)");

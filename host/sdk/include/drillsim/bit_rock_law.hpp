@@ -56,6 +56,10 @@ struct GaussianBitState {
 struct BitRockExpectation {
   double weight_on_bit = 0.0, torque_on_bit = 0.0;              // E[WOB] N, E[TOB] N m
   double weight_on_bit_slope = 0.0, torque_on_bit_slope = 0.0;  // E[dWOB/dd] N/m, E[dTOB/dd] N m/m
+  // E[dTOB/d omega] (N m s/rad): the torque's slope with bit speed, an equivalent damping at the bit (negative for
+  // a velocity-weakening friction law). NaN: the law's closed form has none, and the solver integrates it by
+  // Gauss-Hermite quadrature (Stein's lemma, E[(omega - m) TOB] / s^2).
+  double torque_on_bit_speed_slope = std::numeric_limits<double>::quiet_NaN();
   // Optional, for reports (NaN when a law has no such parts): for a law made of a wear-flat contact part and a
   // cutting part, each part's equivalent stiffness over its nominal one, k1e/k1 and k3e/k3 (eqs 5.22, 5.26;
   // Figs 5.6, 5.11), and the mean friction coefficient E(u) the law used (section 5.5.1).

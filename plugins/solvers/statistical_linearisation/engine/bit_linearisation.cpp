@@ -33,8 +33,17 @@ Status BitLineariser::operator()(const GaussianState& state, std::size_t, Equiva
   out.load = load_;
   out.load(static_cast<Eigen::Index>(system_.bit_axial)) -=
       expectation_.weight_on_bit - expectation_.weight_on_bit_slope * mu;
+  // TOB^e also follows the bit speed, c (omega - E omega) with c = E[dTOB/d omega]: an equivalent damping at the
+  // bit (our addition to eqs 5.20-5.29; off with speed_slope = false, the seed's linearisation).
+  const double speed_slope = options_.speed_slope ? expectation_.torque_on_bit_speed_slope : 0.0;
+  if (!std::isfinite(speed_slope))
+    return Status::failure("statistical linearisation: the bit-rock law returned E[dTOB/d omega] = " +
+                           std::to_string(speed_slope));
+  out.damping.dof = system_.bit_torsional;
+  out.damping.value = speed_slope;
+  const double relative_speed_mean = bit_state_.angular_velocity_mean - system_.top_speed;  // E[v_t]
   out.load(static_cast<Eigen::Index>(system_.bit_torsional)) -=
-      expectation_.torque_on_bit - expectation_.torque_on_bit_slope * mu;
+      expectation_.torque_on_bit - expectation_.torque_on_bit_slope * mu - speed_slope * relative_speed_mean;
   return Status::ok();
 }
 

@@ -3,7 +3,9 @@
 // omega ~ N(Omega + E(v_t), var(v_t)), the law's expectations give
 //   WOB^e = k_W d + f_W,  TOB^e = k_T d + f_T,   k = E[df/dd] (eq 5.21),  f = E[f] - k mu (eq 5.20),
 // so K_eq = K + (k_W e_a + k_T e_t) e_a^T and the load gains -f_W e_a - f_T e_t (the bit forces oppose the
-// displacement and rotation, eq A2). E(u) enters TOB through the law (eqs 5.24, 5.25).
+// displacement and rotation, eq A2). E(u) enters TOB through the law (eqs 5.24, 5.25). Beyond the seed, TOB's
+// slope with the bit speed, c = E[dTOB/d omega], enters as C_eq = C + c e_t e_t^T (a velocity-weakening friction
+// law makes it negative: the negative damping that lets stick-slip grow).
 #pragma once
 
 #include <cstddef>
@@ -17,6 +19,7 @@ namespace drillsim::at {
 struct BitLinearisationOptions {
   bool force_quadrature = false;  // ignore the law's closed forms (compare the Gauss-Hermite fallback)
   std::size_t quadrature_order = 48;
+  bool speed_slope = true;  // TOB's slope with bit speed as an equivalent damping (false: the seed's eqs 5.20-5.29)
 };
 
 class BitLineariser {

@@ -33,36 +33,66 @@ NewmarkStep::NewmarkStep(const Eigen::MatrixXd& mass, const Eigen::MatrixXd& dam
   update_solution_.assign(n_, 0.0);
 }
 
-bool NewmarkStep::set_update(const StiffnessUpdate& update) {
+bool NewmarkStep::set_update(const StiffnessUpdate& update, const DampingUpdate& damping) {
   update_ = update;
+  damping_update_ = damping;
   std::fill(update_solution_.begin(), update_solution_.end(), 0.0);
-  update_scale_ = 0.0;
-  if (update.entries.empty()) return true;
-  for (const auto& [row, value] : update.entries) update_solution_[row] += value;
-  effective_.solve(update_solution_.data(), 1);
-  const double quarter = 0.25 * dt_ * dt_;
-  const double denominator = 1.0 + quarter * update_solution_[update.column];
-  if (!(std::abs(denominator) > 1e-14) || !std::isfinite(denominator)) return false;
-  update_scale_ = quarter / denominator;
+  stiffness_weight_ = 0.0, damping_weight_ = 0.0;
+  const bool stiffness = !update.entries.empty(), damped = damping.value != 0.0;
+  if (stiffness && damped && damping.dof == update.column)
+    throw std::invalid_argument("NewmarkStep: the damping update's DOF is the stiffness update's column");
+  if (stiffness) {
+    for (const auto& [row, value] : update.entries) update_solution_[row] += value;
+    effective_.solve(update_solution_.data(), 1);
+    stiffness_weight_ = 0.25 * dt_ * dt_;
+  }
+  if (damped) {
+    if (damping_solution_dof_ != damping.dof) {  // E0^-1 e_t does not change from step to step
+      damping_solution_.assign(n_, 0.0);
+      damping_solution_[damping.dof] = 1.0;
+      effective_.solve(damping_solution_.data(), 1);
+      damping_solution_dof_ = damping.dof;
+    }
+    damping_weight_ = 0.5 * dt_ * damping.value;
+  }
+  if (!stiffness && !damped) return true;
+  const std::size_t c = update.column, t = damping.dof;
+  const double a = stiffness_weight_, b = damping_weight_;
+  // S = I + V^T G with V = [e_c, e_t], G = [a g, b h]; a part that is absent keeps its identity row and column.
+  const double s11 = stiffness ? 1.0 + a * update_solution_[c] : 1.0;
+  const double s12 = stiffness && damped ? b * damping_solution_[c] : 0.0;
+  const double s21 = stiffness && damped ? a * update_solution_[t] : 0.0;
+  const double s22 = damped ? 1.0 + b * damping_solution_[t] : 1.0;
+  const double determinant = s11 * s22 - s12 * s21;
+  if (!(std::abs(determinant) > 1e-14) || !std::isfinite(determinant)) return false;
+  capacitance_inverse_[0] = s22 / determinant, capacitance_inverse_[1] = -s12 / determinant;
+  capacitance_inverse_[2] = -s21 / determinant, capacitance_inverse_[3] = s11 / determinant;
   return true;
 }
 
-void NewmarkStep::solve(double* x, std::size_t columns) const noexcept {
+void NewmarkStep::solve(double* x, std::size_t columns, Workspace& work) const {
   effective_.solve(x, columns);
-  if (update_scale_ == 0.0) return;
-  // Sherman-Morrison: E_eq^-1 b = z - g (dt^2/4) z_c / (1 + dt^2/4 g_c), z = E0^-1 b. Rows are visited from the
-  // last to the pivot row's so the pivot row is read before it changes.
-  const std::size_t c = update_.column;
-  double* __restrict pivot_row = x + c * columns;
-  for (std::size_t i = 0; i < n_; ++i) {
-    if (i == c) continue;
-    const double g = update_solution_[i] * update_scale_;
-    if (g == 0.0) continue;
-    double* __restrict row = x + i * columns;
-    for (std::size_t k = 0; k < columns; ++k) row[k] -= g * pivot_row[k];
+  const bool stiffness = stiffness_weight_ != 0.0, damped = damping_weight_ != 0.0;
+  if (!stiffness && !damped) return;
+  // Woodbury: E_eq^-1 b = z - a g y1 - b h y2 with y = S^-1 (z_c, z_t) per column, computed before any row changes.
+  const std::size_t c = update_.column, t = damping_update_.dof;
+  work.pivots.resize(2 * columns);
+  double* __restrict y1 = work.pivots.data();
+  double* __restrict y2 = y1 + columns;
+  const double* zc = x + c * columns;
+  const double* zt = x + t * columns;
+  for (std::size_t k = 0; k < columns; ++k) {
+    const double first = stiffness ? zc[k] : 0.0, second = damped ? zt[k] : 0.0;
+    y1[k] = capacitance_inverse_[0] * first + capacitance_inverse_[1] * second;
+    y2[k] = capacitance_inverse_[2] * first + capacitance_inverse_[3] * second;
   }
-  const double scale = 1.0 - update_solution_[c] * update_scale_;
-  for (std::size_t k = 0; k < columns; ++k) pivot_row[k] *= scale;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double g = stiffness ? stiffness_weight_ * update_solution_[i] : 0.0;
+    const double h = damped ? damping_weight_ * damping_solution_[i] : 0.0;
+    if (g == 0.0 && h == 0.0) continue;
+    double* __restrict row = x + i * columns;
+    for (std::size_t k = 0; k < columns; ++k) row[k] -= g * y1[k] + h * y2[k];
+  }
 }
 
 void NewmarkStep::advance(double* q, double* v, std::size_t columns, const double* impulse, const double* bridge,
@@ -85,14 +115,21 @@ void NewmarkStep::advance(double* q, double* v, std::size_t columns, const doubl
       for (std::size_t k = 0; k < columns; ++k) target[k] += a * source[k];
     }
   }
+  if (damping_update_.value != 0.0) {  // -dt c v_t at the damped DOF
+    const double* __restrict source = v + damping_update_.dof * columns;
+    double* __restrict target = r + damping_update_.dof * columns;
+    const double a = -dt_ * damping_update_.value;
+    for (std::size_t k = 0; k < columns; ++k) target[k] += a * source[k];
+  }
   if (impulse != nullptr)
     for (std::size_t k = 0; k < size; ++k) r[k] += impulse[k];
   if (bridge != nullptr && columns == 1) {
     const Eigen::Map<const Eigen::VectorXd> b(bridge, static_cast<Eigen::Index>(n_));
     Eigen::Map<Eigen::VectorXd>(r, static_cast<Eigen::Index>(n_)) -= damping_ * b + half * (stiffness_ * b);
     for (const auto& [row, value] : update_.entries) r[row] -= half * value * bridge[update_.column];
+    r[damping_update_.dof] -= damping_update_.value * bridge[damping_update_.dof];
   }
-  solve(r, columns);  // r = v' - v
+  solve(r, columns, work);  // r = v' - v
   for (std::size_t k = 0; k < size; ++k) {
     q[k] += half * (2.0 * v[k] + r[k]);
     v[k] += r[k];

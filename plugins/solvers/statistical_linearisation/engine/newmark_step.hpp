@@ -6,9 +6,11 @@
 // (substitute eq 5.34 into eq 5.33; the seed's block matrices A1, A2, A3 of eqs 5.38-5.40 are this map).
 //
 // Statistical linearisation changes only the column of K at the bit's axial DOF (eqs 5.22-5.29: the bit's
-// WOB and TOB depend on its axial displacement only), so K_eq = K + u e_c^T is a rank-one update: E_eq^-1 comes
-// from the fixed factorisation of E0 = M + dt/2 C + dt^2/4 K by Sherman-Morrison, with no new factorisation per
-// step (issue 6, performance).
+// WOB and TOB depend on its axial displacement), so K_eq = K + u e_c^T is a rank-one update, and, where the
+// friction law's torque changes with the bit speed, the damping at the bit's torsional DOF, C_eq = C + c e_t e_t^T
+// (d TOB / d omega; our addition to the seed, docs/axial-torsional.md). E_eq^-1 comes from the fixed
+// factorisation of E0 = M + dt/2 C + dt^2/4 K by Sherman-Morrison-Woodbury (rank one or two), with no new
+// factorisation per step (issue 6, performance).
 #pragma once
 
 #include <Eigen/Core>
@@ -23,6 +25,12 @@ namespace drillsim::at {
 struct StiffnessUpdate {
   std::size_t column = 0;
   std::vector<std::pair<std::size_t, double>> entries;
+};
+
+/// Diagonal damping update: C_eq = C + value e_dof e_dof^T (value 0: none).
+struct DampingUpdate {
+  std::size_t dof = 0;
+  double value = 0.0;
 };
 
 class NewmarkStep {
@@ -42,17 +50,20 @@ class NewmarkStep {
   [[nodiscard]] const banded::SymmetricBandFactor& effective_mass() const noexcept { return effective_; }  // E0
   [[nodiscard]] const banded::SymmetricBandFactor& mass_factor() const noexcept { return mass_factor_; }
 
-  /// K_eq = K + u e_c^T; returns false if E_eq is singular (1 + dt^2/4 e_c^T E0^-1 u = 0).
-  bool set_update(const StiffnessUpdate& update);
+  /// K_eq = K + u e_c^T and C_eq = C + c e_t e_t^T; returns false if E_eq is singular (the Woodbury capacitance
+  /// matrix, 1 + dt^2/4 e_c^T E0^-1 u for the stiffness alone, is zero to rounding). The damping DOF must differ
+  /// from the stiffness column when both are set.
+  bool set_update(const StiffnessUpdate& update, const DampingUpdate& damping = {});
   [[nodiscard]] const StiffnessUpdate& update() const noexcept { return update_; }
+  [[nodiscard]] const DampingUpdate& damping_update() const noexcept { return damping_update_; }
+
+  /// Scratch for advance() and solve(): resized on demand.
+  struct Workspace {
+    std::vector<double> half_step, right_side, factor, pivots;
+  };
 
   /// Solves E_eq X = B in place (n x columns, row-major).
-  void solve(double* x, std::size_t columns) const noexcept;
-
-  /// Scratch for advance(): resized on demand.
-  struct Workspace {
-    std::vector<double> half_step, right_side, factor;
-  };
+  void solve(double* x, std::size_t columns, Workspace& work) const;
   /// One step of a block of states (q, v: n x columns row-major, updated in place). `impulse` (n x columns, or
   /// null) is dt/2 (F_n + F_n+1) plus any noise impulse, added to the right side of eq 5.33; `bridge` (n values,
   /// or null; one column only) is the displacement term M^-1 B dt sqrt(dt)/sqrt(12) P of eq 5.34.
@@ -66,8 +77,14 @@ class NewmarkStep {
   banded::BandMatrix damping_impulse_, stiffness_impulse_;
   banded::SymmetricBandFactor effective_, mass_factor_;
   StiffnessUpdate update_;
-  std::vector<double> update_solution_;  // g = E0^-1 u
-  double update_scale_ = 0.0;            // (dt^2/4) / (1 + dt^2/4 g_c)
+  DampingUpdate damping_update_;
+  std::vector<double> update_solution_;   // g = E0^-1 u
+  std::vector<double> damping_solution_;  // h = E0^-1 e_t, for the damping DOF t it was computed for
+  std::size_t damping_solution_dof_ = static_cast<std::size_t>(-1);
+  // The Woodbury correction E_eq^-1 b = z - a g y1 - b h y2, y = S^-1 (z_c, z_t), z = E0^-1 b, a = dt^2/4,
+  // b = c dt/2, S = [[1 + a g_c, b h_c], [a g_t, 1 + b h_t]]: S^-1 row-major, and a, b.
+  double stiffness_weight_ = 0.0, damping_weight_ = 0.0;
+  double capacitance_inverse_[4] = {0.0, 0.0, 0.0, 0.0};
 };
 
 }  // namespace drillsim::at

@@ -12,7 +12,7 @@ constexpr double two_pi = 6.283185307179586476925286766559;
 Status StochasticNewmark::advance(GaussianState& state, const EquivalentLinearSystem& system) {
   const std::size_t n = step_.size(), m = 2 * n;
   const double dt = step_.dt();
-  if (!step_.set_update(system.stiffness))
+  if (!step_.set_update(system.stiffness, system.damping))
     return Status::error(StatusCode::diverged, "stochastic Newmark: the equivalent effective mass is singular");
 
   // Mean (eq 5.44): the load is constant over the step, so dt/2 (F_n + F_n+1) = dt F.

@@ -34,6 +34,7 @@ struct GaussianState {
 /// F_n = F_n+1 in eq 5.33: the offsets come from the previous step's moments, section 5.5.1).
 struct EquivalentLinearSystem {
   StiffnessUpdate stiffness;
+  DampingUpdate damping;
   Eigen::VectorXd load;  // n
 };
 
