@@ -34,6 +34,35 @@ find_package(Threads REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS CXX)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
+# The Python package (python/, docs/python.md): on by default when pybind11, Python 3's development files and numpy
+# are found. The interpreter is the first `python3` on PATH that imports numpy (a user's own python3, e.g. one from
+# pyenv, may shadow the system's without it); -DPython3_EXECUTABLE=... chooses another.
+if(NOT DEFINED Python3_EXECUTABLE)
+  find_program(DRILLSIM_PYTHON3_ON_PATH python3)
+  foreach(candidate IN ITEMS "${DRILLSIM_PYTHON3_ON_PATH}" /usr/bin/python3)
+    if(candidate AND EXISTS "${candidate}")
+      execute_process(COMMAND "${candidate}" -c "import numpy" RESULT_VARIABLE has_numpy OUTPUT_QUIET ERROR_QUIET)
+      if(has_numpy EQUAL 0)
+        set(Python3_EXECUTABLE "${candidate}" CACHE FILEPATH "Python 3 interpreter (with numpy) for the module")
+        break()
+      endif()
+    endif()
+  endforeach()
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+find_package(pybind11 CONFIG QUIET)
+set(drillsim_python_default OFF)
+if(Python3_Development.Module_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+  set(drillsim_python_default ON)
+endif()
+option(DRILLSIM_PYTHON "Build the Python package drillsim (needs pybind11, Python 3 headers, numpy)"
+       ${drillsim_python_default})
+if(DRILLSIM_PYTHON AND NOT drillsim_python_default)
+  message(FATAL_ERROR "DRILLSIM_PYTHON=ON needs pybind11 (pybind11-dev), Python 3's headers (python3-dev) and numpy "
+                      "(python3-numpy); found pybind11: ${pybind11_FOUND}, headers: ${Python3_Development.Module_FOUND}, "
+                      "numpy: ${Python3_NumPy_FOUND}")
+endif()
+
 if(NOT DRILLSIM_MPI STREQUAL "OFF")
   if(DRILLSIM_MPI STREQUAL "ON")
     find_package(MPI REQUIRED COMPONENTS CXX)
@@ -68,6 +97,9 @@ include(DrillsimPlugin)
 
 add_subdirectory(host)
 add_subdirectory(plugins)
+if(DRILLSIM_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(DRILLSIM_TESTS)
   enable_testing()

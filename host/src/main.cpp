@@ -13,6 +13,7 @@
 #include "study_check.hpp"
 #include "study_config.hpp"
 #include "study_runner.hpp"
+#include "study_session.hpp"
 
 namespace {
 
@@ -44,19 +45,6 @@ drillsim::host::OutputStamp shared_stamp(const drillsim::host::MpiLayer& mpi) {
 
 constexpr int exit_usage = 2;
 constexpr int exit_run_failed = 3;
-
-drillsim::host::PluginRegistry load_registry(const std::filesystem::path& config) {
-  using drillsim::host::PluginRegistry;
-  std::vector<std::string> paths;
-  std::filesystem::path dir = std::filesystem::current_path();
-  if (!config.empty()) {
-    paths = drillsim::host::config_plugin_paths(config);
-    dir = std::filesystem::absolute(config).parent_path();
-  }
-  PluginRegistry registry;
-  registry.load_directories(PluginRegistry::search_path(dir, paths));
-  return registry;
-}
 
 }  // namespace
 
@@ -152,7 +140,7 @@ int main(int argc, char** argv) {
 
   try {
     if (plugins->parsed()) {
-      const auto registry = load_registry(config);
+      const auto registry = drillsim::host::load_registry({config});
       std::optional<drillsim::PluginKind> kind;
       if (!kind_name.empty()) kind = drillsim::host::parse_kind(kind_name);
       std::cout << (json ? drillsim::host::plugin_catalogue_json(registry, plugin_name, kind)
@@ -188,17 +176,12 @@ int main(int argc, char** argv) {
 
     // The plugin folders are searched before any override is read, and an override written into
     // config.resolved.toml that did not choose the code that ran would misstate the run: refused, not ignored.
-    for (const auto& s : sets)
-      if (const auto o = drillsim::host::parse_override(s); o.path == "plugins" || o.path.rfind("plugins.", 0) == 0)
-        throw std::invalid_argument("--set " + s +
-                                    ": [plugins] paths cannot be overridden (the plugins are loaded before the "
-                                    "overrides are read); write it in the config, or use DRILLSIM_PLUGIN_PATH");
+    const auto overrides = drillsim::host::parse_overrides(sets);
     const auto t0 = std::chrono::steady_clock::now();
-    const auto registry = load_registry(config);
+    const drillsim::host::StudySource source{config};
+    const auto registry = drillsim::host::load_registry(source);
     const auto t1 = std::chrono::steady_clock::now();
-    std::vector<drillsim::host::Override> overrides;
-    for (const auto& s : sets) overrides.push_back(drillsim::host::parse_override(s));
-    const auto plan = drillsim::host::load_study(config, registry, overrides, seed, only_cases);
+    const auto plan = drillsim::host::load_plan(source, registry, overrides, seed, only_cases);
     const auto t2 = std::chrono::steady_clock::now();
 
     // Every component of every case and point is built and every solver rule checked, in check and in run alike.

@@ -122,7 +122,12 @@ fs::path PluginRegistry::builtin_directory() {
 
 std::vector<fs::path> PluginRegistry::search_path(const fs::path& config_dir,
                                                   const std::vector<std::string>& config_paths) {
-  std::vector<fs::path> dirs{builtin_directory()};
+  return search_path(builtin_directory(), config_dir, config_paths);
+}
+
+std::vector<fs::path> PluginRegistry::search_path(const fs::path& builtin, const fs::path& config_dir,
+                                                  const std::vector<std::string>& config_paths) {
+  std::vector<fs::path> dirs{builtin};
   for (const auto& p : config_paths) {
     fs::path path(p);
     dirs.push_back(path.is_absolute() ? path : (config_dir / path).lexically_normal());
@@ -261,9 +266,20 @@ std::vector<const PluginEntry*> PluginRegistry::entries() const {
   return out;
 }
 
+void PluginRegistry::add_in_process(PluginEntry entry) {
+  if (!entry.make || !entry.owned_description || !valid_kind(entry.kind))
+    throw PluginError("in-process plugin '" + entry.name + "': needs a kind, a factory and a description");
+  entry.description = entry.owned_description.get();
+  const auto id = std::make_pair(entry.kind, entry.name);
+  if (auto existing = entries_.find(id); existing != entries_.end())
+    throw PluginError("a " + std::string(to_string(entry.kind)) + " plugin is already named '" + entry.name + "' ('" +
+                      existing->second.path.string() + "'); give the in-process one another name");
+  entries_.emplace(id, std::move(entry));
+}
+
 std::shared_ptr<Plugin> PluginRegistry::create(const PluginEntry& entry, const ParameterSet& parameters) const {
   Status status;
-  Plugin* raw = entry.create(parameters, status);
+  Plugin* raw = entry.make ? entry.make(parameters, status) : entry.create(parameters, status);
   if (raw == nullptr)
     throw PluginError(std::string(to_string(entry.kind)) + " '" + entry.name +
                       "': " + (status.message().empty() ? "construction failed" : status.message()));

@@ -12,6 +12,7 @@
 
 #include <boost/dll/shared_library.hpp>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -37,6 +38,10 @@ struct PluginEntry {
   std::shared_ptr<boost::dll::shared_library> library;
   const PluginDescription* description = nullptr;
   Plugin* (*create)(const ParameterSet&, Status&) noexcept = nullptr;
+  // An in-process plugin (a law written in Python and registered by the Python module) has no library: `make`
+  // builds its objects and `owned_description` keeps its schema alive; `create` stays null.
+  std::function<Plugin*(const ParameterSet&, Status&)> make = {};
+  std::shared_ptr<const PluginDescription> owned_description = {};
 };
 
 class PluginRegistry {
@@ -47,12 +52,20 @@ class PluginRegistry {
   /// The folders searched, in order, for a config at `config_dir` with `[plugins] paths`.
   static std::vector<std::filesystem::path> search_path(const std::filesystem::path& config_dir,
                                                         const std::vector<std::string>& config_paths);
+  /// The same with another built-in folder (the Python module's, found relative to the module, not to python3).
+  static std::vector<std::filesystem::path> search_path(const std::filesystem::path& builtin,
+                                                        const std::filesystem::path& config_dir,
+                                                        const std::vector<std::string>& config_paths);
 
   /// Loads every *.drillsim.so in the folders (a missing folder named by the user is an error); other *.so
   /// files are not opened, and are named if a plugin is then not found.
   void load_directories(const std::vector<std::filesystem::path>& directories);
   /// Loads one library file; throws PluginError naming the file on any problem.
   void load_library(const std::filesystem::path& file);
+
+  /// Registers an in-process plugin (`make` and `owned_description` set, no library); throws PluginError if a
+  /// plugin of that kind already has its name (a law defined in Python cannot shadow a built-in one).
+  void add_in_process(PluginEntry entry);
 
   /// Throws PluginError listing the valid names of that kind and the nearest one.
   [[nodiscard]] const PluginEntry& find(PluginKind kind, const std::string& name) const;

@@ -6,11 +6,13 @@
 
 namespace drillsim::host {
 
-ProgressBar::ProgressBar(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO) == 1) {}
+ProgressBar::ProgressBar(bool enabled, std::function<void(const std::string&, double)> listener)
+    : enabled_(enabled && isatty(STDERR_FILENO) == 1), listener_(std::move(listener)) {}
 
 ProgressBar::~ProgressBar() { finish(); }
 
 void ProgressBar::update(const std::string& label, double fraction) {
+  if (listener_) listener_(label, fraction);
   if (!enabled_) return;
   std::lock_guard lock(mutex_);
   const auto now = std::chrono::steady_clock::now();

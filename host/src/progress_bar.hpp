@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <mutex>
 #include <string>
 
@@ -9,7 +10,8 @@ namespace drillsim::host {
 
 class ProgressBar {
  public:
-  explicit ProgressBar(bool enabled);
+  /// `listener`, when set, hears every update (label, fraction), drawn or not (the Python module's bar).
+  explicit ProgressBar(bool enabled, std::function<void(const std::string&, double)> listener = {});
   ~ProgressBar();
   /// fraction in [0, 1]; redraws at most ten times a second.
   void update(const std::string& label, double fraction);
@@ -17,6 +19,7 @@ class ProgressBar {
 
  private:
   bool enabled_;
+  std::function<void(const std::string&, double)> listener_;
   std::mutex mutex_;
   std::string label_;
   std::chrono::steady_clock::time_point stage_start_, last_draw_;

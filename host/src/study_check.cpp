@@ -212,7 +212,9 @@ std::shared_ptr<Plugin> construct(const ComponentConfig& config, Collector& coll
   Status status;
   Plugin* raw = nullptr;
   try {
-    raw = config.plugin->create(config.parameters, status);
+    // An in-process plugin (a Python law) is built by `make`; a library's by its exported `create`.
+    raw = config.plugin->make ? config.plugin->make(config.parameters, status)
+                              : config.plugin->create(config.parameters, status);
   } catch (...) {
     status = Status::failure("the plugin's factory threw an exception");
   }

@@ -758,8 +758,8 @@ Override parse_override(const std::string& argument) {
   return {path, argument.substr(eq + 1)};
 }
 
-std::vector<std::string> config_plugin_paths(const fs::path& file) {
-  const toml::table tree = parse_or_throw(file);
+std::vector<std::string> config_plugin_paths(const fs::path& file, const std::string* text) {
+  const toml::table tree = parse_or_throw(file, text);
   std::vector<std::string> paths;
   if (const auto* array = tree.at_path("plugins.paths").as_array())
     for (const auto& item : *array)
@@ -850,16 +850,17 @@ std::vector<Comparison> parse_comparisons(const toml::node& node, const std::vec
 }  // namespace
 
 StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const std::vector<Override>& overrides,
-                     std::optional<std::uint64_t> seed_override, const std::vector<std::string>& only_cases) {
+                     std::optional<std::uint64_t> seed_override, const std::vector<std::string>& only_cases,
+                     const std::string* text) {
   std::vector<ConfigIssue> issues;
   IssueLog log(file.string(), issues);
   for (const auto& o : overrides) log.note_override(o.path, o.path + "=" + o.value);
 
   // One parse gives the structure: the case names (in file order) and the sweep axes. Every later parse reads
   // the same text from memory.
-  toml::table tree = parse_or_throw(file);
-  std::string file_text;
-  {
+  toml::table tree = parse_or_throw(file, text);
+  std::string file_text = text != nullptr ? *text : std::string();
+  if (text == nullptr) {
     std::ifstream in(file);
     std::ostringstream buffer;
     buffer << in.rdbuf();

@@ -90,13 +90,16 @@ struct Override {
 };
 
 /// Parses the file and returns the plugin folders it names ([plugins] paths), for loading the registry.
-std::vector<std::string> config_plugin_paths(const std::filesystem::path& file);
+/// `text`, when given, is the config's contents (a study built in memory, e.g. from Python); `file` then
+/// only names it in error messages and anchors its relative paths.
+std::vector<std::string> config_plugin_paths(const std::filesystem::path& file, const std::string* text = nullptr);
 
 /// Parses, overrides, expands and validates. Throws ConfigError listing every problem.
-/// `only_cases` (from --case) keeps those [cases] alone, in file order; empty keeps all.
+/// `only_cases` (from --case) keeps those [cases] alone, in file order; empty keeps all. `text`, when given,
+/// is the config's contents, read instead of the file (see config_plugin_paths).
 StudyPlan load_study(const std::filesystem::path& file, const PluginRegistry& registry,
                      const std::vector<Override>& overrides, std::optional<std::uint64_t> seed_override,
-                     const std::vector<std::string>& only_cases = {});
+                     const std::vector<std::string>& only_cases = {}, const std::string* text = nullptr);
 
 /// Parses "table.key=value" (throws ConfigError naming the argument when malformed).
 Override parse_override(const std::string& argument);

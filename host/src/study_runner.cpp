@@ -309,6 +309,9 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
                                   "changed since the run was interrupted; its checkpoints belong to '" +
                                   (partial / "checkpoint" / "config.resolved.toml").string() + "'");
     if (mpi.is_root()) folder.adopt();
+  } else if (!options.publish) {
+    if (options.checkpoint_every > 0)
+      throw std::invalid_argument("a run in memory writes no folder, so it cannot keep checkpoints");
   } else if (mpi.is_root()) {
     folder.create(options.force, plan.config_file);
     if (options.checkpoint_every > 0) write_resume_manifest(partial, plan, options);
@@ -319,7 +322,7 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   const std::size_t threads =
       options.threads > 0 ? options.threads : std::max<std::size_t>(1, std::thread::hardware_concurrency());
   ThreadPool pool(threads);
-  ProgressBar progress(!options.quiet && mpi.is_root());
+  ProgressBar progress(!options.quiet && mpi.is_root(), options.on_progress);
 
   Json summary = Json::object();
   Json stages = Json::object();
@@ -544,6 +547,13 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
     if (options.stop != nullptr && options.stop->load())
       throw RunError("interrupted (SIGINT or SIGTERM) while writing the results; nothing was published");
   };
+  if (!options.publish) {
+    stop_if_requested();
+    outcome.directory.clear();
+    outcome.summary_json = summary.dump();
+    outcome.store = std::move(store);
+    return outcome;
+  }
   const auto write_start = Clock::now();
   const ResolvedStudy& first_study = plan.cases.front().points.front().study;
   for (const auto& writer_config : first_study.writers) {
@@ -570,7 +580,8 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
     outcome.files.push_back(name);
   };
   write_text("config.resolved.toml", plan.resolved_toml);
-  write_text("summary.json", summary.dump());
+  outcome.summary_json = summary.dump();
+  write_text("summary.json", outcome.summary_json);
 
   Json run = Json::object();
   run["drillsim_version"] = build::version;
@@ -618,6 +629,7 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   stop_if_requested();
   checkpoint.reset();
   folder.publish(options.force, plan.config_file);
+  outcome.store = std::move(store);
   return outcome;
 }
 

@@ -5,10 +5,12 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "drillsim/results.hpp"
 #include "mpi_layer.hpp"
 #include "plugin_registry.hpp"
 #include "results_folder.hpp"
@@ -33,6 +35,11 @@ struct RunOptions {
   std::vector<std::string> overrides;  // the --set arguments, recorded for --resume
   std::vector<std::string> cases;      // the --case arguments, recorded for --resume
   std::optional<std::uint64_t> seed_override;
+  // false: a run in memory (the Python module's): no folder is made and no writer runs; the results come back in
+  // RunOutcome::store and RunOutcome::summary_json alone. Checkpoints need a folder, so they are refused then.
+  bool publish = true;
+  // Called with every progress update the bar receives (from worker threads, whether or not the bar draws).
+  std::function<void(const std::string& label, double fraction)> on_progress = {};
 };
 
 /// A run that started but failed (exit code 3); the message says why.
@@ -42,9 +49,11 @@ class RunError : public std::runtime_error {
 };
 
 struct RunOutcome {
-  std::filesystem::path directory;
+  std::filesystem::path directory;  // empty for a run in memory (RunOptions::publish false)
   std::vector<std::string> files;
   std::vector<std::string> warnings;
+  ResultStore store;         // every table, array and plot the writers were given
+  std::string summary_json;  // summary.json's text
 };
 
 /// A failed run removes its temporary folder, unless it holds a checkpoint to resume (the message says so).
