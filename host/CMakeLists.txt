@@ -18,6 +18,9 @@ configure_file(src/build_info.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/dril
 file(GLOB DRILLSIM_HOST_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(REMOVE_ITEM DRILLSIM_HOST_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp")
 add_library(drillsim_host STATIC ${DRILLSIM_HOST_SOURCES})
+# Position-independent, as the Python module (a shared object, python/) links it; said here as well as by the
+# top-level CMAKE_POSITION_INDEPENDENT_CODE so the module does not depend on that default.
+set_target_properties(drillsim_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(drillsim_host PUBLIC src "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(drillsim_host PUBLIC drillsim::sdk Boost::filesystem tomlplusplus::tomlplusplus CLI11::CLI11
                                            Threads::Threads ${CMAKE_DL_LIBS} PRIVATE drillsim_warnings)
