@@ -219,3 +219,21 @@ def test_sweep_comes_back_as_one_table_per_quantity():
     with_sweep = [t for t in result.tables.values() if "model.damping_ratio" in t.columns]
     assert with_sweep, list(result.tables)
     assert sorted(set(with_sweep[0]["model.damping_ratio"])) == [0.05, 0.1, 0.2]
+
+
+def test_from_dict_sweep_and_cases_as_documented():
+    tree = {
+        "study": {"name": "dict_sweep", "seed": 3},
+        "solver": {"plugin": "linear_monte_carlo", "samples": 50, "dt": 0.002, "duration": 2.0, "output_points": 200},
+        "model": {"plugin": "linear_oscillator", "mass": 1.0, "natural_frequency": 6.283185307179586,
+                  "damping_ratio": 0.05},
+        "excitation": {"plugin": "white_noise", "S0": 0.01},
+        "sweep": {"model.damping_ratio": [0.05, 0.1]},
+        "cases": {"light": {"solver": {"samples": 10}}, "heavy": {"model": {"mass": 2.0}}},
+    }
+    study = drillsim.Study.from_dict(tree)
+    report = study.check()
+    assert report["cases"] == ["light", "heavy"] and report["runs"] == 4
+    result = study.run(progress=False)
+    assert [r["results"]["samples"] for r in result.summary["light"]["sweep"]] == [10, 10]
+    assert [r["model.damping_ratio"] for r in result.summary["heavy"]["sweep"]] == [0.05, 0.1]

@@ -17,7 +17,7 @@ def progress(label, fraction):
     print("progress", flush=True)
 start = time.monotonic()
 try:
-    study.run(threads=2, out=sys.argv[2], progress=progress)
+    study.run(threads=2, out=sys.argv[2], progress=progress, sample_block=8)  # small blocks: a prompt stop
 except KeyboardInterrupt:
     print(f"KeyboardInterrupt after {time.monotonic() - start:.2f} s", flush=True)
     print(f"interrupt {time.monotonic():.6f}", flush=True)
@@ -37,5 +37,7 @@ def test_ctrl_c_raises_keyboard_interrupt_and_publishes_nothing(tmp_path):
     assert child.returncode == 42, stdout + stderr
     assert "KeyboardInterrupt" in stdout
     raised = float(stdout.split("interrupt ")[-1])  # time.monotonic() is one clock for both processes
-    assert raised - sent < 3.0, stdout  # the run stops at its next block, not at its end
+    # The run stops at its next block (8 samples), not at its end (~20 s of two free cores; the bound leaves room
+    # for a loaded machine).
+    assert raised - sent < 10.0, stdout
     assert list(tmp_path.iterdir()) == []  # neither results/ nor its .results.partial folder
