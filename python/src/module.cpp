@@ -43,6 +43,36 @@ struct LawFailure {
   std::atomic<bool> failed{false};
 };
 
+/// The GIL for one call of a Python law from a worker thread. The thread's Python thread state is made on its
+/// first call and kept until the thread ends (the run's pool is joined before the run returns), instead of being
+/// made and deleted on every call as a plain PyGILState_Ensure / Release pair on a non-Python thread does.
+class LawGil {
+ public:
+  LawGil() : state_((keep(), PyGILState_Ensure())) {}
+  ~LawGil() { PyGILState_Release(state_); }
+  LawGil(const LawGil&) = delete;
+  LawGil& operator=(const LawGil&) = delete;
+
+ private:
+  struct Kept {
+    PyGILState_STATE outer{};
+    PyThreadState* thread = nullptr;
+    ~Kept() {
+      if (thread == nullptr) return;
+      PyEval_RestoreThread(thread);
+      PyGILState_Release(outer);  // the outermost release deletes the thread state
+    }
+  };
+  static void keep() {
+    thread_local Kept kept;
+    if (kept.thread != nullptr || PyGILState_Check() != 0) return;  // kept, or a Python thread holding the GIL
+    if (PyGILState_GetThisThreadState() != nullptr) return;         // a thread Python knows: nothing to keep
+    kept.outer = PyGILState_Ensure();
+    kept.thread = PyEval_SaveThread();
+  }
+  PyGILState_STATE state_;
+};
+
 /// A friction law whose kinetic branch is a Python callable over a block of contact points:
 ///   kinetic(speed, static_coefficient, parameters) -> coefficient, or (coefficient, derivative)
 /// with numpy arrays of `count` float64 values (static_coefficient None when the solver gives none) and the
@@ -91,7 +121,7 @@ class PythonFrictionLaw final : public drillsim::FrictionLaw {
     };
     if (failure_ == nullptr || failure_->failed.load()) return fill_nan();
     const auto start = std::chrono::steady_clock::now();
-    py::gil_scoped_acquire gil;
+    LawGil gil;
     try {
       const auto n = static_cast<py::ssize_t>(request.count);
       py::array_t<double> speed(n, request.sliding_speed);
