@@ -1,6 +1,7 @@
-"""The cost of a Python friction law (docs/python.md, "Cost"): one run of the chapter 4 single-DOF study, case
-deterministic_mu1, N samples x 20 cycles, one thread, with the C++ coulomb plugin (`cpp`) or a Python Coulomb law
-(`python`), which prints its calls and the wall time inside them. Time the two as whole processes, paired:
+"""The cost of a Python law (docs/python.md, "Cost"): one run of the chapter 4 single-DOF study, case
+deterministic_mu1, N samples x 20 cycles, one thread, with the C++ plugins (`cpp`), a Python Coulomb friction law
+(`python`) or a Python copy of the harmonic_cutting bit-rock law (`bit`, the one tests/python checks bit for bit),
+which prints its calls and the wall time inside them. Time them as whole processes, paired:
 
   PYTHONPATH=build/python farm-bench -n 5 --vs "python3 python/bench/law_bench.py cpp 400" -- \\
       python3 python/bench/law_bench.py python 400
@@ -26,6 +27,11 @@ study.set("solver.samples", samples)
 law = drillsim.FrictionLaw("python_coulomb", coulomb, parameters={"kinetic_coefficient": ("1", 0.21)})
 if which == "python":
     study.set_law("friction", law)
+if which == "bit":
+    sys.path.insert(0, str(CONFIG.parents[1] / "tests" / "python"))
+    from test_python_bit_rock_law import python_harmonic_cutting
+    law = python_harmonic_cutting()
+    study.set_law("bit_rock", law)
 study.run(threads=1, progress=False)
 if law.calls:
     print(f"calls {law.calls} seconds {law.seconds:.3f} us_per_call {1e6 * law.seconds / law.calls:.2f}")

@@ -19,7 +19,7 @@ from . import _core, _toml
 from ._errors import ConfigError, PluginError, RunError
 from ._paths import PLUGIN_DIR as _PLUGIN_DIR_RELATIVE
 
-__all__ = ["Study", "Result", "FrictionLaw", "ConfigError", "PluginError", "RunError", "plugins", "plugin",
+__all__ = ["Study", "Result", "FrictionLaw", "BitRockLaw", "ConfigError", "PluginError", "RunError", "plugins", "plugin",
            "version"]
 
 version = _core.version
@@ -73,6 +73,8 @@ class FrictionLaw:
         self.calls = 0
         self.seconds = 0.0
 
+    kind = "friction_law"
+
     def schema(self):
         """The law's parameters as (name, unit, default, doc) tuples, the schema the config is checked against."""
         return [(key, unit, default, f"{self.name} parameter ({unit})") for key, (unit, default) in
@@ -82,7 +84,53 @@ class FrictionLaw:
         return f"FrictionLaw({self.name!r}, parameters={list(self.parameters)})"
 
 
-_LAW_KINDS = {"friction": FrictionLaw, "friction_law": FrictionLaw}
+class BitRockLaw:
+    """A bit-rock law written in Python, usable wherever a bit_rock_law plugin is (``Study.set_law("bit_rock", ...)``).
+
+    evaluate(state, parameters) is called once per block of samples and returns a dict of float64 arrays, one
+    value per sample. ``state`` is a dict: ``time`` (s) and ``top_speed`` (rad/s) floats, ``count``, the arrays
+    the solver gives -- ``depth_of_cut`` (m/rev), ``axial_velocity`` (m/s), ``angular_velocity`` (rad/s, the bit
+    relative to the rock; the resisting torque's sign follows its sign bit), ``applied_weight_on_bit`` (N),
+    ``sticking`` (uint8) -- and, when a friction law is wired, ``friction_coefficient`` and ``friction_slope``
+    (that law's kinetic coefficient and d/d speed at |angular_velocity|) and ``static_coefficient`` (per sample).
+    ``state["requested"]`` names the outputs the solver needs, among weight_on_bit (N), torque_on_bit (N m),
+    weight_on_bit_slope (N/m), torque_on_bit_slope (N m/m), torque_on_bit_speed_slope (N m s/rad) and
+    static_torque_capacity (N m): each must be in the returned dict, or the run stops with a ValueError.
+
+    harmonic(top_speed, parameters) -> (mean, amplitude, angular_frequency), optional: the periodic cutting torque
+    a solver with ``stick_cutting_torque = "harmonic"`` needs (eq 3.5). ``parameters`` declares the config
+    table's keys as {name: (unit, default)}; the default's type (float, int, str) is the key's type.
+    ``calls`` and ``seconds`` count the calls of the runs so far and the wall time inside them.
+    """
+
+    kind = "bit_rock_law"
+
+    def __init__(self, name, evaluate, harmonic=None, parameters=None, doc=""):
+        if not callable(evaluate):
+            raise TypeError("evaluate must be callable: evaluate(state, parameters) -> dict of arrays")
+        if harmonic is not None and not callable(harmonic):
+            raise TypeError("harmonic must be None or callable: harmonic(top_speed, parameters)")
+        self.name = str(name)
+        self.kinetic = evaluate  # the attribute the C++ side calls, as for FrictionLaw
+        self.evaluate = evaluate
+        self.harmonic = harmonic
+        self.doc = doc or f"bit-rock law '{name}' written in Python"
+        self.parameters = {}
+        for key, (unit, default) in (parameters or {}).items():
+            if not isinstance(default, (str, int, float)) or isinstance(default, bool):
+                raise TypeError(f"parameter '{key}': the default must be a float, int or str, got {default!r}")
+            self.parameters[str(key)] = (str(unit), default)
+        self.calls = 0
+        self.seconds = 0.0
+
+    schema = FrictionLaw.schema
+
+    def __repr__(self):
+        return f"BitRockLaw({self.name!r}, parameters={list(self.parameters)})"
+
+
+_LAW_KINDS = {"friction": FrictionLaw, "friction_law": FrictionLaw, "bit_rock": BitRockLaw,
+              "bit_rock_law": BitRockLaw}
 
 
 def _toml_literal(value):
@@ -146,7 +194,8 @@ class Study:
         return self
 
     def set_law(self, table, law):
-        """Uses a Python law for a config table: set_law("friction", drillsim.FrictionLaw(...)).
+        """Uses a Python law for a config table: set_law("friction", drillsim.FrictionLaw(...)) or
+        set_law("bit_rock", drillsim.BitRockLaw(...)).
 
         The table's plugin becomes the law (an override `<table>.plugin = law.name`); its other keys must be among
         the law's parameters. Returns the study.
@@ -154,7 +203,7 @@ class Study:
         kind = table.split(".")[-1]
         expected = _LAW_KINDS.get(kind, FrictionLaw)
         if not isinstance(law, expected):
-            raise TypeError(f"set_law('{table}', ...) takes a drillsim.FrictionLaw, got {type(law).__name__}")
+            raise TypeError(f"set_law('{table}', ...) takes a drillsim.{expected.__name__}, got {type(law).__name__}")
         self._laws[law.name] = law
         return self.set(f"{table}.plugin", law.name)
 

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "drillsim/bit_rock_law.hpp"
 #include "drillsim/build_info.hpp"
 #include "drillsim/friction_law.hpp"
 #include "plugin_catalogue.hpp"
@@ -41,6 +42,15 @@ struct LawFailure {
   py::object exception;  // touched with the GIL held only
   std::string where;
   std::atomic<bool> failed{false};
+
+  /// Keeps the first failure and asks the run to stop. The GIL is held.
+  void record(const py::object& error, const std::string& message) {
+    std::lock_guard lock(mutex);
+    if (failed.exchange(true)) return;
+    exception = error;
+    where = message;
+    if (stop != nullptr) stop->store(true);
+  }
 };
 
 /// The GIL for one call of a Python law from a worker thread. The thread's Python thread state is made on its
@@ -73,6 +83,29 @@ class LawGil {
   PyGILState_STATE state_;
 };
 
+/// Copies a law's output (anything numpy reads as `count` float64 values) to the solver's array, or throws.
+void copy_out(const char* what, const py::object& value, std::size_t count, double* target) {
+  auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!array || array.ndim() != 1 || static_cast<std::size_t>(array.size()) != count)
+    throw std::invalid_argument(std::string("its ") + what + " must be a 1-D array of " + std::to_string(count) +
+                                " numbers (one per point of the block), got " + py::repr(value).cast<std::string>());
+  std::copy(array.data(), array.data() + count, target);
+}
+
+/// A config table's parameters as the dict a Python law receives: reals as float, integers as int, text as str.
+std::shared_ptr<py::object> parameters_of(const drillsim::ParameterSet& p);
+
+/// Adds a law object's calls and seconds of one run to its Python attributes.
+void add_statistics(const py::object& law, std::uint64_t calls, double seconds) {
+  py::gil_scoped_acquire gil;
+  try {
+    law.attr("calls") = law.attr("calls").cast<std::uint64_t>() + calls;
+    law.attr("seconds") = law.attr("seconds").cast<double>() + seconds;
+  } catch (py::error_already_set&) {
+    // Statistics only: a law object that refuses the attributes loses them, nothing else.
+  }
+}
+
 /// A friction law whose kinetic branch is a Python callable over a block of contact points:
 ///   kinetic(speed, static_coefficient, parameters) -> coefficient, or (coefficient, derivative)
 /// with numpy arrays of `count` float64 values (static_coefficient None when the solver gives none) and the
@@ -84,6 +117,7 @@ class PythonFrictionLaw final : public drillsim::FrictionLaw {
     std::shared_ptr<py::object> kinetic;     // released with the GIL held (see held_by_gil)
     std::shared_ptr<LawFailure>* failure;    // the current run's, set by run() before it starts
     std::shared_ptr<py::object> statistics;  // the Python law object: its calls and seconds are updated
+    std::shared_ptr<py::object> harmonic;    // bit-rock laws: harmonic(top_speed, parameters) or None
   };
 
   PythonFrictionLaw(std::shared_ptr<Binding> binding, const drillsim::ParameterSet& p)
@@ -92,21 +126,11 @@ class PythonFrictionLaw final : public drillsim::FrictionLaw {
         tolerance_(p.real("stick_tolerance")),
         failure_(*binding_->failure) {
     py::gil_scoped_acquire gil;
-    py::dict parameters;
-    for (const auto& [name, value] : p.entries())
-      if (const auto* number = std::get_if<double>(&value)) parameters[py::str(name)] = *number;
-    parameters_ = std::shared_ptr<py::object>(new py::object(std::move(parameters)), released_with_gil);
+    parameters_ = parameters_of(p);
   }
   ~PythonFrictionLaw() override {
     if (calls_ == 0) return;
-    py::gil_scoped_acquire gil;
-    try {
-      py::object law = *binding_->statistics;
-      law.attr("calls") = law.attr("calls").cast<std::uint64_t>() + calls_;
-      law.attr("seconds") = law.attr("seconds").cast<double>() + seconds_;
-    } catch (py::error_already_set&) {
-      // Statistics only: a law object that refuses the attributes loses them, nothing else.
-    }
+    add_statistics(*binding_->statistics, calls_, seconds_);
   }
 
   double static_coefficient() const noexcept override { return static_; }
@@ -163,20 +187,7 @@ class PythonFrictionLaw final : public drillsim::FrictionLaw {
   }
 
  private:
-  static void copy_out(const char* what, const py::object& value, std::size_t count, double* target) {
-    auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
-    if (!array || array.ndim() != 1 || static_cast<std::size_t>(array.size()) != count)
-      throw std::invalid_argument(std::string("its ") + what + " must be a 1-D array of " + std::to_string(count) +
-                                  " numbers (one per contact point), got " + py::repr(value).cast<std::string>());
-    std::copy(array.data(), array.data() + count, target);
-  }
-  void record(const py::object& exception, const std::string& message) const {
-    std::lock_guard lock(failure_->mutex);
-    if (failure_->failed.exchange(true)) return;
-    failure_->exception = exception;
-    failure_->where = message;
-    if (failure_->stop != nullptr) failure_->stop->store(true);
-  }
+  void record(const py::object& exception, const std::string& message) const { failure_->record(exception, message); }
 
   std::shared_ptr<Binding> binding_;
   double static_, tolerance_;
@@ -184,6 +195,136 @@ class PythonFrictionLaw final : public drillsim::FrictionLaw {
   std::shared_ptr<py::object> parameters_;
   // kinetic() is const and may run on several threads, but each call holds the GIL: the GIL guards these.
   mutable std::uint64_t calls_ = 0;
+  mutable double seconds_ = 0.0;
+};
+std::shared_ptr<py::object> parameters_of(const drillsim::ParameterSet& p) {
+  py::dict parameters;
+  for (const auto& [name, value] : p.entries()) {
+    if (const auto* number = std::get_if<double>(&value)) parameters[py::str(name)] = *number;
+    if (const auto* whole = std::get_if<std::int64_t>(&value)) parameters[py::str(name)] = *whole;
+    if (const auto* word = std::get_if<std::string>(&value)) parameters[py::str(name)] = *word;
+  }
+  return std::shared_ptr<py::object>(new py::object(std::move(parameters)), PythonFrictionLaw::released_with_gil);
+}
+
+/// A bit-rock law written in Python, called once per block of samples (bit_rock_law.hpp's BitRockRequest):
+///   evaluate(state, parameters) -> dict of output arrays
+/// `state` holds time and top_speed (floats), the request's input arrays that are set, `sticking` as uint8, the
+/// wired friction law's kinetic coefficient and slope at |angular_velocity| (`friction_coefficient`,
+/// `friction_slope`: the C++ laws evaluate the friction there, eq 4.8, and a Python law cannot call a C++ plugin),
+/// `static_coefficient` (the per-sample mu1, or the friction law's own filled in) and `requested`, the names of
+/// the outputs the solver asks for. Every requested output must be in the returned dict: no silent default.
+class PythonBitRockLaw final : public drillsim::BitRockLaw {
+ public:
+  using Binding = PythonFrictionLaw::Binding;
+
+  PythonBitRockLaw(std::shared_ptr<Binding> binding, const drillsim::ParameterSet& p)
+      : binding_(std::move(binding)), failure_(*binding_->failure) {
+    py::gil_scoped_acquire gil;
+    parameters_ = parameters_of(p);
+  }
+  ~PythonBitRockLaw() override {
+    if (calls_ != 0) add_statistics(*binding_->statistics, calls_, seconds_);
+  }
+
+  drillsim::Status harmonic_torque(double top_speed, drillsim::HarmonicTorque& out) const noexcept override {
+    py::gil_scoped_acquire gil;
+    if (binding_->harmonic->is_none())
+      return drillsim::Status::not_provided("Python bit-rock law '" + binding_->name + "' has no harmonic=");
+    try {
+      const auto t = (*binding_->harmonic)(top_speed, *parameters_).cast<py::tuple>();
+      if (t.size() != 3) throw std::invalid_argument("harmonic must return (mean, amplitude, angular_frequency)");
+      out.mean = t[0].cast<double>();
+      out.amplitude = t[1].cast<double>();
+      out.angular_frequency = t[2].cast<double>();
+    } catch (const std::exception& error) {
+      return drillsim::Status::invalid("Python bit-rock law '" + binding_->name + "' harmonic: " + error.what());
+    }
+    return drillsim::Status::ok();
+  }
+
+  drillsim::Status evaluate(const drillsim::BitRockRequest& r) const noexcept override {
+    if (r.count == 0) return drillsim::Status::ok();
+    const std::pair<const char*, double*> outputs[] = {{"weight_on_bit", r.weight_on_bit},
+                                                       {"torque_on_bit", r.torque_on_bit},
+                                                       {"weight_on_bit_slope", r.weight_on_bit_slope},
+                                                       {"torque_on_bit_slope", r.torque_on_bit_slope},
+                                                       {"torque_on_bit_speed_slope", r.torque_on_bit_speed_slope},
+                                                       {"static_torque_capacity", r.static_torque_capacity}};
+    // No silent wrong answer: a failed law leaves NaN and a failed status; the run stops and publishes nothing.
+    auto fail = [&](const std::string& message) {
+      for (const auto& [name, target] : outputs)
+        if (target != nullptr) std::fill(target, target + r.count, std::nan(""));
+      return drillsim::Status::invalid("Python bit-rock law '" + binding_->name + "': " + message);
+    };
+    // failure_ is null when `check` evaluates the law outside a run: a failure is then only this call's status.
+    if (failure_ != nullptr && failure_->failed.load()) return fail("a Python law failed earlier in this run");
+    const auto start = std::chrono::steady_clock::now();
+    // The friction law is C++ and needs no GIL: evaluate it before taking the GIL, as the C++ laws do.
+    std::vector<double> speed, mu, slope, statics;
+    if (r.friction != nullptr) {
+      speed.resize(r.count, 0.0);
+      mu.resize(r.count);
+      slope.resize(r.count);
+      if (r.angular_velocity != nullptr)
+        for (std::size_t i = 0; i < r.count; ++i) speed[i] = std::abs(r.angular_velocity[i]);
+      r.friction->kinetic({r.count, speed.data(), r.static_coefficient, mu.data(), slope.data()});
+      if (r.static_coefficient == nullptr) statics.assign(r.count, r.friction->static_coefficient());
+    }
+    LawGil gil;
+    try {
+      const auto n = static_cast<py::ssize_t>(r.count);
+      py::dict state("time"_a = r.time, "top_speed"_a = r.top_speed, "count"_a = r.count);
+      auto put = [&](const char* name, const double* values) {
+        if (values != nullptr) state[name] = py::array_t<double>(n, values);
+      };
+      put("depth_of_cut", r.depth_of_cut);
+      put("axial_velocity", r.axial_velocity);
+      put("angular_velocity", r.angular_velocity);
+      put("applied_weight_on_bit", r.applied_weight_on_bit);
+      if (r.sticking != nullptr) state["sticking"] = py::array_t<std::uint8_t>(n, r.sticking);
+      if (r.friction != nullptr) {
+        put("friction_coefficient", mu.data());
+        put("friction_slope", slope.data());
+        put("static_coefficient", r.static_coefficient != nullptr ? r.static_coefficient : statics.data());
+      }
+      py::list requested;
+      for (const auto& [name, target] : outputs)
+        if (target != nullptr) requested.append(name);
+      state["requested"] = py::tuple(requested);
+      py::object out = (*binding_->kinetic)(state, *parameters_);
+      if (!py::isinstance<py::dict>(out))
+        throw std::invalid_argument("evaluate must return a dict of output arrays, got " +
+                                    py::repr(out).cast<std::string>());
+      const auto result = out.cast<py::dict>();
+      for (const auto& [name, target] : outputs) {
+        if (target == nullptr) continue;
+        if (!result.contains(name))
+          throw std::invalid_argument(std::string("the solver asks for '") + name +
+                                      "' here and evaluate's dict has none (state['requested'] lists them)");
+        copy_out(name, result[name], r.count, target);
+      }
+    } catch (py::error_already_set& error) {
+      if (failure_ != nullptr) failure_->record(error.value(), error.what());
+      return fail(error.what());
+    } catch (const std::exception& error) {
+      if (failure_ != nullptr)
+        failure_->record(
+            py::module_::import("builtins")
+                .attr("ValueError")(std::string("Python bit-rock law '") + binding_->name + "': " + error.what()),
+            error.what());
+      return fail(error.what());
+    }
+    ++calls_;
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return drillsim::Status::ok();
+  }
+
+ private:
+  std::shared_ptr<Binding> binding_;
+  std::shared_ptr<LawFailure> failure_;
+  std::shared_ptr<py::object> parameters_;
+  mutable std::uint64_t calls_ = 0;  // guarded by the GIL, as in PythonFrictionLaw
   mutable double seconds_ = 0.0;
 };
 
@@ -241,23 +382,32 @@ std::unique_ptr<Prepared> prepare(const Request& r, const std::vector<py::object
         std::shared_ptr<py::object>(new py::object(law.attr("kinetic")), PythonFrictionLaw::released_with_gil);
     binding->statistics = std::shared_ptr<py::object>(new py::object(law), PythonFrictionLaw::released_with_gil);
     binding->failure = &prepared->failure;
+    const bool bit_rock = law.attr("kind").cast<std::string>() == "bit_rock_law";
+    binding->harmonic = std::shared_ptr<py::object>(
+        new py::object(bit_rock ? py::object(law.attr("harmonic")) : py::object(py::none())),
+        PythonFrictionLaw::released_with_gil);
     auto description = std::make_shared<drillsim::PluginDescription>();
     for (const py::handle item : law.attr("schema")()) {
-      const auto t = item.cast<py::tuple>();  // (name, unit, default, doc)
-      description->parameters.push_back(
-          drillsim::real(t[0].cast<std::string>(), t[1].cast<std::string>(), t[3].cast<std::string>())
-              .otherwise(t[2].cast<double>()));
+      const auto t = item.cast<py::tuple>();  // (name, unit, default, doc): the default's type is the parameter's
+      const auto name = t[0].cast<std::string>(), unit = t[1].cast<std::string>(), doc = t[3].cast<std::string>();
+      if (py::isinstance<py::str>(t[2]))
+        description->parameters.push_back(drillsim::text(name, doc).otherwise(t[2].cast<std::string>()));
+      else if (py::isinstance<py::int_>(t[2]) && !py::isinstance<py::bool_>(t[2]))
+        description->parameters.push_back(drillsim::integer(name, doc).otherwise(t[2].cast<std::int64_t>()));
+      else
+        description->parameters.push_back(drillsim::real(name, unit, doc).otherwise(t[2].cast<double>()));
     }
     host::PluginEntry entry;
-    entry.kind = drillsim::PluginKind::friction_law;
+    entry.kind = bit_rock ? drillsim::PluginKind::bit_rock_law : drillsim::PluginKind::friction_law;
     entry.name = binding->name;
     entry.version = "python";
     entry.summary = law.attr("doc").cast<std::string>();
     entry.path = "<python>";
     entry.owned_description = description;
-    entry.make = [binding](const drillsim::ParameterSet& p, drillsim::Status& status) -> drillsim::Plugin* {
+    entry.make = [binding, bit_rock](const drillsim::ParameterSet& p, drillsim::Status& status) -> drillsim::Plugin* {
       try {
         status = drillsim::Status::ok();
+        if (bit_rock) return new PythonBitRockLaw(binding, p);
         return new PythonFrictionLaw(binding, p);
       } catch (const std::exception& error) {
         status = drillsim::Status::invalid(error.what());
