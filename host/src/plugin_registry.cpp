@@ -183,6 +183,10 @@ void PluginRegistry::load_library(const fs::path& file) {
     return PluginError("plugin '" + file.string() + "' was built incompatibly: " + field + " expected " + expected +
                        ", found " + found + " (rebuild it against this drillsim SDK)");
   };
+  if (info->abi_version < abi_version)
+    throw PluginError("plugin '" + file.string() + "' was built for an older drillsim SDK (abi_version " +
+                      std::to_string(info->abi_version) + ", this host has " + std::to_string(abi_version) +
+                      ": the interfaces changed) and must be rebuilt against this SDK");
   if (info->abi_version != abi_version)
     throw mismatch("abi_version", std::to_string(abi_version), std::to_string(info->abi_version));
   if (info->info_size != sizeof(PluginInfo))

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Every study config of the repository (configs/*.toml and examples/**/*.toml, found when the test runs, so a
-# config added later is covered without editing CMake): `drillsim check`, and a smoke run with the reduced
-# settings of tests/configs/reduced_settings.txt whose summary.json must hold only finite numbers and the keys
-# that table names. A config without a line in the table fails, so none slips through.
+# Every study config of the repository (configs/*.toml, configs/benchmarks/*.toml and examples/**/*.toml, found
+# when the test runs, so a config added later is covered without editing CMake): `drillsim check`, and a smoke
+# run with the reduced settings of tests/configs/reduced_settings.txt whose summary.json must hold only finite
+# numbers and the keys that table names. A config without a line in the table fails, so none slips through.
 # Usage: check_configs.sh check|smoke DRILLSIM SOURCE_DIR [SHARD SHARDS]
 set -u
 mode=$1 drillsim=$2 source=$3 shard=${4:-0} shards=${5:-1}
@@ -15,7 +15,7 @@ fail() { echo "FAIL [$1]: $2" >&2; failures=$((failures + 1)); }
 
 configs=()
 while IFS= read -r f; do configs+=("$f"); done < <(
-  cd "$source" && { ls configs/*.toml 2>/dev/null; find examples -name '*.toml' 2>/dev/null; } | sort)
+  cd "$source" && { ls configs/*.toml configs/benchmarks/*.toml 2>/dev/null; find examples -name '*.toml' 2>/dev/null; } | sort)
 [ ${#configs[@]} -gt 0 ] || { echo "FAIL: no configs found under $source/configs" >&2; exit 1; }
 
 # Table lines: CONFIG | drillsim run arguments | summary keys that must exist (any depth, finite numbers).

@@ -1,7 +1,8 @@
 # Loader fixtures: plugins that must be refused, each in its own folder so a config can point at it.
 set(fixture_root "${PROJECT_BINARY_DIR}/tests/fixtures")
-foreach(field IN ITEMS 1 2 3)
+foreach(field IN ITEMS 1 2 3 4)
   set(name_1 abi_version)
+  set(name_4 old_abi_version)
   set(name_2 eigen_align)
   set(name_3 cxx11_abi)
   set(target fixture_incompatible_${name_${field}})

@@ -49,6 +49,14 @@ TEST_CASE("an ABI mismatch is refused naming the field", "[host][loader]") {
   CHECK(contains(e, "fixture_incompatible_abi_version.drillsim.so"));
 }
 
+TEST_CASE("a plugin built for an older SDK is told to rebuild", "[host][loader]") {
+  const std::string e = load_error({fixtures + "/old_abi_version"});
+  CHECK(contains(e, "was built for an older drillsim SDK (abi_version " + std::to_string(drillsim::abi_version - 1) +
+                        ", this host has " + std::to_string(drillsim::abi_version)));
+  CHECK(contains(e, "must be rebuilt against this SDK"));
+  CHECK(contains(e, "fixture_incompatible_old_abi_version.drillsim.so"));
+}
+
 TEST_CASE("a build-fingerprint mismatch is refused naming the field", "[host][loader]") {
   const std::string eigen = load_error({fixtures + "/eigen_align"});
   CHECK(contains(eigen, "EIGEN_MAX_ALIGN_BYTES expected"));

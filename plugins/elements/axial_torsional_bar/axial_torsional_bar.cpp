@@ -108,6 +108,43 @@ class AxialTorsionalBar final : public drillsim::ElementModel {
     return -1;
   }
 
+  std::vector<drillsim::DofInfo> dofs() const override {
+    // [a_0, a_1, t_1, ..., a_N, t_N]: axial displacements (m, downwards) and rotations relative to the driven
+    // top (rad), node 0 at the hook (axial_torsional_string.hpp).
+    std::vector<drillsim::DofInfo> out(string_.dof_count());
+    for (std::size_t node = 0; node < string_.node_count(); ++node) {
+      const std::string name = "node_" + std::to_string(node);
+      out[static_cast<std::size_t>(drillsim::at::AxialTorsionalString::axial_dof(node))] = {name + "_axial", "m", {}};
+      if (node > 0)
+        out[static_cast<std::size_t>(drillsim::at::AxialTorsionalString::torsional_dof(node))] = {
+            name + "_rotation", "rad", {}};
+    }
+    out[0].roles = {"top_axial"};
+    out[static_cast<std::size_t>(string_.bit_axial_dof())].roles = {"bit_axial", "excitation", "response"};
+    out[static_cast<std::size_t>(string_.bit_torsional_dof())].roles = {"bit_torsional"};
+    return out;
+  }
+
+  // One bit-rock law at the bit: the weight on bit at its axial DOF, the torque at its torsional DOF.
+  std::vector<drillsim::ContactPoint> contacts() const override {
+    drillsim::ContactPoint bit;
+    bit.law = drillsim::ContactPoint::Law::bit_rock;
+    bit.dof = static_cast<std::size_t>(string_.bit_torsional_dof());
+    bit.slot = "bit_rock";
+    bit.normal_force = string_.static_weight_on_bit();
+    bit.ground_speed = 0.0;  // rotations relative to the driven top; the law receives the bit speed (eq 5.12)
+    return {bit};
+  }
+
+  drillsim::OperatingPoint operating_point() const noexcept override {
+    drillsim::OperatingPoint point;
+    point.top_speed = string_.rotary_speed();              // Omega, rad/s
+    point.weight_on_bit = string_.static_weight_on_bit();  // N, eq 5.45's static state
+    // Frame unspecified: rotations are relative to the driven top with the sign of the drilling direction,
+    // neither of the torsional bar's two frames.
+    return point;
+  }
+
   std::vector<drillsim::NamedValue> derived_quantities() const override {
     return {{"nodes_1", static_cast<double>(string_.node_count())},
             {"dof_count_1", static_cast<double>(string_.dof_count())},

@@ -33,6 +33,14 @@ class LinearOscillator final : public drillsim::ElementModel {
     return role == "excitation" || role == "response" ? 0 : -1;
   }
 
+  std::vector<drillsim::DofInfo> dofs() const override { return {{"x", "m", {"excitation", "response"}}}; }
+
+  drillsim::OperatingPoint operating_point() const noexcept override {
+    drillsim::OperatingPoint point;
+    point.time_scale = 1.0 / omega_;  // s
+    return point;
+  }
+
   std::vector<drillsim::NamedValue> derived_quantities() const override {
     return {{"stiffness_N_per_m", mass_ * omega_ * omega_}, {"damping_N_s_per_m", 2.0 * zeta_ * mass_ * omega_}};
   }

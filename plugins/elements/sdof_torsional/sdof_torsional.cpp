@@ -113,6 +113,30 @@ class SdofTorsional final : public drillsim::ElementModel {
     return role == "bit_torsional" || role == "excitation" || role == "response" ? 0 : -1;
   }
 
+  std::vector<drillsim::DofInfo> dofs() const override {
+    // phi: the bit's rotation relative to the fixed top, the ground turning at the rotary speed (eq 4.1).
+    return {{"bit_rotation", "rad", {"bit_torsional", "excitation", "response"}}};
+  }
+
+  // The bit-rock law acts on the one DOF at the weight on bit; the rock turns at the rotary speed (seed frame).
+  std::vector<drillsim::ContactPoint> contacts() const override {
+    drillsim::ContactPoint bit;
+    bit.law = drillsim::ContactPoint::Law::bit_rock;
+    bit.slot = "bit_rock";
+    bit.normal_force = weight_on_bit_;
+    bit.ground_speed = two_pi * rpm_ / 60.0;
+    return {bit};
+  }
+
+  drillsim::OperatingPoint operating_point() const noexcept override {
+    drillsim::OperatingPoint point;
+    point.top_speed = two_pi * rpm_ / 60.0;                     // rad/s
+    point.weight_on_bit = weight_on_bit_;                       // N
+    point.time_scale = 1.0 / std::sqrt(stiffness_ / inertia_);  // 1 / omega_n (eq 4.13)
+    point.frame = drillsim::OperatingPoint::Frame::rotating_ground;
+    return point;
+  }
+
   std::vector<drillsim::NamedValue> derived_quantities() const override {
     const double omega_n = std::sqrt(stiffness_ / inertia_);  // eq 4.13
     const double top_speed = two_pi * rpm_ / 60.0;            // rad/s

@@ -14,8 +14,9 @@
 //         rigid rotation of the string at top_speed, as in the seed's frame, so both frames describe one model
 //         and give the same relative motion (tests/fem). The solver adds the drive C top_speed 1 + K 1 top_speed t
 //         (from the constrained top) and applies the bit torque with the opposite sign.
-// The frame is reported to the solver as the derived quantity `real_frame` (1 or 0), with `top_speed_rad_s` and
-// `weight_on_bit_N` (the weight on bit is a given load here, eq 3.6; the single-DOF model reports the same keys).
+// The frame, the top speed and the weight on bit (a given load here, eq 3.6) reach the solver through the typed
+// operating_point(); derived_quantities() repeats them (real_frame, top_speed_rad_s, weight_on_bit_N) for
+// summary.json.
 #include <cmath>
 #include <cstdint>
 #include <drillsim/sdk.hpp>
@@ -181,6 +182,34 @@ class TorsionalBar final : public drillsim::ElementModel {
     const auto bit = static_cast<std::ptrdiff_t>(elements_) - 1;
     if (role == "bit_torsional" || role == "excitation" || role == "response") return bit;
     return -1;
+  }
+
+  std::vector<drillsim::DofInfo> dofs() const override {
+    // Node i + 1 below the clamped top (seed frame: rotation relative to the top; real frame: absolute).
+    std::vector<drillsim::DofInfo> out(elements_);
+    for (std::size_t i = 0; i < elements_; ++i) out[i] = {"node_" + std::to_string(i + 1) + "_rotation", "rad", {}};
+    out.back().roles = {"bit_torsional", "excitation", "response"};
+    return out;
+  }
+
+  std::vector<drillsim::ContactPoint> contacts() const override {
+    drillsim::ContactPoint bit;
+    bit.law = drillsim::ContactPoint::Law::bit_rock;
+    bit.dof = elements_ - 1;
+    bit.slot = "bit_rock";
+    bit.normal_force = weight_on_bit_;
+    bit.ground_speed = real_frame_ ? 0.0 : top_speed_;
+    return {bit};
+  }
+
+  // The real frame drives the top at top_speed (the constrained top enters the load, see the header).
+  drillsim::OperatingPoint operating_point() const noexcept override {
+    drillsim::OperatingPoint point;
+    point.top_speed = top_speed_;
+    point.weight_on_bit = weight_on_bit_;
+    point.frame =
+        real_frame_ ? drillsim::OperatingPoint::Frame::fixed_ground : drillsim::OperatingPoint::Frame::rotating_ground;
+    return point;
   }
 
   std::vector<drillsim::NamedValue> derived_quantities() const override {

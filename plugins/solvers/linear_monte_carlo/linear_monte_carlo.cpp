@@ -87,7 +87,7 @@ class LinearMonteCarlo final : public drillsim::Solver {
     Eigen::MatrixXd M(n, n), C(n, n), K(n, n);
     const Status assembled = model->assemble(M.data(), C.data(), K.data());
     if (!assembled) return report.failed("model", assembled);
-    if (model->dof("excitation") < 0) report.error_at("model", "plugin", "this model has no 'excitation' DOF");
+    drillsim::require_dof_roles(report, *model, {drillsim::dof_roles::excitation}, "linear_monte_carlo's force");
     if (model->dof(response_dof_) < 0)
       report.error("response_dof", "the model has no DOF named '" + response_dof_ + "'");
     // Newmark's average acceleration is stable for any dt but its period error is (omega dt)^2 / 12: above

@@ -9,11 +9,10 @@ namespace drillsim::sdof {
 namespace {
 constexpr double two_pi = 6.283185307179586476925286766559;
 
-double named(const std::vector<NamedValue>& values, const std::string& name) {
-  for (const auto& [key, value] : values)
-    if (key == name) return value;
-  throw std::invalid_argument("the [model] plugin does not report '" + name +
-                              "' in its derived quantities; the stick-slip solver needs a one-DOF torsional model "
+double required(double value, const std::string& name) {
+  if (std::isfinite(value)) return value;
+  throw std::invalid_argument("the [model] plugin has no " + name +
+                              " in its operating point; the stick-slip solver needs a one-DOF torsional model "
                               "with a weight on bit and a rotary speed, e.g. sdof_torsional");
 }
 }  // namespace
@@ -29,9 +28,9 @@ SdofSystem::SdofSystem(const ElementModel& model, const BitRockLaw& bit, const F
   if (!(inertia > 0.0) || !(stiffness > 0.0) || !(damping >= 0.0))
     throw std::invalid_argument("[model] gives J = " + std::to_string(inertia) + ", K = " + std::to_string(stiffness) +
                                 ", C = " + std::to_string(damping) + " (rule: J > 0, K > 0, C >= 0)");
-  const auto derived = model.derived_quantities();
-  weight_on_bit = named(derived, "weight_on_bit_N");
-  top_speed = named(derived, "top_speed_rad_s");
+  const OperatingPoint point = model.operating_point();
+  weight_on_bit = required(point.weight_on_bit, "weight on bit");
+  top_speed = required(point.top_speed, "top speed");
   static_coefficient =
       std::isfinite(nominal_static_coefficient) ? nominal_static_coefficient : friction.static_coefficient();
 

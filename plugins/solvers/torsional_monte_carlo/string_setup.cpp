@@ -8,11 +8,10 @@ namespace drillsim::torsional {
 
 namespace {
 
-double named(const std::vector<NamedValue>& values, const std::string& name) {
-  for (const auto& [key, value] : values)
-    if (key == name) return value;
-  throw std::invalid_argument("[model] does not report '" + name +
-                              "' among its derived quantities; torsional_monte_carlo needs a torsional string model "
+double required(double value, const std::string& name) {
+  if (std::isfinite(value)) return value;
+  throw std::invalid_argument("[model] has no " + name +
+                              " in its operating point; torsional_monte_carlo needs a torsional string model "
                               "with a rotary speed, a weight on bit and a frame (e.g. torsional_bar)");
 }
 
@@ -58,10 +57,14 @@ StringSetup make_setup(const ElementModel& model, const BitRockLaw* bit_law, con
   if (static_friction != nullptr && bit_law == nullptr)
     throw std::invalid_argument("[random.static_friction] needs a [bit_rock] law and a [friction] law");
 
-  const auto derived = model.derived_quantities();
-  s.top_speed = named(derived, "top_speed_rad_s");
-  s.weight_on_bit = named(derived, "weight_on_bit_N");
-  s.real_frame = named(derived, "real_frame") != 0.0;
+  const OperatingPoint point = model.operating_point();
+  s.top_speed = required(point.top_speed, "top speed");
+  s.weight_on_bit = required(point.weight_on_bit, "weight on bit");
+  if (point.frame == OperatingPoint::Frame::unspecified)
+    throw std::invalid_argument(
+        "[model] states no frame in its operating point; torsional_monte_carlo needs the seed's (rock turning) or "
+        "the real one (top driven), e.g. torsional_bar");
+  s.real_frame = point.frame == OperatingPoint::Frame::fixed_ground;
   s.tolerance = friction != nullptr ? friction->stick_tolerance() : 0.0;
   s.harmonic_in_stick = harmonic_in_stick && bit_law != nullptr;
   if (s.harmonic_in_stick) {

@@ -150,6 +150,10 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
       // The components and the stability limit are checked whatever the timing rules found, so that every
       // broken rule is reported at once.
       const bool timed = plan_timing(report);
+      const auto* model = context.get<drillsim::ElementModel>("model");
+      if (model != nullptr &&
+          !drillsim::require_dof_roles(report, *model, {drillsim::dof_roles::bit_torsional}, "the bit-rock law"))
+        return Status::ok();
       const torsional::StringSetup setup =
           torsional::make_setup(context, dt_, p_.text("stick_cutting_torque") == "harmonic");
       if (!timed) return Status::ok();

@@ -14,7 +14,10 @@ namespace drillsim {
 /// 2: BitRockLaw::harmonic_torque, BitRockExpectation's stiffness ratios, Plot's colour range, ParamType::file.
 /// 3: Solver::validate and ConfigReport (`drillsim check` runs every rule a run would), Status::key and
 ///    ParameterError (errors located at their key), Slot::nature / members (random variables vs processes).
-inline constexpr std::uint32_t abi_version = 3;
+/// 4: the model contract: ElementModel::dofs (name, unit, roles), order (first-order models), nonlinear_force
+///    (a block of samples, structure of arrays, with Jacobians), drives, contacts and the typed operating_point
+///    that replaces the solvers' string lookups in derived_quantities (which stays, for summary.json only).
+inline constexpr std::uint32_t abi_version = 4;
 
 #if defined(__clang__)
 #define DRILLSIM_COMPILER_ID "clang " __clang_version__

@@ -36,9 +36,9 @@ Status make_bit_system(const ElementModel& model, const BitRockLaw& law, const F
     return Status::invalid("[model] this model has no 'bit_axial' and 'bit_torsional' DOFs (use axial_torsional_bar)");
   out.bit_axial = static_cast<std::size_t>(axial);
   out.bit_torsional = static_cast<std::size_t>(torsional);
-  out.top_speed = 0.0;
-  for (const auto& [name, value] : model.derived_quantities())
-    if (name == "rotary_speed_rad_per_s") out.top_speed = value;
+  // A model without a rotary speed leaves it 0 (laws with a harmonic term then have none), as before ABI 4.
+  const double top_speed = model.operating_point().top_speed;
+  out.top_speed = std::isfinite(top_speed) ? top_speed : 0.0;
   return Status::ok();
 }
 

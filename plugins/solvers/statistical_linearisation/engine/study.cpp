@@ -239,6 +239,10 @@ Status run_stochastic_newmark(StudyContext& context, Study& study, const BitLine
 Status validate_study(StudyContext& context, ConfigReport& report, std::uint64_t samples,
                       const std::string& samples_key) noexcept {
   try {
+    const auto* model = context.get<ElementModel>("model");
+    if (model != nullptr &&
+        !require_dof_roles(report, *model, {dof_roles::bit_axial, dof_roles::bit_torsional}, "the bit-rock law"))
+      return Status::ok();
     Study study;
     const Status status = make_study(context, study);
     if (!status) {

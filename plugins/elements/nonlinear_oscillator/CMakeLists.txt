@@ -1,0 +1,1 @@
+drillsim_add_plugin(nonlinear_oscillator SOURCES nonlinear_oscillator.cpp)

@@ -1,0 +1,1 @@
+drillsim_add_plugin(two_inertia_pendulum SOURCES two_inertia_pendulum.cpp)

@@ -1,0 +1,243 @@
+#include "model_system.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace drillsim::model_mc {
+
+namespace {
+
+using Block = Eigen::Map<Eigen::MatrixXd>;
+using ConstBlock = Eigen::Map<const Eigen::MatrixXd>;
+
+/// The linear part's state matrix over the free DOFs: [[0, I], [-M^-1 K, -M^-1 C]] or -M^-1 C (first order).
+Eigen::MatrixXd free_state_matrix(const ModelSystem& s) {
+  const auto nf = static_cast<Eigen::Index>(s.free_dofs.size());
+  Eigen::MatrixXd C(nf, nf), K(nf, nf);
+  for (Eigen::Index i = 0; i < nf; ++i)
+    for (Eigen::Index j = 0; j < nf; ++j) {
+      C(i, j) = s.damping(static_cast<Eigen::Index>(s.free_dofs[static_cast<std::size_t>(i)]),
+                          static_cast<Eigen::Index>(s.free_dofs[static_cast<std::size_t>(j)]));
+      K(i, j) = s.stiffness(static_cast<Eigen::Index>(s.free_dofs[static_cast<std::size_t>(i)]),
+                            static_cast<Eigen::Index>(s.free_dofs[static_cast<std::size_t>(j)]));
+    }
+  if (s.first_order) return -s.free_mass_inverse * C;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * nf, 2 * nf);
+  A.topRightCorner(nf, nf).setIdentity();
+  A.bottomLeftCorner(nf, nf) = -s.free_mass_inverse * K;
+  A.bottomRightCorner(nf, nf) = -s.free_mass_inverse * C;
+  return A;
+}
+
+}  // namespace
+
+Status make_system(const ElementModel& model, const FrictionLaw* friction, ModelSystem& out) {
+  out = ModelSystem{};
+  out.model = &model;
+  out.friction = friction;
+  out.dofs = model.dof_count();
+  out.first_order = model.order() == ModelOrder::first;
+  out.nonlinear = model.has_nonlinear_force();
+  const auto n = static_cast<Eigen::Index>(out.dofs);
+  if (n == 0) return Status::invalid("[model] has no DOFs");
+  out.mass.setZero(n, n), out.damping.setZero(n, n), out.stiffness.setZero(n, n);
+  out.load.setZero(n);
+  DRILLSIM_TRY(model.assemble(out.mass.data(), out.damping.data(), out.stiffness.data()));
+  DRILLSIM_TRY(model.static_load(out.load.data()));
+  if (out.first_order && out.stiffness.cwiseAbs().maxCoeff() != 0.0)
+    return Status::invalid("[model] is a first-order model with a non-zero K (rule: its state is a rate: K = 0)");
+  std::vector<bool> driven(out.dofs, false);
+  for (const BoundaryDrive& drive : model.drives()) {
+    if (drive.dof >= out.dofs) return Status::invalid("[model] declares a drive on DOF " + std::to_string(drive.dof));
+    if (drive.kind == BoundaryDrive::Kind::applied_force) {
+      out.load(static_cast<Eigen::Index>(drive.dof)) += drive.value;
+      continue;
+    }
+    if (out.first_order)
+      return Status::invalid("[model] is first order with a prescribed speed (rule: a driven rate is no state)");
+    driven[drive.dof] = true;
+    out.driven_dofs.push_back(drive.dof);
+    out.driven_speed.push_back(drive.value);
+  }
+  for (std::size_t i = 0; i < out.dofs; ++i)
+    if (!driven[i]) out.free_dofs.push_back(i);
+  if (out.free_dofs.empty()) return Status::invalid("[model] has every DOF driven at a prescribed speed");
+  const auto nf = static_cast<Eigen::Index>(out.free_dofs.size());
+  Eigen::MatrixXd free_mass(nf, nf);
+  for (Eigen::Index i = 0; i < nf; ++i)
+    for (Eigen::Index j = 0; j < nf; ++j)
+      free_mass(i, j) = out.mass(static_cast<Eigen::Index>(out.free_dofs[static_cast<std::size_t>(i)]),
+                                 static_cast<Eigen::Index>(out.free_dofs[static_cast<std::size_t>(j)]));
+  Eigen::LLT<Eigen::MatrixXd> factor(free_mass);
+  if (factor.info() != Eigen::Success) return Status::invalid("[model] M is not positive definite");
+  out.free_mass_inverse = factor.solve(Eigen::MatrixXd::Identity(nf, nf));
+  for (const ContactPoint& contact : model.contacts()) {
+    if (contact.law == ContactPoint::Law::bit_rock)
+      return Status::invalid("[model] has a bit-rock contact at DOF " + std::to_string(contact.dof) + " (slot [" +
+                             contact.slot +
+                             "]): monte_carlo runs friction contacts only; the bit-rock models run with the "
+                             "chapter solvers (stick_slip_monte_carlo, torsional_monte_carlo, "
+                             "statistical_linearisation)");
+    if (contact.dof >= out.dofs)
+      return Status::invalid("[model] declares a contact on DOF " + std::to_string(contact.dof));
+    if (driven[contact.dof])
+      return Status::invalid("[model] has a friction contact on a DOF driven at a prescribed speed");
+    if (friction == nullptr)
+      return Status::invalid("[model] has a friction contact at DOF " + std::to_string(contact.dof) + " (slot [" +
+                             contact.slot + "]) but the config has no [friction] law");
+    out.contacts.push_back(contact);
+  }
+  const std::ptrdiff_t excitation = model.dof(dof_roles::excitation);
+  out.excitation_dof = excitation >= 0 ? static_cast<std::size_t>(excitation) : 0;
+  if (excitation >= 0 && driven[out.excitation_dof])
+    return Status::invalid("[model] has its excitation on a DOF driven at a prescribed speed");
+  return Status::ok();
+}
+
+const char* to_string(Scheme scheme) noexcept { return scheme == Scheme::heun ? "heun" : "euler_maruyama"; }
+
+std::string method(Scheme scheme, bool first_order) {
+  if (scheme == Scheme::heun) return "stochastic Heun (predictor-corrector, additive noise: weak order 2)";
+  return first_order ? "Euler-Maruyama (weak order 1)"
+                     : "semi-implicit Euler-Maruyama (velocity first, then displacement: weak order 1)";
+}
+
+double step_map_radius(const ModelSystem& system, Scheme scheme, double dt) {
+  const Eigen::MatrixXd A = free_state_matrix(system);
+  const Eigen::Index m = A.rows();
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(m, m);
+  Eigen::MatrixXd map;
+  if (scheme == Scheme::heun) {
+    map = I + dt * A + 0.5 * dt * dt * A * A;
+  } else if (system.first_order) {
+    map = I + dt * A;
+  } else {
+    // v' = v + dt (Aq q + Av v), q' = q + dt v'.
+    const Eigen::Index nf = m / 2;
+    const Eigen::MatrixXd Aq = A.bottomLeftCorner(nf, nf), Av = A.bottomRightCorner(nf, nf);
+    const Eigen::MatrixXd In = Eigen::MatrixXd::Identity(nf, nf);
+    map.resize(m, m);
+    map.topLeftCorner(nf, nf) = In + dt * dt * Aq;
+    map.topRightCorner(nf, nf) = dt * (In + dt * Av);
+    map.bottomLeftCorner(nf, nf) = dt * Aq;
+    map.bottomRightCorner(nf, nf) = In + dt * Av;
+  }
+  return map.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+double largest_stable_step(const ModelSystem& system, Scheme scheme, double dt) {
+  constexpr double limit = 1.0 + 1e-12;
+  double low = 0.0, high = dt;
+  while (step_map_radius(system, scheme, high) <= limit) {
+    low = high;
+    high *= 2.0;
+    if (high > 1e6 * dt) return std::numeric_limits<double>::infinity();
+  }
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (low + high);
+    (step_map_radius(system, scheme, mid) <= limit ? low : high) = mid;
+  }
+  return low;
+}
+
+Status rates(const ModelSystem& s, std::size_t samples, double time, const double* q, const double* v, const double* xi,
+             double* a, Workspace& w) noexcept {
+  try {
+    const auto B = static_cast<Eigen::Index>(samples), n = static_cast<Eigen::Index>(s.dofs);
+    w.rhs.resize(s.dofs * samples);
+    Block rhs(w.rhs.data(), B, n);
+    const ConstBlock V(v, B, n);
+    rhs.noalias() = -V * s.damping.transpose();
+    if (!s.first_order) rhs.noalias() -= ConstBlock(q, B, n) * s.stiffness.transpose();
+    rhs.rowwise() += s.load.transpose();
+    if (s.nonlinear) {
+      w.force.resize(s.dofs * samples);
+      ForceBlock block;
+      block.samples = samples;
+      block.time = time;
+      block.displacement = s.first_order ? nullptr : q;
+      block.velocity = v;
+      block.force = w.force.data();
+      DRILLSIM_TRY(s.model->nonlinear_force(block));
+      rhs -= ConstBlock(w.force.data(), B, n);
+    }
+    if (!s.contacts.empty()) {
+      w.speed.resize(samples);
+      w.coefficient.resize(samples);
+      for (const ContactPoint& c : s.contacts) {
+        const double* u = v + c.dof * samples;
+        for (std::size_t k = 0; k < samples; ++k) w.speed[k] = std::abs(u[k] - c.ground_speed);
+        FrictionRequest request;
+        request.count = samples;
+        request.sliding_speed = w.speed.data();
+        request.coefficient = w.coefficient.data();
+        s.friction->kinetic(request);
+        const double scale = c.normal_force * c.lever_arm;
+        double* r = w.rhs.data() + c.dof * samples;
+        for (std::size_t k = 0; k < samples; ++k) {
+          const double relative = u[k] - c.ground_speed;
+          const double sign = relative > 0.0 ? 1.0 : (relative < 0.0 ? -1.0 : 0.0);
+          r[k] -= scale * w.coefficient[k] * sign;
+        }
+      }
+    }
+    if (xi != nullptr) {
+      double* r = w.rhs.data() + s.excitation_dof * samples;
+      for (std::size_t k = 0; k < samples; ++k) r[k] += xi[k];
+    }
+    Block out(a, B, n);
+    if (s.driven_dofs.empty()) {
+      out.noalias() = rhs * s.free_mass_inverse.transpose();
+    } else {
+      const auto nf = static_cast<Eigen::Index>(s.free_dofs.size());
+      Eigen::MatrixXd free_rhs(B, nf);
+      for (Eigen::Index j = 0; j < nf; ++j)
+        free_rhs.col(j) = rhs.col(static_cast<Eigen::Index>(s.free_dofs[static_cast<std::size_t>(j)]));
+      const Eigen::MatrixXd free_rates = free_rhs * s.free_mass_inverse.transpose();
+      for (Eigen::Index j = 0; j < nf; ++j)
+        out.col(static_cast<Eigen::Index>(s.free_dofs[static_cast<std::size_t>(j)])) = free_rates.col(j);
+      for (std::size_t d : s.driven_dofs) out.col(static_cast<Eigen::Index>(d)).setZero();  // constant speed
+    }
+    return Status::ok();
+  } catch (const std::exception& error) {
+    return Status::failure(std::string("monte_carlo rates: ") + error.what());
+  }
+}
+
+Status step(const ModelSystem& s, Scheme scheme, std::size_t samples, double time, double dt, double* q, double* v,
+            const double* xi, Workspace& w) noexcept {
+  const std::size_t values = s.dofs * samples;
+  w.a0.resize(values);
+  DRILLSIM_TRY(rates(s, samples, time, q, v, xi, w.a0.data(), w));
+  if (scheme == Scheme::euler_maruyama) {
+    for (std::size_t k = 0; k < values; ++k) v[k] += dt * w.a0[k];
+    if (!s.first_order)
+      for (std::size_t k = 0; k < values; ++k) q[k] += dt * v[k];
+    return Status::ok();
+  }
+  // Heun: the same random force in predictor and corrector (additive noise).
+  w.v1.resize(values);
+  w.a1.resize(values);
+  for (std::size_t k = 0; k < values; ++k) w.v1[k] = v[k] + dt * w.a0[k];
+  if (!s.first_order) {
+    w.q1.resize(values);
+    for (std::size_t k = 0; k < values; ++k) w.q1[k] = q[k] + dt * v[k];
+  }
+  DRILLSIM_TRY(rates(s, samples, time + dt, s.first_order ? nullptr : w.q1.data(), w.v1.data(), xi, w.a1.data(), w));
+  if (!s.first_order)
+    for (std::size_t k = 0; k < values; ++k) q[k] += 0.5 * dt * (v[k] + w.v1[k]);
+  for (std::size_t k = 0; k < values; ++k) v[k] += 0.5 * dt * (w.a0[k] + w.a1[k]);
+  return Status::ok();
+}
+
+void start_at_rest(const ModelSystem& s, std::size_t samples, double* q, double* v) noexcept {
+  const std::size_t values = s.dofs * samples;
+  if (q != nullptr) std::fill(q, q + values, 0.0);
+  std::fill(v, v + values, 0.0);
+  for (std::size_t k = 0; k < s.driven_dofs.size(); ++k)
+    std::fill(v + s.driven_dofs[k] * samples, v + (s.driven_dofs[k] + 1) * samples, s.driven_speed[k]);
+}
+
+}  // namespace drillsim::model_mc

@@ -1,0 +1,77 @@
+// Any ElementModel under the model contract (SDK ABI 4) as a system of ODEs a block of samples is stepped through:
+//   second order:  M q'' = b + d - C q' - K q - f(q, q', t) + g(q') + e xi(t)
+//   first order:   M w'  = b + d - C w         - f(w, t)     + g(w)  + e xi(t)
+// b the static load, d the applied drives, f the model's nonlinear force, g the friction contacts
+// (-F_N r mu(|u|) sgn(u), u = q' - ground speed), e xi the random force at the excitation DOF. A DOF driven at
+// a prescribed speed keeps q' = Omega (its equation is dropped; the others see it through M, C, K).
+//
+// The contacts are evaluated as the law's slip force with sgn(0) = 0 and no stick state: these schemes are for
+// systems with white noise in the equation of the contact DOF, where the diffusion leaves u = 0 at once and the
+// stationary (Fokker-Planck) density has no atom at u = 0 (docs/benchmarks.md). A stick phase held over finite
+// time (a deterministic or coloured drive) is the chapter solvers' event handling (drillsim/stick_slip.hpp).
+//
+// Samples are batched in structure-of-arrays layout, DOF i of sample s at [i * samples + s] (the contract's).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <drillsim/sdk.hpp>
+#include <string>
+#include <vector>
+
+namespace drillsim::model_mc {
+
+struct ModelSystem {
+  const ElementModel* model = nullptr;
+  const FrictionLaw* friction = nullptr;
+  std::size_t dofs = 0;
+  bool first_order = false;
+  bool nonlinear = false;
+  Eigen::MatrixXd mass, damping, stiffness;
+  Eigen::VectorXd load;                  // b + applied drives
+  std::vector<std::size_t> free_dofs;    // DOFs not driven at a prescribed speed
+  std::vector<std::size_t> driven_dofs;  // DOFs at a prescribed speed
+  std::vector<double> driven_speed;      // their speeds
+  Eigen::MatrixXd free_mass_inverse;     // (M restricted to the free DOFs)^-1
+  std::vector<ContactPoint> contacts;    // friction contacts only
+  std::size_t excitation_dof = 0;
+};
+
+/// Assembles the system; refuses (invalid Status) what these schemes cannot run: a bit-rock contact, a friction
+/// contact without a [friction] law, a first-order model with a non-zero K or a prescribed speed.
+Status make_system(const ElementModel& model, const FrictionLaw* friction, ModelSystem& out);
+
+enum class Scheme { euler_maruyama, heun };
+[[nodiscard]] const char* to_string(Scheme scheme) noexcept;
+/// One line naming the scheme and its order, for run.json / summary.json.
+[[nodiscard]] std::string method(Scheme scheme, bool first_order);
+
+/// Spectral radius of the scheme's one-step map of the linear part (free DOFs) at step dt; above 1 the linear
+/// part alone grows, so the step is refused. largest_stable_step() bisects for the limit (inf if none below 1e6 dt).
+[[nodiscard]] double step_map_radius(const ModelSystem& system, Scheme scheme, double dt);
+[[nodiscard]] double largest_stable_step(const ModelSystem& system, Scheme scheme, double dt);
+
+/// Per-block scratch space (one per kernel call).
+struct Workspace {
+  std::vector<double> rhs, force, speed, coefficient;
+  std::vector<double> q1, v1, a0, a1;
+};
+
+/// Rates for a block of B samples: a = q'' (second order) or w' (first order), n x B SoA. `q` is null for a
+/// first-order model; `xi` holds the B random force values at the excitation DOF (null for none).
+Status rates(const ModelSystem& system, std::size_t samples, double time, const double* q, const double* v,
+             const double* xi, double* a, Workspace& work) noexcept;
+
+/// Advances (q, v) of B samples from t to t + dt; xi is the random force held over the step (the white-noise
+/// value sqrt(2 pi S0 / dt) U carries the increment of the Wiener process over the step: xi dt).
+///   euler_maruyama, second order: v += dt a(q, v); q += dt v   (semi-implicit: stable for omega dt < 2)
+///   euler_maruyama, first order:  w += dt a(w)
+///   heun: predictor z~ = z + dt F(z) + G xi dt, corrector z += dt (F(z) + F(z~)) / 2 + G xi dt (additive noise:
+///         weak order 2 for smooth F, Kloeden & Platen 1992, section 15.1)
+Status step(const ModelSystem& system, Scheme scheme, std::size_t samples, double time, double dt, double* q, double* v,
+            const double* xi, Workspace& work) noexcept;
+
+/// The initial state at rest with the driven DOFs at their speeds (q = 0), n x B each.
+void start_at_rest(const ModelSystem& system, std::size_t samples, double* q, double* v) noexcept;
+
+}  // namespace drillsim::model_mc
