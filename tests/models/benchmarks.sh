@@ -18,7 +18,7 @@ summary="$work/run/summary.json"
 failures=0
 for check in "$@"; do
   key=${check%%=*} bound=${check#*=}
-  value=$(jq -r --arg k "$key" 'getpath($k | split("."))' "$summary")
+  value=$(jq -r --arg k "$key" '(.base // .) | getpath($k | split("."))' "$summary")
   if [ "$value" = "null" ] || [ -z "$value" ]; then
     echo "FAIL: $config: summary.json has no $key" >&2
     failures=$((failures + 1))
