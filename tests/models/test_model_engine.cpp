@@ -92,11 +92,14 @@ TEST_CASE("Lyapunov reference and the schemes' stability limits", "[models]") {
   auto undamped = make_plugin<drillsim::ElementModel>("nonlinear_oscillator", {{"stiffness", 4.0}, {"damping", 0.0}});
   REQUIRE(mc::make_system(*undamped, nullptr, system));
   CHECK(mc::largest_stable_step(system, mc::Scheme::euler_maruyama, 0.01) == Approx(1.0).epsilon(1e-6));
-  // Heun on an undamped oscillator: |1 + i w + (i w)^2 / 2| > 1 for every w > 0.
-  CHECK(mc::largest_stable_step(system, mc::Scheme::heun, 0.01) < 1e-8);
+  // Heun on an undamped oscillator: |1 + i w + (i w)^2 / 2|^2 = 1 + w^4 / 4 > 1 for every w = omega dt > 0
+  // (the limit found is where w^4 / 8 reaches the 1e-12 tolerance: omega dt ~ 1.7e-3).
+  CHECK(mc::step_map_radius(system, mc::Scheme::heun, 0.01) == Approx(std::sqrt(1.0 + std::pow(0.02, 4) / 4.0)));
+  CHECK(mc::largest_stable_step(system, mc::Scheme::heun, 0.01) < 1e-3);
   // Heun on the first-order decay w' = -(c / J) w: stable up to (c / J) dt = 2.
   auto rotor = make_plugin<drillsim::ElementModel>("rigid_rotor", {{"damping", 4.0}, {"normal_force", 0.0}});
-  REQUIRE(mc::make_system(*rotor, nullptr, system));
+  auto coulomb = make_plugin<drillsim::FrictionLaw>("coulomb", {});
+  REQUIRE(mc::make_system(*rotor, coulomb.get(), system));
   CHECK(mc::largest_stable_step(system, mc::Scheme::heun, 0.01) == Approx(0.5).epsilon(1e-6));
   CHECK(mc::largest_stable_step(system, mc::Scheme::euler_maruyama, 0.01) == Approx(0.5).epsilon(1e-6));
 }

@@ -1,9 +1,9 @@
 // Element model `nonlinear_oscillator`: one DOF with polynomial stiffness and damping,
 //   m x'' + c x' + k x + eps x^3 + mu (x^2 - a^2) x' = f(t)
-// the Duffing oscillator (cubic stiffness eps; Duffing 1918; Lin & Cai, Probabilistic Structural Dynamics, 1995,
-// eq 5.1.31 for its exact stationary density under white noise, Caughey 1963) plus a Van der Pol damping term
-// (van der Pol 1926: mu (x^2 - a^2) x', negative damping inside |x| < a; a = 1 m gives the textbook mu (x^2 - 1) x').
-// The linear part (m, c, k) goes to assemble(), the rest is the nonlinear internal force f(x, x'):
+// the Duffing oscillator (cubic stiffness eps; Duffing 1918; its exact stationary density under white noise: Caughey
+// 1963, also Lin & Cai, Probabilistic Structural Dynamics, 1995) plus a Van der Pol damping term (van der Pol 1926: mu
+// (x^2 - a^2) x', negative damping inside |x| < a; a = 1 m gives the textbook mu (x^2 - 1) x'). The linear part (m, c,
+// k) goes to assemble(), the rest is the nonlinear internal force f(x, x'):
 //   f = eps x^3 + mu (x^2 - a^2) x',  df/dx = 3 eps x^2 + 2 mu x x',  df/dx' = mu (x^2 - a^2).
 // Under white noise of two-sided density S0 with mu = 0 the stationary density is
 //   p(x, v) ~ exp(-(c / (pi S0)) (m v^2 / 2 + k x^2 / 2 + eps x^4 / 4))       (docs/benchmarks.md)

@@ -1,8 +1,8 @@
 // Element model `rigid_rotor`: one rotating inertia without a spring, driven by an applied torque and braked by a
 // friction contact and viscous damping, with the speed w as its state (a first-order model):
 //   J w' = T0 - c w - F_N r mu(|w|) sgn(w) + xi(t)
-// the first-order friction equation (Caughey & Dienes 1961, J. Appl. Phys. 32: 2476, a first-order system with
-// a signum nonlinearity under white noise; the friction law is the bit's, seed eqs 3.6-3.8, e.g. the exponential
+// the first-order friction equation (Caughey & Dienes 1961, J. Appl. Phys. 32, a first-order system with a
+// signum nonlinearity under white noise; the friction law is the bit's, seed eqs 3.6-3.8, e.g. the exponential
 // velocity weakening of eq 3.8). In stick (|w| <= the law's tolerance) the contact holds any torque up to
 // F_N r mu_s. Under white noise of two-sided density S0 its stationary density is
 //   p(w) ~ exp((J / (pi S0)) (T0 w - c w^2 / 2 - F_N r int_0^w mu(|u|) sgn(u) du))     (docs/benchmarks.md).

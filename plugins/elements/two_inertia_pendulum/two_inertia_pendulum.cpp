@@ -1,7 +1,8 @@
 // Element model `two_inertia_pendulum`: the standard lumped model of torsional stick-slip, a top drive (or rotary
 // table) inertia J_t and a BHA inertia J_b joined by the drill pipe as a torsional spring k and damper c
-// (Jansen & van den Steen 1995, J. Sound Vib. 179: 647, Fig 1; Navarro-Lopez & Cortes 2007, J. Sound Vib. 307:
-// 152, eqs 1-2 with the top drive's electric part left out), absolute rotations theta_t, theta_b, rock fixed:
+// (Jansen & van den Steen 1995, J. Sound Vib. 179; Navarro-Lopez & Cortes 2007, J. Sound Vib. 307, their
+// lumped two-inertia model with the top drive's electric part left out), absolute rotations theta_t, theta_b, rock
+// fixed:
 //   J_t theta_t'' + c_t theta_t' + c (theta_t' - theta_b') + k (theta_t - theta_b) = T_m
 //   J_b theta_b'' + c_b theta_b' + c (theta_b' - theta_t') + k (theta_b - theta_t) = -T_f(theta_b')
 // with T_f = W r_b mu(|theta_b'|) sgn(theta_b') the bit's friction torque (a friction contact at the bit DOF,

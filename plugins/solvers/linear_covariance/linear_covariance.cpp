@@ -1,9 +1,9 @@
 // Solver `linear_covariance`: the exact stationary moments of any linear ElementModel (second or first order: no
 // nonlinear force, no contact, no prescribed speed) under white noise at its `excitation` DOF, with no sampling:
 // the mean from the static equations and the covariance from the Lyapunov equation A P + P A^T + Q = 0,
-// Q = 2 pi S0 b b^T (drillsim/linear_response.hpp; Lin 1967, Probabilistic Theory of Structural Dynamics, eq 5-41).
-// For a one-DOF model it also gives the closed forms var(x) = pi S0 / (c k), var(v) = pi S0 / (c m) (second order)
-// or var(w) = pi S0 / (c M) (first order) and the Lyapunov value's relative error against them: the
+// Q = 2 pi S0 b b^T (drillsim/linear_response.hpp; the covariance equation of linear random vibration, e.g. Lin & Cai
+// 1995). For a one-DOF model it also gives the closed forms var(x) = pi S0 / (c k), var(v) = pi S0 / (c m) (second
+// order) or var(w) = pi S0 / (c M) (first order) and the Lyapunov value's relative error against them: the
 // linear-oscillator benchmark (docs/benchmarks.md). The response is Gaussian, so P(x < 0) = Phi(-mean / sd).
 #include <cmath>
 #include <drillsim/sdk.hpp>
@@ -74,19 +74,14 @@ class LinearCovariance final : public drillsim::Solver {
       return;
     const Status built = mc::make_system(*model, nullptr, setup.system);
     if (!built) return report.failed("model", built);
-    const double v = excitation->variance(dt_), half = excitation->variance(0.5 * dt_);
-    if (!(excitation->state_size() == 0 && std::isfinite(v) && std::abs(0.5 * half - v) <= 1e-12 * std::abs(v)))
+    setup.spectral_density = mc::white_noise_density(*excitation, dt_);
+    if (!std::isfinite(setup.spectral_density))
       return report.error_at("excitation", "plugin", "linear_covariance needs white noise (variance ~ 1/dt)");
-    setup.spectral_density = v * dt_ / (2.0 * pi);
     const auto dof = static_cast<std::size_t>(model->dof(role_));
     const Status exact =
         mc::lyapunov_reference(setup.system, dof, setup.spectral_density, excitation->mean(dt_), setup.exact);
     if (!exact) return report.error_at("model", "plugin", exact.message());
-    const auto infos = model->dofs();
-    std::string unit = dof < infos.size() ? infos[dof].unit : "";
-    if (setup.system.first_order && unit.size() > 2 && unit.compare(unit.size() - 2, 2, "/s") == 0)
-      unit.resize(unit.size() - 2);
-    setup.unit = unit.empty() ? "1" : unit;
+    setup.unit = mc::coordinate_unit(*model, dof);
   }
 
   static void write(drillsim::StudyContext& context, const Setup& setup) {

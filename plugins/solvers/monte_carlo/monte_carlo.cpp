@@ -6,6 +6,7 @@
 // window [statistics_start, duration] of each sample, with standard errors over the independent samples. With
 // `reference`, it compares them with an exact value (engine/stationary_reference.hpp) and writes the z-scores:
 // the benchmarks of configs/benchmarks/ (docs/benchmarks.md).
+#include <algorithm>
 #include <cmath>
 #include <drillsim/sdk.hpp>
 #include <drillsim/statistics.hpp>
@@ -20,24 +21,8 @@ namespace {
 using drillsim::Status;
 namespace mc = drillsim::model_mc;
 
-constexpr double two_pi = 6.283185307179586476925286766559;
 constexpr std::size_t window_values = 6;  // x, x^2, 1{x<0}, v, v^2, 1{v<0}, averaged over the window
 constexpr std::size_t values_per_sample = window_values + 2;  // and the final x, v
-
-/// S0 of a zero-state process whose sampled variance scales as 1/dt (white noise), else NaN.
-double white_noise_density(const drillsim::RandomInput& input, double dt) {
-  const double v = input.variance(dt), half = input.variance(0.5 * dt);
-  const bool white = input.is_process() && input.state_size() == 0 && std::isfinite(v) &&
-                     std::abs(0.5 * half - v) <= 1e-12 * std::abs(v);
-  return white ? v * dt / two_pi : std::nan("");
-}
-
-/// "m" -> "m", "rad/s" -> "rad" (the unit of a first-order model's DOF is already its rate's).
-std::string base_unit(const std::string& unit, bool first_order) {
-  if (first_order && unit.size() > 2 && unit.compare(unit.size() - 2, 2, "/s") == 0)
-    return unit.substr(0, unit.size() - 2);
-  return unit.empty() ? "1" : unit;
-}
 
 class MonteCarlo final : public drillsim::Solver {
  public:
@@ -139,8 +124,7 @@ class MonteCarlo final : public drillsim::Solver {
     const Status built = mc::make_system(*model, friction, setup.system);
     if (!built) return report.failed("model", built);
     setup.response = static_cast<std::size_t>(model->dof(response_role_));
-    const auto infos = model->dofs();
-    setup.unit = base_unit(setup.response < infos.size() ? infos[setup.response].unit : "", setup.system.first_order);
+    setup.unit = mc::coordinate_unit(*model, setup.response);
     if (std::find(setup.system.driven_dofs.begin(), setup.system.driven_dofs.end(), setup.response) !=
         setup.system.driven_dofs.end())
       report.error("response_dof", "'" + response_role_ + "' is driven at a prescribed speed: nothing to estimate");
@@ -156,7 +140,7 @@ class MonteCarlo final : public drillsim::Solver {
       report.error_at("excitation", "",
                       "its mean or variance at dt = " + std::to_string(dt_) + " s is not a finite number");
     if (reference_ != "none") {
-      const double S0 = white_noise_density(*excitation, dt_);
+      const double S0 = mc::white_noise_density(*excitation, dt_);
       if (!std::isfinite(S0)) {
         report.error("reference", "\"" + reference_ + "\" needs a white-noise excitation (e.g. white_noise)");
       } else {

@@ -232,6 +232,22 @@ Status step(const ModelSystem& s, Scheme scheme, std::size_t samples, double tim
   return Status::ok();
 }
 
+double white_noise_density(const RandomInput& input, double dt) {
+  constexpr double two_pi = 6.283185307179586476925286766559;
+  const double v = input.variance(dt), half = input.variance(0.5 * dt);
+  const bool white = input.is_process() && input.state_size() == 0 && std::isfinite(v) &&
+                     std::abs(0.5 * half - v) <= 1e-12 * std::abs(v);
+  return white ? v * dt / two_pi : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::string coordinate_unit(const ElementModel& model, std::size_t dof) {
+  const auto infos = model.dofs();
+  std::string unit = dof < infos.size() ? infos[dof].unit : "";
+  if (model.order() == ModelOrder::first && unit.size() > 2 && unit.compare(unit.size() - 2, 2, "/s") == 0)
+    unit.resize(unit.size() - 2);
+  return unit.empty() ? "1" : unit;
+}
+
 void start_at_rest(const ModelSystem& s, std::size_t samples, double* q, double* v) noexcept {
   const std::size_t values = s.dofs * samples;
   if (q != nullptr) std::fill(q, q + values, 0.0);

@@ -67,9 +67,17 @@ Status rates(const ModelSystem& system, std::size_t samples, double time, const 
 ///   euler_maruyama, second order: v += dt a(q, v); q += dt v   (semi-implicit: stable for omega dt < 2)
 ///   euler_maruyama, first order:  w += dt a(w)
 ///   heun: predictor z~ = z + dt F(z) + G xi dt, corrector z += dt (F(z) + F(z~)) / 2 + G xi dt (additive noise:
-///         weak order 2 for smooth F, Kloeden & Platen 1992, section 15.1)
+///         weak order 2 for smooth F; Kloeden & Platen 1992, Numerical Solution of SDEs)
 Status step(const ModelSystem& system, Scheme scheme, std::size_t samples, double time, double dt, double* q, double* v,
             const double* xi, Workspace& work) noexcept;
+
+/// S0 of an input whose sampled variance scales as 1 / dt with no state (white noise: variance(dt / 2) is twice
+/// variance(dt)), S0 = variance(dt) dt / (2 pi); NaN for any other input.
+[[nodiscard]] double white_noise_density(const RandomInput& input, double dt);
+
+/// The unit of a DOF's coordinate as a key suffix: "m" -> "m"; for a first-order model, whose DOF unit is its
+/// rate's, "rad/s" -> "rad"; "" -> "1".
+[[nodiscard]] std::string coordinate_unit(const ElementModel& model, std::size_t dof);
 
 /// The initial state at rest with the driven DOFs at their speeds (q = 0), n x B each.
 void start_at_rest(const ModelSystem& system, std::size_t samples, double* q, double* v) noexcept;

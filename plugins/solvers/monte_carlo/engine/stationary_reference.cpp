@@ -48,13 +48,17 @@ StationaryMoments moments_of(const std::function<double(double)>& drift, double 
   }
   const double top = *std::max_element(log_p.begin(), log_p.end());
   const double h = x[1] - x[0];
+  // Simpson's rule on [-L, 0] and [0, L] separately (an even number of cells each): the density has a kink at 0
+  // where a friction drift jumps, and a rule across it would lose its order there.
   double mass = 0.0, first = 0.0, second = 0.0, negative = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    const double w = (i == 0 || i + 1 == x.size() ? 0.5 : 1.0) * h * std::exp(log_p[i] - top);
+    const std::size_t j = i % cells;  // position inside its side; the node at 0 ends one side and starts the other
+    const double simpson = (i == 0 || i + 1 == x.size()) ? 1.0 : (i == cells ? 2.0 : (j % 2 == 1 ? 4.0 : 2.0));
+    const double w = simpson * h / 3.0 * std::exp(log_p[i] - top);
     mass += w;
     first += w * x[i];
     second += w * x[i] * x[i];
-    // P(x < 0): the cells left of 0, the node at 0 shared half and half.
+    // P(x < 0): the left side's Simpson sum, in which the node at 0 has weight 1.
     if (i < cells) negative += w;
     if (i == cells) negative += 0.5 * w;
   }
