@@ -19,13 +19,12 @@
 // summary.json.
 #include <cmath>
 #include <cstdint>
+#include <drillsim/parameter_checks.hpp>
 #include <drillsim/sdk.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include "../../friction/common/parameter_checks.hpp"
 
 namespace {
 
