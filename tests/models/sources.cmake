@@ -1,2 +1,2 @@
-# The shared model engine of monte_carlo / linear_covariance (plugins/solvers/monte_carlo/engine), called directly.
+# The shared model engine of monte_carlo / linear_covariance (engines/model), called directly.
 list(APPEND DRILLSIM_TEST_EXTRA_LIBRARIES model_engine)

@@ -1,4 +1,4 @@
-// [models] The shared model engine of monte_carlo and linear_covariance (plugins/solvers/monte_carlo/engine): the
+// [models] The shared model engine of monte_carlo and linear_covariance (engines/model): the
 // exact stationary references against values computed independently (Simpson quadrature in docs/benchmarks.md,
 // closed forms), the schemes' stability limits against their textbook values, and the rates against the equation.
 #include <catch2/catch.hpp>
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "model_system.hpp"
-#include "stationary_reference.hpp"
+#include "engines/model/model_system.hpp"
+#include "engines/model/stationary_reference.hpp"
 #include "support/plugin_fixture.hpp"
 
 namespace {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "model_system.hpp"
-#include "stationary_reference.hpp"
+#include "engines/model/model_system.hpp"
+#include "engines/model/stationary_reference.hpp"
 
 namespace {
 

@@ -1,10 +1,10 @@
 // Solver `monte_carlo`: Monte Carlo of any ElementModel (its linear part, nonlinear force, drives and friction
 // contacts, drillsim/element_model.hpp) under any random input at its `excitation` DOF, stepped by a stochastic
-// scheme chosen in the config (engine/model_system.hpp: semi-implicit Euler-Maruyama or stochastic Heun), a block
-// of samples at a time in structure-of-arrays layout. It reports the stationary moments of the response DOF -
+// scheme chosen in the config (engines/model/model_system.hpp: semi-implicit Euler-Maruyama or stochastic Heun), a
+// block of samples at a time in structure-of-arrays layout. It reports the stationary moments of the response DOF -
 // mean, E[x^2] and P(x < 0) of the displacement (second-order models) and of the rate - as averages over the
 // window [statistics_start, duration] of each sample, with standard errors over the independent samples. With
-// `reference`, it compares them with an exact value (engine/stationary_reference.hpp) and writes the z-scores:
+// `reference`, it compares them with an exact value (engines/model/stationary_reference.hpp) and writes the z-scores:
 // the benchmarks of configs/benchmarks/ (docs/benchmarks.md).
 #include <algorithm>
 #include <cmath>
@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "model_system.hpp"
-#include "stationary_reference.hpp"
+#include "engines/model/model_system.hpp"
+#include "engines/model/stationary_reference.hpp"
 
 namespace {
 

@@ -11,7 +11,7 @@
 
 #include <string>
 
-#include "model_system.hpp"
+#include "engines/model/model_system.hpp"
 
 namespace drillsim::model_mc {
 
