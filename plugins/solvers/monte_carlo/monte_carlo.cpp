@@ -129,6 +129,16 @@ class MonteCarlo final : public drillsim::Solver {
         setup.system.driven_dofs.end())
       report.error("response_dof", "'" + response_role_ + "' is driven at a prescribed speed: nothing to estimate");
 
+    // The contacts are slip forces without a stick state (engines/model/model_system.hpp): right only while white
+    // noise acts on each contact DOF, which leaves no stick phase of finite length. Anything else is refused.
+    const bool white = std::isfinite(mc::white_noise_density(*excitation, dt_));
+    for (const drillsim::ContactPoint& contact : setup.system.contacts)
+      if (!white || contact.dof != setup.system.excitation_dof)
+        report.error_at("model", "plugin",
+                        "this model has a friction contact at DOF " + std::to_string(contact.dof) +
+                            "; monte_carlo runs a contact only with white noise acting on that DOF (no stick phase "
+                            "of finite length: docs/benchmarks.md); stick-slip under other inputs runs with the "
+                            "chapter solvers");
     const double radius = mc::step_map_radius(setup.system, scheme_, dt_);
     if (radius > 1.0 + 1e-12)
       report.error("dt", "dt = " + std::to_string(dt_) + " s is above the " + mc::to_string(scheme_) +
