@@ -1,0 +1,1 @@
+drillsim_add_plugin(linear_covariance SOURCES linear_covariance.cpp LIBRARIES model_engine)

@@ -1,0 +1,1 @@
+drillsim_add_plugin(monte_carlo SOURCES monte_carlo.cpp LIBRARIES model_engine)
