@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
@@ -34,3 +35,13 @@ def in_tmp(tmp_path, monkeypatch):
     """Runs the test in an empty working folder, so anything a run writes there is seen."""
     monkeypatch.chdir(tmp_path)
     return tmp_path
+
+
+def assert_same_bits(expected, actual):
+    """Two results hold the same summary, and the same bits in every array and table column."""
+    assert actual.summary == expected.summary
+    assert set(actual.arrays) == set(expected.arrays) and expected.arrays
+    for name, array in expected.arrays.items():
+        assert np.array_equal(array.view(np.uint64), actual.arrays[name].view(np.uint64)), name
+    for name, table in expected.tables.items():
+        assert table.equals(actual.tables[name]), name

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import drillsim
-from conftest import CONFIGS
+from conftest import CONFIGS, assert_same_bits
 
 
 def frequency(top_speed, p):
@@ -68,12 +68,7 @@ def test_python_harmonic_cutting_reproduces_the_plugin_bit_for_bit(make):
     law = python_harmonic_cutting()
     python = make().set_law("bit_rock", law).run(threads=2, progress=False)
     assert law.calls > 0 and law.seconds > 0
-    assert python.summary == cpp.summary
-    assert set(python.arrays) == set(cpp.arrays) and cpp.arrays
-    for name, array in cpp.arrays.items():
-        assert np.array_equal(array.view(np.uint64), python.arrays[name].view(np.uint64)), name
-    for name, table in cpp.tables.items():
-        assert table.equals(python.tables[name]), name
+    assert_same_bits(cpp, python)
 
 
 def test_a_different_law_changes_the_answer():
