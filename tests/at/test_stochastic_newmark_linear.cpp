@@ -74,10 +74,18 @@ TEST_CASE("band + Sherman-Morrison stochastic Newmark equals the seed's dense eq
     k_last = lineariser.expectation().weight_on_bit_slope;
     Eigen::MatrixXd K = study.system.stiffness, C_eq = C;
     for (const auto& [row, value] : eq_dense.stiffness.entries) K(row, eq_dense.stiffness.column) += value;
-    // TOB's slope with the bit speed, a damping at the bit (our addition; rank two with the stiffness column).
-    C_eq(static_cast<Eigen::Index>(eq_dense.damping.dof), static_cast<Eigen::Index>(eq_dense.damping.dof)) +=
-        eq_dense.damping.value;
-    worst_speed_slope = std::max(worst_speed_slope, std::abs(eq_dense.damping.value));
+    // TOB's slope with the bit speed, a damping at the bit (our addition; rank two with the stiffness column),
+    // and the load of eq 5.20 with its speed term, written here from the law's expectations rather than taken from
+    // the lineariser: a wrong sign or DOF there makes the band scheme leave this reference.
+    const BitRockExpectation& x = lineariser.expectation();
+    const auto a_dof = static_cast<Eigen::Index>(study.system.bit_axial);
+    const auto t_dof = static_cast<Eigen::Index>(study.system.bit_torsional);
+    C_eq(t_dof, t_dof) += x.torque_on_bit_speed_slope;
+    worst_speed_slope = std::max(worst_speed_slope, std::abs(x.torque_on_bit_speed_slope));
+    Eigen::VectorXd load = study.system.load;
+    load(a_dof) -= x.weight_on_bit - x.weight_on_bit_slope * dense.mean(a_dof);
+    load(t_dof) -= x.torque_on_bit - x.torque_on_bit_slope * dense.mean(a_dof) -
+                   x.torque_on_bit_speed_slope * dense.mean(n + t_dof);
     Eigen::MatrixXd L(2 * n, 2 * n), Rm(2 * n, 2 * n), Z2 = Eigen::MatrixXd::Zero(2 * n, 2 * n),
                                                        Z3 = Eigen::MatrixXd::Zero(2 * n, 2 * n);
     L << C_eq + 0.5 * dt * K, M, M, -0.5 * dt * M;  // eq 5.38, left factor
@@ -89,7 +97,7 @@ TEST_CASE("band + Sherman-Morrison stochastic Newmark equals the seed's dense eq
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(L);
     const Eigen::MatrixXd A1 = lu.solve(Rm), A2 = lu.solve(Z2), A3 = lu.solve(Z3);
     Eigen::VectorXd H(2 * n);
-    H << eq_dense.load, eq_dense.load;  // F_n = F_n+1: the offsets of the previous step's moments
+    H << load, load;  // F_n = F_n+1: the offsets of the previous step's moments
     const Eigen::VectorXd m = dense.mean;
     const Eigen::VectorXd a2h = A2 * H;
     R = A1 * R * A1.transpose() + a2h * a2h.transpose() + A3 * A3.transpose() + A1 * m * a2h.transpose() +
