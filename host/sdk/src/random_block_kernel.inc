@@ -135,7 +135,9 @@ inline void fill(const std::uint32_t* key0, const std::uint32_t* key1, std::uint
     // The block's first or last vector: only the samples inside [first_sample, end).
     for (std::size_t l = 0; l < 2 * lanes; ++l) {
       const std::uint64_t sample = begin_sample + l;
-      if (sample >= first_sample && sample < end) out[sample - first_sample] = (l % 2 == 0 ? even : odd)[l / 2];
+      // Subscript the named vectors, not a conditional's temporary: GCC 12 at -O1 with UBSan read that temporary
+      // out of bounds (garbage index), so the block's edge samples changed with the block layout.
+      if (sample >= first_sample && sample < end) out[sample - first_sample] = l % 2 == 0 ? even[l / 2] : odd[l / 2];
     }
   }
 }
