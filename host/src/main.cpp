@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
   plugins->add_option("name", plugin_name, "show one plugin");
   plugins->add_option("--kind", kind_name,
                       "only this kind (element_model, bit_rock_law, friction_law, "
-                      "random_input, solver, post_processor, drag_model)");
+                      "random_input, solver, post_processor, drag_model, controller)");
   plugins->add_flag("--json", json, "machine-readable output");
   plugins->add_option("--config", config, "also search the plugin paths of this config")->check(CLI::ExistingFile);
 

@@ -203,7 +203,7 @@ void PluginRegistry::load_library(const fs::path& file) {
       throw PluginError("'" + file.string() +
                         "': a text of its drillsim_plugin_info record does not lie in the library");
   if (!valid_kind(info->kind))
-    throw mismatch("kind", "one of the seven plugin kinds", std::to_string(static_cast<unsigned>(info->kind)));
+    throw mismatch("kind", "one of the eight plugin kinds", std::to_string(static_cast<unsigned>(info->kind)));
   if (as_text(info->compiler) != DRILLSIM_COMPILER_ID)
     throw mismatch("compiler", std::string("'") + DRILLSIM_COMPILER_ID + "'", "'" + as_text(info->compiler) + "'");
   if (info->glibcxx_cxx11_abi != glibcxx_cxx11_abi)

@@ -10,6 +10,7 @@ FrictionLaw::~FrictionLaw() = default;
 BitRockLaw::~BitRockLaw() = default;
 ElementModel::~ElementModel() = default;
 DragModel::~DragModel() = default;
+Controller::~Controller() = default;
 Solver::~Solver() = default;
 PostProcessor::~PostProcessor() = default;
 StudyContext::~StudyContext() = default;
@@ -40,6 +41,7 @@ const char* to_string(PluginKind kind) noexcept {
     case PluginKind::solver: return "solver";
     case PluginKind::post_processor: return "post_processor";
     case PluginKind::drag_model: return "drag_model";
+    case PluginKind::controller: return "controller";
   }
   return "unknown";
 }

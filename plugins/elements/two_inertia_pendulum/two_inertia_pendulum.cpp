@@ -4,11 +4,14 @@
 // lumped two-inertia model with the top drive's electric part left out), absolute rotations theta_t, theta_b, rock
 // fixed:
 //   J_t theta_t'' + c_t theta_t' + c (theta_t' - theta_b') + k (theta_t - theta_b) = T_m
-//   J_b theta_b'' + c_b theta_b' + c (theta_b' - theta_t') + k (theta_b - theta_t) = -T_f(theta_b')
+//   J_b theta_b'' + c_b theta_b' + c (theta_b' - theta_t') + k (theta_b - theta_t) = -T_f(theta_b') - a
 // with T_f = W r_b mu(|theta_b'|) sgn(theta_b') the bit's friction torque (a friction contact at the bit DOF,
-// slot [friction], normal load the weight on bit W, lever arm the bit radius r_b). The top is either driven at
+// slot [friction], normal load the weight on bit W, lever arm the bit radius r_b) and a the constant cutting torque
+// (seed eq 4.7 without its harmonic: it acts in stick and slip alike; 0 by default). The top is either driven at
 // the prescribed speed Omega (top_drive = "speed": its equation is replaced by theta_t' = Omega, the motor
-// supplying whatever torque that takes) or by the constant motor torque T_m (top_drive = "torque").
+// supplying whatever torque that takes), by the constant motor torque T_m (top_drive = "torque"), or by a top-drive
+// controller (top_drive = "controller": the model declares no drive, the solver's [controller] sets T_m each step
+// from the measured top speed and surface torque, aiming at the set speed top_speed; docs/control.md).
 // M = diag(J_t, J_b), C = c [1 -1; -1 1] + diag(c_t, c_b), K = k [1 -1; -1 1].
 #include <cmath>
 #include <drillsim/sdk.hpp>
@@ -26,13 +29,19 @@ class TwoInertiaPendulum final : public drillsim::ElementModel {
         real("damping", "N m s/rad", "c, damping of the drill pipe").at_least(0.0),
         real("top_damping", "N m s/rad", "c_t, viscous damping of the top to the ground").at_least(0.0).otherwise(0.0),
         real("bha_damping", "N m s/rad", "c_b, viscous damping of the BHA (mud)").at_least(0.0).otherwise(0.0),
-        drillsim::choice("top_drive", {"speed", "torque"},
-                         "speed: the top turns at top_speed; torque: the motor applies motor_torque")
+        drillsim::choice("top_drive", {"speed", "torque", "controller"},
+                         "speed: the top turns at top_speed; torque: the motor applies motor_torque; controller: the "
+                         "solver's [controller] drives the top towards top_speed")
             .otherwise(std::string("speed")),
-        real("top_speed", "rad/s", "Omega, the prescribed top speed (top_drive = speed)").above(0.0).otherwise(10.0),
+        real("top_speed", "rad/s", "Omega, the prescribed top speed (speed) or the set speed (controller)")
+            .above(0.0)
+            .otherwise(10.0),
         real("motor_torque", "N m", "T_m, the motor torque (top_drive = torque)").otherwise(0.0),
         real("weight_on_bit", "N", "W, the normal load of the bit's friction contact").above(0.0),
         real("bit_radius", "m", "r_b, the lever arm of the bit friction").above(0.0),
+        real("cutting_torque", "N m", "a, a constant cutting torque resisting the bit's rotation (seed eq 4.7)")
+            .at_least(0.0)
+            .otherwise(0.0),
     };
   }
 
@@ -44,10 +53,12 @@ class TwoInertiaPendulum final : public drillsim::ElementModel {
         top_damping_(p.real("top_damping")),
         bha_damping_(p.real("bha_damping")),
         speed_driven_(p.text("top_drive") == "speed"),
+        controlled_(p.text("top_drive") == "controller"),
         top_speed_(p.real("top_speed")),
         motor_torque_(p.real("motor_torque")),
         weight_on_bit_(p.real("weight_on_bit")),
-        bit_radius_(p.real("bit_radius")) {}
+        bit_radius_(p.real("bit_radius")),
+        cutting_torque_(p.real("cutting_torque")) {}
 
   std::size_t dof_count() const noexcept override { return 2; }
   std::size_t half_bandwidth() const noexcept override { return 1; }
@@ -72,8 +83,13 @@ class TwoInertiaPendulum final : public drillsim::ElementModel {
 
   std::vector<drillsim::BoundaryDrive> drives() const override {
     using Kind = drillsim::BoundaryDrive::Kind;
-    return {speed_driven_ ? drillsim::BoundaryDrive{Kind::prescribed_speed, 0, top_speed_}
-                          : drillsim::BoundaryDrive{Kind::applied_force, 0, motor_torque_}};
+    std::vector<drillsim::BoundaryDrive> out;
+    if (speed_driven_)
+      out.push_back({Kind::prescribed_speed, 0, top_speed_});
+    else if (!controlled_)  // a controller's torque is the solver's, step by step
+      out.push_back({Kind::applied_force, 0, motor_torque_});
+    if (cutting_torque_ != 0.0) out.push_back({Kind::applied_force, 1, -cutting_torque_});
+    return out;
   }
 
   std::vector<drillsim::ContactPoint> contacts() const override {
@@ -88,7 +104,7 @@ class TwoInertiaPendulum final : public drillsim::ElementModel {
 
   drillsim::OperatingPoint operating_point() const noexcept override {
     drillsim::OperatingPoint point;
-    if (speed_driven_)
+    if (speed_driven_ || controlled_)
       point.top_speed = top_speed_;
     else
       point.applied_torque = motor_torque_;
@@ -105,8 +121,8 @@ class TwoInertiaPendulum final : public drillsim::ElementModel {
 
  private:
   double top_inertia_, bha_inertia_, stiffness_, damping_, top_damping_, bha_damping_;
-  bool speed_driven_;
-  double top_speed_, motor_torque_, weight_on_bit_, bit_radius_;
+  bool speed_driven_, controlled_;
+  double top_speed_, motor_torque_, weight_on_bit_, bit_radius_, cutting_torque_;
 };
 
 }  // namespace

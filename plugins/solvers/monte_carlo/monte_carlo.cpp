@@ -6,13 +6,22 @@
 // window [statistics_start, duration] of each sample, with standard errors over the independent samples. With
 // `reference`, it compares them with an exact value (engines/model/stationary_reference.hpp) and writes the z-scores:
 // the benchmarks of configs/benchmarks/ (docs/benchmarks.md).
+// With contact_model = "stick_slip" the friction contacts stick and slip (engines/model/contact_events.hpp: the seed's
+// rule through drillsim/stick_slip.hpp) under any drive and input, and the solver also reports per sample the stick
+// ratio, whether it has stick-slip (a complete stick-slip cycle in the window) and the severity index of the bit's
+// sliding speed; an optional [controller] then drives the model's `top` DOF with the motor torque it sets each step
+// from the measured top speed and surface torque (docs/control.md).
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <drillsim/sdk.hpp>
 #include <drillsim/statistics.hpp>
+#include <drillsim/stick_slip.hpp>
+#include <numeric>
 #include <string>
 #include <vector>
 
+#include "engines/model/contact_events.hpp"
 #include "engines/model/model_system.hpp"
 #include "engines/model/stationary_reference.hpp"
 
@@ -20,9 +29,12 @@ namespace {
 
 using drillsim::Status;
 namespace mc = drillsim::model_mc;
+namespace stick_slip = drillsim::stick_slip;
 
 constexpr std::size_t window_values = 6;  // x, x^2, 1{x<0}, v, v^2, 1{v<0}, averaged over the window
 constexpr std::size_t values_per_sample = window_values + 2;  // and the final x, v
+// With stick events: stick ratio, 1{stick-slip}, severity index, steps the drive was at a limit.
+constexpr std::size_t stick_values = 4;
 
 class MonteCarlo final : public drillsim::Solver {
  public:
@@ -45,6 +57,10 @@ class MonteCarlo final : public drillsim::Solver {
                          "exact stationary moments to compare with: the Fokker-Planck density of a one-DOF "
                          "system with a potential, or the Lyapunov covariance of a linear model (white noise)")
             .otherwise(std::string("none")),
+        drillsim::choice("contact_model", {"slip_only", "stick_slip"},
+                         "slip_only: contact forces without a stick state (white noise on the contact DOF only); "
+                         "stick_slip: the contacts stick and slip by the seed's rule (eqs 4.10, 4.21-4.23)")
+            .otherwise(std::string("slip_only")),
     };
   }
   static std::vector<drillsim::Slot> slots() {
@@ -52,7 +68,10 @@ class MonteCarlo final : public drillsim::Solver {
             {"excitation", drillsim::PluginKind::random_input, true, false,
              "random force at the model's 'excitation' DOF (N, or N m on a rotation)"},
             {"friction", drillsim::PluginKind::friction_law, false, false,
-             "the law of the model's friction contacts (required when the model has one)"}};
+             "the law of the model's friction contacts (required when the model has one)"},
+            {"controller", drillsim::PluginKind::controller, false, false,
+             "top-drive controller: the motor torque at the model's `top` DOF each step (contact_model = "
+             "stick_slip)"}};
   }
 
   explicit MonteCarlo(const drillsim::ParameterSet& p)
@@ -63,7 +82,9 @@ class MonteCarlo final : public drillsim::Solver {
         record_every_(static_cast<std::uint64_t>(p.integer("record_every"))),
         scheme_(p.text("scheme") == "heun" ? mc::Scheme::heun : mc::Scheme::euler_maruyama),
         response_role_(p.text("response_dof")),
-        reference_(p.text("reference")) {
+        reference_(p.text("reference")),
+        stick_(p.text("contact_model") == "stick_slip") {
+    width_ = values_per_sample + (stick_ ? stick_values : 0);
     steps_ = drillsim::whole_count(duration_, dt_, "dt", "the number of steps duration / dt");
     if (!(start_ < duration_))
       throw drillsim::ParameterError("statistics_start", "statistics_start = " + std::to_string(start_) +
@@ -107,6 +128,10 @@ class MonteCarlo final : public drillsim::Solver {
     std::string unit = {};
     bool has_reference = false;
     mc::StationaryReference reference = {};
+    mc::StickRule rule = {};
+    std::size_t bit_contact = 0;  // the contact whose stick-slip is reported
+    drillsim::Controller* controller = nullptr;
+    std::size_t top = 0;
   };
 
   /// Every rule run_checked() relies on, before any sample is drawn.
@@ -129,16 +154,19 @@ class MonteCarlo final : public drillsim::Solver {
         setup.system.driven_dofs.end())
       report.error("response_dof", "'" + response_role_ + "' is driven at a prescribed speed: nothing to estimate");
 
-    // The contacts are slip forces without a stick state (engines/model/model_system.hpp): right only while white
-    // noise acts on each contact DOF, which leaves no stick phase of finite length. Anything else is refused.
+    // contact_model = slip_only: slip forces without a stick state (engines/model/model_system.hpp), right only
+    // while white noise acts on each contact DOF, which leaves no stick phase of finite length. Anything else is
+    // refused there; stick_slip handles the stick phase.
     const bool white = std::isfinite(mc::white_noise_density(*excitation, dt_));
-    for (const drillsim::ContactPoint& contact : setup.system.contacts)
-      if (!white || contact.dof != setup.system.excitation_dof)
-        report.error_at("model", "plugin",
-                        "this model has a friction contact at DOF " + std::to_string(contact.dof) +
-                            "; monte_carlo runs a contact only with white noise acting on that DOF (no stick phase "
-                            "of finite length: docs/benchmarks.md); stick-slip under other inputs runs with the "
-                            "chapter solvers");
+    if (!stick_)
+      for (const drillsim::ContactPoint& contact : setup.system.contacts)
+        if (!white || contact.dof != setup.system.excitation_dof)
+          report.error_at("model", "plugin",
+                          "this model has a friction contact at DOF " + std::to_string(contact.dof) +
+                              "; with contact_model = \"slip_only\" monte_carlo runs a contact only with white noise "
+                              "acting on that DOF (no stick phase of finite length: docs/benchmarks.md); write "
+                              "contact_model = \"stick_slip\" for stick-slip under other inputs");
+    if (stick_) check_stick(*model, context, report, setup);
     const double radius = mc::step_map_radius(setup.system, scheme_, dt_);
     if (radius > 1.0 + 1e-12)
       report.error("dt", "dt = " + std::to_string(dt_) + " s is above the " + mc::to_string(scheme_) +
@@ -163,8 +191,67 @@ class MonteCarlo final : public drillsim::Solver {
           report.error("response_dof", "the Fokker-Planck reference is for the model's one DOF");
       }
     }
-    drillsim::require_memory(report, "samples", 8.0 * static_cast<double>(samples_) * values_per_sample,
-                             std::to_string(samples_) + " samples x " + std::to_string(values_per_sample) + " values");
+    drillsim::require_memory(report, "samples", 8.0 * static_cast<double>(samples_) * width_,
+                             std::to_string(samples_) + " samples x " + std::to_string(width_) + " values");
+  }
+
+  /// The rules of contact_model = stick_slip and of a [controller].
+  void check_stick(const drillsim::ElementModel& model, drillsim::StudyContext& context, drillsim::ConfigReport& report,
+                   Setup& setup) const {
+    const Status rule = mc::make_stick_rule(setup.system, setup.rule);
+    if (!rule) return report.failed("model", rule);
+    if (setup.system.contacts.empty())
+      report.error("contact_model", "\"stick_slip\" needs a model with a friction contact (this one has none)");
+    for (std::size_t k = 0; k < setup.system.contacts.size(); ++k)
+      if (static_cast<std::ptrdiff_t>(setup.system.contacts[k].dof) == model.dof(drillsim::dof_roles::bit_torsional))
+        setup.bit_contact = k;
+    setup.controller = context.get<drillsim::Controller>("controller");
+    if (setup.controller == nullptr) return;
+    if (!drillsim::require_dof_roles(report, model, {drillsim::dof_roles::top}, "the [controller]")) return;
+    setup.top = static_cast<std::size_t>(model.dof(drillsim::dof_roles::top));
+    for (const drillsim::BoundaryDrive& drive : model.drives())
+      if (drive.dof == setup.top)
+        return report.error_at("model", "plugin",
+                               "the model drives its top DOF itself (a prescribed speed or torque) and the config has "
+                               "a [controller] that would drive it too (rule: one drive; the two-inertia pendulum "
+                               "takes top_drive = \"controller\")");
+    const Status lumped = mc::check_lumped(setup.system, setup.top, "its top DOF");
+    if (!lumped) return report.failed("model", lumped);
+    if (setup.controller->uses_bit_speed())
+      report.error_at("controller", "plugin",
+                      "this controller reads a delayed downhole bit speed, which monte_carlo does not measure yet");
+    const Status configured = setup.controller->configure(controller_setup(model, setup));
+    if (!configured) report.failed("controller", configured);
+  }
+
+  /// What the controller needs from the model: set speed, J_t, the string below the top as one lumped inertia on
+  /// its static stiffness, its first mode with the top clamped, and its impedance sqrt(k J) (for a uniform pipe of
+  /// stiffness G I_p / L and inertia rho I_p L this is I_p sqrt(G rho), the characteristic impedance exactly).
+  drillsim::ControllerSetup controller_setup(const drillsim::ElementModel& model, const Setup& setup) const {
+    const mc::ModelSystem& s = setup.system;
+    drillsim::ControllerSetup out;
+    out.set_speed = model.operating_point().top_speed;
+    out.dt = dt_;
+    const auto top = static_cast<Eigen::Index>(setup.top);
+    out.drive_inertia = s.mass(top, top);
+    std::vector<Eigen::Index> rest;
+    for (std::size_t i : s.free_dofs)
+      if (static_cast<Eigen::Index>(i) != top) rest.push_back(static_cast<Eigen::Index>(i));
+    const auto m = static_cast<Eigen::Index>(rest.size());
+    if (m == 0) return out;
+    Eigen::MatrixXd M(m, m), K(m, m);
+    for (Eigen::Index i = 0; i < m; ++i)
+      for (Eigen::Index j = 0; j < m; ++j) M(i, j) = s.mass(rest[i], rest[j]), K(i, j) = s.stiffness(rest[i], rest[j]);
+    out.string_inertia = M.sum();
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modes(K, M);
+    if (modes.info() == Eigen::Success && modes.eigenvalues()(0) > 0.0) {
+      out.first_mode_frequency = std::sqrt(modes.eigenvalues()(0));
+      // Static stiffness of the string from the top to its far end (the last DOF below the top): 1 / compliance.
+      const Eigen::MatrixXd compliance = K.inverse();
+      out.string_stiffness = 1.0 / compliance(m - 1, m - 1);
+      out.pipe_impedance = std::sqrt(out.string_stiffness * out.string_inertia);
+    }
+    return out;
   }
 
   Status run_checked(drillsim::StudyContext& context, const Setup& setup) {
@@ -176,6 +263,7 @@ class MonteCarlo final : public drillsim::Solver {
     const std::uint64_t recorded = (steps_ - first_recorded_) / record_every_ + 1;
 
     auto kernel = [&](std::uint64_t first, std::size_t count, double* out) -> Status {
+      if (stick_) return stick_kernel(context, setup, first, count, out);
       std::vector<double> q(second ? n * count : 0), v(n * count), xi(count), state(count * state_size, 0.0);
       std::vector<double> sums(window_values * count, 0.0);
       mc::Workspace work;
@@ -213,7 +301,7 @@ class MonteCarlo final : public drillsim::Solver {
         if (context.stop_requested()) return Status::error(drillsim::StatusCode::cancelled, "interrupted");
       }
       for (std::size_t s = 0; s < count; ++s) {
-        double* row = out + s * values_per_sample;
+        double* row = out + s * width_;
         for (std::size_t j = 0; j < window_values; ++j) row[j] = sums[j * count + s] / static_cast<double>(recorded);
         row[window_values] = second ? q[response * count + s] : 0.0;
         row[window_values + 1] = v[response * count + s];
@@ -226,7 +314,7 @@ class MonteCarlo final : public drillsim::Solver {
       return Status::ok();
     };
     std::vector<double> results;
-    DRILLSIM_TRY(context.map_samples(samples_, values_per_sample, kernel, results));
+    DRILLSIM_TRY(context.map_samples(samples_, width_, kernel, results));
 
     auto& sink = context.results();
     sink.scalar("samples", static_cast<double>(samples_));
@@ -235,7 +323,7 @@ class MonteCarlo final : public drillsim::Solver {
     sink.scalar("stability_limit_dt_s", mc::largest_stable_step(system, scheme_, dt_));
     std::vector<double> column(samples_);
     auto estimate = [&](std::size_t j) {
-      for (std::uint64_t s = 0; s < samples_; ++s) column[s] = results[s * values_per_sample + j];
+      for (std::uint64_t s = 0; s < samples_; ++s) column[s] = results[s * width_ + j];
       return drillsim::stats::moments(column.data(), column.size());
     };
     auto report = [&](const std::string& prefix, std::size_t first_column, const std::string& unit,
@@ -266,10 +354,184 @@ class MonteCarlo final : public drillsim::Solver {
     final_rate.name = "rate_final";
     final_rate.unit = u + "/s";
     final_rate.doc = "the response DOF's rate at the final time, one value per sample";
-    for (std::uint64_t s = 0; s < samples_; ++s)
-      final_rate.values.push_back(results[s * values_per_sample + window_values + 1]);
+    for (std::uint64_t s = 0; s < samples_; ++s) final_rate.values.push_back(results[s * width_ + window_values + 1]);
     sink.samples(std::move(final_rate));
+    if (stick_) report_stick(context, setup, results);
     return Status::ok();
+  }
+
+  /// The kernel of contact_model = stick_slip: the same moments as the slip-only kernel, and the stick-slip
+  /// columns. Controller state lives in this block's arrays (SoA), so the result is independent of the blocking.
+  Status stick_kernel(drillsim::StudyContext& context, const Setup& setup, std::uint64_t first, std::size_t count,
+                      double* out) const {
+    auto* excitation = context.get<drillsim::RandomInput>("excitation");
+    const mc::ModelSystem& system = setup.system;
+    const std::size_t n = system.dofs, response = setup.response, state_size = excitation->state_size();
+    const bool process = excitation->is_process(), second = !system.first_order;
+    const std::uint64_t recorded = (steps_ - first_recorded_) / record_every_ + 1;
+    const double window_start = static_cast<double>(first_recorded_) * dt_;
+    std::vector<double> q(second ? n * count : 0), v(n * count), xi(count), state(count * state_size, 0.0);
+    std::vector<double> sums(window_values * count, 0.0);
+    mc::Workspace work;
+    mc::start_at_rest(system, count, second ? q.data() : nullptr, v.data());
+    mc::StickBlock sticks;
+    mc::start_stick(system, setup.rule, count, v.data(), 64, sticks);
+    const drillsim::ContactPoint& bit = system.contacts[setup.bit_contact];
+    // The bit's sliding speed and phase at the recorded steps, for the severity index.
+    std::vector<double> speed(recorded * count), times(recorded);
+    std::vector<std::uint8_t> stuck(recorded * count);
+    std::vector<std::uint8_t> stuck_at_window(count, 0);
+    std::vector<std::size_t> log_at_window(count, 0);
+    // The controller: its state, measurements and torque, one entry per sample.
+    drillsim::Controller* controller = setup.controller;
+    std::vector<double> control_state, top_speed(count), surface_torque(count), motor_torque(count, 0.0);
+    std::vector<std::uint64_t> saturation(count, 0);
+    if (controller != nullptr) {
+      control_state.assign(controller->state_size() * count, 0.0);
+      const std::vector<double> at_rest(count, 0.0);  // the start from rest: no torque to hold yet
+      DRILLSIM_TRY(controller->initialise(count, at_rest.data(), control_state.data()));
+    }
+    mc::DriveTorque drive;
+    drive.dof = setup.top;
+    drive.values = controller != nullptr ? motor_torque.data() : nullptr;
+    const auto top = static_cast<Eigen::Index>(setup.top);
+    drillsim::RandomRequest request;
+    request.seed = context.seed();
+    request.stream = context.stream("excitation");
+    request.first_sample = first;
+    request.sample_count = count;
+    request.dt = dt_;
+    request.state = state.data();
+    request.values = xi.data();
+    if (!process) DRILLSIM_TRY(excitation->draw(request));
+    std::uint64_t record = 0;
+    for (std::uint64_t k = 0; k < steps_; ++k) {
+      const double time = static_cast<double>(k) * dt_;
+      if (process) {
+        request.step = k;
+        DRILLSIM_TRY(excitation->draw(request));
+      }
+      if (controller != nullptr) {
+        // What the rig measures: the top drive's speed and the string's torque at the top, (K q + C q')_top.
+        for (std::size_t i = 0; i < count; ++i) {
+          double torque = 0.0;
+          for (Eigen::Index j = 0; j < static_cast<Eigen::Index>(n); ++j)
+            torque += system.stiffness(top, j) * (second ? q[static_cast<std::size_t>(j) * count + i] : 0.0) +
+                      system.damping(top, j) * v[static_cast<std::size_t>(j) * count + i];
+          surface_torque[i] = torque;
+          top_speed[i] = v[setup.top * count + i];
+        }
+        drillsim::ControllerBlock block;
+        block.samples = count;
+        block.time = time;
+        block.dt = dt_;
+        block.top_speed = top_speed.data();
+        block.surface_torque = surface_torque.data();
+        block.state = control_state.data();
+        block.motor_torque = motor_torque.data();
+        block.saturation_steps = saturation.data();
+        DRILLSIM_TRY(controller->control(block));
+      }
+      DRILLSIM_TRY(mc::step_with_stick(system, setup.rule, scheme_, count, time, dt_, second ? q.data() : nullptr,
+                                       v.data(), xi.data(), drive, sticks, work));
+      const std::uint64_t done = k + 1;
+      if (done == first_recorded_)
+        for (std::size_t i = 0; i < count; ++i) {
+          stuck_at_window[i] = sticks.contacts[setup.bit_contact].sticking(i) ? 1 : 0;
+          log_at_window[i] = sticks.contacts[setup.bit_contact].transition_count(i);
+        }
+      if (done < first_recorded_ || (done - first_recorded_) % record_every_ != 0) continue;
+      const double* x = second ? q.data() + response * count : nullptr;
+      const double* w = v.data() + response * count;
+      for (std::size_t i = 0; i < count; ++i) {
+        if (second) {
+          sums[i] += x[i];
+          sums[count + i] += x[i] * x[i];
+          sums[2 * count + i] += x[i] < 0.0 ? 1.0 : 0.0;
+        }
+        sums[3 * count + i] += w[i];
+        sums[4 * count + i] += w[i] * w[i];
+        sums[5 * count + i] += w[i] < 0.0 ? 1.0 : 0.0;
+        speed[record * count + i] = v[bit.dof * count + i] - bit.ground_speed;
+        stuck[record * count + i] = sticks.contacts[setup.bit_contact].sticking(i) ? 1 : 0;
+      }
+      times[record] = static_cast<double>(done) * dt_;
+      ++record;
+      if (context.stop_requested()) return Status::error(drillsim::StatusCode::cancelled, "interrupted");
+    }
+    std::vector<double> history(recorded);
+    std::vector<std::uint8_t> phase(recorded);
+    for (std::size_t i = 0; i < count; ++i) {
+      double* row = out + i * width_;
+      for (std::size_t j = 0; j < window_values; ++j) row[j] = sums[j * count + i] / static_cast<double>(recorded);
+      row[window_values] = second ? q[response * count + i] : 0.0;
+      row[window_values + 1] = v[response * count + i];
+      // Stick-slip inside the window [statistics_start, duration]: the log from the window's start on.
+      const stick_slip::ContactBlock& contact = sticks.contacts[setup.bit_contact];
+      const std::size_t logged = contact.logged(i), from = std::min(log_at_window[i], logged);
+      const stick_slip::CycleSummary cycles =
+          stick_slip::summarize_cycles(contact.log_times(i) + from, contact.log_kinds(i) + from, logged - from,
+                                       stuck_at_window[i] != 0, window_start, duration_);
+      double mean = 0.0;
+      for (std::uint64_t r = 0; r < recorded; ++r) mean += speed[r * count + i];
+      const double direction = mean < 0.0 ? -1.0 : 1.0;  // the bit's speed along its mean sense of rotation
+      for (std::uint64_t r = 0; r < recorded; ++r) {
+        history[r] = direction * speed[r * count + i];
+        phase[r] = stuck[r * count + i];
+      }
+      const stick_slip::Severity severity =
+          stick_slip::severity_index(times.data(), history.data(), phase.data(), recorded);
+      double* extra = row + values_per_sample;
+      extra[0] = cycles.stick_ratio;
+      extra[1] = cycles.complete_cycles > 0 ? 1.0 : 0.0;
+      extra[2] = severity.index;
+      extra[3] = static_cast<double>(saturation[i]);
+      for (std::size_t j = 0; j < values_per_sample; ++j)
+        if (!std::isfinite(row[j]))
+          return Status::error(drillsim::StatusCode::diverged, "sample " + std::to_string(first + i) +
+                                                                   " diverged (a non-finite state at t = " +
+                                                                   std::to_string(duration_) + " s): reduce dt");
+    }
+    return Status::ok();
+  }
+
+  /// summary.json of the stick-slip columns: each estimate with its standard error over the samples.
+  void report_stick(drillsim::StudyContext& context, const Setup& setup, const std::vector<double>& results) const {
+    auto& sink = context.results();
+    auto column = [&](std::size_t j) {
+      std::vector<double> values;
+      for (std::uint64_t s = 0; s < samples_; ++s) {
+        const double value = results[s * width_ + values_per_sample + j];
+        if (std::isfinite(value)) values.push_back(value);
+      }
+      return values;
+    };
+    auto publish = [&](const std::string& key, const std::vector<double>& values) {
+      sink.scalar(key + "_samples", static_cast<double>(values.size()));
+      if (values.empty()) return;
+      const auto m = drillsim::stats::moments(values.data(), values.size());
+      sink.scalar(key, m.mean);
+      sink.scalar(key + "_stderr", m.mean_stderr);
+    };
+    const std::vector<double> with = column(1);
+    const double p = std::accumulate(with.begin(), with.end(), 0.0) / static_cast<double>(with.size());
+    sink.scalar("stick_slip.probability", p);
+    // The binomial standard error sqrt(p (1 - p) / n) (0 when every sample agrees: then see _samples).
+    sink.scalar("stick_slip.probability_stderr", std::sqrt(p * (1.0 - p) / static_cast<double>(with.size())));
+    publish("stick_slip.stick_ratio", column(0));
+    publish("stick_slip.severity_index", column(2));
+    sink.scalar("stick_slip.contact_dof", static_cast<double>(setup.system.contacts[setup.bit_contact].dof));
+    if (setup.controller == nullptr) return;
+    const std::vector<double> saturated = column(3);
+    double steps = 0.0, ever = 0.0;
+    for (double value : saturated) steps += value, ever += value > 0.0 ? 1.0 : 0.0;
+    const double total = static_cast<double>(steps_) * static_cast<double>(saturated.size());
+    sink.scalar("controller.saturated_step_fraction", steps / total);
+    sink.scalar("controller.samples_saturated_fraction", ever / static_cast<double>(saturated.size()));
+    for (const auto& [name, value] : setup.controller->gains()) sink.scalar("controller." + name, value);
+    if (steps > 0.0)
+      context.warn("the top drive was at its torque or power limit in " + std::to_string(steps / total * 100.0) +
+                   " % of the steps (controller.saturated_step_fraction): its response there is the drive's limit");
   }
 
   std::uint64_t samples_;
@@ -277,6 +539,8 @@ class MonteCarlo final : public drillsim::Solver {
   std::uint64_t record_every_, steps_ = 0, first_recorded_ = 0;
   mc::Scheme scheme_;
   std::string response_role_, reference_;
+  bool stick_;
+  std::size_t width_ = values_per_sample;
 };
 
 }  // namespace

@@ -27,13 +27,15 @@ enum class PluginKind : std::uint32_t {
   solver,
   post_processor,
   drag_model,
+  controller,  // added after ABI 4's kinds: the existing values keep their numbers, so no plugin is rebuilt
 };
 
 inline constexpr PluginKind all_plugin_kinds[] = {
     PluginKind::element_model, PluginKind::bit_rock_law,   PluginKind::friction_law, PluginKind::random_input,
-    PluginKind::solver,        PluginKind::post_processor, PluginKind::drag_model};
+    PluginKind::solver,        PluginKind::post_processor, PluginKind::drag_model,   PluginKind::controller};
 
-/// "element_model", "bit_rock_law", "friction_law", "random_input", "solver", "post_processor", "drag_model".
+/// "element_model", "bit_rock_law", "friction_law", "random_input", "solver", "post_processor", "drag_model",
+/// "controller".
 const char* to_string(PluginKind kind) noexcept;
 
 struct PluginInfo {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "drillsim/bit_rock_law.hpp"
+#include "drillsim/controller.hpp"
 #include "drillsim/counts.hpp"
 #include "drillsim/drag_model.hpp"
 #include "drillsim/element_model.hpp"

@@ -1,0 +1,184 @@
+#include "contact_events.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace drillsim::model_mc {
+
+Status check_lumped(const ModelSystem& s, std::size_t dof, const std::string& what) {
+  const auto i = static_cast<Eigen::Index>(dof);
+  for (Eigen::Index j = 0; j < s.mass.cols(); ++j)
+    if (j != i && (s.mass(i, j) != 0.0 || s.mass(j, i) != 0.0))
+      return Status::invalid("[model] couples " + what + " (DOF " + std::to_string(dof) + ") to DOF " +
+                             std::to_string(j) + " through M (rule: a lumped DOF, M diagonal in its row)");
+  return Status::ok();
+}
+
+Status make_stick_rule(const ModelSystem& s, StickRule& rule) {
+  rule = StickRule{};
+  if (s.contacts.empty()) return Status::ok();
+  if (s.friction == nullptr) return Status::invalid("[model] has a friction contact but the config has no [friction]");
+  rule.tolerance = s.friction->stick_tolerance();
+  if (!(rule.tolerance > 0.0)) return Status::invalid("[friction] has no positive stick tolerance");
+  double zero = 0.0, mu0 = 0.0;
+  FrictionRequest request;
+  request.count = 1;
+  request.sliding_speed = &zero;
+  request.coefficient = &mu0;
+  s.friction->kinetic(request);  // mu_k(0+): the kinetic branch as the DOF leaves stick (eq 4.8)
+  const double mu_s = s.friction->static_coefficient();
+  for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+    const ContactPoint& c = s.contacts[k];
+    for (std::size_t j = 0; j < k; ++j)
+      if (s.contacts[j].dof == c.dof)
+        return Status::invalid("[model] has two friction contacts on DOF " + std::to_string(c.dof) +
+                               " (rule: one stick state per DOF)");
+    DRILLSIM_TRY(check_lumped(s, c.dof, "its friction-contact DOF"));
+    const auto i = static_cast<Eigen::Index>(c.dof);
+    const double scale = c.normal_force * c.lever_arm;
+    rule.capacity.push_back(scale * mu_s);  // eq 4.21: the most static friction can hold
+    rule.mass.push_back(s.mass(i, i));
+    rule.slip_start.push_back(scale * mu0);
+  }
+  return Status::ok();
+}
+
+void start_stick(const ModelSystem& s, const StickRule& rule, std::size_t samples, const double* v,
+                 std::size_t log_capacity, StickBlock& block) {
+  block.contacts.clear();
+  block.required.assign(s.contacts.size() * samples, 0.0);
+  block.leaving.assign(s.contacts.size() * samples, 0);
+  for (const ContactPoint& c : s.contacts) {
+    block.contacts.emplace_back(samples, rule.tolerance, log_capacity, stick_slip::LogGrowth::grow);
+    stick_slip::ContactBlock& contact = block.contacts.back();
+    for (std::size_t i = 0; i < samples; ++i) {
+      const double u = v[c.dof * samples + i] - c.ground_speed;
+      if (u == 0.0)
+        contact.start_in_stick(i);
+      else
+        contact.start_in_slip(i, u > 0.0 ? 1 : -1, std::abs(u) > rule.tolerance);
+    }
+  }
+}
+
+Status step_with_stick(const ModelSystem& s, const StickRule& rule, Scheme scheme, std::size_t B, double time,
+                       double dt, double* q, double* v, const double* xi, const DriveTorque& drive, StickBlock& block,
+                       Workspace& w) noexcept {
+  try {
+    // The drive's torque, held over the step, on its (lumped) DOF: a_d += T / M_dd.
+    const double drive_inverse_mass = drive.values != nullptr ? 1.0 / s.mass(static_cast<Eigen::Index>(drive.dof),
+                                                                             static_cast<Eigen::Index>(drive.dof))
+                                                              : 0.0;
+    auto add_drive = [&](double* a) {
+      if (drive.values == nullptr) return;
+      double* row = a + drive.dof * B;
+      for (std::size_t i = 0; i < B; ++i) row[i] += drive.values[i] * drive_inverse_mass;
+    };
+    const std::size_t values = s.dofs * B, contacts = s.contacts.size();
+    const bool second = !s.first_order;
+    block.old_v.assign(v, v + values);
+    w.a0.resize(values);
+    DRILLSIM_TRY(rates(s, B, time, q, v, xi, w.a0.data(), w));
+    add_drive(w.a0.data());
+    // Stick phase: the holding torque at the step's start decides whether the contact still holds (eq 4.23).
+    for (std::size_t k = 0; k < contacts; ++k) {
+      const ContactPoint& c = s.contacts[k];
+      stick_slip::ContactBlock& contact = block.contacts[k];
+      double* a = w.a0.data() + c.dof * B;
+      double* required = block.required.data() + k * B;
+      std::uint8_t* leaving = block.leaving.data() + k * B;
+      const bool excited = xi != nullptr && s.excitation_dof == c.dof;
+      for (std::size_t i = 0; i < B; ++i) {
+        leaving[i] = 0;
+        if (!contact.sticking(i)) continue;
+        // rates() applied no friction (u = 0, sgn 0): M_cc a_c is the net force the friction must balance.
+        const double r = rule.mass[k] * a[i] - (excited ? xi[i] : 0.0);
+        const stick_slip::Located at = contact.locate_stick(required[i], r, rule.capacity[k], rule.capacity[k]);
+        if (at.event == stick_slip::Event::leave_stick) {
+          const double instant = std::max(0.0, time - (1.0 - at.fraction) * dt);
+          contact.leave_stick(i, instant, second ? q[c.dof * B + i] : 0.0, at.direction);
+          leaving[i] = 1;
+          a[i] -= rule.slip_start[k] * at.direction / rule.mass[k];  // friction opposes the new slip (eq 4.8)
+        } else {
+          a[i] = 0.0;  // held: the reaction is -r
+          required[i] = r;
+        }
+      }
+    }
+    if (scheme == Scheme::euler_maruyama) {
+      for (std::size_t k = 0; k < values; ++k) v[k] += dt * w.a0[k];
+      if (second)
+        for (std::size_t k = 0; k < values; ++k) q[k] += dt * v[k];
+    } else {
+      w.v1.resize(values);
+      w.a1.resize(values);
+      for (std::size_t k = 0; k < values; ++k) w.v1[k] = v[k] + dt * w.a0[k];
+      if (second) {
+        w.q1.resize(values);
+        for (std::size_t k = 0; k < values; ++k) w.q1[k] = q[k] + dt * v[k];
+      }
+      DRILLSIM_TRY(rates(s, B, time + dt, second ? w.q1.data() : nullptr, w.v1.data(), xi, w.a1.data(), w));
+      add_drive(w.a1.data());
+      for (std::size_t k = 0; k < contacts; ++k) {
+        const std::size_t dof = s.contacts[k].dof;
+        for (std::size_t i = 0; i < B; ++i)
+          if (block.contacts[k].sticking(i) && block.leaving[k * B + i] == 0) w.a1[dof * B + i] = 0.0;
+      }
+      if (second)
+        for (std::size_t k = 0; k < values; ++k) q[k] += 0.5 * dt * (v[k] + w.v1[k]);
+      for (std::size_t k = 0; k < values; ++k) v[k] += 0.5 * dt * (w.a0[k] + w.a1[k]);
+    }
+    // Slip phase: a sliding speed that reaches the band sticks if the contact can hold it there (eqs 4.10, 4.21).
+    bool any_band = false;
+    block.scratch_v.assign(v, v + values);
+    std::vector<stick_slip::Located> band(contacts * B);
+    for (std::size_t k = 0; k < contacts; ++k) {
+      const ContactPoint& c = s.contacts[k];
+      stick_slip::ContactBlock& contact = block.contacts[k];
+      for (std::size_t i = 0; i < B; ++i) {
+        if (contact.sticking(i)) continue;
+        const double u0 = block.old_v[c.dof * B + i] - c.ground_speed, u1 = v[c.dof * B + i] - c.ground_speed;
+        if (block.leaving[k * B + i] != 0) {
+          contact.track(i, u1);
+          continue;
+        }
+        const stick_slip::Located at = contact.locate_slip(i, u0, u1);
+        if (at.event == stick_slip::Event::reach_band) {
+          band[k * B + i] = at;
+          block.scratch_v[c.dof * B + i] = c.ground_speed;
+          any_band = true;
+          continue;
+        }
+        if (at.event == stick_slip::Event::reverse) contact.reverse(i);
+        contact.track(i, u1);
+      }
+    }
+    if (!any_band) return Status::ok();
+    // The holding torque at the step's end with the candidates moved onto the ground speed (no friction, no noise).
+    block.scratch_a.resize(values);
+    DRILLSIM_TRY(rates(s, B, time + dt, q, block.scratch_v.data(), nullptr, block.scratch_a.data(), w));
+    add_drive(block.scratch_a.data());
+    for (std::size_t k = 0; k < contacts; ++k) {
+      const ContactPoint& c = s.contacts[k];
+      stick_slip::ContactBlock& contact = block.contacts[k];
+      for (std::size_t i = 0; i < B; ++i) {
+        const stick_slip::Located& at = band[k * B + i];
+        if (at.event != stick_slip::Event::reach_band) continue;
+        const double r = rule.mass[k] * block.scratch_a[c.dof * B + i];
+        if (stick_slip::holds(r, rule.capacity[k])) {
+          contact.enter_stick(i, time + at.fraction * dt, second ? q[c.dof * B + i] : 0.0);
+          v[c.dof * B + i] = c.ground_speed;
+          block.required[k * B + i] = r;
+        } else {
+          contact.pass_band(i);
+        }
+      }
+    }
+    return Status::ok();
+  } catch (const std::exception& error) {
+    return Status::failure(std::string("monte_carlo stick events: ") + error.what());
+  }
+}
+
+}  // namespace drillsim::model_mc

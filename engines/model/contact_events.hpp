@@ -1,0 +1,73 @@
+// Stick-slip events at the friction contacts of a ModelSystem (engines/model/model_system.hpp), for drives that
+// hold a stick phase over finite time (a prescribed top speed, a motor torque, a controller).
+//
+// The rule is the seed's (eqs 3.6, 3.7, 4.10, 4.11, 4.21-4.23) through the shared state machine of
+// drillsim/stick_slip.hpp (ContactBlock), not a copy of it:
+//   slip -> stick  when the sliding speed u = q'_c - ground falls to the law's tolerance e after it exceeded e,
+//                  and the torque that would hold the DOF, r, is within the static capacity s = F_N r_lever mu_s;
+//                  the DOF then moves with the ground (u = 0 exactly, its rate equation replaced by a_c = 0);
+//   stick -> slip  when |r| exceeds s; the DOF leaves in the direction of r with the kinetic friction at u = 0+.
+// In stick the friction is the reaction -r; r is the DOF's net force without friction and without the random
+// excitation: like the seed's eq 4.22 (W(t) in slip only), a white-noise value per step is not a bounded torque,
+// and the static friction takes it up. The holding torque r = M_cc a_c needs M's row c to have no entry outside
+// the diagonal (a lumped contact DOF: the two-inertia pendulum, the single-DOF models); make_stick_rule refuses
+// any other model.
+//
+// Accuracy: transitions are detected at the ends of steps and located inside the step by linear interpolation for
+// the log (O(dt^2) in the logged instant); the state switches at the step's end, so the trajectory carries an O(dt)
+// error per transition (the chapter solvers' sub-stepping removes it; a test bounds the difference to them).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <drillsim/sdk.hpp>
+#include <drillsim/stick_slip.hpp>
+#include <string>
+#include <vector>
+
+#include "engines/model/model_system.hpp"
+
+namespace drillsim::model_mc {
+
+/// Per contact of the system: what the stick rule needs.
+struct StickRule {
+  std::vector<double> capacity;    // s = F_N r mu_s, N m (or N)
+  std::vector<double> mass;        // M_cc of the contact DOF
+  std::vector<double> slip_start;  // F_N r mu_k(0+): the friction as the DOF leaves stick
+  double tolerance = 0.0;          // e of the friction law
+};
+
+/// Refuses (invalid Status) a system without a friction law, two contacts on one DOF, or a contact DOF whose row
+/// of M has an off-diagonal entry.
+Status make_stick_rule(const ModelSystem& system, StickRule& rule);
+
+/// Stick state of a block of samples, one ContactBlock per contact.
+struct StickBlock {
+  std::vector<stick_slip::ContactBlock> contacts;
+  std::vector<double> required;  // contacts x samples: r at the last step's start (for locating a leave)
+  std::vector<double> scratch_v, scratch_a, old_v;
+  std::vector<std::uint8_t> leaving;  // contacts x samples
+};
+
+/// Builds the block's state from (q, v) of `samples` samples: a contact at u = 0 starts in stick. `log_capacity`
+/// transitions are reserved per sample (the log grows beyond it).
+void start_stick(const ModelSystem& system, const StickRule& rule, std::size_t samples, const double* v,
+                 std::size_t log_capacity, StickBlock& block);
+
+/// A per-sample torque (or force) on one DOF, held over the step (a digital drive's zero-order hold): the motor
+/// torque of a controller at the top. The DOF's row of M must be diagonal (check_lumped).
+struct DriveTorque {
+  std::size_t dof = 0;
+  const double* values = nullptr;  // samples; null: none
+};
+
+/// Refuses (invalid Status naming `what`) a DOF coupled to another through M.
+Status check_lumped(const ModelSystem& system, std::size_t dof, const std::string& what);
+
+/// One step of `scheme` from t to t + dt with the stick rule: as step() of model_system.hpp for slipping
+/// contacts; a sticking contact DOF keeps u = 0 while |r| <= s.
+Status step_with_stick(const ModelSystem& system, const StickRule& rule, Scheme scheme, std::size_t samples,
+                       double time, double dt, double* q, double* v, const double* xi, const DriveTorque& drive,
+                       StickBlock& block, Workspace& work) noexcept;
+
+}  // namespace drillsim::model_mc

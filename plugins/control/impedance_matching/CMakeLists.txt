@@ -1,0 +1,1 @@
+drillsim_add_plugin(impedance_matching SOURCES impedance_matching.cpp LIBRARIES control_engine)

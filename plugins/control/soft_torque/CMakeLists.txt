@@ -1,0 +1,1 @@
+drillsim_add_plugin(soft_torque SOURCES soft_torque.cpp LIBRARIES control_engine)

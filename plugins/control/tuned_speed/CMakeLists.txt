@@ -1,0 +1,1 @@
+drillsim_add_plugin(tuned_speed SOURCES tuned_speed.cpp LIBRARIES control_engine)
