@@ -61,6 +61,11 @@ class MonteCarlo final : public drillsim::Solver {
                          "slip_only: contact forces without a stick state (white noise on the contact DOF only); "
                          "stick_slip: the contacts stick and slip by the seed's rule (eqs 4.10, 4.21-4.23)")
             .otherwise(std::string("slip_only")),
+        drillsim::choice("initial_state", {"rest", "steady_rotation"},
+                         "rest: every DOF at rest but the driven ones; steady_rotation (contact_model = stick_slip): "
+                         "every DOF turning at the model's top speed, the string wound to carry the steady torque, "
+                         "the contacts slipping (the state a linear stability analysis perturbs)")
+            .otherwise(std::string("rest")),
     };
   }
   static std::vector<drillsim::Slot> slots() {
@@ -83,7 +88,10 @@ class MonteCarlo final : public drillsim::Solver {
         scheme_(p.text("scheme") == "heun" ? mc::Scheme::heun : mc::Scheme::euler_maruyama),
         response_role_(p.text("response_dof")),
         reference_(p.text("reference")),
-        stick_(p.text("contact_model") == "stick_slip") {
+        stick_(p.text("contact_model") == "stick_slip"),
+        steady_start_(p.text("initial_state") == "steady_rotation") {
+    if (steady_start_ && !stick_)
+      throw drillsim::ParameterError("initial_state", "\"steady_rotation\" needs contact_model = \"stick_slip\"");
     width_ = values_per_sample + (stick_ ? stick_values : 0);
     steps_ = drillsim::whole_count(duration_, dt_, "dt", "the number of steps duration / dt");
     if (!(start_ < duration_))
@@ -132,6 +140,8 @@ class MonteCarlo final : public drillsim::Solver {
     std::size_t bit_contact = 0;  // the contact whose stick-slip is reported
     drillsim::Controller* controller = nullptr;
     std::size_t top = 0;
+    std::vector<double> steady_q = {}, steady_v = {};  // initial_state = steady_rotation: one sample's state
+    double steady_torque = 0.0;                        // the top's torque at steady rotation, N m
   };
 
   /// Every rule run_checked() relies on, before any sample is drawn.
@@ -167,6 +177,7 @@ class MonteCarlo final : public drillsim::Solver {
                               "acting on that DOF (no stick phase of finite length: docs/benchmarks.md); write "
                               "contact_model = \"stick_slip\" for stick-slip under other inputs");
     if (stick_) check_stick(*model, context, report, setup);
+    if (steady_start_) steady_state(*model, report, setup);
     const double radius = mc::step_map_radius(setup.system, scheme_, dt_);
     if (radius > 1.0 + 1e-12)
       report.error("dt", "dt = " + std::to_string(dt_) + " s is above the " + mc::to_string(scheme_) +
@@ -222,6 +233,55 @@ class MonteCarlo final : public drillsim::Solver {
                       "this controller reads a delayed downhole bit speed, which monte_carlo does not measure yet");
     const Status configured = setup.controller->configure(controller_setup(model, setup));
     if (!configured) report.failed("controller", configured);
+  }
+
+  /// initial_state = steady_rotation: every free DOF at the top speed Omega, the contacts slipping at Omega minus
+  /// their ground speed with their kinetic friction, and the twist q solving K q = b - C Omega 1 - friction with
+  /// the top's rotation 0 (K's rigid mode: a free top). The top's torque that holds this is the controller's start.
+  void steady_state(const drillsim::ElementModel& model, drillsim::ConfigReport& report, Setup& setup) const {
+    const mc::ModelSystem& s = setup.system;
+    const double omega = model.operating_point().top_speed;
+    if (!(omega > 0.0))
+      return report.error("initial_state",
+                          "\"steady_rotation\" needs the model's top speed (its operating point has none)");
+    const auto n = static_cast<Eigen::Index>(s.dofs);
+    const Eigen::VectorXd v = Eigen::VectorXd::Constant(n, omega);
+    Eigen::VectorXd f = s.load - s.damping * v;
+    for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+      const drillsim::ContactPoint& c = s.contacts[k];
+      double speed = std::abs(omega - c.ground_speed), mu = 0.0;
+      drillsim::FrictionRequest request;
+      request.count = 1;
+      request.sliding_speed = &speed;
+      request.coefficient = &mu;
+      s.friction->kinetic(request);
+      f(static_cast<Eigen::Index>(c.dof)) -= c.normal_force * c.lever_arm * mu * (omega > c.ground_speed ? 1.0 : -1.0);
+    }
+    // Fix the top (or the first driven DOF) at q = 0 and solve the others' twist.
+    const std::ptrdiff_t top_role = model.dof(drillsim::dof_roles::top);
+    const Eigen::Index fixed = top_role >= 0 ? static_cast<Eigen::Index>(top_role) : 0;
+    std::vector<Eigen::Index> rest;
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (i != fixed) rest.push_back(i);
+    const auto m = static_cast<Eigen::Index>(rest.size());
+    Eigen::MatrixXd K(m, m);
+    Eigen::VectorXd g(m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      g(i) = f(rest[i]);
+      for (Eigen::Index j = 0; j < m; ++j) K(i, j) = s.stiffness(rest[i], rest[j]);
+    }
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
+    if (m > 0 && !lu.isInvertible())
+      return report.error("initial_state", "\"steady_rotation\": the string's stiffness below the top is singular");
+    if (m > 0) {
+      const Eigen::VectorXd twist = lu.solve(g);
+      for (Eigen::Index i = 0; i < m; ++i) q(rest[i]) = twist(i);
+    }
+    setup.steady_q.assign(q.data(), q.data() + n);
+    setup.steady_v.assign(v.data(), v.data() + n);
+    // The torque the drive supplies at the top: (K q + C v)_top - b_top.
+    setup.steady_torque = (s.stiffness.row(fixed) * q + s.damping.row(fixed) * v)(0) - s.load(fixed);
   }
 
   /// What the controller needs from the model: set speed, J_t, the string below the top as one lumped inertia on
@@ -374,6 +434,12 @@ class MonteCarlo final : public drillsim::Solver {
     std::vector<double> sums(window_values * count, 0.0);
     mc::Workspace work;
     mc::start_at_rest(system, count, second ? q.data() : nullptr, v.data());
+    if (steady_start_)
+      for (std::size_t j = 0; j < n; ++j)
+        for (std::size_t i = 0; i < count; ++i) {
+          if (second) q[j * count + i] = setup.steady_q[j];
+          v[j * count + i] = setup.steady_v[j];
+        }
     mc::StickBlock sticks;
     mc::start_stick(system, setup.rule, count, v.data(), 64, sticks);
     const drillsim::ContactPoint& bit = system.contacts[setup.bit_contact];
@@ -388,8 +454,9 @@ class MonteCarlo final : public drillsim::Solver {
     std::vector<std::uint64_t> saturation(count, 0);
     if (controller != nullptr) {
       control_state.assign(controller->state_size() * count, 0.0);
-      const std::vector<double> at_rest(count, 0.0);  // the start from rest: no torque to hold yet
-      DRILLSIM_TRY(controller->initialise(count, at_rest.data(), control_state.data()));
+      // From rest there is no torque to hold yet; at steady rotation the drive holds the steady torque.
+      const std::vector<double> held(count, steady_start_ ? setup.steady_torque : 0.0);
+      DRILLSIM_TRY(controller->initialise(count, held.data(), control_state.data()));
     }
     mc::DriveTorque drive;
     drive.dof = setup.top;
@@ -518,7 +585,14 @@ class MonteCarlo final : public drillsim::Solver {
     sink.scalar("stick_slip.probability", p);
     // The binomial standard error sqrt(p (1 - p) / n) (0 when every sample agrees: then see _samples).
     sink.scalar("stick_slip.probability_stderr", std::sqrt(p * (1.0 - p) / static_cast<double>(with.size())));
-    publish("stick_slip.stick_ratio", column(0));
+    // A bit stuck through the whole window has no cycle, so it is no stick-slip sample: it is stalled, reported apart.
+    const std::vector<double> ratio = column(0);
+    const double stalled =
+        static_cast<double>(std::count(ratio.begin(), ratio.end(), 1.0)) / static_cast<double>(samples_);
+    sink.scalar("stick_slip.stalled_probability", stalled);
+    sink.scalar("stick_slip.stalled_probability_stderr",
+                std::sqrt(stalled * (1.0 - stalled) / static_cast<double>(samples_)));
+    publish("stick_slip.stick_ratio", ratio);
     publish("stick_slip.severity_index", column(2));
     sink.scalar("stick_slip.contact_dof", static_cast<double>(setup.system.contacts[setup.bit_contact].dof));
     if (setup.controller == nullptr) return;
@@ -539,7 +613,7 @@ class MonteCarlo final : public drillsim::Solver {
   std::uint64_t record_every_, steps_ = 0, first_recorded_ = 0;
   mc::Scheme scheme_;
   std::string response_role_, reference_;
-  bool stick_;
+  bool stick_, steady_start_;
   std::size_t width_ = values_per_sample;
 };
 
