@@ -63,4 +63,7 @@ done
 # check refuses a controller on a top the model drives itself, and stick events without a contact.
 "$drillsim" check "$here/pendulum_controller.toml" --set model.top_drive=speed >out 2>err && fail "check accepted two drives"
 grep -q "drives its top DOF itself" err || fail "no message for two drives: $(cat err)"
+"$drillsim" check "$here/pendulum_controller.toml" --set solver.contact_model=slip_only >out 2>err &&
+  fail "check accepted a controller that would not act"
+grep -q "contact_model" err || fail "no message for a controller with slip_only: $(cat err)"
 exit 0

@@ -177,6 +177,10 @@ class MonteCarlo final : public drillsim::Solver {
                               "acting on that DOF (no stick phase of finite length: docs/benchmarks.md); write "
                               "contact_model = \"stick_slip\" for stick-slip under other inputs");
     if (stick_) check_stick(*model, context, report, setup);
+    if (!stick_ && context.get<drillsim::Controller>("controller") != nullptr)
+      report.error("contact_model",
+                   "a [controller] drives the top with contact_model = \"stick_slip\" only (with "
+                   "\"slip_only\" it would not act)");
     if (steady_start_) steady_state(*model, report, setup);
     const double radius = mc::step_map_radius(setup.system, scheme_, dt_);
     if (radius > 1.0 + 1e-12)
