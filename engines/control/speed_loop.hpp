@@ -103,7 +103,8 @@ class SpeedLoop {
     double* integral = b.state;
     double* low = b.state + n;
     // Exact discretisation of the first-order low-pass over the step (stable for any dt / tau).
-    const double blend = g.torque_compliance > 0.0 ? 1.0 - std::exp(-b.dt / g.filter_time) : 0.0;
+    const double blend =
+        g.torque_compliance > 0.0 ? -std::expm1(-b.dt / g.filter_time) : 0.0;  // 1 - e^-x, no cancellation
     for (std::size_t i = 0; i < n; ++i) {
       const double reference = set_speed_ - g.torque_compliance * (b.surface_torque[i] - low[i]);
       const double error = reference - b.top_speed[i];
