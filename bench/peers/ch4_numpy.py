@@ -18,7 +18,9 @@ the deterministic cycle's leave instant t1 (phase omega_1 t1 = 3.570113 rad, doc
 drillsim's `initial_state = "leave_stick"` does.
 
 Prints one JSON line: samples, steps, seconds of the Monte Carlo loop, the stick ratio R = stick time / period
-over each sample's complete cycles, first leave to last leave (eq 4.40), its mean and standard error.
+over each sample's complete cycles, first leave to last leave (eq 4.40; the stick fraction of the whole run for a
+sample with fewer than two leaves, as drillsim counts it), its mean and standard error, and the fraction of
+samples with a complete cycle (drillsim's mc.fraction_with_stick_slip).
 """
 import argparse
 import json
@@ -127,9 +129,14 @@ def main():
         t = t_end
     seconds, cpu_seconds = time.perf_counter() - start, time.process_time() - start_cpu
 
+    # R per sample as drillsim's summarize_cycles defines it (numerics/src/stick_slip.cpp): over the complete
+    # cycles, first to last leave, for a sample that left stick at least twice; otherwise the stick fraction of
+    # the whole run (0 for a sample that never re-sticks), and such samples count in the mean too.
     span = last_leave - first_leave
     complete = leaves >= 2
-    ratio = (stick_at_last[complete] - stick_at_first[complete]) / span[complete]
+    whole_run = steps * dt
+    ratio = np.where(complete, (stick_at_last - stick_at_first) / np.where(complete, span, 1.0),
+                     stick_time / whole_run)
     print(json.dumps({
         "samples": n,
         "steps": steps,
@@ -142,6 +149,7 @@ def main():
         "stick_ratio_std": float(ratio.std(ddof=1)),
         "stick_ratio_mean_stderr": float(ratio.std(ddof=1) / math.sqrt(ratio.size)),
         "stick_ratio_count": int(ratio.size),
+        "fraction_with_stick_slip": float(complete.mean()),
     }))
 
 
