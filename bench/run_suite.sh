@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The benchmark suite of issue 7: every bench_* executable of a build (Google Benchmark, JSON output) and
 # end-to-end thread and rank scaling of `drillsim run` on the chapter-4 and chapter-6 configs. Prints a
-# markdown table (kernel, command, rate, speed-up) for docs/performance.md on stdout.
+# markdown table (kernel, command, rate, speed-up, issue 15's per-core target met or missed by how much) on stdout.
 #
 #   bench/run_suite.sh [--quick] [BUILD_DIR]     BUILD_DIR defaults to build (relative to the current folder)
 #
@@ -70,6 +70,34 @@ units = {"samples_per_s": "samples/s", "steps_per_s": "steps/s", "sample_steps_p
          "element_samples_per_s": "element-samples/s", "items_per_second": "items/s"}
 
 
+# Issue 15's per-core targets: (benchmark name pattern, counter or "seconds" for the real time per iteration,
+# ">=" or "<=", value, the target as the issue states it). A benchmark not listed has none ("-").
+targets = [
+    (r"^BM_Normals/level:", "values_per_s", ">=", 5e8, "<= 2 ns per normal"),
+    (r"^BM_SolverBaseCase", "seconds", "<=", 0.15, "<= 0.15 s (2 threads)"),
+    (r"^BM_block_run/100/", "sample_steps_per_s", ">=", 5e7, ">= 5e7 sample-steps/s"),
+    (r"^BM_MonteCarloSampleStep/64", "sample_steps_per_s", ">=", 1e7, ">= 1e7 sample-steps/s"),
+    # 0.5 of the stochastic Newmark step's L2 bound, 59 k steps/s (docs/performance.md, roofline).
+    (r"^BM_StochasticNewmarkStep(/|$)", "steps_per_s", ">=", 2.95e4, ">= 0.5 of its L2 bound: 2.95e4 steps/s"),
+    (r"^BM_monte_carlo_20000_seed_elements/1/", "samples_per_s", ">=", 3e6, ">= 3e6 samples/s"),
+    (r"^BM_BaseCase/random_mu1:0/threads:1", "seconds", "<=", 0.05, "<= 0.05 s"),
+]
+seconds_per_unit = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+
+
+def target_of(name, run):
+    """'met' or 'missed by Nx' against issue 15's target, or '-' when the benchmark has none."""
+    for pattern, key, sense, value, text in targets:
+        if not re.search(pattern, name):
+            continue
+        got = run["real_time"] * seconds_per_unit[run["time_unit"]] if key == "seconds" else run.get(key)
+        if got is None or not got > 0:
+            return f"{text}: not measured"
+        factor = value / got if sense == ">=" else got / value
+        return f"{text}: **met**" if factor <= 1.0 else f"{text}: **missed by {factor:.2g}x**"
+    return "-"
+
+
 def rate_of(run):
     return next(((key, run[key]) for key in preferred if key in run), (None, None))
 
@@ -89,7 +117,7 @@ by_name = {run["name"]: run for run in runs if run.get("run_type", "iteration") 
 for name, run in by_name.items():
     command = f"`{exe} --benchmark_filter='^{re.escape(name)}$' --benchmark_min_time={min_time}`"
     if run.get("error_occurred"):
-        print(f"{short} {name}\t{command}\tfailed: {run.get('error_message', '')}\t-")
+        print(f"{short} {name}\t{command}\tfailed: {run.get('error_message', '')}\t-\t{target_of(name, {})}")
         continue
     key, value = rate_of(run)
     if key is None:
@@ -104,7 +132,7 @@ for name, run in by_name.items():
         if base:
             speedup = f"{value / base:.2f}x vs 1 thread"
     label = f" ({run['label']})" if run.get("label") else ""
-    print(f"{short} {name}{label}\t{command}\t{rate}\t{speedup}")
+    print(f"{short} {name}{label}\t{command}\t{rate}\t{speedup}\t{target_of(name, run)}")
 PY
 
 # Prints "CASE_SECONDS MC_SAMPLES MC_SECONDS" of a finished run: the seconds spent in its cases (run.json's stage
@@ -287,7 +315,9 @@ print(f"ch4 MC vs numpy, {samples} samples x {steps} steps, 1 thread\t`drillsim 
       f"--case deterministic_mu1 --set solver.time_step=3.1946e-4 --threads 1` vs `bench/peers/ch4_numpy.py`\t"
       f"drillsim {ds_ns:.3g} ns/sample-step (Monte Carlo {mc['wall_time_s']:.3g} s), numpy {np_ns:.3g} "
       f"(CPU {numpy_line['cpu_ns_per_sample_step']:.3g}); R = {r['mean']:.5f} +- {r['mean_stderr']:.5f} vs "
-      f"{numpy_line['stick_ratio_mean']:.5f} +- {numpy_line['stick_ratio_mean_stderr']:.5f} (z = {z:.2f})\t{verdict}")
+      f"{numpy_line['stick_ratio_mean']:.5f} +- {numpy_line['stick_ratio_mean_stderr']:.5f} (z = {z:.2f})\t{verdict}\t"
+      f"<= 3 ns: {'**met**' if ds_ns <= 3.0 else f'**missed by {ds_ns / 3.0:.2g}x**'}; >= 8x numpy (CPU): "
+      f"{'**met**' if numpy_line['cpu_ns_per_sample_step'] / ds_ns >= 8.0 else '**missed**'}")
 PY
   else
     printf '%s\t%s\t%s\t%s\n' "ch4 MC vs numpy" "drillsim run / bench/peers/ch4_numpy.py" "failed (see $out.log, $work/ch4-peer-numpy.log)" - >>"$rows"
@@ -299,8 +329,8 @@ load=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo unknown)
 echo "Benchmark suite, $(date -u +%Y-%m-%dT%H:%M:%SZ), $(nproc) cores, load average at the end $load$( ((quick)) && echo ', --quick (figures not meaningful)')"
 echo "Build: $build ($(git -C "$repo" rev-parse --short=12 HEAD 2>/dev/null || echo 'no git'))"
 echo
-echo "| kernel | command | rate | speed-up |"
-echo "|---|---|---|---|"
-while IFS=$'\t' read -r kernel command rate speedup; do
-  echo "| $kernel | $command | $rate | $speedup |"
+echo "| kernel | command | rate | speed-up | target (#15), per core |"
+echo "|---|---|---|---|---|"
+while IFS=$'\t' read -r kernel command rate speedup target; do
+  echo "| $kernel | $command | $rate | $speedup | ${target:--} |"
 done <"$rows"
