@@ -35,6 +35,7 @@ BlockSimulation::BlockSimulation(const SdofSystem& system, const NoiseSource& no
       noise_previous_(count, 0.0),
       flags_(count, 0) {
   if (noise_.process != nullptr) noise_state_.assign(count * noise_.process->state_size(), 0.0);
+  bridge_cutoff_ = 40.0 * (noise_.intensity * dt_) * (1.0 + 1e-12);
 }
 
 void BlockSimulation::start_in_stick(std::size_t i, double x) {
@@ -134,16 +135,18 @@ Status BlockSimulation::advance(std::uint64_t steps) {
   for (std::uint64_t s = 0; s < steps; ++s) {
     const double t0 = time();
     const double t1 = t_start_ + static_cast<double>(step_ + 1) * dt;
-    // Predict every sample to the step's end in its current stage.
+    // Predict every sample to the step's end in its current stage: both stages' values, then a select, so the
+    // loop has no branch and packs (a stuck sample's a_ is NaN: its slip values are computed and dropped;
+    // v_half_ is read only for slipping samples).
+    const std::uint8_t* stuck = contact_.sticking_flags();
     for (std::size_t i = 0; i < n; ++i) {
-      if (contact_.sticking(i)) {
-        x_end_[i] = x_[i] + w * dt;
-        speed_[i] = 0.0;
-      } else {
-        v_half_[i] = v_[i] + half * a_[i];
-        x_end_[i] = x_[i] + dt * v_half_[i];
-        speed_[i] = speed_along(i, w - (v_[i] + dt * a_[i]));
-      }
+      const double v_half = v_[i] + half * a_[i];
+      const double x_slip = x_[i] + dt * v_half;
+      const double speed_slip = speed_along(i, w - (v_[i] + dt * a_[i]));
+      const double x_stick = x_[i] + w * dt;
+      v_half_[i] = v_half;
+      x_end_[i] = stuck[i] != 0 ? x_stick : x_slip;
+      speed_[i] = stuck[i] != 0 ? 0.0 : speed_slip;
     }
     noise_previous_.swap(noise_values_);
     DRILLSIM_TRY(draw_noise(step_ + 1, false));
@@ -215,8 +218,12 @@ bool BlockSimulation::bridge_crossed(std::size_t i, double v_end) const noexcept
   if (!(d0 > 0.0 && d1 > 0.0)) return false;
   // Brownian bridge of the speed between its end values (docs/path-integration.md section 2.1): the drift
   // drops out of a bridge; the variance of the speed increment over the step is G dt to leading order.
+  // e^-40 = 4e-18: far from the line, no uniform is drawn. The product test skips the division for most
+  // samples; its margin (1e-12 relative, far above rounding) makes it imply the quotient test, so the
+  // decisions (and bits) are those of the quotient alone.
+  if (2.0 * d0 * d1 > bridge_cutoff_) return false;
   const double exponent = 2.0 * d0 * d1 / (noise_.intensity * dt_);
-  if (exponent > 40.0) return false;  // e^-40 = 4e-18: far from the line, no uniform is drawn
+  if (exponent > 40.0) return false;
   const double u = uniforms({noise_.seed, noise_.bridge_stream, first_sample_ + i, step_ + 1})[0];
   return u < std::exp(-exponent);
 }

@@ -102,6 +102,7 @@ class BlockSimulation {
   std::vector<std::uint8_t> flags_;
   TorqueScratch scratch_;
   std::uint64_t event_limit_hits_ = 0, bridge_entries_ = 0;
+  double bridge_cutoff_ = 0.0;  // 2 d0 d1 above it: the bridge exponent exceeds 40 (bridge_crossed)
 };
 
 }  // namespace drillsim::sdof

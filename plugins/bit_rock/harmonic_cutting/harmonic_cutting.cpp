@@ -72,33 +72,54 @@ class HarmonicCutting final : public drillsim::BitRockLaw {
     const double cutting_slip = mean_ + amplitude_ * std::sin(frequency(r.top_speed) * r.time);
     const double static_default = r.friction->static_coefficient();
 
-    // Chunks with stack buffers: one friction call per chunk and no allocation in a noexcept hot path.
+    // Chunks with stack buffers: one friction call per chunk and no allocation in a noexcept hot path. Each
+    // output is its own branch-free loop over the chunk (the optional pointers are tested once per chunk, the
+    // stick/slip choice is a select), so the compiler packs them; every value is the same expression as per
+    // sample, so the bits do not change.
     constexpr std::size_t chunk = 256;
-    double speed[chunk], mu[chunk], slope[chunk];
+    double speed[chunk], mu[chunk], slope[chunk], arm[chunk];
     for (std::size_t begin = 0; begin < r.count; begin += chunk) {
       const std::size_t n = std::min(chunk, r.count - begin);
-      for (std::size_t k = 0; k < n; ++k) speed[k] = r.angular_velocity ? std::abs(r.angular_velocity[begin + k]) : 0.0;
+      const double* velocity = r.angular_velocity != nullptr ? r.angular_velocity + begin : nullptr;
+      const std::uint8_t* sticking = r.sticking != nullptr ? r.sticking + begin : nullptr;
+      const double* weight = r.applied_weight_on_bit + begin;
+      if (velocity != nullptr)
+        for (std::size_t k = 0; k < n; ++k) speed[k] = std::abs(velocity[k]);
+      else
+        std::fill(speed, speed + n, 0.0);
       drillsim::FrictionRequest friction{n, speed, r.static_coefficient ? r.static_coefficient + begin : nullptr, mu,
                                          slope};
       r.friction->kinetic(friction);
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t i = begin + k;
-        const double arm = r.applied_weight_on_bit[i] * radius_;  // W r_b
-        const bool stuck = r.sticking != nullptr && r.sticking[i] != 0;
-        if (r.static_torque_capacity != nullptr)
-          r.static_torque_capacity[i] = arm * (r.static_coefficient ? r.static_coefficient[i] : static_default);
-        if (stuck) {
-          r.torque_on_bit[i] = mean_;
-          if (r.torque_on_bit_speed_slope != nullptr) r.torque_on_bit_speed_slope[i] = 0.0;
-        } else {
-          // Sign of the friction from the sign bit, so -0.0 means "about to slip backwards" (bit_rock_law.hpp).
-          r.torque_on_bit[i] = cutting_slip + std::copysign(arm * mu[k], r.angular_velocity[i]);
-          if (r.torque_on_bit_speed_slope != nullptr) r.torque_on_bit_speed_slope[i] = arm * slope[k];
-        }
-        if (r.weight_on_bit != nullptr) r.weight_on_bit[i] = r.applied_weight_on_bit[i];
-        if (r.weight_on_bit_slope != nullptr) r.weight_on_bit_slope[i] = 0.0;
-        if (r.torque_on_bit_slope != nullptr) r.torque_on_bit_slope[i] = 0.0;
+      for (std::size_t k = 0; k < n; ++k) arm[k] = weight[k] * radius_;  // W r_b
+      if (double* capacity = r.static_torque_capacity; capacity != nullptr) {
+        capacity += begin;
+        if (r.static_coefficient != nullptr)
+          for (std::size_t k = 0; k < n; ++k) capacity[k] = arm[k] * r.static_coefficient[begin + k];
+        else
+          for (std::size_t k = 0; k < n; ++k) capacity[k] = arm[k] * static_default;
       }
+      double* torque = r.torque_on_bit + begin;
+      if (velocity == nullptr) {  // every sample sticks (checked above)
+        std::fill(torque, torque + n, mean_);
+      } else {
+        // Sign of the friction from the sign bit, so -0.0 means "about to slip backwards" (bit_rock_law.hpp).
+        for (std::size_t k = 0; k < n; ++k) {
+          const double slipping = cutting_slip + std::copysign(arm[k] * mu[k], velocity[k]);
+          torque[k] = sticking != nullptr && sticking[k] != 0 ? mean_ : slipping;
+        }
+      }
+      if (double* out = r.torque_on_bit_speed_slope; out != nullptr) {
+        out += begin;
+        for (std::size_t k = 0; k < n; ++k) {
+          const double slipping = arm[k] * slope[k];
+          out[k] = sticking != nullptr && sticking[k] != 0 ? 0.0 : slipping;
+        }
+      }
+      if (r.weight_on_bit != nullptr) std::copy(weight, weight + n, r.weight_on_bit + begin);
+      if (r.weight_on_bit_slope != nullptr)
+        std::fill(r.weight_on_bit_slope + begin, r.weight_on_bit_slope + begin + n, 0.0);
+      if (r.torque_on_bit_slope != nullptr)
+        std::fill(r.torque_on_bit_slope + begin, r.torque_on_bit_slope + begin + n, 0.0);
     }
     return drillsim::Status::ok();
   }
