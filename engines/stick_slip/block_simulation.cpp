@@ -68,12 +68,21 @@ Status BlockSimulation::draw_noise(std::uint64_t step, bool all) {
       for (std::size_t i = begin; i < end; ++i) noise_values_[i] *= noise_.scale;
     return Status::ok();
   };
-  // Noise acts in slip only (eq 4.22), so a memoryless input is drawn for runs of slipping samples.
+  // Noise acts in slip only (eq 4.22), so a memoryless input is drawn for runs of slipping samples. A gap of
+  // fewer than `merged_gap` stuck samples is drawn with its neighbours: one call costs about as much as that
+  // many normals, and a stuck sample's value is the one noise_one() would draw if it leaves (every value is a
+  // pure function of sample and step), so nothing changes but the count of calls.
+  constexpr std::size_t merged_gap = 32;
   if (all || !noise_state_.empty()) return draw(0, n);
   for (std::size_t begin = 0; begin < n;) {
     while (begin < n && contact_.sticking(begin)) ++begin;
     std::size_t end = begin;
-    while (end < n && !contact_.sticking(end)) ++end;
+    for (std::size_t gap_end = begin; gap_end < n;) {
+      while (gap_end < n && !contact_.sticking(gap_end)) ++gap_end;
+      end = gap_end;  // end of a slipping run
+      while (gap_end < n && contact_.sticking(gap_end)) ++gap_end;
+      if (gap_end == n || gap_end - end >= merged_gap) break;
+    }
     if (end > begin) DRILLSIM_TRY(draw(begin, end));
     begin = end;
   }
