@@ -5,7 +5,7 @@
 pybind11_add_module(drillsim_python MODULE NO_EXTRAS src/module.cpp)
 set_target_properties(drillsim_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY
                                                  "${PROJECT_BINARY_DIR}/python/drillsim")
-target_link_libraries(drillsim_python PRIVATE drillsim_host drillsim_warnings)
+target_link_libraries(drillsim_python PRIVATE drillsim_host drillsim::numerics drillsim_warnings)
 get_property(builtin_plugins GLOBAL PROPERTY DRILLSIM_BUILTIN_PLUGINS)
 if(builtin_plugins)
   add_dependencies(drillsim_python drillsim ${builtin_plugins})

@@ -19,7 +19,7 @@ from . import _core, _toml
 from ._errors import ConfigError, PluginError, RunError
 from ._paths import PLUGIN_DIR as _PLUGIN_DIR_RELATIVE
 
-__all__ = ["Study", "Result", "FrictionLaw", "BitRockLaw", "ConfigError", "PluginError", "RunError", "plugins", "plugin",
+__all__ = ["Study", "Result", "FrictionLaw", "BitRockLaw", "RandomInput", "ConfigError", "PluginError", "RunError", "plugins", "plugin",
            "version"]
 
 version = _core.version
@@ -129,6 +129,73 @@ class BitRockLaw:
         return f"BitRockLaw({self.name!r}, parameters={list(self.parameters)})"
 
 
+class RandomInput:
+    """A random input written in Python, usable wherever a random_input plugin is
+    (``Study.set_law("excitation", drillsim.RandomInput(...))``, or any other random-input table).
+
+    draw(state, parameters) is called once per block of samples and step and returns the block's values: a float64
+    array of ``state["count"]`` numbers. It must not draw randomness of its own -- numpy's generators would make
+    the results depend on the thread and block layout. It transforms the counter-based variates drillsim hands it
+    instead, each a pure function of (seed, stream, sample, step), so the results are the same bits for any thread
+    count and block size:
+
+    ``state["normals"]``: a (normals, count) float64 array of standard normals, row j the draw j of
+    drillsim/random_block.hpp (row 0 is what the C++ white_noise plugin transforms);
+    ``state["uniforms"]``: a (uniforms, count) array on the open interval (0, 1), row j the first word of
+    drillsim/random.hpp's uniforms() at draw j (row 0 is what the C++ uniform plugin transforms);
+    ``state["state"]``: for state_size > 0, a writable (count, state_size) view of the samples' carried state
+    (zero before step 0; steps come in order 0, 1, 2, ... for each sample), valid during the call only;
+    and the floats/ints ``time`` (s, step * dt), ``step``, ``dt`` (s; for a field along measured depth the
+    element length, m), ``first_sample`` and ``count``.
+
+    mean and variance: the exact mean and variance of one value (for a process: of the stationary marginal at this
+    dt), numbers or callables (dt, parameters) -> float; solvers read them (e.g. to recognise white noise by its
+    variance 2 pi S0 / dt), so they are required. process: a process in time (a value per step) or a random variable
+    (one value per sample, drawn at step 0). ``parameters`` declares the config table's keys as
+    {name: (unit, default)}; the default's type (float, int, str) is the key's type. ``calls`` and ``seconds``
+    count the calls of the runs so far and the wall time inside them (GIL wait included).
+    """
+
+    kind = "random_input"
+
+    def __init__(self, name, draw, mean, variance, unit="1", process=True, normals=1, uniforms=0, state_size=0,
+                 parameters=None, doc=""):
+        if not callable(draw):
+            raise TypeError("draw must be callable: draw(state, parameters) -> array of state['count'] values")
+        for label, value in (("mean", mean), ("variance", variance)):
+            if not callable(value) and not isinstance(value, (int, float)):
+                raise TypeError(f"{label} must be a number or callable(dt, parameters) -> float, got {value!r}")
+        for label, value in (("normals", normals), ("uniforms", uniforms), ("state_size", state_size)):
+            if not isinstance(value, int) or isinstance(value, bool) or value < 0:
+                raise TypeError(f"{label} must be an int >= 0, got {value!r}")
+        if state_size > 0 and not process:
+            raise ValueError("a random variable (process=False) carries no state: state_size must be 0")
+        self.name = str(name)
+        self.kinetic = draw  # the attribute the C++ side calls, as for the laws
+        self.draw = draw
+        self.mean = mean
+        self.variance = variance
+        self.unit = str(unit)
+        self.process = bool(process)
+        self.normals = normals
+        self.uniforms = uniforms
+        self.state_size = state_size
+        self.harmonic = None
+        self.doc = doc or f"random input '{name}' written in Python"
+        self.parameters = {}
+        for key, (unit_of_key, default) in (parameters or {}).items():
+            if not isinstance(default, (str, int, float)) or isinstance(default, bool):
+                raise TypeError(f"parameter '{key}': the default must be a float, int or str, got {default!r}")
+            self.parameters[str(key)] = (str(unit_of_key), default)
+        self.calls = 0
+        self.seconds = 0.0
+
+    schema = FrictionLaw.schema
+
+    def __repr__(self):
+        return f"RandomInput({self.name!r}, parameters={list(self.parameters)})"
+
+
 _LAW_KINDS = {"friction": FrictionLaw, "friction_law": FrictionLaw, "bit_rock": BitRockLaw,
               "bit_rock_law": BitRockLaw}
 
@@ -194,15 +261,20 @@ class Study:
         return self
 
     def set_law(self, table, law):
-        """Uses a Python law for a config table: set_law("friction", drillsim.FrictionLaw(...)) or
-        set_law("bit_rock", drillsim.BitRockLaw(...)).
+        """Uses a Python law for a config table: set_law("friction", drillsim.FrictionLaw(...)),
+        set_law("bit_rock", drillsim.BitRockLaw(...)) or set_law("excitation", drillsim.RandomInput(...)) (any
+        random-input table: "excitation", "random.friction", ...).
 
         The table's plugin becomes the law (an override `<table>.plugin = law.name`); its other keys must be among
-        the law's parameters. Returns the study.
+        the law's parameters, and the solver's slot must take the law's kind (checked as for a plugin). Returns
+        the study.
         """
         kind = table.split(".")[-1]
-        expected = _LAW_KINDS.get(kind, FrictionLaw)
-        if not isinstance(law, expected):
+        expected = _LAW_KINDS.get(kind)
+        if expected is None and not isinstance(law, (FrictionLaw, BitRockLaw, RandomInput)):
+            raise TypeError(f"set_law('{table}', ...) takes a drillsim.FrictionLaw, BitRockLaw or RandomInput, got "
+                            f"{type(law).__name__}")
+        if expected is not None and not isinstance(law, expected):
             raise TypeError(f"set_law('{table}', ...) takes a drillsim.{expected.__name__}, got {type(law).__name__}")
         self._laws[law.name] = law
         return self.set(f"{table}.plugin", law.name)

@@ -22,6 +22,10 @@
 #include "drillsim/bit_rock_law.hpp"
 #include "drillsim/build_info.hpp"
 #include "drillsim/friction_law.hpp"
+#include "drillsim/parameter_ranges.hpp"
+#include "drillsim/random.hpp"
+#include "drillsim/random_block.hpp"
+#include "drillsim/random_input.hpp"
 #include "plugin_catalogue.hpp"
 #include "study_check.hpp"
 #include "study_runner.hpp"
@@ -328,6 +332,126 @@ class PythonBitRockLaw final : public drillsim::BitRockLaw {
   mutable double seconds_ = 0.0;
 };
 
+/// A random input written in Python (python/drillsim/__init__.py, RandomInput), called once per block of samples
+/// and step:
+///   draw(state, parameters) -> array of `count` values
+/// The callable draws no randomness of its own: `state` hands it the block's counter-based variates, computed here
+/// before the GIL is taken -- `normals` (rows: draws 0, 1, ... of fill_standard_normals, drillsim/random_block.hpp,
+/// row 0 is what the C++ white_noise plugin transforms) and `uniforms` (rows: the first word of
+/// uniforms() at draws 0, 1, ..., drillsim/random.hpp, as the C++ uniform plugin) -- each a pure function of
+/// (seed, stream, sample, step), so a Python input gives the same bits for any thread count and block size.
+class PythonRandomInput final : public drillsim::RandomInput {
+ public:
+  using Binding = PythonFrictionLaw::Binding;
+
+  PythonRandomInput(std::shared_ptr<Binding> binding, const drillsim::ParameterSet& p)
+      : binding_(std::move(binding)), failure_(*binding_->failure) {
+    py::gil_scoped_acquire gil;
+    parameters_ = parameters_of(p);
+    const py::object& law = *binding_->statistics;
+    process_ = law.attr("process").cast<bool>();
+    normals_ = law.attr("normals").cast<std::size_t>();
+    uniforms_ = law.attr("uniforms").cast<std::size_t>();
+    state_size_ = law.attr("state_size").cast<std::size_t>();
+    unit_ = law.attr("unit").cast<std::string>();
+    // A `unit` key of the config table (as white_noise has) names the values' unit.
+    for (const auto& [name, value] : p.entries())
+      if (const auto* word = std::get_if<std::string>(&value); word != nullptr && name == "unit") unit_ = *word;
+    mean_ = std::shared_ptr<py::object>(new py::object(law.attr("mean")), PythonFrictionLaw::released_with_gil);
+    variance_ = std::shared_ptr<py::object>(new py::object(law.attr("variance")), PythonFrictionLaw::released_with_gil);
+  }
+  ~PythonRandomInput() override {
+    if (calls_ != 0) add_statistics(*binding_->statistics, calls_, seconds_);
+  }
+
+  bool is_process() const noexcept override { return process_; }
+  std::size_t state_size() const noexcept override { return state_size_; }
+  const char* unit() const noexcept override { return unit_.c_str(); }
+  double mean(double dt) const noexcept override { return moment("mean", *mean_, dt); }
+  double variance(double dt) const noexcept override { return moment("variance", *variance_, dt); }
+
+  drillsim::Status draw(const drillsim::RandomRequest& r) const noexcept override {
+    const std::string who = "Python random input '" + binding_->name + "'";
+    DRILLSIM_TRY(drillsim::random_inputs::check_request(who.c_str(), r, state_size_, process_));
+    if (r.sample_count == 0) return drillsim::Status::ok();
+    // No silent wrong answer: a failed input leaves NaN and a failed status; the run stops and publishes nothing.
+    auto fail = [&](const std::string& message) {
+      std::fill(r.values, r.values + r.sample_count, std::nan(""));
+      return drillsim::Status::invalid(who + ": " + message);
+    };
+    if (failure_ != nullptr && failure_->failed.load()) return fail("a Python law failed earlier in this run");
+    const auto start = std::chrono::steady_clock::now();
+    const std::size_t n = r.sample_count;
+    std::vector<double> normals(normals_ * n), uniforms(uniforms_ * n);
+    for (std::size_t j = 0; j < normals_; ++j)
+      drillsim::fill_standard_normals({r.seed, r.stream, r.first_sample, r.step}, n, normals.data() + j * n, j);
+    for (std::size_t j = 0; j < uniforms_; ++j)
+      for (std::size_t i = 0; i < n; ++i)
+        uniforms[j * n + i] = drillsim::uniforms({r.seed, r.stream, r.first_sample + i, r.step}, j)[0];
+    LawGil gil;
+    try {
+      const auto count = static_cast<py::ssize_t>(n);
+      py::dict state("time"_a = static_cast<double>(r.step) * r.dt, "step"_a = r.step, "dt"_a = r.dt,
+                     "first_sample"_a = r.first_sample, "count"_a = n);
+      state["normals"] = py::array_t<double>({static_cast<py::ssize_t>(normals_), count}, normals.data());
+      state["uniforms"] = py::array_t<double>({static_cast<py::ssize_t>(uniforms_), count}, uniforms.data());
+      if (state_size_ > 0) {
+        // A view onto the solver's state buffer (no copy, written in place), alive for this call only: the capsule
+        // base keeps numpy from owning or freeing the memory.
+        const auto width = static_cast<py::ssize_t>(state_size_), item = static_cast<py::ssize_t>(sizeof(double));
+        state["state"] = py::array_t<double>({count, width}, {width * item, item}, r.state, py::capsule(r.state));
+      }
+      py::object out = (*binding_->kinetic)(state, *parameters_);
+      auto array = py::array::ensure(out);
+      const char kind = array ? array.dtype().kind() : '?';
+      if (!array || (kind != 'f' && kind != 'i' && kind != 'u'))
+        throw std::invalid_argument(
+            "draw must return real numbers (a float64 array), got " +
+            (array ? "dtype " + py::str(array.dtype()).cast<std::string>() : py::repr(out).cast<std::string>()));
+      copy_out("values", array, n, r.values);
+    } catch (py::error_already_set& error) {
+      if (failure_ != nullptr) failure_->record(error.value(), error.what());
+      return fail(error.what());
+    } catch (const std::exception& error) {
+      if (failure_ != nullptr)
+        failure_->record(py::module_::import("builtins").attr("ValueError")(who + ": " + error.what()), error.what());
+      return fail(error.what());
+    }
+    ++calls_;
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return drillsim::Status::ok();
+  }
+
+ private:
+  /// mean(dt) or variance(dt): a number, or the callable's value. NaN when the callable fails (the solvers refuse
+  /// a non-finite mean or variance); its exception is then the run's.
+  double moment(const char* what, const py::object& value, double dt) const noexcept {
+    LawGil gil;
+    try {
+      if (PyCallable_Check(value.ptr()) == 0) return value.cast<double>();
+      return value(dt, *parameters_).cast<double>();
+    } catch (py::error_already_set& error) {
+      if (failure_ != nullptr) failure_->record(error.value(), error.what());
+    } catch (const std::exception& error) {
+      if (failure_ != nullptr)
+        failure_->record(
+            py::module_::import("builtins")
+                .attr("ValueError")("Python random input '" + binding_->name + "' " + what + ": " + error.what()),
+            error.what());
+    }
+    return std::nan("");
+  }
+
+  std::shared_ptr<Binding> binding_;
+  std::shared_ptr<LawFailure> failure_;
+  std::shared_ptr<py::object> parameters_, mean_, variance_;
+  bool process_ = true;
+  std::size_t normals_ = 1, uniforms_ = 0, state_size_ = 0;
+  std::string unit_ = {};
+  mutable std::uint64_t calls_ = 0;  // guarded by the GIL, as in PythonFrictionLaw
+  mutable double seconds_ = 0.0;
+};
+
 /// One law a study registers: its name, schema and callable (from drillsim.FrictionLaw).
 struct LawSpec {
   std::string kind;  // "friction_law"
@@ -382,7 +506,8 @@ std::unique_ptr<Prepared> prepare(const Request& r, const std::vector<py::object
         std::shared_ptr<py::object>(new py::object(law.attr("kinetic")), PythonFrictionLaw::released_with_gil);
     binding->statistics = std::shared_ptr<py::object>(new py::object(law), PythonFrictionLaw::released_with_gil);
     binding->failure = &prepared->failure;
-    const bool bit_rock = law.attr("kind").cast<std::string>() == "bit_rock_law";
+    const auto law_kind = law.attr("kind").cast<std::string>();
+    const bool bit_rock = law_kind == "bit_rock_law", random = law_kind == "random_input";
     binding->harmonic = std::shared_ptr<py::object>(
         new py::object(bit_rock ? py::object(law.attr("harmonic")) : py::object(py::none())),
         PythonFrictionLaw::released_with_gil);
@@ -398,15 +523,22 @@ std::unique_ptr<Prepared> prepare(const Request& r, const std::vector<py::object
         description->parameters.push_back(drillsim::real(name, unit, doc).otherwise(t[2].cast<double>()));
     }
     host::PluginEntry entry;
-    entry.kind = bit_rock ? drillsim::PluginKind::bit_rock_law : drillsim::PluginKind::friction_law;
+    if (random)
+      description->nature =
+          law.attr("process").cast<bool>() ? drillsim::RandomNature::process : drillsim::RandomNature::variable;
+    entry.kind = random     ? drillsim::PluginKind::random_input
+                 : bit_rock ? drillsim::PluginKind::bit_rock_law
+                            : drillsim::PluginKind::friction_law;
     entry.name = binding->name;
     entry.version = "python";
     entry.summary = law.attr("doc").cast<std::string>();
     entry.path = "<python>";
     entry.owned_description = description;
-    entry.make = [binding, bit_rock](const drillsim::ParameterSet& p, drillsim::Status& status) -> drillsim::Plugin* {
+    entry.make = [binding, bit_rock, random](const drillsim::ParameterSet& p,
+                                             drillsim::Status& status) -> drillsim::Plugin* {
       try {
         status = drillsim::Status::ok();
+        if (random) return new PythonRandomInput(binding, p);
         if (bit_rock) return new PythonBitRockLaw(binding, p);
         return new PythonFrictionLaw(binding, p);
       } catch (const std::exception& error) {
