@@ -5,7 +5,9 @@
 #include <set>
 
 #include "drillsim/random.hpp"
+#include "drillsim/random_input.hpp"
 #include "drillsim/solver.hpp"
+#include "nearest_name.hpp"
 
 namespace drillsim::host {
 
@@ -26,6 +28,32 @@ struct Built {
   std::shared_ptr<Plugin> object;
 };
 
+/// A random input as validate() sees it: forwards every call to the real input and records that one was made. A
+/// random input the solver's validate() never asks anything (not even is_process(), mean() or variance()) is read
+/// by nothing under this config -- a [random.x] table the solver's options leave out, a role no code reads -- and
+/// `check` refuses it rather than run the study silently without it.
+class RandomInputProbe final : public RandomInput {
+ public:
+  explicit RandomInputProbe(std::shared_ptr<Plugin> input)
+      : owner_(std::move(input)), input_(dynamic_cast<RandomInput&>(*owner_)) {}
+
+  bool is_process() const noexcept override { return seen(), input_.is_process(); }
+  std::size_t state_size() const noexcept override { return seen(), input_.state_size(); }
+  const char* unit() const noexcept override { return seen(), input_.unit(); }
+  double mean(double dt) const noexcept override { return seen(), input_.mean(dt); }
+  double variance(double dt) const noexcept override { return seen(), input_.variance(dt); }
+  Status draw(const RandomRequest& request) const noexcept override { return seen(), input_.draw(request); }
+
+  [[nodiscard]] bool consulted() const noexcept { return consulted_; }
+
+ private:
+  void seen() const noexcept { consulted_ = true; }
+
+  std::shared_ptr<Plugin> owner_;
+  const RandomInput& input_;
+  mutable bool consulted_ = false;
+};
+
 /// The study as a solver sees it during validate(): its components, parameters and seed, but no sampling.
 class CheckContext final : public StudyContext {
  public:
@@ -34,11 +62,13 @@ class CheckContext final : public StudyContext {
 
   const ParameterSet& parameters() const noexcept override { return study_.solver.parameters; }
   Plugin* component(const std::string& role) const noexcept override {
+    asked_for_components = true;
     for (const auto& c : components_)
       if (c.config->table == role) return c.object.get();
     return nullptr;
   }
   std::vector<std::pair<std::string, Plugin*>> components(const std::string& role) const override {
+    asked_for_components = true;
     std::vector<std::pair<std::string, Plugin*>> out;
     for (const auto& c : components_)
       if (c.config->role == role && c.config->table.size() > role.size())
@@ -61,6 +91,9 @@ class CheckContext final : public StudyContext {
   void warn(const std::string& message) override { warnings.push_back(message); }
 
   std::vector<std::string> warnings;
+  /// Whether validate() looked at any component: a solver whose validate() checks no wiring (the default one)
+  /// leaves its random inputs to run(), and the unread-input rule has nothing to go on.
+  mutable bool asked_for_components = false;
 
  private:
   const ResolvedStudy& study_;
@@ -226,6 +259,32 @@ std::shared_ptr<Plugin> construct(const ComponentConfig& config, Collector& coll
   return std::shared_ptr<Plugin>(raw, [library](Plugin* p) { delete p; });
 }
 
+/// Every random input validate() never consulted is an error at its table's `plugin` key, naming the random
+/// inputs the solver does read here (the nearest of them first) -- or that it reads none.
+void refuse_unread_inputs(const ResolvedStudy& study,
+                          const std::vector<std::pair<const ComponentConfig*, const RandomInputProbe*>>& probes,
+                          Collector& collector) {
+  std::vector<std::string> read;
+  for (const auto& [config, probe] : probes)
+    if (probe->consulted()) read.push_back(config->table);
+  for (const auto& [config, probe] : probes) {
+    if (probe->consulted()) continue;
+    std::string message = "random input [" + config->table + "] (plugin '" + config->plugin->name +
+                          "') is read by nothing in this study: solver '" + study.solver.plugin->name +
+                          "' with these settings does not use it (rule: every random input a config declares is "
+                          "consumed; remove the table, or set the solver option that uses it)";
+    if (read.empty()) {
+      message += "; the solver reads no random input here";
+    } else {
+      const std::string nearest = nearest_name(config->table, read);
+      message += "; the random inputs it reads here: ";
+      for (std::size_t i = 0; i < read.size(); ++i) message += (i ? ", " : "") + read[i];
+      if (!nearest.empty()) message += " (nearest: " + nearest + ")";
+    }
+    collector.error_at(config->table, "plugin", message);
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> check_plan(const StudyPlan& plan, const PluginRegistry&) {
@@ -249,6 +308,13 @@ std::vector<std::string> check_plan(const StudyPlan& plan, const PluginRegistry&
       for (const auto& c : components) complete = complete && c.object != nullptr;
       if (!complete || issues.size() > issues_before) continue;  // validate() needs every component
       auto* solver = dynamic_cast<Solver*>(solver_object.get());
+      std::vector<std::pair<const ComponentConfig*, const RandomInputProbe*>> probes;
+      for (auto& c : components)
+        if (c.config->plugin->kind == PluginKind::random_input && dynamic_cast<RandomInput*>(c.object.get())) {
+          auto probe = std::make_shared<RandomInputProbe>(std::move(c.object));
+          probes.emplace_back(c.config, probe.get());
+          c.object = std::move(probe);
+        }
       CheckContext context(study, std::move(components), plan.seed, case_plan.name);
       Status status;
       try {
@@ -258,6 +324,8 @@ std::vector<std::string> check_plan(const StudyPlan& plan, const PluginRegistry&
       }
       if (!status) collector.failed("", status);
       for (const auto& w : context.warnings) collector.warning_at("", "", w);
+      if (status && issues.size() == issues_before && context.asked_for_components)
+        refuse_unread_inputs(study, probes, collector);
     }
   }
   if (!issues.empty()) throw ConfigError(issues);

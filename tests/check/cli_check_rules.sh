@@ -94,6 +94,21 @@ case $scenario in
     refused ch4.toml
     expect_err_re "ch4.toml:[0-9]+:[0-9]+: \[random.kinetic_fricton\]: unknown random role 'kinetic_fricton' \(did you mean 'kinetic_friction'\?\)"
     ;;
+  random_input_unread)  # a random input no code of the study reads: refused, not run without it
+    # The deterministic case gets a random friction its strategy never draws; the random-contact case a friction
+    # besides the contact it does draw (the error then names the input it reads).
+    sed -e '/^solver.strategy = "deterministic"/a random.friction = { plugin = "gaussian", mean = 0.22, std = 0.02 }' \
+        -e '/^solver.strategy = "random_contact"/a random.friction = { plugin = "gaussian", mean = 0.22, std = 0.02 }' \
+        "$configs/ch6_hoisting_drag.toml" >ch6.toml
+    [ "$(grep -c '^random.friction = ' ch6.toml)" -eq 3 ] || fail "the sed did not add two random.friction lines"
+    line=$(grep -n '^random.friction = ' ch6.toml | head -1 | cut -d: -f1)
+    refused ch6.toml
+    expect_err_re "ch6.toml:$line:[0-9]+: \[random.friction\] plugin: random input \[random.friction\] \(plugin 'gaussian'\) is read by nothing in this study: solver 'torque_drag'"
+    expect_err "; the solver reads no random input here"
+    expect_err "; the random inputs it reads here: random.contact"
+    # The shipped config, whose cases each declare only what their strategy reads, passes.
+    expect_exit 0 "$drillsim" check "$configs/ch6_hoisting_drag.toml"
+    ;;
   ch4_kinetic_as_variable)  # a Gaussian redrawn every step is white noise of a dt-dependent intensity
     sed '/^\[random.kinetic_friction\]/,/^S0/{s/plugin = "white_noise"/plugin = "gaussian"\nmean = 0.0\nstd = 0.01/;/^S0/d}' \
       "$configs/ch4_sdof_stick_slip.toml" >ch4.toml

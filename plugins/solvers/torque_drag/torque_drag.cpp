@@ -93,6 +93,17 @@ class TorqueDragSolver final : public drillsim::Solver {
     adaptive_ = drillsim::adaptive::read_settings(p, setup_.samples, quantity_names());
   }
 
+  // The wiring of the random inputs, at `check` too: a missing input a strategy needs is refused there, and the
+  // host refuses an input the strategy leaves unread (wire() consults only the ones it uses).
+  Status validate(drillsim::StudyContext& context, drillsim::ConfigReport&) noexcept override {
+    try {
+      Inputs in;
+      return wire(context, in);
+    } catch (const std::exception& error) {
+      return Status::failure(std::string("torque_drag: ") + error.what());
+    }
+  }
+
   Status run(drillsim::StudyContext& context) noexcept override {
     try {
       return run_study(context);
