@@ -45,6 +45,16 @@ def plugin(name, kind=None, config=None):
     return found[0]
 
 
+def _typed_parameters(parameters):
+    """{name: (unit, default)} with the default's type (float, int, str) as the key's type, checked."""
+    typed = {}
+    for key, (unit, default) in (parameters or {}).items():
+        if not isinstance(default, (str, int, float)) or isinstance(default, bool):
+            raise TypeError(f"parameter '{key}': the default must be a float, int or str, got {default!r}")
+        typed[str(key)] = (str(unit), default)
+    return typed
+
+
 class FrictionLaw:
     """A friction law written in Python, usable wherever a friction_law plugin is (``Study.set_law``).
 
@@ -115,11 +125,7 @@ class BitRockLaw:
         self.evaluate = evaluate
         self.harmonic = harmonic
         self.doc = doc or f"bit-rock law '{name}' written in Python"
-        self.parameters = {}
-        for key, (unit, default) in (parameters or {}).items():
-            if not isinstance(default, (str, int, float)) or isinstance(default, bool):
-                raise TypeError(f"parameter '{key}': the default must be a float, int or str, got {default!r}")
-            self.parameters[str(key)] = (str(unit), default)
+        self.parameters = _typed_parameters(parameters)
         self.calls = 0
         self.seconds = 0.0
 
@@ -182,11 +188,7 @@ class RandomInput:
         self.state_size = state_size
         self.harmonic = None
         self.doc = doc or f"random input '{name}' written in Python"
-        self.parameters = {}
-        for key, (unit_of_key, default) in (parameters or {}).items():
-            if not isinstance(default, (str, int, float)) or isinstance(default, bool):
-                raise TypeError(f"parameter '{key}': the default must be a float, int or str, got {default!r}")
-            self.parameters[str(key)] = (str(unit_of_key), default)
+        self.parameters = _typed_parameters(parameters)
         self.calls = 0
         self.seconds = 0.0
 

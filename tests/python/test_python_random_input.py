@@ -166,3 +166,13 @@ def test_the_config_is_checked_against_the_input_schema():
     with pytest.raises(drillsim.ConfigError) as caught:
         oscillator().set_law("excitation", bare).check()
     assert caught.value.key == "S0" and caught.value.line > 0
+
+
+def test_set_law_checks_the_kind_against_the_table():
+    with pytest.raises(TypeError, match="FrictionLaw"):
+        oscillator().set_law("friction", python_white_noise())
+    with pytest.raises(TypeError, match="RandomInput"):
+        oscillator().set_law("excitation", white_noise)
+    law = drillsim.FrictionLaw("python_friction_as_noise", lambda s, m, p: s)  # a friction law in a random slot
+    with pytest.raises((drillsim.ConfigError, drillsim.PluginError), match="python_friction_as_noise"):
+        oscillator().set_law("excitation", law).check()
