@@ -15,7 +15,10 @@ fail() { echo "FAIL [$1]: $2" >&2; failures=$((failures + 1)); }
 
 configs=()
 while IFS= read -r f; do configs+=("$f"); done < <(
-  cd "$source" && { ls configs/*.toml configs/benchmarks/*.toml 2>/dev/null; find examples -name '*.toml' 2>/dev/null; } | sort)
+  cd "$source" && { ls configs/*.toml configs/benchmarks/*.toml 2>/dev/null
+    # An out-of-tree plugin example's config needs the plugin it builds: its own test (tests/host/cli_install.cmake)
+    # builds it against an installed drillsim, then checks and runs the config.
+    find examples -name '*.toml' -not -path 'examples/third_party_*' 2>/dev/null; } | sort)
 [ ${#configs[@]} -gt 0 ] || { echo "FAIL: no configs found under $source/configs" >&2; exit 1; }
 
 # Table lines: CONFIG | drillsim run arguments | summary keys that must exist (any depth, finite numbers).

@@ -31,6 +31,13 @@ grep -q "half_span" plugins.txt || { cat plugins.txt; fail "cable_mass's schema 
 DRILLSIM_PLUGIN_PATH="" "$drillsim" check "$example/cable_mass.toml" >refused.txt 2>&1
 [ $? -eq 2 ] || { cat refused.txt; fail "check without the plugin did not exit 2"; }
 grep -q "cable_mass" refused.txt || { cat refused.txt; fail "the refusal does not name cable_mass"; }
+# linear_covariance is for linear models: the same model and excitation under it are refused at check.
+awk '/^\[cases/ { exit } /^\[solver\]/ { skip = 1; next } /^\[/ { skip = 0 } !skip { print }' \
+    "$example/cable_mass.toml" >linear.toml
+printf '[solver]\nplugin = "linear_covariance"\ndt = 0.01\n' >>linear.toml
+"$drillsim" check linear.toml >linear.txt 2>&1
+[ $? -eq 2 ] || { cat linear.txt; fail "linear_covariance accepted the nonlinear model"; }
+grep -q "linear model" linear.txt || { cat linear.txt; fail "the refusal does not say the model is not linear"; }
 "$drillsim" run "$example/cable_mass.toml" --out out --quiet >run.txt 2>&1 || { cat run.txt; fail "run the example"; }
 grep -q "$work/example/plugins/cable_mass.drillsim.so" out/run.json || fail "run.json does not name the example plugin"
 
