@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <drillsim/units.hpp>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -57,7 +58,12 @@ std::vector<Station> read_survey_csv(const std::string& path) {
   std::vector<std::size_t> lines;
   std::string line;
   std::size_t line_number = 0;
-  bool seen_row = false;
+  bool seen_header = false, seen_data = false;
+  // Each column's unit, from its header field ("md [ft]") or a units row under the header ("ft, deg, deg");
+  // empty: the SI unit (m, deg). Converted by the one unit table (drillsim/units.hpp).
+  static const char* const si_units[3] = {"m", "deg", "deg"};
+  std::string unit[3];
+  bool units_given = false;
   while (std::getline(in, line)) {
     ++line_number;
     const std::string text = trim(line);
@@ -67,11 +73,34 @@ std::vector<Station> read_survey_csv(const std::string& path) {
     };
     const std::vector<std::string> fields = split_fields(text);
     double first = 0.0;
-    if (!seen_row && !parse_number(fields[0], first)) {
-      seen_row = true;  // a header: names only, skipped
+    if (!seen_data && !parse_number(fields[0], first)) {
+      // The header (names, each with an optional unit), then optionally a units row: nothing but units.
+      const bool units_row = seen_header && !units_given;
+      if (seen_header && units_given)
+        fail("another row before the data ('" + text + "'): expected the header, an optional units row, then numbers");
+      for (std::size_t c = 0; c < 3 && c < fields.size(); ++c) {
+        std::string given = units::parse_header(fields[c]).unit;
+        if (units_row) {
+          given = fields[c];
+          if (given.size() >= 2 && (given.front() == '[' || given.front() == '('))
+            given = given.substr(1, given.size() - 2);
+        }
+        if (given.empty()) continue;
+        try {
+          (void)units::to_si(1.0, given, si_units[c]);
+        } catch (const std::invalid_argument& error) {
+          fail(std::string("column ") + std::to_string(c + 1) + " (" + column_names[c] + "): " + error.what());
+        }
+        unit[c] = given;
+        units_given = true;
+      }
+      if (units_row && !units_given)
+        fail("a second row before the data is a units row, but names no unit: '" + text + "'");
+      units_given = units_given || units_row;
+      seen_header = true;
       continue;
     }
-    seen_row = true;
+    seen_data = true;
     if (fields.size() < 3)
       fail("expected 3 columns (measured depth m, inclination deg, azimuth deg), found " +
            std::to_string(fields.size()));
@@ -85,6 +114,7 @@ std::vector<Station> read_survey_csv(const std::string& path) {
       if (!std::isfinite(value[c]))
         fail(std::string("column ") + std::to_string(c + 1) + " (" + column_names[c] + ") is " + fields[c] +
              " (rule: a finite number)");
+      if (!unit[c].empty()) value[c] = units::to_si(value[c], unit[c], si_units[c]);
     }
     std::ostringstream why;
     why.precision(12);

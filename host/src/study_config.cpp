@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <drillsim/units.hpp>
 #include <fstream>
 #include <map>
 #include <set>
@@ -20,6 +21,10 @@ const Schema& study_schema() {
           .at_least(0)
           .otherwise(std::int64_t{1}),
       text("description", "one line shown in run.json").otherwise(std::string{}),
+      choice("units", {"si", "field"},
+             "unit system of inputs and outputs: si, or field (ft, in, lbf, klbf, ft lbf, ppg, deg/100ft, rpm; "
+             "every dimensional number then written with its unit, \"3000 ft\"; docs/units.md)")
+          .otherwise(std::string("si")),
       boolean("strict", "treat every warning as an error: the run stops with exit 3 (as --strict)").otherwise(false),
   };
   return schema;
@@ -111,6 +116,9 @@ class IssueLog {
     if (seen_.insert(text).second) issues_.push_back(std::move(issue));
   }
   void note_override(const std::string& path, const std::string& argument) { override_origin_[path] = argument; }
+  /// The [study] units of the config being validated: "field" refuses bare numbers that have a field unit.
+  void set_unit_system(std::string system) { unit_system_ = std::move(system); }
+  [[nodiscard]] const std::string& unit_system() const noexcept { return unit_system_; }
   [[nodiscard]] std::size_t count() const { return issues_.size(); }
 
  private:
@@ -118,6 +126,7 @@ class IssueLog {
   std::vector<ConfigIssue>& issues_;
   std::set<std::string> seen_;
   std::map<std::string, std::string> override_origin_;
+  std::string unit_system_ = "si";
 };
 
 bool is_finite_number(double x) { return std::isfinite(x); }
@@ -137,6 +146,50 @@ std::string number_text(double x) {
 
 ParameterSet validate_parameters(const toml::table& table, const Schema& schema, const std::string& path,
                                  const std::set<std::string>& skip, IssueLog& log);
+
+/// "3000 ft" for a length: the example a message gives for a quantity in `si` under the field system.
+std::string example_quantity(const std::string& si) {
+  const std::string field = units::display_unit(si, "field");
+  return "1000 " + (field == si ? si : field);
+}
+
+/// A real parameter's value in SI: a number in the schema's unit, or a string with its unit ("3000 ft",
+/// "12.5 ppg"), converted by the one unit table (drillsim/units.hpp). With [study] units = "field" a bare
+/// number is refused where the quantity has a field unit: the reader could not tell 3000 m from 3000 ft.
+std::optional<double> real_value(const toml::node& node, const ParamSpec& spec, const std::string& path,
+                                 const std::string& key, IssueLog& log) {
+  const bool dimensional = !spec.unit.empty() && spec.unit != "1";
+  if (node.is_string()) {
+    const std::string& text = node.as_string()->get();
+    units::Quantity quantity;
+    if (!dimensional || !units::parse_quantity(text, quantity)) {
+      log.add(node.source(), path, key,
+              "expected " + expected_name(spec) + ", found the string '" + text + "'" +
+                  (dimensional ? " (a quantity is a number and its unit, e.g. \"" + example_quantity(spec.unit) + "\")"
+                               : ""));
+      return std::nullopt;
+    }
+    try {
+      return units::to_si(quantity.value, quantity.unit, spec.unit);
+    } catch (const std::invalid_argument& error) {
+      log.add(node.source(), path, key, std::string(error.what()) + " (the parameter is in " + spec.unit + ")");
+      return std::nullopt;
+    }
+  }
+  if (!node.is_number()) {
+    log.add(node.source(), path, key, "expected " + expected_name(spec) + ", found " + type_name(node));
+    return std::nullopt;
+  }
+  const double x = node.value<double>().value_or(0.0);
+  if (log.unit_system() == "field" && dimensional && units::display_unit(spec.unit, "field") != spec.unit) {
+    log.add(node.source(), path, key,
+            "[study] units = \"field\": the bare number " + number_text(x) + " is ambiguous (" + spec.unit + " or " +
+                units::display_unit(spec.unit, "field") + "?); write it with its unit, e.g. \"" +
+                example_quantity(spec.unit) + "\"");
+    return std::nullopt;
+  }
+  return x;
+}
 
 std::optional<Value> convert(const toml::node& node, const ParamSpec& spec, const std::string& path,
                              const std::string& key, IssueLog& log) {
@@ -158,10 +211,10 @@ std::optional<Value> convert(const toml::node& node, const ParamSpec& spec, cons
   };
   switch (spec.type) {
     case ParamType::real: {
-      if (!node.is_number()) return wrong_type();
-      const double x = node.value<double>().value_or(0.0);
-      if (!check_number(x)) return std::nullopt;
-      return Value{x};
+      const std::optional<double> x = real_value(node, spec, path, key, log);
+      if (!x) return std::nullopt;
+      if (!check_number(*x)) return std::nullopt;
+      return Value{*x};
     }
     case ParamType::integer: {
       if (!node.is_integer()) {
@@ -205,13 +258,12 @@ std::optional<Value> convert(const toml::node& node, const ParamSpec& spec, cons
       std::vector<double> out;
       bool ok = true;
       for (const auto& item : *node.as_array()) {
-        if (!item.is_number()) {
-          log.add(item.source(), path, key,
-                  "expected " + expected_name(spec) + ", found an element that is " + type_name(item));
+        const std::optional<double> value = real_value(item, spec, path, key, log);
+        if (!value) {
           ok = false;
           continue;
         }
-        const double x = item.value<double>().value_or(0.0);
+        const double x = *value;
         if (!is_finite_number(x) || !in_range(spec, x)) {
           log.add(item.source(), path, key,
                   "element out of range: must satisfy " + (spec.rule().empty() ? "finite" : spec.rule()) + " (found " +
@@ -422,22 +474,54 @@ std::vector<std::pair<std::string, const toml::node*>> in_file_order(const toml:
   return out;
 }
 
-toml::table to_toml_table(const ParameterSet& set);
+/// How config.resolved.toml writes values. Under [study] units = "field" a bare number would be refused when
+/// it is read back, so every value with a field unit is written as an exact SI quantity string ("914.4 m").
+struct ResolvedStyle {
+  const Schema* schema = nullptr;  // the parameters' schema (null: write every value as it is)
+  bool quantities = false;         // write dimensional reals as "<17 digits> <SI unit>"
+};
 
-void insert_value(toml::table& table, const std::string& key, const Value& value) {
+toml::table to_toml_table(const ParameterSet& set, ResolvedStyle style = {});
+
+std::string si_quantity_text(double x, const std::string& unit) {
+  std::ostringstream out;
+  out.precision(17);
+  out << x << ' ' << unit;
+  return out.str();
+}
+
+void insert_value(toml::table& table, const std::string& key, const Value& value, const ParamSpec* spec,
+                  bool quantities) {
+  const bool as_quantity = quantities && spec != nullptr && !spec->unit.empty() && spec->unit != "1" &&
+                           units::display_unit(spec->unit, "field") != spec->unit;
   std::visit(
       [&](const auto& v) {
         using T = std::decay_t<decltype(v)>;
         if constexpr (std::is_same_v<T, std::monostate>) {
           // An optional parameter left unset stays absent: "not given" is its resolved value.
-        } else if constexpr (std::is_same_v<T, std::vector<double>> || std::is_same_v<T, std::vector<std::string>>) {
+        } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+          toml::array array;
+          for (const double item : v) {
+            if (as_quantity)
+              array.push_back(si_quantity_text(item, spec->unit));
+            else
+              array.push_back(item);
+          }
+          table.insert_or_assign(key, std::move(array));
+        } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
           toml::array array;
           for (const auto& item : v) array.push_back(item);
           table.insert_or_assign(key, std::move(array));
         } else if constexpr (std::is_same_v<T, std::vector<ParameterSet>>) {
           toml::array array;
-          for (const auto& item : v) array.push_back(to_toml_table(item));
+          for (const auto& item : v)
+            array.push_back(to_toml_table(item, {spec != nullptr ? &spec->fields : nullptr, quantities}));
           table.insert_or_assign(key, std::move(array));
+        } else if constexpr (std::is_same_v<T, double>) {
+          if (as_quantity)
+            table.insert_or_assign(key, si_quantity_text(v, spec->unit));
+          else
+            table.insert_or_assign(key, v);
         } else {
           table.insert_or_assign(key, v);
         }
@@ -445,10 +529,21 @@ void insert_value(toml::table& table, const std::string& key, const Value& value
       value);
 }
 
-toml::table to_toml_table(const ParameterSet& set) {
+toml::table to_toml_table(const ParameterSet& set, ResolvedStyle style) {
   toml::table out;
-  for (const auto& [key, value] : set.entries()) insert_value(out, key, value);
+  for (const auto& [key, value] : set.entries()) {
+    const ParamSpec* spec = nullptr;
+    if (style.schema != nullptr)
+      for (const ParamSpec& s : *style.schema)
+        if (s.name == key) spec = &s;
+    insert_value(out, key, value, spec, style.quantities);
+  }
   return out;
+}
+
+/// The resolved-config style of a component's parameters under the config's unit system.
+ResolvedStyle resolved_style(const ComponentConfig& component, const IssueLog& log) {
+  return {&component.plugin->description->parameters, log.unit_system() == "field"};
 }
 
 // --- validation of one concrete config --------------------------------------------------------------
@@ -528,6 +623,9 @@ ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& regis
   };
   const ParameterSet study_table = host_table("study", study_schema(), true);
   resolved.insert("study", to_toml_table(study_table));
+  // Every later table reads its numbers under this config's unit system (a bad value was reported above).
+  log.set_unit_system(study_table.has("units") && !study_table.text("units").empty() ? study_table.text("units")
+                                                                                     : std::string("si"));
   if (study_table.has("name")) {
     // The name becomes a folder name under results/: it must stay one folder there.
     const std::string& name = study_table.text("name");
@@ -562,7 +660,7 @@ ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& regis
                 sorted_list(registry.names(PluginKind::solver)) + ")");
   }
   if (study.solver.plugin != nullptr) {
-    toml::table solver_table = to_toml_table(study.solver.parameters);
+    toml::table solver_table = to_toml_table(study.solver.parameters, resolved_style(study.solver, log));
     solver_table.insert("plugin", study.solver.plugin->name);
     resolved.insert("solver", std::move(solver_table));
   }
@@ -581,7 +679,7 @@ ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& regis
     if (!slot.multiple) {
       if (auto component = validate_component(*node, slot.role, slot.role, slot.kind, registry, log)) {
         if (slot.kind == PluginKind::random_input) check_nature(*component, slot.nature, registry, log);
-        toml::table t = to_toml_table(component->parameters);
+        toml::table t = to_toml_table(component->parameters, resolved_style(*component, log));
         t.insert("plugin", component->plugin->name);
         resolved.insert(slot.role, std::move(t));
         study.components.push_back(std::move(*component));
@@ -613,7 +711,7 @@ ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& regis
         if (slot.kind == PluginKind::random_input)
           for (const auto& member : slot.members)
             if (member.name == name) check_nature(*component, member.nature, registry, log);
-        toml::table t = to_toml_table(component->parameters);
+        toml::table t = to_toml_table(component->parameters, resolved_style(*component, log));
         t.insert("plugin", component->plugin->name);
         group.insert(name, std::move(t));
         study.components.push_back(std::move(*component));
@@ -630,7 +728,7 @@ ResolvedStudy validate_tree(const toml::table& tree, const PluginRegistry& regis
       for (const auto& [name, child] : in_file_order(*post->as_table())) {
         if (auto component =
                 validate_component(*child, "post." + name, "post", PluginKind::post_processor, registry, log)) {
-          toml::table t = to_toml_table(component->parameters);
+          toml::table t = to_toml_table(component->parameters, resolved_style(*component, log));
           t.insert("plugin", component->plugin->name);
           group.insert(name, std::move(t));
           study.post.push_back(std::move(*component));
@@ -706,10 +804,10 @@ toml::array sweep_values(const std::string& path, toml::node& node, IssueLog& lo
     const std::string scale = range["scale"].value_or(std::string("linear"));
     for (const auto& [key, value] : range) {
       const std::string k(key.str());
-      if (k != "from" && k != "to" && k != "steps" && k != "scale")
+      if (k != "from" && k != "to" && k != "steps" && k != "scale" && k != "unit")
         log.add(key.source(), "sweep", path,
-                "unknown key '" + k + "' in a range" + did_you_mean(k, {"from", "to", "steps", "scale"}) +
-                    "; a range is { from = a, to = b, steps = n, scale = \"linear\" | \"log\" }");
+                "unknown key '" + k + "' in a range" + did_you_mean(k, {"from", "to", "steps", "scale", "unit"}) +
+                    "; a range is { from = a, to = b, steps = n, scale = \"linear\" | \"log\", unit = \"ft\" }");
     }
     if (!from || !to || !steps || *steps < 1 || (scale != "linear" && scale != "log") ||
         (scale == "log" && (*from <= 0 || *to <= 0))) {
@@ -725,7 +823,13 @@ toml::array sweep_values(const std::string& path, toml::node& node, IssueLog& lo
       const double f = *steps == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(*steps - 1);
       const double x = scale == "log" ? std::exp(std::log(*from) + f * (std::log(*to) - std::log(*from)))
                                       : *from + f * (*to - *from);
-      if (integral)
+      if (const auto unit = range["unit"].value<std::string>()) {
+        // The ends are in `unit`: each value is the quantity string "x unit", read as any other quantity.
+        std::ostringstream text;
+        text.precision(17);
+        text << x << ' ' << *unit;
+        values.push_back(text.str());
+      } else if (integral)
         values.push_back(static_cast<std::int64_t>(std::llround(x)));
       else
         values.push_back(x);
@@ -1021,7 +1125,23 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
         picked = values[a].get(0);
       }
       toml::node& value = *picked;
-      if (value.is_number())
+      // A swept quantity written with its unit ("3000 ft") is a number too: its column holds the SI value.
+      units::Quantity quantity;
+      const ParamSpec* swept_spec = value.is_string() ? spec_for(t, split_path(axes[a].path), registry) : nullptr;
+      double swept_si = 0.0;
+      bool swept_quantity = false;
+      if (swept_spec != nullptr && swept_spec->type == ParamType::real &&
+          units::parse_quantity(value.as_string()->get(), quantity)) {
+        try {
+          swept_si = units::to_si(quantity.value, quantity.unit, swept_spec->unit);
+          swept_quantity = true;
+        } catch (const std::invalid_argument&) {
+          // reported by the validation of this point
+        }
+      }
+      if (swept_quantity)
+        sweep_point.numeric.emplace(sweep_point.numeric.begin(), axes[a].path, swept_si);
+      else if (value.is_number())
         sweep_point.numeric.emplace(sweep_point.numeric.begin(), axes[a].path, value.value<double>().value_or(0.0));
       else
         sweep_point.labels.emplace(sweep_point.labels.begin(), axes[a].path,
@@ -1072,6 +1192,7 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
   plan.description = base_resolved.at_path("study.description").value_or(std::string());
   plan.seed = static_cast<std::uint64_t>(base_resolved.at_path("study.seed").value_or(std::int64_t{0}));
   plan.strict = base_resolved.at_path("study.strict").value_or(false);
+  plan.units = base_resolved.at_path("study.units").value_or(std::string("si"));
 
   // config.resolved.toml: the base with every default filled, then the cases and sweep as given (with the
   // command-line overrides folded in), so rerunning it rebuilds exactly the same concrete configs.

@@ -72,6 +72,7 @@ struct StudyPlan {
   std::filesystem::path config_file;
   std::string name;
   std::string description;
+  std::string units = "si";  // [study] units: "si" or "field", the system of the CSVs, plots and summary's display
   std::uint64_t seed = 0;
   bool strict = false;  // [study] strict: every warning stops the run
   bool has_cases = false;

@@ -19,6 +19,7 @@
 #include "bulk_buffer.hpp"
 #include "checkpoint.hpp"
 #include "comparison.hpp"
+#include "display_units.hpp"
 #include "drillsim/build_info.hpp"
 #include "drillsim/post_processor.hpp"
 #include "drillsim/random.hpp"
@@ -568,6 +569,10 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   }
   const auto write_start = Clock::now();
   const ResolvedStudy& first_study = plan.cases.front().points.front().study;
+  // [study] units = "field": the CSVs and plots show field units; results.h5 (the archive, read by programs) and
+  // summary.json's keys stay SI, and summary.json gains the "display" block (docs/units.md).
+  const ResultStore display_store = plan.units == "si" ? ResultStore{} : to_display_units(store, plan.units);
+  if (plan.units != "si") summary["display"] = display_block(summary, plan.units);
   for (const auto& writer_config : first_study.writers) {
     stop_if_requested();
     std::shared_ptr<Plugin> object;
@@ -578,7 +583,9 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
     }
     used[writer_config.plugin->path.string()] = writer_config.plugin;
     WriteReport report;
-    const Status s = dynamic_cast<PostProcessor*>(object.get())->write(store, partial.string(), report);
+    const bool shows_units = plan.units != "si" && writer_config.plugin->name != "hdf5";
+    const Status s = dynamic_cast<PostProcessor*>(object.get())
+                         ->write(shows_units ? display_store : store, partial.string(), report);
     if (!s) throw RunError("writer '" + writer_config.plugin->name + "' failed: " + s.message());
     outcome.files.insert(outcome.files.end(), report.files.begin(), report.files.end());
     outcome.warnings.insert(outcome.warnings.end(), report.warnings.begin(), report.warnings.end());

@@ -1,4 +1,7 @@
 #include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <drillsim/units.hpp>
 #include <stdexcept>
 
@@ -9,6 +12,7 @@ namespace {
 // 9.80665 m/s^2; 1 US gal = 231 in^3, so 1 ppg = 0.45359237 kg / 3.785411784e-3 m^3; 1 psi = 1 lbf/in^2.
 constexpr double foot = 0.3048, inch = 0.0254, pound_force = 0.45359237 * 9.80665;
 constexpr double gallon = 231.0 * inch * inch * inch;
+constexpr double pi = 3.14159265358979323846;
 
 std::string canonical(std::string_view name) {
   std::string out;
@@ -56,12 +60,20 @@ const std::vector<Unit>& table() {
       {"g/cm^3", "kg/m^3", 1e3},
       {"ppg", "kg/m^3", 0.45359237 / gallon},
       {"Pa", "Pa", 1.0},
+      {"GPa", "Pa", 1e9},
       {"kPa", "Pa", 1e3},
       {"MPa", "Pa", 1e6},
       {"psi", "Pa", pound_force / (inch * inch)},
       {"deg/30m", "deg/30m", 1.0},
       {"deg/100ft", "deg/30m", 30.0 / (100.0 * foot)},
       {"deg", "deg", 1.0},
+      {"rad", "deg", 180.0 / pi},
+      {"rad/s", "rad/s", 1.0},
+      {"rpm", "rad/s", 2.0 * pi / 60.0},  // revolutions per minute
+      {"rev/min", "rad/s", 2.0 * pi / 60.0},
+      {"m/s", "m/s", 1.0},
+      {"ft/s", "m/s", foot},
+      {"ft/min", "m/s", foot / 60.0},
       {"1", "1", 1.0},
   };
   return units;
@@ -93,11 +105,29 @@ const Unit& lookup(std::string_view unit, std::string_view si) {
   throw std::invalid_argument("unknown unit '" + std::string(unit) + "' (for a quantity in " + std::string(si) + ")");
 }
 
+/// SI per `unit`, over SI per `target`. `target` is an SI unit of the table, or a unit of the table whose quantity
+/// `unit` measures too (a schema in rev/min takes "6.283 rad/s"; the same table defines both).
+double ratio(std::string_view unit, std::string_view target) {
+  try {
+    return lookup(unit, target).factor;
+  } catch (const std::invalid_argument&) {
+    const std::string key = canonical(target);
+    for (const Unit& u : table())
+      if (canonical(u.name) == key && canonical(u.si) != key) {
+        try {
+          return lookup(unit, u.si).factor / u.factor;
+        } catch (const std::invalid_argument&) {
+        }
+      }
+    throw;
+  }
+}
+
 }  // namespace
 
-double to_si(double value, std::string_view unit, std::string_view si) { return value * lookup(unit, si).factor; }
+double to_si(double value, std::string_view unit, std::string_view si) { return value * ratio(unit, si); }
 
-double from_si(double value, std::string_view unit, std::string_view si) { return value / lookup(unit, si).factor; }
+double from_si(double value, std::string_view unit, std::string_view si) { return value / ratio(unit, si); }
 
 std::string display_unit(std::string_view si, std::string_view system) {
   if (system == "si") return std::string(si);
@@ -105,12 +135,30 @@ std::string display_unit(std::string_view si, std::string_view system) {
     throw std::invalid_argument("unit system '" + std::string(system) + "': the rule is one of: si, field");
   static const std::pair<const char*, const char*> field[] = {
       {"m", "ft"},       {"N", "lbf"},  {"N m", "ft lbf"}, {"kN", "klbf"},           {"kN m", "kft lbf"},
-      {"kg/m^3", "ppg"}, {"Pa", "psi"}, {"N/m", "lbf/ft"}, {"deg/30m", "deg/100ft"},
+      {"kg/m^3", "ppg"}, {"Pa", "psi"}, {"N/m", "lbf/ft"}, {"deg/30m", "deg/100ft"}, {"rad/s", "rpm"},
+      {"m/s", "ft/min"},
   };
   const std::string key = canonical(si);
   for (const auto& [from, to] : field)
     if (canonical(from) == key) return to;
   return std::string(si);
+}
+
+bool parse_quantity(std::string_view text, Quantity& out) {
+  const std::string copy(text);
+  const char* begin = copy.c_str();
+  while (*begin != '\0' && std::isspace(static_cast<unsigned char>(*begin))) ++begin;
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(begin, &end);
+  if (end == begin || errno == ERANGE || !std::isfinite(value)) return false;
+  std::string_view rest(end);
+  while (!rest.empty() && std::isspace(static_cast<unsigned char>(rest.front()))) rest.remove_prefix(1);
+  while (!rest.empty() && std::isspace(static_cast<unsigned char>(rest.back()))) rest.remove_suffix(1);
+  if (rest.empty()) return false;
+  out.value = value;
+  out.unit = std::string(rest);
+  return true;
 }
 
 HeaderField parse_header(std::string_view field) {

@@ -33,9 +33,17 @@ double from_si(double value, std::string_view unit, std::string_view si);
 /// The unit a display system shows an SI unit in: `system` "si" returns `si` itself (except the few SI
 /// multiples drilling charts use: none here, the caller picks kN for charts); "field" returns the oilfield
 /// unit (m -> ft, N -> lbf, N m -> ft lbf, kN -> klbf, kN m -> kft lbf, kg/m^3 -> ppg, deg/30m -> deg/100ft,
-/// Pa -> psi). A unit without a field counterpart ("1", "deg", "s") is returned unchanged. Throws
+/// Pa -> psi, rad/s -> rpm, m/s -> ft/min). A unit without a field counterpart ("1", "deg", "s") is returned unchanged. Throws
 /// std::invalid_argument for a system other than "si" and "field".
 std::string display_unit(std::string_view si, std::string_view system);
+
+/// A quantity written with its unit, "3000 ft" or "12.5 ppg": the number (all of strtod's syntax) and the
+/// trimmed rest (the unit). False when the text does not start with a finite number or names no unit.
+struct Quantity {
+  double value = 0.0;
+  std::string unit;
+};
+bool parse_quantity(std::string_view text, Quantity& out);
 
 /// Splits a CSV header field "name [unit]" or "name (unit)" into its name and unit (trimmed; the unit is
 /// empty when the field names none).
