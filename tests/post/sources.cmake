@@ -7,3 +7,6 @@ cmake_language(DEFER CALL target_include_directories drillsim_tests SYSTEM PRIVA
 
 # The Plot -> gnuplot script translation is tested directly, without gnuplot installed.
 list(APPEND DRILLSIM_TEST_EXTRA_LIBRARIES gnuplot_script)
+
+# The field-units test reads surveys with the well engine's reader (engines/well/survey.hpp).
+list(APPEND DRILLSIM_TEST_EXTRA_LIBRARIES torque_drag_well)
