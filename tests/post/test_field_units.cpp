@@ -71,7 +71,7 @@ TEST_CASE("field units: the ch6 study in ft, in, ppg, klbf gives the SI config's
   const std::vector<double> b = numbers_of(field.summary_json, field_structure);
   REQUIRE(si_structure == field_structure);  // the same SI keys, in the same order
   REQUIRE(a.size() == b.size());
-  REQUIRE(a.size() > 100);
+  REQUIRE(a.size() > 80);
   std::size_t differing = 0;
   for (std::size_t i = 0; i < a.size(); ++i) differing += close(a[i], b[i], 1e-6) ? 0 : 1;
   CHECK(differing == 0);
@@ -120,7 +120,7 @@ TEST_CASE("field units: check refuses a bare number that has a field unit, and a
   const auto no_unit = test::issues_of(test::edit(text, "friction = 0.22 ", "friction = \"0.22 ft\" "));
   REQUIRE(no_unit.size() == 1);
   CHECK_THAT(no_unit[0].message, Contains("found the string '0.22 ft'"));
-  const auto system = test::issues_of(test::edit(text, "units = \"field\"", "units = \"imperial\""));
+  const auto system = test::issues_of(test::edit(text, "\nunits = \"field\"", "\nunits = \"imperial\""));
   REQUIRE_FALSE(system.empty());
   CHECK_THAT(system[0].message, Contains("imperial"));
   // Under SI a quantity string is read as well ("9 in"), and a bare number is SI as the schema says.

@@ -21,6 +21,15 @@ TEST_CASE("units: exact definitions, both ways, every unit in the table", "[post
   CHECK(units::to_si(1.0, "psi", "Pa") == Approx(6894.757293168361).epsilon(1e-14));
   // 1 deg/100 ft = 30 / 30.48 deg/30 m.
   CHECK(units::to_si(1.0, "deg/100 ft", "deg/30m") == Approx(30.0 / 30.48).epsilon(1e-15));
+  // 1 rpm = 2 pi / 60 rad/s; 1 ft/min = 0.3048 / 60 m/s; 1 rad = 180 / pi deg.
+  CHECK(units::to_si(1.0, "rpm", "rad/s") == Approx(0.10471975511965977).epsilon(1e-15));
+  CHECK(units::to_si(60.0, "rev/min", "rad/s") == Approx(6.283185307179586).epsilon(1e-15));
+  CHECK(units::to_si(1.0, "ft/min", "m/s") == Approx(0.00508).epsilon(1e-15));
+  CHECK(units::to_si(1.0, "rad", "deg") == Approx(57.29577951308232).epsilon(1e-15));
+  CHECK(units::to_si(207.0, "GPa", "Pa") == 207e9);
+  // A target that is itself a unit of the table (a schema in rev/min) takes any unit of its quantity.
+  CHECK(units::to_si(6.283185307179586, "rad/s", "rev/min") == Approx(60.0).epsilon(1e-15));
+  CHECK(units::from_si(60.0, "rpm", "rev/min") == Approx(60.0).epsilon(1e-15));
   for (const units::Unit& u : units::table()) {
     INFO(u.name << " of " << u.si);
     const double x = 1234.5678;
@@ -50,4 +59,17 @@ TEST_CASE("units: display units of the field system, headers, wrong quantities",
   CHECK_THROWS_WITH(units::to_si(1.0, "furlong", "m"), Catch::Contains("unknown unit 'furlong'"));
   CHECK(units::find("ft.lbf") == units::find("ft lbf"));
   CHECK(units::find("nothing") == nullptr);
+  CHECK(units::display_unit("rad/s", "field") == "rpm");
+  CHECK(units::display_unit("m/s", "field") == "ft/min");
+  units::Quantity q;
+  REQUIRE(units::parse_quantity(" 3000 ft ", q));
+  CHECK(q.value == 3000.0);
+  CHECK(q.unit == "ft");
+  REQUIRE(units::parse_quantity("1.5e3kft lbf", q));
+  CHECK(q.value == 1500.0);
+  CHECK(q.unit == "kft lbf");
+  CHECK_FALSE(units::parse_quantity("3000", q));     // no unit
+  CHECK_FALSE(units::parse_quantity("ft 3000", q));  // no leading number
+  CHECK_FALSE(units::parse_quantity("inf ft", q));
+  CHECK_FALSE(units::parse_quantity("", q));
 }
