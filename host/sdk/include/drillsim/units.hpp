@@ -33,8 +33,8 @@ double from_si(double value, std::string_view unit, std::string_view si);
 /// The unit a display system shows an SI unit in: `system` "si" returns `si` itself (except the few SI
 /// multiples drilling charts use: none here, the caller picks kN for charts); "field" returns the oilfield
 /// unit (m -> ft, N -> lbf, N m -> ft lbf, kN -> klbf, kN m -> kft lbf, kg/m^3 -> ppg, deg/30m -> deg/100ft,
-/// Pa -> psi, rad/s -> rpm, m/s -> ft/min). A unit without a field counterpart ("1", "deg", "s") is returned unchanged. Throws
-/// std::invalid_argument for a system other than "si" and "field".
+/// Pa -> psi, rad/s -> rpm, m/s -> ft/min). A unit without a field counterpart ("1", "deg", "s") is returned unchanged.
+/// Throws std::invalid_argument for a system other than "si" and "field".
 std::string display_unit(std::string_view si, std::string_view system);
 
 /// A quantity written with its unit, "3000 ft" or "12.5 ppg": the number (all of strtod's syntax) and the
