@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -104,15 +105,48 @@ void column_tails(const KernelShape& k, const Column& c, double bottom, double t
 double outflow_below(const KernelShape& k, double x_min) { return normal_below((x_min - k.mean_x) / k.sx); }
 double outflow_above(const KernelShape& k, double x_max) { return normal_below(-(x_max - k.mean_x) / k.sx); }
 
-/// Brownian-bridge crossing of the line v = top inside a step (Options::bridge_crossings): moves the share
-/// exp(-2 d0 (top - v_b) / (G tau)) of each node value g[b] off the nodes and returns the moved column mass
-/// sum_b wv[b] g[b] p_b. `inv_spread` = 2 d0 / (G tau); nodes are ascending in v and below `top`.
-double bridge_column(double* g, const double* vn, const double* wv, std::size_t count, double top, double inv_spread) {
+/// exp(y^2) erfc(y) for y >= 0 without overflow (the asymptotic series beyond y = 25, relative error < 1e-8).
+double erfc_scaled(double y) {
+  if (y < 25.0) return std::exp(y * y) * std::erfc(y);
+  const double r = 1.0 / (y * y);
+  return (1.0 - 0.5 * r + 0.75 * r * r) / (y * std::sqrt(std::numbers::pi));
+}
+
+/// E[e^{-lambda D}; D > 0] for D ~ N(mu, s^2), lambda >= 0: e^{-lambda mu + lambda^2 s^2 / 2} Phi(mu / s - lambda s),
+/// written with q = lambda s - mu / s as e^{-mu^2 / (2 s^2)} e^{q^2 / 2} Phi(-q) so that no factor overflows.
+double truncated_laplace(double lambda, double mu, double s) {
+  const double q = lambda * s - mu / s;
+  if (q <= 0.0) return std::exp(lambda * (0.5 * lambda * s * s - mu)) * 0.5 * std::erfc(q / std::sqrt(2.0));
+  return std::exp(-0.5 * (mu / s) * (mu / s)) * 0.5 * erfc_scaled(q / std::sqrt(2.0));
+}
+
+/// Probability that a path from distance d0 > 0 below the line to distance d1 > 0 touched it within a step of
+/// diffusion `spread` = G tau, when the conditioned path's mean bulges `bulge` towards the line at mid-step
+/// (Options::bridge_curvature). Two Brownian bridges of tau/2 joined at the midpoint distance D ~ N((d0 + d1) / 2
+/// - bulge, G tau / 4) (exact for a piecewise-linear mean path; the reflection principle on each half):
+///     P(no touch) = E[(1 - e^{-4 d0 D / (G tau)}) (1 - e^{-4 D d1 / (G tau)}); D > 0],
+/// in closed form by truncated_laplace. With bulge = 0 it equals exp(-2 d0 d1 / (G tau)) (the bridge is Markov).
+double curved_bridge_crossing(double d0, double d1, double spread, double bulge) {
+  const double mu = 0.5 * (d0 + d1) - bulge, s = 0.5 * std::sqrt(spread);
+  const double alpha = 4.0 * d0 / spread, beta = 4.0 * d1 / spread;
+  const double p = normal_below(-mu / s) + truncated_laplace(alpha, mu, s) + truncated_laplace(beta, mu, s) -
+                   truncated_laplace(alpha + beta, mu, s);
+  return std::clamp(p, 0.0, 1.0);  // round-off only: each term is a probability-weighted mean in [0, 1]
+}
+
+/// Bridge crossing of the line v = top inside a step (Options::bridge_crossings): moves the share p_b of each
+/// node value g[b] off the nodes and returns the moved column mass sum_b wv[b] g[b] p_b, with
+/// p_b = exp(-2 d0 (top - v_b) / (G tau)) (bulge = 0) or curved_bridge_crossing (bulge != 0). `spread` = G tau;
+/// nodes are ascending in v and below `top`, so p_b falls as b falls.
+double bridge_column(double* g, const double* vn, const double* wv, std::size_t count, double top, double d0,
+                     double spread, double bulge) {
   double moved = 0.0;
+  const double inv_spread = 2.0 * d0 / spread;
+  constexpr double negligible = 4.2e-18;  // e^-40: the nodes further from the line keep everything
   for (std::size_t b = count; b-- > 0;) {
-    const double exponent = inv_spread * (top - vn[b]);
-    if (exponent > 40.0) break;  // e^-40: the nodes further from the line keep everything
-    const double p = std::exp(-exponent);
+    const double d1 = top - vn[b];
+    const double p = bulge == 0.0 ? std::exp(-inv_spread * d1) : curved_bridge_crossing(d0, d1, spread, bulge);
+    if (p < negligible) break;
     moved += wv[b] * g[b] * p;
     g[b] *= 1.0 - p;
   }
@@ -329,6 +363,37 @@ void PathIntegrator::transitions(const std::vector<Source>& sources, double tau,
   });
 }
 
+void PathIntegrator::midpoint_speeds(const std::vector<Source>& sources, double tau, std::vector<double>& out) const {
+  out.resize(sources.size());
+  if (fit_ && fit_->linear) {
+    const AffineStep shared = linear_step(*system_, *fit_, time_, 0.5 * tau, options_.rk4_substeps);
+    for (std::size_t j = 0; j < sources.size(); ++j) {
+      const Source& s = sources[j];
+      const AffineStep own =
+          s.delay > 0.0 ? linear_step(*system_, *fit_, time_ + s.delay, 0.5 * (tau - s.delay), options_.rk4_substeps)
+                        : AffineStep{};
+      const AffineStep& half = s.delay > 0.0 ? own : shared;
+      out[j] = half.M(1, 0) * s.x + half.M(1, 1) * s.v + half.offset(1);
+    }
+    return;
+  }
+  std::vector<double> x, v;
+  std::vector<std::size_t> plain;
+  for (std::size_t j = 0; j < sources.size(); ++j) {
+    double xj = sources[j].x, vj = sources[j].v;
+    if (sources[j].delay > 0.0) {
+      rk4_mean(*system_, 1, &xj, &vj, time_ + sources[j].delay, 0.5 * (tau - sources[j].delay), options_.rk4_substeps);
+      out[j] = vj;
+    } else {
+      plain.push_back(j);
+      x.push_back(xj);
+      v.push_back(vj);
+    }
+  }
+  rk4_mean(*system_, x.size(), x.data(), v.data(), time_, 0.5 * tau, options_.rk4_substeps);
+  for (std::size_t k = 0; k < plain.size(); ++k) out[plain[k]] = v[k];
+}
+
 StepReport PathIntegrator::step(double tau) {
   if (!(tau > 0.0) || !std::isfinite(tau))
     throw std::invalid_argument("path integration: step must be > 0, got " + std::to_string(tau));
@@ -381,6 +446,8 @@ StepReport PathIntegrator::step(double tau) {
   // 2. Transition Gaussians.
   std::vector<Gaussian> gauss;
   transitions(sources, tau, gauss);
+  std::vector<double> midpoint;  // mean speed at mid-step, for the curved bridge
+  if (stick_ && options_.bridge_crossings && options_.bridge_curvature) midpoint_speeds(sources, tau, midpoint);
 
   // 3. Scatter each source's normalised kernel, in fixed work units.
   const std::size_t units = options_.kernel == Options::Kernel::windowed
@@ -446,7 +513,9 @@ StepReport PathIntegrator::step(double tau) {
         // Bridge crossings: only a source below the line (an armed path, docs/path-integration.md 2.1).
         const double d0 = top - source.v;
         const bool bridged = stick_ && options_.bridge_crossings && d0 > 0.0;
-        const double inv_spread = bridged ? 2.0 * d0 / (system_->noise_intensity() * (tau - source.delay)) : 0.0;
+        const double spread = system_->noise_intensity() * (tau - source.delay);
+        // The mean path's bulge off its chord at mid-step (Options::bridge_curvature; 0 for a constant drift).
+        const double bulge = bridged && !midpoint.empty() ? midpoint[j] - 0.5 * (source.v + gauss[j].mean_v) : 0.0;
         const std::size_t lo = all ? 0 : grid.first_x_node_at_or_above(k.mean_x - radius * k.sx * (1.0 + margin));
         const std::size_t hi = all ? nx : grid.first_x_node_at_or_above(k.mean_x + radius * k.sx * (1.0 + margin));
         scratch.clear();
@@ -482,7 +551,7 @@ StepReport PathIntegrator::step(double tau) {
               column += grid.wv()[b] * scratch.back();
             }
             const double moved = bridged ? bridge_column(scratch.data() + offset, grid.v().data() + c0,
-                                                         grid.wv().data() + c0, c1 - c0, top, inv_spread)
+                                                         grid.wv().data() + c0, c1 - c0, top, d0, spread, bulge)
                                          : 0.0;
             double above, below;
             column_tails(k, c, spec.v_min, top, above, below);
@@ -529,7 +598,7 @@ StepReport PathIntegrator::step(double tau) {
           }
           double column = 0.0;
           for (std::size_t b = 0; b < count; ++b) column += wv[b] * g[b];
-          const double moved = bridged ? bridge_column(g, vn, wv, count, top, inv_spread) : 0.0;
+          const double moved = bridged ? bridge_column(g, vn, wv, count, top, d0, spread, bulge) : 0.0;
           double above, below;
           column_tails(k, c, spec.v_min, top, above, below);
           Z += grid.wx()[a] * c.fx * (column + above + below);

@@ -53,6 +53,14 @@ struct Options {
   /// onto the line at the node's x. Off: only probability above v_e at the step's end reaches the line (seed
   /// Fig 4.5), which misses the paths that cross and return, an error of order sqrt(tau).
   bool bridge_crossings = false;
+  /// With bridge_crossings: the bridge follows the curvature of the noise-free mean path. Over a step the drift
+  /// changes along the path (at the end of the chapter-4 slip stage by 0.1-0.2 per step of 0.316), so the path
+  /// conditioned on its end values bulges off the chord by delta = m_v(tau/2) - (v_s + m_v(tau)) / 2 at the
+  /// step's middle (a Brownian motion with a time-varying deterministic drift: the bridge is the Brownian bridge
+  /// plus the mean path's deviation from its chord). The crossing probability is then that of two Brownian
+  /// bridges of tau/2 joined at the midpoint value, N((v_s + v) / 2 + delta, G tau / 4), integrated in closed
+  /// form (docs/path-integration.md 2.1). Off: the frozen-drift bridge exp(-2 d0 d1 / (G tau)) (delta = 0).
+  bool bridge_curvature = true;
 };
 
 /// The four grid bounds probability can leave through.
@@ -149,6 +157,8 @@ class PathIntegrator {
  private:
   struct Source;
   void transitions(const std::vector<Source>& sources, double tau, std::vector<Gaussian>& out) const;
+  /// The noise-free mean speed of each source half-way through its transition (Options::bridge_curvature).
+  void midpoint_speeds(const std::vector<Source>& sources, double tau, std::vector<double>& out) const;
   [[nodiscard]] bool linear_now(double t, double tau) const;
   [[nodiscard]] double v_top() const noexcept;
   [[nodiscard]] bool on_line(const PointSource& p) const noexcept;

@@ -34,6 +34,12 @@ std::unique_ptr<Context> deterministic(double top_speed, const std::string& inte
   return c;
 }
 
+/// The same run with one sample (a deterministic run when there is no noise).
+std::map<std::string, Value> run_one(std::map<std::string, Value> run) {
+  run["samples"] = std::int64_t{1};
+  return run;
+}
+
 }  // namespace
 
 TEST_CASE("regression: the deterministic slip duration at 10 rad/s is 3.0407 s", "[fem][regression]") {
@@ -309,14 +315,17 @@ TEST_CASE("Monte Carlo at S0 = 15: scattered instants, densities normalised over
   CHECK(some_slip);
 }
 
-TEST_CASE("a random static friction per sample (random.static_friction) moves the cycle", "[fem]") {
+TEST_CASE(
+    "a random static friction per sample (random.static_friction): each sample is the deterministic run "
+    "with its own mu1",
+    "[fem]") {
   auto run = short_run(16.0);
   run["samples"] = std::int64_t{4};
   for (const double spread : {0.0, 0.005}) {
     CAPTURE(spread);
     auto c = seed_context({{"top_speed", 10.0}}, "central_difference", -1.0);
-    c->random.emplace_back("static_friction",
-                           make_plugin<drillsim::RandomInput>("gaussian", {{"mean", 0.3}, {"std", spread}}));
+    const auto law = make_plugin<drillsim::RandomInput>("gaussian", {{"mean", 0.3}, {"std", spread}});
+    c->random.emplace_back("static_friction", law);
     run_solver(*c, run);
     if (spread == 0.0) {  // no variance: one deterministic run, as without the input
       CHECK_FALSE(c->sink.has("leave_stick_time_s.mean"));
@@ -326,10 +335,34 @@ TEST_CASE("a random static friction per sample (random.static_friction) moves th
           Approx(deterministic(10.0, "central_difference", "seed", 16.0)->sink.at("leave_stick_time_s")).margin(1e-12));
       continue;
     }
-    // The reference uses the mean mu1; each sample its own, so the instants differ by milliseconds or more.
+    // The independent reference: sample k's mu1 is the k-th draw of its stream (the counter-based key the
+    // solver uses: seed, stream of "random.static_friction", sample, step 0), and without noise the sample must
+    // be the deterministic run of a friction law whose static coefficient is that mu1. A solver that scaled,
+    // shifted or mixed up the per-sample mu1 (or used it in only part of the stick test, eq 3.7) moves the
+    // instants by milliseconds (d t_leave / d mu1 is about 1.6 s here), against a tolerance of 1e-9 s.
+    std::vector<double> mu1(4, 0.0);
+    drillsim::RandomRequest request;
+    request.seed = c->seed();
+    request.stream = c->stream("random.static_friction");
+    request.sample_count = mu1.size();
+    request.dt = 2e-4;
+    request.values = mu1.data();
+    REQUIRE(law->draw(request));
     const auto& leave = c->sink.find_set("leave_stick_time_s").values;
+    const auto& enter = c->sink.find_set("enter_stick_time_s").values;
     REQUIRE(leave.size() == 4);
+    REQUIRE(enter.size() == 4);
+    for (std::size_t k = 0; k < mu1.size(); ++k) {
+      CAPTURE(k, mu1[k]);
+      auto own = seed_context({{"top_speed", 10.0}}, "central_difference", -1.0);
+      own->single["friction"] = make_plugin<drillsim::FrictionLaw>(
+          "exponential",
+          {{"static_coefficient", mu1[k]}, {"coulomb_coefficient", 0.21}, {"decay", 1.0}, {"stick_tolerance", 0.01}});
+      run_solver(*own, run_one(run));
+      CHECK(leave[k] == Approx(own->sink.at("leave_stick_time_s")).margin(1e-9));
+      CHECK(enter[k] == Approx(own->sink.at("enter_stick_time_s")).margin(1e-9));
+    }
     const auto [low, high] = std::minmax_element(leave.begin(), leave.end());
-    CHECK(*high - *low > 1e-3);
+    CHECK(*high - *low > 1e-3);  // the draws differ, so the check above compares different cycles
   }
 }
