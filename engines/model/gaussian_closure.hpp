@@ -1,0 +1,56 @@
+// Stationary Gaussian closure (statistical linearisation) of any ModelSystem under white noise at its excitation
+// DOF: the response is taken Gaussian, N(mean, P), and the nonlinear parts are replaced by their equivalent linear
+// ones (Roberts & Spanos 1990, Random Vibration and Statistical Linearization, ch. 5; seed eqs 5.19-5.21):
+//   second order  M y'' + (C + C_eq) y' + (K + K_eq) y = e xi,   K_eq = E[df/dq],  C_eq = E[df/dq'] + E[dh/dq']
+//   first order   M y' + (C + C_eq) y = e xi,                   C_eq = E[df/dw] + E[dh/dw]
+// with f the model's nonlinear force and h the friction contacts' force on the left-hand side,
+// h = F_N r mu(|u|) sgn(u), u = q' - ground speed. For a Gaussian state E[dg/dz] = d E[g] / d mean, so the mean
+// equations (K mean_q + E[f] + E[h] = b + mean_xi, resp. C mean_w + E[f] + E[h] = b + mean_xi) are solved by Newton
+// steps with the same equivalent matrices, and the covariance by the Lyapunov equation A P + P A^T + Q = 0
+// (drillsim/linear_response.hpp). Mean and covariance are iterated to a fixed point.
+//
+// Expectations: the model's force by product Gauss-Hermite quadrature over the state components it depends on
+// (found from its Jacobian at probe points), exact for a polynomial force of degree < 2 order (the Duffing and Van
+// der Pol terms); a contact's force, which jumps at u = 0, by Gauss-Legendre quadrature on each side of the jump over
+// mean +- 10 sd of its speed, and its equivalent damping by Stein's identity E[h'] = E[(u - m) h] / s^2, which
+// needs only values and includes the jump's delta term.
+//
+// A prescribed speed leaves no stationary state in the model's coordinates (the driven DOF's angle grows as
+// Omega t), so such a model is refused, as is a bit-rock contact (make_system).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "engines/model/model_system.hpp"
+
+namespace drillsim::model_mc {
+
+struct ClosureOptions {
+  double tolerance = 1e-12;          // relative change of mean and covariance between iterations
+  std::size_t max_iterations = 500;  // Newton/fixed-point iterations
+  std::size_t hermite_order = 20;    // Gauss-Hermite nodes per dimension of the model's force
+  std::size_t legendre_order = 80;   // Gauss-Legendre nodes per side of a contact's jump
+  std::size_t max_nodes = 200000;    // cap on the product rule's nodes (the order is lowered to fit)
+};
+
+struct ClosureResult {
+  Eigen::VectorXd mean = {};        // state mean: (q, q') for a second-order model (q' = 0), w for first order
+  Eigen::MatrixXd covariance = {};  // state covariance, same layout
+  Eigen::MatrixXd equivalent_stiffness = {}, equivalent_damping = {};  // K_eq, C_eq, n x n
+  std::size_t iterations = 0;
+  double change = 0.0;  // the last iteration's relative change
+  bool converged = false;
+  std::size_t force_dimensions = 0;        // state components the model's force depends on
+  std::size_t hermite_order = 0;           // the order used (lowered if the product rule exceeded max_nodes)
+  std::vector<std::string> warnings = {};  // where the closure is known to be poor
+};
+
+/// Refuses (invalid / not_provided, saying why) what the closure cannot run; `diverged` if the equivalent linear
+/// system becomes unstable (no stationary Gaussian solution: a softening spring, too strong negative damping).
+Status gaussian_closure(const ModelSystem& system, double spectral_density, double noise_mean,
+                        const ClosureOptions& options, ClosureResult& out);
+
+}  // namespace drillsim::model_mc

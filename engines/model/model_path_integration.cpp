@@ -1,0 +1,194 @@
+#include "model_path_integration.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "engines/path_integration/path_integrator.hpp"
+#include "engines/path_integration/system.hpp"
+
+namespace drillsim::model_mc {
+
+namespace {
+
+constexpr double two_pi = 6.283185307179586476925286766559;
+
+/// The one-DOF model's acceleration (second order) or rate (first order) without the noise, and its slopes:
+/// a = (b - c v - k x - f(x, v) - sum F_N r mu(|u|) sgn u) / m, da/dx = -(k + df/dx) / m,
+/// da/dv = -(c + df/dv + sum F_N r mu'(|u|)) / m (the slope away from u = 0).
+class OneDofDrift {
+ public:
+  OneDofDrift(const ModelSystem& s, double noise_mean)
+      : s_(s), m_(s.mass(0, 0)), c_(s.damping(0, 0)), k_(s.stiffness(0, 0)), b_(s.load(0) + noise_mean) {}
+
+  void operator()(std::size_t count, const double* x, const double* v, double* a, double* dx, double* dv) const {
+    f_.assign(count, 0.0);
+    jq_.assign(count, 0.0);
+    jv_.assign(count, 0.0);
+    if (s_.nonlinear) {
+      ForceBlock block;
+      block.samples = count;
+      block.displacement = s_.first_order ? nullptr : x;
+      block.velocity = v;
+      block.force = f_.data();
+      block.displacement_jacobian = s_.first_order ? nullptr : jq_.data();
+      block.velocity_jacobian = jv_.data();
+      const Status status = s_.model->nonlinear_force(block);
+      if (!status) throw std::runtime_error("the model's nonlinear force: " + status.message());
+    }
+    for (std::size_t k = 0; k < count; ++k) {
+      a[k] = b_ - c_ * v[k] - (x != nullptr ? k_ * x[k] : 0.0) - f_[k];
+      if (dx != nullptr) dx[k] = -(k_ + jq_[k]);
+      if (dv != nullptr) dv[k] = -(c_ + jv_[k]);
+    }
+    for (const ContactPoint& contact : s_.contacts) {
+      speed_.resize(count);
+      mu_.resize(count);
+      slope_.resize(count);
+      for (std::size_t k = 0; k < count; ++k) speed_[k] = std::abs(v[k] - contact.ground_speed);
+      FrictionRequest request;
+      request.count = count;
+      request.sliding_speed = speed_.data();
+      request.coefficient = mu_.data();
+      request.derivative = slope_.data();
+      s_.friction->kinetic(request);
+      const double scale = contact.normal_force * contact.lever_arm;
+      for (std::size_t k = 0; k < count; ++k) {
+        const double u = v[k] - contact.ground_speed;
+        a[k] -= scale * mu_[k] * (u > 0.0 ? 1.0 : (u < 0.0 ? -1.0 : 0.0));
+        if (dv != nullptr) dv[k] -= scale * slope_[k];
+      }
+    }
+    for (std::size_t k = 0; k < count; ++k) {
+      a[k] /= m_;
+      if (dx != nullptr) dx[k] /= m_;
+      if (dv != nullptr) dv[k] /= m_;
+    }
+  }
+
+  [[nodiscard]] double mass() const noexcept { return m_; }
+
+ private:
+  const ModelSystem& s_;
+  double m_, c_, k_, b_;
+  mutable std::vector<double> f_, jq_, jv_, speed_, mu_, slope_;
+};
+
+class FirstOrderSystem final : public path_integration::ScalarSystem {
+ public:
+  FirstOrderSystem(const ModelSystem& s, double S0, double noise_mean)
+      : drift_(s, noise_mean), G_(two_pi * S0 / (drift_.mass() * drift_.mass())) {}
+  void drift(const path_integration::ScalarDriftBlock& b) const override {
+    drift_(b.count, nullptr, b.w, b.drift, nullptr, b.slope);
+  }
+  double noise_intensity() const override { return G_; }
+
+ private:
+  OneDofDrift drift_;
+  double G_;
+};
+
+class SecondOrderSystem final : public path_integration::System {
+ public:
+  SecondOrderSystem(const ModelSystem& s, double S0, double noise_mean)
+      : drift_(s, noise_mean),
+        G_(two_pi * S0 / (drift_.mass() * drift_.mass())),
+        linear_(!s.nonlinear && s.contacts.empty()) {}
+  void drift(const path_integration::DriftBlock& b) const override {
+    drift_(b.count, b.x, b.v, b.acceleration, b.d_dx, b.d_dv);
+  }
+  double noise_intensity() const override { return G_; }
+  path_integration::Linearity linearity() const override {
+    return linear_ ? path_integration::Linearity::linear : path_integration::Linearity::nonlinear;
+  }
+
+ private:
+  OneDofDrift drift_;
+  double G_;
+  bool linear_;
+};
+
+}  // namespace
+
+Status check_path_integrable(const ModelSystem& s) {
+  if (s.dofs != 1)
+    return Status::invalid("[model] has " + std::to_string(s.dofs) +
+                           " DOFs: path integration runs a one-dimensional first-order state or one DOF of second "
+                           "order (a 2-D state)");
+  if (!s.driven_dofs.empty()) return Status::invalid("[model] drives its DOF at a prescribed speed: nothing random");
+  return Status::ok();
+}
+
+Status path_integrate_first_order(const ModelSystem& s, double S0, double noise_mean,
+                                  const path_integration::ScalarGridSpec& grid, double tau, FirstOrderRun& out) {
+  DRILLSIM_TRY(check_path_integrable(s));
+  if (!s.first_order) return Status::invalid("[model] is of second order: its state is (x, v), not a rate");
+  try {
+    const FirstOrderSystem system(s, S0, noise_mean);
+    out.result = path_integration::stationary_first_order(system, grid, tau);
+    return Status::ok();
+  } catch (const std::invalid_argument& error) {
+    return Status::invalid(error.what());
+  } catch (const std::exception& error) {
+    return Status::failure(std::string("path integration: ") + error.what());
+  }
+}
+
+Status path_integrate_second_order(const ModelSystem& s, double S0, double noise_mean,
+                                   const path_integration::GridSpec& spec, double tau, std::size_t steps,
+                                   const double start_mean[2], const double start_covariance[3], SecondOrderRun& out) {
+  DRILLSIM_TRY(check_path_integrable(s));
+  if (s.first_order) return Status::invalid("[model] is of first order: its state is one rate, not (x, v)");
+  try {
+    const SecondOrderSystem system(s, S0, noise_mean);
+    const path_integration::Grid grid(spec);
+    path_integration::PathIntegrator integrator(system, grid, std::nullopt);
+    // The start: the Gaussian N(start_mean, start_covariance) at the nodes.
+    const double vx = start_covariance[0], cxv = start_covariance[1], vv = start_covariance[2];
+    const double det = vx * vv - cxv * cxv;
+    if (!(vx > 0.0 && det > 0.0)) return Status::invalid("the start covariance is not positive definite");
+    std::vector<double> start(grid.node_count());
+    for (std::size_t a = 0; a < grid.x_nodes(); ++a)
+      for (std::size_t b = 0; b < grid.v_nodes(); ++b) {
+        const double dx = grid.x()[a] - start_mean[0], dv = grid.v()[b] - start_mean[1];
+        start[grid.index(a, b)] = std::exp(-0.5 * (vv * dx * dx - 2.0 * cxv * dx * dv + vx * dv * dv) / det);
+      }
+    integrator.start_density(start, 0.0);
+    double previous = 0.0;
+    path_integration::StepReport report;
+    for (std::size_t k = 0; k < steps; ++k) {
+      report = integrator.step(tau);
+      const path_integration::Gaussian g = integrator.density_moments();
+      const double second = g.var_x + g.mean_x * g.mean_x;
+      out.last_change = k == 0 ? 0.0 : std::abs(second / previous - 1.0);
+      previous = second;
+    }
+    const double last_change = out.last_change;
+    out = SecondOrderRun{};
+    out.last_change = last_change;
+    const std::vector<double>& p = integrator.density();
+    double mass = 0.0;
+    for (std::size_t a = 0; a < grid.x_nodes(); ++a)
+      for (std::size_t b = 0; b < grid.v_nodes(); ++b) {
+        const double w = grid.wx()[a] * grid.wv()[b] * p[grid.index(a, b)];
+        const double x = grid.x()[a], v = grid.v()[b];
+        mass += w;
+        out.mean_x += w * x, out.second_moment_x += w * x * x, out.negative_x += x < 0.0 ? w : 0.0;
+        out.mean_v += w * v, out.second_moment_v += w * v * v, out.negative_v += v < 0.0 ? w : 0.0;
+      }
+    for (double* value :
+         {&out.mean_x, &out.second_moment_x, &out.negative_x, &out.mean_v, &out.second_moment_v, &out.negative_v})
+      *value /= mass;
+    out.outflow = integrator.outflow();
+    out.sigma_x_per_node = report.sigma_x_per_node;
+    out.sigma_v_per_node = report.sigma_v_per_node;
+    out.steps = steps;
+    return Status::ok();
+  } catch (const std::invalid_argument& error) {
+    return Status::invalid(error.what());
+  } catch (const std::exception& error) {
+    return Status::failure(std::string("path integration: ") + error.what());
+  }
+}
+
+}  // namespace drillsim::model_mc

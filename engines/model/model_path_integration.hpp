@@ -1,0 +1,45 @@
+// Path integration of a ModelSystem (drillsim/element_model.hpp, engines/model/model_system.hpp) under white noise
+// at its one DOF: the adapters that turn the contract's M, C, K, nonlinear force f and friction contacts into the
+// drift of the path-integration engines, and the stationary runs the `stationary_path_integration` solver makes.
+//   first order, one DOF:   w' = (b + mean_xi - c w - f(w) - F_N r mu(|u|) sgn u) / M + sqrt(G) xi,  G = 2 pi S0 / M^2
+//                           -> engines/path_integration/first_order.hpp (direct stationary solve)
+//   second order, one DOF:  x' = v, v' = (b + mean_xi - c v - k x - f(x, v) - contacts) / m + sqrt(G) xi
+//                           -> engines/path_integration/path_integrator.hpp, stepped from a Gaussian start to a
+//                              stationary state (no stick line: white noise on the DOF leaves no stick phase)
+// (G: E[dB^2] = 2 pi S0 dt for the force, docs/benchmarks.md; seed eq 4.35.)
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "engines/model/model_system.hpp"
+#include "engines/path_integration/first_order.hpp"
+#include "engines/path_integration/grid.hpp"
+
+namespace drillsim::model_mc {
+
+/// Refuses (invalid, saying why) a system the adapters cannot represent: more than one DOF, a prescribed speed.
+Status check_path_integrable(const ModelSystem& system);
+
+struct FirstOrderRun {
+  path_integration::ScalarStationary result = {};
+};
+/// The friction equation's kind: grid spec in w (its break point at the contact's ground speed), step tau.
+Status path_integrate_first_order(const ModelSystem& system, double S0, double noise_mean,
+                                  const path_integration::ScalarGridSpec& grid, double tau, FirstOrderRun& out);
+
+struct SecondOrderRun {
+  double mean_x = 0.0, second_moment_x = 0.0, negative_x = 0.0;  // E[x], E[x^2], P(x < 0) of the density
+  double mean_v = 0.0, second_moment_v = 0.0, negative_v = 0.0;
+  double last_change = 0.0;                               // relative change of E[x^2] over the last step
+  double outflow = 0.0;                                   // probability that left the grid, cumulative
+  double sigma_x_per_node = 0.0, sigma_v_per_node = 0.0;  // the kernel's resolution at the last step
+  std::size_t steps = 0;
+};
+/// Steps the 2-D path integration `steps` times by tau from the Gaussian N(start_mean, start_covariance)
+/// (x, v), e.g. the Gaussian closure's, which is near the stationary state.
+Status path_integrate_second_order(const ModelSystem& system, double S0, double noise_mean,
+                                   const path_integration::GridSpec& grid, double tau, std::size_t steps,
+                                   const double start_mean[2], const double start_covariance[3], SecondOrderRun& out);
+
+}  // namespace drillsim::model_mc

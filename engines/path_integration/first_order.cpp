@@ -1,0 +1,151 @@
+#include "first_order.hpp"
+
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "grid.hpp"
+
+namespace drillsim::path_integration {
+
+namespace {
+
+/// Mean and variance of every source after tau: RK4 of m' = a(m), s' = 2 a'(m) s + G (the short-time Gaussian
+/// with the drift linearised along the mean path, as linearised_step() of transition.hpp in two dimensions).
+void transition_moments(const ScalarSystem& system, double tau, std::size_t substeps, std::vector<double>& m,
+                        std::vector<double>& s) {
+  const std::size_t n = m.size();
+  const double G = system.noise_intensity(), h = tau / static_cast<double>(substeps);
+  std::vector<double> a(n), da(n), km[4], ks[4], mt(n), st(n);
+  for (auto& k : km) k.resize(n);
+  for (auto& k : ks) k.resize(n);
+  auto rates = [&](const std::vector<double>& mm, const std::vector<double>& ss, std::vector<double>& dm,
+                   std::vector<double>& ds) {
+    ScalarDriftBlock block;
+    block.count = n;
+    block.w = mm.data();
+    block.drift = a.data();
+    block.slope = da.data();
+    system.drift(block);
+    for (std::size_t k = 0; k < n; ++k) {
+      dm[k] = a[k];
+      ds[k] = 2.0 * da[k] * ss[k] + G;
+    }
+  };
+  for (std::size_t step = 0; step < substeps; ++step) {
+    rates(m, s, km[0], ks[0]);
+    for (std::size_t k = 0; k < n; ++k) mt[k] = m[k] + 0.5 * h * km[0][k], st[k] = s[k] + 0.5 * h * ks[0][k];
+    rates(mt, st, km[1], ks[1]);
+    for (std::size_t k = 0; k < n; ++k) mt[k] = m[k] + 0.5 * h * km[1][k], st[k] = s[k] + 0.5 * h * ks[1][k];
+    rates(mt, st, km[2], ks[2]);
+    for (std::size_t k = 0; k < n; ++k) mt[k] = m[k] + h * km[2][k], st[k] = s[k] + h * ks[2][k];
+    rates(mt, st, km[3], ks[3]);
+    for (std::size_t k = 0; k < n; ++k) {
+      m[k] += h / 6.0 * (km[0][k] + 2.0 * km[1][k] + 2.0 * km[2][k] + km[3][k]);
+      s[k] += h / 6.0 * (ks[0][k] + 2.0 * ks[1][k] + 2.0 * ks[2][k] + ks[3][k]);
+    }
+  }
+}
+
+}  // namespace
+
+ScalarStationary stationary_first_order(const ScalarSystem& system, const ScalarGridSpec& spec, double tau,
+                                        const ScalarOptions& options) {
+  if (!(spec.high > spec.low)) throw std::invalid_argument("grid: high must exceed low");
+  if (spec.cells < 2) throw std::invalid_argument("grid: at least 2 cells");
+  if (!(tau > 0.0)) throw std::invalid_argument("tau must be positive");
+  if (options.rk4_substeps < 1) throw std::invalid_argument("rk4_substeps must be at least 1");
+  const double width = (spec.high - spec.low) / static_cast<double>(spec.cells);
+  if (std::isfinite(spec.break_point)) {
+    const double at = (spec.break_point - spec.low) / width;
+    if (!(spec.break_point > spec.low && spec.break_point < spec.high) || std::abs(at - std::round(at)) > 1e-9)
+      throw std::invalid_argument("grid: the break point " + std::to_string(spec.break_point) +
+                                  " is not on an inner cell boundary (low + k (high - low) / cells)");
+  }
+  std::vector<double> points, point_weights;
+  gauss_legendre(spec.order, points, point_weights);
+  ScalarStationary out;
+  const std::size_t n = spec.cells * spec.order;
+  out.nodes.resize(n);
+  out.weights.resize(n);
+  for (std::size_t c = 0; c < spec.cells; ++c)
+    for (std::size_t k = 0; k < spec.order; ++k) {
+      const double centre = spec.low + (static_cast<double>(c) + 0.5) * width;
+      out.nodes[c * spec.order + k] = centre + 0.5 * width * points[k];
+      out.weights[c * spec.order + k] = 0.5 * width * point_weights[k];
+    }
+  double spacing = 0.0;
+  for (std::size_t i = 1; i < n; ++i) spacing = std::max(spacing, out.nodes[i] - out.nodes[i - 1]);
+
+  std::vector<double> mean = out.nodes, variance(n, 0.0);
+  transition_moments(system, tau, options.rk4_substeps, mean, variance);
+
+  // The step matrix T (p' = T p), column j the kernel of source j times its weight W_j.
+  std::vector<Eigen::Triplet<double>> entries;
+  double sigma_min = std::numeric_limits<double>::infinity();
+  std::vector<double> column;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (!(variance[j] > 0.0) || !std::isfinite(mean[j]))
+      throw std::runtime_error("the transition from w = " + std::to_string(out.nodes[j]) +
+                               " has no positive variance or a non-finite mean (tau too long for the drift?)");
+    const double sd = std::sqrt(variance[j]);
+    sigma_min = std::min(sigma_min, sd);
+    const auto first = static_cast<std::size_t>(
+        std::lower_bound(out.nodes.begin(), out.nodes.end(), mean[j] - options.truncation * sd) - out.nodes.begin());
+    const auto last = static_cast<std::size_t>(
+        std::upper_bound(out.nodes.begin(), out.nodes.end(), mean[j] + options.truncation * sd) - out.nodes.begin());
+    if (first >= last)
+      throw std::runtime_error("the kernel from w = " + std::to_string(out.nodes[j]) +
+                               " falls between the nodes or off the grid: more cells, a longer tau or a wider grid");
+    column.assign(last - first, 0.0);
+    double total = 0.0;
+    for (std::size_t i = first; i < last; ++i) {
+      const double t = (out.nodes[i] - mean[j]) / sd;
+      column[i - first] = std::exp(-0.5 * t * t);
+      total += out.weights[i] * column[i - first];
+    }
+    for (std::size_t i = first; i < last; ++i)
+      if (i + 1 != n) entries.emplace_back(i, j, column[i - first] / total * out.weights[j]);
+  }
+  out.sigma_per_node = sigma_min / spacing;
+  out.nonzeros = entries.size();
+
+  // (T - I) p = 0 with the last equation replaced by sum_j W_j p_j = 1.
+  const auto N = static_cast<Eigen::Index>(n);
+  for (std::size_t i = 0; i + 1 < n; ++i) entries.emplace_back(i, i, -1.0);
+  for (std::size_t j = 0; j < n; ++j) entries.emplace_back(n - 1, j, out.weights[j]);
+  Eigen::SparseMatrix<double> A(N, N);
+  A.setFromTriplets(entries.begin(), entries.end());
+  A.makeCompressed();
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(A);
+  if (lu.info() != Eigen::Success) throw std::runtime_error("the stationary path-integration solve failed (LU)");
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(N);
+  rhs(N - 1) = 1.0;
+  const Eigen::VectorXd p = lu.solve(rhs);
+  if (lu.info() != Eigen::Success || !p.allFinite())
+    throw std::runtime_error("the stationary path-integration solve failed");
+  out.density.assign(p.data(), p.data() + n);
+
+  // Residual of the fixed point, with the full step (the last row restored).
+  const Eigen::VectorXd stepped = A * p;  // rows 0..n-2: (T - I) p
+  double peak = p.cwiseAbs().maxCoeff(), residual = 0.0;
+  for (Eigen::Index i = 0; i + 1 < N; ++i) residual = std::max(residual, std::abs(stepped(i)));
+  out.residual = residual / peak;
+  out.edge_density = std::max(std::abs(p(0)), std::abs(p(N - 1))) / peak;
+
+  double below = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double mass = out.weights[i] * out.density[i];
+    out.mean += mass * out.nodes[i];
+    out.second_moment += mass * out.nodes[i] * out.nodes[i];
+    if (out.nodes[i] < spec.break_point) below += mass;
+  }
+  if (std::isfinite(spec.break_point)) out.below_break = below;
+  return out;
+}
+
+}  // namespace drillsim::path_integration

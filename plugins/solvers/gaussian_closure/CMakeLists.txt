@@ -1,0 +1,1 @@
+drillsim_add_plugin(gaussian_closure SOURCES gaussian_closure.cpp LIBRARIES model_engine)

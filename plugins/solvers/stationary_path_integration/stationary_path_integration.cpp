@@ -1,0 +1,236 @@
+// Solver `stationary_path_integration`: the stationary density of any one-DOF ElementModel under white noise at
+// its DOF by path integration (engines/model/model_path_integration.hpp): a first-order model (one rate w, the
+// friction equation of rigid_rotor) by the 1-D engine's direct stationary solve (engines/path_integration/
+// first_order.hpp), a second-order model (x, v; the Duffing oscillator of nonlinear_oscillator) by the 2-D engine
+// (engines/path_integration/path_integrator.hpp, seed section 4.5.2) stepped from the Gaussian closure's density
+// (engines/model/gaussian_closure.hpp) for `duration`. It reports E[.], E[.^2] and P(. < 0) of the density and,
+// with `reference = "fokker_planck"`, the exact values and the relative errors (docs/benchmarks.md).
+//
+// Its own plugin, not a branch of the chapter-4 `path_integration`: that one integrates the single-DOF stick-slip
+// model with its stick line and released-mass bookkeeping, and its results must stay bit for bit; here white noise
+// acts on the contact DOF, which leaves no stick phase (docs/benchmarks.md, section 2), so there is no stick line.
+#include <cmath>
+#include <drillsim/sdk.hpp>
+#include <string>
+#include <vector>
+
+#include "engines/model/gaussian_closure.hpp"
+#include "engines/model/model_path_integration.hpp"
+#include "engines/model/model_system.hpp"
+#include "engines/model/moment_keys.hpp"
+#include "engines/model/stationary_reference.hpp"
+
+namespace {
+
+using drillsim::Status;
+namespace mc = drillsim::model_mc;
+namespace pi = drillsim::path_integration;
+
+class StationaryPathIntegration final : public drillsim::Solver {
+ public:
+  static drillsim::Schema schema() {
+    using drillsim::integer;
+    using drillsim::real;
+    return {
+        real("dt", "s", "step at which the white-noise input is read to find its density S0").above(0.0),
+        real("tau", "s", "path-integration step (the short-time Gaussian's time)").above(0.0),
+        real("rate_min", "m/s or rad/s", "low end of the grid's rate axis"),
+        real("rate_max", "m/s or rad/s", "high end of the grid's rate axis"),
+        integer("rate_cells", "cells of the rate axis").at_least(2),
+        real("x_min", "m or rad", "low end of the displacement axis (second-order models only)")
+            .optional_without_default(),
+        real("x_max", "m or rad", "high end of the displacement axis (second-order models only)")
+            .optional_without_default(),
+        integer("x_cells", "cells of the displacement axis (second-order models only)")
+            .at_least(2)
+            .optional_without_default(),
+        real("duration", "s", "time stepped from the Gaussian-closure start (second-order models only)")
+            .above(0.0)
+            .optional_without_default(),
+        integer("gauss_points", "Gauss-Legendre nodes per cell and axis").within(1, 8).otherwise(std::int64_t{4}),
+        drillsim::choice("reference", {"none", "fokker_planck"},
+                         "exact stationary moments to compare with: the Fokker-Planck density")
+            .otherwise(std::string("none")),
+    };
+  }
+  static std::vector<drillsim::Slot> slots() {
+    return {{"model", drillsim::PluginKind::element_model, true, false, "a one-DOF element model (ABI 4 contract)"},
+            {"excitation", drillsim::PluginKind::random_input, true, false,
+             "white noise at the model's 'excitation' DOF", drillsim::RandomNature::process},
+            {"friction", drillsim::PluginKind::friction_law, false, false,
+             "the law of the model's friction contact (required when the model has one)"}};
+  }
+
+  explicit StationaryPathIntegration(const drillsim::ParameterSet& p)
+      : dt_(p.real("dt")),
+        tau_(p.real("tau")),
+        rate_min_(p.real("rate_min")),
+        rate_max_(p.real("rate_max")),
+        rate_cells_(static_cast<std::size_t>(p.integer("rate_cells"))),
+        has_x_(p.has("x_min") || p.has("x_max") || p.has("x_cells")),
+        complete_x_(p.has("x_min") && p.has("x_max") && p.has("x_cells")),
+        has_duration_(p.has("duration")),
+        x_min_(p.real("x_min")),
+        x_max_(p.real("x_max")),
+        x_cells_(p.has("x_cells") ? static_cast<std::size_t>(p.integer("x_cells")) : 0),
+        duration_(p.real("duration")),
+        order_(static_cast<std::size_t>(p.integer("gauss_points"))),
+        reference_(p.text("reference")) {
+    if (!(rate_max_ > rate_min_))
+      throw drillsim::ParameterError("rate_max", "rate_max is not above rate_min (rule: a grid range)");
+    if (has_duration_) steps_ = drillsim::whole_count(duration_, tau_, "tau", "the number of steps duration / tau");
+    if (complete_x_ && !(x_max_ > x_min_))
+      throw drillsim::ParameterError("x_max", "x_max is not above x_min (rule: a grid range)");
+  }
+
+  Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
+    try {
+      Setup setup;
+      check_rules(context, report, setup);
+      return Status::ok();
+    } catch (const std::exception& error) {
+      return Status::failure(error.what());
+    }
+  }
+
+  Status run(drillsim::StudyContext& context) noexcept override {
+    try {
+      drillsim::RunReport report(context);
+      Setup setup;
+      check_rules(context, report, setup);
+      DRILLSIM_TRY(report.status());
+      return run_checked(context, setup);
+    } catch (const std::exception& error) {
+      return Status::failure(error.what());
+    }
+  }
+
+ private:
+  struct Setup {
+    mc::ModelSystem system = {};
+    double spectral_density = 0.0, noise_mean = 0.0;
+    std::size_t steps = 0;
+    bool has_reference = false;
+    mc::StationaryReference reference = {};
+    std::string unit = {};
+  };
+
+  void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
+    auto* model = context.get<drillsim::ElementModel>("model");
+    auto* excitation = context.get<drillsim::RandomInput>("excitation");
+    const auto* friction = context.get<drillsim::FrictionLaw>("friction");
+    if (!drillsim::require_dof_roles(report, *model, {drillsim::dof_roles::excitation}, "the [excitation] force"))
+      return;
+    const Status built = mc::make_system(*model, friction, setup.system);
+    if (!built) return report.failed("model", built);
+    const Status fits = mc::check_path_integrable(setup.system);
+    if (!fits) return report.error_at("model", "plugin", fits.message());
+    setup.unit = mc::coordinate_unit(*model, 0);
+    setup.spectral_density = mc::white_noise_density(*excitation, dt_);
+    if (!std::isfinite(setup.spectral_density))
+      return report.error_at("excitation", "plugin", "stationary_path_integration needs white noise (variance ~ 1/dt)");
+    setup.noise_mean = excitation->mean(dt_);
+    const bool first = setup.system.first_order;
+    if (first) {
+      if (has_x_) report.error(p_x_key(), "the model is of first order (one rate): the grid has no x axis");
+      if (has_duration_)
+        report.error("duration", "a first-order model's stationary density is solved directly: no duration");
+      // The contact's jump must fall on a cell boundary (first_order.hpp).
+      for (const drillsim::ContactPoint& contact : setup.system.contacts) {
+        const double at =
+            (contact.ground_speed - rate_min_) / ((rate_max_ - rate_min_) / static_cast<double>(rate_cells_));
+        if (!(contact.ground_speed > rate_min_ && contact.ground_speed < rate_max_) ||
+            std::abs(at - std::round(at)) > 1e-9)
+          report.error("rate_cells", "the friction contact's jump at u = 0 (rate " +
+                                         std::to_string(contact.ground_speed) +
+                                         ") is not on a cell boundary of [rate_min, rate_max] with rate_cells cells");
+      }
+    } else {
+      if (!complete_x_) report.error(p_x_key(), "a second-order model needs x_min, x_max and x_cells");
+      if (!has_duration_) report.error("duration", "a second-order model is stepped: give duration");
+      setup.steps = steps_;
+    }
+    if (setup.system.contacts.size() > 1) report.error_at("model", "plugin", "more than one friction contact");
+    if (reference_ == "fokker_planck") {
+      const Status made =
+          mc::fokker_planck_reference(setup.system, setup.spectral_density, setup.noise_mean, setup.reference);
+      if (!made) report.error("reference", "\"fokker_planck\" does not apply: " + made.message());
+      setup.has_reference = static_cast<bool>(made);
+    }
+  }
+
+  [[nodiscard]] std::string p_x_key() const { return "x_cells"; }
+
+  Status run_checked(drillsim::StudyContext& context, const Setup& setup) const {
+    auto& sink = context.results();
+    const mc::ModelSystem& s = setup.system;
+    const std::string& u = setup.unit;
+    sink.scalar("excitation_S0", setup.spectral_density);
+    sink.scalar("tau_s", tau_);
+    auto put = [&](const std::string& prefix, double mean, double second, double negative, const std::string& unit,
+                   const std::string& unit2, const mc::StationaryMoments* exact) {
+      mc::write_moments(sink, prefix, {mean, second, negative}, unit, unit2, exact);
+    };
+    const mc::StationaryReference* ref = setup.has_reference ? &setup.reference : nullptr;
+    if (s.first_order) {
+      pi::ScalarGridSpec grid;
+      grid.low = rate_min_, grid.high = rate_max_, grid.cells = rate_cells_, grid.order = order_;
+      grid.break_point = s.contacts.empty() ? 0.0 : s.contacts.front().ground_speed;
+      if (s.contacts.empty()) {
+        // P(w < 0) needs a boundary at 0 only for a kinked density; without a contact the density is smooth.
+        const double at = (0.0 - rate_min_) / ((rate_max_ - rate_min_) / static_cast<double>(rate_cells_));
+        if (!(rate_min_ < 0.0 && rate_max_ > 0.0) || std::abs(at - std::round(at)) > 1e-9) grid.break_point = NAN;
+      }
+      mc::FirstOrderRun run;
+      DRILLSIM_TRY(mc::path_integrate_first_order(s, setup.spectral_density, setup.noise_mean, grid, tau_, run));
+      const auto& r = run.result;
+      put("rate", r.mean, r.second_moment, r.below_break, u + "_per_s", u + "2_per_s2", ref ? &ref->rate : nullptr);
+      sink.scalar("pi.nodes", static_cast<double>(r.nodes.size()));
+      sink.scalar("pi.kernel_sd_per_node", r.sigma_per_node);
+      sink.scalar("pi.edge_density_over_peak", r.edge_density);
+      sink.scalar("pi.fixed_point_residual", r.residual);
+    } else {
+      // Start from the Gaussian closure's stationary density: near the stationary one, so `duration` only has to
+      // carry the non-Gaussian correction (its decay time is the system's, 2 m / c).
+      mc::ClosureResult closure;
+      DRILLSIM_TRY(mc::gaussian_closure(s, setup.spectral_density, setup.noise_mean, mc::ClosureOptions{}, closure));
+      const double start_mean[2] = {closure.mean(0), closure.mean(1)};
+      const double start_covariance[3] = {closure.covariance(0, 0), closure.covariance(0, 1), closure.covariance(1, 1)};
+      pi::GridSpec grid;
+      grid.x_min = x_min_, grid.x_max = x_max_, grid.x_cells = x_cells_;
+      grid.v_min = rate_min_, grid.v_max = rate_max_, grid.v_cells = rate_cells_;
+      grid.order = order_;
+      mc::SecondOrderRun run;
+      DRILLSIM_TRY(mc::path_integrate_second_order(s, setup.spectral_density, setup.noise_mean, grid, tau_, setup.steps,
+                                                   start_mean, start_covariance, run));
+      put("displacement", run.mean_x, run.second_moment_x, run.negative_x, u, u + "2",
+          ref && ref->has_displacement ? &ref->displacement : nullptr);
+      put("rate", run.mean_v, run.second_moment_v, run.negative_v, u + "_per_s", u + "2_per_s2",
+          ref ? &ref->rate : nullptr);
+      sink.scalar("pi.steps", static_cast<double>(run.steps));
+      sink.scalar("pi.last_step_relative_change", run.last_change);
+      sink.scalar("pi.outflow", run.outflow);
+      // The kernel's resolution is reported for a linear kernel only (the engine's StepReport: NaN otherwise).
+      if (std::isfinite(run.sigma_x_per_node)) sink.scalar("pi.sigma_x_per_node", run.sigma_x_per_node);
+      if (std::isfinite(run.sigma_v_per_node)) sink.scalar("pi.sigma_v_per_node", run.sigma_v_per_node);
+    }
+    for (const auto& [name, value] : s.model->derived_quantities()) sink.scalar("model." + name, value);
+    return Status::ok();
+  }
+
+  double dt_, tau_, rate_min_, rate_max_;
+  std::size_t rate_cells_;
+  bool has_x_, complete_x_, has_duration_;
+  double x_min_, x_max_;
+  std::size_t x_cells_;
+  double duration_;
+  std::uint64_t steps_ = 0;
+  std::size_t order_;
+  std::string reference_;
+};
+
+}  // namespace
+
+DRILLSIM_EXPORT_PLUGIN(StationaryPathIntegration, "stationary_path_integration", "1.0.0",
+                       "stationary density of a one-DOF model under white noise by path integration (first-order "
+                       "rate or second-order (x, v)), with the exact Fokker-Planck reference")
