@@ -16,7 +16,7 @@ namespace {
 
 using drillsim::test::make_plugin;
 namespace mc = drillsim::model_mc;
-constexpr double pi = 3.141592653589793238462643383279502884;
+constexpr double closure_pi = 3.141592653589793238462643383279502884;
 
 }  // namespace
 
@@ -27,7 +27,7 @@ TEST_CASE("Gaussian closure: Duffing against its closed form, with a mean force"
   REQUIRE(mc::make_system(*duffing, nullptr, system));
   mc::ClosureResult g;
   REQUIRE(mc::gaussian_closure(system, 0.08, 0.0, {}, g));
-  const double a = pi * 0.08 / 0.5;
+  const double a = closure_pi * 0.08 / 0.5;
   const double closed = (-1.0 + std::sqrt(1.0 + 12.0 * a)) / 6.0;  // sigma^2 = a / (k + 3 eps sigma^2)
   CHECK(closed == Approx(0.275294).margin(5e-7));
   CHECK(g.converged);
@@ -48,7 +48,7 @@ TEST_CASE("Gaussian closure: Duffing against its closed form, with a mean force"
 
 TEST_CASE("Gaussian closure: a linear model is its Lyapunov covariance after one iteration", "[models]") {
   auto oscillator = make_plugin<drillsim::ElementModel>(
-      "linear_oscillator", {{"mass", 1.0}, {"natural_frequency", 2.0 * pi}, {"damping_ratio", 0.05}});
+      "linear_oscillator", {{"mass", 1.0}, {"natural_frequency", 2.0 * closure_pi}, {"damping_ratio", 0.05}});
   mc::ModelSystem system;
   REQUIRE(mc::make_system(*oscillator, nullptr, system));
   mc::ClosureResult g;
@@ -72,7 +72,7 @@ TEST_CASE("Gaussian closure: the friction equation's closure equations, solved i
   mc::ClosureResult g;
   REQUIRE(mc::gaussian_closure(system, 0.01, 0.0, {}, g));
   CHECK(g.mean(0) == Approx(0.5).epsilon(1e-12));
-  CHECK(g.covariance(0, 0) == Approx(pi * 0.01 / (2.0 * 0.5)).epsilon(1e-12));
+  CHECK(g.covariance(0, 0) == Approx(closure_pi * 0.01 / (2.0 * 0.5)).epsilon(1e-12));
 
   // With friction h(w) = mu(|w|) sgn(w), mu = 0.21 + 0.09 e^-|w|, J = F_N r = 1, c = 0.5, T0 = 0.25, S0 = 0.01:
   //   c m + E[h] = T0,   s2 = pi S0 / (J (c + E[h'])),  E[h'] = E[(w - m) h] / s2  (Stein).
@@ -81,7 +81,7 @@ TEST_CASE("Gaussian closure: the friction equation's closure equations, solved i
   //   E[e^-|w| sgn w] = e^{-m + s2/2} Phi(t - s) - e^{m + s2/2} Phi(-t - s), and
   //   E[(w - m) e^-|w| sgn w] = s2 d/dm E[e^-|w| sgn w] (Stein again) - here by a central difference.
   auto Phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
-  auto phi = [](double x) { return std::exp(-0.5 * x * x) / std::sqrt(2.0 * pi); };
+  auto phi = [](double x) { return std::exp(-0.5 * x * x) / std::sqrt(2.0 * closure_pi); };
   auto e_exp = [&](double m, double s2) {
     const double s = std::sqrt(s2), t = m / s;
     return std::exp(-m + 0.5 * s2) * Phi(t - s) - std::exp(m + 0.5 * s2) * Phi(-t - s);
@@ -91,7 +91,7 @@ TEST_CASE("Gaussian closure: the friction equation's closure equations, solved i
     mean_force = 0.21 * (2.0 * Phi(t) - 1.0) + 0.09 * e_exp(m, s2);
     slope = 0.21 * 2.0 * phi(t) / s + 0.09 * (e_exp(m + h, s2) - e_exp(m - h, s2)) / (2.0 * h);
   };
-  double m = 0.0, s2 = pi * 0.01 / 0.5;
+  double m = 0.0, s2 = closure_pi * 0.01 / 0.5;
   for (int it = 0; it < 200; ++it) {  // fixed point: bisection on m for the mean, then s2 from the slope
     double low = -1.0, high = 1.0;
     for (int k = 0; k < 200; ++k) {
@@ -102,7 +102,7 @@ TEST_CASE("Gaussian closure: the friction equation's closure equations, solved i
     m = 0.5 * (low + high);
     double f, d;
     moments(m, s2, f, d);
-    s2 = pi * 0.01 / (0.5 + d);
+    s2 = closure_pi * 0.01 / (0.5 + d);
   }
   auto rotor = make_plugin<drillsim::ElementModel>("rigid_rotor",
                                                    {{"damping", 0.5}, {"applied_torque", 0.25}, {"normal_force", 1.0}});
