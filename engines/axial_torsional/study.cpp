@@ -116,6 +116,14 @@ TimeGrid make_time_grid(const ParameterSet& p) {
   if (grid.steps == 0) throw std::invalid_argument("[solver] duration: shorter than one time step dt");
   const std::size_t stride = steps_of(p.real("output_interval"), grid.dt, "output_interval");
   if (stride == 0) throw std::invalid_argument("[solver] output_interval: shorter than one time step dt");
+  // Every output instant is a row of each time table and a stored moment set: a duration typed 1e12 would fill the
+  // memory before the first step, so the count is refused above ten million.
+  constexpr std::size_t max_output_instants = 10'000'000;
+  if (grid.steps / stride + 1 > max_output_instants)
+    throw std::invalid_argument("[solver] output_interval: duration / output_interval gives " +
+                                std::to_string(grid.steps / stride + 1) + " output instants, above the limit of " +
+                                std::to_string(max_output_instants) +
+                                " (a longer output_interval or a shorter duration)");
   for (std::size_t s = 0; s <= grid.steps; s += stride) grid.output_steps.push_back(s);
   if (grid.output_steps.back() != grid.steps) grid.output_steps.push_back(grid.steps);
   const double report = p.real("report_time");

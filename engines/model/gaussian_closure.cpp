@@ -294,8 +294,9 @@ Status gaussian_closure(const ModelSystem& s, double S0, double noise_mean, cons
       const double k = s.stiffness(i, i), c = s.damping(i, i);
       if (!s.first_order && Keq(i, i) < 0.0)
         out.warnings.push_back("DOF " + std::to_string(i) +
-                               ": the force softens the spring (K_eq < 0): the closure ignores the escape over the "
-                               "potential's barrier and may not exist");
+                               ": the nonlinear force softens the spring (E[df/dq] = " + std::to_string(Keq(i, i)) +
+                               " < 0): if its potential has a barrier (a negative cubic), the closure ignores the "
+                               "escape over it and may not exist");
       else if (!s.first_order && k > 0.0 && Keq(i, i) > 0.5 * k)
         out.warnings.push_back("DOF " + std::to_string(i) +
                                ": strongly nonlinear (K_eq / K = " + std::to_string(Keq(i, i) / k) +

@@ -33,6 +33,12 @@ Eigen::MatrixXd free_state_matrix(const ModelSystem& s) {
 
 }  // namespace
 
+Status require_no_controller(const ModelSystem& system, const std::string& solver) {
+  if (system.controlled_dofs.empty()) return Status::ok();
+  return Status::invalid("[model] has its top driven by a controller (top_drive = \"controller\"), which " + solver +
+                         " does not run: use monte_carlo with a [controller], or top_drive = \"speed\" / \"torque\"");
+}
+
 Status make_system(const ElementModel& model, const FrictionLaw* friction, ModelSystem& out) {
   out = ModelSystem{};
   out.model = &model;
@@ -53,6 +59,10 @@ Status make_system(const ElementModel& model, const FrictionLaw* friction, Model
     if (drive.dof >= out.dofs) return Status::invalid("[model] declares a drive on DOF " + std::to_string(drive.dof));
     if (drive.kind == BoundaryDrive::Kind::applied_force) {
       out.load(static_cast<Eigen::Index>(drive.dof)) += drive.value;
+      continue;
+    }
+    if (drive.kind == BoundaryDrive::Kind::controller_torque) {
+      out.controlled_dofs.push_back(drive.dof);
       continue;
     }
     if (out.first_order)

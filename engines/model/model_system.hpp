@@ -28,18 +28,23 @@ struct ModelSystem {
   bool first_order = false;
   bool nonlinear = false;
   Eigen::MatrixXd mass, damping, stiffness;
-  Eigen::VectorXd load;                  // b + applied drives
-  std::vector<std::size_t> free_dofs;    // DOFs not driven at a prescribed speed
-  std::vector<std::size_t> driven_dofs;  // DOFs at a prescribed speed
-  std::vector<double> driven_speed;      // their speeds
-  Eigen::MatrixXd free_mass_inverse;     // (M restricted to the free DOFs)^-1
-  std::vector<ContactPoint> contacts;    // friction contacts only
+  Eigen::VectorXd load;                      // b + applied drives
+  std::vector<std::size_t> free_dofs;        // DOFs not driven at a prescribed speed
+  std::vector<std::size_t> driven_dofs;      // DOFs at a prescribed speed
+  std::vector<double> driven_speed;          // their speeds
+  std::vector<std::size_t> controlled_dofs;  // DOFs whose torque a [controller] sets each step (free DOFs)
+  Eigen::MatrixXd free_mass_inverse;         // (M restricted to the free DOFs)^-1
+  std::vector<ContactPoint> contacts;        // friction contacts only
   std::size_t excitation_dof = 0;
 };
 
 /// Assembles the system; refuses (invalid Status) what these schemes cannot run: a bit-rock contact, a friction
 /// contact without a [friction] law, a first-order model with a non-zero K or a prescribed speed.
 Status make_system(const ElementModel& model, const FrictionLaw* friction, ModelSystem& out);
+
+/// Refuses (invalid Status naming `solver`) a model whose top drive waits for a [controller]: only monte_carlo
+/// runs one, and without it the top would run free.
+Status require_no_controller(const ModelSystem& system, const std::string& solver);
 
 enum class Scheme { euler_maruyama, heun };
 [[nodiscard]] const char* to_string(Scheme scheme) noexcept;

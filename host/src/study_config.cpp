@@ -792,6 +792,10 @@ struct Axis {
 };
 
 /// The values of one axis, read from `node` (an array, or a range table). Empty on error (logged).
+/// The most points a sweep may have over all its ranges: check validates every point (about 0.1 ms each,
+/// docs/performance.md), so a mistyped steps = 1e12 is refused rather than left to exhaust memory.
+constexpr std::size_t max_sweep_points = 1'000'000;
+
 toml::array sweep_values(const std::string& path, toml::node& node, IssueLog& log) {
   toml::array values;
   if (node.is_array()) {
@@ -808,6 +812,12 @@ toml::array sweep_values(const std::string& path, toml::node& node, IssueLog& lo
         log.add(key.source(), "sweep", path,
                 "unknown key '" + k + "' in a range" + did_you_mean(k, {"from", "to", "steps", "scale", "unit"}) +
                     "; a range is { from = a, to = b, steps = n, scale = \"linear\" | \"log\", unit = \"ft\" }");
+    }
+    if (steps && *steps > static_cast<std::int64_t>(max_sweep_points)) {
+      log.add(range["steps"].node()->source(), "sweep", path,
+              "steps = " + std::to_string(*steps) + " is above the limit of " + std::to_string(max_sweep_points) +
+                  " sweep points (each point is validated and run as a study of its own)");
+      return {};
     }
     if (!from || !to || !steps || *steps < 1 || (scale != "linear" && scale != "log") ||
         (scale == "log" && (*from <= 0 || *to <= 0))) {
@@ -1157,7 +1167,16 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
   plan.has_sweep = !axes.empty();
   for (const auto& axis : axes) plan.swept_paths.push_back(axis.path);
   std::size_t point_count = 1;
-  for (const auto& axis : axes) point_count *= axis.count;
+  for (const auto& axis : axes) {
+    if (point_count > max_sweep_points / axis.count) {
+      log.add(tree.get("sweep")->source(), "sweep", axis.path,
+              "the ranges together give more than " + std::to_string(max_sweep_points) +
+                  " sweep points (each point is validated and run as a study of its own)");
+      point_count = 0;  // refused: no point is expanded, and the log's error stops the study
+      break;
+    }
+    point_count *= axis.count;
+  }
   for (const auto& name : case_names) {
     CasePlan case_plan;
     case_plan.name = name.empty() ? "base" : name;

@@ -1,6 +1,6 @@
 # `check` refuses everything `run` would (tests/check/cli_check_rules.sh): one ctest per user mistake.
 foreach(scenario IN ITEMS quickstart_dt_coarse quickstart_dt_typo quickstart_dt_above_duration quickstart_output_points
-                          quickstart_memory quickstart_intensity_overflow ch3_unstable_dt ch3_output_interval
+                          quickstart_memory sweep_points_typo ch5_output_instants quickstart_intensity_overflow ch3_unstable_dt ch3_output_interval
                           ch3_not_an_integrator ch4_kinetic_above_static ch4_cycles_overflow ch4_misspelt_role random_input_unread
                           ch4_kinetic_as_variable ch6_survey_problems ch6_string_longer_than_well
                           ch6_element_length_typo study_name set_paths set_per_case strict resolved_reruns_anywhere sl_outside_validity

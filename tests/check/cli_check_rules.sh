@@ -52,6 +52,21 @@ case $scenario in
     refused "$configs/quickstart.toml" --set solver.output_points=7
     expect_err "--set solver.output_points=7: [solver] output_points"
     ;;
+  sweep_points_typo)  # steps = 2^63 - 1 once made check allocate for a minute; two ranges of 2000 are 4e6 points
+    sed 's/steps = 22 }/steps = 9223372036854775807 }/' "$configs/ch5_sweep_weight_on_bit.toml" >"$work/huge.toml"
+    refused "$work/huge.toml"
+    located
+    expect_err "[sweep] model.weight_on_bit: steps = 9223372036854775807 is above the limit of 1000000"
+    sed 's/steps = 22 }/steps = 2000 }\n"excitation.S0" = { from = 1e5, to = 4e5, steps = 2000 }/' \
+      "$configs/ch5_sweep_weight_on_bit.toml" >"$work/product.toml"
+    refused "$work/product.toml"
+    expect_err "the ranges together give more than 1000000 sweep points"
+    ;;
+  ch5_output_instants)  # duration = 1e12 once made check fill the memory with output instants for a minute
+    refused "$configs/ch5_axial_torsional.toml" --set solver.duration=1e12
+    located
+    expect_err "output instants, above the limit of 10000000"
+    ;;
   quickstart_memory)  # today std::bad_alloc after the run started
     refused "$configs/quickstart.toml" --set solver.samples=1000000000000
     expect_err "[solver] samples: needs"

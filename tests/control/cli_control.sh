@@ -66,4 +66,9 @@ grep -q "drives its top DOF itself" err || fail "no message for two drives: $(ca
 "$drillsim" check "$here/pendulum_controller.toml" --set solver.contact_model=slip_only >out 2>err &&
   fail "check accepted a controller that would not act"
 grep -q "contact_model" err || fail "no message for a controller with slip_only: $(cat err)"
+# A top drive declared as the controller's, in a config without [controller], would run as a free top: refused.
+sed '/^\[controller\]/,$d' "$here/pendulum_controller.toml" >no_controller.toml
+"$drillsim" check no_controller.toml >out 2>err
+[ $? -eq 2 ] || fail "check accepted top_drive = controller without a [controller] (exit 2 expected)"
+grep -q "no \[controller\] table" err || fail "no message for a missing controller: $(cat err)"
 exit 0

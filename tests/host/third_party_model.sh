@@ -78,6 +78,20 @@ if not abs(zv) < 4.0:
     print(f"E[v^2]: |z| = {abs(zv):.2f} >= 4"); ok = False
 if not abs(s["displacement.negative_probability_z"]) < 4.0:
     print("P(x < 0) is not 1/2 within 4 standard errors"); ok = False
+
+# Statistical linearisation: the Gaussian closure's own fixed point (README.md: k_eq = 0.697680 N/m,
+# s^2 = pi S0 / (c k_eq) = 0.450291 m^2), solved to 1e-12; 1e-5 relative covers the 6 digits quoted there. It must
+# also stay clearly off the exact value, or the closure would not be the method that ran.
+closure = json.load(open(sys.argv[1]))["statistical_linearisation"]["displacement"]["second_moment_m2"]
+print(f"Gaussian closure E[x^2] = {closure:.6f} (its fixed point 0.450291; exact {x2:.6f})")
+if abs(closure / 0.450291 - 1.0) > 1e-5:
+    print("the Gaussian closure is not at its fixed point"); ok = False
+# Path integration: the exact density's E[x^2]; the one-DOF PI's step error at tau = 0.2 s is 5e-4 relative on the
+# Duffing benchmark (docs/benchmarks.md), so 3e-3 relative is its bound here, 15x tighter than the closure's error.
+path = json.load(open(sys.argv[1]))["path_integration"]["displacement"]["second_moment_m2"]
+print(f"path integration E[x^2] = {path:.6f} (exact {x2:.6f}, relative error {path / x2 - 1.0:+.2e})")
+if abs(path / x2 - 1.0) > 3e-3:
+    print("path integration is not within 3e-3 of the exact E[x^2]"); ok = False
 sys.exit(0 if ok else 1)
 PY
 echo "PASS [third_party_model]"

@@ -86,7 +86,9 @@ class TwoInertiaPendulum final : public drillsim::ElementModel {
     std::vector<drillsim::BoundaryDrive> out;
     if (speed_driven_)
       out.push_back({Kind::prescribed_speed, 0, top_speed_});
-    else if (!controlled_)  // a controller's torque is the solver's, step by step
+    else if (controlled_)  // the solver's [controller] sets the motor torque step by step
+      out.push_back({Kind::controller_torque, 0, top_speed_});
+    else
       out.push_back({Kind::applied_force, 0, motor_torque_});
     if (cutting_torque_ != 0.0) out.push_back({Kind::applied_force, 1, -cutting_torque_});
     return out;

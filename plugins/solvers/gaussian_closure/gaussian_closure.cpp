@@ -113,6 +113,8 @@ class GaussianClosure final : public drillsim::Solver {
                                               "' (its roles: " + drillsim::dof_role_list(*model) + ")");
     const Status built = mc::make_system(*model, friction, setup.system);
     if (!built) return report.failed("model", built);
+    const Status uncontrolled = mc::require_no_controller(setup.system, "gaussian_closure");
+    if (!uncontrolled) return report.failed("model", uncontrolled);
     setup.response = static_cast<std::size_t>(model->dof(role_));
     setup.unit = mc::coordinate_unit(*model, setup.response);
     setup.spectral_density = mc::white_noise_density(*excitation, dt_);

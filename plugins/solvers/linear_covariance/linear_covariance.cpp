@@ -74,6 +74,8 @@ class LinearCovariance final : public drillsim::Solver {
       return;
     const Status built = mc::make_system(*model, nullptr, setup.system);
     if (!built) return report.failed("model", built);
+    const Status uncontrolled = mc::require_no_controller(setup.system, "linear_covariance");
+    if (!uncontrolled) return report.failed("model", uncontrolled);
     setup.spectral_density = mc::white_noise_density(*excitation, dt_);
     if (!std::isfinite(setup.spectral_density))
       return report.error_at("excitation", "plugin", "linear_covariance needs white noise (variance ~ 1/dt)");

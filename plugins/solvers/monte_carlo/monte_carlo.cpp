@@ -181,6 +181,10 @@ class MonteCarlo final : public drillsim::Solver {
       report.error("contact_model",
                    "a [controller] drives the top with contact_model = \"stick_slip\" only (with "
                    "\"slip_only\" it would not act)");
+    if (!setup.system.controlled_dofs.empty() && context.get<drillsim::Controller>("controller") == nullptr)
+      report.error_at("model", "plugin",
+                      "this model's top drive is driven by a controller (top_drive = \"controller\") and the config "
+                      "has no [controller] table (e.g. plugin = \"pi_speed\"); without one the top would run free");
     if (steady_start_) steady_state(*model, report, setup);
     const double radius = mc::step_map_radius(setup.system, scheme_, dt_);
     if (radius > 1.0 + 1e-12)
@@ -225,7 +229,7 @@ class MonteCarlo final : public drillsim::Solver {
     if (!drillsim::require_dof_roles(report, model, {drillsim::dof_roles::top}, "the [controller]")) return;
     setup.top = static_cast<std::size_t>(model.dof(drillsim::dof_roles::top));
     for (const drillsim::BoundaryDrive& drive : model.drives())
-      if (drive.dof == setup.top)
+      if (drive.dof == setup.top && drive.kind != drillsim::BoundaryDrive::Kind::controller_torque)
         return report.error_at("model", "plugin",
                                "the model drives its top DOF itself (a prescribed speed or torque) and the config has "
                                "a [controller] that would drive it too (rule: one drive; the two-inertia pendulum "

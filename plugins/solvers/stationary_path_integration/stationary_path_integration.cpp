@@ -123,6 +123,8 @@ class StationaryPathIntegration final : public drillsim::Solver {
       return;
     const Status built = mc::make_system(*model, friction, setup.system);
     if (!built) return report.failed("model", built);
+    const Status uncontrolled = mc::require_no_controller(setup.system, "stationary_path_integration");
+    if (!uncontrolled) return report.failed("model", uncontrolled);
     const Status fits = mc::check_path_integrable(setup.system);
     if (!fits) return report.error_at("model", "plugin", fits.message());
     setup.unit = mc::coordinate_unit(*model, 0);

@@ -59,9 +59,11 @@ enum class ModelOrder : std::uint8_t { second = 2, first = 1 };
 
 /// A boundary condition on one DOF. A prescribed speed replaces that DOF's equation: the solver holds
 /// q' = value (rad/s or m/s) and the DOF's coordinate follows as value * t. An applied force (N, or N m on a
-/// rotation) is added to the right-hand side of that DOF, constant in time.
+/// rotation) is added to the right-hand side of that DOF, constant in time. A controller torque is a torque the
+/// solver's [controller] sets each step (value: the set speed, rad/s); a solver that has no controller refuses a
+/// model that declares one, so a top drive left without its controller never runs as a free top.
 struct BoundaryDrive {
-  enum class Kind : std::uint8_t { prescribed_speed, applied_force };
+  enum class Kind : std::uint8_t { prescribed_speed, applied_force, controller_torque };
   Kind kind = Kind::applied_force;
   std::size_t dof = 0;
   double value = 0.0;
