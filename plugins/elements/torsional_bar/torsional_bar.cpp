@@ -17,6 +17,15 @@
 // The frame, the top speed and the weight on bit (a given load here, eq 3.6) reach the solver through the typed
 // operating_point(); derived_quantities() repeats them (real_frame, top_speed_rad_s, weight_on_bit_N) for
 // summary.json.
+//
+// Top drive (beyond the seed, docs/control.md "Top drive on the FEM strings"): top_drive = "speed" is the seed's
+// prescribed top speed above. top_drive = "controller" keeps the top node as a free DOF (DOF 0, role "top", the
+// nodes below it follow as DOFs 1..n) carrying the drive inertia J_t on top of the string's own share of M; the
+// solver's [controller] sets the motor torque on it each step (BoundaryDrive::Kind::controller_torque) and
+// top_speed is the set speed. It needs the real frame (a free top has no frame turning with it). The Rayleigh
+// damping (eq 3.4) is the string's: C = alpha M_string + beta K, the drive inertia carries none (its losses are
+// the motor's), so C 1 = alpha M_string 1 and, as in the prescribed case, the damping acts on the rates relative
+// to the rigid rotation at the set speed.
 #include <cmath>
 #include <cstdint>
 #include <drillsim/parameter_checks.hpp>
@@ -119,7 +128,17 @@ class TorsionalBar final : public drillsim::ElementModel {
                          "seed: top clamped, rock turning at top_speed (eq 3.3); real: top driven at top_speed, "
                          "rock fixed (same relative motion)")
             .otherwise(std::string("seed")),
-        real("top_speed", "rad/s", "omega, the rotary speed (seed 3.6.1: 10 and 35)").above(0.0).otherwise(10.0),
+        real("top_speed", "rad/s",
+             "omega, the rotary speed (seed 3.6.1: 10 and 35); the set speed with top_drive = controller")
+            .above(0.0)
+            .otherwise(10.0),
+        drillsim::choice("top_drive", {"speed", "controller"},
+                         "speed: the top turns at top_speed (the seed); controller: the top node is free with the "
+                         "drive inertia, driven by the solver's [controller] (needs frame = real)")
+            .otherwise(std::string("speed")),
+        real("drive_inertia", "kg m^2", "J_t, the top drive's inertia on the top node (top_drive = controller)")
+            .above(0.0)
+            .optional_without_default(),
         real("weight_on_bit", "N", "W of eqs 3.6, 3.7 (Table 3.2: 4e5)").above(0.0).otherwise(4.0e5),
     };
   }
@@ -130,8 +149,22 @@ class TorsionalBar final : public drillsim::ElementModel {
         beta_(p.real("rayleigh_beta")),
         real_frame_(p.text("frame") == "real"),
         top_speed_(p.real("top_speed")),
-        weight_on_bit_(p.real("weight_on_bit")) {
+        weight_on_bit_(p.real("weight_on_bit")),
+        controlled_(p.has("top_drive") && p.text("top_drive") == "controller"),
+        drive_inertia_(p.has("drive_inertia") ? p.real("drive_inertia") : 0.0) {
     drillsim::law_checks::enforce_ranges(schema(), p);
+    if (controlled_ && !real_frame_)
+      throw std::invalid_argument(
+          "parameter 'top_drive' = controller needs frame = \"real\" (rule: a free top drive turns in the real "
+          "frame; the seed's frame turns with a prescribed top)");
+    if (controlled_ && !(drive_inertia_ > 0.0))
+      throw std::invalid_argument(
+          "parameter 'drive_inertia' is missing (rule: top_drive = controller needs the top drive's inertia J_t > 0, "
+          "kg m^2)");
+    if (!controlled_ && p.has("drive_inertia"))
+      throw std::invalid_argument(
+          "parameter 'drive_inertia' is written but top_drive = \"speed\" prescribes the top (rule: write "
+          "top_drive = \"controller\" to use it)");
     const auto& tables = p.tables("sections");
     if (tables.empty())
       throw std::invalid_argument("parameter 'sections' is empty (rule: at least one section, from the top down)");
@@ -139,16 +172,19 @@ class TorsionalBar final : public drillsim::ElementModel {
     for (const Section& s : sections_) elements_ += static_cast<std::size_t>(s.elements);
   }
 
-  std::size_t dof_count() const noexcept override { return elements_; }
+  // With a controlled top the top node is DOF 0; `top_` shifts the nodes below it.
+  std::size_t dof_count() const noexcept override { return elements_ + top_offset(); }
   std::size_t half_bandwidth() const noexcept override { return 1; }
 
   drillsim::Status assemble(double* mass, double* damping, double* stiffness) const noexcept override {
-    const std::size_t n = elements_;
+    const std::size_t n = dof_count();
     for (std::size_t k = 0; k < n * n; ++k) mass[k] = damping[k] = stiffness[k] = 0.0;
-    // Node a (0 = the clamped top) of the full string is free DOF a - 1; entries of the top are dropped.
-    const auto add = [n](double* matrix, std::size_t a, std::size_t b, double value) {
-      if (a == 0 || b == 0) return;
-      matrix[(b - 1) * n + (a - 1)] += value;  // column-major
+    // Node a (0 = the top) of the full string is DOF a - 1 with the top clamped (its entries are dropped), DOF a
+    // with a controlled top.
+    const std::size_t shift = top_offset();
+    const auto add = [n, shift](double* matrix, std::size_t a, std::size_t b, double value) {
+      if (shift == 0 && (a == 0 || b == 0)) return;
+      matrix[(b + shift - 1) * n + (a + shift - 1)] += value;  // column-major
     };
     std::size_t node = 0;
     for (const Section& s : sections_) {
@@ -174,27 +210,36 @@ class TorsionalBar final : public drillsim::ElementModel {
       }
     }
     for (std::size_t k = 0; k < n * n; ++k) damping[k] = alpha_ * mass[k] + beta_ * stiffness[k];  // eq 3.4
+    if (controlled_) mass[0] += drive_inertia_;  // the drive's inertia: no Rayleigh damping (see the header)
     return drillsim::Status::ok();
   }
 
   std::ptrdiff_t dof(const std::string& role) const noexcept override {
-    const auto bit = static_cast<std::ptrdiff_t>(elements_) - 1;
+    const auto bit = static_cast<std::ptrdiff_t>(dof_count()) - 1;
     if (role == "bit_torsional" || role == "excitation" || role == "response") return bit;
+    if (role == "top" && controlled_) return 0;
     return -1;
   }
 
   std::vector<drillsim::DofInfo> dofs() const override {
     // Node i + 1 below the clamped top (seed frame: rotation relative to the top; real frame: absolute).
-    std::vector<drillsim::DofInfo> out(elements_);
-    for (std::size_t i = 0; i < elements_; ++i) out[i] = {"node_" + std::to_string(i + 1) + "_rotation", "rad", {}};
+    std::vector<drillsim::DofInfo> out(dof_count());
+    for (std::size_t i = 0; i < out.size(); ++i)
+      out[i] = {"node_" + std::to_string(i + 1 - top_offset()) + "_rotation", "rad", {}};
+    if (controlled_) out.front() = {"top_rotation", "rad", {"top"}};
     out.back().roles = {"bit_torsional", "excitation", "response"};
     return out;
+  }
+
+  std::vector<drillsim::BoundaryDrive> drives() const override {
+    if (!controlled_) return {};  // the seed's prescribed top is the solver's drive load (see the header)
+    return {{drillsim::BoundaryDrive::Kind::controller_torque, 0, top_speed_}};
   }
 
   std::vector<drillsim::ContactPoint> contacts() const override {
     drillsim::ContactPoint bit;
     bit.law = drillsim::ContactPoint::Law::bit_rock;
-    bit.dof = elements_ - 1;
+    bit.dof = dof_count() - 1;
     bit.slot = "bit_rock";
     bit.normal_force = weight_on_bit_;
     bit.ground_speed = real_frame_ ? 0.0 : top_speed_;
@@ -228,6 +273,7 @@ class TorsionalBar final : public drillsim::ElementModel {
         {"rotational_inertia_kg_m2", inertia},                  // sum rho J L
         {"torsional_stiffness_N_m_per_rad", 1.0 / compliance},  // static: 1 / sum L / (G J)
     };
+    if (controlled_) out.emplace_back("drive_inertia_kg_m2", drive_inertia_);  // only then: old outputs unchanged
     for (std::size_t i = 0; i < sections_.size(); ++i) {
       const Section& s = sections_[i];
       const std::string key = "section_" + std::to_string(i) + "_" + s.name;
@@ -245,6 +291,9 @@ class TorsionalBar final : public drillsim::ElementModel {
   double alpha_, beta_;
   bool real_frame_;
   double top_speed_, weight_on_bit_;
+  bool controlled_;
+  double drive_inertia_;
+  [[nodiscard]] std::size_t top_offset() const noexcept { return controlled_ ? 1 : 0; }
 };
 
 }  // namespace

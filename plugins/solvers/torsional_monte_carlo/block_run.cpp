@@ -55,6 +55,23 @@ class BlockSimulation {
         directions_(count, 1),
         work_(count) {
     if (setup.bit_torque != nullptr) noise_state_.assign(count * setup.bit_torque->state_size(), 0.0);
+    forces_.assign(count * setup.system.interface_dofs.size(), 0.0);
+    if (setup.controlled) {
+      motor_torque_.assign(count, 0.0);
+      measured_speed_.assign(count, 0.0);
+      surface_torque_.assign(count, 0.0);
+      surface_torque_start_.assign(count, 0.0);
+      saturation_.assign(count, 0);
+      top_error_max_.assign(count, 0.0);
+      torque_change_max_.assign(count, 0.0);
+      control_state_.assign(count * setup.controller->state_size(), 0.0);
+      // The top's row of K and C within the band: the string's torque on the drive.
+      const auto top = static_cast<Eigen::Index>(setup.top);
+      for (Eigen::Index j = 0; j < static_cast<Eigen::Index>(setup.dofs); ++j)
+        if (setup.system.stiffness(top, j) != 0.0 || setup.system.damping(top, j) != 0.0)
+          top_row_.push_back(
+              {static_cast<std::size_t>(j), setup.system.stiffness(top, j), setup.system.damping(top, j)});
+    }
   }
 
   Status run(double* out);
@@ -72,6 +89,9 @@ class BlockSimulation {
   Status evaluate_one(std::size_t s, double tau, double speed, bool stuck, double& torque, double& slope,
                       double& capacity) const noexcept;
   Status solve_slip(std::size_t s, double tau, int direction);
+  void measure(double time);    // top speed and surface torque of the last completed step
+  Status control(double time);  // the motor torque of this step
+  void correct_free(double* speed, const double* gain_row) const;  // + gain(bit, top) T_m
   void record(std::size_t output, double* out) const;
   void summarise(double* out) const;
 
@@ -96,7 +116,59 @@ class BlockSimulation {
   std::vector<Pending> pending_;
   std::size_t noise_step_ = 0;
   bool noise_drawn_ = false;
+  // A controlled top: the controller's state and what it reads and sets, per sample.
+  struct RowEntry {
+    std::size_t dof;
+    double stiffness, damping;
+  };
+  std::vector<RowEntry> top_row_;
+  std::vector<double> motor_torque_, measured_speed_, surface_torque_, surface_torque_start_, control_state_;
+  std::vector<double> top_error_max_, torque_change_max_, measured_angle_, measured_rate_;
+  std::vector<std::uint64_t> saturation_;
+  std::vector<double> momentum_;
+  DelayLine bit_speed_line_;
 };
+
+void BlockSimulation::measure(double time) {
+  const double omega = setup_.top_speed;
+  measured_angle_.resize(count_);
+  measured_rate_.resize(count_);
+  std::fill(surface_torque_.begin(), surface_torque_.end(), 0.0);
+  for (const RowEntry& e : top_row_) {
+    block_->displacement(e.dof, measured_angle_.data());
+    block_->velocity(e.dof, measured_rate_.data());
+    for (std::size_t s = 0; s < count_; ++s)
+      surface_torque_[s] += e.stiffness * (measured_angle_[s] - omega * time) + e.damping * (measured_rate_[s] - omega);
+  }
+  block_->velocity(setup_.top, measured_speed_.data());
+}
+
+Status BlockSimulation::control(double time) {
+  measure(time);
+  ControllerBlock b;
+  b.samples = count_;
+  b.time = time;
+  b.dt = setup_.dt;
+  b.top_speed = measured_speed_.data();
+  b.surface_torque = surface_torque_.data();
+  // The bit's speed u (the real frame's absolute speed) at the same instant, through the delay line.
+  if (setup_.controller->uses_bit_speed()) b.bit_speed = bit_speed_line_.push(speed_.data());
+  b.state = control_state_.data();
+  b.motor_torque = motor_torque_.data();
+  b.saturation_steps = saturation_.data();
+  DRILLSIM_TRY(setup_.controller->control(b));
+  const bool in_window = time >= options_.analysis_start;  // the top's speed error after the start-up
+  for (std::size_t s = 0; s < count_; ++s) {
+    if (in_window) top_error_max_[s] = std::max(top_error_max_[s], std::abs(measured_speed_[s] - setup_.top_speed));
+    torque_change_max_[s] = std::max(torque_change_max_[s], std::abs(surface_torque_[s] - surface_torque_start_[s]));
+  }
+  return Status::ok();
+}
+
+void BlockSimulation::correct_free(double* speed, const double* gain_row) const {
+  const double gain = gain_row[1];  // row-major 2 x 2: d (bit quantity) / d T_m
+  for (std::size_t s = 0; s < count_; ++s) speed[s] += gain * motor_torque_[s];
+}
 
 Status BlockSimulation::draw_noise() {
   if (noise_drawn_) return Status::ok();
@@ -175,7 +247,23 @@ Status BlockSimulation::start() {
     }
     Eigen::VectorXd load = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
     load(static_cast<Eigen::Index>(bit)) = start_torque;
-    const Eigen::VectorXd twist = setup_.system.stiffness.ldlt().solve(load);
+    Eigen::VectorXd twist;
+    if (setup_.controlled) {
+      // A free top makes K singular (the rigid rotation): the twist with the top held at 0, K_rr q_r = T0 e_bit.
+      const auto top = static_cast<Eigen::Index>(setup_.top), size = static_cast<Eigen::Index>(n);
+      Eigen::MatrixXd reduced(size - 1, size - 1);
+      Eigen::VectorXd reduced_load(size - 1);
+      const auto full = [top](Eigen::Index i) { return i < top ? i : i + 1; };
+      for (Eigen::Index i = 0; i + 1 < size; ++i) {
+        reduced_load(i) = load(full(i));
+        for (Eigen::Index k = 0; k + 1 < size; ++k) reduced(i, k) = setup_.system.stiffness(full(i), full(k));
+      }
+      const Eigen::VectorXd solved = reduced.ldlt().solve(reduced_load);
+      twist = Eigen::VectorXd::Zero(size);
+      for (Eigen::Index i = 0; i + 1 < size; ++i) twist(full(i)) = solved(i);
+    } else {
+      twist = setup_.system.stiffness.ldlt().solve(load);
+    }
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t s = 0; s < count_; ++s) {
         y[i * count_ + s] =
@@ -213,6 +301,16 @@ Status BlockSimulation::start() {
     torque_[s] = torque_previous_[s] = start_torque;
     angle_[s] = angle_previous_[s] = setup_.seed_angle(y[bit * count_ + s], 0.0);
   }
+  if (setup_.controlled) {
+    measure(0.0);
+    surface_torque_start_ = surface_torque_;
+    // From rest there is no torque to hold yet; in steady slip the drive holds the string's torque T_s(0) = T0.
+    const std::vector<double> held =
+        options_.initial == InitialState::rest ? std::vector<double>(count_, 0.0) : surface_torque_;
+    DRILLSIM_TRY(setup_.controller->initialise(count_, held.data(), control_state_.data()));
+    if (setup_.controller->uses_bit_speed())
+      bit_speed_line_ = DelayLine(count_, setup_.bit_speed_delay_steps, speed_.data());
+  }
   return Status::ok();
 }
 
@@ -225,6 +323,7 @@ Status BlockSimulation::step(std::size_t j, double tau) {
     setup_.drive(tau, load_);
     load = load_.data();
   }
+  if (setup_.controlled) DRILLSIM_TRY(control(j == 0 ? 0.0 : tau - dt));
   block_->predict(load);
   const double* free_velocity = block_->free_velocity(0);
   const double* free_lock = block_->free_lock_speed(0);
@@ -241,6 +340,10 @@ Status BlockSimulation::step(std::size_t j, double tau) {
   for (std::size_t s = 0; s < count_; ++s) {
     free_speed_[s] = setup_.relative_speed(free_velocity[s]);  // u = u_free - h T
     free_lock_[s] = setup_.relative_speed(free_lock[s]);       // u_lock = u_lock_free - h_lock T
+  }
+  if (setup_.controlled) {  // the real frame: u is the bit's absolute speed, shifted by this step's T_m
+    correct_free(free_speed_.data(), plan.velocity_gain());
+    correct_free(free_lock_.data(), plan.lock_gain());
   }
 
   pending_.clear();
@@ -323,7 +426,9 @@ Status BlockSimulation::step(std::size_t j, double tau) {
             DRILLSIM_TRY(evaluate_one(s, tau, 0.0, true, cutting, slope, capacity));
             // Whether the rock can hold the bit: the torque that keeps the bit at a constant speed (zero
             // acceleration), not the impulse of this step that takes up the remaining |u| <= e.
-            const double sustained = -sign * block_->free_acceleration(0)[s] / plan.acceleration_gain()[0];
+            const double free_acceleration = block_->free_acceleration(0)[s] +
+                                             (setup_.controlled ? plan.acceleration_gain()[1] * motor_torque_[s] : 0.0);
+            const double sustained = -sign * free_acceleration / plan.acceleration_gain()[0];
             const double required =
                 sustained - setup_.stick_cutting(tau, cutting) - (options_.noise_in_stick ? noise_[s] : 0.0);
             if (ss::holds(required, capacity)) {  // eqs 3.7, 4.21: the band is reached and the rock holds the bit
@@ -347,6 +452,7 @@ Status BlockSimulation::step(std::size_t j, double tau) {
   }
 
   for (std::size_t s = 0; s < count_; ++s) forces_[s] = sign * torque_[s];
+  if (setup_.controlled) std::copy(motor_torque_.begin(), motor_torque_.end(), forces_.begin() + count_);
   block_->complete(forces_.data());
   block_->displacement(setup_.bit, work_.data());
   for (std::size_t s = 0; s < count_; ++s) {
@@ -403,6 +509,12 @@ void BlockSimulation::summarise(double* out) const {
     summary[leaves] = static_cast<double>(cycles.leaves);
     summary[entries] = static_cast<double>(cycles.entries);
     summary[lost_transitions] = static_cast<double>(contact_.transition_count(s) - n);
+    if (setup_.controlled) {
+      summary[saturated_steps] = static_cast<double>(saturation_[s]);
+      summary[top_speed_error_max] = top_error_max_[s];
+      summary[surface_torque_change] = torque_change_max_[s];
+      summary[angular_momentum_end] = momentum_[s];
+    }
     // Slips: a leave followed by an entry, and a last leave whose slip is still running at the end (open: it can
     // mark the end of a period, never a representative slip).
     std::vector<std::size_t> leave_at;
@@ -465,6 +577,17 @@ Status BlockSimulation::run(double* out) {
     }
     if ((j & 4095) == 0 && options_.context != nullptr && options_.context->stop_requested())
       return Status::error(StatusCode::cancelled, "interrupted");
+  }
+  if (setup_.controlled) {
+    // 1' M q' at the end: the angular momentum of string and drive, for the momentum balance (tests/fem).
+    const auto n = static_cast<Eigen::Index>(setup_.dofs);
+    std::vector<double> rates(count_);
+    momentum_.assign(count_, 0.0);
+    const Eigen::VectorXd column_sums = setup_.system.mass.colwise().sum().transpose();
+    for (Eigen::Index j = 0; j < n; ++j) {
+      block_->velocity(static_cast<std::size_t>(j), rates.data());
+      for (std::size_t s = 0; s < count_; ++s) momentum_[s] += column_sums(j) * rates[s];
+    }
   }
   summarise(out);
   return Status::ok();

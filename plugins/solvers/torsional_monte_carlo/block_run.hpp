@@ -14,6 +14,14 @@
 // logged; the switch itself acts from the step in which it is detected. The noise xi acts in slip only: in
 // stick the friction is a reaction, and a white noise added to it would make the leave instant depend on dt
 // (docs/torsional-fem.md).
+//
+// A controlled top (torsional_bar top_drive = "controller", docs/control.md): the top node is a free DOF with the
+// drive inertia, the integrator's interface 1. Each step the [controller] reads what the rig measures at the last
+// completed force instant (top speed, surface torque T_s = (K (theta - Omega t 1) + C (theta' - Omega 1))_top, the
+// string's torque on the drive relative to the rigid rotation at the set speed, and the delayed bit speed) and
+// sets the motor torque T_m held through the step (a digital drive's zero-order hold, one step of sampling lag).
+// The bit's free speeds are corrected by the interface gains d u_bit / d T_m before the bit torque is solved, so
+// the bit sees this step's T_m exactly.
 #pragma once
 
 #include <cstddef>
@@ -68,6 +76,11 @@ enum SummaryIndex : std::size_t {
   longest_slip,      // s: the longest slip that starts and ends in the analysis window
   main_slips,        // main slips (see RunOptions) starting in the analysis window: the stick-slip cycles
   lost_transitions,  // transitions beyond the log capacity (not stored)
+  // A controlled top (StringSetup::controlled; NaN otherwise):
+  saturated_steps,        // steps the drive's torque or power limit acted
+  top_speed_error_max,    // rad/s: max |Omega_t - Omega_set| in the analysis window
+  surface_torque_change,  // N m: max |T_s - T_s(0)| over the run
+  angular_momentum_end,   // N m s: 1' M q' at the end (string and drive)
   summary_size,
 };
 

@@ -1,5 +1,7 @@
 #include "string_setup.hpp"
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -88,6 +90,17 @@ StringSetup make_setup(const ElementModel& model, const BitRockLaw* bit_law, con
   if (!assembled) throw std::invalid_argument("[model] assemble failed: " + assembled.message());
   s.system.half_bandwidth = model.half_bandwidth();
   s.system.interface_dofs = {s.bit};
+  for (const BoundaryDrive& drive : model.drives()) {
+    if (drive.kind != BoundaryDrive::Kind::controller_torque)
+      throw std::invalid_argument(
+          "[model] declares a prescribed speed or applied force drive, which torsional_monte_carlo does not run "
+          "(rule: its top is the seed's prescribed top speed or a [controller])");
+    if (!s.real_frame)
+      throw std::invalid_argument("[model] has a controlled top in the seed's frame (rule: frame = \"real\")");
+    s.controlled = true;
+    s.top = drive.dof;
+    s.system.interface_dofs.push_back(s.top);  // interface 1: the motor torque
+  }
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
   const Eigen::VectorXd c1 = s.system.damping * ones, k1 = s.system.stiffness * ones;
   s.damping_rigid.assign(c1.data(), c1.data() + n);
@@ -98,6 +111,66 @@ StringSetup make_setup(const ElementModel& model, const BitRockLaw* bit_law, con
   if (!planned) throw std::invalid_argument("[integrator] " + planned.message());
   s.integrator_method = integrator.method();
   return s;
+}
+
+ControllerSetup controller_setup(const StringSetup& s) {
+  ControllerSetup out;
+  out.set_speed = s.top_speed;
+  out.dt = s.dt;
+  if (!s.controlled) return out;
+  const auto top = static_cast<Eigen::Index>(s.top), n = static_cast<Eigen::Index>(s.dofs);
+  out.drive_inertia = s.system.mass(top, top);
+  // The string below the top with the top clamped: the DOFs other than `top` (the nodes 1..n of torsional_bar).
+  std::vector<Eigen::Index> below;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (i != top) below.push_back(i);
+  const auto m = static_cast<Eigen::Index>(below.size());
+  if (m == 0) return out;
+  Eigen::MatrixXd M(m, m), K(m, m);
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = 0; j < m; ++j) {
+      M(i, j) = s.system.mass(below[i], below[j]);
+      K(i, j) = s.system.stiffness(below[i], below[j]);
+    }
+  out.string_inertia = M.sum();  // 1' M_rr 1
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> clamped(K, M, Eigen::EigenvaluesOnly);
+  if (clamped.info() != Eigen::Success || !(clamped.eigenvalues()(0) > 0.0)) return out;
+  out.first_mode_frequency = std::sqrt(clamped.eigenvalues()(0));
+  // Static stiffness from the clamped top to the bit: 1 / (K_rr^-1)_bit,bit.
+  const Eigen::Index bit = static_cast<Eigen::Index>(
+      std::find(below.begin(), below.end(), static_cast<Eigen::Index>(s.bit)) - below.begin());
+  const Eigen::VectorXd unit = Eigen::VectorXd::Unit(m, bit);
+  out.string_stiffness = 1.0 / K.ldlt().solve(unit)(bit);
+  out.pipe_impedance = std::sqrt(out.string_stiffness * out.string_inertia);  // I_p sqrt(G rho) for a uniform pipe
+  return out;
+}
+
+void attach_controller(StringSetup& s, Controller* controller) {
+  if (controller == nullptr) {
+    if (s.controlled)
+      throw std::invalid_argument(
+          "[model] has top_drive = \"controller\" and the config has no [controller] table (e.g. plugin = "
+          "\"pi_speed\"); without one the top would run free");
+    return;
+  }
+  if (!s.controlled)
+    throw std::invalid_argument(
+        "[controller] is given but the model prescribes its top speed (rule: one drive per top; write "
+        "top_drive = \"controller\", frame = \"real\" and drive_inertia in [model])");
+  const Status configured = controller->configure(controller_setup(s));
+  if (!configured) throw std::invalid_argument("[controller] " + configured.message());
+  s.controller = controller;
+  s.bit_speed_delay_steps = 0;
+  if (!controller->uses_bit_speed()) return;
+  const double delay = controller->downhole_delay();
+  if (!(delay >= 0.0) || !std::isfinite(delay))
+    throw std::invalid_argument("[controller] measurement_delay = " + std::to_string(delay) +
+                                " s (rule: a finite delay >= 0)");
+  // A whole number of steps within 1e-9 relative, refused otherwise (never rounded: the delay sets the phase lag
+  // the controller is tuned against).
+  if (delay > 0.0)
+    s.bit_speed_delay_steps = static_cast<std::size_t>(
+        whole_count(delay, s.dt, "controller.measurement_delay", "'measurement_delay' / 'solver.dt'"));
 }
 
 StringSetup make_setup(StudyContext& context, double dt, bool harmonic_in_stick) {
@@ -126,6 +199,7 @@ StringSetup make_setup(StudyContext& context, double dt, bool harmonic_in_stick)
                              harmonic_in_stick);
   s.bit_torque_stream = context.stream("random.bit_torque");
   s.static_friction_stream = context.stream("random.static_friction");
+  attach_controller(s, context.get<Controller>("controller"));
   return s;
 }
 

@@ -33,6 +33,12 @@ struct StringSetup {
   std::shared_ptr<const IntegrationPlan> plan;
   std::string integrator_method;
   std::vector<double> damping_rigid, stiffness_rigid;  // C 1 and K 1 (real-frame drive)
+  // A top drive (torsional_bar top_drive = "controller"): the top node is DOF `top`, a second interface DOF of the
+  // integrator (interface 1, the bit is 0) loaded by the [controller]'s motor torque, held over each step.
+  bool controlled = false;
+  std::size_t top = 0;
+  const Controller* controller = nullptr;  // set with `controlled`
+  std::size_t bit_speed_delay_steps = 0;   // the downhole measurement's delay / dt (controller->uses_bit_speed())
   Spectrum spectrum;
   /// Cutting torque while the bit sticks: the full a + b sin(N omega t) of eq 3.5 (chapter 3: T = T0 + T1 + xi,
   /// eq 3.9, in both stages), or what the bit-rock law returns in stick (harmonic_cutting: a alone, eq 4.7 of
@@ -61,6 +67,15 @@ struct StringSetup {
 /// Reads the components from the context and plans the integration with `dt`. Throws std::invalid_argument with
 /// a message naming the table and key at fault.
 StringSetup make_setup(StudyContext& context, double dt, bool harmonic_in_stick);
+
+/// What a controller needs from the string (the top's row of M as J_t, the string below the top clamped there:
+/// inertia, static stiffness to the bit, first mode, impedance sqrt(k J)); NaN where the model has none.
+ControllerSetup controller_setup(const StringSetup& setup);
+
+/// Wires `controller` to a string whose model has a controlled top (configure(), the measurement delay as a whole
+/// number of steps); throws std::invalid_argument naming the key. `controller` null: refuses a controlled top,
+/// and a controller on a prescribed top is refused too (one drive per top).
+void attach_controller(StringSetup& setup, Controller* controller);
 
 /// The same from explicit components (for tests and benchmarks); `integrator` may be any TimeIntegrator.
 StringSetup make_setup(const ElementModel& model, const BitRockLaw* bit_law, const FrictionLaw* friction,

@@ -5,7 +5,8 @@
 // (harmonic_cutting, eqs 3.5-3.7) with its [friction] law (exponential, eq 3.8, or coulomb), [integrator] the
 // time integrator (central_difference, eqs 3.10-3.16, or newmark), [random.bit_torque] xi(t) (white_noise in
 // N m), optionally [random.static_friction] (mu1 per sample). Without [bit_rock] the string is linear and the
-// random input is the whole bit torque (the Lyapunov check of tests/fem).
+// random input is the whole bit torque (the Lyapunov check of tests/fem). [controller] drives a top drive
+// (torsional_bar top_drive = "controller"): docs/control.md, "Top drive on the FEM strings".
 //
 // Every case first integrates the deterministic reference (xi replaced by its mean): its main slip stage that
 // starts nearest leave_reference_time gives the two representative points, leaving and entering stick (seed:
@@ -140,6 +141,9 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
          drillsim::RandomNature::any,
          {{"bit_torque", drillsim::RandomNature::process, false, "xi(t) in N m, eq 3.9 (white_noise)"},
           {"static_friction", drillsim::RandomNature::variable, false, "mu1 per sample (gaussian)"}}},
+        {"controller", PluginKind::controller, false, false,
+         "top-drive controller: the motor torque on the model's top node each step (torsional_bar top_drive = "
+         "\"controller\")"},
     };
   }
 
@@ -154,6 +158,7 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
       if (model != nullptr &&
           !drillsim::require_dof_roles(report, *model, {drillsim::dof_roles::bit_torsional}, "the bit-rock law"))
         return Status::ok();
+      if (model != nullptr && !check_drive(*model, context, report)) return Status::ok();
       const torsional::StringSetup setup =
           torsional::make_setup(context, dt_, p_.text("stick_cutting_torque") == "harmonic");
       if (!timed) return Status::ok();
@@ -178,6 +183,25 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
   }
 
  private:
+  /// One drive per top: a model with a controlled top needs a [controller], and a [controller] a controlled top.
+  /// Reported at the table at fault (file and line). False when either rule is broken.
+  static bool check_drive(const drillsim::ElementModel& model, drillsim::StudyContext& context,
+                          drillsim::ConfigReport& report) {
+    bool controlled = false;
+    for (const drillsim::BoundaryDrive& drive : model.drives())
+      controlled = controlled || drive.kind == drillsim::BoundaryDrive::Kind::controller_torque;
+    const bool has_controller = context.get<drillsim::Controller>("controller") != nullptr;
+    if (controlled && !has_controller)
+      report.error_at("model", "top_drive",
+                      "this model's top drive is driven by a controller (top_drive = \"controller\") and the config "
+                      "has no [controller] table (e.g. plugin = \"pi_speed\"); without one the top would run free");
+    if (!controlled && has_controller)
+      report.error_at("controller", "plugin",
+                      "the model prescribes its top speed and the config has a [controller] that would drive it too "
+                      "(rule: one drive; torsional_bar takes top_drive = \"controller\", frame = \"real\")");
+    return controlled == has_controller;
+  }
+
   /// The step counts and output windows from the parameters; every broken rule is reported (not only the first),
   /// so a config is mended in one edit. False when any rule is broken.
   bool plan_timing(drillsim::ConfigReport& report) {
@@ -309,6 +333,18 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
       for (const auto& [name, value] : setup.model->derived_quantities()) put("model." + name, value);
       put("steps", static_cast<double>(steps_));
     }
+    if (setup.controlled) {
+      for (const auto& [name, value] : setup.controller->gains()) put("controller." + name, value);
+      put(det + "controller.saturated_step_fraction",
+          ref_summary[torsional::saturated_steps] / static_cast<double>(steps_));
+      put(det + "controller.top_speed_error_max_rad_s", ref_summary[torsional::top_speed_error_max]);
+      put(det + "controller.surface_torque_change_max_N_m", ref_summary[torsional::surface_torque_change]);
+      put(det + "controller.angular_momentum_end_N_m_s", ref_summary[torsional::angular_momentum_end]);
+      if (ref_summary[torsional::saturated_steps] > 0.0)
+        context.warn("the deterministic run's top drive was at its torque or power limit in " +
+                     number(ref_summary[torsional::saturated_steps] / static_cast<double>(steps_) * 100.0) +
+                     " % of the steps: its response there is the drive's limit");
+    }
 
     // The representative window: the deterministic leave -> enter around the references (Fig 3.7).
     const double leave_ref = ref_summary[torsional::leave_near];
@@ -367,6 +403,7 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
     if (lost > 0.0)
       context.warn(std::to_string(static_cast<long long>(lost)) +
                    " transitions exceeded solver.transition_log_capacity and were not logged");
+    if (setup.controlled) write_controller(context, results, values, samples);
     const drillsim::stats::Moments f = drillsim::stats::moments(fraction.data(), fraction.size());
     put("samples", static_cast<double>(samples));
     put("stick_fraction", f.mean);
@@ -401,6 +438,29 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
       sink.samples(std::move(set));
     }
     return Status::ok();
+  }
+
+  /// The Monte Carlo's drive statistics: how often the drive was at its limit, and the top speed's largest error.
+  void write_controller(drillsim::StudyContext& context, const std::vector<double>& results, std::size_t values,
+                        std::uint64_t samples) const {
+    double steps = 0.0, ever = 0.0;
+    std::vector<double> error;
+    for (std::uint64_t s = 0; s < samples; ++s) {
+      const double* summary = results.data() + s * values + 3 * options_.output_count;
+      steps += summary[torsional::saturated_steps];
+      ever += summary[torsional::saturated_steps] > 0.0 ? 1.0 : 0.0;
+      error.push_back(summary[torsional::top_speed_error_max]);
+    }
+    auto& sink = context.results();
+    const double total = static_cast<double>(steps_) * static_cast<double>(samples);
+    sink.scalar("controller.saturated_step_fraction", steps / total);
+    sink.scalar("controller.samples_saturated_fraction", ever / static_cast<double>(samples));
+    const drillsim::stats::Moments e = drillsim::stats::moments(error.data(), error.size());
+    sink.scalar("controller.top_speed_error_max_rad_s", e.mean);
+    sink.scalar("controller.top_speed_error_max_rad_s_stderr", e.mean_stderr);
+    if (steps > 0.0)
+      context.warn("the top drive was at its torque or power limit in " + number(steps / total * 100.0) +
+                   " % of the steps (controller.saturated_step_fraction): its response there is the drive's limit");
   }
 
   drillsim::ParameterSet p_;

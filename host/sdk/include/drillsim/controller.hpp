@@ -6,8 +6,10 @@
 //   top_speed        Omega_t, rad/s: the top drive's speed (the encoder on the motor shaft)
 //   surface_torque   T_s, N m: the string torque at the top, k (theta_t - theta_b) + c (Omega_t - Omega_b) in a
 //                    lumped model (the torque sub or the motor current minus the drive's own inertia torque)
-//   bit_speed        Omega_b, rad/s, delayed by ControllerSetup::downhole_delay (a downhole tool's telemetry);
-//                    null unless the controller asks for it (uses_bit_speed())
+//   bit_speed        Omega_b, rad/s, delayed by Controller::downhole_delay() (a downhole tool's telemetry; a
+//                    controller's schema names it `measurement_delay`, s); null unless the controller asks for it
+//                    (uses_bit_speed()). The solver keeps the delay line per sample (DelayLine below); the delay
+//                    must be a whole number of steps (within 1e-9 relative) or the solver refuses the config.
 // Output: the motor torque T_m, N m, per sample, already limited by the drive (below): the controller does not
 // know more than the drive can give. The limits of the drive (torque, power) are physical limits of the motor and
 // stated in the controller's schema; every step a sample's demand exceeded them is counted (saturation_steps) so a
@@ -65,6 +67,34 @@ struct ControllerBlock {
   saturated = demand > limit || demand < -limit;
   return demand > limit ? limit : (demand < -limit ? -limit : demand);
 }
+
+/// The delayed downhole measurement of a block: a ring buffer of `delay_steps + 1` values per sample (SoA, slot-major),
+/// filled with the value at the start, so that before t = delay the controller reads the initial bit speed (the
+/// telemetry's last value before the run). push() stores this step's measurement; delayed() is the one
+/// delay_steps pushes before it (delay_steps = 0: the current one).
+class DelayLine {
+ public:
+  DelayLine() = default;
+  DelayLine(std::size_t samples, std::size_t delay_steps, const double* initial)
+      : samples_(samples), slots_(delay_steps + 1), values_(samples * (delay_steps + 1)), delayed_(samples) {
+    for (std::size_t k = 0; k < slots_; ++k)
+      for (std::size_t s = 0; s < samples; ++s) values_[k * samples + s] = initial[s];
+    for (std::size_t s = 0; s < samples; ++s) delayed_[s] = initial[s];
+  }
+  /// Stores the measurement of this step and returns the delayed values (samples of them).
+  const double* push(const double* measured) {
+    for (std::size_t s = 0; s < samples_; ++s) values_[head_ * samples_ + s] = measured[s];
+    const std::size_t oldest = (head_ + 1) % slots_;  // delay_steps pushes ago (head_ itself when slots_ = 1)
+    for (std::size_t s = 0; s < samples_; ++s) delayed_[s] = values_[oldest * samples_ + s];
+    head_ = oldest;
+    return delayed_.data();
+  }
+  [[nodiscard]] std::size_t delay_steps() const noexcept { return slots_ - 1; }
+
+ private:
+  std::size_t samples_ = 0, slots_ = 1, head_ = 0;
+  std::vector<double> values_, delayed_;
+};
 
 class Controller : public Plugin {
  public:
