@@ -235,6 +235,8 @@ Status BlockSimulation::start() {
   if (options_.initial == InitialState::rest) {
     // At rest in the real frame: theta = 0, theta' = 0; in the seed's frame q = Omega t - theta, q' = Omega.
     if (!setup_.real_frame) std::fill(v.begin(), v.end(), omega);
+    // A controlled top starts as the seed's prescribed one: the drive at the set speed, the string at rest.
+    if (setup_.controlled) std::fill(v.begin() + setup_.top * count_, v.begin() + (setup_.top + 1) * count_, omega);
     start_speed = 0.0;
   } else {
     // Static twist under the slip torque at u = Omega (the cutting torque at t = 0 plus the kinetic friction),

@@ -34,7 +34,7 @@
 namespace drillsim::torsional {
 
 enum class InitialState {
-  rest,         // string at rest in the real frame, top starting at full speed, bit stuck (relative speed 0)
+  rest,         // string at rest in the real frame, top (a controlled one too) starting at full speed, bit stuck
   steady_slip,  // static twist under the slip torque at u = Omega, rotating rigidly, bit slipping
 };
 
