@@ -207,7 +207,9 @@ TEST_CASE("top drive (a): a stiff pi_speed loop reproduces the prescribed top sp
                                                                                     {"tuning", std::string("given")},
                                                                                     {"speed_gain", 2.0 * a * M_tt},
                                                                                     {"integral_gain", a * a * M_tt}});
-  run_solver(*controlled, short_run(duration, "rest"));
+  auto whole_run = short_run(duration, "rest");
+  whole_run["analysis_start"] = 0.0;  // the top's speed error over the whole run, the start's load included
+  run_solver(*controlled, whole_run);
   const Sink& p = prescribed->sink;
   const Sink& c = controlled->sink;
   const double torque_change = c.at("controller.surface_torque_change_max_N_m");
@@ -217,6 +219,7 @@ TEST_CASE("top drive (a): a stiff pi_speed loop reproduces the prescribed top sp
   CHECK(c.at("controller.saturated_step_fraction") == 0.0);
   CHECK(torque_change > 1e3);  // stick-slip loads the top: the bound is tested on a moving torque
   CHECK(c.at("controller.top_speed_error_max_rad_s") <= 1.1 * speed_bound);
+  CHECK(c.at("controller.top_speed_error_max_rad_s") > 1e-3 * speed_bound);  // the loop is loaded, not idle
   // The first transitions of the two runs (the runs start alike; later cycles drift in phase).
   const auto& time_p = p.column("deterministic_transitions", "time");
   const auto& time_c = c.column("deterministic_transitions", "time");
