@@ -46,7 +46,7 @@ class ConstantTorque final : public drillsim::Controller {
   double offset_, delay_;
 };
 
-std::map<std::string, drillsim::Value> short_run(double duration, const std::string& initial) {
+std::map<std::string, drillsim::Value> top_drive_run(double duration, const std::string& initial) {
   return {{"samples", std::int64_t{1}},
           {"dt", 2e-4},
           {"duration", duration},
@@ -118,7 +118,7 @@ TEST_CASE("top drive (b): zero-gain drive, no bit torque: rigid rotation and the
         seed_context(controlled_model({{"rayleigh_alpha", 0.0}, {"top_speed", omega}}), "newmark", -1.0, false);
     auto drive = std::make_shared<ConstantTorque>(offset, -1.0);
     context->single["controller"] = drive;
-    run_solver(*context, short_run(duration, "steady_slip"));
+    run_solver(*context, top_drive_run(duration, "steady_slip"));
     const Sink& s = context->sink;
     const auto model = make_plugin<drillsim::ElementModel>("torsional_bar", controlled_model({{"top_speed", omega}}));
     const double inertia = assemble(*model).M.sum();  // 1' M 1: string + drive
@@ -146,7 +146,7 @@ TEST_CASE("top drive: the delayed downhole bit speed is the undelayed one, delay
     auto context = seed_context(controlled_model(), "central_difference", -1.0, true);
     drives.push_back(std::make_shared<ConstantTorque>(2.0e3, delay));
     context->single["controller"] = drives.back();
-    run_solver(*context, short_run(3.0, "steady_slip"));
+    run_solver(*context, top_drive_run(3.0, "steady_slip"));
     if (delay == 0.0) {
       // The undelayed signal is the bit's speed: at every output instant the relative speed u (the real frame's
       // absolute bit speed, the rock being fixed).
@@ -176,7 +176,7 @@ TEST_CASE("top drive: the delayed downhole bit speed is the undelayed one, delay
   // A delay that is not a whole number of steps is refused, naming the key.
   auto context = seed_context(controlled_model(), "central_difference", -1.0, true);
   context->single["controller"] = std::make_shared<ConstantTorque>(0.0, 1.5 * dt);
-  auto solver = make_plugin<drillsim::Solver>("torsional_monte_carlo", short_run(3.0, "steady_slip"));
+  auto solver = make_plugin<drillsim::Solver>("torsional_monte_carlo", top_drive_run(3.0, "steady_slip"));
   const drillsim::Status status = solver->run(*context);
   REQUIRE_FALSE(status);
   CHECK_THAT(status.message(), Catch::Contains("measurement_delay"));
@@ -196,7 +196,7 @@ TEST_CASE("top drive (a): a stiff pi_speed loop reproduces the prescribed top sp
   const double omega = 10.0, a = 200.0, dt = 2e-4, duration = 12.0;
   const std::map<std::string, drillsim::Value> common{{"mass", std::string("lumped")}, {"frame", std::string("real")}};
   auto prescribed = seed_context(common, "central_difference", -1.0, true);
-  run_solver(*prescribed, short_run(duration, "rest"));
+  run_solver(*prescribed, top_drive_run(duration, "rest"));
 
   auto model_parameters = controlled_model(common);
   const auto model = make_plugin<drillsim::ElementModel>("torsional_bar", model_parameters);
@@ -207,7 +207,7 @@ TEST_CASE("top drive (a): a stiff pi_speed loop reproduces the prescribed top sp
                                                                                     {"tuning", std::string("given")},
                                                                                     {"speed_gain", 2.0 * a * M_tt},
                                                                                     {"integral_gain", a * a * M_tt}});
-  auto whole_run = short_run(duration, "rest");
+  auto whole_run = top_drive_run(duration, "rest");
   whole_run["analysis_start"] = 0.0;  // the top's speed error over the whole run, the start's load included
   run_solver(*controlled, whole_run);
   const Sink& p = prescribed->sink;
@@ -219,7 +219,9 @@ TEST_CASE("top drive (a): a stiff pi_speed loop reproduces the prescribed top sp
   CHECK(c.at("controller.saturated_step_fraction") == 0.0);
   CHECK(torque_change > 1e3);  // stick-slip loads the top: the bound is tested on a moving torque
   CHECK(c.at("controller.top_speed_error_max_rad_s") <= 1.1 * speed_bound);
-  CHECK(c.at("controller.top_speed_error_max_rad_s") > 1e-3 * speed_bound);  // the loop is loaded, not idle
+  // The loop is loaded, not idle: the error reaches 8 % of the worst case (the bound is for a step in T_s, the
+  // break-out's drop is one).
+  CHECK(c.at("controller.top_speed_error_max_rad_s") > 1e-2 * speed_bound);
   // The first transitions of the two runs (the runs start alike; later cycles drift in phase).
   const auto& time_p = p.column("deterministic_transitions", "time");
   const auto& time_c = c.column("deterministic_transitions", "time");
