@@ -599,6 +599,8 @@ Status BlockSimulation::run(double* out) {
 
 Status run_block(const StringSetup& setup, const RunOptions& options, std::uint64_t first_sample, std::size_t count,
                  bool with_noise, double* out, std::vector<TransitionRecord>* log) noexcept {
+  if (setup.controlled && setup.controller == nullptr)  // make_setup() without attach_controller()
+    return Status::invalid("torsional_monte_carlo: the model's top is controlled and no controller is attached");
   try {
     BlockSimulation simulation(setup, options, first_sample, count, with_noise);
     DRILLSIM_TRY(simulation.run(out));
