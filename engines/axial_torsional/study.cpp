@@ -6,6 +6,7 @@
 #include <cmath>
 #include <drillsim/gauss_hermite.hpp>
 #include <drillsim/statistics.hpp>
+#include <drillsim/stick_slip.hpp>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -387,6 +388,51 @@ Table density_table(const std::string& name, const std::string& doc, const std::
   return t;
 }
 
+/// Per-sample stick-slip severity (max - min) / (2 mean) of the bit speed per cycle (stick_slip::severity_index,
+/// the one definition ch3 and ch4 use), over every recorded instant of the run: a sample is stuck where its
+/// speed is 0 (no back rotation, section 5.4). Sampled at the output instants, so a cycle's speed maximum is
+/// read at that resolution (output_interval). Mean, standard deviation, standard error and the density go to
+/// summary.json and mc_stick_slip_severity_density; the SampleSet feeds the analysis post-processors.
+void publish_severity(const MonteCarloResult& mc, const TimeGrid& grid, std::size_t bins, ResultSink& sink) {
+  const std::size_t records = grid.record_steps.size();
+  std::vector<double> times(records), speeds(records), severity;
+  std::vector<std::uint8_t> stuck(records);
+  for (std::size_t j = 0; j < records; ++j) times[j] = static_cast<double>(grid.record_steps[j]) * grid.dt;
+  for (std::size_t s = 0; s < mc.samples; ++s) {
+    for (std::size_t j = 0; j < records; ++j) {
+      speeds[j] = mc.values[s * 2 * records + records + j];
+      stuck[j] = speeds[j] <= 0.0 ? 1 : 0;
+    }
+    const double index = stick_slip::severity_index(times.data(), speeds.data(), stuck.data(), records).index;
+    if (std::isfinite(index)) severity.push_back(index);
+  }
+  if (severity.size() < mc.samples)
+    sink.scalar("mc_stick_slip_severity_undefined_samples_1", static_cast<double>(mc.samples - severity.size()));
+  if (severity.empty()) return;
+  const stats::Moments m = stats::moments(severity.data(), severity.size());
+  sink.scalar("mc_stick_slip_severity_mean_1", m.mean);
+  if (std::isfinite(m.mean_stderr)) sink.scalar("mc_stick_slip_severity_mean_stderr_1", m.mean_stderr);
+  if (std::isfinite(m.std)) sink.scalar("mc_stick_slip_severity_std_1", m.std);
+  const stats::Histogram h = stats::histogram_density(severity.data(), severity.size(), bins);
+  Table table;
+  table.name = "mc_stick_slip_severity_density";
+  table.doc = "density of the per-sample stick-slip severity (max - min) / (2 mean) of the bit speed";
+  table.columns = {
+      {"stick_slip_severity", "1", h.centres}, {"density", "1", h.density}, {"density_stderr", "1", h.density_stderr}};
+  sink.table(table);
+  Plot plot;
+  plot.name = table.name;
+  plot.title = "Monte Carlo: stick-slip severity per sample";
+  plot.x_label = "stick-slip severity (max - min) / (2 mean) of the bit speed (1)";
+  plot.y_label = "probability density (1)";
+  plot.series.push_back({table.name, "stick_slip_severity", "density", "", "Monte Carlo", SeriesStyle::boxes});
+  plot.notes = {"mean = " + number(m.mean), "n = " + std::to_string(m.count)};
+  sink.plot(std::move(plot));
+  sink.samples({"stick_slip_severity_1", "1",
+                "stick-slip severity (max - min) / (2 mean) of the bit speed per cycle, mean over the sample's cycles",
+                std::move(severity)});
+}
+
 }  // namespace
 
 Status publish(StudyContext& context, const Study& study, const StochasticNewmarkResult* sn,
@@ -579,6 +625,7 @@ Status publish(StudyContext& context, const Study& study, const StochasticNewmar
       SampleSet w_set{"bit_speed_rad_per_s", "rad/s", "bit rotary speed at the report time, one value per sample", mcw};
       sink.samples(std::move(d_set));
       sink.samples(std::move(w_set));
+      publish_severity(*mc, grid, bins, sink);
     }
     if (sn != nullptr) {
       const BitMoments& m = *snr;

@@ -12,16 +12,25 @@ struct Conversion {
   double factor = 0.0;
 };
 
+/// The unit the results show for `si`: the unit table's field unit, except that forces and torques are in
+/// thousands, klbf and kft lbf, as drilling engineers read hook loads and torques (275 klbf, not 275395 lbf).
+std::string shown_unit(const std::string& si, const std::string& system) {
+  const std::string shown = units::display_unit(si, system);
+  if (system == "field" && shown == "lbf") return "klbf";
+  if (system == "field" && shown == "ft lbf") return "kft lbf";
+  return shown;
+}
+
 Conversion conversion(const std::string& si, const std::string& system) {
   if (system == "si" || si.empty() || si == "1") return {si, 0.0};
-  const std::string shown = units::display_unit(si, system);
+  const std::string shown = shown_unit(si, system);
   if (shown != si) return {shown, units::to_si(1.0, shown, si)};
   // A density over a quantity: "1/N" or "1/(N m)" -> "1/lbf", "1/(ft lbf)"; per display unit = per SI x factor.
   std::string inner;
   if (si.rfind("1/(", 0) == 0 && si.back() == ')') inner = si.substr(3, si.size() - 4);
   if (si.rfind("1/", 0) == 0 && si.find('(') == std::string::npos) inner = si.substr(2);
   if (!inner.empty()) {
-    const std::string inner_shown = units::display_unit(inner, system);
+    const std::string inner_shown = shown_unit(inner, system);
     if (inner_shown != inner) {
       const bool compound = inner_shown.find_first_of(" /*^") != std::string::npos;
       return {compound ? "1/(" + inner_shown + ")" : "1/" + inner_shown, 1.0 / units::to_si(1.0, inner_shown, inner)};

@@ -507,7 +507,7 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
         for (const auto& t : context.tables) append_sweep_rows(sweep_tables, t, point);
         for (auto& a : context.arrays) {
           a.name = prefix + sweep_point_name(p) + "/" + a.name;
-          for (const auto& [path, value] : point.numeric) a.attributes.emplace_back(path, std::to_string(value));
+          for (const auto& [path, value] : point.numeric) a.attributes.emplace_back(path, shortest_number(value));
           store.arrays.push_back(std::move(a));
         }
         if (context.had_plots && p == 0)

@@ -1,6 +1,7 @@
 #include "sweep_outputs.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -72,13 +73,6 @@ std::string words(const std::vector<std::string>& tokens, std::size_t drop) {
   std::string out;
   for (std::size_t i = 0; i + drop < tokens.size(); ++i) out += (i ? " " : "") + tokens[i];
   return out;
-}
-
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(6);
-  out << v;
-  return out.str();
 }
 
 bool varies(const std::vector<double>& values) {
@@ -159,6 +153,12 @@ std::string swept_unit(const ResolvedStudy& study, const std::string& path) {
   return "";
 }
 
+std::string shortest_number(double value) {
+  char buffer[32];
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return error == std::errc() ? std::string(buffer, end) : std::string("nan");
+}
+
 void add_sweep_outputs(const CasePlan& case_plan, const std::string& prefix,
                        const std::vector<std::string>& scalar_names,
                        const std::vector<std::vector<std::pair<std::string, double>>>& scalars, ResultStore& store) {
@@ -206,7 +206,7 @@ void add_sweep_outputs(const CasePlan& case_plan, const std::string& prefix,
     for (const auto& key : keys) {
       std::string label;
       for (std::size_t a = 1; a < axes; ++a)
-        label += (a > 1 ? ", " : "") + first_point.numeric[a].first + " = " + number(key[a - 1]);
+        label += (a > 1 ? ", " : "") + first_point.numeric[a].first + " = " + shortest_number(key[a - 1]);
       group_labels.push_back(label);
     }
     // Two swept ranges on a full grid: a colour map per quantity as well.

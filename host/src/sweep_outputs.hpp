@@ -31,6 +31,10 @@ std::string swept_unit(const ResolvedStudy& study, const std::string& path);
 /// groups, sweep.csv's `point` column, report.html, and summary.json's sweep list (whose entry KK it is).
 std::string sweep_point_name(std::size_t index);
 
+/// A swept value as text, in the shortest form that reads back as the same double (0.1, 0.1000001, 2e-07):
+/// series labels and results.h5's point attributes must keep apart values that differ in the 7th digit.
+std::string shortest_number(double value);
+
 /// Adds sweep.csv's table, the plot tables and the plots of one case to `store` (names after `prefix`).
 void add_sweep_outputs(const CasePlan& case_plan, const std::string& prefix,
                        const std::vector<std::string>& scalar_names,

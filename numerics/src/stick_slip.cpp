@@ -157,41 +157,60 @@ CycleSummary summarize_cycles(const double* times, const std::int8_t* kinds, std
   return out;
 }
 
-namespace {
+void SeverityAccumulator::Window::extend(double speed, double area) noexcept {
+  lowest = std::min(lowest, speed);
+  highest = std::max(highest, speed);
+  integral += area;
+}
 
-/// (max - min) / (2 mean) over samples [first, last] (inclusive), the mean by the trapezoid rule in time.
-double window_severity(const double* times, const double* speeds, std::size_t first, std::size_t last) noexcept {
-  if (last <= first || !(times[last] > times[first])) return not_available;
-  double lowest = speeds[first], highest = speeds[first], integral = 0.0;
-  for (std::size_t k = first + 1; k <= last; ++k) {
-    lowest = std::min(lowest, speeds[k]);
-    highest = std::max(highest, speeds[k]);
-    integral += 0.5 * (speeds[k] + speeds[k - 1]) * (times[k] - times[k - 1]);
-  }
-  const double mean = integral / (times[last] - times[first]);
+/// (max - min) / (2 mean) over [first_time, last_time], the mean by the trapezoid rule in time.
+double SeverityAccumulator::Window::index(double last_time) const noexcept {
+  if (!(last_time > first_time)) return not_available;
+  const double mean = integral / (last_time - first_time);
   return mean > 0.0 ? (highest - lowest) / (2.0 * mean) : not_available;
 }
 
-}  // namespace
+void SeverityAccumulator::add(double time, double speed, bool sticking) noexcept {
+  if (points_ == 0) {
+    whole_.start(time, speed);
+  } else {
+    const double area = 0.5 * (speed + last_speed_) * (time - last_time_);
+    whole_.extend(speed, area);
+    if (in_cycle_) cycle_.extend(speed, area);
+    if (last_sticking_ && !sticking) {  // a leave: slip after stick closes the cycle that began at the last one
+      if (in_cycle_ && !undefined_) {
+        const double cycle = cycle_.index(time);
+        if (std::isfinite(cycle)) {
+          sum_ += cycle;
+          ++cycles_;
+        } else {
+          undefined_ = true;  // a cycle whose mean speed is not positive: the index is undefined
+        }
+      }
+      cycle_.start(time, speed);
+      in_cycle_ = true;
+    }
+  }
+  last_time_ = time;
+  last_speed_ = speed;
+  last_sticking_ = sticking;
+  ++points_;
+}
+
+Severity SeverityAccumulator::result() const noexcept {
+  Severity out;
+  if (points_ < 2) return out;
+  out.cycles = cycles_;
+  if (undefined_) return out;
+  out.index = cycles_ > 0 ? sum_ / static_cast<double>(cycles_) : whole_.index(last_time_);
+  return out;
+}
 
 Severity severity_index(const double* times, const double* speeds, const std::uint8_t* sticking,
                         std::size_t n) noexcept {
-  Severity out;
-  if (n < 2) return out;
-  std::size_t previous_leave = n;  // none yet
-  double sum = 0.0;
-  for (std::size_t k = 1; k < n; ++k) {
-    if (!(sticking[k - 1] != 0 && sticking[k] == 0)) continue;  // a leave: slip after stick
-    if (previous_leave < n) {
-      const double cycle = window_severity(times, speeds, previous_leave, k);
-      if (!std::isfinite(cycle)) return out;  // a cycle whose mean speed is not positive: undefined
-      sum += cycle;
-      ++out.cycles;
-    }
-    previous_leave = k;
-  }
-  out.index = out.cycles > 0 ? sum / static_cast<double>(out.cycles) : window_severity(times, speeds, 0, n - 1);
-  return out;
+  SeverityAccumulator accumulator;
+  for (std::size_t k = 0; k < n; ++k) accumulator.add(times[k], speeds[k], sticking[k] != 0);
+  return accumulator.result();
 }
 
 }  // namespace drillsim::stick_slip

@@ -1,4 +1,5 @@
 // The torque-and-drag chart, the buckling table at element ends and the trajectory views (issue 17, item 1).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -198,4 +199,51 @@ TEST_CASE("hole sections: friction per section, the shoe an element end, bad tab
                         "torque_drag", seed_solver_parameters({{"strategy", std::string("random_friction")},
                                                                {"hole", std::vector<ParameterSet>{hole(800.0, 0.2)}}})),
                     Catch::Contains("solver.hole: friction per hole section applies to the deterministic profile"));
+}
+
+TEST_CASE("trajectory: a 3-D view of north, east and TVD, with an azimuth turn visible", "[drag]") {
+  // Vertical 300 m, build to 40 deg heading north, turn to azimuth 90 deg (east) at 3 deg/30 m, hold 300 m:
+  // a path no single vertical section shows.
+  auto section = [](const std::string& type, std::map<std::string, double> values) {
+    ParameterSet s;
+    s.set("type", type);
+    for (const auto& [key, value] : values) s.set(key, value);
+    return s;
+  };
+  const std::vector<ParameterSet> well = {
+      section("vertical", {{"length", 300.0}}),
+      section("build", {{"rate", 3.0}, {"to_inclination", 40.0}, {"azimuth", 0.0}}),
+      section("turn", {{"rate", 3.0}, {"to_azimuth", 90.0}}),
+      section("hold", {{"length", 300.0}}),
+  };
+  const ChartRun r = run_chart(seed_solver_parameters({{"trajectory", std::string("sections")}, {"well", well}}));
+  REQUIRE(r.status.is_ok());
+  const Table* t = r.context->sink.table_named("trajectory");
+  REQUIRE(t != nullptr);
+  const Plot* view = chart_plot(r.context->sink, "trajectory_3d");
+  REQUIRE(view != nullptr);
+  REQUIRE(view->series.size() == 1);
+  const PlotSeries& path = view->series.front();
+  CHECK(path.table == "trajectory");
+  CHECK(path.x == "east");
+  CHECK(path.y == "north");
+  CHECK(path.style == SeriesStyle::line);
+  CHECK(path.y_high == "true_vertical_depth");  // a line's third column: z, drawn downward by the writer (a depth)
+  // One point per element node, surface first.
+  const auto& east = chart_column(*t, path.x);
+  const auto& north = chart_column(*t, path.y);
+  const auto& tvd = chart_column(*t, path.y_high);
+  CHECK(east.size() == static_cast<std::size_t>(r.context->sink.scalars.at("elements_1")) + 1);
+  CHECK(tvd.front() == 0.0);
+  // The turn shows: the path heads north in the build, then east; the east range is hundreds of metres.
+  const auto [east_low, east_high] = std::minmax_element(east.begin(), east.end());
+  const auto [north_low, north_high] = std::minmax_element(north.begin(), north.end());
+  CHECK(*east_high - *east_low > 200.0);
+  CHECK(*north_high - *north_low > 200.0);
+  CHECK(*east_low > -1e-9);
+  // At the bottom the hold heads due east at 40 deg: the last element gains east and TVD, not north.
+  const std::size_t n = east.size();
+  const double de = east[n - 1] - east[n - 2], dn = north[n - 1] - north[n - 2], dz = tvd[n - 1] - tvd[n - 2];
+  CHECK(std::fabs(dn) < 1e-9 * std::hypot(de, dz));
+  CHECK(std::atan2(de, dz) == Approx(40.0 * chart_pi / 180.0).epsilon(1e-12));
 }

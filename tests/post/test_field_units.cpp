@@ -163,14 +163,15 @@ TEST_CASE("field units: a published run writes CSVs in field units and summary.j
   options.quiet = true;
   options.output = config.dir() / "results";
   const host::RunOutcome outcome = host::run_study(plan, test::builtin_registry(), options);
-  // The hoisting profile: MD in ft, tension in lbf, the surface row equal to the SI summary over 1 lbf.
+  // The hoisting profile: MD in ft, tension in klbf, the surface row equal to the SI summary over 1 klbf.
   const std::string csv = read_text(outcome.directory / "deterministic" / "hoisting_profile.csv");
   CHECK_THAT(csv.substr(0, csv.find('\n')), Contains("measured_depth [ft]"));
-  CHECK_THAT(csv.substr(0, csv.find('\n')), Contains("[lbf]"));
+  CHECK_THAT(csv.substr(0, csv.find('\n')), Contains("[klbf]"));
+  CHECK_THAT(csv.substr(0, csv.find('\n')), !Contains("[lbf]"));
   const std::string summary = read_text(outcome.directory / "summary.json");
   CHECK_THAT(summary, Contains("\"display\"") && Contains("\"system\": \"field\"") &&
-                          Contains("\"hookload_surface_lbf\"") && Contains("\"hookload_surface_N\""));
-  // The display value is the SI value over the NIST factor of the lbf (4.4482216152605 N).
+                          Contains("\"hookload_surface_klbf\"") && Contains("\"hookload_surface_N\""));
+  // The display value is the SI value over the NIST factor of the klbf (4448.2216152605 N).
   const std::smatch si_match = [&] {
     std::smatch m;
     std::regex_search(summary, m, std::regex(R"("hookload_surface_N": ([-0-9.eE+]+))"));
@@ -178,8 +179,11 @@ TEST_CASE("field units: a published run writes CSVs in field units and summary.j
   }();
   std::smatch field_match;
   REQUIRE(si_match.size() == 2);
-  REQUIRE(std::regex_search(summary, field_match, std::regex(R"("hookload_surface_lbf": ([-0-9.eE+]+))")));
-  CHECK(std::stod(field_match[1]) == Approx(std::stod(si_match[1]) / 4.4482216152605).epsilon(1e-13));
+  REQUIRE(std::regex_search(summary, field_match, std::regex(R"("hookload_surface_klbf": ([-0-9.eE+]+))")));
+  CHECK(std::stod(field_match[1]) == Approx(std::stod(si_match[1]) / 4448.2216152605).epsilon(1e-13));
+  // A hook load reads in hundreds of klbf, as on a rig floor (the S-well's pick-up: about 276 klbf).
+  CHECK(std::stod(field_match[1]) > 100.0);
+  CHECK(std::stod(field_match[1]) < 1000.0);
   // The trajectory table it wrote reads back as a survey through its header units ("measured_depth [ft]").
   const std::string trajectory = read_text(outcome.directory / "deterministic" / "trajectory.csv");
   CHECK_THAT(trajectory.substr(0, trajectory.find('\n')), Contains("measured_depth [ft]"));
@@ -194,25 +198,33 @@ TEST_CASE("field units: display labels, densities and summary keys", "[post][uni
   CHECK(host::display_label("torque (kN m)", "field") == "torque (kft lbf)");
   CHECK(host::display_label("friction (1)", "field") == "friction (1)");
   CHECK(host::display_label("measured depth (m)", "si") == "measured depth (m)");
-  CHECK(host::display_unit_of("1/N", "field") == "1/lbf");
-  CHECK(host::display_unit_of("1/(N m)", "field") == "1/(ft lbf)");
+  CHECK(host::display_unit_of("N", "field") == "klbf");
+  CHECK(host::display_unit_of("N m", "field") == "kft lbf");
+  CHECK(host::display_unit_of("kN", "field") == "klbf");
+  CHECK(host::display_unit_of("N/m", "field") == "lbf/ft");  // a force per length stays per foot
+  CHECK(host::display_label("hook load (N)", "field") == "hook load (klbf)");
+  CHECK(host::display_unit_of("1/N", "field") == "1/klbf");
+  CHECK(host::display_unit_of("1/(N m)", "field") == "1/(kft lbf)");
   CHECK(host::display_unit_of("rad/s", "field") == "rpm");
   double factor = 0.0;
-  CHECK(host::display_key("hookload_surface_N", "field", factor) == "hookload_surface_lbf");
+  CHECK(host::display_key("hookload_surface_N", "field", factor) == "hookload_surface_klbf");
+  CHECK(factor == Approx(4448.2216152605).epsilon(1e-15));
+  CHECK(host::display_key("torque_rotating_surface_Nm", "field", factor) == "torque_rotating_surface_kftlbf");
+  CHECK(factor == Approx(1355.8179483314004).epsilon(1e-15));
+  CHECK(host::display_key("max_compression_kN", "field", factor) == "max_compression_klbf");
   CHECK(factor == Approx(4.4482216152605).epsilon(1e-15));
-  CHECK(host::display_key("torque_rotating_surface_Nm", "field", factor) == "torque_rotating_surface_ftlbf");
   CHECK(host::display_key("sinusoidal_length_m", "field", factor) == "sinusoidal_length_ft");
   CHECK(factor == 0.3048);
   CHECK(host::display_key("curvature_per_m", "field", factor).empty());
   CHECK(host::display_key("stick_fraction", "field", factor).empty());
-  // A density over N becomes a density over lbf: its integral over the display axis stays 1.
+  // A density over N becomes a density over klbf: its integral over the display axis stays 1.
   ResultStore store;
-  store.tables.push_back({"h", "", {{"x", "N", {0.0, 4.4482216152605}}, {"density", "1/N", {1.0, 2.0}}}});
+  store.tables.push_back({"h", "", {{"x", "N", {0.0, 4448.2216152605}}, {"density", "1/N", {1.0, 2.0}}}});
   const ResultStore shown = host::to_display_units(store, "field");
-  CHECK(shown.tables[0].columns[0].unit == "lbf");
+  CHECK(shown.tables[0].columns[0].unit == "klbf");
   CHECK(shown.tables[0].columns[0].values[1] == Approx(1.0).epsilon(1e-15));
-  CHECK(shown.tables[0].columns[1].unit == "1/lbf");
-  CHECK(shown.tables[0].columns[1].values[1] == Approx(2.0 * 4.4482216152605).epsilon(1e-15));
+  CHECK(shown.tables[0].columns[1].unit == "1/klbf");
+  CHECK(shown.tables[0].columns[1].values[1] == Approx(2.0 * 4448.2216152605).epsilon(1e-15));
 }
 
 TEST_CASE("surveys: units in the header or in a units row, through the unit table", "[post][units]") {

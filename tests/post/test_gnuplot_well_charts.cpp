@@ -2,7 +2,11 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <string>
 
 #include "plugins/post/gnuplot/gnuplot_script.hpp"
@@ -119,4 +123,90 @@ TEST_CASE("gnuplot script: a constant axis gets the other axis's width, not gnup
   script = script_of(plot, store, scratch.path);
   CHECK_THAT(script, Catch::Contains("set xrange [4:6]"));
   CHECK_THAT(script, Catch::Contains("set yrange [33:27]"));
+}
+
+TEST_CASE("gnuplot script: a line with a third column is a 3-D curve, depth downward at equal scales",
+          "[post][gnuplot]") {
+  WellChartScratch scratch;
+  drillsim::ResultStore store;
+  // A well path: vertical to 300 m, then out to the north and turning east; 6 nodes.
+  store.tables.push_back({"trajectory",
+                          "",
+                          {{"east", "m", {0.0, 0.0, 0.0, 20.0, 90.0, 200.0}},
+                           {"north", "m", {0.0, 0.0, 40.0, 110.0, 160.0, 170.0}},
+                           {"true_vertical_depth", "m", {0.0, 300.0, 520.0, 700.0, 850.0, 950.0}}}});
+  drillsim::Plot plot;
+  plot.name = "trajectory_3d";
+  plot.x_label = "east (m)";
+  plot.y_label = "north (m)";
+  plot.series = {{"trajectory", "east", "north", "true_vertical_depth", "well path", S::line}};
+  std::string script = script_of(plot, store, scratch.path);
+  CHECK_THAT(script, Catch::Contains("\nsplot \""));
+  CHECK_THAT(script, Catch::Contains(" using 1:2:3 with lines"));
+  CHECK_THAT(script, Catch::Contains("set view equal xyz"));
+  // A cube of side 950 m (the TVD span) around the path: equal scales that fit the frame.
+  CHECK_THAT(script, Catch::Contains("set xrange [-375:575]"));
+  CHECK_THAT(script, Catch::Contains("set yrange [-390:560]"));
+  // TVD downward: gnuplot does not reverse a 3-D axis, so the data hold -TVD and the tics name the depth.
+  CHECK_THAT(script, Catch::Contains("set zrange [-950:0]"));
+  CHECK_THAT(script, Catch::Contains("set ztics (\"0\" 0, \"200\" -200, \"400\" -400, \"600\" -600, \"800\" -800)"));
+  CHECK_THAT(script, Catch::Contains("set zlabel \"true vertical depth (m), downward\""));
+  // The data file: one row per node, three columns.
+  std::ifstream data(scratch.path / "w_series0.dat");
+  std::string line;
+  std::size_t rows = 0;
+  const std::vector<double> tvd = {0.0, 300.0, 520.0, 700.0, 850.0, 950.0};
+  while (std::getline(data, line))
+    if (!line.empty()) {
+      std::istringstream fields(line);
+      double a = 0, b = 0, c = 0;
+      CHECK(static_cast<bool>(fields >> a >> b >> c));
+      CHECK(c == -tvd[rows]);
+      ++rows;
+    }
+  CHECK(rows == 6);
+  // A well in one vertical plane (east = 0): the constant axis gets the cube's side too, no empty range.
+  store.tables.front().columns[0].values.assign(6, 0.0);
+  script = script_of(plot, store, scratch.path);
+  CHECK_THAT(script, Catch::Contains("set xrange [-475:475]"));
+  // A band cannot join a 3-D figure.
+  plot.series.push_back({"trajectory", "east", "north", "true_vertical_depth", "band", S::band});
+  drillsim::post::GnuplotScriptOptions options;
+  options.work_folder = scratch.path;
+  options.file_stem = "w";
+  std::string text, skipped;
+  CHECK_FALSE(make_gnuplot_script(plot, store, {{"svg", "w.svg"}}, options, text, skipped).is_ok());
+}
+
+TEST_CASE("gnuplot renders the 3-D well path without a warning", "[post][gnuplot]") {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    WARN("gnuplot is not installed: the 3-D rendering check is skipped");
+    return;
+  }
+  WellChartScratch scratch;
+  drillsim::ResultStore store;
+  store.tables.push_back({"trajectory",
+                          "",
+                          {{"east", "m", {0.0, 0.0, 0.0, 0.0}},
+                           {"north", "m", {0.0, 0.0, 50.0, 400.0}},
+                           {"true_vertical_depth", "m", {0.0, 300.0, 600.0, 900.0}}}});
+  drillsim::Plot plot;
+  plot.name = "trajectory_3d";
+  plot.series = {{"trajectory", "east", "north", "true_vertical_depth", "well path", S::line}};
+  drillsim::post::GnuplotScriptOptions options;
+  options.work_folder = scratch.path;
+  options.file_stem = "w";
+  std::string script, skipped;
+  const fs::path svg = scratch.path / "w.svg";
+  REQUIRE(make_gnuplot_script(plot, store, {{"svg", svg}}, options, script, skipped).is_ok());
+  {
+    std::ofstream out(scratch.path / "w.gp");
+    out << script;
+  }
+  const std::string command = "gnuplot " + (scratch.path / "w.gp").string() + " 2> " + (scratch.path / "err").string();
+  REQUIRE(std::system(command.c_str()) == 0);
+  std::ifstream err(scratch.path / "err");
+  const std::string warnings((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  CHECK(warnings.empty());
+  CHECK(fs::file_size(svg) > 1000);
 }

@@ -52,3 +52,56 @@ TEST_CASE("severity is undefined for a non-positive mean speed or too short a hi
   CHECK(std::isnan(drillsim::stick_slip::severity_index(t.data(), v.data(), stick.data(), 3).index));
   CHECK(std::isnan(drillsim::stick_slip::severity_index(t.data(), v.data(), stick.data(), 1).index));
 }
+
+TEST_CASE("severity of a prescribed a + b sin(w t) sampled at its peaks is b / a to round-off", "[post][severity]") {
+  // The independent reference of the per-sample index the ch4 Monte Carlo computes point by point: 8 nodes per
+  // period put the maximum a + b and the minimum a - b on nodes, and the trapezoid rule sums a sine over whole
+  // periods to zero, so (max - min) / (2 mean) = 2 b / (2 a) = b / a exactly, up to round-off.
+  const double a = 2.5, b = 0.75, period = 3.0;
+  std::vector<double> t, v;
+  std::vector<std::uint8_t> stick;
+  drillsim::stick_slip::SeverityAccumulator accumulator;
+  for (int k = 0; k <= 8 * 40; ++k) {
+    t.push_back(k * period / 8.0);
+    v.push_back(a + b * std::sin(2.0 * severity_pi * t.back() / period));
+    stick.push_back(0);
+    accumulator.add(t.back(), v.back(), false);
+  }
+  const auto direct = drillsim::stick_slip::severity_index(t.data(), v.data(), stick.data(), t.size());
+  CHECK(direct.index == Approx(b / a).epsilon(1e-13));
+  CHECK(accumulator.result().index == direct.index);  // one definition: the same bits
+  CHECK(accumulator.result().cycles == 0);
+}
+
+TEST_CASE("the point-by-point severity accumulator gives severity_index's bits on stick-slip histories",
+          "[post][severity]") {
+  // Periodic stick / slip with a cycle-to-cycle varying slip amplitude, a history starting in slip, and one
+  // whose second cycle has a non-positive mean (undefined): accumulator and array function agree exactly.
+  for (int variant = 0; variant < 3; ++variant) {
+    std::vector<double> t, v;
+    std::vector<std::uint8_t> stick;
+    drillsim::stick_slip::SeverityAccumulator accumulator;
+    const double T = 2.0, Ts = 0.8;
+    for (int k = 0; k <= 5 * 1000 + 300; ++k) {
+      const double time = k * T / 1000.0 + (variant == 1 ? 1.5 : 0.0), phase = std::fmod(time, T);
+      const bool slipping = phase > T - Ts;
+      const int cycle = static_cast<int>(time / T);
+      double amplitude = 7.0 + cycle;
+      if (variant == 2 && cycle == 2) amplitude = -3.0;
+      t.push_back(time);
+      v.push_back(slipping ? amplitude * std::sin(severity_pi * (phase - (T - Ts)) / Ts) : 0.0);
+      stick.push_back(slipping ? 0 : 1);
+      accumulator.add(t.back(), v.back(), !slipping);
+    }
+    const auto direct = drillsim::stick_slip::severity_index(t.data(), v.data(), stick.data(), t.size());
+    const auto online = accumulator.result();
+    CHECK(online.cycles == direct.cycles);
+    if (variant == 2) {
+      CHECK(std::isnan(direct.index));
+      CHECK(std::isnan(online.index));
+    } else {
+      CHECK(direct.cycles >= 4);
+      CHECK(online.index == direct.index);
+    }
+  }
+}

@@ -3,6 +3,7 @@
 // colour map for two swept ranges, constant and all-NaN quantities skipped.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <string>
 
 #include "sweep_outputs.hpp"
 
@@ -130,4 +131,32 @@ TEST_CASE("sweep outputs: one swept value gives points, no map", "[post][sweep]"
   CHECK(plot->y_label == "hookload surface (N)");
   CHECK(store.arrays.empty());
   CHECK(sweep_table_named(store, "case/sweep") != nullptr);
+}
+
+TEST_CASE("sweep outputs: secondary values that differ in the 7th digit get labels of their own", "[post][sweep]") {
+  // 6 significant digits printed 0.1000001 as 0.1: two series with one label. Shortest round trip keeps every
+  // value apart and reads back as the same double.
+  CHECK(shortest_number(0.1) == "0.1");
+  CHECK(shortest_number(0.1000001) == "0.1000001");
+  CHECK(shortest_number(2e-7) == "2e-07");
+  CHECK(shortest_number(20000) == "20000");
+  for (double v : {0.1, 0.1000001, 1.0 / 3.0, 2e-7, 123456.789012345, -4.5e-300})
+    CHECK(std::stod(shortest_number(v)) == v);
+  CasePlan plan;
+  plan.name = "base";
+  std::vector<std::vector<std::pair<std::string, double>>> scalars;
+  for (double sigma : {0.1, 0.1000001})
+    for (double p : {0.2, 0.5}) {
+      SweepPoint point;
+      point.numeric = {{"solver.p", p}, {"solver.sigma", sigma}};
+      plan.points.push_back(point);
+      scalars.push_back({{"load_N", 1000.0 * p + sigma}});
+    }
+  ResultStore store;
+  add_sweep_outputs(plan, "", {"load_N"}, scalars, store);
+  const Plot* plot = sweep_plot_named(store, "sweep_load_N");
+  REQUIRE(plot != nullptr);
+  REQUIRE(plot->series.size() == 2);
+  CHECK(plot->series[0].label == "solver.sigma = 0.1");
+  CHECK(plot->series[1].label == "solver.sigma = 0.1000001");
 }

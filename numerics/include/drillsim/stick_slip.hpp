@@ -205,4 +205,28 @@ struct Severity {
 [[nodiscard]] Severity severity_index(const double* times, const double* speeds, const std::uint8_t* sticking,
                                       std::size_t n) noexcept;
 
+/// The same index computed point by point, for a solver that cannot keep a sample's whole history (the ch4
+/// Monte Carlo advances blocks of samples step by step): add() the sampled (time, speed, sticking) in time order,
+/// then result(). severity_index is this accumulator over its arrays, so both give the same bits.
+class SeverityAccumulator {
+ public:
+  void add(double time, double speed, bool sticking) noexcept;
+  [[nodiscard]] Severity result() const noexcept;
+
+ private:
+  /// max, min and the trapezoid integral of the speed over [first_time, last_time].
+  struct Window {
+    double first_time = 0.0, lowest = 0.0, highest = 0.0, integral = 0.0;
+    void start(double time, double speed) noexcept {
+      first_time = time, lowest = speed, highest = speed, integral = 0.0;
+    }
+    void extend(double speed, double area) noexcept;
+    [[nodiscard]] double index(double last_time) const noexcept;
+  };
+  Window whole_ = {}, cycle_ = {};
+  std::size_t points_ = 0, cycles_ = 0;
+  double last_time_ = 0.0, last_speed_ = 0.0, sum_ = 0.0;
+  bool last_sticking_ = false, in_cycle_ = false, undefined_ = false;
+};
+
 }  // namespace drillsim::stick_slip

@@ -231,6 +231,66 @@ std::string degenerate_range(const char* axis, const Range& range, const Range& 
   return out.str();
 }
 
+// A round tick step near span / 5: 1, 2 or 5 times a power of ten.
+double tick_step(double span) {
+  const double raw = span / 5.0, power = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * power >= raw) return m * power;
+  return 10.0 * power;
+}
+
+// The 3-D view: equal scales on all three axes (a well 3 km deep and 1 km out looks like one), in a cube whose
+// side is the largest span (the horizontal ranges widened around the path, so the figure fits its frame), a
+// constant axis (a well in one vertical plane) included. gnuplot does not reverse a 3-D axis, so a depth goes
+// into the data file negated (up is shallow) and the z tics are labelled with the depth itself.
+std::string three_d_settings(const Plot& plot, const ResultStore& store, const Range& x, const Range& y, const Range& z,
+                             bool z_down) {
+  double side = std::max({x.span(), y.span(), z.span()});
+  if (!(side > 0.0)) side = std::max(1.0, 0.2 * std::fabs(z.low));
+  std::ostringstream out;
+  out.precision(17);
+  for (const auto& [axis, r] : {std::pair<const char*, const Range*>{"x", &x}, {"y", &y}}) {
+    const double centre = 0.5 * (r->low + r->high);
+    out << "set " << axis << "range [" << centre - 0.5 * side << ":" << centre + 0.5 * side << "]\n";
+  }
+  double low = z.low, high = z.high;
+  if (!(high > low)) {
+    low -= 0.5 * side;
+    high += 0.5 * side;
+  }
+  if (z_down) {
+    out << "set zrange [" << 0.0 - high << ":" << 0.0 - low << "]\n";  // 0 - 0 is +0, not -0
+    const double step = tick_step(high - low);
+    std::string tics;
+    for (double depth = std::ceil(low / step) * step; depth <= high + 1e-9 * step; depth += step) {
+      char label[48];
+      std::snprintf(label, sizeof label, "%.10g", depth == 0.0 ? 0.0 : depth);
+      std::ostringstream position;
+      position.precision(17);
+      position << 0.0 - depth;
+      tics += (tics.empty() ? "" : ", ") + gnuplot_string(label) + " " + position.str();
+    }
+    out << "set ztics (" << tics << ")\n";
+  } else {
+    out << "set zrange [" << low << ":" << high << "]\n";
+    out << "set format z '%.10g'\n";
+  }
+  // The z axis is named after the first series's z column and its unit ("true vertical depth (ft)" under field
+  // units): a Plot has no z label of its own.
+  const PlotSeries& first = plot.series.front();
+  std::string label = first.y_high;
+  std::replace(label.begin(), label.end(), '_', ' ');
+  if (const Table* table = find_table(store, first.table))
+    if (const Column* column = find_column(*table, first.y_high); column != nullptr && !column->unit.empty())
+      label += " (" + column->unit + ")";
+  out << "set zlabel " << gnuplot_string(label + (z_down ? ", downward" : "")) << " rotate parallel\n";
+  out << "set view 60, 30, 0.9\n";
+  out << "set view equal xyz\n";
+  out << "set xyplane relative 0\n";
+  out << "set border 4095 lw 0.8 lc rgb '#a0a0a0'\n";  // the whole box: where the surface and TD lie
+  return out.str();
+}
+
 }  // namespace
 
 std::string gnuplot_string(const std::string& text) {
@@ -259,7 +319,17 @@ Status make_gnuplot_script(const Plot& plot, const ResultStore& store, const std
   std::vector<std::string> clauses;
   bool any_data = false, any_title = false;
   int curves = 0, titles = 0, bands = -1;
-  Range x_range, y_range;  // of the curves (bands span what the curves need)
+  Range x_range, y_range, z_range;  // of the curves (bands span what the curves need)
+  // A line or points series with a third column (y_high, the z of a 3-D curve; a band's upper edge otherwise)
+  // makes the figure 3-D, e.g. a well path (east, north, TVD): splot, every series a curve.
+  const bool three_d = std::any_of(plot.series.begin(), plot.series.end(), [](const PlotSeries& s) {
+    return s.style != SeriesStyle::band && !s.y_high.empty();
+  });
+  if (three_d && !plot.map_array.empty()) return Status::invalid(where + ": a 3-D plot cannot also draw a map");
+  const bool z_down = three_d && is_depth(plot.series.front().y_high);
+  for (const PlotSeries& series : plot.series)
+    if (three_d && series.style == SeriesStyle::band)
+      return Status::invalid(where + ": a 3-D plot draws curves and points, not bands");
   // Bands (shaded intervals) follow the curves' axes: they decide nothing.
   bool depth_down = false;
   for (const PlotSeries& series : plot.series) {
@@ -287,6 +357,11 @@ Status make_gnuplot_script(const Plot& plot, const ResultStore& store, const std
     if (table == nullptr) return Status::invalid(which + ": table '" + series.table + "' is not in the result store");
     std::vector<const Column*> columns;
     std::vector<std::string> names = {series.x, series.y};
+    if (three_d) {
+      if (series.y_high.empty())
+        return Status::invalid(which + ": a 3-D plot needs a z column (y_high) in every series");
+      names.push_back(series.y_high);
+    }
     if (series.style == SeriesStyle::band) {
       if (series.y_high.empty()) return Status::invalid(which + ": a band needs y_high (the upper edge)");
       names.push_back(series.y_high);
@@ -306,7 +381,7 @@ Status make_gnuplot_script(const Plot& plot, const ResultStore& store, const std
       bool row_finite = true;
       for (std::size_t c = 0; c < columns.size(); ++c) {
         if (c) data << ' ';
-        put_number(data, columns[c]->values[r]);
+        put_number(data, c == 2 && z_down ? -columns[c]->values[r] : columns[c]->values[r]);
         row_finite = row_finite && std::isfinite(columns[c]->values[r]);
       }
       data << '\n';
@@ -314,13 +389,14 @@ Status make_gnuplot_script(const Plot& plot, const ResultStore& store, const std
       if (row_finite && series.style != SeriesStyle::band) {
         x_range.add(columns[0]->values[r]);
         y_range.add(columns[1]->values[r]);
+        if (three_d) z_range.add(columns[2]->values[r]);
       }
     }
     if (!finite) continue;  // gnuplot stops on a series without a single point
     const std::filesystem::path file =
         options.work_folder / (options.file_stem + "_series" + std::to_string(k) + ".dat");
     DRILLSIM_TRY(write_lines(file, data.str()));
-    const std::string using_clause = series.style == SeriesStyle::band ? " using 1:2:3 " : " using 1:2 ";
+    const std::string using_clause = series.style == SeriesStyle::band || three_d ? " using 1:2:3 " : " using 1:2 ";
     const std::string title = series.label.empty() ? "notitle" : "title " + gnuplot_string(series.label);
     any_title = any_title || !series.label.empty();
     titles += series.label.empty() ? 0 : 1;
@@ -348,14 +424,18 @@ Status make_gnuplot_script(const Plot& plot, const ResultStore& store, const std
   out << "set border lw 1.2\n";
   // Plain numbers up to 10 digits (1225000, not 1.225e+06), exponents only where they are shorter.
   out << "set format x '%.10g'\nset format y '%.10g'\nset format cb '%.10g'\n";
-  if (plot.map_array.empty()) {
+  if (three_d) {
+    out << three_d_settings(plot, store, x_range, y_range, z_range, z_down);
+  } else if (plot.map_array.empty()) {
     out << degenerate_range("x", x_range, y_range, false);
     const std::string y = degenerate_range("y", y_range, x_range, depth_down);
     out << (y.empty() && depth_down ? std::string("set yrange [*:*] reverse\n") : y);
   }
   // Well charts carry many curves (every operation, limits, shaded intervals) that fan out over the whole
   // frame: their key goes outside it, on the right, where it can hide nothing.
-  if (any_title)
+  if (any_title && three_d)
+    out << "set key top right opaque box\n";
+  else if (any_title)
     out << (depth_down ? "set key outside right top box\n" : "set key top right opaque box\n");
   else
     out << "unset key\n";
@@ -373,12 +453,12 @@ Status make_gnuplot_script(const Plot& plot, const ResultStore& store, const std
   std::size_t note_lines = 0;
   for (const std::string& note : plot.notes) note_lines += 1 + std::count(note.begin(), note.end(), '\n');
   const std::size_t top_lines = std::max<std::size_t>(note_lines, static_cast<std::size_t>(titles));
-  if (plot.map_array.empty() && top_lines > 0 && !depth_down) {
+  if (plot.map_array.empty() && top_lines > 0 && !depth_down && !three_d) {
     const double band = std::min(0.6, (20.0 * static_cast<double>(top_lines) + 20.0) / (0.85 * options.height));
     out << "set offsets graph 0, graph 0, graph " << band / (1.0 - band) << ", graph 0\n";
   }
   out << map.settings;
-  std::string command = "plot ";
+  std::string command = three_d ? "splot " : "plot ";
   for (std::size_t i = 0; i < clauses.size(); ++i) command += (i ? ", \\\n     " : "") + clauses[i];
   for (const GnuplotOutput& output : outputs) {
     out << "set terminal " << output.terminal << " size " << options.width << "," << options.height

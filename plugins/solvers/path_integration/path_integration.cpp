@@ -48,6 +48,14 @@ std::string number(double value) {
   return out.str();
 }
 
+/// Every digit (17 significant), for values written as text that programs read back as numbers.
+std::string exact(double value) {
+  std::ostringstream out;
+  out.precision(17);
+  out << value;
+  return out.str();
+}
+
 std::string indexed(const char* stem, std::size_t k) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%s_%02zu", stem, k);
@@ -530,7 +538,12 @@ class PathIntegration final : public drillsim::Solver {
                      {nv, nx},
                      {"v", "x"},
                      s.density,
-                     {{"time", number(outputs[r].time)}}});
+                     // The instant in the seed's dimensionless time and in seconds: numbers with units in results.h5,
+                     // as the Monte Carlo's densities have them.
+                     {{"time", exact(outputs[r].time)},
+                      {"time_unit", "1"},
+                      {"time_s", exact(outputs[r].time * system.time_scale)},
+                      {"time_s_unit", "s"}}});
       results.array({"pi/stick_line/" + name,
                      "1",
                      "density along x of the probability on the stick line",

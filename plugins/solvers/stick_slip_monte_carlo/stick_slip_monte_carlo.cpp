@@ -73,8 +73,9 @@ struct Layout {
   [[nodiscard]] std::size_t transitions() const { return 3 * records + 2; }
   [[nodiscard]] std::size_t limit_hits() const { return 3 * records + 3; }
   [[nodiscard]] std::size_t bridge_entries() const { return 3 * records + 4; }
-  [[nodiscard]] std::size_t log(std::size_t k) const { return 3 * records + 5 + 3 * k; }  // time, x, kind
-  [[nodiscard]] std::size_t width() const { return 3 * records + 5 + 3 * log_capacity; }
+  [[nodiscard]] std::size_t severity() const { return 3 * records + 5; }                  // stick-slip severity index
+  [[nodiscard]] std::size_t log(std::size_t k) const { return 3 * records + 6 + 3 * k; }  // time, x, kind
+  [[nodiscard]] std::size_t width() const { return 3 * records + 6 + 3 * log_capacity; }
 };
 
 /// Per-sample quantities the stopping rule can watch: the mc.<name> statistics, and mu1 of each sample.
@@ -482,8 +483,23 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
       for (std::size_t i = 0; i < n; ++i)
         block_rows[i * layout.width() + layout.initially_sticking()] = sim.sticking(i) ? 1.0 : 0.0;
       DRILLSIM_TRY(sim.initialise());
+      // The bit's speed over the rock, u = omega~ - v in slip and 0 in stick, at every node, for the severity
+      // index: advancing one step at a time gives the same bits as whole stretches (the noise is keyed by step).
+      std::vector<stick_slip::SeverityAccumulator> severity(n);
+      const auto observe = [&] {
+        for (std::size_t i = 0; i < n; ++i)
+          severity[i].add(sim.time(), sim.sticking(i) ? 0.0 : system.stick_speed - sim.v(i), sim.sticking(i));
+      };
+      const auto advance_to = [&](std::uint64_t node) -> Status {
+        while (sim.step() < node) {
+          DRILLSIM_TRY(sim.advance(1));
+          observe();
+        }
+        return Status::ok();
+      };
+      observe();
       for (std::size_t r : order) {
-        DRILLSIM_TRY(sim.advance(plan.record_nodes[r] - sim.step()));
+        DRILLSIM_TRY(advance_to(plan.record_nodes[r]));
         for (std::size_t i = 0; i < n; ++i) {
           double* row = block_rows + i * layout.width() + layout.record(r);
           row[0] = sim.x(i);
@@ -491,7 +507,7 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
           row[2] = sim.sticking(i) ? 1.0 : 0.0;
         }
       }
-      DRILLSIM_TRY(sim.advance(plan.steps - sim.step()));
+      DRILLSIM_TRY(advance_to(plan.steps));
       const auto& contact = sim.contact();
       for (std::size_t i = 0; i < n; ++i) {
         double* row = block_rows + i * layout.width();
@@ -499,6 +515,7 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
         row[layout.transitions()] = static_cast<double>(contact.transition_count(i));
         row[layout.limit_hits()] = i == 0 ? static_cast<double>(sim.event_limit_hits()) : 0.0;
         row[layout.bridge_entries()] = i == 0 ? static_cast<double>(sim.bridge_entries()) : 0.0;
+        row[layout.severity()] = severity[i].result().index;
         const std::size_t logged = contact.logged(i);
         for (std::size_t k = 0; k < layout.log_capacity; ++k) {
           double* entry = row + layout.log(k);
@@ -774,7 +791,7 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
     }
 
     // Cycles per sample (Figs 4.12, 4.13, 4.17-4.24).
-    std::vector<double> period, slip, stick, mean_period, ratio, entry_x, mu;
+    std::vector<double> period, slip, stick, mean_period, ratio, entry_x, mu, severity;
     std::vector<double> times, positions;
     std::vector<std::int8_t> kinds;
     std::size_t overflow = 0, with_cycle = 0, never_stuck = 0;
@@ -795,6 +812,7 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
       never_stuck += c.stick_time == 0.0 ? 1 : 0;
       if (sample.has_entry) entry_x.push_back(sample.entry_x);
       mu.push_back(row[layout.static_coefficient()]);
+      if (std::isfinite(row[layout.severity()])) severity.push_back(row[layout.severity()]);
     }
     results.scalar("mc.fraction_with_stick_slip", static_cast<double>(with_cycle) / static_cast<double>(n));
     results.scalar("mc.fraction_never_stuck", static_cast<double>(never_stuck) / static_cast<double>(n));
@@ -851,6 +869,11 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
             "R = stick duration / period over complete cycles (eq 4.40; Figs 4.18-4.24)", ratio, 1.0);
     publish("stick_entry_x", "stick_entry_x", "1",
             "x = phi / 2 pi at the first entry into stick (random bifurcation, Fig 4.14d)", entry_x, 1.0);
+    publish("stick_slip_severity_1", "stick_slip_severity", "1",
+            "stick-slip severity (max - min) / (2 mean) of the bit speed per cycle, mean over the sample's cycles",
+            severity, 1.0);
+    if (severity.size() < n)
+      results.scalar("mc.stick_slip_severity_undefined_samples", static_cast<double>(n - severity.size()));
     if (random_static) results.samples({"static_coefficient", "1", "mu1 of each sample (eq 4.23)", std::move(mu)});
   }
 

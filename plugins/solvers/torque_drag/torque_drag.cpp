@@ -794,6 +794,16 @@ class TorqueDragSolver final : public drillsim::Solver {
     plan.y_label = "north (m)";
     plan.series.push_back({"trajectory", "east", "north", "", "well path", SeriesStyle::line});
     sink.plot(plan);
+    // The path in perspective, north, east and TVD at equal scales, depth downward: an azimuth turn and the
+    // inclination show in one figure (issue 17, item 1).
+    Plot view;
+    view.name = "trajectory_3d";
+    view.title = "Well path: 3-D view (equal scales, depth downward)";
+    view.x_label = "east (m)";
+    view.y_label = "north (m)";
+    // A line with a third column is a 3-D curve; the writer names the z axis after the column and its unit.
+    view.series.push_back({"trajectory", "east", "north", "true_vertical_depth", "well path", SeriesStyle::line});
+    sink.plot(view);
     if (setup_.write_survey) {
       Table survey;
       survey.name = "survey";
