@@ -95,7 +95,10 @@ TEST_CASE("statistical_linearisation with its Monte Carlo check publishes Figs 5
   for (const char* name : {"bit_depth_mean", "bit_depth_std", "bit_speed_mean", "bit_speed_std", "depth_density",
                            "stiffness_ratios", "speed_density", "probe_1_speed_density"})
     CHECK(std::find(plots.begin(), plots.end(), name) != plots.end());
-  CHECK(sink.sets.size() == 2);
+  // depth of cut and bit speed at the report time, and the per-sample stick-slip severity (issue 17).
+  REQUIRE(sink.sets.size() == 3);
+  CHECK(sink.sets[2].name == "stick_slip_severity_1");
+  CHECK(sink.sets[2].values.size() == 40);  // every sample: the speed mean is positive at this load
 }
 
 TEST_CASE("without noise both schemes stay at the static state (it is their equilibrium)", "[at]") {
