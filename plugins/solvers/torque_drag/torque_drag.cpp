@@ -778,32 +778,27 @@ class TorqueDragSolver final : public drillsim::Solver {
     }
     t.columns = {md, inc, az, north, east, tvd, horizontal, elevation, weight, section};
     sink.table(t);
-    Plot plot;
-    plot.name = "trajectory";
-    plot.title = "Well path: vertical section at azimuth " + number(std::atan2(sin_closure, cos_closure) / degree) +
-                 " deg (closure at the bit)";
-    plot.x_label = "vertical section (m)";
-    plot.y_label = "true vertical depth (m)";
-    plot.series.push_back(
-        {"trajectory", "vertical_section", "true_vertical_depth", "", "well path", SeriesStyle::line});
-    sink.plot(plot);
-    Plot plan;
-    plan.name = "trajectory_plan";
-    plan.title = "Well path: plan view";
-    plan.x_label = "east (m)";
-    plan.y_label = "north (m)";
-    plan.series.push_back({"trajectory", "east", "north", "", "well path", SeriesStyle::line});
-    sink.plot(plan);
-    // The path in perspective, north, east and TVD at equal scales, depth downward: an azimuth turn and the
-    // inclination show in one figure (issue 17, item 1).
-    Plot view;
-    view.name = "trajectory_3d";
-    view.title = "Well path: 3-D view (equal scales, depth downward)";
-    view.x_label = "east (m)";
-    view.y_label = "north (m)";
-    // A line with a third column is a 3-D curve; the writer names the z axis after the column and its unit.
-    view.series.push_back({"trajectory", "east", "north", "true_vertical_depth", "well path", SeriesStyle::line});
-    sink.plot(view);
+    // Three views of the one path: a vertical section, the plan view (where an azimuth turn shows) and the
+    // path in perspective, north, east and TVD at equal scales, depth downward (issue 17, item 1). A line with a
+    // third column (z) is a 3-D curve; the writer names the z axis after the column and its unit.
+    const auto view = [&sink](const std::string& name, const std::string& title, const std::string& x,
+                              const std::string& y, const std::string& z, const std::string& x_label,
+                              const std::string& y_label) {
+      Plot plot;
+      plot.name = name;
+      plot.title = title;
+      plot.x_label = x_label;
+      plot.y_label = y_label;
+      plot.series.push_back({"trajectory", x, y, z, "well path", SeriesStyle::line});
+      sink.plot(plot);
+    };
+    view("trajectory",
+         "Well path: vertical section at azimuth " + number(std::atan2(sin_closure, cos_closure) / degree) +
+             " deg (closure at the bit)",
+         "vertical_section", "true_vertical_depth", "", "vertical section (m)", "true vertical depth (m)");
+    view("trajectory_plan", "Well path: plan view", "east", "north", "", "east (m)", "north (m)");
+    view("trajectory_3d", "Well path: 3-D view (equal scales, depth downward)", "east", "north", "true_vertical_depth",
+         "east (m)", "north (m)");
     if (setup_.write_survey) {
       Table survey;
       survey.name = "survey";
