@@ -202,6 +202,23 @@ PY
     t=$(h5dump -a /pi_deterministic_mu1/pi/density/point_05/time_s r/results.h5 | grep -oE '\(0\): [-0-9.e+]+' | cut -d' ' -f2)
     python3 -c "import sys; t=float('$t'); sys.exit(0 if t > 0 else 1)" || fail "time_s is not a positive number: $t"
     ;;
+  trajectory_3d)
+    command -v gnuplot >/dev/null || { echo "SKIP: gnuplot is not installed"; exit 77; }
+    # A survey that builds heading north and turns east: the run draws the 3-D view, gnuplot says nothing.
+    printf 'md [m],inclination [deg],azimuth [deg]\n0,0,0\n300,0,0\n600,30,0\n900,45,60\n1500,60,120\n2200,60,120\n' >turn.csv
+    run r "$source/configs/ch6_hoisting_drag.toml" --case deterministic --set solver.trajectory=survey \
+      --set "solver.survey=$work/turn.csv" --set 'output.writers=["csv","gnuplot"]'
+    [ -s r/plots/deterministic/trajectory_3d.svg ] || fail "no trajectory_3d.svg"
+    grep -qi 'warning' "$work/err" && { cat "$work/err" >&2; fail "the run printed a warning"; }
+    grep -qF 'true vertical depth (m), downward' r/plots/deterministic/trajectory_3d.svg || fail "the 3-D view has no TVD axis label"
+    python3 - r <<'PY' || fail "the trajectory table does not show the turn"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/deterministic/trajectory.csv")))
+east = [float(r["east [m]"]) for r in rows]
+print("nodes", len(rows), "east range", max(east) - min(east))
+sys.exit(0 if max(east) - min(east) > 500.0 else 1)
+PY
+    ;;
   *) fail "unknown scenario" ;;
 esac
 echo "PASS [$scenario]"
