@@ -186,6 +186,16 @@ ok = math.isfinite(mean) and mean > 0 and std >= 0 and abs(area - 1.0) < 1e-9 an
 ok = ok and abs(stderr - std / math.sqrt(40 - undefined)) <= 1e-12 * std
 sys.exit(0 if ok else 1)
 PY
+    # Without noise the string stays at its static state (its equilibrium): a steady bit, severity 0 exactly.
+    run q "$source/configs/ch5_axial_torsional.toml" --case Fh0.807 --set solver.duration=1 --set solver.report_time=1 \
+      --set solver.output_interval=0.01 --set solver.monte_carlo_samples=4 --set excitation.S0=0 \
+      --set 'output.writers=["csv"]'
+    python3 - q <<'PY' || fail "a steady ch5 bit does not have severity 0"
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))["Fh0.807"]
+print("noise-free severity", s["mc_stick_slip_severity_mean_1"], "speed std", s["mc_speed_std_rad_per_s"])
+sys.exit(0 if abs(s["mc_stick_slip_severity_mean_1"]) < 1e-10 else 1)  # measured 2.2e-13 (the static solve's round-off)
+PY
     ;;
   pi_time_attributes)
     command -v h5dump >/dev/null || { echo "SKIP: h5dump is not installed (hdf5-tools; .ci/setup installs it)"; exit 77; }
