@@ -157,12 +157,6 @@ CycleSummary summarize_cycles(const double* times, const std::int8_t* kinds, std
   return out;
 }
 
-void SeverityAccumulator::Window::extend(double speed, double area) noexcept {
-  lowest = std::min(lowest, speed);
-  highest = std::max(highest, speed);
-  integral += area;
-}
-
 /// (max - min) / (2 mean) over [first_time, last_time], the mean by the trapezoid rule in time.
 double SeverityAccumulator::Window::index(double last_time) const noexcept {
   if (!(last_time > first_time)) return not_available;
@@ -170,31 +164,18 @@ double SeverityAccumulator::Window::index(double last_time) const noexcept {
   return mean > 0.0 ? (highest - lowest) / (2.0 * mean) : not_available;
 }
 
-void SeverityAccumulator::add(double time, double speed, bool sticking) noexcept {
-  if (points_ == 0) {
-    whole_.start(time, speed);
-  } else {
-    const double area = 0.5 * (speed + last_speed_) * (time - last_time_);
-    whole_.extend(speed, area);
-    if (in_cycle_) cycle_.extend(speed, area);
-    if (last_sticking_ && !sticking) {  // a leave: slip after stick closes the cycle that began at the last one
-      if (in_cycle_ && !undefined_) {
-        const double cycle = cycle_.index(time);
-        if (std::isfinite(cycle)) {
-          sum_ += cycle;
-          ++cycles_;
-        } else {
-          undefined_ = true;  // a cycle whose mean speed is not positive: the index is undefined
-        }
-      }
-      cycle_.start(time, speed);
-      in_cycle_ = true;
+void SeverityAccumulator::close_cycle(double time, double speed) noexcept {
+  if (in_cycle_ && !undefined_) {
+    const double cycle = cycle_.index(time);
+    if (std::isfinite(cycle)) {
+      sum_ += cycle;
+      ++cycles_;
+    } else {
+      undefined_ = true;  // a cycle whose mean speed is not positive: the index is undefined
     }
   }
-  last_time_ = time;
-  last_speed_ = speed;
-  last_sticking_ = sticking;
-  ++points_;
+  cycle_.start(time, speed);
+  in_cycle_ = true;
 }
 
 Severity SeverityAccumulator::result() const noexcept {

@@ -19,6 +19,7 @@
 // hands only the few samples with an event to its (scalar) sub-step code.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -210,7 +211,21 @@ struct Severity {
 /// then result(). severity_index is this accumulator over its arrays, so both give the same bits.
 class SeverityAccumulator {
  public:
-  void add(double time, double speed, bool sticking) noexcept;
+  /// Inline: the ch4 Monte Carlo calls it once per sample and step.
+  void add(double time, double speed, bool sticking) noexcept {
+    if (points_ == 0) {
+      whole_.start(time, speed);
+    } else {
+      const double area = 0.5 * (speed + last_speed_) * (time - last_time_);
+      whole_.extend(speed, area);
+      if (in_cycle_) cycle_.extend(speed, area);
+      if (last_sticking_ && !sticking) close_cycle(time, speed);  // a leave: slip after stick
+    }
+    last_time_ = time;
+    last_speed_ = speed;
+    last_sticking_ = sticking;
+    ++points_;
+  }
   [[nodiscard]] Severity result() const noexcept;
 
  private:
@@ -220,9 +235,15 @@ class SeverityAccumulator {
     void start(double time, double speed) noexcept {
       first_time = time, lowest = speed, highest = speed, integral = 0.0;
     }
-    void extend(double speed, double area) noexcept;
+    void extend(double speed, double area) noexcept {
+      lowest = std::min(lowest, speed);
+      highest = std::max(highest, speed);
+      integral += area;
+    }
     [[nodiscard]] double index(double last_time) const noexcept;
   };
+  /// At a leave: closes the cycle that began at the previous one and opens the next.
+  void close_cycle(double time, double speed) noexcept;
   Window whole_ = {}, cycle_ = {};
   std::size_t points_ = 0, cycles_ = 0;
   double last_time_ = 0.0, last_speed_ = 0.0, sum_ = 0.0;

@@ -487,8 +487,10 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
       // index: advancing one step at a time gives the same bits as whole stretches (the noise is keyed by step).
       std::vector<stick_slip::SeverityAccumulator> severity(n);
       const auto observe = [&] {
+        const double time = sim.time();
+        const std::uint8_t* stuck = sim.contact().sticking_flags();
         for (std::size_t i = 0; i < n; ++i)
-          severity[i].add(sim.time(), sim.sticking(i) ? 0.0 : system.stick_speed - sim.v(i), sim.sticking(i));
+          severity[i].add(time, stuck[i] != 0 ? 0.0 : system.stick_speed - sim.v(i), stuck[i] != 0);
       };
       const auto advance_to = [&](std::uint64_t node) -> Status {
         while (sim.step() < node) {
@@ -873,7 +875,7 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
             "stick-slip severity (max - min) / (2 mean) of the bit speed per cycle, mean over the sample's cycles",
             severity, 1.0);
     if (severity.size() < n)
-      results.scalar("mc.stick_slip_severity_undefined_samples", static_cast<double>(n - severity.size()));
+      results.scalar("mc.stick_slip_severity_undefined_samples_1", static_cast<double>(n - severity.size()));
     if (random_static) results.samples({"static_coefficient", "1", "mu1 of each sample (eq 4.23)", std::move(mu)});
   }
 
