@@ -44,6 +44,110 @@ Status make_stick_rule(const ModelSystem& s, StickRule& rule) {
   return Status::ok();
 }
 
+double law_kinetic_coefficient(const FrictionLaw& law) {
+  double far = 1e9 * law.stick_tolerance(), mu = 0.0;
+  FrictionRequest request;
+  request.count = 1;
+  request.sliding_speed = &far;
+  request.coefficient = &mu;
+  law.kinetic(request);
+  return mu;
+}
+
+std::string affine_kinetic_branch(const FrictionLaw& law) {
+  const double e = law.stick_tolerance(), mu_k = law_kinetic_coefficient(law);
+  // Two static coefficients away from mu_k: mu(u; s) - mu_k must scale with s - mu_k at every speed.
+  const double s1 = std::max(law.static_coefficient(), mu_k) + 0.1, s2 = s1 + 0.1;
+  const double speeds[] = {0.0, e, 10.0 * e, 100.0 * e, 1e9 * e};
+  for (double u : speeds) {
+    double mu1 = 0.0, mu2 = 0.0;
+    FrictionRequest request;
+    request.count = 1;
+    request.sliding_speed = &u;
+    request.static_coefficient = &s1;
+    request.coefficient = &mu1;
+    law.kinetic(request);
+    request.static_coefficient = &s2;
+    request.coefficient = &mu2;
+    law.kinetic(request);
+    if (u == speeds[4] && !(mu1 == mu_k && mu2 == mu_k))
+      return "its kinetic branch far from stick follows the static coefficient (it has no kinetic coefficient of its "
+             "own, e.g. a velocity weakening with no decay)";
+    const double phi1 = (mu1 - mu_k) / (s1 - mu_k), phi2 = (mu2 - mu_k) / (s2 - mu_k);
+    if (!(std::abs(phi1 - phi2) <= 1e-12 * std::max(1.0, std::abs(phi1))))
+      return "its kinetic coefficient at sliding speed " + std::to_string(u) +
+             " is not of the form mu_k + (mu_s - mu_k) phi(u) with a kinetic coefficient mu_k of its own (it has none "
+             "a random kinetic coefficient could replace)";
+  }
+  return "";
+}
+
+void set_sample_friction(const ModelSystem& s, std::size_t samples, const double* static_coefficient,
+                         const double* kinetic_shift, StickBlock& block) {
+  const double mu_s = s.friction->static_coefficient();
+  block.static_coefficient.resize(samples);
+  block.kinetic_shift.resize(samples);
+  for (std::size_t i = 0; i < samples; ++i) {
+    block.static_coefficient[i] = static_coefficient != nullptr ? static_coefficient[i] : mu_s;
+    block.kinetic_shift[i] = kinetic_shift != nullptr ? kinetic_shift[i] : 0.0;
+  }
+  // mu_i(0+), the kinetic branch as the DOF leaves stick (eq 4.8), through the shifted law.
+  std::vector<double> zero(samples, 0.0), shifted(samples), mu0(samples);
+  for (std::size_t i = 0; i < samples; ++i) shifted[i] = block.static_coefficient[i] - block.kinetic_shift[i];
+  FrictionRequest request;
+  request.count = samples;
+  request.sliding_speed = zero.data();
+  request.static_coefficient = shifted.data();
+  request.coefficient = mu0.data();
+  s.friction->kinetic(request);
+  block.capacity.resize(s.contacts.size() * samples);
+  block.slip_start.resize(s.contacts.size() * samples);
+  for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+    const double scale = s.contacts[k].normal_force * s.contacts[k].lever_arm;
+    for (std::size_t i = 0; i < samples; ++i) {
+      block.capacity[k * samples + i] = scale * block.static_coefficient[i];  // eq 4.21 with mu1 of the sample
+      block.slip_start[k * samples + i] = scale * (mu0[i] + block.kinetic_shift[i]);
+    }
+  }
+}
+
+namespace {
+
+/// rates() applied the law's own friction to every slipping contact; with per-sample coefficients the
+/// acceleration of the (lumped) contact DOF gains F_N r (mu(|u|) - mu_i(|u|)) sgn(u) / M_cc.
+void correct_sample_friction(const ModelSystem& s, const StickRule& rule, std::size_t B, const double* v, double* a,
+                             StickBlock& block) {
+  if (block.static_coefficient.empty()) return;
+  block.magnitude.resize(B);
+  block.nominal_mu.resize(B);
+  block.sample_mu.resize(B);
+  block.shifted_static.resize(B);
+  for (std::size_t i = 0; i < B; ++i) block.shifted_static[i] = block.static_coefficient[i] - block.kinetic_shift[i];
+  for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+    const ContactPoint& c = s.contacts[k];
+    const double* u = v + c.dof * B;
+    for (std::size_t i = 0; i < B; ++i) block.magnitude[i] = std::abs(u[i] - c.ground_speed);
+    FrictionRequest request;
+    request.count = B;
+    request.sliding_speed = block.magnitude.data();
+    request.coefficient = block.nominal_mu.data();
+    s.friction->kinetic(request);
+    request.static_coefficient = block.shifted_static.data();
+    request.coefficient = block.sample_mu.data();
+    s.friction->kinetic(request);
+    const double scale = c.normal_force * c.lever_arm / rule.mass[k];
+    double* row = a + c.dof * B;
+    for (std::size_t i = 0; i < B; ++i) {
+      const double relative = u[i] - c.ground_speed;
+      if (relative == 0.0) continue;  // rates() applied no friction at u = 0 (sgn 0)
+      const double sign = relative > 0.0 ? 1.0 : -1.0;
+      row[i] += scale * (block.nominal_mu[i] - (block.sample_mu[i] + block.kinetic_shift[i])) * sign;
+    }
+  }
+}
+
+}  // namespace
+
 void start_stick(const ModelSystem& s, const StickRule& rule, std::size_t samples, const double* v,
                  std::size_t log_capacity, StickBlock& block) {
   block.contacts.clear();
@@ -80,7 +184,12 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, Scheme schem
     block.old_v.assign(v, v + values);
     w.a0.resize(values);
     DRILLSIM_TRY(rates(s, B, time, q, v, xi, w.a0.data(), w));
+    correct_sample_friction(s, rule, B, v, w.a0.data(), block);
     add_drive(w.a0.data());
+    const bool per_sample = !block.capacity.empty();
+    auto capacity = [&](std::size_t k, std::size_t i) {
+      return per_sample ? block.capacity[k * B + i] : rule.capacity[k];
+    };
     // Stick phase: the holding torque at the step's start decides whether the contact still holds (eq 4.23).
     for (std::size_t k = 0; k < contacts; ++k) {
       const ContactPoint& c = s.contacts[k];
@@ -94,12 +203,13 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, Scheme schem
         if (!contact.sticking(i)) continue;
         // rates() applied no friction (u = 0, sgn 0): M_cc a_c is the net force the friction must balance.
         const double r = rule.mass[k] * a[i] - (excited ? xi[i] : 0.0);
-        const stick_slip::Located at = contact.locate_stick(required[i], r, rule.capacity[k], rule.capacity[k]);
+        const stick_slip::Located at = contact.locate_stick(required[i], r, capacity(k, i), capacity(k, i));
         if (at.event == stick_slip::Event::leave_stick) {
           const double instant = std::max(0.0, time - (1.0 - at.fraction) * dt);
           contact.leave_stick(i, instant, second ? q[c.dof * B + i] : 0.0, at.direction);
           leaving[i] = 1;
-          a[i] -= rule.slip_start[k] * at.direction / rule.mass[k];  // friction opposes the new slip (eq 4.8)
+          const double start = per_sample ? block.slip_start[k * B + i] : rule.slip_start[k];
+          a[i] -= start * at.direction / rule.mass[k];  // friction opposes the new slip (eq 4.8)
         } else {
           a[i] = 0.0;  // held: the reaction is -r
           required[i] = r;
@@ -119,6 +229,7 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, Scheme schem
         for (std::size_t k = 0; k < values; ++k) w.q1[k] = q[k] + dt * v[k];
       }
       DRILLSIM_TRY(rates(s, B, time + dt, second ? w.q1.data() : nullptr, w.v1.data(), xi, w.a1.data(), w));
+      correct_sample_friction(s, rule, B, w.v1.data(), w.a1.data(), block);
       add_drive(w.a1.data());
       for (std::size_t k = 0; k < contacts; ++k) {
         const std::size_t dof = s.contacts[k].dof;
@@ -166,7 +277,7 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, Scheme schem
         const stick_slip::Located& at = band[k * B + i];
         if (at.event != stick_slip::Event::reach_band) continue;
         const double r = rule.mass[k] * block.scratch_a[c.dof * B + i];
-        if (stick_slip::holds(r, rule.capacity[k])) {
+        if (stick_slip::holds(r, capacity(k, i))) {
           contact.enter_stick(i, time + at.fraction * dt, second ? q[c.dof * B + i] : 0.0);
           v[c.dof * B + i] = c.ground_speed;
           block.required[k * B + i] = r;

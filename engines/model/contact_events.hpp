@@ -44,6 +44,10 @@ Status make_stick_rule(const ModelSystem& system, StickRule& rule);
 /// Stick state of a block of samples, one ContactBlock per contact.
 struct StickBlock {
   std::vector<stick_slip::ContactBlock> contacts;
+  // Per-sample friction coefficients (set_sample_friction); empty: the law's own for every sample.
+  std::vector<double> static_coefficient, kinetic_shift;  // samples each
+  std::vector<double> capacity, slip_start;               // contacts x samples, as StickRule's per sample
+  std::vector<double> nominal_mu, sample_mu, shifted_static, magnitude;  // scratch of the friction correction
   std::vector<double> required;  // contacts x samples: r at the last step's start (for locating a leave)
   std::vector<double> scratch_v, scratch_a, old_v;
   std::vector<std::uint8_t> leaving;  // contacts x samples
@@ -53,6 +57,24 @@ struct StickBlock {
 /// transitions are reserved per sample (the log grows beyond it).
 void start_stick(const ModelSystem& system, const StickRule& rule, std::size_t samples, const double* v,
                  std::size_t log_capacity, StickBlock& block);
+
+/// Law coefficients per sample (random static and kinetic friction): sample i's law is the [friction] law with
+/// static coefficient mu_s[i] (the seed's random mu1, eq 4.23) and kinetic coefficient mu_k[i] = mu_k + shift[i]
+/// (mu2 of eq 4.8, or the exponential law's mu_c of eq 3.8, made random). For a law whose kinetic branch is
+/// mu_k + (mu_s - mu_k) phi(|u|) (affine_kinetic_branch) that law is the law evaluated with the request's static
+/// coefficient mu_s[i] - shift[i], plus shift[i]: exact for coulomb (phi = 0) and exponential (phi = exp(-gamma |u|)).
+/// Null arrays: the law's own coefficient for that one. Sets the per-sample capacity F_N r mu_s[i] (eq 4.21) and
+/// the friction as the DOF leaves stick, F_N r mu_i(0+).
+void set_sample_friction(const ModelSystem& system, std::size_t samples, const double* static_coefficient,
+                         const double* kinetic_shift, StickBlock& block);
+
+/// The law's kinetic coefficient mu_k: its kinetic branch far from stick (at a sliding speed of 1e9 tolerances).
+[[nodiscard]] double law_kinetic_coefficient(const FrictionLaw& law);
+
+/// Whether the law's kinetic branch has the form mu_k + (mu_s - mu_k) phi(|u|) with mu_k independent of the
+/// request's static coefficient, tested at |u| = 0, e, 10 e, 100 e and far from stick to 1e-12: the laws for which a
+/// random kinetic coefficient is defined by set_sample_friction. Empty string when it has; else why not.
+[[nodiscard]] std::string affine_kinetic_branch(const FrictionLaw& law);
 
 /// A per-sample torque (or force) on one DOF, held over the step (a digital drive's zero-order hold): the motor
 /// torque of a controller at the top. The DOF's row of M must be diagonal (check_lumped).

@@ -14,13 +14,17 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <drillsim/adaptive_sampling.hpp>
 #include <drillsim/sdk.hpp>
 #include <drillsim/statistics.hpp>
 #include <drillsim/stick_slip.hpp>
 #include <numeric>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
+#include "engines/model/closed_loop_linearisation.hpp"
 #include "engines/model/contact_events.hpp"
 #include "engines/model/model_system.hpp"
 #include "engines/model/stationary_reference.hpp"
@@ -33,14 +37,15 @@ namespace stick_slip = drillsim::stick_slip;
 
 constexpr std::size_t window_values = 6;  // x, x^2, 1{x<0}, v, v^2, 1{v<0}, averaged over the window
 constexpr std::size_t values_per_sample = window_values + 2;  // and the final x, v
-// With stick events: stick ratio, 1{stick-slip}, severity index, steps the drive was at a limit.
-constexpr std::size_t stick_values = 4;
+// With stick events: stick ratio, 1{stick-slip}, severity index, steps the drive was at a limit, and the sample's
+// static and kinetic friction coefficients (the law's own unless [static_friction] / [kinetic_friction] draw them).
+constexpr std::size_t stick_values = 6;
 
 class MonteCarlo final : public drillsim::Solver {
  public:
   static drillsim::Schema schema() {
     using drillsim::real;
-    return {
+    drillsim::Schema schema = {
         drillsim::integer("samples", "independent samples").at_least(2).otherwise(std::int64_t{1000}),
         real("dt", "s", "time step").above(0.0),
         real("duration", "s", "simulated time span of each sample").above(0.0),
@@ -67,6 +72,9 @@ class MonteCarlo final : public drillsim::Solver {
                          "the contacts slipping (the state a linear stability analysis perturbs)")
             .otherwise(std::string("rest")),
     };
+    drillsim::adaptive::add_parameters(schema);
+    add_linear_check_parameters(schema);
+    return schema;
   }
   static std::vector<drillsim::Slot> slots() {
     return {{"model", drillsim::PluginKind::element_model, true, false, "any element model (ABI 4 contract)"},
@@ -76,7 +84,15 @@ class MonteCarlo final : public drillsim::Solver {
              "the law of the model's friction contacts (required when the model has one)"},
             {"controller", drillsim::PluginKind::controller, false, false,
              "top-drive controller: the motor torque at the model's `top` DOF each step (contact_model = "
-             "stick_slip)"}};
+             "stick_slip)"},
+            {"static_friction", drillsim::PluginKind::random_input, false, false,
+             "the friction law's static coefficient mu_s (mu1) per sample, eq 4.23 (unit \"1\"; contact_model = "
+             "stick_slip)",
+             drillsim::RandomNature::variable},
+            {"kinetic_friction", drillsim::PluginKind::random_input, false, false,
+             "the friction law's kinetic coefficient per sample (coulomb's mu2, eq 4.8; exponential's mu_c, eq 3.8; "
+             "unit \"1\"; contact_model = stick_slip)",
+             drillsim::RandomNature::variable}};
   }
 
   explicit MonteCarlo(const drillsim::ParameterSet& p)
@@ -105,6 +121,12 @@ class MonteCarlo final : public drillsim::Solver {
       throw drillsim::ParameterError("record_every",
                                      "no recorded step falls inside the window (rule: record_every "
                                      "<= the steps from statistics_start to duration)");
+    adaptive_ = drillsim::adaptive::read_settings(p, samples_, adaptive_quantity_names());
+    read_linear_check(p);
+    if (adaptive_.enabled() && !stick_)
+      throw drillsim::ParameterError("adaptive_quantities",
+                                     "adaptive stopping in monte_carlo watches the stick-slip quantities: it needs "
+                                     "contact_model = \"stick_slip\"");
   }
 
   Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
@@ -142,6 +164,14 @@ class MonteCarlo final : public drillsim::Solver {
     std::size_t top = 0;
     std::vector<double> steady_q = {}, steady_v = {};  // initial_state = steady_rotation: one sample's state
     double steady_torque = 0.0;                        // the top's torque at steady rotation, N m
+    // Random friction coefficients per sample (null: the law's own).
+    const drillsim::RandomInput* static_input = nullptr;
+    const drillsim::RandomInput* kinetic_input = nullptr;
+    double kinetic_coefficient = 0.0;  // the law's own kinetic coefficient mu_k (far from stick)
+    // Per contact, steady rotation: the twist per unit load at the contact DOF (K^-1 e_c, top fixed), and the
+    // top torque it adds; a sample whose friction differs from the law's is wound by that much more or less.
+    std::vector<std::vector<double>> steady_q_per_load = {};
+    std::vector<double> steady_torque_per_load = {};
   };
 
   /// Every rule run_checked() relies on, before any sample is drawn.
@@ -177,6 +207,7 @@ class MonteCarlo final : public drillsim::Solver {
                               "acting on that DOF (no stick phase of finite length: docs/benchmarks.md); write "
                               "contact_model = \"stick_slip\" for stick-slip under other inputs");
     if (stick_) check_stick(*model, context, report, setup);
+    check_random_friction(context, report, setup);
     if (!stick_ && context.get<drillsim::Controller>("controller") != nullptr)
       report.error("contact_model",
                    "a [controller] drives the top with contact_model = \"stick_slip\" only (with "
@@ -186,6 +217,8 @@ class MonteCarlo final : public drillsim::Solver {
                       "this model's top drive is driven by a controller (top_drive = \"controller\") and the config "
                       "has no [controller] table (e.g. plugin = \"pi_speed\"); without one the top would run free");
     if (steady_start_) steady_state(*model, report, setup);
+    if (linear_check_ && !stick_)
+      report.error("linear_check", "the linear check needs contact_model = \"stick_slip\" (a friction contact)");
     const double radius = mc::step_map_radius(setup.system, scheme_, dt_);
     if (radius > 1.0 + 1e-12)
       report.error("dt", "dt = " + std::to_string(dt_) + " s is above the " + mc::to_string(scheme_) +
@@ -210,8 +243,10 @@ class MonteCarlo final : public drillsim::Solver {
           report.error("response_dof", "the Fokker-Planck reference is for the model's one DOF");
       }
     }
-    drillsim::require_memory(report, "samples", 8.0 * static_cast<double>(samples_) * width_,
-                             std::to_string(samples_) + " samples x " + std::to_string(width_) + " values");
+    const std::uint64_t most = adaptive_.enabled() ? adaptive_.max_samples : samples_;
+    drillsim::require_memory(report, adaptive_.enabled() ? "max_samples" : "samples",
+                             8.0 * static_cast<double>(most) * width_,
+                             std::to_string(most) + " samples x " + std::to_string(width_) + " values");
   }
 
   /// The rules of contact_model = stick_slip and of a [controller].
@@ -290,6 +325,127 @@ class MonteCarlo final : public drillsim::Solver {
     setup.steady_v.assign(v.data(), v.data() + n);
     // The torque the drive supplies at the top: (K q + C v)_top - b_top.
     setup.steady_torque = (s.stiffness.row(fixed) * q + s.damping.row(fixed) * v)(0) - s.load(fixed);
+    steady_load_responses(s, fixed, rest, lu, setup);
+  }
+
+  /// Per contact: the steady twist per unit load at its DOF, K^-1 e_c with the top fixed, and the top torque
+  /// K_top q it adds (random friction: each sample's steady state is the law's plus its friction difference).
+  static void steady_load_responses(const mc::ModelSystem& s, Eigen::Index fixed, const std::vector<Eigen::Index>& rest,
+                                    const Eigen::FullPivLU<Eigen::MatrixXd>& lu, Setup& setup) {
+    const auto n = static_cast<Eigen::Index>(s.dofs), m = static_cast<Eigen::Index>(rest.size());
+    setup.steady_q_per_load.assign(s.contacts.size(), std::vector<double>(s.dofs, 0.0));
+    setup.steady_torque_per_load.assign(s.contacts.size(), 0.0);
+    for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+      const auto dof = static_cast<Eigen::Index>(s.contacts[k].dof);
+      if (dof == fixed || m == 0) continue;
+      Eigen::VectorXd unit = Eigen::VectorXd::Zero(m);
+      for (Eigen::Index i = 0; i < m; ++i)
+        if (rest[i] == dof) unit(i) = 1.0;
+      const Eigen::VectorXd twist = lu.solve(unit);
+      Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+      for (Eigen::Index i = 0; i < m; ++i) q(rest[i]) = twist(i);
+      setup.steady_q_per_load[k].assign(q.data(), q.data() + n);
+      setup.steady_torque_per_load[k] = (s.stiffness.row(fixed) * q)(0);
+    }
+  }
+
+  /// [static_friction] and [kinetic_friction]: random coefficients of the friction law, one per sample.
+  void check_random_friction(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
+    setup.static_input = context.get<drillsim::RandomInput>("static_friction");
+    setup.kinetic_input = context.get<drillsim::RandomInput>("kinetic_friction");
+    const auto* friction = context.get<drillsim::FrictionLaw>("friction");
+    for (const auto& [role, input] :
+         {std::pair<std::string, const drillsim::RandomInput*>{"static_friction", setup.static_input},
+          {"kinetic_friction", setup.kinetic_input}}) {
+      if (input == nullptr) continue;
+      if (!stick_)
+        report.error_at(role, "plugin",
+                        "a random friction coefficient acts through the stick-slip events: it needs contact_model = "
+                        "\"stick_slip\"");
+      if (friction == nullptr || setup.system.contacts.empty())
+        return report.error_at(role, "plugin",
+                               "the model has no friction contact with a [friction] law whose coefficient this "
+                               "would draw");
+      if (std::string(input->unit()) != "1")
+        report.error_at(role, "unit",
+                        std::string("unit = \"") + input->unit() +
+                            "\": a friction coefficient is dimensionless (expected unit = \"1\")");
+      // Both coefficients reach the law through its kinetic branch's static coefficient (contact_events.hpp).
+      const std::string why = mc::affine_kinetic_branch(*friction);
+      if (!why.empty())
+        report.error_at(role, "plugin",
+                        "the [friction] law has no " + std::string(role == "static_friction" ? "static" : "kinetic") +
+                            " coefficient this can replace per sample: " + why);
+    }
+    if (friction != nullptr) setup.kinetic_coefficient = mc::law_kinetic_coefficient(*friction);
+  }
+
+  /// The block's friction coefficients: drawn from [static_friction] / [kinetic_friction] (streams keyed by the
+  /// sample), else the law's own. Refuses a draw with kinetic above static or below 0 (nothing is clamped).
+  Status draw_friction(drillsim::StudyContext& context, const Setup& setup, std::uint64_t first, std::size_t count,
+                       std::vector<double>& mu_s, std::vector<double>& mu_k) const {
+    const auto* friction = context.get<drillsim::FrictionLaw>("friction");
+    mu_s.assign(count, friction != nullptr ? friction->static_coefficient() : 0.0);
+    mu_k.assign(count, setup.kinetic_coefficient);
+    for (const auto& [role, input, values] :
+         {std::tuple<std::string, const drillsim::RandomInput*, std::vector<double>*>{"static_friction",
+                                                                                      setup.static_input, &mu_s},
+          {"kinetic_friction", setup.kinetic_input, &mu_k}}) {
+      if (input == nullptr) continue;
+      std::vector<double> state(input->state_size() * count, 0.0);
+      drillsim::RandomRequest request;
+      request.seed = context.seed();
+      request.stream = context.stream(role);
+      request.first_sample = first;
+      request.sample_count = count;
+      request.dt = dt_;
+      request.state = state.data();
+      request.values = values->data();
+      DRILLSIM_TRY(input->draw(request));
+    }
+    for (std::size_t i = 0; i < count; ++i)
+      if (!(mu_k[i] >= 0.0 && mu_k[i] <= mu_s[i]))
+        return Status::invalid("sample " + std::to_string(first + i) + " has static friction coefficient " +
+                               std::to_string(mu_s[i]) + " and kinetic " + std::to_string(mu_k[i]) +
+                               " (rule: 0 <= kinetic <= static); bound the [static_friction] / [kinetic_friction] "
+                               "distributions (uniform, or gaussian with lower / upper) so that every draw keeps it");
+    return Status::ok();
+  }
+
+  /// Per-sample friction in the block's stick state, and with initial_state = steady_rotation each sample wound to
+  /// its own steady friction torque (the controller then holds that sample's torque).
+  void apply_sample_friction(const Setup& setup, std::size_t count, const std::vector<double>& mu_s,
+                             const std::vector<double>& mu_k, double* q, std::vector<double>& held,
+                             mc::StickBlock& sticks) const {
+    const mc::ModelSystem& s = setup.system;
+    std::vector<double> shift(count);
+    for (std::size_t i = 0; i < count; ++i) shift[i] = mu_k[i] - setup.kinetic_coefficient;
+    mc::set_sample_friction(s, count, mu_s.data(), shift.data(), sticks);
+    if (!steady_start_) return;
+    const double omega = s.model->operating_point().top_speed;
+    std::vector<double> speed(count), shifted(count), nominal(count), sample(count);
+    for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+      const drillsim::ContactPoint& c = s.contacts[k];
+      speed.assign(count, std::abs(omega - c.ground_speed));
+      for (std::size_t i = 0; i < count; ++i) shifted[i] = mu_s[i] - shift[i];
+      drillsim::FrictionRequest request;
+      request.count = count;
+      request.sliding_speed = speed.data();
+      request.coefficient = nominal.data();
+      s.friction->kinetic(request);
+      request.static_coefficient = shifted.data();
+      request.coefficient = sample.data();
+      s.friction->kinetic(request);
+      const double direction = omega > c.ground_speed ? 1.0 : -1.0;
+      for (std::size_t i = 0; i < count; ++i) {
+        // The sample's friction torque minus the law's: the load at the contact DOF is lower by that much.
+        const double extra = c.normal_force * c.lever_arm * (sample[i] + shift[i] - nominal[i]) * direction;
+        if (extra == 0.0) continue;
+        if (q != nullptr)
+          for (std::size_t j = 0; j < s.dofs; ++j) q[j * count + i] -= extra * setup.steady_q_per_load[k][j];
+        held[i] -= extra * setup.steady_torque_per_load[k];
+      }
+    }
   }
 
   /// What the controller needs from the model: set speed, J_t, the string below the top as one lumped inertia on
@@ -382,16 +538,21 @@ class MonteCarlo final : public drillsim::Solver {
       return Status::ok();
     };
     std::vector<double> results;
-    DRILLSIM_TRY(context.map_samples(samples_, width_, kernel, results));
+    if (linear_check_) DRILLSIM_TRY(report_linear_check(context, setup));
+    drillsim::adaptive::Outcome outcome;
+    DRILLSIM_TRY(drillsim::adaptive::map_samples(context, adaptive_, samples_, width_, kernel, adaptive_quantities(),
+                                                 results, outcome));
+    drillsim::adaptive::report(context, outcome);
+    const std::uint64_t ran = results.size() / width_;  // samples_, or what adaptive stopping ran
 
     auto& sink = context.results();
-    sink.scalar("samples", static_cast<double>(samples_));
+    sink.scalar("samples", static_cast<double>(ran));
     sink.scalar("dt_s", dt_);
     sink.scalar("window_s", duration_ - static_cast<double>(first_recorded_) * dt_);
     sink.scalar("stability_limit_dt_s", mc::largest_stable_step(system, scheme_, dt_));
-    std::vector<double> column(samples_);
+    std::vector<double> column(ran);
     auto estimate = [&](std::size_t j) {
-      for (std::uint64_t s = 0; s < samples_; ++s) column[s] = results[s * width_ + j];
+      for (std::uint64_t s = 0; s < ran; ++s) column[s] = results[s * width_ + j];
       return drillsim::stats::moments(column.data(), column.size());
     };
     auto report = [&](const std::string& prefix, std::size_t first_column, const std::string& unit,
@@ -422,7 +583,7 @@ class MonteCarlo final : public drillsim::Solver {
     final_rate.name = "rate_final";
     final_rate.unit = u + "/s";
     final_rate.doc = "the response DOF's rate at the final time, one value per sample";
-    for (std::uint64_t s = 0; s < samples_; ++s) final_rate.values.push_back(results[s * width_ + window_values + 1]);
+    for (std::uint64_t s = 0; s < ran; ++s) final_rate.values.push_back(results[s * width_ + window_values + 1]);
     sink.samples(std::move(final_rate));
     if (stick_) report_stick(context, setup, results);
     return Status::ok();
@@ -450,6 +611,12 @@ class MonteCarlo final : public drillsim::Solver {
         }
     mc::StickBlock sticks;
     mc::start_stick(system, setup.rule, count, v.data(), 64, sticks);
+    std::vector<double> mu_s, mu_k;
+    DRILLSIM_TRY(draw_friction(context, setup, first, count, mu_s, mu_k));
+    // From rest there is no torque to hold yet; at steady rotation the drive holds the steady torque.
+    std::vector<double> held(count, steady_start_ ? setup.steady_torque : 0.0);
+    if (setup.static_input != nullptr || setup.kinetic_input != nullptr)
+      apply_sample_friction(setup, count, mu_s, mu_k, second ? q.data() : nullptr, held, sticks);
     const drillsim::ContactPoint& bit = system.contacts[setup.bit_contact];
     // The bit's sliding speed and phase at the recorded steps, for the severity index.
     std::vector<double> speed(recorded * count), times(recorded);
@@ -462,8 +629,6 @@ class MonteCarlo final : public drillsim::Solver {
     std::vector<std::uint64_t> saturation(count, 0);
     if (controller != nullptr) {
       control_state.assign(controller->state_size() * count, 0.0);
-      // From rest there is no torque to hold yet; at steady rotation the drive holds the steady torque.
-      const std::vector<double> held(count, steady_start_ ? setup.steady_torque : 0.0);
       DRILLSIM_TRY(controller->initialise(count, held.data(), control_state.data()));
     }
     mc::DriveTorque drive;
@@ -561,6 +726,8 @@ class MonteCarlo final : public drillsim::Solver {
       extra[1] = cycles.complete_cycles > 0 ? 1.0 : 0.0;
       extra[2] = severity.index;
       extra[3] = static_cast<double>(saturation[i]);
+      extra[4] = mu_s[i];
+      extra[5] = mu_k[i];
       for (std::size_t j = 0; j < values_per_sample; ++j)
         if (!std::isfinite(row[j]))
           return Status::error(drillsim::StatusCode::diverged, "sample " + std::to_string(first + i) +
@@ -573,9 +740,10 @@ class MonteCarlo final : public drillsim::Solver {
   /// summary.json of the stick-slip columns: each estimate with its standard error over the samples.
   void report_stick(drillsim::StudyContext& context, const Setup& setup, const std::vector<double>& results) const {
     auto& sink = context.results();
+    const std::uint64_t ran = results.size() / width_;
     auto column = [&](std::size_t j) {
       std::vector<double> values;
-      for (std::uint64_t s = 0; s < samples_; ++s) {
+      for (std::uint64_t s = 0; s < ran; ++s) {
         const double value = results[s * width_ + values_per_sample + j];
         if (std::isfinite(value)) values.push_back(value);
       }
@@ -595,14 +763,14 @@ class MonteCarlo final : public drillsim::Solver {
     sink.scalar("stick_slip.probability_stderr", std::sqrt(p * (1.0 - p) / static_cast<double>(with.size())));
     // A bit stuck through the whole window has no cycle, so it is no stick-slip sample: it is stalled, reported apart.
     const std::vector<double> ratio = column(0);
-    const double stalled =
-        static_cast<double>(std::count(ratio.begin(), ratio.end(), 1.0)) / static_cast<double>(samples_);
+    const double stalled = static_cast<double>(std::count(ratio.begin(), ratio.end(), 1.0)) / static_cast<double>(ran);
     sink.scalar("stick_slip.stalled_probability", stalled);
     sink.scalar("stick_slip.stalled_probability_stderr",
-                std::sqrt(stalled * (1.0 - stalled) / static_cast<double>(samples_)));
+                std::sqrt(stalled * (1.0 - stalled) / static_cast<double>(ran)));
     publish("stick_slip.stick_ratio", ratio);
     publish("stick_slip.severity_index", column(2));
     sink.scalar("stick_slip.contact_dof", static_cast<double>(setup.system.contacts[setup.bit_contact].dof));
+    report_random_friction(context, setup, column(4), column(5));
     if (setup.controller == nullptr) return;
     const std::vector<double> saturated = column(3);
     double steps = 0.0, ever = 0.0;
@@ -616,12 +784,165 @@ class MonteCarlo final : public drillsim::Solver {
                    " % of the steps (controller.saturated_step_fraction): its response there is the drive's limit");
   }
 
+  static void add_linear_check_parameters(drillsim::Schema& schema) {
+    schema.push_back(drillsim::boolean("linear_check",
+                                       "linearise the closed loop (string, top drive, controller, friction slope) "
+                                       "about steady rotation and report its modes' damping (docs/control.md)")
+                         .otherwise(false));
+    schema.push_back(drillsim::real("linear_check_speed_min", "rad/s",
+                                    "linear check: lowest top speed of the scan for the damping's sign change")
+                         .above(0.0)
+                         .optional_without_default());
+    schema.push_back(drillsim::real("linear_check_speed_max", "rad/s",
+                                    "linear check: highest top speed of the scan (above linear_check_speed_min)")
+                         .above(0.0)
+                         .optional_without_default());
+    schema.push_back(drillsim::integer("linear_check_points", "linear check: speeds of the scan, evenly spaced")
+                         .at_least(2)
+                         .otherwise(std::int64_t{201}));
+  }
+
+  void read_linear_check(const drillsim::ParameterSet& p) {
+    linear_check_ = p.boolean("linear_check");
+    const bool has_min = p.has("linear_check_speed_min"), has_max = p.has("linear_check_speed_max");
+    if (!linear_check_ && (has_min || has_max))
+      throw drillsim::ParameterError(has_min ? "linear_check_speed_min" : "linear_check_speed_max",
+                                     "a speed range for the linear check is written but linear_check = false");
+    if (!linear_check_) return;
+    if (has_min != has_max)
+      throw drillsim::ParameterError(has_min ? "linear_check_speed_max" : "linear_check_speed_min",
+                                     "the linear check's scan needs both linear_check_speed_min and _max");
+    if (!has_min) return;  // the operating speed alone
+    scan_min_ = p.real("linear_check_speed_min");
+    scan_max_ = p.real("linear_check_speed_max");
+    scan_points_ = static_cast<std::size_t>(p.integer("linear_check_points"));
+    if (!(scan_max_ > scan_min_))
+      throw drillsim::ParameterError("linear_check_speed_max", "linear_check_speed_max = " + std::to_string(scan_max_) +
+                                                                   " rad/s is not above linear_check_speed_min = " +
+                                                                   std::to_string(scan_min_) + " rad/s");
+  }
+
+  /// linear_check: the closed loop linearised at the operating speed (the modes, least damping ratio) and, with a
+  /// speed range, the speeds where the least damping ratio changes sign. With a controller it is re-tuned for each
+  /// scan speed as its set speed (configure()), and configured back for the operating point afterwards.
+  Status report_linear_check(drillsim::StudyContext& context, const Setup& setup) const {
+    auto& sink = context.results();
+    const mc::ModelSystem& system = setup.system;
+    const drillsim::ElementModel& model = *system.model;
+    const double operating = model.operating_point().top_speed;
+    if (!(operating > 0.0)) return Status::invalid("linear_check needs the model's top speed (its operating point)");
+    mc::LinearCheckSetup linear;
+    linear.controller = setup.controller;
+    linear.top = setup.top;
+    linear.dt = dt_;
+    linear.bit_contact = setup.bit_contact;
+    auto at = [&](double speed, mc::LinearCheck& out) -> Status {
+      linear.speed = speed;
+      if (setup.controller != nullptr) {
+        drillsim::ControllerSetup tuning = controller_setup(model, setup);
+        tuning.set_speed = speed;
+        DRILLSIM_TRY(setup.controller->configure(tuning));
+      }
+      return mc::linearise_closed_loop(system, linear, out);
+    };
+    mc::LinearCheck here;
+    DRILLSIM_TRY(at(operating, here));
+    sink.scalar("linear_check.damping_ratio", here.least_damping_ratio);
+    sink.scalar("linear_check.friction_slope_s_per_rad", here.friction_slope);
+    sink.scalar("linear_check.held_torque_Nm", here.held_torque);
+    for (std::size_t i = 0; i < std::min<std::size_t>(3, here.modes.size()); ++i) {
+      const std::string key = "linear_check.mode_" + std::to_string(i + 1);
+      sink.scalar(key + ".frequency_rad_s", here.modes[i].frequency);
+      sink.scalar(key + ".damping_ratio", here.modes[i].damping_ratio);
+    }
+    if (scan_points_ > 0) {
+      std::vector<double> speeds(scan_points_), damping(scan_points_);
+      for (std::size_t k = 0; k < scan_points_; ++k) {
+        speeds[k] =
+            scan_min_ + (scan_max_ - scan_min_) * static_cast<double>(k) / static_cast<double>(scan_points_ - 1);
+        mc::LinearCheck point;
+        DRILLSIM_TRY(at(speeds[k], point));
+        damping[k] = point.least_damping_ratio;
+      }
+      const std::vector<double> crossings = mc::damping_sign_changes(speeds, damping);
+      sink.scalar("linear_check.sign_changes", static_cast<double>(crossings.size()));
+      sink.scalar("linear_check.scan_step_rad_s", (scan_max_ - scan_min_) / static_cast<double>(scan_points_ - 1));
+      // The onset: the highest speed where the damping changes sign (the loop is stable above it when the damping
+      // there is positive, as with a velocity-weakening law whose slope fades with speed).
+      sink.scalar("linear_check.onset_speed_rad_s", crossings.empty() ? std::nan("") : crossings.back());
+      if (crossings.empty())
+        context.warn("linear_check: the least damping ratio keeps its sign over " + std::to_string(scan_min_) + " .. " +
+                     std::to_string(scan_max_) + " rad/s (no onset speed in the scan)");
+      drillsim::Table table;
+      table.name = "linear_check";
+      table.doc = "least damping ratio of the closed loop linearised about steady rotation, per top speed";
+      table.columns = {{"top_speed", "rad/s", speeds}, {"damping_ratio", "1", damping}};
+      sink.table(std::move(table));
+    }
+    if (setup.controller != nullptr) DRILLSIM_TRY(setup.controller->configure(controller_setup(model, setup)));
+    return Status::ok();
+  }
+
+  /// The adaptive stopping quantities (drillsim/adaptive_sampling.hpp), in the order of adaptive_quantities().
+  static std::vector<std::string> adaptive_quantity_names() {
+    return {"stick_slip_probability", "stick_ratio", "severity_index"};
+  }
+  /// Per sample: 1{stick-slip} (its mean is P(stick-slip)), the stick ratio, the severity index.
+  [[nodiscard]] std::vector<drillsim::adaptive::Quantity> adaptive_quantities() const {
+    const std::vector<std::string> names = adaptive_quantity_names();
+    return {drillsim::adaptive::column(names[0], values_per_sample + 1),
+            drillsim::adaptive::column(names[1], values_per_sample + 0),
+            drillsim::adaptive::column(names[2], values_per_sample + 2)};
+  }
+
+  /// The drawn coefficients: mean and variance, each with its standard error, and one value per sample.
+  static void report_random_friction(drillsim::StudyContext& context, const Setup& setup,
+                                     const std::vector<double>& static_values,
+                                     const std::vector<double>& kinetic_values) {
+    auto& sink = context.results();
+    for (const auto& [name, input, values] :
+         {std::tuple<std::string, const drillsim::RandomInput*, const std::vector<double>*>{
+              "static_coefficient", setup.static_input, &static_values},
+          {"kinetic_coefficient", setup.kinetic_input, &kinetic_values}}) {
+      if (input == nullptr || values->size() < 2) continue;
+      const auto n = static_cast<double>(values->size());
+      double mean = 0.0;
+      for (double v : *values) mean += v;
+      mean /= n;
+      double m2 = 0.0, m4 = 0.0;
+      for (double v : *values) {
+        const double d = (v - mean) * (v - mean);
+        m2 += d;
+        m4 += d * d;
+      }
+      const double variance = m2 / (n - 1.0);
+      m2 /= n;
+      m4 /= n;
+      const std::string key = "random_friction." + name;
+      sink.scalar(key, mean);
+      sink.scalar(key + "_stderr", std::sqrt(variance / n));
+      sink.scalar(key + "_variance", variance);
+      // Large-sample standard error of the sample variance, sqrt((m4 - m2^2) / n).
+      sink.scalar(key + "_variance_stderr", std::sqrt(std::max(0.0, m4 - m2 * m2) / n));
+      drillsim::SampleSet set;
+      set.name = name;
+      set.unit = "1";
+      set.doc = "the friction law's " + name.substr(0, name.find('_')) + " coefficient of each sample";
+      set.values = *values;
+      sink.samples(std::move(set));
+    }
+  }
+
   std::uint64_t samples_;
   double dt_, duration_, start_;
   std::uint64_t record_every_, steps_ = 0, first_recorded_ = 0;
   mc::Scheme scheme_;
   std::string response_role_, reference_;
   bool stick_, steady_start_;
+  drillsim::adaptive::Settings adaptive_ = {};
+  bool linear_check_ = false;
+  double scan_min_ = 0.0, scan_max_ = 0.0;
+  std::size_t scan_points_ = 0;  // 0: no speed scan
   std::size_t width_ = values_per_sample;
 };
 
