@@ -139,7 +139,7 @@ within "$onset" 1.4602518 1e-4 || fail "linear onset $onset rad/s, closed form 1
 # S0 = 4.592 N^2 m^2 s (1/1000 of the seed's). Tolerance: the crossing of 1/2 is located between two grid speeds
 # (error up to h), and the standard errors of the two bracketing probabilities move the interpolated crossing by
 # h se / |p_i - p_i+1|; the bound is h + 2 h max(se) / |p_i - p_i+1|. Smaller noise moves the Monte Carlo onset
-# toward the linear one (S0 = 45.92: 1.57 rad/s, S0 = 4.592: 1.48 rad/s, linear 1.460; docs/control.md section 6).
+# toward the linear one (S0 = 45.92: 1.58 rad/s, S0 = 4.592: 1.47 rad/s on a 0.05 grid, linear 1.460; docs/control.md section 7).
 mc_onset() {  # config out extra-args...: prints the Monte Carlo onset, the linear onset, the tolerance, the table
   local config=$1 out=$2
   shift 2
