@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include "contact_events.hpp"
+
 namespace drillsim::model_mc {
 namespace {
 
@@ -24,18 +26,6 @@ Eigen::MatrixXd exponential(const Eigen::MatrixXd& x) {
   return sum;
 }
 
-/// Friction coefficient and slope of the law at sliding speed |u|.
-void friction_at(const FrictionLaw& law, double u, double& mu, double& slope) {
-  double speed = std::abs(u);
-  slope = std::numeric_limits<double>::quiet_NaN();
-  FrictionRequest request;
-  request.count = 1;
-  request.sliding_speed = &speed;
-  request.coefficient = &mu;
-  request.derivative = &slope;
-  law.kinetic(request);
-}
-
 }  // namespace
 
 Status steady_drive_torque(const ModelSystem& s, double speed, double& torque) {
@@ -48,9 +38,7 @@ Status steady_drive_torque(const ModelSystem& s, double speed, double& torque) {
         "stiffness holds its rigid rotation");
   torque = ones.dot(s.damping * ones * speed - s.load);
   for (const ContactPoint& c : s.contacts) {
-    double mu = 0.0, slope = 0.0;
-    const double u = speed - c.ground_speed;
-    friction_at(*s.friction, u, mu, slope);
+    const double u = speed - c.ground_speed, mu = kinetic_at(*s.friction, u);
     torque += c.normal_force * c.lever_arm * mu * (u > 0.0 ? 1.0 : (u < 0.0 ? -1.0 : 0.0));
   }
   return Status::ok();
@@ -76,8 +64,8 @@ Status linearise_closed_loop(const ModelSystem& s, const LinearCheckSetup& setup
     // The friction law's slope at the operating sliding speed: a damper F_N r mu'(u0) on each contact DOF.
     for (std::size_t k = 0; k < s.contacts.size(); ++k) {
       const ContactPoint& c = s.contacts[k];
-      double mu = 0.0, slope = 0.0;
-      friction_at(*s.friction, setup.speed - c.ground_speed, mu, slope);
+      double slope = std::numeric_limits<double>::quiet_NaN();
+      kinetic_at(*s.friction, setup.speed - c.ground_speed, nullptr, &slope);
       if (!std::isfinite(slope))
         return Status::invalid("the [friction] law gives no finite slope d mu / du at the operating speed");
       if (k == setup.bit_contact) out.friction_slope = slope;

@@ -44,15 +44,19 @@ Status make_stick_rule(const ModelSystem& s, StickRule& rule) {
   return Status::ok();
 }
 
-double law_kinetic_coefficient(const FrictionLaw& law) {
-  double far = 1e9 * law.stick_tolerance(), mu = 0.0;
+double kinetic_at(const FrictionLaw& law, double u, const double* static_coefficient, double* slope) {
+  double speed = std::abs(u), mu = 0.0;
   FrictionRequest request;
   request.count = 1;
-  request.sliding_speed = &far;
+  request.sliding_speed = &speed;
+  request.static_coefficient = static_coefficient;
   request.coefficient = &mu;
+  request.derivative = slope;
   law.kinetic(request);
   return mu;
 }
+
+double law_kinetic_coefficient(const FrictionLaw& law) { return kinetic_at(law, 1e9 * law.stick_tolerance()); }
 
 std::string affine_kinetic_branch(const FrictionLaw& law) {
   const double e = law.stick_tolerance(), mu_k = law_kinetic_coefficient(law);
@@ -60,16 +64,7 @@ std::string affine_kinetic_branch(const FrictionLaw& law) {
   const double s1 = std::max(law.static_coefficient(), mu_k) + 0.1, s2 = s1 + 0.1;
   const double speeds[] = {0.0, e, 10.0 * e, 100.0 * e, 1e9 * e};
   for (double u : speeds) {
-    double mu1 = 0.0, mu2 = 0.0;
-    FrictionRequest request;
-    request.count = 1;
-    request.sliding_speed = &u;
-    request.static_coefficient = &s1;
-    request.coefficient = &mu1;
-    law.kinetic(request);
-    request.static_coefficient = &s2;
-    request.coefficient = &mu2;
-    law.kinetic(request);
+    const double mu1 = kinetic_at(law, u, &s1), mu2 = kinetic_at(law, u, &s2);
     if (u == speeds[4] && !(mu1 == mu_k && mu2 == mu_k))
       return "its kinetic branch far from stick follows the static coefficient (it has no kinetic coefficient of its "
              "own, e.g. a velocity weakening with no decay)";

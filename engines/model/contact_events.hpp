@@ -68,6 +68,11 @@ void start_stick(const ModelSystem& system, const StickRule& rule, std::size_t s
 void set_sample_friction(const ModelSystem& system, std::size_t samples, const double* static_coefficient,
                          const double* kinetic_shift, StickBlock& block);
 
+/// The law's kinetic coefficient at sliding speed |u|, with the request's static coefficient `static_coefficient`
+/// (null: the law's own), and its slope d mu / du in `slope` when not null.
+double kinetic_at(const FrictionLaw& law, double u, const double* static_coefficient = nullptr,
+                  double* slope = nullptr);
+
 /// The law's kinetic coefficient mu_k: its kinetic branch far from stick (at a sliding speed of 1e9 tolerances).
 [[nodiscard]] double law_kinetic_coefficient(const FrictionLaw& law);
 
