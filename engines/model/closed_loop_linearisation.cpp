@@ -118,10 +118,10 @@ Status linearise_closed_loop(const ModelSystem& s, const LinearCheckSetup& setup
       block.motor_torque = motor.data();
       block.saturation_steps = saturated.data();
       DRILLSIM_TRY(controller.control(block));
-      if (std::any_of(saturated.begin(), saturated.end(), [](std::uint64_t n) { return n > 0; }))
-        return Status::invalid("the top drive is at its torque or power limit at steady rotation (" +
-                               std::to_string(out.held_torque) + " N m at " + std::to_string(setup.speed) +
-                               " rad/s): the loop is not linear there");
+      if (std::any_of(saturated.begin(), saturated.end(), [](std::uint64_t n) { return n > 0; })) {
+        out.saturated = true;
+        return Status::ok();
+      }
       // x_c' = Ac x_c + Bc y, T_m = Cc x_c + Dc y with y = (top speed, surface torque).
       const auto ncx = static_cast<Eigen::Index>(nc);
       Eigen::MatrixXd Ac(ncx, ncx), Bc(ncx, 2), Cc(1, ncx), Dc(1, 2);

@@ -41,6 +41,7 @@ struct LinearCheck {
   double least_damping_ratio = std::numeric_limits<double>::quiet_NaN();  // min over the modes
   double friction_slope = 0.0;  // d mu / du at the bit contact's operating sliding speed, per (rad/s)
   double held_torque = 0.0;     // N m, the drive's steady torque
+  bool saturated = false;       // the drive is at a limit at steady rotation: no linear loop, no modes
 };
 
 /// What the linearisation needs beyond the system.
@@ -56,9 +57,9 @@ struct LinearCheckSetup {
 /// balance of the whole string: 1^T K = 0). Refuses a system whose K has no rigid mode.
 Status steady_drive_torque(const ModelSystem& system, double speed, double& torque);
 
-/// Linearises and analyses the closed loop; refuses a first-order system, a controller at a drive limit at steady
-/// rotation (the loop is then not linear), or a non-finite friction slope. The controller must be configured for
-/// set speed `setup.speed` (its initialise() gives the steady state).
+/// Linearises and analyses the closed loop; refuses a first-order system or a non-finite friction slope. A
+/// controller at a drive limit at steady rotation (the loop is then not linear there) gives `saturated` and no modes.
+/// The controller must be configured for set speed `setup.speed` (its initialise() gives the steady state).
 Status linearise_closed_loop(const ModelSystem& system, const LinearCheckSetup& setup, LinearCheck& out);
 
 /// The damping ratio's sign changes over a speed grid (ascending speeds, values at each): the speeds where

@@ -847,6 +847,10 @@ class MonteCarlo final : public drillsim::Solver {
     };
     mc::LinearCheck here;
     DRILLSIM_TRY(at(operating, here));
+    if (here.saturated)
+      context.warn("linear_check: the top drive is at its torque or power limit at steady rotation (" +
+                   std::to_string(here.held_torque) + " N m at " + std::to_string(operating) +
+                   " rad/s): no linear loop there, linear_check.damping_ratio is NaN");
     sink.scalar("linear_check.damping_ratio", here.least_damping_ratio);
     sink.scalar("linear_check.friction_slope_s_per_rad", here.friction_slope);
     sink.scalar("linear_check.held_torque_Nm", here.held_torque);
@@ -857,13 +861,19 @@ class MonteCarlo final : public drillsim::Solver {
     }
     if (scan_points_ > 0) {
       std::vector<double> speeds(scan_points_), damping(scan_points_);
+      std::size_t saturated = 0;
       for (std::size_t k = 0; k < scan_points_; ++k) {
         speeds[k] =
             scan_min_ + (scan_max_ - scan_min_) * static_cast<double>(k) / static_cast<double>(scan_points_ - 1);
         mc::LinearCheck point;
         DRILLSIM_TRY(at(speeds[k], point));
-        damping[k] = point.least_damping_ratio;
+        damping[k] = point.least_damping_ratio;  // NaN where the drive is at a limit: no sign change counted there
+        saturated += point.saturated ? 1 : 0;
       }
+      sink.scalar("linear_check.saturated_points", static_cast<double>(saturated));
+      if (saturated > 0)
+        context.warn("linear_check: the top drive is at a limit at steady rotation at " + std::to_string(saturated) +
+                     " of the scan's " + std::to_string(scan_points_) + " speeds (no damping ratio there)");
       const std::vector<double> crossings = mc::damping_sign_changes(speeds, damping);
       sink.scalar("linear_check.sign_changes", static_cast<double>(crossings.size()));
       sink.scalar("linear_check.scan_step_rad_s", (scan_max_ - scan_min_) / static_cast<double>(scan_points_ - 1));
