@@ -531,7 +531,8 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
   if (checkpoint != nullptr)
     for (const auto& w : checkpoint->warnings()) outcome.warnings.push_back(w);
 
-  if (!mpi.is_root()) return outcome;  // rank 0 alone writes the results folder
+  if (!mpi.is_root()) return outcome;     // rank 0 alone writes the results folder
+  add_case_map_comparisons(plan, store);  // cases over a two-range sweep: one colour scale, difference maps
 
   for (const auto& name : plan.skipped_comparisons)
     notes.push_back("comparison " + name + " not made: --case left out one of its cases");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -302,6 +303,152 @@ void add_sweep_outputs(const CasePlan& case_plan, const std::string& prefix,
     }
   }
   store.tables.push_back(std::move(sweep_table));
+}
+
+void add_case_map_comparisons(const StudyPlan& plan, ResultStore& store) {
+  if (!plan.has_cases || !plan.has_sweep || plan.cases.size() < 2 || plan.swept_paths.size() != 2) return;
+  const std::string& x = plan.swept_paths[0];
+  const std::string& y = plan.swept_paths[1];
+  auto find_table = [&](const std::string& name) -> const Table* {
+    for (const Table& t : store.tables)
+      if (t.name == name) return &t;
+    return nullptr;
+  };
+  auto find_column = [](const Table& t, const std::string& name) -> const Column* {
+    for (const Column& c : t.columns)
+      if (c.name == name) return &c;
+    return nullptr;
+  };
+  // Every case's sweep table, on one full grid.
+  std::vector<const Table*> tables;
+  std::vector<double> xs, ys;
+  for (const CasePlan& c : plan.cases) {
+    const Table* t = find_table(c.name + "/sweep");
+    if (t == nullptr) return;
+    const Column* cx = find_column(*t, x);
+    const Column* cy = find_column(*t, y);
+    if (cx == nullptr || cy == nullptr) return;
+    const std::vector<double> tx = distinct_sorted(cx->values), ty = distinct_sorted(cy->values);
+    if (tx.size() < 2 || ty.size() < 2 || tx.size() * ty.size() != cx->values.size()) return;
+    if (tables.empty()) {
+      xs = tx;
+      ys = ty;
+    } else if (tx != xs || ty != ys) {
+      return;
+    }
+    tables.push_back(t);
+  }
+  auto grid = [&](const Table& t, const Column& values) {
+    std::vector<double> data(xs.size() * ys.size(), std::nan(""));
+    const Column& cx = *find_column(t, x);
+    const Column& cy = *find_column(t, y);
+    for (std::size_t p = 0; p < values.values.size(); ++p) {
+      const auto ix = static_cast<std::size_t>(std::lower_bound(xs.begin(), xs.end(), cx.values[p]) - xs.begin());
+      const auto iy = static_cast<std::size_t>(std::lower_bound(ys.begin(), ys.end(), cy.values[p]) - ys.begin());
+      data[iy * xs.size() + ix] = values.values[p];
+    }
+    return data;
+  };
+  const std::string& reference = plan.cases.front().name;
+  const std::string x_unit = swept_unit(plan.cases.front().points.front().study, x);
+  const std::string y_unit = swept_unit(plan.cases.front().points.front().study, y);
+  auto heat = [&](const std::string& name, const std::string& title, const std::string& colour,
+                  const std::string& array, const std::string& axes_prefix) {
+    Plot plot;
+    plot.name = name;
+    plot.title = title;
+    plot.x_label = axis_label({x, x_unit});
+    plot.y_label = axis_label({y, y_unit});
+    plot.colour_label = colour;
+    plot.map_array = array;
+    plot.x_array = axes_prefix + "sweep_map/" + x;
+    plot.y_array = axes_prefix + "sweep_map/" + y;
+    return plot;
+  };
+  // The quantities some case maps (add_sweep_outputs drew a map for it: it varies there).
+  std::vector<std::string> quantities;
+  for (const CasePlan& c : plan.cases)
+    for (const Array& a : store.arrays) {
+      const std::string head = c.name + "/sweep_map/";
+      if (a.name.rfind(head, 0) != 0 || a.shape.size() != 2) continue;
+      const std::string q = a.name.substr(head.size());
+      if (std::find(quantities.begin(), quantities.end(), q) == quantities.end()) quantities.push_back(q);
+    }
+  for (const std::string& q : quantities) {
+    const QuantityName name = describe_quantity(q);
+    std::vector<std::vector<double>> maps, errors;
+    bool everywhere = true, with_errors = true;
+    for (const Table* t : tables) {
+      const Column* values = find_column(*t, q);
+      const Column* stderr_column = find_column(*t, q + "_stderr");
+      if (values == nullptr) {
+        everywhere = false;
+        break;
+      }
+      maps.push_back(grid(*t, *values));
+      if (stderr_column == nullptr)
+        with_errors = false;
+      else
+        errors.push_back(grid(*t, *stderr_column));
+    }
+    if (!everywhere) continue;
+    // One colour scale over every case's map of q.
+    double low = std::numeric_limits<double>::infinity(), high = -low;
+    for (const auto& m : maps)
+      for (double v : m)
+        if (std::isfinite(v)) low = std::min(low, v), high = std::max(high, v);
+    for (std::size_t c = 0; c < plan.cases.size(); ++c) {
+      const std::string prefix = plan.cases[c].name + "/";
+      const std::string array = prefix + "sweep_map/" + q;
+      const bool drawn =
+          std::any_of(store.arrays.begin(), store.arrays.end(), [&](const Array& a) { return a.name == array; });
+      if (!drawn) {  // constant in this case: add its map so the set is complete
+        store.arrays.push_back(
+            {array, name.unit, q + " over the two swept values", {ys.size(), xs.size()}, {y, x}, maps[c], {}});
+        store.plots.push_back(
+            heat(prefix + "sweep_map_" + q, name.label + " over " + x + " and " + y, axis_label(name), array, prefix));
+      }
+      for (Plot& plot : store.plots)
+        if (plot.map_array == array && low < high) plot.colour_min = low, plot.colour_max = high;
+    }
+    // Case minus reference.
+    for (std::size_t c = 1; c < plan.cases.size(); ++c) {
+      const std::string group = "differences/" + plan.cases[c].name + "_minus_" + reference + "/";
+      std::vector<double> difference(maps[c].size()), error(maps[c].size());
+      double largest = 0.0;
+      for (std::size_t i = 0; i < difference.size(); ++i) {
+        difference[i] = maps[c][i] - maps[0][i];
+        if (std::isfinite(difference[i])) largest = std::max(largest, std::abs(difference[i]));
+        if (with_errors) error[i] = std::sqrt(errors[c][i] * errors[c][i] + errors[0][i] * errors[0][i]);
+      }
+      if (std::none_of(store.arrays.begin(), store.arrays.end(),
+                       [&](const Array& a) { return a.name == group + "sweep_map/" + x; })) {
+        store.arrays.push_back({group + "sweep_map/" + x, x_unit, "swept values", {xs.size()}, {x}, xs, {}});
+        store.arrays.push_back({group + "sweep_map/" + y, y_unit, "swept values", {ys.size()}, {y}, ys, {}});
+      }
+      const std::string array = group + "sweep_map/" + q;
+      store.arrays.push_back({array,
+                              name.unit,
+                              q + " of case " + plan.cases[c].name + " minus case " + reference,
+                              {ys.size(), xs.size()},
+                              {y, x},
+                              difference,
+                              {}});
+      Plot plot = heat(group + "sweep_map_" + q, name.label + ": " + plan.cases[c].name + " minus " + reference,
+                       axis_label({name.label + ", difference", name.unit}), array, group);
+      if (largest > 0.0) plot.colour_min = -largest, plot.colour_max = largest;
+      store.plots.push_back(std::move(plot));
+      if (with_errors)
+        store.arrays.push_back({array + "_stderr",
+                                name.unit,
+                                "standard error of the difference, sqrt(se_case^2 + se_reference^2) (the cases share "
+                                "the seed, so this bounds it from above when their samples are positively correlated)",
+                                {ys.size(), xs.size()},
+                                {y, x},
+                                error,
+                                {}});
+    }
+  }
 }
 
 }  // namespace drillsim::host
