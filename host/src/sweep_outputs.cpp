@@ -411,7 +411,9 @@ void add_case_map_comparisons(const StudyPlan& plan, ResultStore& store) {
       for (Plot& plot : store.plots)
         if (plot.map_array == array && low < high) plot.colour_min = low, plot.colour_max = high;
     }
-    // Case minus reference.
+    // Case minus reference, for the estimates (the quantities with a standard error): a difference of model data or
+    // of sample counts says nothing a reader needs beside the maps.
+    if (!with_errors) continue;
     for (std::size_t c = 1; c < plan.cases.size(); ++c) {
       const std::string group = "differences/" + plan.cases[c].name + "_minus_" + reference + "/";
       std::vector<double> difference(maps[c].size()), error(maps[c].size());
@@ -419,7 +421,7 @@ void add_case_map_comparisons(const StudyPlan& plan, ResultStore& store) {
       for (std::size_t i = 0; i < difference.size(); ++i) {
         difference[i] = maps[c][i] - maps[0][i];
         if (std::isfinite(difference[i])) largest = std::max(largest, std::abs(difference[i]));
-        if (with_errors) error[i] = std::sqrt(errors[c][i] * errors[c][i] + errors[0][i] * errors[0][i]);
+        error[i] = std::sqrt(errors[c][i] * errors[c][i] + errors[0][i] * errors[0][i]);
       }
       if (std::none_of(store.arrays.begin(), store.arrays.end(),
                        [&](const Array& a) { return a.name == group + "sweep_map/" + x; })) {
@@ -438,15 +440,14 @@ void add_case_map_comparisons(const StudyPlan& plan, ResultStore& store) {
                        axis_label({name.label + ", difference", name.unit}), array, group);
       if (largest > 0.0) plot.colour_min = -largest, plot.colour_max = largest;
       store.plots.push_back(std::move(plot));
-      if (with_errors)
-        store.arrays.push_back({array + "_stderr",
-                                name.unit,
-                                "standard error of the difference, sqrt(se_case^2 + se_reference^2) (the cases share "
-                                "the seed, so this bounds it from above when their samples are positively correlated)",
-                                {ys.size(), xs.size()},
-                                {y, x},
-                                error,
-                                {}});
+      store.arrays.push_back({array + "_stderr",
+                              name.unit,
+                              "standard error of the difference, sqrt(se_case^2 + se_reference^2) (the cases share "
+                              "the seed, so this bounds it from above when their samples are positively correlated)",
+                              {ys.size(), xs.size()},
+                              {y, x},
+                              error,
+                              {}});
     }
   }
 }

@@ -40,7 +40,7 @@ void add_sweep_outputs(const CasePlan& case_plan, const std::string& prefix,
 /// quantity one case maps, every case gets its map (also where it is constant) and all of them one colour scale,
 /// so equal colours mean equal values across cases; and for each case after the first (the reference, the first
 /// in the file) a difference map, case minus reference, on a colour scale symmetric about 0, with its standard
-/// error sqrt(se_case^2 + se_reference^2) beside it where the quantity has one (arrays
+/// error sqrt(se_case^2 + se_reference^2) beside it, for the quantities with a standard error (the estimates) (arrays
 /// `differences/<case>_minus_<reference>/sweep_map/<quantity>` and `..._stderr`). Nothing for other studies.
 void add_case_map_comparisons(const StudyPlan& plan, ResultStore& store);
 

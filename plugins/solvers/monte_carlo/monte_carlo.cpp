@@ -754,7 +754,7 @@ class MonteCarlo final : public drillsim::Solver {
       if (values.empty()) return;
       const auto m = drillsim::stats::moments(values.data(), values.size());
       sink.scalar(key, m.mean);
-      sink.scalar(key + "_stderr", m.mean_stderr);
+      if (values.size() >= 2) sink.scalar(key + "_stderr", m.mean_stderr);  // one value has no spread to estimate
     };
     const std::vector<double> with = column(1);
     const double p = std::accumulate(with.begin(), with.end(), 0.0) / static_cast<double>(with.size());
@@ -850,8 +850,8 @@ class MonteCarlo final : public drillsim::Solver {
     if (here.saturated)
       context.warn("linear_check: the top drive is at its torque or power limit at steady rotation (" +
                    std::to_string(here.held_torque) + " N m at " + std::to_string(operating) +
-                   " rad/s): no linear loop there, linear_check.damping_ratio is NaN");
-    sink.scalar("linear_check.damping_ratio", here.least_damping_ratio);
+                   " rad/s): no linear loop there, so no linear_check.damping_ratio");
+    if (!here.saturated) sink.scalar("linear_check.damping_ratio", here.least_damping_ratio);
     sink.scalar("linear_check.friction_slope_s_per_rad", here.friction_slope);
     sink.scalar("linear_check.held_torque_Nm", here.held_torque);
     for (std::size_t i = 0; i < std::min<std::size_t>(3, here.modes.size()); ++i) {
@@ -879,7 +879,7 @@ class MonteCarlo final : public drillsim::Solver {
       sink.scalar("linear_check.scan_step_rad_s", (scan_max_ - scan_min_) / static_cast<double>(scan_points_ - 1));
       // The onset: the highest speed where the damping changes sign (the loop is stable above it when the damping
       // there is positive, as with a velocity-weakening law whose slope fades with speed).
-      sink.scalar("linear_check.onset_speed_rad_s", crossings.empty() ? std::nan("") : crossings.back());
+      if (!crossings.empty()) sink.scalar("linear_check.onset_speed_rad_s", crossings.back());
       if (crossings.empty())
         context.warn("linear_check: the least damping ratio keeps its sign over " + std::to_string(scan_min_) + " .. " +
                      std::to_string(scan_max_) + " rad/s (no onset speed in the scan)");
