@@ -58,14 +58,14 @@ double kinetic_at(const FrictionLaw& law, double u, const double* static_coeffic
 
 double law_kinetic_coefficient(const FrictionLaw& law) { return kinetic_at(law, 1e9 * law.stick_tolerance()); }
 
-std::string affine_kinetic_branch(const FrictionLaw& law) {
+std::string affine_kinetic_branch(const FrictionLaw& law, bool own_kinetic) {
   const double e = law.stick_tolerance(), mu_k = law_kinetic_coefficient(law);
   // Two static coefficients away from mu_k: mu(u; s) - mu_k must scale with s - mu_k at every speed.
   const double s1 = std::max(law.static_coefficient(), mu_k) + 0.1, s2 = s1 + 0.1;
   const double speeds[] = {0.0, e, 10.0 * e, 100.0 * e, 1e9 * e};
   for (double u : speeds) {
     const double mu1 = kinetic_at(law, u, &s1), mu2 = kinetic_at(law, u, &s2);
-    if (u == speeds[4] && !(mu1 == mu_k && mu2 == mu_k))
+    if (own_kinetic && u == speeds[4] && !(mu1 == mu_k && mu2 == mu_k))
       return "its kinetic branch far from stick follows the static coefficient (it has no kinetic coefficient of its "
              "own, e.g. a velocity weakening with no decay)";
     const double phi1 = (mu1 - mu_k) / (s1 - mu_k), phi2 = (mu2 - mu_k) / (s2 - mu_k);

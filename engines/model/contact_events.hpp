@@ -76,10 +76,11 @@ double kinetic_at(const FrictionLaw& law, double u, const double* static_coeffic
 /// The law's kinetic coefficient mu_k: its kinetic branch far from stick (at a sliding speed of 1e9 tolerances).
 [[nodiscard]] double law_kinetic_coefficient(const FrictionLaw& law);
 
-/// Whether the law's kinetic branch has the form mu_k + (mu_s - mu_k) phi(|u|) with mu_k independent of the
-/// request's static coefficient, tested at |u| = 0, e, 10 e, 100 e and far from stick to 1e-12: the laws for which a
-/// random kinetic coefficient is defined by set_sample_friction. Empty string when it has; else why not.
-[[nodiscard]] std::string affine_kinetic_branch(const FrictionLaw& law);
+/// Whether the law's kinetic branch has the form mu_k + (mu_s - mu_k) phi(|u|), tested at |u| = 0, e, 10 e, 100 e
+/// and far from stick to 1e-12, and with `own_kinetic` whether its mu_k is independent of the request's static
+/// coefficient (a kinetic coefficient a random one can replace): the laws for which set_sample_friction gives the
+/// law with the sample's coefficients. Empty string when it has; else why not.
+[[nodiscard]] std::string affine_kinetic_branch(const FrictionLaw& law, bool own_kinetic);
 
 /// A per-sample torque (or force) on one DOF, held over the step (a digital drive's zero-order hold): the motor
 /// torque of a controller at the top. The DOF's row of M must be diagonal (check_lumped).

@@ -94,6 +94,10 @@ done
 "$drillsim" check nodecay.toml >out 2>err
 [ $? -eq 2 ] || fail "check accepted a random kinetic coefficient on a law without one (exit 2 expected)"
 grep -q "no kinetic coefficient" err || fail "no message for a law without a kinetic coefficient: $(cat err)"
+# Its static coefficient stays random-able: the law follows the request's mu_s everywhere (phi = 1).
+{ sed "$exp_law" fixed.toml | sed 's/^decay = 3.0$/decay = 0.0/'; random_table static_friction gaussian mean=0.3 std=0.01; } >nodecay_static.toml
+"$drillsim" run nodecay_static.toml --out nd --quiet "${short[@]}" >/dev/null 2>err ||
+  fail "a random static coefficient on a law without decay did not run: $(cat err)"
 { cat fixed.toml; echo '[static_friction]'; echo 'plugin = "gaussian"'; echo 'mean = 0.3'; echo 'std = 0.01'
   echo 'unit = "N m"'; } >unit.toml
 "$drillsim" check unit.toml >out 2>err

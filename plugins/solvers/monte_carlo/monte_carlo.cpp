@@ -168,6 +168,7 @@ class MonteCarlo final : public drillsim::Solver {
     const drillsim::RandomInput* static_input = nullptr;
     const drillsim::RandomInput* kinetic_input = nullptr;
     double kinetic_coefficient = 0.0;  // the law's own kinetic coefficient mu_k (far from stick)
+    bool own_kinetic = true;           // false: the law's branch far from stick follows mu_s (no mu_k of its own)
     // Per contact, steady rotation: the twist per unit load at the contact DOF (K^-1 e_c, top fixed), and the
     // top torque it adds; a sample whose friction differs from the law's is wound by that much more or less.
     std::vector<std::vector<double>> steady_q_per_load = {};
@@ -371,13 +372,15 @@ class MonteCarlo final : public drillsim::Solver {
                         std::string("unit = \"") + input->unit() +
                             "\": a friction coefficient is dimensionless (expected unit = \"1\")");
       // Both coefficients reach the law through its kinetic branch's static coefficient (contact_events.hpp).
-      const std::string why = mc::affine_kinetic_branch(*friction);
+      const std::string why = mc::affine_kinetic_branch(*friction, role == "kinetic_friction");
       if (!why.empty())
         report.error_at(role, "plugin",
                         "the [friction] law has no " + std::string(role == "static_friction" ? "static" : "kinetic") +
                             " coefficient this can replace per sample: " + why);
     }
-    if (friction != nullptr) setup.kinetic_coefficient = mc::law_kinetic_coefficient(*friction);
+    if (friction == nullptr) return;
+    setup.kinetic_coefficient = mc::law_kinetic_coefficient(*friction);
+    setup.own_kinetic = mc::affine_kinetic_branch(*friction, true).empty();
   }
 
   /// The block's friction coefficients: drawn from [static_friction] / [kinetic_friction] (streams keyed by the
@@ -403,6 +406,7 @@ class MonteCarlo final : public drillsim::Solver {
       request.values = values->data();
       DRILLSIM_TRY(input->draw(request));
     }
+    if (setup.kinetic_input == nullptr && !setup.own_kinetic) mu_k = mu_s;  // far from stick the law is mu_s
     for (std::size_t i = 0; i < count; ++i)
       if (!(mu_k[i] >= 0.0 && mu_k[i] <= mu_s[i]))
         return Status::invalid("sample " + std::to_string(first + i) + " has static friction coefficient " +
@@ -419,7 +423,8 @@ class MonteCarlo final : public drillsim::Solver {
                              mc::StickBlock& sticks) const {
     const mc::ModelSystem& s = setup.system;
     std::vector<double> shift(count);
-    for (std::size_t i = 0; i < count; ++i) shift[i] = mu_k[i] - setup.kinetic_coefficient;
+    for (std::size_t i = 0; i < count; ++i)
+      shift[i] = setup.kinetic_input != nullptr ? mu_k[i] - setup.kinetic_coefficient : 0.0;
     mc::set_sample_friction(s, count, mu_s.data(), shift.data(), sticks);
     if (!steady_start_) return;
     const double omega = s.model->operating_point().top_speed;
