@@ -5,16 +5,8 @@
 # 2. Every controller runs on the pendulum with top_drive = "controller"; check refuses a controller on a model that
 #    drives its top itself, and stick events on a model without friction contact.
 set -u
-drillsim=$1
-source=$2
-here="$source/tests/control"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work" || exit 1
-fail() { echo "FAIL: $*" >&2; exit 1; }
-value() { python3 -c "import json,sys; d=json.load(open(sys.argv[1]))['base']
-for k in sys.argv[2].split('.'): d=d[k]
-print(d)" "$1" "$2"; }
+# shellcheck source=tests/control/cli_common.sh
+source "$2/tests/control/cli_common.sh"
 within() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }'; }
 
 # omega~ = 0.1 (18.78 rev/min): the base case without the harmonic sticks and slips (at 75 rev/min it does not).

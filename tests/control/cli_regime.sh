@@ -11,16 +11,8 @@
 #    over a speed sweep against the linear onset, on the single-DOF model and on the two-inertia pendulum with a
 #    controller.
 set -u
-drillsim=$1
-source=$2
-here="$source/tests/control"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work" || exit 1
-fail() { echo "FAIL: $*" >&2; exit 1; }
-value() { /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1]))[sys.argv[3] if len(sys.argv) > 3 else 'base']
-for k in sys.argv[2].split('.'): d=d[k]
-print(repr(d) if isinstance(d, float) else d)" "$@"; }
+# shellcheck source=tests/control/cli_common.sh
+source "$2/tests/control/cli_common.sh"
 # Every key of the first summary's case `base` except random_friction.* and adaptive.*: equal in the second (bits).
 same() { /usr/bin/python3 - "$1" "$2" "${3:-0}" <<'EOF'
 import json, sys
