@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "engines/model/model_setup.hpp"
 #include "engines/model/model_system.hpp"
 #include "engines/model/moment_keys.hpp"
 #include "engines/model/stationary_reference.hpp"
@@ -27,7 +28,7 @@ namespace {
 using drillsim::Status;
 namespace mc = drillsim::model_mc;
 
-class GaussianClosure final : public drillsim::Solver {
+class GaussianClosure final : public mc::ContractSolver<GaussianClosure> {
  public:
   static drillsim::Schema schema() {
     return {
@@ -67,76 +68,24 @@ class GaussianClosure final : public drillsim::Solver {
     options_.hermite_order = static_cast<std::size_t>(p.integer("quadrature_order"));
   }
 
-  Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
-    try {
-      Setup setup;
-      check_rules(context, report, setup);
-      return Status::ok();
-    } catch (const std::exception& error) {
-      return Status::failure(error.what());
-    }
-  }
-
-  Status run(drillsim::StudyContext& context) noexcept override {
-    try {
-      drillsim::RunReport report(context);
-      Setup setup;
-      check_rules(context, report, setup);
-      DRILLSIM_TRY(report.status());
-      write(context, setup);
-      return Status::ok();
-    } catch (const std::exception& error) {
-      return Status::failure(error.what());
-    }
-  }
+  friend class mc::ContractSolver<GaussianClosure>;
 
  private:
-  struct Setup {
-    mc::ModelSystem system = {};
+  struct Setup : mc::ModelSetup {
     mc::ClosureResult closure = {};
-    bool has_reference = false;
-    mc::StationaryReference reference = {};
-    double spectral_density = 0.0;
-    std::size_t response = 0;
-    std::string unit = {};
   };
 
   /// Runs the closure itself (it is cheap): a closure without a stationary solution is a config error.
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
-    auto* model = context.get<drillsim::ElementModel>("model");
-    auto* excitation = context.get<drillsim::RandomInput>("excitation");
-    const auto* friction = context.get<drillsim::FrictionLaw>("friction");
-    if (!drillsim::require_dof_roles(report, *model, {drillsim::dof_roles::excitation}, "the [excitation] force"))
-      return;
-    if (model->dof(role_) < 0)
-      return report.error("response_dof", "the model has no DOF of role '" + role_ +
-                                              "' (its roles: " + drillsim::dof_role_list(*model) + ")");
-    const Status built = mc::make_system(*model, friction, setup.system);
-    if (!built) return report.failed("model", built);
-    const Status uncontrolled = mc::require_no_controller(setup.system, "gaussian_closure");
-    if (!uncontrolled) return report.failed("model", uncontrolled);
-    setup.response = static_cast<std::size_t>(model->dof(role_));
-    setup.unit = mc::coordinate_unit(*model, setup.response);
-    setup.spectral_density = mc::white_noise_density(*excitation, dt_);
-    if (!std::isfinite(setup.spectral_density))
-      return report.error_at("excitation", "plugin", "gaussian_closure needs white noise (variance ~ 1/dt)");
-    const double mean = excitation->mean(dt_);
-    const Status closed = mc::gaussian_closure(setup.system, setup.spectral_density, mean, options_, setup.closure);
+    if (!mc::set_up_model(context, report, {"gaussian_closure", role_}, dt_, setup)) return;
+    const Status closed =
+        mc::gaussian_closure(setup.system, setup.spectral_density, setup.noise_mean, options_, setup.closure);
     if (!closed) return report.error_at("model", "plugin", closed.message());
     for (const std::string& warning : setup.closure.warnings) report.warning_at("model", "plugin", warning);
-    if (reference_ != "none") {
-      const Status made =
-          reference_ == "fokker_planck"
-              ? mc::fokker_planck_reference(setup.system, setup.spectral_density, mean, setup.reference)
-              : mc::lyapunov_reference(setup.system, setup.response, setup.spectral_density, mean, setup.reference);
-      if (!made) report.error("reference", "\"" + reference_ + "\" does not apply: " + made.message());
-      setup.has_reference = static_cast<bool>(made);
-      if (made && reference_ == "fokker_planck" && setup.response != 0)
-        report.error("response_dof", "the Fokker-Planck reference is for the model's one DOF");
-    }
+    mc::set_up_reference(report, reference_, setup);
   }
 
-  static void write(drillsim::StudyContext& context, const Setup& setup) {
+  static Status run_checked(drillsim::StudyContext& context, const Setup& setup) {
     auto& sink = context.results();
     const mc::ModelSystem& s = setup.system;
     const mc::ClosureResult& g = setup.closure;
@@ -166,6 +115,7 @@ class GaussianClosure final : public drillsim::Solver {
     if (!s.first_order) put("displacement", r, u, u + "2", ref && ref->has_displacement ? &ref->displacement : nullptr);
     put("rate", s.first_order ? r : n + r, u + "_per_s", u + "2_per_s2", ref ? &ref->rate : nullptr);
     for (const auto& [name, value] : s.model->derived_quantities()) sink.scalar("model." + name, value);
+    return Status::ok();
   }
 
   double dt_;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engines/model/model_setup.hpp"
 #include "engines/model/model_system.hpp"
 #include "engines/model/stationary_reference.hpp"
 
@@ -20,7 +21,7 @@ namespace mc = drillsim::model_mc;
 
 constexpr double pi = 3.141592653589793238462643383279502884;
 
-class LinearCovariance final : public drillsim::Solver {
+class LinearCovariance final : public mc::ContractSolver<LinearCovariance> {
  public:
   static drillsim::Schema schema() {
     return {
@@ -36,57 +37,21 @@ class LinearCovariance final : public drillsim::Solver {
 
   explicit LinearCovariance(const drillsim::ParameterSet& p) : dt_(p.real("dt")), role_(p.text("response_dof")) {}
 
-  Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
-    try {
-      Setup setup;
-      check_rules(context, report, setup);
-      return Status::ok();
-    } catch (const std::exception& error) {
-      return Status::failure(error.what());
-    }
-  }
-
-  Status run(drillsim::StudyContext& context) noexcept override {
-    try {
-      drillsim::RunReport report(context);
-      Setup setup;
-      check_rules(context, report, setup);
-      DRILLSIM_TRY(report.status());
-      write(context, setup);
-      return Status::ok();
-    } catch (const std::exception& error) {
-      return Status::failure(error.what());
-    }
-  }
+  friend class mc::ContractSolver<LinearCovariance>;
 
  private:
-  struct Setup {
-    mc::ModelSystem system = {};
-    mc::StationaryReference exact = {};
-    double spectral_density = 0.0;
-    std::string unit = {};
-  };
+  using Setup = mc::ModelSetup;
 
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
-    auto* model = context.get<drillsim::ElementModel>("model");
-    auto* excitation = context.get<drillsim::RandomInput>("excitation");
-    if (!drillsim::require_dof_roles(report, *model, {drillsim::dof_roles::excitation, role_}, "linear_covariance"))
-      return;
-    const Status built = mc::make_system(*model, nullptr, setup.system);
-    if (!built) return report.failed("model", built);
-    const Status uncontrolled = mc::require_no_controller(setup.system, "linear_covariance");
-    if (!uncontrolled) return report.failed("model", uncontrolled);
-    setup.spectral_density = mc::white_noise_density(*excitation, dt_);
-    if (!std::isfinite(setup.spectral_density))
-      return report.error_at("excitation", "plugin", "linear_covariance needs white noise (variance ~ 1/dt)");
-    const auto dof = static_cast<std::size_t>(model->dof(role_));
+    const mc::SetupNeeds needs{"linear_covariance", role_, true, false, false};
+    if (!mc::set_up_model(context, report, needs, dt_, setup)) return;
+    setup.has_reference = true;
     const Status exact =
-        mc::lyapunov_reference(setup.system, dof, setup.spectral_density, excitation->mean(dt_), setup.exact);
+        mc::lyapunov_reference(setup.system, setup.response, setup.spectral_density, setup.noise_mean, setup.reference);
     if (!exact) return report.error_at("model", "plugin", exact.message());
-    setup.unit = mc::coordinate_unit(*model, dof);
   }
 
-  static void write(drillsim::StudyContext& context, const Setup& setup) {
+  static Status run_checked(drillsim::StudyContext& context, const Setup& setup) {
     auto& sink = context.results();
     const mc::ModelSystem& s = setup.system;
     const double S0 = setup.spectral_density;
@@ -106,10 +71,11 @@ class LinearCovariance final : public drillsim::Solver {
     const bool one = s.dofs == 1;
     const double m = s.mass(0, 0), c = s.damping(0, 0), k = s.stiffness(0, 0);
     const std::string& u = setup.unit;
-    if (setup.exact.has_displacement)
-      put("displacement", setup.exact.displacement, u, u + "2", one ? pi * S0 / (c * k) : NAN);
-    put("rate", setup.exact.rate, u + "_per_s", u + "2_per_s2", one ? pi * S0 / (c * m) : NAN);
+    if (setup.reference.has_displacement)
+      put("displacement", setup.reference.displacement, u, u + "2", one ? pi * S0 / (c * k) : NAN);
+    put("rate", setup.reference.rate, u + "_per_s", u + "2_per_s2", one ? pi * S0 / (c * m) : NAN);
     for (const auto& [name, value] : s.model->derived_quantities()) sink.scalar("model." + name, value);
+    return Status::ok();
   }
 
   double dt_;

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "engines/model/contact_events.hpp"
+#include "engines/model/model_setup.hpp"
 #include "engines/model/model_system.hpp"
 #include "engines/model/stationary_reference.hpp"
 
@@ -36,7 +37,7 @@ constexpr std::size_t values_per_sample = window_values + 2;  // and the final x
 // With stick events: stick ratio, 1{stick-slip}, severity index, steps the drive was at a limit.
 constexpr std::size_t stick_values = 4;
 
-class MonteCarlo final : public drillsim::Solver {
+class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
  public:
   static drillsim::Schema schema() {
     using drillsim::real;
@@ -107,35 +108,10 @@ class MonteCarlo final : public drillsim::Solver {
                                      "<= the steps from statistics_start to duration)");
   }
 
-  Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
-    try {
-      Setup setup;
-      check_rules(context, report, setup);
-      return Status::ok();
-    } catch (const std::exception& error) {
-      return Status::failure(error.what());
-    }
-  }
-
-  Status run(drillsim::StudyContext& context) noexcept override {
-    try {
-      drillsim::RunReport report(context);
-      Setup setup;
-      check_rules(context, report, setup);
-      DRILLSIM_TRY(report.status());
-      return run_checked(context, setup);
-    } catch (const std::exception& error) {
-      return Status::failure(error.what());
-    }
-  }
+  friend class mc::ContractSolver<MonteCarlo>;
 
  private:
-  struct Setup {
-    mc::ModelSystem system = {};
-    std::size_t response = 0;
-    std::string unit = {};
-    bool has_reference = false;
-    mc::StationaryReference reference = {};
+  struct Setup : mc::ModelSetup {
     mc::StickRule rule = {};
     std::size_t bit_contact = 0;  // the contact whose stick-slip is reported
     drillsim::Controller* controller = nullptr;
@@ -146,28 +122,14 @@ class MonteCarlo final : public drillsim::Solver {
 
   /// Every rule run_checked() relies on, before any sample is drawn.
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
-    auto* model = context.get<drillsim::ElementModel>("model");
+    if (!mc::set_up_model(context, report, {"monte_carlo", response_role_, false, true}, dt_, setup)) return;
+    const drillsim::ElementModel* model = setup.system.model;
     auto* excitation = context.get<drillsim::RandomInput>("excitation");
-    const auto* friction = context.get<drillsim::FrictionLaw>("friction");
-    if (!drillsim::require_dof_roles(report, *model, {drillsim::dof_roles::excitation}, "the [excitation] force"))
-      return;
-    if (model->dof(response_role_) < 0) {
-      report.error("response_dof", "the model has no DOF of role '" + response_role_ +
-                                       "' (its roles: " + drillsim::dof_role_list(*model) + ")");
-      return;
-    }
-    const Status built = mc::make_system(*model, friction, setup.system);
-    if (!built) return report.failed("model", built);
-    setup.response = static_cast<std::size_t>(model->dof(response_role_));
-    setup.unit = mc::coordinate_unit(*model, setup.response);
-    if (std::find(setup.system.driven_dofs.begin(), setup.system.driven_dofs.end(), setup.response) !=
-        setup.system.driven_dofs.end())
-      report.error("response_dof", "'" + response_role_ + "' is driven at a prescribed speed: nothing to estimate");
 
     // contact_model = slip_only: slip forces without a stick state (engines/model/model_system.hpp), right only
     // while white noise acts on each contact DOF, which leaves no stick phase of finite length. Anything else is
     // refused there; stick_slip handles the stick phase.
-    const bool white = std::isfinite(mc::white_noise_density(*excitation, dt_));
+    const bool white = std::isfinite(setup.spectral_density);
     if (!stick_)
       for (const drillsim::ContactPoint& contact : setup.system.contacts)
         if (!white || contact.dof != setup.system.excitation_dof)
@@ -196,20 +158,7 @@ class MonteCarlo final : public drillsim::Solver {
     if (!std::isfinite(mean) || !std::isfinite(variance))
       report.error_at("excitation", "",
                       "its mean or variance at dt = " + std::to_string(dt_) + " s is not a finite number");
-    if (reference_ != "none") {
-      const double S0 = mc::white_noise_density(*excitation, dt_);
-      if (!std::isfinite(S0)) {
-        report.error("reference", "\"" + reference_ + "\" needs a white-noise excitation (e.g. white_noise)");
-      } else {
-        const Status made = reference_ == "fokker_planck"
-                                ? mc::fokker_planck_reference(setup.system, S0, mean, setup.reference)
-                                : mc::lyapunov_reference(setup.system, setup.response, S0, mean, setup.reference);
-        if (!made) report.error("reference", "\"" + reference_ + "\" does not apply: " + made.message());
-        setup.has_reference = static_cast<bool>(made);
-        if (made && reference_ == "fokker_planck" && setup.response != 0)
-          report.error("response_dof", "the Fokker-Planck reference is for the model's one DOF");
-      }
-    }
+    mc::set_up_reference(report, reference_, setup);
     drillsim::require_memory(report, "samples", 8.0 * static_cast<double>(samples_) * width_,
                              std::to_string(samples_) + " samples x " + std::to_string(width_) + " values");
   }

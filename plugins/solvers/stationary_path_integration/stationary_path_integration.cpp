@@ -16,6 +16,7 @@
 
 #include "engines/model/gaussian_closure.hpp"
 #include "engines/model/model_path_integration.hpp"
+#include "engines/model/model_setup.hpp"
 #include "engines/model/model_system.hpp"
 #include "engines/model/moment_keys.hpp"
 #include "engines/model/stationary_reference.hpp"
@@ -26,7 +27,7 @@ using drillsim::Status;
 namespace mc = drillsim::model_mc;
 namespace pi = drillsim::path_integration;
 
-class StationaryPathIntegration final : public drillsim::Solver {
+class StationaryPathIntegration final : public mc::ContractSolver<StationaryPathIntegration> {
  public:
   static drillsim::Schema schema() {
     using drillsim::integer;
@@ -83,55 +84,17 @@ class StationaryPathIntegration final : public drillsim::Solver {
       throw drillsim::ParameterError("x_max", "x_max is not above x_min (rule: a grid range)");
   }
 
-  Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
-    try {
-      Setup setup;
-      check_rules(context, report, setup);
-      return Status::ok();
-    } catch (const std::exception& error) {
-      return Status::failure(error.what());
-    }
-  }
-
-  Status run(drillsim::StudyContext& context) noexcept override {
-    try {
-      drillsim::RunReport report(context);
-      Setup setup;
-      check_rules(context, report, setup);
-      DRILLSIM_TRY(report.status());
-      return run_checked(context, setup);
-    } catch (const std::exception& error) {
-      return Status::failure(error.what());
-    }
-  }
+  friend class mc::ContractSolver<StationaryPathIntegration>;
 
  private:
-  struct Setup {
-    mc::ModelSystem system = {};
-    double spectral_density = 0.0, noise_mean = 0.0;
+  struct Setup : mc::ModelSetup {
     std::size_t steps = 0;
-    bool has_reference = false;
-    mc::StationaryReference reference = {};
-    std::string unit = {};
   };
 
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
-    auto* model = context.get<drillsim::ElementModel>("model");
-    auto* excitation = context.get<drillsim::RandomInput>("excitation");
-    const auto* friction = context.get<drillsim::FrictionLaw>("friction");
-    if (!drillsim::require_dof_roles(report, *model, {drillsim::dof_roles::excitation}, "the [excitation] force"))
-      return;
-    const Status built = mc::make_system(*model, friction, setup.system);
-    if (!built) return report.failed("model", built);
-    const Status uncontrolled = mc::require_no_controller(setup.system, "stationary_path_integration");
-    if (!uncontrolled) return report.failed("model", uncontrolled);
+    if (!mc::set_up_model(context, report, {"stationary_path_integration", ""}, dt_, setup)) return;
     const Status fits = mc::check_path_integrable(setup.system);
     if (!fits) return report.error_at("model", "plugin", fits.message());
-    setup.unit = mc::coordinate_unit(*model, 0);
-    setup.spectral_density = mc::white_noise_density(*excitation, dt_);
-    if (!std::isfinite(setup.spectral_density))
-      return report.error_at("excitation", "plugin", "stationary_path_integration needs white noise (variance ~ 1/dt)");
-    setup.noise_mean = excitation->mean(dt_);
     const bool first = setup.system.first_order;
     if (first) {
       if (has_x_) report.error(p_x_key(), "the model is of first order (one rate): the grid has no x axis");
@@ -153,12 +116,7 @@ class StationaryPathIntegration final : public drillsim::Solver {
       setup.steps = steps_;
     }
     if (setup.system.contacts.size() > 1) report.error_at("model", "plugin", "more than one friction contact");
-    if (reference_ == "fokker_planck") {
-      const Status made =
-          mc::fokker_planck_reference(setup.system, setup.spectral_density, setup.noise_mean, setup.reference);
-      if (!made) report.error("reference", "\"fokker_planck\" does not apply: " + made.message());
-      setup.has_reference = static_cast<bool>(made);
-    }
+    mc::set_up_reference(report, reference_, setup);
   }
 
   [[nodiscard]] std::string p_x_key() const { return "x_cells"; }

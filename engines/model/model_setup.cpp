@@ -1,0 +1,58 @@
+#include "engines/model/model_setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace drillsim::model_mc {
+
+bool set_up_model(StudyContext& context, ConfigReport& report, const SetupNeeds& needs, double dt, ModelSetup& out) {
+  auto* model = context.get<ElementModel>("model");
+  auto* excitation = context.get<RandomInput>("excitation");
+  const auto* friction = needs.friction ? context.get<FrictionLaw>("friction") : nullptr;
+  if (!require_dof_roles(report, *model, {dof_roles::excitation}, "the [excitation] force")) return false;
+  if (!needs.response_role.empty() && model->dof(needs.response_role) < 0) {
+    report.error("response_dof", "the model has no DOF of role '" + needs.response_role +
+                                     "' (its roles: " + dof_role_list(*model) + ")");
+    return false;
+  }
+  const Status built = make_system(*model, friction, out.system);
+  if (!built) {
+    report.failed("model", built);
+    return false;
+  }
+  if (!needs.controller) {
+    const Status uncontrolled = require_no_controller(out.system, needs.solver);
+    if (!uncontrolled) {
+      report.failed("model", uncontrolled);
+      return false;
+    }
+  }
+  out.response = needs.response_role.empty() ? 0 : static_cast<std::size_t>(model->dof(needs.response_role));
+  out.unit = coordinate_unit(*model, out.response);
+  const auto& driven = out.system.driven_dofs;
+  if (!needs.response_role.empty() && std::find(driven.begin(), driven.end(), out.response) != driven.end())
+    report.error("response_dof", "'" + needs.response_role + "' is driven at a prescribed speed: nothing to estimate");
+  out.spectral_density = white_noise_density(*excitation, dt);
+  out.noise_mean = excitation->mean(dt);
+  if (needs.white_noise && !std::isfinite(out.spectral_density)) {
+    report.error_at("excitation", "plugin", needs.solver + " needs white noise (variance ~ 1/dt)");
+    return false;
+  }
+  return true;
+}
+
+void set_up_reference(ConfigReport& report, const std::string& reference, ModelSetup& out) {
+  if (reference == "none") return;
+  if (!std::isfinite(out.spectral_density))
+    return report.error("reference", "\"" + reference + "\" needs a white-noise excitation (e.g. white_noise)");
+  const double S0 = out.spectral_density;
+  const Status made = reference == "fokker_planck"
+                          ? fokker_planck_reference(out.system, S0, out.noise_mean, out.reference)
+                          : lyapunov_reference(out.system, out.response, S0, out.noise_mean, out.reference);
+  if (!made) report.error("reference", "\"" + reference + "\" does not apply: " + made.message());
+  out.has_reference = static_cast<bool>(made);
+  if (made && reference == "fokker_planck" && out.response != 0)
+    report.error("response_dof", "the Fokker-Planck reference is for the model's one DOF");
+}
+
+}  // namespace drillsim::model_mc
