@@ -1,3 +1,4 @@
 # 2-D (x, x') path integration of any system with a Gaussian short-time transition (path_integration, [pi]).
-drillsim_add_model_code(path_integration_engine SOURCES grid.cpp transition.cpp path_integrator.cpp first_order.cpp)
+drillsim_add_model_code(path_integration_engine SOURCES grid.cpp transition.cpp path_integrator.cpp first_order.cpp
+                        kernel_resolution.cpp)
 target_include_directories(path_integration_engine PUBLIC "${PROJECT_SOURCE_DIR}")

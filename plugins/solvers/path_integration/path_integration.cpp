@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "engines/path_integration/grid.hpp"
+#include "engines/path_integration/kernel_resolution.hpp"
 #include "engines/path_integration/path_integrator.hpp"
 #include "engines/stick_slip/reference_cycle.hpp"
 #include "engines/stick_slip/sdof_system.hpp"
@@ -166,18 +167,19 @@ class PathIntegration final : public drillsim::Solver {
   }
 
   Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
-    const Status status = guarded(context, true);
+    const Status status = guarded(context, &report);
     if (!status) report.failed("", status);
     return Status::ok();
   }
 
-  Status run(drillsim::StudyContext& context) noexcept override { return guarded(context, false); }
+  Status run(drillsim::StudyContext& context) noexcept override { return guarded(context, nullptr); }
 
  private:
-  /// `dry`: everything up to the first path-integration step (the cycle, the grid, the starting field).
-  Status guarded(drillsim::StudyContext& context, bool dry) noexcept {
+  /// With a `check` report (dry run): everything up to the first path-integration step (the cycle, the grid, the
+  /// starting field), its warnings into `check`.
+  Status guarded(drillsim::StudyContext& context, drillsim::ConfigReport* check) noexcept {
     try {
-      return run_study(context, dry);
+      return run_study(context, check);
     } catch (const drillsim::ParameterError& error) {
       return Status::invalid_key(error.key(), error.what());
     } catch (const std::invalid_argument& error) {
@@ -187,7 +189,8 @@ class PathIntegration final : public drillsim::Solver {
     }
   }
 
-  Status run_study(drillsim::StudyContext& context, bool dry) {
+  Status run_study(drillsim::StudyContext& context, drillsim::ConfigReport* check) {
+    const bool dry = check != nullptr;
     auto* model = context.get<drillsim::ElementModel>("model");
     auto* bit = context.get<drillsim::BitRockLaw>("bit_rock");
     auto* friction = context.get<drillsim::FrictionLaw>("friction");
@@ -336,7 +339,18 @@ class PathIntegration final : public drillsim::Solver {
       }
     }
 
+    // One step's x-kernel against the x nodes (docs/path-integration.md 8.1), in eq 4.22's units: x'' + c x' + x.
+    const auto substeps = static_cast<std::size_t>(p_.integer("substeps"));
+    const double tau = delta / static_cast<double>(substeps);
+    const pi::KernelResolution resolution =
+        pi::x_kernel_resolution(G, tau, 1.0, system.c, grid.x(), grid.order(), grid.dx(), spec_.x_max - spec_.x_min);
+    if (resolution.ratio < pi::refuse_ratio)
+      return Status::invalid_key("substeps", pi::describe(resolution, "step (marked interval / substeps)", "x_cells"));
+    if (dry && resolution.ratio < pi::warn_ratio)
+      check->warning("substeps", pi::describe(resolution, "step (marked interval / substeps)", "x_cells") +
+                                     " (an error above the step's bias is likely)");
     if (dry) return Status::ok();
+    results.scalar("pi.x_kernel_sd_over_node_gap", resolution.ratio);
     const pi::SdofSlip slip(system, G, noise_mean);
     pi::Options options;
     options.truncation = truncation;
@@ -363,8 +377,6 @@ class PathIntegration final : public drillsim::Solver {
     std::stable_sort(order.begin(), order.end(),
                      [&](std::size_t a, std::size_t b) { return outputs[a].time < outputs[b].time; });
 
-    const auto substeps = static_cast<std::size_t>(p_.integer("substeps"));
-    const double tau = delta / static_cast<double>(substeps);
     std::vector<Snapshot> snapshots(outputs.size());
     drillsim::Table balance{"pi/balance",
                             "probability balance after every path-integration step",

@@ -20,6 +20,8 @@
 #include "engines/model/model_system.hpp"
 #include "engines/model/moment_keys.hpp"
 #include "engines/model/stationary_reference.hpp"
+#include "engines/path_integration/grid.hpp"
+#include "engines/path_integration/kernel_resolution.hpp"
 
 namespace {
 
@@ -89,6 +91,7 @@ class StationaryPathIntegration final : public mc::ContractSolver<StationaryPath
  private:
   struct Setup : mc::ModelSetup {
     std::size_t steps = 0;
+    double x_kernel_ratio = NAN;  // second order: the step's x-kernel sd over the widest x-node gap
   };
 
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
@@ -114,12 +117,34 @@ class StationaryPathIntegration final : public mc::ContractSolver<StationaryPath
       if (!complete_x_) report.error(p_x_key(), "a second-order model needs x_min, x_max and x_cells");
       if (!has_duration_) report.error("duration", "a second-order model is stepped: give duration");
       setup.steps = steps_;
+      if (complete_x_) check_x_kernel(report, setup);
     }
     if (setup.system.contacts.size() > 1) report.error_at("model", "plugin", "more than one friction contact");
     mc::set_up_reference(report, reference_, setup);
   }
 
   [[nodiscard]] std::string p_x_key() const { return "x_cells"; }
+
+  /// A step whose x-kernel (sd ~ sqrt(G tau^3 / 3)) is narrow against the x nodes gives a wrong density without
+  /// any sign in the probability balance (docs/path-integration.md 8.1): refused below refuse_ratio, warned
+  /// below warn_ratio, at the `tau` key. The kernel is the linear part's (M, C, K), the engine's at leading order.
+  void check_x_kernel(drillsim::ConfigReport& report, Setup& setup) const {
+    const mc::ModelSystem& s = setup.system;
+    const double m = s.mass(0, 0);
+    const double G = 2.0 * 3.141592653589793238462643383279502884 * setup.spectral_density / (m * m);
+    pi::GridSpec spec;
+    spec.x_min = x_min_, spec.x_max = x_max_, spec.x_cells = x_cells_;
+    spec.v_min = rate_min_, spec.v_max = rate_max_, spec.v_cells = rate_cells_;
+    spec.order = order_;
+    const pi::Grid grid(spec);
+    const pi::KernelResolution r = pi::x_kernel_resolution(G, tau_, s.stiffness(0, 0) / m, s.damping(0, 0) / m,
+                                                           grid.x(), order_, grid.dx(), x_max_ - x_min_);
+    setup.x_kernel_ratio = r.ratio;
+    if (r.ratio < pi::refuse_ratio)
+      report.error("tau", pi::describe(r, "tau", "x_cells"));
+    else if (r.ratio < pi::warn_ratio)
+      report.warning("tau", pi::describe(r, "tau", "x_cells") + " (an error above the step's bias is likely)");
+  }
 
   Status run_checked(drillsim::StudyContext& context, const Setup& setup) const {
     auto& sink = context.results();
@@ -168,6 +193,7 @@ class StationaryPathIntegration final : public mc::ContractSolver<StationaryPath
       put("rate", run.mean_v, run.second_moment_v, run.negative_v, u + "_per_s", u + "2_per_s2",
           ref ? &ref->rate : nullptr);
       sink.scalar("pi.steps", static_cast<double>(run.steps));
+      sink.scalar("pi.x_kernel_sd_over_node_gap", setup.x_kernel_ratio);
       sink.scalar("pi.last_step_relative_change", run.last_change);
       sink.scalar("pi.outflow", run.outflow);
       // The kernel's resolution is reported for a linear kernel only (the engine's StepReport: NaN otherwise).
