@@ -13,6 +13,14 @@
 
 namespace drillsim::model_mc {
 
+/// Whether moment k (0 mean, 1 second moment, 2 P(< 0)) of an exact reference is zero: for the mean, |mean| at or
+/// below 1e-9 of the rms (round-off of a symmetric density's quadrature), else exactly 0. A zero exact value has no
+/// relative error: the solvers write the absolute error `_error` instead.
+inline bool exact_is_zero(const StationaryMoments& exact, std::size_t k) {
+  if (k == 0) return std::abs(exact.mean) <= 1e-9 * std::sqrt(exact.second_moment);
+  return (k == 1 ? exact.second_moment : exact.negative_probability) == 0.0;
+}
+
 inline void write_moments(ResultSink& sink, const std::string& prefix, const StationaryMoments& estimate,
                           const std::string& unit, const std::string& unit2, const StationaryMoments* exact) {
   const double values[] = {estimate.mean, estimate.second_moment, estimate.negative_probability};
@@ -22,7 +30,7 @@ inline void write_moments(ResultSink& sink, const std::string& prefix, const Sta
     sink.scalar(key, values[k]);
     if (exact == nullptr) continue;
     const double exact_values[] = {exact->mean, exact->second_moment, exact->negative_probability};
-    const bool zero = k == 0 ? std::abs(exact->mean) <= 1e-9 * std::sqrt(exact->second_moment) : exact_values[k] == 0.0;
+    const bool zero = exact_is_zero(*exact, k);
     sink.scalar(key + "_exact", zero ? 0.0 : exact_values[k]);
     if (zero)
       sink.scalar(key + "_error", values[k]);

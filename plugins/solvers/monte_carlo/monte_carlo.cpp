@@ -24,6 +24,7 @@
 #include "engines/model/contact_events.hpp"
 #include "engines/model/model_setup.hpp"
 #include "engines/model/model_system.hpp"
+#include "engines/model/moment_keys.hpp"
 #include "engines/model/stationary_reference.hpp"
 
 namespace {
@@ -355,10 +356,18 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         sink.scalar(key, m.mean);
         sink.scalar(key + "_stderr", m.mean_stderr);
         if (exact == nullptr) continue;
-        sink.scalar(key + "_exact", exact_values[i]);
-        // A zero standard error (every sample on one side of 0) leaves no z-score: the relative error instead.
-        if (m.mean_stderr > 0.0) sink.scalar(key + "_z", (m.mean - exact_values[i]) / m.mean_stderr);
-        if (exact_values[i] != 0.0) sink.scalar(key + "_relative_error", m.mean / exact_values[i] - 1.0);
+        // An exact value that is zero (a symmetric density's mean, which the reference's quadrature gives as
+        // round-off of either sign, ~1e-18) has no relative error: the absolute error _error instead, beside the
+        // z-score (engines/model/moment_keys.hpp).
+        const bool zero = mc::exact_is_zero(*exact, i);
+        const double target = zero ? 0.0 : exact_values[i];
+        sink.scalar(key + "_exact", target);
+        // A zero standard error (every sample on one side of 0) leaves no z-score: the error alone.
+        if (m.mean_stderr > 0.0) sink.scalar(key + "_z", (m.mean - target) / m.mean_stderr);
+        if (zero)
+          sink.scalar(key + "_error", m.mean);
+        else
+          sink.scalar(key + "_relative_error", m.mean / target - 1.0);
       }
     };
     const std::string& u = setup.unit;
