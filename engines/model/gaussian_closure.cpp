@@ -172,6 +172,31 @@ Status contact_expectations(const ModelSystem& s, const ContactPoint& c, const q
   return Status::ok();
 }
 
+/// A contact's E[h] and E[dh/du] for the transient closure, where the speed may start without spread: with
+/// variance 0 the law's own value and slope at u = m (m != 0; at m = 0 the jump's slope is a delta: refused),
+/// else contact_expectations. A contact without force (F_N r = 0) adds nothing.
+Status contact_moments(const ModelSystem& s, const ContactPoint& c, const quadrature::GaussLegendreRule& rule, double m,
+                       double variance, double& mean_force, double& slope) {
+  mean_force = 0.0, slope = 0.0;
+  const double scale = c.normal_force * c.lever_arm;
+  if (scale == 0.0) return Status::ok();
+  if (variance > 0.0) return contact_expectations(s, c, rule, m, std::sqrt(variance), mean_force, slope);
+  if (m == 0.0)
+    return Status::invalid("[model] the contact DOF " + std::to_string(c.dof) +
+                           " starts at its ground speed without spread: the closure's slope of the law's jump there "
+                           "is a delta (give the initial rate a value off the ground speed)");
+  double speed = std::abs(m), mu = 0.0, derivative = 0.0;
+  FrictionRequest request;
+  request.count = 1;
+  request.sliding_speed = &speed;
+  request.coefficient = &mu;
+  request.derivative = &derivative;
+  s.friction->kinetic(request);
+  mean_force = scale * mu * (m > 0.0 ? 1.0 : -1.0);
+  slope = scale * derivative;  // d/du [mu(|u|) sgn u] = mu'(|u|)
+  return Status::ok();
+}
+
 bool stable(const Eigen::MatrixXd& A) {
   const Eigen::EigenSolver<Eigen::MatrixXd> eigen(A, false);
   if (eigen.info() != Eigen::Success) return false;
@@ -314,6 +339,113 @@ Status gaussian_closure(const ModelSystem& s, double S0, double noise_mean, cons
     return Status::ok();
   } catch (const std::exception& error) {
     return Status::failure(std::string("gaussian closure: ") + error.what());
+  }
+}
+
+Status gaussian_closure_transient(const ModelSystem& s, double S0, double noise_mean, const ClosureOptions& options,
+                                  const TransientPlan& plan, std::vector<TransientMoments>& out) {
+  try {
+    out.clear();
+    if (!s.driven_dofs.empty())
+      return Status::invalid(
+          "[model] drives a DOF at a prescribed speed: the transient closure marches the free model only");
+    if (!(S0 >= 0.0)) return Status::invalid("the excitation is not white noise of density S0 >= 0");
+    if (!(plan.step > 0.0)) return Status::invalid("the transient step is not positive");
+    Layout L;
+    L.n = s.dofs;
+    L.first_order = s.first_order;
+    L.size = s.first_order ? L.n : 2 * L.n;
+    L.speed_offset = s.first_order ? 0 : L.n;
+    const auto n = static_cast<Eigen::Index>(L.n), size = static_cast<Eigen::Index>(L.size);
+    const auto e = static_cast<Eigen::Index>(s.excitation_dof);
+    if (plan.start_mean.size() != size || plan.start_covariance.rows() != size || plan.start_covariance.cols() != size)
+      return Status::invalid("the transient start state has the wrong size (" + std::to_string(L.size) + " expected)");
+    Eigen::VectorXd load = s.load;
+    load(e) += noise_mean;
+    const Eigen::MatrixXd mass_inverse = s.mass.inverse();
+    Eigen::MatrixXd Q;
+    if (s.first_order) {
+      const Eigen::VectorXd b = mass_inverse.col(e);
+      Q = 2.0 * pi * S0 * b * b.transpose();
+    } else {
+      Q = linear::force_noise_intensity(s.mass, e, S0);
+    }
+    std::vector<std::size_t> dims;
+    if (s.nonlinear) DRILLSIM_TRY(force_dimensions(s, L, plan.start_mean, plan.start_covariance, dims));
+    std::size_t order = options.hermite_order;
+    if (!dims.empty()) {
+      const double fit =
+          std::floor(std::pow(static_cast<double>(options.max_nodes), 1.0 / static_cast<double>(dims.size())) + 1e-9);
+      order = std::min(order, static_cast<std::size_t>(fit));
+      if (order < 3)
+        return Status::invalid("[model] its nonlinear force depends on " + std::to_string(dims.size()) +
+                               " state components: a product Gauss-Hermite rule of order 3 needs more than " +
+                               std::to_string(options.max_nodes) + " nodes");
+    }
+    const auto hermite = quadrature::gauss_hermite(std::max<std::size_t>(order, 1));
+    const auto legendre = quadrature::gauss_legendre(options.legendre_order);
+
+    // The moment equations of the closure (Roberts & Spanos 1990, ch. 5; seed eqs 5.19-5.21 in time):
+    //   mean' = E[F(z)],   P' = A_eq P + P A_eq^T + Q,   A_eq = E[dF/dz] under N(mean, P).
+    auto rates = [&](const Eigen::VectorXd& mean, const Eigen::MatrixXd& P, Eigen::VectorXd& dmean,
+                     Eigen::MatrixXd& dP) -> Status {
+      Expectations E;
+      E.force = Eigen::VectorXd::Zero(n);
+      E.dq = Eigen::MatrixXd::Zero(n, n);
+      E.dv = Eigen::MatrixXd::Zero(n, n);
+      DRILLSIM_TRY(force_expectations(s, L, dims, hermite, mean, P, E));
+      for (const ContactPoint& c : s.contacts) {
+        const auto i = static_cast<Eigen::Index>(L.speed_offset + c.dof), d = static_cast<Eigen::Index>(c.dof);
+        double force = 0.0, slope = 0.0;
+        DRILLSIM_TRY(contact_moments(s, c, legendre, mean(i) - c.ground_speed, P(i, i), force, slope));
+        E.force(d) += force;
+        E.dv(d, d) += slope;
+      }
+      Eigen::MatrixXd A;
+      if (s.first_order) {
+        dmean = mass_inverse * (load - s.damping * mean - E.force);
+        A = -mass_inverse * (s.damping + E.dv);
+      } else {
+        dmean.resize(size);
+        dmean.head(n) = mean.tail(n);
+        dmean.tail(n) = mass_inverse * (load - s.damping * mean.tail(n) - s.stiffness * mean.head(n) - E.force);
+        A = linear::state_matrix(s.mass, s.damping + E.dv, s.stiffness + E.dq);
+      }
+      dP = A * P + P * A.transpose() + Q;
+      return Status::ok();
+    };
+
+    Eigen::VectorXd mean = plan.start_mean;
+    Eigen::MatrixXd P = plan.start_covariance;
+    const double h = plan.step;
+    std::uint64_t done = 0;
+    for (const std::uint64_t target : plan.record_steps) {
+      if (target < done) return Status::invalid("the transient output instants are not ascending");
+      for (; done < target; ++done) {
+        // Classical RK4 on (mean, P); P is symmetrised after each step against round-off drift.
+        Eigen::VectorXd k1m, k2m, k3m, k4m;
+        Eigen::MatrixXd k1p, k2p, k3p, k4p;
+        DRILLSIM_TRY(rates(mean, P, k1m, k1p));
+        DRILLSIM_TRY(rates(mean + 0.5 * h * k1m, P + 0.5 * h * k1p, k2m, k2p));
+        DRILLSIM_TRY(rates(mean + 0.5 * h * k2m, P + 0.5 * h * k2p, k3m, k3p));
+        DRILLSIM_TRY(rates(mean + h * k3m, P + h * k3p, k4m, k4p));
+        mean += h / 6.0 * (k1m + 2.0 * k2m + 2.0 * k3m + k4m);
+        P += h / 6.0 * (k1p + 2.0 * k2p + 2.0 * k3p + k4p);
+        P = 0.5 * (P + P.transpose()).eval();
+        if (!mean.allFinite() || !P.allFinite())
+          return Status::error(StatusCode::diverged, "the transient closure diverged at t = " +
+                                                         std::to_string(static_cast<double>(done + 1) * h) +
+                                                         " s (a non-finite moment): reduce the step");
+      }
+      TransientMoments m;
+      m.time = static_cast<double>(done) * h;
+      m.mean = mean;
+      m.covariance = P;
+      out.push_back(std::move(m));
+    }
+    return Status::ok();
+  } catch (const std::exception& error) {
+    return Status::failure(std::string("transient gaussian closure: ") + error.what());
   }
 }
 

@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -52,5 +53,32 @@ struct ClosureResult {
 /// system becomes unstable (no stationary Gaussian solution: a softening spring, too strong negative damping).
 Status gaussian_closure(const ModelSystem& system, double spectral_density, double noise_mean,
                         const ClosureOptions& options, ClosureResult& out);
+
+/// The transient closure's march: from N(start_mean, start_covariance) at t = 0 (the state layout of
+/// ClosureResult), RK4 steps of `step`, the moments recorded after each count of steps in `record_steps`
+/// (ascending).
+struct TransientPlan {
+  double step = 0.0;  // s
+  std::vector<std::uint64_t> record_steps = {};
+  Eigen::VectorXd start_mean = {};
+  Eigen::MatrixXd start_covariance = {};
+};
+
+struct TransientMoments {
+  double time = 0.0;                // s
+  Eigen::VectorXd mean = {};        // state mean, layout of ClosureResult
+  Eigen::MatrixXd covariance = {};  // state covariance
+};
+
+/// Transient Gaussian closure: the moment equations of the statistically linearised system marched in time,
+///   mean' = E[F(z)],   P' = A_eq P + P A_eq^T + Q,   A_eq = E[dF/dz] under N(mean, P),
+/// F the drift (M^-1 (b + mean_xi - C q' - K q - f) for the speeds; q' for the displacements), the expectations
+/// by the same Gauss-Hermite rule as the stationary closure (exact for a polynomial force of degree < 2 order).
+/// A linear model's equations are the exact moment equations (Lin & Cai 1995: the covariance equation of linear
+/// random vibration). Refuses a prescribed speed and a friction contact (see the .cpp); `diverged` on a
+/// non-finite moment.
+Status gaussian_closure_transient(const ModelSystem& system, double spectral_density, double noise_mean,
+                                  const ClosureOptions& options, const TransientPlan& plan,
+                                  std::vector<TransientMoments>& out);
 
 }  // namespace drillsim::model_mc

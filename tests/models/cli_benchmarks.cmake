@@ -40,3 +40,17 @@ add_test(NAME benchmarks.friction_equation_statistical_linearisation
          COMMAND bash "${benchmark_script}" ${benchmark_args} friction_equation_statistical_linearisation
                  rate.mean_rad_per_s~0.1339609=2e-7 rate.second_moment_rad2_per_s2~0.0388807=2e-7
                  closure.warnings~1=0.5 closure.converged~1=0.5)
+# The transient Gaussian closure (gaussian_closure, mode = "transient"; docs/benchmarks.md, section 7): a linear
+# oscillator from a displaced rest against its exact transient (Van Loan) at 7 instants, RK4's error far below the
+# 1e-6 bound; the Duffing oscillator against Monte Carlo at instants (4 SE plus the closure's bias bound) and its
+# long-time value against the stationary closure (tests/models/transient_benchmark.sh).
+set(transient_checks "")
+foreach(k RANGE 0 6)
+  list(APPEND transient_checks transient.${k}.displacement.variance_relative_error=1e-6
+       transient.${k}.rate.variance_relative_error=1e-6 transient.${k}.displacement.mean_m_relative_error=1e-6)
+endforeach()
+add_test(NAME benchmarks.linear_oscillator_transient
+         COMMAND bash "${benchmark_script}" ${benchmark_args} linear_oscillator_transient ${transient_checks})
+add_test(NAME benchmarks.duffing_transient
+         COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/transient_benchmark.sh" "${PROJECT_BINARY_DIR}/bin/drillsim"
+                 "${PROJECT_SOURCE_DIR}")

@@ -8,12 +8,20 @@
 // benchmarks of configs/benchmarks/ (docs/benchmarks.md). Where the closure is known to be poor (a friction
 // contact, a strongly hardening or softening force, negative damping) `check` and `run` warn.
 //
+// With mode = "transient" it marches the closure's moment equations in time instead
+// (engines/model/gaussian_closure.hpp: mean' = E[F], P' = A_eq P + P A_eq^T + Q) from a deterministic initial state and
+// reports the response DOF's moments at `output_times`, and the stationary closure's values beside them; for a linear
+// model with reference = "lyapunov" the exact transient moments (Van Loan 1978) and the relative errors
+// (docs/benchmarks.md, section 7).
+//
 // A plugin of its own rather than a branch of `statistical_linearisation`: that one is the chapter-5 solver, whose
 // schema (hook load, bit laws, output times) and summary keys belong to the axial-torsional bar; one plugin with
 // two disjoint schemas would accept keys that mean nothing for the other model.
 #include "engines/model/gaussian_closure.hpp"
 
+#include <Eigen/Dense>
 #include <cmath>
+#include <drillsim/linear_response.hpp>
 #include <drillsim/sdk.hpp>
 #include <string>
 #include <vector>
@@ -48,9 +56,28 @@ class GaussianClosure final : public mc::ContractSolver<GaussianClosure> {
             .at_most(200)
             .otherwise(std::int64_t{20}),
         drillsim::choice("reference", {"none", "fokker_planck", "lyapunov"},
-                         "exact stationary moments to compare with: the Fokker-Planck density of a one-DOF "
-                         "system with a potential, or the Lyapunov covariance of a linear model")
+                         "exact moments to compare with: the Fokker-Planck density of a one-DOF system with a "
+                         "potential (stationary), or a linear model's Lyapunov covariance (stationary) and Van Loan "
+                         "transient covariance (transient)")
             .otherwise(std::string("none")),
+        drillsim::choice("mode", {"stationary", "transient"},
+                         "stationary: the closure's fixed point; transient: its moment equations marched in time "
+                         "from the initial state")
+            .otherwise(std::string("stationary")),
+        drillsim::real("step", "s", "RK4 step of the transient moment equations (mode = \"transient\")")
+            .above(0.0)
+            .optional_without_default(),
+        drillsim::reals("output_times", "s",
+                        "instants of the transient moments, ascending, each a whole number of steps "
+                        "(mode = \"transient\")")
+            .otherwise(std::vector<double>{}),
+        drillsim::real("initial_displacement", "m or rad",
+                       "the response DOF's displacement at t = 0 (mode = \"transient\"; the others at rest, "
+                       "no spread; default 0)")
+            .optional_without_default(),
+        drillsim::real("initial_rate", "m/s or rad/s",
+                       "the response DOF's rate at t = 0 (mode = \"transient\"; default 0)")
+            .optional_without_default(),
     };
   }
   static std::vector<drillsim::Slot> slots() {
@@ -62,10 +89,31 @@ class GaussianClosure final : public mc::ContractSolver<GaussianClosure> {
   }
 
   explicit GaussianClosure(const drillsim::ParameterSet& p)
-      : dt_(p.real("dt")), role_(p.text("response_dof")), reference_(p.text("reference")) {
+      : dt_(p.real("dt")),
+        role_(p.text("response_dof")),
+        reference_(p.text("reference")),
+        transient_(p.text("mode") == "transient"),
+        initial_displacement_(p.has("initial_displacement") ? p.real("initial_displacement") : 0.0),
+        initial_rate_(p.has("initial_rate") ? p.real("initial_rate") : 0.0) {
     options_.tolerance = p.real("tolerance");
     options_.max_iterations = static_cast<std::size_t>(p.integer("max_iterations"));
     options_.hermite_order = static_cast<std::size_t>(p.integer("quadrature_order"));
+    const std::vector<double>& times = p.reals("output_times");
+    if (!transient_) {
+      for (const char* key : {"step", "output_times", "initial_displacement", "initial_rate"})
+        if (p.has(key) && (std::string(key) != "output_times" || !times.empty()))
+          throw drillsim::ParameterError(key, std::string(key) + " is for mode = \"transient\" only");
+      return;
+    }
+    if (!p.has("step")) throw drillsim::ParameterError("step", "mode = \"transient\" needs the RK4 step `step`");
+    if (times.empty())
+      throw drillsim::ParameterError("output_times", "mode = \"transient\" needs at least one output instant");
+    step_ = p.real("step");
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      if (k > 0 && !(times[k] > times[k - 1]))
+        throw drillsim::ParameterError("output_times", "output_times are not ascending (rule: t_k < t_k+1)");
+      record_steps_.push_back(drillsim::whole_count(times[k], step_, "output_times", "an output time / step"));
+    }
   }
 
   friend class mc::ContractSolver<GaussianClosure>;
@@ -73,19 +121,86 @@ class GaussianClosure final : public mc::ContractSolver<GaussianClosure> {
  private:
   struct Setup : mc::ModelSetup {
     mc::ClosureResult closure = {};
+    bool has_closure = false;                          // the stationary closure (transient: where it exists)
+    std::vector<mc::TransientMoments> transient = {};  // mode = transient, one per output instant
+    std::vector<mc::TransientMoments> exact = {};      // reference = lyapunov in transient mode
   };
 
   /// Runs the closure itself (it is cheap): a closure without a stationary solution is a config error.
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
     if (!mc::set_up_model(context, report, {"gaussian_closure", role_}, dt_, setup)) return;
+    if (transient_) return check_transient(report, setup);
     const Status closed =
         mc::gaussian_closure(setup.system, setup.spectral_density, setup.noise_mean, options_, setup.closure);
     if (!closed) return report.error_at("model", "plugin", closed.message());
+    setup.has_closure = true;
     for (const std::string& warning : setup.closure.warnings) report.warning_at("model", "plugin", warning);
     mc::set_up_reference(report, reference_, setup);
   }
 
-  static Status run_checked(drillsim::StudyContext& context, const Setup& setup) {
+  /// mode = transient: marches the moment equations (cheap: a few thousand RK4 steps of an n x n system), and with
+  /// reference = lyapunov the exact transient of a linear model.
+  void check_transient(drillsim::ConfigReport& report, Setup& setup) const {
+    const mc::ModelSystem& s = setup.system;
+    const auto n = static_cast<Eigen::Index>(s.dofs), size = s.first_order ? n : 2 * n;
+    const auto r = static_cast<Eigen::Index>(setup.response);
+    mc::TransientPlan plan;
+    plan.step = step_;
+    plan.record_steps = record_steps_;
+    plan.start_mean = Eigen::VectorXd::Zero(size);
+    plan.start_covariance = Eigen::MatrixXd::Zero(size, size);
+    if (s.first_order) {
+      if (initial_displacement_ != 0.0)
+        report.error("initial_displacement", "a first-order model's state is its rate: give initial_rate only");
+      plan.start_mean(r) = initial_rate_;
+    } else {
+      plan.start_mean(r) = initial_displacement_;
+      plan.start_mean(n + r) = initial_rate_;
+    }
+    const Status marched =
+        mc::gaussian_closure_transient(s, setup.spectral_density, setup.noise_mean, options_, plan, setup.transient);
+    if (!marched) return report.error_at("model", "plugin", marched.message());
+    // The stationary closure beside it, the long-time limit the transient must reach (none: e.g. no stable one).
+    setup.has_closure =
+        static_cast<bool>(mc::gaussian_closure(s, setup.spectral_density, setup.noise_mean, options_, setup.closure));
+    if (reference_ == "fokker_planck")
+      return report.error("reference",
+                          "\"fokker_planck\" is a stationary density: in mode = \"transient\" use "
+                          "\"lyapunov\" (a linear model) or \"none\"");
+    if (reference_ != "lyapunov") return;
+    if (s.nonlinear || !s.contacts.empty())
+      return report.error("reference",
+                          "\"lyapunov\" is exact for a linear model only (this one has a nonlinear "
+                          "force or a friction contact)");
+    // Exact: z(t) = Phi(t) (z0 - z_inf) + z_inf for the mean, P(t) = Phi P0 Phi^T + Qd(t) (Van Loan 1978).
+    Eigen::MatrixXd A, Q;
+    Eigen::VectorXd steady;
+    const auto e = static_cast<Eigen::Index>(s.excitation_dof);
+    Eigen::VectorXd load = s.load;
+    load(e) += setup.noise_mean;
+    if (s.first_order) {
+      A = -s.mass.inverse() * s.damping;
+      const Eigen::VectorXd b = s.mass.inverse().col(e);
+      Q = 2.0 * 3.141592653589793238462643383279502884 * setup.spectral_density * b * b.transpose();
+      steady = s.damping.fullPivLu().solve(load);
+    } else {
+      A = drillsim::linear::state_matrix(s.mass, s.damping, s.stiffness);
+      Q = drillsim::linear::force_noise_intensity(s.mass, e, setup.spectral_density);
+      steady = Eigen::VectorXd::Zero(size);
+      steady.head(n) = s.stiffness.fullPivLu().solve(load);
+    }
+    for (const mc::TransientMoments& m : setup.transient) {
+      const drillsim::linear::DiscreteMap map = drillsim::linear::discrete_covariance_map(A, Q, m.time);
+      mc::TransientMoments exact;
+      exact.time = m.time;
+      exact.mean = map.transition * (plan.start_mean - steady) + steady;
+      exact.covariance = map.transition * plan.start_covariance * map.transition.transpose() + map.noise_covariance;
+      setup.exact.push_back(std::move(exact));
+    }
+  }
+
+  Status run_checked(drillsim::StudyContext& context, const Setup& setup) const {
+    if (transient_) return write_transient(context, setup);
     auto& sink = context.results();
     const mc::ModelSystem& s = setup.system;
     const mc::ClosureResult& g = setup.closure;
@@ -118,8 +233,81 @@ class GaussianClosure final : public mc::ContractSolver<GaussianClosure> {
     return Status::ok();
   }
 
+  /// mode = transient: per instant k, transient.<k>.time_s and the response DOF's moments under
+  /// transient.<k>.displacement / .rate (mean, variance, second moment, P(< 0); with the exact transient _exact and
+  /// _relative_error), the table transient_moments, and the stationary closure's values under stationary.
+  static Status write_transient(drillsim::StudyContext& context, const Setup& setup) {
+    auto& sink = context.results();
+    const mc::ModelSystem& s = setup.system;
+    const auto n = static_cast<Eigen::Index>(s.dofs), r = static_cast<Eigen::Index>(setup.response);
+    const Eigen::Index x = r, v = s.first_order ? r : n + r;
+    const std::string& u = setup.unit;
+    sink.scalar("excitation_S0", setup.spectral_density);
+    sink.scalar("transient.instants", static_cast<double>(setup.transient.size()));
+    auto gaussian = [](const mc::TransientMoments& m, Eigen::Index i) -> mc::StationaryMoments {
+      const double mean = m.mean(i), variance = m.covariance(i, i);
+      const double negative =
+          variance > 0.0 ? 0.5 * std::erfc(mean / std::sqrt(2.0 * variance)) : (mean < 0.0 ? 1.0 : 0.0);
+      return {mean, variance + mean * mean, negative};
+    };
+    drillsim::Table table{
+        "transient_moments", "the response DOF's moments at the output instants (Gaussian closure)", {}};
+    std::vector<double> times, columns[5];
+    for (std::size_t k = 0; k < setup.transient.size(); ++k) {
+      const mc::TransientMoments& m = setup.transient[k];
+      const mc::TransientMoments* exact = setup.exact.empty() ? nullptr : &setup.exact[k];
+      const std::string prefix = "transient." + std::to_string(k);
+      sink.scalar(prefix + ".time_s", m.time);
+      auto put = [&](const std::string& name, Eigen::Index i, const std::string& unit, const std::string& unit2) {
+        const double variance = m.covariance(i, i);
+        sink.scalar(prefix + "." + name + ".variance_" + unit2, variance);
+        const mc::StationaryMoments estimate = gaussian(m, i);
+        mc::StationaryMoments exact_moments;
+        if (exact != nullptr) {
+          exact_moments = gaussian(*exact, i);
+          const double exact_variance = exact->covariance(i, i);
+          sink.scalar(prefix + "." + name + ".variance_" + unit2 + "_exact", exact_variance);
+          if (exact_variance != 0.0)
+            sink.scalar(prefix + "." + name + ".variance_relative_error", variance / exact_variance - 1.0);
+        }
+        mc::write_moments(sink, prefix + "." + name, estimate, unit, unit2,
+                          exact != nullptr ? &exact_moments : nullptr);
+      };
+      if (!s.first_order) put("displacement", x, u, u + "2");
+      put("rate", v, u + "_per_s", u + "2_per_s2");
+      times.push_back(m.time);
+      columns[0].push_back(s.first_order ? NAN : m.mean(x));
+      columns[1].push_back(s.first_order ? NAN : m.covariance(x, x));
+      columns[2].push_back(m.mean(v));
+      columns[3].push_back(m.covariance(v, v));
+      columns[4].push_back(s.first_order ? NAN : m.covariance(x, v));
+    }
+    table.columns = {{"time", "s", times},
+                     {"displacement_mean", u, columns[0]},
+                     {"displacement_variance", u + "^2", columns[1]},
+                     {"rate_mean", u + "/s", columns[2]},
+                     {"rate_variance", u + "^2/s^2", columns[3]},
+                     {"displacement_rate_covariance", u + "^2/s", columns[4]}};
+    sink.table(std::move(table));
+    sink.scalar("stationary.exists", setup.has_closure ? 1.0 : 0.0);
+    if (setup.has_closure) {
+      const mc::ClosureResult& g = setup.closure;
+      if (!s.first_order)
+        mc::write_moments(sink, "stationary.displacement", gaussian({0.0, g.mean, g.covariance}, x), u, u + "2",
+                          nullptr);
+      mc::write_moments(sink, "stationary.rate", gaussian({0.0, g.mean, g.covariance}, v), u + "_per_s", u + "2_per_s2",
+                        nullptr);
+    }
+    for (const auto& [name, value] : s.model->derived_quantities()) sink.scalar("model." + name, value);
+    return Status::ok();
+  }
+
   double dt_;
   std::string role_, reference_;
+  bool transient_;
+  double initial_displacement_, initial_rate_;
+  double step_ = 0.0;
+  std::vector<std::uint64_t> record_steps_ = {};
   mc::ClosureOptions options_ = {};
 };
 
