@@ -27,6 +27,39 @@ struct Layout {
   bool first_order = false;
 };
 
+/// The state layout of a system: second order z = (q, q'), first order z = w.
+Layout layout_of(const ModelSystem& s) {
+  Layout L;
+  L.n = s.dofs;
+  L.first_order = s.first_order;
+  L.size = s.first_order ? L.n : 2 * L.n;
+  L.speed_offset = s.first_order ? 0 : L.n;
+  return L;
+}
+
+/// Q = 2 pi S0 b b^T of white noise of density S0 at the excitation DOF, b its column of the state equations.
+Eigen::MatrixXd noise_matrix(const ModelSystem& s, double S0) {
+  const auto e = static_cast<Eigen::Index>(s.excitation_dof);
+  if (!s.first_order) return linear::force_noise_intensity(s.mass, e, S0);
+  const Eigen::VectorXd b = s.free_mass_inverse.col(e);
+  return 2.0 * pi * S0 * b * b.transpose();
+}
+
+/// The Gauss-Hermite order per dimension: the asked one, lowered until the product rule over `dims` fits
+/// options.max_nodes; refused below 3.
+Status hermite_order_for(const std::vector<std::size_t>& dims, const ClosureOptions& options, std::size_t& order) {
+  order = options.hermite_order;
+  if (dims.empty()) return Status::ok();
+  const double fit =
+      std::floor(std::pow(static_cast<double>(options.max_nodes), 1.0 / static_cast<double>(dims.size())) + 1e-9);
+  order = std::min(order, static_cast<std::size_t>(fit));
+  if (order < 3)
+    return Status::invalid("[model] its nonlinear force depends on " + std::to_string(dims.size()) +
+                           " state components: a product Gauss-Hermite rule of order 3 needs more than " +
+                           std::to_string(options.max_nodes) + " nodes");
+  return Status::ok();
+}
+
 /// Evaluates the model's force and Jacobians at `count` states given in SoA (n x count each); q null for first order.
 Status evaluate(const ModelSystem& s, const Layout& L, std::size_t count, const double* q, const double* v,
                 std::vector<double>& f, std::vector<double>& jq, std::vector<double>& jv) {
@@ -214,21 +247,11 @@ Status gaussian_closure(const ModelSystem& s, double S0, double noise_mean, cons
           "[model] drives a DOF at a prescribed speed: its angle grows as Omega t, so there is no stationary "
           "state in the model's coordinates for the stationary closure");
     if (!(S0 > 0.0)) return Status::invalid("the excitation is not white noise of positive density S0");
-    Layout L;
-    L.n = s.dofs;
-    L.first_order = s.first_order;
-    L.size = s.first_order ? L.n : 2 * L.n;
-    L.speed_offset = s.first_order ? 0 : L.n;
+    const Layout L = layout_of(s);
     const auto n = static_cast<Eigen::Index>(L.n), e = static_cast<Eigen::Index>(s.excitation_dof);
     Eigen::VectorXd load = s.load;
     load(e) += noise_mean;
-    Eigen::MatrixXd Q;
-    if (s.first_order) {
-      const Eigen::VectorXd b = s.free_mass_inverse.col(e);
-      Q = 2.0 * pi * S0 * b * b.transpose();
-    } else {
-      Q = linear::force_noise_intensity(s.mass, e, S0);
-    }
+    const Eigen::MatrixXd Q = noise_matrix(s, S0);
     auto state_matrix = [&](const Eigen::MatrixXd& K, const Eigen::MatrixXd& C) -> Eigen::MatrixXd {
       return s.first_order ? Eigen::MatrixXd(-s.free_mass_inverse * C) : linear::state_matrix(s.mass, C, K);
     };
@@ -245,16 +268,8 @@ Status gaussian_closure(const ModelSystem& s, double S0, double noise_mean, cons
     std::vector<std::size_t> dims;
     if (s.nonlinear) DRILLSIM_TRY(force_dimensions(s, L, mean, P, dims));
     out.force_dimensions = dims.size();
-    std::size_t order = options.hermite_order;
-    if (!dims.empty()) {
-      const double fit =
-          std::floor(std::pow(static_cast<double>(options.max_nodes), 1.0 / static_cast<double>(dims.size())) + 1e-9);
-      order = std::min(order, static_cast<std::size_t>(fit));
-      if (order < 3)
-        return Status::invalid("[model] its nonlinear force depends on " + std::to_string(dims.size()) +
-                               " state components: a product Gauss-Hermite rule of order 3 needs more than " +
-                               std::to_string(options.max_nodes) + " nodes");
-    }
+    std::size_t order = 0;
+    DRILLSIM_TRY(hermite_order_for(dims, options, order));
     out.hermite_order = dims.empty() ? 0 : order;
     const auto hermite = quadrature::gauss_hermite(std::max<std::size_t>(order, 1));
     const auto legendre = quadrature::gauss_legendre(options.legendre_order);
@@ -351,37 +366,19 @@ Status gaussian_closure_transient(const ModelSystem& s, double S0, double noise_
           "[model] drives a DOF at a prescribed speed: the transient closure marches the free model only");
     if (!(S0 >= 0.0)) return Status::invalid("the excitation is not white noise of density S0 >= 0");
     if (!(plan.step > 0.0)) return Status::invalid("the transient step is not positive");
-    Layout L;
-    L.n = s.dofs;
-    L.first_order = s.first_order;
-    L.size = s.first_order ? L.n : 2 * L.n;
-    L.speed_offset = s.first_order ? 0 : L.n;
+    const Layout L = layout_of(s);
     const auto n = static_cast<Eigen::Index>(L.n), size = static_cast<Eigen::Index>(L.size);
     const auto e = static_cast<Eigen::Index>(s.excitation_dof);
     if (plan.start_mean.size() != size || plan.start_covariance.rows() != size || plan.start_covariance.cols() != size)
       return Status::invalid("the transient start state has the wrong size (" + std::to_string(L.size) + " expected)");
     Eigen::VectorXd load = s.load;
     load(e) += noise_mean;
-    const Eigen::MatrixXd mass_inverse = s.mass.inverse();
-    Eigen::MatrixXd Q;
-    if (s.first_order) {
-      const Eigen::VectorXd b = mass_inverse.col(e);
-      Q = 2.0 * pi * S0 * b * b.transpose();
-    } else {
-      Q = linear::force_noise_intensity(s.mass, e, S0);
-    }
+    const Eigen::MatrixXd& mass_inverse = s.free_mass_inverse;  // every DOF is free (no prescribed speed)
+    const Eigen::MatrixXd Q = noise_matrix(s, S0);
     std::vector<std::size_t> dims;
     if (s.nonlinear) DRILLSIM_TRY(force_dimensions(s, L, plan.start_mean, plan.start_covariance, dims));
-    std::size_t order = options.hermite_order;
-    if (!dims.empty()) {
-      const double fit =
-          std::floor(std::pow(static_cast<double>(options.max_nodes), 1.0 / static_cast<double>(dims.size())) + 1e-9);
-      order = std::min(order, static_cast<std::size_t>(fit));
-      if (order < 3)
-        return Status::invalid("[model] its nonlinear force depends on " + std::to_string(dims.size()) +
-                               " state components: a product Gauss-Hermite rule of order 3 needs more than " +
-                               std::to_string(options.max_nodes) + " nodes");
-    }
+    std::size_t order = 0;
+    DRILLSIM_TRY(hermite_order_for(dims, options, order));
     const auto hermite = quadrature::gauss_hermite(std::max<std::size_t>(order, 1));
     const auto legendre = quadrature::gauss_legendre(options.legendre_order);
 
