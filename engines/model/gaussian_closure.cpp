@@ -205,9 +205,9 @@ Status contact_expectations(const ModelSystem& s, const ContactPoint& c, const q
   return Status::ok();
 }
 
-/// A contact's E[h] and E[dh/du] for the transient closure, where the speed may start without spread: with
-/// variance 0 the law's own value and slope at u = m (m != 0; at m = 0 the jump's slope is a delta: refused),
-/// else contact_expectations. A contact without force (F_N r = 0) adds nothing.
+/// A contact's E[h] and E[dh/du] for either closure. The transient one may start the speed without spread: with
+/// variance 0, the law's own value and slope at u = m (for m != 0; at m = 0 the jump's slope is a delta, so it is
+/// refused). With variance > 0, contact_expectations. A contact without force (F_N r = 0) adds nothing.
 Status contact_moments(const ModelSystem& s, const ContactPoint& c, const quadrature::GaussLegendreRule& rule, double m,
                        double variance, double& mean_force, double& slope) {
   mean_force = 0.0, slope = 0.0;
@@ -227,6 +227,26 @@ Status contact_moments(const ModelSystem& s, const ContactPoint& c, const quadra
   s.friction->kinetic(request);
   mean_force = scale * mu * (m > 0.0 ? 1.0 : -1.0);
   slope = scale * derivative;  // d/du [mu(|u|) sgn u] = mu'(|u|)
+  return Status::ok();
+}
+
+/// E[f + h], E[d(f + h)/dq], E[d(f + h)/dq'] under N(mean, P): the model's force by Gauss-Hermite over `dims`,
+/// each contact by contact_moments.
+Status expectations(const ModelSystem& s, const Layout& L, const std::vector<std::size_t>& dims,
+                    const quadrature::GaussHermiteRule& hermite, const quadrature::GaussLegendreRule& legendre,
+                    const Eigen::VectorXd& mean, const Eigen::MatrixXd& P, Expectations& E) {
+  const auto n = static_cast<Eigen::Index>(L.n);
+  E.force = Eigen::VectorXd::Zero(n);
+  E.dq = Eigen::MatrixXd::Zero(n, n);
+  E.dv = Eigen::MatrixXd::Zero(n, n);
+  DRILLSIM_TRY(force_expectations(s, L, dims, hermite, mean, P, E));
+  for (const ContactPoint& c : s.contacts) {
+    const auto i = static_cast<Eigen::Index>(L.speed_offset + c.dof), d = static_cast<Eigen::Index>(c.dof);
+    double force = 0.0, slope = 0.0;
+    DRILLSIM_TRY(contact_moments(s, c, legendre, mean(i) - c.ground_speed, P(i, i), force, slope));
+    E.force(d) += force;
+    E.dv(d, d) += slope;
+  }
   return Status::ok();
 }
 
@@ -277,17 +297,7 @@ Status gaussian_closure(const ModelSystem& s, double S0, double noise_mean, cons
     Eigen::MatrixXd Keq = Eigen::MatrixXd::Zero(n, n), Ceq = Eigen::MatrixXd::Zero(n, n);
     for (std::size_t it = 1; it <= options.max_iterations; ++it) {
       Expectations E;
-      E.force = Eigen::VectorXd::Zero(n);
-      E.dq = Eigen::MatrixXd::Zero(n, n);
-      E.dv = Eigen::MatrixXd::Zero(n, n);
-      DRILLSIM_TRY(force_expectations(s, L, dims, hermite, mean, P, E));
-      for (const ContactPoint& c : s.contacts) {
-        const auto i = static_cast<Eigen::Index>(L.speed_offset + c.dof), d = static_cast<Eigen::Index>(c.dof);
-        double force = 0.0, slope = 0.0;
-        DRILLSIM_TRY(contact_expectations(s, c, legendre, mean(i) - c.ground_speed, std::sqrt(P(i, i)), force, slope));
-        E.force(d) += force;
-        E.dv(d, d) += slope;
-      }
+      DRILLSIM_TRY(expectations(s, L, dims, hermite, legendre, mean, P, E));
       Keq = E.dq;
       Ceq = E.dv;
       // Newton step on the mean equations (d E[g] / d mean = E[dg/dz] for a Gaussian).
@@ -387,17 +397,7 @@ Status gaussian_closure_transient(const ModelSystem& s, double S0, double noise_
     auto rates = [&](const Eigen::VectorXd& mean, const Eigen::MatrixXd& P, Eigen::VectorXd& dmean,
                      Eigen::MatrixXd& dP) -> Status {
       Expectations E;
-      E.force = Eigen::VectorXd::Zero(n);
-      E.dq = Eigen::MatrixXd::Zero(n, n);
-      E.dv = Eigen::MatrixXd::Zero(n, n);
-      DRILLSIM_TRY(force_expectations(s, L, dims, hermite, mean, P, E));
-      for (const ContactPoint& c : s.contacts) {
-        const auto i = static_cast<Eigen::Index>(L.speed_offset + c.dof), d = static_cast<Eigen::Index>(c.dof);
-        double force = 0.0, slope = 0.0;
-        DRILLSIM_TRY(contact_moments(s, c, legendre, mean(i) - c.ground_speed, P(i, i), force, slope));
-        E.force(d) += force;
-        E.dv(d, d) += slope;
-      }
+      DRILLSIM_TRY(expectations(s, L, dims, hermite, legendre, mean, P, E));
       Eigen::MatrixXd A;
       if (s.first_order) {
         dmean = mass_inverse * (load - s.damping * mean - E.force);
