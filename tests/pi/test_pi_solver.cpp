@@ -187,7 +187,9 @@ TEST_CASE("path_integration with random mu1 and with exponential friction (the n
   }
   SECTION("exponential friction: found nonlinear, integrated by the short-time Gaussian") {
     Run r;
-    run(r, "path_integration", {{"x_cells", std::int64_t{100}}, {"v_cells", std::int64_t{60}}}, 2e-4, 0.0, 0.3);
+    // 160 x cells: the step's x-kernel is then 0.65 of the x-node gap (at 100 cells, 0.41: refused since the
+    // kernel-resolution rule, docs/path-integration.md 8.1).
+    run(r, "path_integration", {{"x_cells", std::int64_t{160}}, {"v_cells", std::int64_t{60}}}, 2e-4, 0.0, 0.3);
     REQUIRE(r.status);
     CHECK(r.study.sink.at("pi.linear") == 0.0);
     CHECK(r.study.sink.at("pi.max_step_error") < 1e-12);

@@ -85,11 +85,14 @@ TEST_CASE("path_integration: substeps 1, 2, 4 agree on a grid that resolves the 
 
 TEST_CASE("path_integration fails (diverged) when probability is lost, naming what to change", "[pi]") {
   SECTION("the seed's grid with 4 sub-steps: kernels narrower than the x node spacing") {
+    // Refused before the first step since the kernel-resolution rule (docs/path-integration.md 8.1: the x-kernel
+    // is 0.10 of the node gap); it used to run until the lost probability exceeded max_outside.
     SubstepRun r;
     run_substeps(r, {{"substeps", std::int64_t{4}}});
     REQUIRE_FALSE(r.status);
-    CHECK(r.status.code() == drillsim::StatusCode::diverged);
-    CHECK_THAT(r.status.message(), Contains("'max_outside' = 0.001") && Contains("raise 'x_cells'"));
+    CHECK(r.status.code() == drillsim::StatusCode::invalid_parameter);
+    CHECK(r.status.key() == "substeps");
+    CHECK_THAT(r.status.message(), Contains("x_cells of at least"));
   }
   SECTION("a grid that cuts off the slip stage: the bound is named") {
     SubstepRun r;
