@@ -16,9 +16,12 @@
 
 #include "engines/model/gaussian_closure.hpp"
 #include "engines/model/model_path_integration.hpp"
+#include "engines/model/model_setup.hpp"
 #include "engines/model/model_system.hpp"
 #include "engines/model/moment_keys.hpp"
 #include "engines/model/stationary_reference.hpp"
+#include "engines/path_integration/grid.hpp"
+#include "engines/path_integration/kernel_resolution.hpp"
 
 namespace {
 
@@ -26,7 +29,7 @@ using drillsim::Status;
 namespace mc = drillsim::model_mc;
 namespace pi = drillsim::path_integration;
 
-class StationaryPathIntegration final : public drillsim::Solver {
+class StationaryPathIntegration final : public mc::ContractSolver<StationaryPathIntegration> {
  public:
   static drillsim::Schema schema() {
     using drillsim::integer;
@@ -83,55 +86,18 @@ class StationaryPathIntegration final : public drillsim::Solver {
       throw drillsim::ParameterError("x_max", "x_max is not above x_min (rule: a grid range)");
   }
 
-  Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
-    try {
-      Setup setup;
-      check_rules(context, report, setup);
-      return Status::ok();
-    } catch (const std::exception& error) {
-      return Status::failure(error.what());
-    }
-  }
-
-  Status run(drillsim::StudyContext& context) noexcept override {
-    try {
-      drillsim::RunReport report(context);
-      Setup setup;
-      check_rules(context, report, setup);
-      DRILLSIM_TRY(report.status());
-      return run_checked(context, setup);
-    } catch (const std::exception& error) {
-      return Status::failure(error.what());
-    }
-  }
+  friend class mc::ContractSolver<StationaryPathIntegration>;
 
  private:
-  struct Setup {
-    mc::ModelSystem system = {};
-    double spectral_density = 0.0, noise_mean = 0.0;
+  struct Setup : mc::ModelSetup {
     std::size_t steps = 0;
-    bool has_reference = false;
-    mc::StationaryReference reference = {};
-    std::string unit = {};
+    double x_kernel_ratio = NAN;  // second order: the step's x-kernel sd over the widest x-node gap
   };
 
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
-    auto* model = context.get<drillsim::ElementModel>("model");
-    auto* excitation = context.get<drillsim::RandomInput>("excitation");
-    const auto* friction = context.get<drillsim::FrictionLaw>("friction");
-    if (!drillsim::require_dof_roles(report, *model, {drillsim::dof_roles::excitation}, "the [excitation] force"))
-      return;
-    const Status built = mc::make_system(*model, friction, setup.system);
-    if (!built) return report.failed("model", built);
-    const Status uncontrolled = mc::require_no_controller(setup.system, "stationary_path_integration");
-    if (!uncontrolled) return report.failed("model", uncontrolled);
+    if (!mc::set_up_model(context, report, {"stationary_path_integration", ""}, dt_, setup)) return;
     const Status fits = mc::check_path_integrable(setup.system);
     if (!fits) return report.error_at("model", "plugin", fits.message());
-    setup.unit = mc::coordinate_unit(*model, 0);
-    setup.spectral_density = mc::white_noise_density(*excitation, dt_);
-    if (!std::isfinite(setup.spectral_density))
-      return report.error_at("excitation", "plugin", "stationary_path_integration needs white noise (variance ~ 1/dt)");
-    setup.noise_mean = excitation->mean(dt_);
     const bool first = setup.system.first_order;
     if (first) {
       if (has_x_) report.error(p_x_key(), "the model is of first order (one rate): the grid has no x axis");
@@ -151,17 +117,34 @@ class StationaryPathIntegration final : public drillsim::Solver {
       if (!complete_x_) report.error(p_x_key(), "a second-order model needs x_min, x_max and x_cells");
       if (!has_duration_) report.error("duration", "a second-order model is stepped: give duration");
       setup.steps = steps_;
+      if (complete_x_) check_x_kernel(report, setup);
     }
     if (setup.system.contacts.size() > 1) report.error_at("model", "plugin", "more than one friction contact");
-    if (reference_ == "fokker_planck") {
-      const Status made =
-          mc::fokker_planck_reference(setup.system, setup.spectral_density, setup.noise_mean, setup.reference);
-      if (!made) report.error("reference", "\"fokker_planck\" does not apply: " + made.message());
-      setup.has_reference = static_cast<bool>(made);
-    }
+    mc::set_up_reference(report, reference_, setup);
   }
 
   [[nodiscard]] std::string p_x_key() const { return "x_cells"; }
+
+  /// A step whose x-kernel (sd ~ sqrt(G tau^3 / 3)) is narrow against the x nodes gives a wrong density without
+  /// any sign in the probability balance (docs/path-integration.md 8.1): refused below refuse_ratio, warned
+  /// below warn_ratio, at the `tau` key. The kernel is the linear part's (M, C, K), the engine's at leading order.
+  void check_x_kernel(drillsim::ConfigReport& report, Setup& setup) const {
+    const mc::ModelSystem& s = setup.system;
+    const double m = s.mass(0, 0);
+    const double G = 2.0 * 3.141592653589793238462643383279502884 * setup.spectral_density / (m * m);
+    pi::GridSpec spec;
+    spec.x_min = x_min_, spec.x_max = x_max_, spec.x_cells = x_cells_;
+    spec.v_min = rate_min_, spec.v_max = rate_max_, spec.v_cells = rate_cells_;
+    spec.order = order_;
+    const pi::Grid grid(spec);
+    const pi::KernelResolution r = pi::x_kernel_resolution(G, tau_, s.stiffness(0, 0) / m, s.damping(0, 0) / m,
+                                                           grid.x(), order_, grid.dx(), x_max_ - x_min_);
+    setup.x_kernel_ratio = r.ratio;
+    if (r.ratio < pi::refuse_ratio)
+      report.error("tau", pi::describe(r, "tau", "x_cells"));
+    else if (r.ratio < pi::warn_ratio)
+      report.warning("tau", pi::describe(r, "tau", "x_cells") + " (an error above the step's bias is likely)");
+  }
 
   Status run_checked(drillsim::StudyContext& context, const Setup& setup) const {
     auto& sink = context.results();
@@ -210,6 +193,7 @@ class StationaryPathIntegration final : public drillsim::Solver {
       put("rate", run.mean_v, run.second_moment_v, run.negative_v, u + "_per_s", u + "2_per_s2",
           ref ? &ref->rate : nullptr);
       sink.scalar("pi.steps", static_cast<double>(run.steps));
+      sink.scalar("pi.x_kernel_sd_over_node_gap", setup.x_kernel_ratio);
       sink.scalar("pi.last_step_relative_change", run.last_change);
       sink.scalar("pi.outflow", run.outflow);
       // The kernel's resolution is reported for a linear kernel only (the engine's StepReport: NaN otherwise).
