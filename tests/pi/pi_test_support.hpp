@@ -1,9 +1,11 @@
 // Systems with known answers for the [pi] tests of the path-integration engine.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <functional>
+#include <numbers>
 #include <thread>
 #include <vector>
 
@@ -135,5 +137,66 @@ inline engine::ParallelFor thread_for(std::size_t threads) {
 
 /// Standard normal CDF.
 inline double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+/// x'' = a0 + a1 t + sqrt(G) xi: a drift that changes along the step, so the mean path of the speed is curved.
+class RampAcceleration final : public engine::System {
+ public:
+  RampAcceleration(double a0, double a1, double G) : a0_(a0), a1_(a1), G_(G) {}
+  void drift(const engine::DriftBlock& b) const override {
+    for (std::size_t i = 0; i < b.count; ++i) {
+      b.acceleration[i] = a0_ + a1_ * b.time;
+      if (b.d_dx != nullptr) b.d_dx[i] = 0.0;
+      if (b.d_dv != nullptr) b.d_dv[i] = 0.0;
+    }
+  }
+  double noise_intensity() const override { return G_; }
+
+ private:
+  double a0_, a1_, G_;
+};
+
+/// Independent reference: P(max over [0, tau] of v >= 0), v(0) = -d0, dv = (a0 + a1 t) dt + sqrt(G) dB, by a 1-D
+/// path integration of the speed alone with `substeps` exact Gaussian transitions, the frozen-drift bridge
+/// exp(-2 d0 d1 / (G h)) in each (its curvature error is O(h) per unit time, 1/n of a single step's) and the
+/// trapezoidal rule on `nodes` speeds below the line.
+inline double ramp_first_passage(double a0, double a1, double G, double tau, double d0, std::size_t substeps,
+                                 std::size_t nodes) {
+  const double h = tau / static_cast<double>(substeps), s = std::sqrt(G * h);
+  const double low = -d0 + std::min(0.0, a0 * tau + 0.5 * a1 * tau * tau) - 10.0 * std::sqrt(G * tau);
+  const double dv = -low / static_cast<double>(nodes);
+  std::vector<double> p(nodes, 0.0), next(nodes);
+  double hit = 0.0;
+  // The first substep from the point start, analytically: density of v(h) times the survival factor.
+  auto transition = [&](double from, double to, double drift) {
+    const double z = (to - from - drift) / s;
+    return std::exp(-0.5 * z * z) / (s * std::sqrt(2.0 * std::numbers::pi));
+  };
+  for (std::size_t k = 0; k < substeps; ++k) {
+    const double t = static_cast<double>(k) * h, drift = a0 * h + a1 * (t * h + 0.5 * h * h);
+    std::fill(next.begin(), next.end(), 0.0);
+    auto scatter = [&](double from, double mass) {
+      double kept = 0.0;
+      // Only the nodes within 12 sigma of the transition's mean (beyond, q < e^-72).
+      const double centre = (from + drift - low) / dv - 0.5, reach = 12.0 * s / dv;
+      const auto first = static_cast<std::size_t>(std::clamp(centre - reach, 0.0, static_cast<double>(nodes)));
+      const auto last = static_cast<std::size_t>(std::clamp(centre + reach + 1.0, 0.0, static_cast<double>(nodes)));
+      for (std::size_t i = first; i < last; ++i) {
+        const double to = low + (static_cast<double>(i) + 0.5) * dv;  // cell centres below the line at 0
+        const double q = transition(from, to, drift) * dv * (1.0 - std::exp(-2.0 * from * to / (G * h)));
+        next[i] += mass * q;
+        kept += q;
+      }
+      hit += mass * (1.0 - kept);  // crossed and returned, or above the line at the substep's end
+    };
+    if (k == 0) {
+      scatter(-d0, 1.0);
+    } else {
+      for (std::size_t j = 0; j < nodes; ++j)
+        if (p[j] > 1e-300) scatter(low + (static_cast<double>(j) + 0.5) * dv, p[j]);
+    }
+    p.swap(next);
+  }
+  return hit;
+}
 
 }  // namespace drillsim::test::pi

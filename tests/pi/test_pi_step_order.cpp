@@ -1,0 +1,243 @@
+// [pi] Order of convergence in the step of the stick mass with stick-line crossings counted inside a step (issue 19
+// item 2; docs/path-integration.md sections 2.1 and 6.1).
+//
+// Monte Carlo: the stick_slip_monte_carlo solver at 4, 8 and 16 steps per marked interval on the same Brownian
+// paths. The test's white noise gives each node of a step r x finer than the finest the sum of r consecutive
+// finest-step normals divided by sqrt(r): at every step it is exactly the white_noise plugin's law (sqrt(2 pi S0 /
+// dt) U, eq 4.39), so each run's expectation is the solver's own, but the runs see one noise path per sample
+// (common random numbers) and the difference of two runs' stick masses is resolved far below the standard error of
+// one run. Its standard error is that of the paired per-sample indicators (stuck at t13 or not).
+//
+// Path integration: the engine's stick mass with 1, 2, 4, 8 steps over one marked interval against an independent
+// fine 1-D reference, on the chapter-4 speed's drift near the end of slip.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <drillsim/random_block.hpp>
+#include <drillsim/sdk.hpp>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "pi/pi_test_support.hpp"
+#include "sdof/fake_study.hpp"
+#include "sdof/sdof_test_support.hpp"
+
+namespace {
+
+using namespace drillsim::test::sdof;
+using drillsim::test::make_plugin;
+
+/// White noise of density S0 (dimensionless unit "1", eq 4.39) whose value at a step r x the finest is the
+/// normalised sum of the r finest normals it spans: the same law as white_noise at every step, one path for all.
+class NestedWhiteNoise final : public drillsim::RandomInput {
+ public:
+  NestedWhiteNoise(double spectral_density, double finest_step)
+      : spectral_density_(spectral_density), finest_step_(finest_step) {}
+  bool is_process() const noexcept override { return true; }
+  const char* unit() const noexcept override { return "1"; }
+  double mean(double) const noexcept override { return 0.0; }
+  double variance(double dt) const noexcept override { return two_pi * spectral_density_ / dt; }
+  drillsim::Status draw(const drillsim::RandomRequest& request) const noexcept override {
+    const double ratio = request.dt / finest_step_;
+    const auto r = static_cast<std::uint64_t>(std::llround(ratio));
+    // The steps differ from exact multiples by the reference cycle's dependence on the step (1e-4 relative).
+    if (r < 1 || std::abs(ratio - static_cast<double>(r)) > 1e-3 * ratio)
+      return drillsim::Status::invalid("nested noise: step " + std::to_string(request.dt) + " is not a multiple of " +
+                                       std::to_string(finest_step_));
+    const double scale = std::sqrt(two_pi * spectral_density_ / request.dt / static_cast<double>(r));
+    std::vector<double> part(request.sample_count);
+    for (std::size_t i = 0; i < request.sample_count; ++i) request.values[i] = 0.0;
+    for (std::uint64_t j = 0; j < r; ++j) {
+      drillsim::fill_standard_normals({request.seed, request.stream, request.first_sample, request.step * r + j},
+                                      request.sample_count, part.data());
+      for (std::size_t i = 0; i < request.sample_count; ++i) request.values[i] += part[i];
+    }
+    for (std::size_t i = 0; i < request.sample_count; ++i) request.values[i] *= scale;
+    return drillsim::Status::ok();
+  }
+
+ private:
+  double spectral_density_, finest_step_;
+};
+
+constexpr double noise_density = 2e-4;  // S0 of the base case (eq 4.22)
+
+struct LevelRun {
+  double stick_mass = 0.0;
+  std::vector<std::uint8_t> stuck;  // per sample: entered stick by t13
+};
+
+/// The base case's Monte Carlo with `per_interval` steps per marked interval (slip duration / 12), on the nested
+/// noise whose finest step is the marked interval / `finest_per_interval`.
+LevelRun run_level(std::int64_t samples, int per_interval, int finest_per_interval, bool crossings,
+                   double marked_interval_s) {
+  Components c = base_case();
+  FakeStudy study;
+  study.single["model"] = c.model;
+  study.single["bit_rock"] = c.bit;
+  study.single["friction"] = c.friction;
+  const double omega_n = text_omega_n();  // the noise's dimensionless step is dt omega_n
+  study.random.emplace_back("kinetic_friction", std::make_shared<NestedWhiteNoise>(
+                                                    noise_density, marked_interval_s * omega_n / finest_per_interval));
+  // A step a little above interval / n makes the solver take exactly n steps per interval (ceil, make_plan).
+  const double step = marked_interval_s / (per_interval - 0.5);
+  // 3 s from t0: every sample's first entry (slip durations 1.1-1.5 s; a few samples pass the band once and
+  // enter a cycle later), so that the first slip durations are one per sample, in sample order.
+  auto solver = make_plugin<drillsim::Solver>(
+      "stick_slip_monte_carlo",
+      {{"samples", samples}, {"duration", 3.0}, {"time_step", step}, {"stick_line_crossings", crossings}});
+  const drillsim::Status status = solver->run(study);
+  REQUIRE(status);
+  const MemoryResults& r = study.sink;
+  LevelRun out;
+  out.stick_mass = r.at("mc.stick_mass.point_13");
+  // t13 - t1 = the deterministic slip duration.
+  const double window = r.at("deterministic.slip_duration_s");
+  const auto& slip = r.set_named("slip_duration_s").values;
+  REQUIRE(slip.size() == static_cast<std::size_t>(samples));
+  out.stuck.resize(slip.size());
+  double count = 0.0;
+  for (std::size_t i = 0; i < slip.size(); ++i) {
+    out.stuck[i] = slip[i] <= window * (1.0 + 1e-9) ? 1 : 0;
+    count += out.stuck[i];
+  }
+  // The indicators reproduce the solver's own stick mass (an entry exactly at t13 counts as stuck there).
+  REQUIRE(count / static_cast<double>(samples) == Approx(out.stick_mass).margin(0.5 / static_cast<double>(samples)));
+  return out;
+}
+
+struct Difference {
+  double value, se;
+};
+
+/// Mean and standard error of the paired difference of two runs' indicators.
+Difference paired(const LevelRun& a, const LevelRun& b) {
+  double sum = 0.0, square = 0.0;
+  for (std::size_t i = 0; i < a.stuck.size(); ++i) {
+    const double d = static_cast<double>(a.stuck[i]) - static_cast<double>(b.stuck[i]);
+    sum += d;
+    square += d * d;
+  }
+  const double n = static_cast<double>(a.stuck.size());
+  const double mean = sum / n;
+  return {mean, std::sqrt(std::max(square / n - mean * mean, 0.0) / (n - 1.0))};
+}
+
+}  // namespace
+
+TEST_CASE(
+    "long: MC stick mass at t13 on common Brownian paths at 4, 8, 16 steps per interval, with and without "
+    "the crossing correction",
+    "[pi][long]") {
+  constexpr std::int64_t samples = 40000;
+  // The base case's marked interval (slip duration / 12, docs/stick-slip.md section 4), from a short run.
+  double interval = 0.0;
+  {
+    Components c = base_case();
+    FakeStudy study;
+    study.single["model"] = c.model;
+    study.single["bit_rock"] = c.bit;
+    study.single["friction"] = c.friction;
+    auto solver = make_plugin<drillsim::Solver>(
+        "stick_slip_monte_carlo", {{"samples", std::int64_t{10}}, {"duration", 0.5}, {"time_step", 0.006}});
+    REQUIRE(solver->run(study));
+    interval = study.sink.at("deterministic.slip_duration_s") / 12.0;
+  }
+  const LevelRun coarse = run_level(samples, 4, 16, true, interval);
+  const LevelRun middle = run_level(samples, 8, 16, true, interval);
+  const LevelRun fine = run_level(samples, 16, 16, true, interval);
+  const LevelRun uncorrected = run_level(samples, 8, 16, false, interval);
+  const Difference first = paired(coarse, middle), second = paired(middle, fine);
+  const Difference correction = paired(middle, uncorrected);
+  CAPTURE(coarse.stick_mass, middle.stick_mass, fine.stick_mass, uncorrected.stick_mass);
+  CAPTURE(first.value, first.se, second.value, second.se, correction.value, correction.se);
+  // k = 4 standard errors of the paired differences. Measured (docs/path-integration.md 6.1): 0.53308, 0.52773,
+  // 0.52338 at 4, 8, 16 steps, 0.51843 uncorrected at 8.
+  // 1. The correction adds the crossings inside a step: +0.0093 at 8 steps (se 4.8e-4); a bridge probability
+  //    that is off by a factor moves it by about its own size.
+  CHECK(correction.value > 4.0 * correction.se);
+  CHECK(correction.value > 0.004);
+  CHECK(correction.value < 0.016);
+  // 2. The stick mass falls as the step shrinks, by differences resolved on common paths (0.00535, se 8.4e-4;
+  //    0.00435, se 7.3e-4) that shrink by 1.2 per halving here (1.6 from 8 to 32 steps with a finer nested
+  //    noise, docs 6.1), not 2: the step error is not first order at these steps and shrinks alike without the
+  //    correction. A first-order claim would need these to halve.
+  CHECK(first.value > 4.0 * first.se);
+  CHECK(second.value > 4.0 * second.se);
+  CHECK(second.value < first.value);
+}
+
+namespace {
+
+/// n path-integration steps of tau / n of x'' = a0 + a1 t + sqrt(G) xi from (0, -d0), the stick line at v = 0
+/// absorbing (nothing is released): the stuck probability is the first passage of the speed to the line by tau.
+double ramp_stick_mass(double a0, double a1, double G, double tau, double d0, int n, bool curvature) {
+  namespace engine = drillsim::path_integration;
+  const drillsim::test::pi::RampAcceleration system(a0, a1, G);
+  // x nodes at most 2e-4 apart against sigma_x = sqrt(G h^3 / 3) = 1.6e-4 of the shortest step (n = 8); v nodes
+  // 2e-3 apart against sigma_v|x = sqrt(G h / 4) = 3.5e-3.
+  const engine::Grid grid(engine::GridSpec{-0.08, 0.04, 240, -0.6, 0.0, 100, 4});
+  engine::StickLine line;
+  line.velocity = 0.0;
+  engine::Options options;
+  options.truncation = 6.0;
+  options.bridge_crossings = true;
+  options.bridge_curvature = curvature;
+  engine::PathIntegrator pi(system, grid, line, options);
+  pi.start_point(0.0, -d0, 0.0);
+  engine::StepReport report;
+  for (int k = 0; k < n; ++k) report = pi.step(tau / n);
+  CHECK(report.outflow < 1e-9);
+  return report.stick_mass;
+}
+
+struct RampCase {
+  double d0, a0, a1;
+};
+
+/// Errors of `steps` step counts 1, 2, 4, ... against the fine 1-D reference, with the engine's curved bridge.
+std::vector<double> ramp_errors(const RampCase& c, int steps) {
+  const double G = 2.0 * std::numbers::pi * 2e-4, tau = 0.316;  // chapter 4: G = 2 pi S0, one marked interval
+  const double reference = drillsim::test::pi::ramp_first_passage(c.a0, c.a1, G, tau, c.d0, 256, 1200);
+  const double coarser = drillsim::test::pi::ramp_first_passage(c.a0, c.a1, G, tau, c.d0, 128, 1200);
+  std::vector<double> errors;
+  for (int n = 1; n <= steps; n *= 2) errors.push_back(reference - ramp_stick_mass(c.a0, c.a1, G, tau, c.d0, n, true));
+  CAPTURE(reference, coarser, errors);
+  // The reference's own step error (128 -> 256 sub-steps, measured 1-3e-6) is far below the smallest error.
+  CHECK(std::abs(reference - coarser) < 0.05 * errors.back());
+  return errors;
+}
+
+/// First order or better: each halving of the step divides the error by at least 1.9 (measured 2.09-4.5; the
+/// frozen-drift bridge alone gives 1.61-3.5, an uncorrected scheme's sqrt(step) error 1.41).
+void check_first_order(const std::vector<double>& errors) {
+  for (std::size_t j = 0; j + 1 < errors.size(); ++j) {
+    INFO("steps " << (1 << j) << " -> " << (2 << j));
+    CHECK(errors[j + 1] > 0.0);  // below the reference: the residual curvature is not modelled
+    CHECK(errors[j] >= 1.9 * errors[j + 1]);
+  }
+}
+
+}  // namespace
+
+// The path integration's stick mass in its step, on the drift of the chapter-4 speed near the end of slip
+// (x'' = a0 + a1 t + sqrt(G) xi, the stick line at v = 0) against the independent 1-D reference of
+// test_pi_crossings.cpp (64-256 exact sub-steps of the speed alone): 1, 2, 4, 8 PI steps over one marked interval.
+// Measured errors (curved bridge): 0.01024, 0.00299, 0.00082, 0.00026 (d0 = 0.05); 0.00197, 0.00081, 0.00027,
+// 0.00006 (0.10); 0.00393, 0.00187, 0.00065, 0.00019 (0.15).
+TEST_CASE("long: path integration's stick mass converges at first order in its step (three drifts, 1-8 steps)",
+          "[pi][long]") {
+  for (const RampCase c : {RampCase{0.05, 0.3, -0.6}, RampCase{0.1, 0.5, -0.6}, RampCase{0.15, 0.6, -1.5}}) {
+    CAPTURE(c.d0, c.a0, c.a1);
+    check_first_order(ramp_errors(c, 8));
+  }
+}
+
+// The short twin for the sanitizer pass: the hardest case (ratio 2.09 at the first halving), 1, 2, 4 steps.
+TEST_CASE("path integration's stick mass converges at first order in its step (one drift, 1-4 steps)", "[pi]") {
+  check_first_order(ramp_errors(RampCase{0.15, 0.6, -1.5}, 4));
+}
