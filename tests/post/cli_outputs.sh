@@ -199,7 +199,7 @@ PY
     ;;
   pi_time_attributes)
     command -v h5dump >/dev/null || { echo "SKIP: h5dump is not installed (hdf5-tools; .ci/setup installs it)"; exit 77; }
-    run r "$source/configs/ch4_sdof_stick_slip.toml" --case pi_deterministic_mu1 --set solver.x_cells=50 \
+    run r "$source/configs/ch4_sdof_stick_slip.toml" --case pi_deterministic_mu1 --set solver.x_cells=150 \
       --set solver.v_cells=30 --set 'output.writers=["hdf5"]'
     # The path-integration densities carry their instant as numbers with units, as the Monte Carlo's do.
     h5dump -a /pi_deterministic_mu1/pi/density/point_05/time r/results.h5 | grep -q 'H5T_IEEE_F64LE' ||
