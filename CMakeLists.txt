@@ -97,6 +97,29 @@ include(DrillsimPlugin)
 
 add_subdirectory(host)
 add_subdirectory(numerics)
+
+# A precompiled header for the engines and plugins: nearly all of their ~85 files parse the SDK (Boost.DLL, Eigen;
+# ~3 s of CPU per file), and a fresh clone (CI) compiles them twice, Release and sanitized. They share one header,
+# precompiled once by drillsim_model_pch (their compile flags are the same; see drillsim_add_plugin). Not the host:
+# with the header forced in, g++ 12 -O3 inlines std::string differently in config_error.cpp and reports a
+# -Wstringop-overflow false positive. Off by default under a compiler launcher such as ccache: ccache does not cache
+# a file that uses a precompiled header unless its sloppiness is set, and a warm cache is faster still.
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  set(drillsim_pch_default OFF)
+else()
+  set(drillsim_pch_default ON)
+endif()
+option(DRILLSIM_PCH "Precompile the SDK and Eigen headers for the engines and plugins"
+       ${drillsim_pch_default})
+if(DRILLSIM_PCH)
+  file(CONFIGURE OUTPUT "${PROJECT_BINARY_DIR}/generated/drillsim_model_pch.cpp"
+       CONTENT "// Empty: drillsim_model_pch exists to build the precompiled header the engines and plugins reuse.\n")
+  add_library(drillsim_model_pch OBJECT "${PROJECT_BINARY_DIR}/generated/drillsim_model_pch.cpp")
+  target_link_libraries(drillsim_model_pch PRIVATE drillsim::sdk drillsim::numerics drillsim_warnings)
+  target_precompile_headers(drillsim_model_pch PRIVATE <drillsim/sdk.hpp> <Eigen/Dense> <cmath> <string> <vector>
+                            <algorithm> <stdexcept>)
+endif()
+
 add_subdirectory(engines)
 add_subdirectory(plugins)
 if(DRILLSIM_PYTHON)
