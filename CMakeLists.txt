@@ -99,18 +99,14 @@ add_subdirectory(host)
 add_subdirectory(numerics)
 
 # A precompiled header for the engines and plugins: nearly all of their ~85 files parse the SDK (Boost.DLL, Eigen;
-# ~3 s of CPU per file), and a fresh clone (CI) compiles them twice, Release and sanitized. They share one header,
-# precompiled once by drillsim_model_pch (their compile flags are the same; see drillsim_add_plugin). Not the host:
-# with the header forced in, g++ 12 -O3 inlines std::string differently in config_error.cpp and reports a
-# -Wstringop-overflow false positive. Off by default under a compiler launcher such as ccache: ccache does not cache
-# a file that uses a precompiled header unless its sloppiness is set, and a warm cache is faster still.
-if(CMAKE_CXX_COMPILER_LAUNCHER)
-  set(drillsim_pch_default OFF)
-else()
-  set(drillsim_pch_default ON)
-endif()
-option(DRILLSIM_PCH "Precompile the SDK and Eigen headers for the engines and plugins"
-       ${drillsim_pch_default})
+# 3.4 s of CPU for the header alone), and a fresh clone (CI) compiles them twice, Release and sanitized. They share
+# one header, precompiled once by drillsim_model_pch (their compile flags are the same; see drillsim_add_plugin);
+# measured per file it saves 6-52 % of the compile CPU time (docs/performance.md, "Build and CI time"). Off by
+# default until a whole build with it has passed: the forced-in headers change g++ 12's -O3 inlining, which made the
+# host's config_error.cpp report a -Wstringop-overflow false positive (so the host has none), and only the engines
+# were compiled with it so far. Under ccache it gains little: ccache does not cache a file that uses a precompiled
+# header unless its sloppiness is set.
+option(DRILLSIM_PCH "Precompile the SDK and Eigen headers for the engines and plugins" OFF)
 if(DRILLSIM_PCH)
   file(CONFIGURE OUTPUT "${PROJECT_BINARY_DIR}/generated/drillsim_model_pch.cpp"
        CONTENT "// Empty: drillsim_model_pch exists to build the precompiled header the engines and plugins reuse.\n")
