@@ -102,10 +102,11 @@ add_subdirectory(numerics)
 # 3.4 s of CPU for the header alone), and a fresh clone (CI) compiles them twice, Release and sanitized. They share
 # one header, precompiled once by drillsim_model_pch (their compile flags are the same; see drillsim_add_plugin);
 # measured per file it saves 6-52 % of the compile CPU time (docs/performance.md, "Build and CI time"). Off by
-# default until a whole build with it has passed: the forced-in headers change g++ 12's -O3 inlining, which made the
-# host's config_error.cpp report a -Wstringop-overflow false positive (so the host has none), and only the engines
-# were compiled with it so far. Under ccache it gains little: ccache does not cache a file that uses a precompiled
-# header unless its sloppiness is set.
+# default: the forced-in headers change g++ 12's -O3 inlining, and std::string then trips a -Wstringop-overflow
+# false positive (an error under -Werror) in files that compile cleanly without them: the host's config_error.cpp
+# (so the host has none) and plugins/post/csv/csv.cpp; every other engine and plugin file passed. Builds with ccache
+# (where it is off anyway: ccache does not cache a file that uses a precompiled header unless its sloppiness is set)
+# would not see such a failure before CI does.
 option(DRILLSIM_PCH "Precompile the SDK and Eigen headers for the engines and plugins" OFF)
 if(DRILLSIM_PCH)
   file(CONFIGURE OUTPUT "${PROJECT_BINARY_DIR}/generated/drillsim_model_pch.cpp"
