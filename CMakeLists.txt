@@ -97,6 +97,26 @@ include(DrillsimPlugin)
 
 add_subdirectory(host)
 add_subdirectory(numerics)
+
+# A precompiled header for the engines and plugins: nearly all of their ~85 files parse the SDK (Boost.DLL, Eigen;
+# 3.4 s of CPU for the header alone), and a fresh clone (CI) compiles them twice, Release and sanitized. They share
+# one header, precompiled once by drillsim_model_pch (their compile flags are the same; see drillsim_add_plugin);
+# measured per file it saves 6-52 % of the compile CPU time (docs/performance.md, "Build and CI time"). Off by
+# default: the forced-in headers change g++ 12's -O3 inlining, and std::string then trips a -Wstringop-overflow
+# false positive (an error under -Werror) in files that compile cleanly without them: the host's config_error.cpp
+# (so the host has none) and plugins/post/csv/csv.cpp; every other engine and plugin file passed. Builds with ccache
+# (where it is off anyway: ccache does not cache a file that uses a precompiled header unless its sloppiness is set)
+# would not see such a failure before CI does.
+option(DRILLSIM_PCH "Precompile the SDK and Eigen headers for the engines and plugins" OFF)
+if(DRILLSIM_PCH)
+  file(CONFIGURE OUTPUT "${PROJECT_BINARY_DIR}/generated/drillsim_model_pch.cpp"
+       CONTENT "// Empty: drillsim_model_pch exists to build the precompiled header the engines and plugins reuse.\n")
+  add_library(drillsim_model_pch OBJECT "${PROJECT_BINARY_DIR}/generated/drillsim_model_pch.cpp")
+  target_link_libraries(drillsim_model_pch PRIVATE drillsim::sdk drillsim::numerics drillsim_warnings)
+  target_precompile_headers(drillsim_model_pch PRIVATE <drillsim/sdk.hpp> <Eigen/Dense> <cmath> <string> <vector>
+                            <algorithm> <stdexcept>)
+endif()
+
 add_subdirectory(engines)
 add_subdirectory(plugins)
 if(DRILLSIM_PYTHON)
