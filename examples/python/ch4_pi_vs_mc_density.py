@@ -24,7 +24,7 @@ FAST = os.environ.get("DRILLSIM_EXAMPLE_FAST") == "1"
 study = drillsim.Study.from_toml(CONFIGS / "ch4_sdof_stick_slip.toml")
 study.cases = ["deterministic_mu1", "pi_deterministic_mu1"]
 if FAST:
-    study.set("solver.samples", 400).set("solver.cycles", 2).set("solver.x_cells", 50).set("solver.v_cells", 30)
+    study.set("solver.samples", 400).set("solver.cycles", 2).set("solver.x_cells", 150).set("solver.v_cells", 30)
 else:
     study.set("solver.samples", 4000)
 result = study.run(progress=not FAST)
