@@ -61,8 +61,11 @@ class SdofTorsional final : public drillsim::ElementModel {
         real("hook_load", "N", "F_h of eq 4.9 (Table 4.1)").at_least(0.0).otherwise(129.0e3),
         real("buoyancy_factor", "1", "BF of eq 4.9 (Table 4.1)").within(0.0, 1.0).otherwise(0.83),
         real("gravity", "m/s^2", "g for the section weights of eq 4.9").above(0.0).otherwise(9.80665),
+        // The upper bound is physical (rigs turn the string at up to ~300 rev/min); above it the slip phase is
+        // so long against the step that check's deterministic cycle search would run for minutes.
         real("top_speed_rpm", "rev/min", "rotary speed at surface (omega~ = (RPM / 60) / omega_n, shared notes)")
             .above(0.0)
+            .at_most(1000.0)
             .otherwise(75.0),
     };
   }
