@@ -42,10 +42,6 @@ if(DRILLSIM_SANITIZE)
   # main.cpp is Catch2's own runner (its whole implementation), not code under test: instrumenting it cost ~75 s of
   # the sanitizer build's compile time. The test files, the SDK and the plugins stay instrumented.
   set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "-O0;-fno-sanitize=all")
-  # The test files' own code without use-after-scope poisoning: Catch2's check macros make temporaries in every
-  # REQUIRE, and poisoning them costs a third of a unit's compile time (tests/post: 69 s -> 47 s of CPU). Their heap,
-  # stack-overflow and undefined-behaviour checks stay, and the code under test (host, engines, plugins) keeps all.
-  target_compile_options(drillsim_tests PRIVATE -fno-sanitize-address-use-after-scope)
 endif()
 # Each area's test files are compiled as one unit (a unity build grouped by folder): the area parses Catch2,
 # Eigen and its support headers once, which halves the suite's compile time (CI builds it twice). Files of one
