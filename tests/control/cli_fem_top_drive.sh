@@ -3,13 +3,9 @@
 # [controller] (exit 2, the file and line of the [model] table's key), a [controller] on a prescribed top, and the
 # controller top in the seed's frame; configs/control_ch3_fem_base_case.toml passes check.
 set -u
-drillsim=$1
-source=$2
+# shellcheck source=tests/control/cli_common.sh
+source "$2/tests/control/cli_common.sh"
 config="$source/configs/control_ch3_fem_base_case.toml"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work" || exit 1
-fail() { echo "FAIL: $*" >&2; exit 1; }
 
 "$drillsim" check "$config" >out 2>err || fail "check refused $config: $(cat err)"
 # The case pi_speed without its [controller] table: the top would run free.
