@@ -10,3 +10,5 @@ drillsim_add_model_code(stochastic_newmark_engine
 target_include_directories(stochastic_newmark_engine PUBLIC "${PROJECT_SOURCE_DIR}")
 drillsim_add_model_code(axial_torsional_sampler SOURCES newmark_sampler.cpp monte_carlo_study.cpp)
 target_include_directories(axial_torsional_sampler PUBLIC "${PROJECT_SOURCE_DIR}")
+# The controller wiring both FEM solvers share (engines/control/drive_attachment.hpp).
+target_link_libraries(stochastic_newmark_engine PUBLIC control_engine)

@@ -39,6 +39,19 @@ Status make_bit_system(const ElementModel& model, const BitRockLaw& law, const F
   // A model without a rotary speed leaves it 0 (laws with a harmonic term then have none), as before ABI 4.
   const double top_speed = model.operating_point().top_speed;
   out.top_speed = std::isfinite(top_speed) ? top_speed : 0.0;
+  out.controlled = false;
+  for (const BoundaryDrive& drive : model.drives()) {
+    if (drive.kind != BoundaryDrive::Kind::controller_torque)
+      return Status::invalid(
+          "[model] declares a drive other than a controller torque, which the chapter-5 solvers "
+          "do not support");
+    if (out.controlled || drive.dof >= out.dofs || drive.dof == out.bit_axial || drive.dof == out.bit_torsional)
+      return Status::invalid(
+          "[model] declares a controlled top the chapter-5 solvers cannot use (rule: one "
+          "controller torque on a torsional DOF that is not the bit's)");
+    out.controlled = true;
+    out.top = drive.dof;
+  }
   return Status::ok();
 }
 
@@ -71,6 +84,7 @@ Status solve_static_state(const BitSystem& system, const StaticOptions& options,
   const auto n = static_cast<Eigen::Index>(system.dofs);
   const auto a = static_cast<Eigen::Index>(system.bit_axial), t = static_cast<Eigen::Index>(system.bit_torsional);
   const double scale = std::max(system.load.cwiseAbs().maxCoeff(), 1.0);
+  const auto top = static_cast<Eigen::Index>(system.top);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
   BitForces f;
   // Eq 5.45 with the bit forces of eq A2: r(q) = K q - F0 + WOB e_a + TOB e_t.
@@ -79,6 +93,7 @@ Status solve_static_state(const BitSystem& system, const StaticOptions& options,
     r = system.stiffness * x - system.load;
     r(a) += forces.weight_on_bit;
     r(t) += forces.torque_on_bit;
+    if (system.controlled) r(top) = x(top);  // pinned: the drive's torque takes the row's residual
     return Status::ok();
   };
   Eigen::VectorXd r(n), trial_r(n);
@@ -89,6 +104,10 @@ Status solve_static_state(const BitSystem& system, const StaticOptions& options,
     Eigen::MatrixXd J = system.stiffness;
     J(a, a) += f.weight_slope;
     J(t, a) += f.torque_slope;
+    if (system.controlled) {
+      J.row(top).setZero();
+      J(top, top) = 1.0;
+    }
     const Eigen::FullPivLU<Eigen::MatrixXd> lu(J);
     if (!lu.isInvertible())
       return Status::error(StatusCode::not_converged,
@@ -123,6 +142,8 @@ Status solve_static_state(const BitSystem& system, const StaticOptions& options,
   out.depth_of_cut = q(a);
   out.iterations = iteration;
   out.residual = norm;
+  out.drive_torque =
+      system.controlled ? (system.stiffness.row(top).dot(q) - system.load(top)) : 0.0;  // eq 5.45's top row
   return Status::ok();
 }
 

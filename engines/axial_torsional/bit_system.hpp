@@ -17,6 +17,10 @@ struct BitSystem {
   std::size_t dofs = 0, half_bandwidth = 0;
   std::size_t bit_axial = 0, bit_torsional = 0;  // DOF indices
   double top_speed = 0.0;                        // rad/s: bit speed = top_speed + relative torsional velocity
+  // A controlled top (axial_torsional_bar top_drive = "controller", docs/control.md 9a): DOF `top` is the top's
+  // rotation relative to the rigid rotation at the set speed top_speed, loaded by the controller's motor torque.
+  bool controlled = false;
+  std::size_t top = 0;
   Eigen::MatrixXd mass, damping, stiffness;
   Eigen::VectorXd load;  // constant generalised force (everything but WOB, TOB and the noise)
 };
@@ -41,7 +45,9 @@ struct BitForces {
 Status bit_forces(const BitSystem& system, double depth_of_cut, double bit_speed, BitForces& out);
 
 /// Eq 5.45: K q0 = F(q0) with the bit turning at the top speed (the axial and relative torsional velocities
-/// are zero), by Newton's method with a backtracking line search on the residual norm.
+/// are zero), by Newton's method with a backtracking line search on the residual norm. A controlled top is pinned
+/// at 0 (the drive holds it; the torsional string is otherwise free and K singular) and its row's residual is the
+/// motor torque StaticState::drive_torque.
 struct StaticOptions {
   double tolerance = 1e-10;  // on max |residual| / max |load|
   std::size_t max_iterations = 50;
@@ -52,6 +58,9 @@ struct StaticState {
   double depth_of_cut = 0.0;
   std::size_t iterations = 0;
   double residual = 0.0;  // relative, as the tolerance
+  // A controlled top is held at the set speed in the static state (its rotation pinned at 0): the motor torque
+  // that holds it there, (K q0 - F0)_top, N m (0 without a controlled top).
+  double drive_torque = 0.0;
 };
 /// Fails with StatusCode::not_converged and a message naming [solver] static_tolerance / static_max_iterations
 /// when Newton does not reach the tolerance, or when the tangent is singular (e.g. no contact stiffness).

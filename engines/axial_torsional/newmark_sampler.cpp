@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace drillsim::at {
@@ -37,6 +39,24 @@ NewmarkSampler::NewmarkSampler(const BitSystem& system, const NewmarkStep& step,
   b_ta_ = 0.5 * dt * g_axial_[system_.bit_torsional];
   b_tt_ = 0.5 * dt * g_torsional_[system_.bit_torsional];
   coupled_ = std::abs(a_at_) > 1e-13 * std::abs(a_aa_) || std::abs(b_ta_) > 1e-13 * std::abs(b_tt_);
+  if (system_.controlled) {
+    if (settings_.controller == nullptr)
+      throw std::invalid_argument("NewmarkSampler: the model's top is controlled and no controller is attached");
+    const auto top = static_cast<Eigen::Index>(system_.top);
+    for (Eigen::Index j = 0; j < static_cast<Eigen::Index>(n); ++j) {
+      if (system_.stiffness(top, j) != 0.0) top_stiffness_.emplace_back(j, system_.stiffness(top, j));
+      if (system_.damping(top, j) != 0.0) top_damping_.emplace_back(j, system_.damping(top, j));
+    }
+    // 1_t' M over the torsional DOFs (the model's DOFs in rad): the angular momentum of string and drive.
+    const std::vector<DofInfo> dofs = system_.model->dofs();
+    torsional_momentum_.assign(n, 0.0);
+    torsional_.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) torsional_[i] = i < dofs.size() && dofs[i].unit == "rad" ? 1 : 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (torsional_[i] != 0)
+        for (std::size_t j = 0; j < n; ++j)
+          torsional_momentum_[j] += system_.mass(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+  }
   bridge_.assign(n, 0.0);
   bridge_force_.assign(n, 0.0);
   if (settings_.noise.white && settings_.noise.spectral_density > 0.0) {
@@ -61,7 +81,7 @@ Status NewmarkSampler::run(std::uint64_t first_sample, std::size_t count, double
 Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, double* out) const {
   const std::size_t n = system_.dofs, ba = system_.bit_axial, bt = system_.bit_torsional;
   const double dt = step_.dt(), half = 0.5 * dt, quarter = 0.25 * dt * dt, omega_top = system_.top_speed;
-  const std::size_t records = settings_.record_steps.size(), values = 2 * records;
+  const std::size_t records = settings_.record_steps.size(), values = values_per_sample();
   const bool bridged = bridge_[settings_.noise_dof] != 0.0;
 
   std::vector<double> q(n * B), v(n * B, 0.0), w(n * B), r(n * B);
@@ -111,7 +131,56 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
   record(0);
 
   const double* F0 = system_.load.data();
+  // The controlled top's drive, per sample (SoA): what the controller reads and sets, and its state.
+  const bool controlled = system_.controlled;
+  const Controller* controller = settings_.controller;
+  const std::size_t top = system_.top;
+  std::vector<double> top_speed, surface_torque, motor_torque, surface_start, control_state, speed_error(B, 0.0),
+      torque_change(B, 0.0);
+  std::vector<std::uint64_t> saturation(B, 0), stuck(B, 0);
+  DelayLine bit_speed_line;
+  auto measure = [&]() {  // top speed and T_s = (K q + C v - F0)_top at the last completed instant
+    for (std::size_t s = 0; s < B; ++s) {
+      double torque = -F0[top];
+      for (const auto& [j, value] : top_stiffness_) torque += value * q[j * B + s];
+      for (const auto& [j, value] : top_damping_) torque += value * v[j * B + s];
+      surface_torque[s] = torque;
+      top_speed[s] = omega_top + v[top * B + s];
+    }
+  };
+  if (controlled) {
+    top_speed.assign(B, 0.0), surface_torque.assign(B, 0.0), motor_torque.assign(B, 0.0);
+    control_state.assign(B * controller->state_size(), 0.0);
+    measure();
+    surface_start = surface_torque;
+    // The static state is steady rotation at the set speed with the drive holding (K q0 - F0)_top = T_s(0).
+    DRILLSIM_TRY(controller->initialise(B, surface_start.data(), control_state.data()));
+    if (controller->uses_bit_speed()) {
+      const std::vector<double> initial_speed(B, omega_top);
+      bit_speed_line = DelayLine(B, settings_.bit_speed_delay_steps, initial_speed.data());
+    }
+  }
+  ControllerBlock drive;
+  drive.samples = B;
+  drive.dt = dt;
+  drive.top_speed = top_speed.data();
+  drive.surface_torque = surface_torque.data();
+  drive.state = control_state.data();
+  drive.motor_torque = motor_torque.data();
+  drive.saturation_steps = saturation.data();
+  std::vector<double> bit_speed(controlled ? B : 0);
   for (std::size_t step = 1; step <= settings_.steps; ++step) {
+    if (controlled) {  // the motor torque over [t_n, t_n+1] from the measurements at t_n
+      measure();
+      for (std::size_t s = 0; s < B; ++s)
+        torque_change[s] = std::max(torque_change[s], std::abs(surface_torque[s] - surface_start[s]));
+      drive.time = static_cast<double>(step - 1) * dt;
+      if (controller->uses_bit_speed()) {
+        for (std::size_t s = 0; s < B; ++s) bit_speed[s] = omega_top + v[bt * B + s];
+        drive.bit_speed = bit_speed_line.push(bit_speed.data());
+      }
+      DRILLSIM_TRY(controller->control(drive));
+    }
     request.step = step;
     DRILLSIM_TRY(settings_.excitation->draw(request));
     if (bridged) {
@@ -140,6 +209,8 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
       r[ba * B + s] -= half * wob[s];
       r[bt * B + s] -= half * tob[s];
     }
+    if (controlled)  // held motor torque: its impulse over the step (eq 5.33's dt/2 (F_n + F_n+1) with F_n = F_n+1)
+      for (std::size_t s = 0; s < B; ++s) r[top * B + s] += dt * motor_torque[s];
     step_.effective_mass().solve(r.data(), B);
     // Predictor without the new bit forces: v* = v + r, q* = q + dt/2 (v + v*) + b P.
     for (std::size_t i = 0; i < n; ++i) {
@@ -233,6 +304,11 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
       q[ba * B + s] = d_acc[s];
       v[bt * B + s] = w_acc[s] - omega_top;
     }
+    if (step > settings_.analysis_start_step) {
+      for (std::size_t s = 0; s < B; ++s) stuck[s] += w_acc[s] == 0.0 ? 1 : 0;
+      if (controlled)
+        for (std::size_t s = 0; s < B; ++s) speed_error[s] = std::max(speed_error[s], std::abs(v[top * B + s]));
+    }
     if (step % 256 == 0)
       for (std::size_t s = 0; s < B; ++s)
         if (!std::isfinite(q[ba * B + s]) || !std::isfinite(v[bt * B + s]))
@@ -240,6 +316,21 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
                                                          " diverged by t = " + number(static_cast<double>(step) * dt) +
                                                          " s; reduce [solver] dt");
     record(step);
+  }
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t s = 0; s < B; ++s) {
+    double* summary = out + s * values + 2 * records;
+    summary[stuck_steps] = static_cast<double>(stuck[s]);
+    summary[saturated_steps] = controlled ? static_cast<double>(saturation[s]) : nan;
+    summary[top_speed_error_max] = controlled ? speed_error[s] : nan;
+    summary[surface_torque_change] = controlled ? torque_change[s] : nan;
+    double momentum = nan;
+    if (controlled) {
+      momentum = 0.0;
+      for (std::size_t j = 0; j < n; ++j)
+        momentum += torsional_momentum_[j] * (v[j * B + s] + (torsional_[j] != 0 ? omega_top : 0.0));
+    }
+    summary[angular_momentum_end] = momentum;
   }
   return Status::ok();
 }

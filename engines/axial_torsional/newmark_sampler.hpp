@@ -11,12 +11,20 @@
 // No back-rotation (section 5.4): where the solution would need omega' < 0 the bit sticks, omega' = 0, and TOB' is
 // the reaction that holds it (below the slip torque at omega = +0, so the bit stays until the string's torque
 // exceeds the cutting torque plus the static friction).
+//
+// A controlled top (BitSystem::controlled, docs/control.md 9a): each step the controller reads what the rig
+// measures at the start of the step (the last completed instant): the top speed Omega + v_top and the surface
+// torque T_s = (K q + C v - F0)_top, the string's torque on the drive (its top node's share of the rigid-rotation
+// drag included, so that T_s = T_m in steady rotation), and the delayed bit speed if it asks for it. It sets the
+// motor torque T_m, held through the step (zero-order hold): its impulse dt T_m enters the right side of eq 5.33
+// before E0 is solved, so the predictor, and through it the implicit bit solve, sees this step's T_m exactly.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
 #include <drillsim/sdk.hpp>
+#include <utility>
 #include <vector>
 
 #include "bit_system.hpp"
@@ -33,6 +41,19 @@ struct SamplerSettings {
   std::uint64_t seed = 0, noise_stream = 0, bridge_stream = 0;
   std::size_t block = 32;  // samples advanced together
   std::size_t max_newton_iterations = 60;
+  std::size_t analysis_start_step = 0;     // the window (analysis_start_step, steps] of the per-sample summary
+  const Controller* controller = nullptr;  // required with a controlled top (BitSystem::controlled)
+  std::size_t bit_speed_delay_steps = 0;   // the downhole measurement's delay / dt (controller->uses_bit_speed())
+};
+
+/// Per-sample values after the records (SamplerSummary::size of them).
+enum SamplerSummary : std::size_t {
+  stuck_steps = 0,        // steps in the window that end with the bit stuck (omega = 0)
+  saturated_steps,        // steps the drive's torque or power limit acted (NaN without a controlled top)
+  top_speed_error_max,    // rad/s: max |Omega_t - Omega_set| in the window (NaN without a controlled top)
+  surface_torque_change,  // N m: max |T_s - T_s(0)| over the run (NaN without a controlled top)
+  angular_momentum_end,   // N m s: 1_t' M (Omega 1_t + v) at the end, string and drive (NaN without one)
+  summary_size,
 };
 
 class NewmarkSampler {
@@ -40,8 +61,11 @@ class NewmarkSampler {
   NewmarkSampler(const BitSystem& system, const NewmarkStep& step, const StaticState& initial,
                  SamplerSettings settings);
 
-  /// Per sample: the depth of cut at every record step, then the bit speed (rad/s) at every record step.
-  [[nodiscard]] std::size_t values_per_sample() const noexcept { return 2 * settings_.record_steps.size(); }
+  /// Per sample: the depth of cut at every record step, then the bit speed (rad/s) at every record step, then the
+  /// SamplerSummary.
+  [[nodiscard]] std::size_t values_per_sample() const noexcept {
+    return 2 * settings_.record_steps.size() + summary_size;
+  }
   /// Thread-safe: all scratch is local. Samples are independent: the values depend only on (seed, sample).
   Status run(std::uint64_t first_sample, std::size_t count, double* out) const;
 
@@ -56,6 +80,10 @@ class NewmarkSampler {
   std::vector<double> bridge_, bridge_force_;  // b and (C + dt/2 K) b
   double a_aa_ = 0, a_at_ = 0, b_ta_ = 0, b_tt_ = 0;
   bool coupled_ = false;
+  // A controlled top: the nonzero entries (column, value) of the top's rows of K and C, and 1_t' M (torsional DOFs).
+  std::vector<std::pair<std::size_t, double>> top_stiffness_, top_damping_;
+  std::vector<double> torsional_momentum_;
+  std::vector<unsigned char> torsional_;  // 1: a rotation DOF
 };
 
 }  // namespace drillsim::at

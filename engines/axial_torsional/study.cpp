@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engines/control/drive_attachment.hpp"
+#include "newmark_sampler.hpp"
 #include "stochastic_newmark.hpp"
 
 namespace drillsim::at {
@@ -146,6 +148,46 @@ TimeGrid make_time_grid(const ParameterSet& p) {
   return grid;
 }
 
+namespace {
+
+constexpr const char* controlled_without_controller =
+    "this model's top drive is driven by a controller (top_drive = \"controller\") and the config has no "
+    "[controller] table (e.g. plugin = \"pi_speed\"; axial_torsional_monte_carlo takes one, "
+    "statistical_linearisation cannot run a controlled top); without one the top would run free";
+constexpr const char* controller_without_controlled =
+    "the model prescribes its top speed and the config has a [controller] that would drive it too (rule: one "
+    "drive; axial_torsional_bar takes top_drive = \"controller\" and drive_inertia)";
+
+/// The [controller] configured from the string with its top clamped (engines/control/drive_attachment.hpp): the
+/// rotation DOFs below the top (unit rad), the bit's torsional DOF among them.
+Status attach_controller(StudyContext& context, Study& out) {
+  auto* controller = context.get<Controller>("controller");
+  const BitSystem& s = out.system;
+  if (s.controlled && controller == nullptr) return Status::invalid_key("top_drive", controlled_without_controller);
+  if (!s.controlled && controller != nullptr) return Status::invalid_key("plugin", controller_without_controlled);
+  out.controller = controller;
+  if (controller == nullptr) return Status::ok();
+  std::vector<Eigen::Index> below;
+  const std::vector<DofInfo> dofs = s.model->dofs();
+  for (std::size_t i = 0; i < dofs.size(); ++i)
+    if (dofs[i].unit == "rad" && i != s.top) below.push_back(static_cast<Eigen::Index>(i));
+  const ControllerSetup setup =
+      control::clamped_string_setup(s.mass, s.stiffness, static_cast<Eigen::Index>(s.top), below,
+                                    static_cast<Eigen::Index>(s.bit_torsional), s.top_speed, out.grid.dt);
+  const Status configured = controller->configure(setup);
+  if (!configured) return Status::invalid("[controller] " + configured.message());
+  try {
+    out.bit_speed_delay_steps = control::measurement_delay_steps(*controller, out.grid.dt);
+  } catch (const ParameterError& error) {
+    return Status::invalid_key(error.key(), error.what());
+  } catch (const std::exception& error) {
+    return Status::invalid(error.what());
+  }
+  return Status::ok();
+}
+
+}  // namespace
+
 Status make_study(StudyContext& context, Study& out) {
   const ParameterSet& p = context.parameters();
   try {
@@ -162,6 +204,7 @@ Status make_study(StudyContext& context, Study& out) {
   if (model == nullptr || law == nullptr || out.excitation == nullptr)
     return Status::invalid("the [model], [bit_rock] and [excitation] components are required");
   DRILLSIM_TRY(make_bit_system(*model, *law, friction, out.system));
+  DRILLSIM_TRY(attach_controller(context, out));
   const std::ptrdiff_t noise_dof = model->dof("excitation");
   out.noise_dof = noise_dof >= 0 ? static_cast<std::size_t>(noise_dof) : out.system.bit_axial;
   out.noise = noise_intensity(*out.excitation, out.grid.dt);
@@ -252,13 +295,24 @@ Status validate_study(StudyContext& context, ConfigReport& report, std::uint64_t
     if (model != nullptr &&
         !require_dof_roles(report, *model, {dof_roles::bit_axial, dof_roles::bit_torsional}, "the bit-rock law"))
       return Status::ok();
+    // One drive per top, at the key's line: a controlled top needs a [controller], a [controller] a controlled top.
+    if (model != nullptr) {
+      bool controlled = false;
+      for (const BoundaryDrive& drive : model->drives())
+        controlled = controlled || drive.kind == BoundaryDrive::Kind::controller_torque;
+      const bool has_controller = context.get<Controller>("controller") != nullptr;
+      if (controlled && !has_controller) report.error_at("model", "top_drive", controlled_without_controller);
+      if (!controlled && has_controller) report.error_at("controller", "plugin", controller_without_controlled);
+      if (controlled != has_controller) return Status::ok();
+    }
     Study study;
     const Status status = make_study(context, study);
     if (!status) {
       report.failed("", status);
       return Status::ok();
     }
-    const std::size_t values = 2 * study.grid.record_steps.size();  // depth of cut and bit speed per record
+    // Depth of cut and bit speed per record, then the per-sample summary.
+    const std::size_t values = 2 * study.grid.record_steps.size() + summary_size;
     require_memory(report, samples_key, 8.0 * static_cast<double>(values) * static_cast<double>(samples),
                    std::to_string(samples) + " samples x " + std::to_string(values) + " recorded values");
   } catch (const std::exception& error) {
@@ -327,8 +381,7 @@ struct McColumn {
 /// Column `j` of quantity `which` (0 depth, 1 speed) of the Monte Carlo values.
 std::vector<double> mc_column(const MonteCarloResult& mc, std::size_t records, std::size_t which, std::size_t j) {
   std::vector<double> x(mc.samples);
-  const std::size_t values = 2 * records;
-  for (std::size_t s = 0; s < mc.samples; ++s) x[s] = mc.values[s * values + which * records + j];
+  for (std::size_t s = 0; s < mc.samples; ++s) x[s] = mc.values[s * mc.stride + which * records + j];
   return x;
 }
 
@@ -400,7 +453,7 @@ void publish_severity(const MonteCarloResult& mc, const TimeGrid& grid, std::siz
   for (std::size_t j = 0; j < records; ++j) times[j] = static_cast<double>(grid.record_steps[j]) * grid.dt;
   for (std::size_t s = 0; s < mc.samples; ++s) {
     for (std::size_t j = 0; j < records; ++j) {
-      speeds[j] = mc.values[s * 2 * records + records + j];
+      speeds[j] = mc.values[s * mc.stride + records + j];
       stuck[j] = speeds[j] <= 0.0 ? 1 : 0;
     }
     const double index = stick_slip::severity_index(times.data(), speeds.data(), stuck.data(), records).index;

@@ -43,7 +43,13 @@ struct Study {
   std::unique_ptr<NewmarkStep> step;
   double critical_depth = 0.0;     // first depth > 0 where the law's WOB slope drops (d* of the drag bit); NaN if none
   double fastest_frequency = 0.0;  // rad/s, of M and K with the bit's static contact slope
+  // A controlled top (system.controlled): the [controller], configured from the string, and its delay in steps.
+  Controller* controller = nullptr;
+  std::size_t bit_speed_delay_steps = 0;
+  std::size_t analysis_start_step = 0;  // the Monte Carlo's window (analysis_start_step, steps] of the summary
 };
+/// A model with a controlled top needs the context's "controller" (refused without one: the top would run free),
+/// and a "controller" needs a controlled top (one drive per top).
 Status make_study(StudyContext& context, Study& out);
 
 /// The stochastic Newmark moments of the bit at every record step.
@@ -62,6 +68,7 @@ Status run_stochastic_newmark(StudyContext& context, Study& study, const BitLine
 /// Monte Carlo values: per sample, depth of cut then bit speed at every record step.
 struct MonteCarloResult {
   std::size_t samples = 0;
+  std::size_t stride = 0;  // values per sample: 2 x records, then NewmarkSampler's SamplerSummary
   std::vector<double> values;
   double seconds = 0.0;
 };

@@ -30,8 +30,8 @@ void compare(double factor, double duration, std::uint64_t samples, double resol
   const std::size_t records = s.study.grid.record_steps.size(), last = records - 1;
   std::vector<double> d(samples), w(samples);
   for (std::size_t i = 0; i < samples; ++i) {
-    d[i] = mc.values[i * 2 * records + last];
-    w[i] = mc.values[i * 2 * records + records + last];
+    d[i] = mc.values[i * mc.stride + last];
+    w[i] = mc.values[i * mc.stride + records + last];
   }
   const auto md = stats::moments(d.data(), samples), mw = stats::moments(w.data(), samples);
   const auto& g = sn.records.back().state;

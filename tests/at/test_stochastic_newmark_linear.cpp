@@ -241,8 +241,8 @@ void mc_against_exact_covariance(std::uint64_t samples, double resolution) {
   const std::size_t records = study.grid.record_steps.size(), last = records - 1;
   std::vector<double> d(samples), w(samples);
   for (std::size_t s = 0; s < samples; ++s) {
-    d[s] = mc.values[s * 2 * records + last];
-    w[s] = mc.values[s * 2 * records + records + last];
+    d[s] = mc.values[s * mc.stride + last];
+    w[s] = mc.values[s * mc.stride + records + last];
   }
   const auto md = stats::moments(d.data(), samples), mw = stats::moments(w.data(), samples);
   const auto n = static_cast<Eigen::Index>(study.system.dofs);

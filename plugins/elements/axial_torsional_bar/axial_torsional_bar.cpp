@@ -5,6 +5,10 @@
 // buoyant weight (eq 5.3) and drilling-fluid axial force (eq 5.4) per node; Rayleigh damping (eq 5.2).
 // The bit-rock forces are not part of the model: solvers add WOB and TOB at the 'bit_axial' and 'bit_torsional'
 // DOFs from a bit-rock law. See axial_torsional_string.hpp for the frame and DOF order, docs/axial-torsional.md.
+// Top drive (beyond the seed, docs/control.md section 9a): top_drive = "speed" is the seed's prescribed rotary
+// speed above; top_drive = "controller" keeps the top torsional DOF free (role "top") with the drive inertia on it,
+// driven by the solver's [controller] (BoundaryDrive::Kind::controller_torque) with rotary_speed the set speed. The
+// axial top keeps its hook load either way.
 #include <cmath>
 #include <cstdint>
 #include <drillsim/parameter_checks.hpp>
@@ -70,6 +74,13 @@ class AxialTorsionalBar final : public drillsim::ElementModel {
             .otherwise(10.0),
         drillsim::choice("mass_matrix", {"consistent", "lumped"}, "element mass matrix of Fig 5.2")
             .otherwise(std::string("consistent")),
+        drillsim::choice("top_drive", {"speed", "controller"},
+                         "speed: the top turns at rotary_speed (the seed); controller: the top torsional DOF is free "
+                         "with the drive inertia, driven by the solver's [controller] (axial top unchanged)")
+            .otherwise(std::string("speed")),
+        real("drive_inertia", "kg m^2", "J_t, the top drive's inertia on the top node (top_drive = controller)")
+            .above(0.0)
+            .optional_without_default(),
         real("hook_load_factor", "1", "F_h: hook load f0 = F_h W_d (eq 5.5); give this or weight_on_bit")
             .at_least(0.0)
             .optional_without_default(),
@@ -105,24 +116,32 @@ class AxialTorsionalBar final : public drillsim::ElementModel {
     if (role == "bit_axial" || role == "excitation" || role == "response") return string_.bit_axial_dof();
     if (role == "bit_torsional") return string_.bit_torsional_dof();
     if (role == "top_axial") return 0;
+    if (role == "top" && string_.controlled()) return string_.torsional_dof(0);
     return -1;
   }
 
   std::vector<drillsim::DofInfo> dofs() const override {
     // [a_0, a_1, t_1, ..., a_N, t_N]: axial displacements (m, downwards) and rotations relative to the driven
-    // top (rad), node 0 at the hook (axial_torsional_string.hpp).
+    // top (rad), node 0 at the hook (axial_torsional_string.hpp); a controlled top adds t_0 as DOF 1, rotations
+    // then relative to the rigid rotation at the set speed.
     std::vector<drillsim::DofInfo> out(string_.dof_count());
     for (std::size_t node = 0; node < string_.node_count(); ++node) {
       const std::string name = "node_" + std::to_string(node);
-      out[static_cast<std::size_t>(drillsim::at::AxialTorsionalString::axial_dof(node))] = {name + "_axial", "m", {}};
-      if (node > 0)
-        out[static_cast<std::size_t>(drillsim::at::AxialTorsionalString::torsional_dof(node))] = {
-            name + "_rotation", "rad", {}};
+      out[static_cast<std::size_t>(string_.axial_dof(node))] = {name + "_axial", "m", {}};
+      if (string_.torsional_dof(node) >= 0)
+        out[static_cast<std::size_t>(string_.torsional_dof(node))] = {name + "_rotation", "rad", {}};
     }
     out[0].roles = {"top_axial"};
+    if (string_.controlled()) out[static_cast<std::size_t>(string_.torsional_dof(0))].roles = {"top"};
     out[static_cast<std::size_t>(string_.bit_axial_dof())].roles = {"bit_axial", "excitation", "response"};
     out[static_cast<std::size_t>(string_.bit_torsional_dof())].roles = {"bit_torsional"};
     return out;
+  }
+
+  std::vector<drillsim::BoundaryDrive> drives() const override {
+    if (!string_.controlled()) return {};  // the seed's prescribed top is the frame itself (no DOF)
+    return {{drillsim::BoundaryDrive::Kind::controller_torque, static_cast<std::size_t>(string_.torsional_dof(0)),
+             string_.rotary_speed()}};
   }
 
   // One bit-rock law at the bit: the weight on bit at its axial DOF, the torque at its torsional DOF.
@@ -146,17 +165,19 @@ class AxialTorsionalBar final : public drillsim::ElementModel {
   }
 
   std::vector<drillsim::NamedValue> derived_quantities() const override {
-    return {{"nodes_1", static_cast<double>(string_.node_count())},
-            {"dof_count_1", static_cast<double>(string_.dof_count())},
-            {"buoyant_weight_N", string_.buoyant_weight()},
-            {"hook_load_N", string_.hook_load()},
-            {"hook_load_factor_1", string_.hook_load_factor()},
-            {"fluid_axial_force_N", string_.fluid_axial_force()},
-            {"static_weight_on_bit_N", string_.static_weight_on_bit()},
-            {"rotary_speed_rad_per_s", string_.rotary_speed()},
-            {"rotation_drag_torque_Nm", string_.rotation_drag_torque()},
-            {"string_mass_kg", string_.total_mass()},
-            {"polar_inertia_kg_m2", string_.total_polar_inertia()}};
+    std::vector<drillsim::NamedValue> out{{"nodes_1", static_cast<double>(string_.node_count())},
+                                          {"dof_count_1", static_cast<double>(string_.dof_count())},
+                                          {"buoyant_weight_N", string_.buoyant_weight()},
+                                          {"hook_load_N", string_.hook_load()},
+                                          {"hook_load_factor_1", string_.hook_load_factor()},
+                                          {"fluid_axial_force_N", string_.fluid_axial_force()},
+                                          {"static_weight_on_bit_N", string_.static_weight_on_bit()},
+                                          {"rotary_speed_rad_per_s", string_.rotary_speed()},
+                                          {"rotation_drag_torque_Nm", string_.rotation_drag_torque()},
+                                          {"string_mass_kg", string_.total_mass()},
+                                          {"polar_inertia_kg_m2", string_.total_polar_inertia()}};
+    if (string_.controlled()) out.push_back({"drive_inertia_kg_m2", string_.drive_inertia()});  // old outputs kept
+    return out;
   }
 
  private:
@@ -199,6 +220,16 @@ class AxialTorsionalBar final : public drillsim::ElementModel {
     if (factor) loading.hook_load_factor = p.real("hook_load_factor");
     if (weight) loading.weight_on_bit = p.real("weight_on_bit");
     loading.factor_sets_weight_on_bit = p.text("hook_load_factor_basis") == "weight_on_bit";
+    loading.controlled_top = p.text("top_drive") == "controller";
+    if (loading.controlled_top && !p.has("drive_inertia"))
+      throw std::invalid_argument(
+          "parameter 'drive_inertia' is missing (rule: top_drive = \"controller\" needs the top drive's inertia "
+          "J_t > 0, kg m^2)");
+    if (!loading.controlled_top && p.has("drive_inertia"))
+      throw std::invalid_argument(
+          "parameter 'drive_inertia' is written but top_drive = \"speed\" prescribes the top (rule: write "
+          "top_drive = \"controller\" to use it)");
+    if (loading.controlled_top) loading.drive_inertia = p.real("drive_inertia");
     return drillsim::at::AxialTorsionalString(std::move(sections), material, loading);
   }
 

@@ -111,11 +111,11 @@ AxialTorsionalString::AxialTorsionalString(std::vector<StringSection> sections, 
   drag_torque_ = drag.sum();
   F -= drag;
 
-  // Remove the driven top torsional DOF (full index 1).
+  // Remove the driven top torsional DOF (full index 1); a controlled top keeps it.
   const auto n = static_cast<Eigen::Index>(dof_count());
   std::vector<Eigen::Index> keep;
   for (Eigen::Index i = 0; i < full; ++i)
-    if (i != 1) keep.push_back(i);
+    if (i != 1 || controlled()) keep.push_back(i);
   mass_.resize(n, n), stiffness_.resize(n, n), load_.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     load_(i) = F(keep[static_cast<std::size_t>(i)]);
@@ -124,7 +124,14 @@ AxialTorsionalString::AxialTorsionalString(std::vector<StringSection> sections, 
       stiffness_(i, j) = K(keep[static_cast<std::size_t>(i)], keep[static_cast<std::size_t>(j)]);
     }
   }
-  damping_ = loading_.rayleigh_alpha * mass_ + loading_.rayleigh_beta * stiffness_;  // eq 5.2
+  damping_ = loading_.rayleigh_alpha * mass_ + loading_.rayleigh_beta * stiffness_;  // eq 5.2, the string's only
+  if (controlled()) {
+    if (!(loading_.drive_inertia > 0.0) || !std::isfinite(loading_.drive_inertia))
+      throw std::invalid_argument("parameter 'drive_inertia' = " + number(loading_.drive_inertia) +
+                                  " kg m^2 (rule: a finite J_t > 0 with top_drive = \"controller\")");
+    mass_(1, 1) += loading_.drive_inertia;  // the drive's inertia on the top node: no Rayleigh damping (its losses
+                                            // are the motor's)
+  }
 }
 
 }  // namespace drillsim::at

@@ -14,6 +14,13 @@
 //    is a constant drag torque along the string and is part of the constant load.
 // The bit's depth of cut is the bit's axial displacement (eqs 5.9-5.13 and 5.30-5.31: the rock face sits at the
 // bit's unstrained position), so the static state (eq 5.45) fixes where the string hangs.
+//
+// A controlled top (beyond the seed, docs/control.md section 9a): the top torsional DOF stays, a free DOF loaded by
+// the solver's motor torque and carrying the drive inertia J_t on the top node, so the DOFs are
+//   [a_0, t_0, a_1, t_1, ..., a_N, t_N]           (2 N + 2 DOFs; t_0 the top, the bit still last)
+// still relative to the rigid rotation Omega t at the set speed (J_t d^2(Omega t)/dt^2 = 0, so the frame adds no
+// load). The Rayleigh damping (eq 5.2) stays the string's, C = alpha M_string + beta K, and the drag of the rigid
+// rotation alpha Omega M_string 1_t now has a top-node entry too, which the drive must supply.
 #pragma once
 
 #include <Eigen/Core>
@@ -53,6 +60,10 @@ struct StringLoading {
   // the bit carries (1 - F_h) W_d and the hook load is F_h W_d + sum f_d; false, eq 5.5 literally, the hook carries
   // F_h W_d and the bit W_d (1 - F_h) + sum f_d. Without fluid drag the two coincide.
   bool factor_sets_weight_on_bit = true;
+  // The top drive: false, the top turns at rotary_speed (the seed); true, the top torsional DOF is free with the
+  // drive inertia (kg m^2) on it and rotary_speed is the set speed.
+  bool controlled_top = false;
+  double drive_inertia = 0.0;
 };
 
 struct FiniteElement {
@@ -68,14 +79,19 @@ class AxialTorsionalString {
 
   [[nodiscard]] std::size_t element_count() const noexcept { return elements_.size(); }
   [[nodiscard]] std::size_t node_count() const noexcept { return elements_.size() + 1; }
-  [[nodiscard]] std::size_t dof_count() const noexcept { return 2 * elements_.size() + 1; }
-  /// Index of node i's axial / torsional DOF (torsional of node 0 is the driven one: -1).
-  [[nodiscard]] static std::ptrdiff_t axial_dof(std::size_t node) noexcept {
+  [[nodiscard]] std::size_t dof_count() const noexcept { return 2 * elements_.size() + (controlled() ? 2 : 1); }
+  [[nodiscard]] bool controlled() const noexcept { return loading_.controlled_top; }
+  /// Index of node i's axial / torsional DOF (torsional of node 0 is the driven one: -1, unless the top is
+  /// controlled: then it is DOF 1 and the nodes below keep both DOFs, 2 i and 2 i + 1).
+  [[nodiscard]] std::ptrdiff_t axial_dof(std::size_t node) const noexcept {
+    if (controlled()) return static_cast<std::ptrdiff_t>(2 * node);
     return node == 0 ? 0 : static_cast<std::ptrdiff_t>(2 * node - 1);
   }
-  [[nodiscard]] static std::ptrdiff_t torsional_dof(std::size_t node) noexcept {
+  [[nodiscard]] std::ptrdiff_t torsional_dof(std::size_t node) const noexcept {
+    if (controlled()) return static_cast<std::ptrdiff_t>(2 * node + 1);
     return node == 0 ? -1 : static_cast<std::ptrdiff_t>(2 * node);
   }
+  [[nodiscard]] double drive_inertia() const noexcept { return loading_.drive_inertia; }
   [[nodiscard]] std::ptrdiff_t bit_axial_dof() const noexcept { return axial_dof(elements_.size()); }
   [[nodiscard]] std::ptrdiff_t bit_torsional_dof() const noexcept { return torsional_dof(elements_.size()); }
 
