@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "engines/control/drive_attachment.hpp"
+
 namespace drillsim::torsional {
 
 namespace {
@@ -114,35 +116,19 @@ StringSetup make_setup(const ElementModel& model, const BitRockLaw* bit_law, con
 }
 
 ControllerSetup controller_setup(const StringSetup& s) {
-  ControllerSetup out;
-  out.set_speed = s.top_speed;
-  out.dt = s.dt;
-  if (!s.controlled) return out;
-  const auto top = static_cast<Eigen::Index>(s.top), n = static_cast<Eigen::Index>(s.dofs);
-  out.drive_inertia = s.system.mass(top, top);
+  if (!s.controlled) {
+    ControllerSetup out;
+    out.set_speed = s.top_speed;
+    out.dt = s.dt;
+    return out;
+  }
   // The string below the top with the top clamped: the DOFs other than `top` (the nodes 1..n of torsional_bar).
+  const auto top = static_cast<Eigen::Index>(s.top), n = static_cast<Eigen::Index>(s.dofs);
   std::vector<Eigen::Index> below;
   for (Eigen::Index i = 0; i < n; ++i)
     if (i != top) below.push_back(i);
-  const auto m = static_cast<Eigen::Index>(below.size());
-  if (m == 0) return out;
-  Eigen::MatrixXd M(m, m), K(m, m);
-  for (Eigen::Index i = 0; i < m; ++i)
-    for (Eigen::Index j = 0; j < m; ++j) {
-      M(i, j) = s.system.mass(below[i], below[j]);
-      K(i, j) = s.system.stiffness(below[i], below[j]);
-    }
-  out.string_inertia = M.sum();  // 1' M_rr 1
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> clamped(K, M, Eigen::EigenvaluesOnly);
-  if (clamped.info() != Eigen::Success || !(clamped.eigenvalues()(0) > 0.0)) return out;
-  out.first_mode_frequency = std::sqrt(clamped.eigenvalues()(0));
-  // Static stiffness from the clamped top to the bit: 1 / (K_rr^-1)_bit,bit.
-  const Eigen::Index bit = static_cast<Eigen::Index>(
-      std::find(below.begin(), below.end(), static_cast<Eigen::Index>(s.bit)) - below.begin());
-  const Eigen::VectorXd unit = Eigen::VectorXd::Unit(m, bit);
-  out.string_stiffness = 1.0 / K.ldlt().solve(unit)(bit);
-  out.pipe_impedance = std::sqrt(out.string_stiffness * out.string_inertia);  // I_p sqrt(G rho) for a uniform pipe
-  return out;
+  return control::clamped_string_setup(s.system.mass, s.system.stiffness, top, below, static_cast<Eigen::Index>(s.bit),
+                                       s.top_speed, s.dt);
 }
 
 void attach_controller(StringSetup& s, Controller* controller) {
@@ -160,17 +146,7 @@ void attach_controller(StringSetup& s, Controller* controller) {
   const Status configured = controller->configure(controller_setup(s));
   if (!configured) throw std::invalid_argument("[controller] " + configured.message());
   s.controller = controller;
-  s.bit_speed_delay_steps = 0;
-  if (!controller->uses_bit_speed()) return;
-  const double delay = controller->downhole_delay();
-  if (!(delay >= 0.0) || !std::isfinite(delay))
-    throw std::invalid_argument("[controller] measurement_delay = " + std::to_string(delay) +
-                                " s (rule: a finite delay >= 0)");
-  // A whole number of steps within 1e-9 relative, refused otherwise (never rounded: the delay sets the phase lag
-  // the controller is tuned against).
-  if (delay > 0.0)
-    s.bit_speed_delay_steps = static_cast<std::size_t>(
-        whole_count(delay, s.dt, "controller.measurement_delay", "'measurement_delay' / 'solver.dt'"));
+  s.bit_speed_delay_steps = control::measurement_delay_steps(*controller, s.dt);
 }
 
 StringSetup make_setup(StudyContext& context, double dt, bool harmonic_in_stick) {
