@@ -4,13 +4,9 @@
 # a controlled top under statistical_linearisation, and drive_inertia on a prescribed top;
 # configs/control_ch5_base_case.toml passes check.
 set -u
-drillsim=$1
-source=$2
+# shellcheck source=tests/control/cli_common.sh
+source "$2/tests/control/cli_common.sh"
 config="$source/configs/control_ch5_base_case.toml"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work" || exit 1
-fail() { echo "FAIL: $*" >&2; exit 1; }
 
 "$drillsim" check "$config" >out 2>err || fail "check refused $config: $(cat err)"
 # The case pi_speed without its [controller] table: the top would run free.
