@@ -125,11 +125,15 @@ namespace {
 struct SdofReference {
   double J, C, K, a, b, w_h, slip_friction, capacity, omega, e;
   double leave_time = 0.0, enter_time = 0.0, next_leave = 0.0;
+  std::vector<double> leaves = {}, entries = {};
+  std::vector<double> entry_acceleration = {};  // q'' at each entry instant, in slip (before the lock)
 
   void run(double h, double t_end) {
     double t = 0.0, q = 0.0, v = omega;
     bool stick = true, armed = false;
-    std::vector<double> leaves, entries;
+    leaves.clear();
+    entries.clear();
+    entry_acceleration.clear();
     const auto accel = [&](double time, double x, double y) {
       const double u = omega - y;
       return (a + b * std::sin(w_h * time) + slip_friction * (u >= 0.0 ? 1.0 : -1.0) - C * y - K * x) / J;
@@ -175,6 +179,7 @@ struct SdofReference {
         q = xe;
         if (std::abs(K * q + C * omega - a) <= capacity) {
           entries.push_back(t);
+          entry_acceleration.push_back(accel(t, q, ye));
           stick = true;
           v = omega;
         } else {
@@ -197,30 +202,50 @@ struct SdofReference {
   }
 };
 
+/// Chapter 4's base case (docs/stick-slip.md) as one lumped element of the FEM string: J = 137.689 kg m^2,
+/// K = 1349.2 N m/rad, alpha = beta = 0.1, W = 2e5 N, r_b = 0.22 m, a = 1e4 N m, b = 2500 N m, N = 3 with
+/// omega_1 = N omega~ (revolution rate), mu1 = 0.3, mu2 = 0.21 (Coulomb), e = 0.003 dimensionless, omega~ = 0.4.
+struct SingleDof {
+  double J = 137.689, K = 1349.2, omega_n = std::sqrt(K / J);
+  double omega = 0.4 * 2.0 * pi * omega_n;  // omega~ = (rev/s) / omega_n
+  double e = 0.003 * 2.0 * pi * omega_n;
+  double C = 0.1 * J + 0.1 * K;  // Rayleigh alpha M + beta K of the one DOF
+
+  /// The string (one element of length L: lumped inertia rho Jp L / 2 at the bit = J, stiffness G Jp / L = K),
+  /// with a white bit-torque noise of S0 when S0 >= 0.
+  [[nodiscard]] std::unique_ptr<Context> context(double S0 = -1.0) const {
+    const double L = 100.0, Jp = polar_moment(0.127, 0.095), G = K * L / Jp, rho = 2.0 * J / (Jp * L);
+    auto c = std::make_unique<Context>();
+    c->single["model"] = make_plugin<drillsim::ElementModel>(
+        "torsional_bar", {{"sections", std::vector<drillsim::ParameterSet>{section(L, 0.127, 0.095, 1, rho, G)}},
+                          {"mass", std::string("lumped")},
+                          {"rayleigh_alpha", 0.1},
+                          {"rayleigh_beta", 0.1},
+                          {"top_speed", omega},
+                          {"weight_on_bit", 2.0e5}});
+    c->single["integrator"] = make_plugin<drillsim::Solver>("central_difference");
+    c->single["bit_rock"] = seed_bit_law({{"mean_torque", 1.0e4},
+                                          {"harmonic_amplitude", 2500.0},
+                                          {"harmonic_frequency", std::string("revolution_rate")}});
+    c->single["friction"] = make_plugin<drillsim::FrictionLaw>(
+        "coulomb", {{"static_coefficient", 0.3}, {"kinetic_coefficient", 0.21}, {"stick_tolerance", e}});
+    if (S0 >= 0.0)
+      c->random.emplace_back(
+          "bit_torque", make_plugin<drillsim::RandomInput>("white_noise", {{"S0", S0}, {"unit", std::string("N m")}}));
+    return c;
+  }
+  /// The independent RK4 integration of the same model.
+  [[nodiscard]] SdofReference reference() const {
+    return {J, C, K, 1.0e4, 2500.0, 3.0 * omega / (2.0 * pi), 2.0e5 * 0.22 * 0.21, 2.0e5 * 0.22 * 0.3, omega, e};
+  }
+};
+
 }  // namespace
 
 TEST_CASE("single-DOF limit: one lumped element with the seed's J reproduces chapter 4's cycle", "[fem]") {
-  // Chapter 4's base case (docs/stick-slip.md): J = 137.689 kg m^2, K = 1349.2 N m/rad, alpha = beta = 0.1,
-  // W = 2e5 N, r_b = 0.22 m, a = 1e4 N m, b = 2500 N m, N = 3 with omega_1 = N omega~ (revolution rate),
-  // mu1 = 0.3, mu2 = 0.21 (Coulomb), e = 0.003 dimensionless, omega~ = 0.4.
-  const double J = 137.689, K = 1349.2, omega_n = std::sqrt(K / J);
-  // One element of length L: lumped inertia rho Jp L / 2 at the bit = J, stiffness G Jp / L = K.
-  const double L = 100.0, Jp = polar_moment(0.127, 0.095), G = K * L / Jp, rho = 2.0 * J / (Jp * L);
-  const double omega = 0.4 * 2.0 * pi * omega_n;  // omega~ = (rev/s) / omega_n
-  const double e = 0.003 * 2.0 * pi * omega_n;
-  auto c = std::make_unique<Context>();
-  c->single["model"] = make_plugin<drillsim::ElementModel>(
-      "torsional_bar", {{"sections", std::vector<drillsim::ParameterSet>{section(L, 0.127, 0.095, 1, rho, G)}},
-                        {"mass", std::string("lumped")},
-                        {"rayleigh_alpha", 0.1},
-                        {"rayleigh_beta", 0.1},
-                        {"top_speed", omega},
-                        {"weight_on_bit", 2.0e5}});
-  c->single["integrator"] = make_plugin<drillsim::Solver>("central_difference");
-  c->single["bit_rock"] = seed_bit_law(
-      {{"mean_torque", 1.0e4}, {"harmonic_amplitude", 2500.0}, {"harmonic_frequency", std::string("revolution_rate")}});
-  c->single["friction"] = make_plugin<drillsim::FrictionLaw>(
-      "coulomb", {{"static_coefficient", 0.3}, {"kinetic_coefficient", 0.21}, {"stick_tolerance", e}});
+  const SingleDof model;
+  const double omega_n = model.omega_n;
+  auto c = model.context();
   const double dt = 1e-4;
   run_solver(*c, {{"samples", std::int64_t{1}},
                   {"dt", dt},
@@ -242,12 +267,109 @@ TEST_CASE("single-DOF limit: one lumped element with the seed's J reproduces cha
   CHECK(s.at("stick_duration_s") == Approx(1.439935 / omega_n).margin(tolerance));
   CHECK(s.at("stick_ratio") == Approx(0.27501).margin(5.0 * dt / (5.235988 / omega_n)));
   // The same cycle from the independent RK4 integration, including its phase (absolute instants).
-  SdofReference rk4{
-      J, 0.1 * J + 0.1 * K, K, 1.0e4, 2500.0, 3.0 * omega / (2.0 * pi), 2.0e5 * 0.22 * 0.21, 2.0e5 * 0.22 * 0.3, omega,
-      e};
+  SdofReference rk4 = model.reference();
   rk4.run(1e-4, 57.0);
   CHECK(s.at("leave_stick_time_s") == Approx(rk4.leave_time).margin(tolerance));
   CHECK(s.at("enter_stick_time_s") == Approx(rk4.enter_time).margin(tolerance));
+}
+
+namespace {
+
+/// The leave instant's scatter of the single-DOF limit under bit-torque noise (test below): the sample's first,
+/// second and fourth moments of the shift of the second leave from the deterministic run, and the reference
+/// E[dt_L2^2] derived in the test.
+struct LeaveScatter {
+  double m1 = 0.0, m2 = 0.0, m4 = 0.0, expected = 0.0;
+  std::size_t samples = 0;
+};
+
+LeaveScatter leave_scatter(double S0, double dt, std::size_t samples) {
+  // Noise acts in slip only, and the string starts at rest in stick, so the first leave is deterministic and the
+  // second leave's shift comes from the noise of the first slip alone. With the Coulomb law the slip stage is
+  // linear, J q'' + C q' + K q = T(t) + xi (eq 4.5 with eq 4.8's constant mu2), so the perturbation of the state
+  // at the deterministic entry t_E is dq = int_0^Ts h(s) xi(t_E - s) ds and dq' = int_0^Ts h'(s) xi ds, with the
+  // impulse response h(s) = exp(-sigma s) sin(omega_d s) / (J omega_d) and Ts the first slip's duration. In stick
+  // (stick_cutting_torque = "law": a alone, eq 4.7) q grows at Omega until K q + C Omega - a reaches W r_b mu1,
+  // so t_L2 = t_E + (q_L - q_E) / Omega. The entry moves by dt_E = dq' / u' (u = Omega - q' falls to e), and the
+  // bit enters at q_E = q(t_E) + dq + (Omega - e) dt_E, hence
+  //   dt_L2 = -(dq + e dq' / q''(t_E)) / Omega,   E[dt_L2^2] = 2 pi S0 / Omega^2 int_0^Ts (h + c h')^2 ds,
+  // c = e / q''(t_E), for a white noise of two-sided density S0 (autocorrelation 2 pi S0 delta). Ts, t_E and
+  // q''(t_E) come from the independent RK4 integration above, never from the solver.
+  const SingleDof model;
+  SdofReference rk4 = model.reference();
+  rk4.run(1e-4, 6.0);
+  REQUIRE(rk4.entries.size() >= 2);
+  REQUIRE(rk4.leaves.size() >= 3);
+  REQUIRE(rk4.entries[0] > rk4.leaves[0]);
+  REQUIRE(rk4.entries[0] < rk4.leaves[1]);
+  const double slip = rk4.entries[0] - rk4.leaves[0];
+  const double c_entry = model.e / rk4.entry_acceleration[0];
+  const double sigma = model.C / (2.0 * model.J), omega_d = std::sqrt(model.K / model.J - sigma * sigma);
+  const auto kernel = [&](double s) {  // h + c h'
+    const double decay = std::exp(-sigma * s) / (model.J * omega_d);
+    return decay *
+           (std::sin(omega_d * s) + c_entry * (omega_d * std::cos(omega_d * s) - sigma * std::sin(omega_d * s)));
+  };
+  const int intervals = 20000;  // composite Simpson: exact to ~1e-15 relative for this smooth integrand
+  double integral = kernel(0.0) * kernel(0.0) + kernel(slip) * kernel(slip);
+  for (int i = 1; i < intervals; ++i) {
+    const double k = kernel(slip * i / intervals);
+    integral += (i % 2 == 1 ? 4.0 : 2.0) * k * k;
+  }
+  integral *= slip / (3.0 * intervals);
+  const double expected = 2.0 * pi * S0 * integral / (model.omega * model.omega);
+
+  auto c = model.context(S0);
+  // Past the second slip's entry, on the step grid (duration / dt must be whole).
+  const double duration = std::ceil((rk4.entries[1] + 0.5 * (rk4.leaves[2] - rk4.entries[1])) / 0.01) * 0.01;
+  run_solver(*c, {{"samples", static_cast<std::int64_t>(samples)},
+                  {"dt", dt},
+                  {"duration", duration},
+                  {"output_interval", 0.01},
+                  {"analysis_start", 0.0},
+                  {"leave_reference_time", rk4.leaves[1]},
+                  {"stick_cutting_torque", std::string("law")},
+                  {"density_start", duration - 0.5},
+                  {"density_end", duration}});
+  const Sink& s = c->sink;
+  const double deterministic = s.at("deterministic.leave_stick_time_s");
+  CAPTURE(deterministic, rk4.leaves[1], slip, c_entry, expected);
+  REQUIRE(deterministic == Approx(rk4.leaves[1]).margin(5.0 * dt));  // the second leave, as in the RK4 run
+  const auto& leave = s.find_set("leave_stick_time_s").values;
+  REQUIRE(leave.size() == samples);
+  LeaveScatter out;
+  out.samples = samples;
+  out.expected = expected;
+  for (double t : leave) {
+    const double d = t - deterministic;
+    out.m1 += d;
+    out.m2 += d * d;
+    out.m4 += d * d * d * d;
+  }
+  const double n = static_cast<double>(samples);
+  out.m1 /= n;
+  out.m2 /= n;
+  out.m4 /= n;
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("single-DOF limit under bit-torque noise: the leave instant's scatter is the linear response", "[fem]") {
+  // S0 = 15 (N m)^2 s: an RMS shift of ~1.6 ms (16 steps of 1e-4 s) against torques of 1e4 N m.
+  const LeaveScatter r = leave_scatter(15.0, 1e-4, 4000);
+  const double n = static_cast<double>(r.samples), m1 = r.m1, m2 = r.m2, expected = r.expected;
+  // The mean square shift about the deterministic instant (the reference has mean zero) and its standard error
+  // from the sample's own fourth moment.
+  const double se = std::sqrt((r.m4 - m2 * m2) / n);
+  CAPTURE(m1, std::sqrt(m2), std::sqrt(expected), m2 / expected, se / expected);
+  // k = 4 standard errors (SE / E = sqrt(2 / 4000) = 2.2 % for a Gaussian shift) plus a stated model error of
+  // 2 % of the variance (the neglected second-order terms: the slip window moves by the shift itself, ~1e-3 of
+  // Ts, and the step's O(omega_n dt) discretisation, 3e-4). A noise amplitude 1.1 times too large (variance
+  // x 1.21) lies 21 % off and fails.
+  CHECK(std::abs(m2 - expected) <= 4.0 * se + 0.02 * expected);
+  // The shift is a linear response: mean zero within 4 SE (plus the same second-order allowance).
+  CHECK(std::abs(m1) <= 4.0 * std::sqrt(m2 / n) + 0.02 * std::sqrt(expected));
 }
 
 TEST_CASE("Monte Carlo: vanishing noise gives the deterministic instants; block size does not matter", "[fem]") {
@@ -268,8 +390,9 @@ TEST_CASE("Monte Carlo: vanishing noise gives the deterministic instants; block 
   }
 }
 
-TEST_CASE("Monte Carlo at S0 = 15: scattered instants, densities normalised over all samples (eqs 3.18, 3.19)",
-          "[fem]") {
+TEST_CASE("Monte Carlo at S0 = 15: densities normalised over all samples (eqs 3.18, 3.19)", "[fem]") {
+  // The noise's effect on the instants is checked against a derived reference in the single-DOF limit above; on
+  // the seed's string it has none (docs/testing.md, "Known gaps": the shifts do not scale with sqrt(S0)).
   auto run = short_run(20.0);
   run["samples"] = std::int64_t{12};
   run["density_start"] = 15.0;
@@ -281,10 +404,6 @@ TEST_CASE("Monte Carlo at S0 = 15: scattered instants, densities normalised over
   const auto& enter = s.find_set("enter_stick_time_s").values;
   REQUIRE(leave.size() == 12);
   REQUIRE(enter.size() == 12);
-  double spread = 0.0;
-  for (double t : leave) spread = std::max(spread, std::abs(t - s.at("deterministic.leave_stick_time_s")));
-  CHECK(spread > 1e-5);  // the noise moves the instants...
-  CHECK(spread < 0.1);   // ...by milliseconds (S0 = 15 (N m)^2 s is weak against torques of 4e4 N m)
   CHECK(s.at("stick_fraction") > 0.1);
   // Density normalisation at every output: slip cells + stick intervals + outside = 1.
   const auto array = [&](const std::string& name) -> const drillsim::Array& {
