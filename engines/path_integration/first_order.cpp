@@ -8,6 +8,7 @@
 #include <string>
 
 #include "grid.hpp"
+#include "kernel_resolution.hpp"
 
 namespace drillsim::path_integration {
 
@@ -112,6 +113,14 @@ ScalarStationary stationary_first_order(const ScalarSystem& system, const Scalar
   }
   out.sigma_per_node = sigma_min / spacing;
   out.nonzeros = entries.size();
+  // The kernel-resolution rule of the 2-D engine (kernel_resolution.hpp, docs/path-integration.md 8.1) on the
+  // actual kernels: below refuse_ratio the Gauss-Legendre sum over the sources aliases by percents, silently.
+  if (out.sigma_per_node < refuse_ratio)
+    throw std::invalid_argument("one step's transition kernel is narrower than the grid resolves: its smallest sd " +
+                                std::to_string(sigma_min) + " is " + std::to_string(out.sigma_per_node) +
+                                " x the widest node gap " + std::to_string(spacing) + " (rule: at least " +
+                                std::to_string(refuse_ratio) +
+                                "; docs/path-integration.md 8.1): lengthen tau or use more cells");
 
   // (T - I) p = 0 with the last equation replaced by sum_j W_j p_j = 1.
   const auto N = static_cast<Eigen::Index>(n);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "engines/path_integration/grid.hpp"
+
 namespace drillsim::path_integration {
 
 namespace {
@@ -64,13 +66,47 @@ KernelResolution x_kernel_resolution(double G, double tau, double a_x, double a_
   return r;
 }
 
+KernelResolution rate_kernel_resolution(double G, double tau, double decay_rate, std::size_t order, double cell,
+                                        double range) {
+  KernelResolution r;
+  r.axis = "rate";
+  r.leading = "sqrt(G tau)";
+  const double two_a_tau = 2.0 * decay_rate * tau;
+  // G (1 - e^{-2 a tau}) / (2 a), written with expm1 so that a -> 0 gives G tau without cancellation.
+  const double variance = std::abs(two_a_tau) > 1e-12 ? -G * std::expm1(-two_a_tau) / (2.0 * decay_rate) : G * tau;
+  r.sigma_x = std::sqrt(std::max(variance, 0.0));
+  std::vector<double> points, weights;
+  gauss_legendre(order, points, weights);
+  const double half = 0.5 * cell;
+  for (std::size_t k = 0; k + 1 < points.size(); ++k)
+    r.spacing = std::max(r.spacing, half * (points[k + 1] - points[k]));
+  r.spacing = std::max(r.spacing, cell - half * (points.back() - points.front()));  // across a cell boundary
+  r.cell = cell;
+  r.ratio = r.spacing > 0.0 ? r.sigma_x / r.spacing : 0.0;
+  r.aliasing = 2.0 * std::exp(-2.0 * pi * pi * r.ratio * r.ratio);
+  // Leading order sigma = sqrt(G tau): the step for sigma = warn_ratio h, and the cells for h = sigma / warn_ratio.
+  const double wanted = warn_ratio * r.spacing;
+  r.tau_needed = G > 0.0 ? wanted * wanted / G : 0.0;
+  const double gap_per_cell = cell > 0.0 ? r.spacing / cell : 1.0;
+  const double cell_needed = r.sigma_x / (warn_ratio * gap_per_cell);
+  r.cells_needed = cell_needed > 0.0 ? static_cast<std::size_t>(std::ceil(range / cell_needed)) : 0;
+  return r;
+}
+
+double partial_step(double time, double start, double tau) {
+  const double steps = (time - start) / tau;
+  const double within = steps - std::floor(steps);
+  return within <= 1e-9 || within >= 1.0 - 1e-9 ? 0.0 : within * tau;
+}
+
 std::string describe(const KernelResolution& r, const std::string& tau_key, const std::string& cells_key) {
-  return "one step's transition kernel is narrower in x than the grid resolves: its sd sigma_x = " + number(r.sigma_x) +
-         " (~ sqrt(G tau^3 / 3)) is " + number(r.ratio) + " x the widest x-node gap " + number(r.spacing) +
-         " (x cell " + number(r.cell) + "), where the Gauss-Legendre sum over the sources aliases by ~" +
-         number(r.aliasing) + " (rule: sigma_x >= " + number(warn_ratio) +
-         " x the gap; docs/path-integration.md 8.1); " + "a " + tau_key + " of at least " + number(r.tau_needed) +
-         " or " + cells_key + " of at least " + std::to_string(r.cells_needed) + " would satisfy it";
+  return "one step's transition kernel is narrower in " + r.axis + " than the grid resolves: its sd sigma_" + r.axis +
+         " = " + number(r.sigma_x) + " (~ " + r.leading + ") is " + number(r.ratio) + " x the widest " + r.axis +
+         "-node gap " + number(r.spacing) + " (" + r.axis + " cell " + number(r.cell) +
+         "), where the Gauss-Legendre sum over the sources aliases by ~" + number(r.aliasing) + " (rule: sigma_" +
+         r.axis + " >= " + number(warn_ratio) + " x the gap; docs/path-integration.md 8.1); " + "a " + tau_key +
+         " of at least " + number(r.tau_needed) + " or " + cells_key + " of at least " +
+         std::to_string(r.cells_needed) + " would satisfy it";
 }
 
 }  // namespace drillsim::path_integration

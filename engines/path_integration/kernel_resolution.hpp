@@ -25,12 +25,14 @@ inline constexpr double refuse_ratio = 0.45;
 inline constexpr double warn_ratio = 0.6;
 
 struct KernelResolution {
-  double sigma_x = 0.0;          // sd of the step's x-kernel, in x units
-  double spacing = 0.0;          // the widest gap between x nodes
-  double cell = 0.0;             // the x cell size
-  double ratio = 0.0;            // sigma_x / spacing
-  double aliasing = 0.0;         // 2 exp(-2 pi^2 ratio^2)
-  double tau_needed = 0.0;       // the shortest step with ratio >= warn_ratio on this grid (leading order)
+  std::string axis = "x";                     // the axis the kernel is measured on, for describe()
+  std::string leading = "sqrt(G tau^3 / 3)";  // the kernel's sd to leading order in tau, for describe()
+  double sigma_x = 0.0;                       // sd of the step's kernel on `axis`, in its units
+  double spacing = 0.0;                       // the widest gap between x nodes
+  double cell = 0.0;                          // the x cell size
+  double ratio = 0.0;                         // sigma_x / spacing
+  double aliasing = 0.0;                      // 2 exp(-2 pi^2 ratio^2)
+  double tau_needed = 0.0;                    // the shortest step with ratio >= warn_ratio on this grid (leading order)
   std::size_t cells_needed = 0;  // the fewest x cells with ratio >= warn_ratio at this step (on the same range)
 };
 
@@ -38,6 +40,19 @@ struct KernelResolution {
 /// against the grid's x nodes `x_nodes` (order Gauss points per cell, cells of `cell`), x range `x_range`.
 KernelResolution x_kernel_resolution(double G, double tau, double a_x, double a_v, const std::vector<double>& x_nodes,
                                      std::size_t order, double cell, double x_range);
+
+/// The same rule for the 1-D first-order engine (first_order.hpp): one step of w' = -a w + sqrt(G) xi spreads w
+/// with the variance G (1 - exp(-2 a tau)) / (2 a) (G tau at a = 0), against the widest gap of `order`
+/// Gauss-Legendre nodes per cell of `cell` (inside a cell and across a cell boundary), range `range`. The sum over
+/// the sources is a Gauss-Legendre sum of a Gaussian of that sd, so the same aliasing term and thresholds apply.
+/// `decay_rate` a is the linear part's (damping over inertia): the friction law's slope is left out.
+KernelResolution rate_kernel_resolution(double G, double tau, double decay_rate, std::size_t order, double cell,
+                                        double range);
+
+/// The partial step an output instant `time` needs when the steps of `tau` start at `start` + k tau: its time
+/// after the last step start before it, 0 when it is on the step grid (within 1e-9 tau). Its kernel is narrower
+/// than a full step's (~ tau^1.5 in x), so it is held to the same rule; sub-stepping it would only narrow it more.
+double partial_step(double time, double start, double tau);
 
 /// One sentence for `check`: the kernel width, the cell size and the step or cell count that would satisfy it.
 std::string describe(const KernelResolution& r, const std::string& tau_key, const std::string& cells_key);

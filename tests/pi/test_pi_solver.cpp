@@ -248,16 +248,18 @@ TEST_CASE("path_integration bad inputs name the key", "[pi]") {
 }
 
 TEST_CASE("path_integration: a requested time between marked points is a partial step", "[pi]") {
-  // 3.5 marked intervals after t1 (Delta = 0.316337 in t~, t = t~ / omega_n): halfway between t4 and t5, taken by
-  // a partial step from a copy of the state at t4. Its mean lies between theirs and it integrates to 1 like every
-  // output.
-  const double omega_n = text_omega_n(), t_half = 3.5 * 0.316337 / omega_n;
+  // 3.9 marked intervals after t1 (Delta = 0.316337 in t~, t = t~ / omega_n): between t4 and t5, taken by a
+  // partial step of 0.9 Delta from a copy of the state at t4. Its mean lies between theirs and it integrates to 1
+  // like every output. (Halfway, 3.5 intervals, is refused: that partial step's x-kernel is 0.30 node gaps wide,
+  // below the kernel-resolution rule's 0.45, docs/path-integration.md 8.1; 0.9 Delta gives 0.71.)
+  const double omega_n = text_omega_n(), t_half = 3.9 * 0.316337 / omega_n;
   Run r;
   run(r, "path_integration", {{"output_times", std::vector<double>{t_half}}}, 2e-4);
+  INFO(r.status.message());
   REQUIRE(r.status);
   const auto& table = r.study.sink.table_named("pi/marked_points");
   REQUIRE(column(table, "t").size() == 15);
-  CHECK(column(table, "t")[14] == Approx(0.5 * (column(table, "t")[4] + column(table, "t")[5])).margin(1e-5));
+  CHECK(column(table, "t")[14] == Approx(0.1 * column(table, "t")[4] + 0.9 * column(table, "t")[5]).margin(1e-5));
   const double mean_v = column(table, "mean_v")[14];
   CHECK(mean_v < column(table, "mean_v")[4]);
   CHECK(mean_v > column(table, "mean_v")[5]);

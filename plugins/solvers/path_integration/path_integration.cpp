@@ -357,6 +357,8 @@ class PathIntegration final : public drillsim::Solver {
     if (dry && resolution.ratio < pi::warn_ratio)
       check->warning("substeps", pi::describe(resolution, "step (marked interval / substeps)", "x_cells") +
                                      " (an error above the step's bias is likely)");
+    // The partial steps to output_times between the step instants t0 + k tau, held to the same rule.
+    DRILLSIM_TRY(check_partial_steps(G, system.c, grid, tau, t0, t1, system.time_scale, dry ? check : nullptr));
     if (dry) return Status::ok();
     results.scalar("pi.x_kernel_sd_over_node_gap", resolution.ratio);
     const pi::SdofSlip slip(system, G, noise_mean);
@@ -490,6 +492,30 @@ class PathIntegration final : public drillsim::Solver {
     }
     results.table(std::move(balance));
     report(grid, system, outputs, snapshots, results);
+    return Status::ok();
+  }
+
+  /// A requested output instant between two step instants is reached by a partial step (a copy of the state
+  /// stepped by tau_p < tau), whose x-kernel is narrower than a full step's (~ tau_p^1.5): refused below
+  /// refuse_ratio, warned (in `check`) below warn_ratio, at `output_times` (docs/path-integration.md 8.1).
+  /// Refused rather than sub-stepped: more, shorter steps would narrow the kernel further.
+  Status check_partial_steps(double G, double damping, const pi::Grid& grid, double tau, double t0, double t1,
+                             double time_scale, drillsim::ConfigReport* check) const {
+    const auto& requested = p_.reals("output_times");
+    for (std::size_t k = 0; k < requested.size(); ++k) {
+      const double partial = pi::partial_step(t1 + requested[k] / time_scale, t0, tau);
+      if (partial == 0.0) continue;
+      pi::KernelResolution r = pi::x_kernel_resolution(G, partial, 1.0, damping, grid.x(), grid.order(), grid.dx(),
+                                                       spec_.x_max - spec_.x_min);
+      if (r.ratio >= pi::warn_ratio) continue;
+      r.tau_needed *= time_scale;  // in s, as output_times
+      const std::string message = "output_times[" + std::to_string(k) + "] = " + number(requested[k]) + " s lies " +
+                                  number(partial * time_scale) + " s after a step instant (steps of " +
+                                  number(tau * time_scale) + " s from t1): the partial step to it: " +
+                                  pi::describe(r, "partial step (s after the step instant before it)", "x_cells");
+      if (r.ratio < pi::refuse_ratio) return Status::invalid_key("output_times", message);
+      if (check != nullptr) check->warning("output_times", message + " (an error above the step's bias is likely)");
+    }
     return Status::ok();
   }
 

@@ -113,6 +113,7 @@ class StationaryPathIntegration final : public mc::ContractSolver<StationaryPath
                                          std::to_string(contact.ground_speed) +
                                          ") is not on a cell boundary of [rate_min, rate_max] with rate_cells cells");
       }
+      check_rate_kernel(report, setup);
     } else {
       if (!complete_x_) report.error(p_x_key(), "a second-order model needs x_min, x_max and x_cells");
       if (!has_duration_) report.error("duration", "a second-order model is stepped: give duration");
@@ -144,6 +145,21 @@ class StationaryPathIntegration final : public mc::ContractSolver<StationaryPath
       report.error("tau", pi::describe(r, "tau", "x_cells"));
     else if (r.ratio < pi::warn_ratio)
       report.warning("tau", pi::describe(r, "tau", "x_cells") + " (an error above the step's bias is likely)");
+  }
+
+  /// The same rule for the 1-D engine (first_order.hpp, which also refuses on its actual kernels): one step's
+  /// kernel sd ~ sqrt(G tau) against the widest gap of the rate nodes, with the linear part's decay c / m.
+  void check_rate_kernel(drillsim::ConfigReport& report, const Setup& setup) const {
+    const mc::ModelSystem& s = setup.system;
+    const double m = s.mass(0, 0);
+    const double G = 2.0 * 3.141592653589793238462643383279502884 * setup.spectral_density / (m * m);
+    const double cell = (rate_max_ - rate_min_) / static_cast<double>(rate_cells_);
+    const pi::KernelResolution r =
+        pi::rate_kernel_resolution(G, tau_, s.damping(0, 0) / m, order_, cell, rate_max_ - rate_min_);
+    if (r.ratio < pi::refuse_ratio)
+      report.error("tau", pi::describe(r, "tau", "rate_cells"));
+    else if (r.ratio < pi::warn_ratio)
+      report.warning("tau", pi::describe(r, "tau", "rate_cells") + " (an error above the step's bias is likely)");
   }
 
   Status run_checked(drillsim::StudyContext& context, const Setup& setup) const {
