@@ -252,9 +252,9 @@ TEST_CASE("path_integration: a requested time between marked points is a partial
   // partial step of 0.9 Delta from a copy of the state at t4. Its mean lies between theirs and it integrates to 1
   // like every output. (Halfway, 3.5 intervals, is refused: that partial step's x-kernel is 0.30 node gaps wide,
   // below the kernel-resolution rule's 0.45, docs/path-integration.md 8.1; 0.9 Delta gives 0.71.)
-  const double omega_n = text_omega_n(), t_half = 3.9 * 0.316337 / omega_n;
+  const double omega_n = text_omega_n(), t_between = 3.9 * 0.316337 / omega_n;
   Run r;
-  run(r, "path_integration", {{"output_times", std::vector<double>{t_half}}}, 2e-4);
+  run(r, "path_integration", {{"output_times", std::vector<double>{t_between}}}, 2e-4);
   INFO(r.status.message());
   REQUIRE(r.status);
   const auto& table = r.study.sink.table_named("pi/marked_points");
