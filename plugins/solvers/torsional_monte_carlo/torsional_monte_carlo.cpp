@@ -15,6 +15,7 @@
 // leave/enter instants nearest the reference ones give the distributions of Fig 3.9 (SampleSets for the
 // moments and histogram post-processors). docs/torsional-fem.md lists every output.
 #include <cmath>
+#include <drillsim/adaptive_sampling.hpp>
 #include <drillsim/sdk.hpp>
 #include <drillsim/statistics.hpp>
 #include <limits>
@@ -63,7 +64,7 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
   static drillsim::Schema schema() {
     using drillsim::integer;
     using drillsim::real;
-    return {
+    drillsim::Schema schema = {
         integer("samples", "Monte Carlo samples (seed 3.6.2: 200); 1 when the bit torque is deterministic")
             .at_least(1)
             .otherwise(std::int64_t{200}),
@@ -124,6 +125,14 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
             .at_least(16)
             .otherwise(std::int64_t{4096}),
     };
+    schema.push_back(drillsim::boolean("sample_table",
+                                       "write table `samples`: each sample's stick fraction, from which a study "
+                                       "with cases over a two-range sweep gives the paired standard errors of its "
+                                       "difference maps (docs/control.md section 8)")
+                         .otherwise(false));
+    // The same keys and batches as monte_carlo's (drillsim/adaptive_sampling.hpp): `samples` is the first batch.
+    drillsim::adaptive::add_parameters(schema);
+    return schema;
   }
 
   static std::vector<drillsim::Slot> slots() {
@@ -147,7 +156,10 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
     };
   }
 
-  explicit TorsionalMonteCarlo(const drillsim::ParameterSet& p) : p_(p) {}
+  explicit TorsionalMonteCarlo(const drillsim::ParameterSet& p)
+      : p_(p),
+        adaptive_(drillsim::adaptive::read_settings(p, static_cast<std::uint64_t>(p.integer("samples")),
+                                                    adaptive_quantity_names())) {}
 
   Status validate(drillsim::StudyContext& context, drillsim::ConfigReport& report) noexcept override {
     try {
@@ -162,9 +174,13 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
       const torsional::StringSetup setup =
           torsional::make_setup(context, dt_, p_.text("stick_cutting_torque") == "harmonic");
       if (!timed) return Status::ok();
-      const auto samples = static_cast<double>(setup.random() ? p_.integer("samples") : 1);
+      const auto samples =
+          static_cast<double>(!setup.random() ? 1
+                                              : (adaptive_.enabled() ? static_cast<std::int64_t>(adaptive_.max_samples)
+                                                                     : p_.integer("samples")));
       drillsim::require_memory(
-          report, "samples", 8.0 * samples * static_cast<double>(torsional::values_per_sample(options_)),
+          report, adaptive_.enabled() && setup.random() ? "max_samples" : "samples",
+          8.0 * samples * static_cast<double>(torsional::values_per_sample(options_)),
           number(samples) + " samples x " + std::to_string(torsional::values_per_sample(options_)) + " stored values");
     } catch (const std::exception& error) {
       return Status::invalid(error.what());
@@ -270,7 +286,9 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
         torsional::make_setup(context, dt_, p_.text("stick_cutting_torque") == "harmonic");
     auto& sink = context.results();
     const bool random = setup.random();
-    const auto samples = static_cast<std::uint64_t>(p_.integer("samples"));
+    auto samples = static_cast<std::uint64_t>(p_.integer("samples"));
+    if (!random && adaptive_.enabled())
+      context.warn("adaptive stopping is off: the inputs are deterministic, so one sample is the whole answer");
     if (!random && samples > 1)
       context.warn(
           "the inputs are deterministic (no [random.*] input with a positive variance): one sample is run "
@@ -368,7 +386,13 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
     const auto kernel = [&](std::uint64_t first, std::size_t count, double* out) -> Status {
       return torsional::run_block(setup, mc_options, first, count, true, out);
     };
-    DRILLSIM_TRY(context.map_samples(samples, values, kernel, results));
+    // Batches are whole sample ranges of the same counter-based streams, so a run that stops adaptively at n
+    // samples is the fixed run of n samples, bit for bit.
+    drillsim::adaptive::Outcome outcome;
+    DRILLSIM_TRY(drillsim::adaptive::map_samples(context, adaptive_, samples, values, kernel,
+                                                 adaptive_quantities(base, values), results, outcome));
+    drillsim::adaptive::report(context, outcome);
+    samples = results.size() / values;  // `samples`, or what adaptive stopping ran
 
     torsional::Histories histories = base;
     histories.data = results.data();
@@ -409,6 +433,14 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
     put("stick_fraction", f.mean);
     put("stick_fraction_stderr", f.mean_stderr);
     put("samples_without_stick", static_cast<double>(without_stick));
+    if (p_.boolean("sample_table")) {
+      drillsim::Table table;
+      table.name = "samples";
+      table.doc = "each sample's stick fraction: their mean is the summary's stick_fraction";
+      table.columns = {{"sample", "1", {}}, {"stick_fraction", "1", fraction}};
+      for (std::uint64_t s = 0; s < samples; ++s) table.columns[0].values.push_back(static_cast<double>(s));
+      sink.table(std::move(table));
+    }
     put("leave_reference_time_s", mc_options.leave_reference);
     if (mc_options.minimum_slip >= 0.0) put("minimum_main_slip_s", mc_options.minimum_slip);
     const auto publish = [&](const std::string& name, const std::string& doc, std::vector<double> v) {
@@ -463,7 +495,35 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
                    " % of the steps (controller.saturated_step_fraction): its response there is the drive's limit");
   }
 
+  /// The adaptive stopping quantities, in the order of adaptive_quantities().
+  static std::vector<std::string> adaptive_quantity_names() {
+    return {"stick_slip_probability", "stick_fraction", "severity_index"};
+  }
+  /// Per sample: 1{the bit stuck in the analysis window} (its mean is the share of samples with stick), the stick
+  /// fraction, the severity index of the bit speed over the window (NaN where undefined, left out as in the
+  /// summary's statistics).
+  [[nodiscard]] std::vector<drillsim::adaptive::Quantity> adaptive_quantities(const torsional::Histories& base,
+                                                                              std::size_t values) const {
+    const std::vector<std::string> names = adaptive_quantity_names();
+    const std::size_t summary = 3 * options_.output_count;
+    const double begin = options_.analysis_start, end = duration_;
+    const auto stuck = [summary](const double* row) {
+      return row[summary + torsional::leaves] > 0.0 || row[summary + torsional::stick_time] > 0.0 ? 1.0 : 0.0;
+    };
+    const auto severity = [base, values, begin, end](const double* row) {
+      torsional::Histories one = base;
+      one.data = row;
+      one.samples = 1;
+      one.values = values;
+      return torsional::severity_per_sample(one, begin, end).front();
+    };
+    return {{names[0], stuck},
+            drillsim::adaptive::column(names[1], summary + torsional::stick_fraction),
+            {names[2], severity}};
+  }
+
   drillsim::ParameterSet p_;
+  drillsim::adaptive::Settings adaptive_ = {};
   double dt_ = 0.0, duration_ = 0.0;
   std::size_t steps_ = 0, stride_ = 1;
   torsional::RunOptions options_;
