@@ -8,6 +8,8 @@
 // faster than tau, so it acts as a damper of impedance 1 / h on the string at its first mode (soft_torque: Jansen
 // & van den Steen 1995, J. Sound Vib. 179(4); impedance_matching: Dwars 2015, SPE/IADC-173037-MS). The
 // controllers differ only in how they tune (kp, ki, h, tau): docs/control.md.
+// measured_speed = "bit" closes the same loop on the delayed downhole bit speed instead of Omega_t (downhole
+// feedback, docs/control.md section 9b); the default "top" is the loop above, bit for bit.
 // State per sample (SoA, ControllerBlock::state): [0] I (N m), [1] L (N m).
 #pragma once
 
@@ -39,13 +41,31 @@ inline void add_drive_parameters(Schema& schema) {
       real("speed_gain", "N m s/rad", "kp of the PI speed loop (tuning = given)").at_least(0.0).otherwise(0.0));
   schema.push_back(
       real("integral_gain", "N m/rad", "ki of the PI speed loop (tuning = given)").at_least(0.0).otherwise(0.0));
+  schema.push_back(choice("measured_speed", {"top", "bit"},
+                          "the speed the loop holds at the set speed: top (the drive's encoder) or bit (a downhole "
+                          "tool's telemetry, delayed by measurement_delay; docs/control.md section 9b)")
+                       .otherwise(std::string("top")));
+  schema.push_back(real("measurement_delay", "s",
+                        "delay of the downhole bit-speed measurement (measured_speed = bit): a whole number of "
+                        "the solver's steps, refused otherwise")
+                       .at_least(0.0)
+                       .otherwise(0.0));
 }
 
 class SpeedLoop {
  public:
   /// Reads the drive parameters; refuses gains written with tuning = model, and tuning = given without them.
   explicit SpeedLoop(const ParameterSet& p)
-      : max_torque_(p.real("max_torque")), max_power_(p.real("max_power")), given_(p.text("tuning") == "given") {
+      : max_torque_(p.real("max_torque")),
+        max_power_(p.real("max_power")),
+        given_(p.text("tuning") == "given"),
+        // The schema always gives both keys; a parameter set built by hand (the unit tests) may leave them out.
+        bit_(p.has("measured_speed") && p.text("measured_speed") == "bit"),
+        delay_(p.has("measurement_delay") ? p.real("measurement_delay") : 0.0) {
+    if (!bit_ && delay_ != 0.0)
+      throw ParameterError("measurement_delay",
+                           "is written but measured_speed = \"top\" reads the drive's own encoder without delay "
+                           "(rule: measured_speed = \"bit\" to feed back a delayed downhole measurement)");
     gains_.speed_gain = p.real("speed_gain");
     gains_.integral_gain = p.real("integral_gain");
     for (const char* key : {"speed_gain", "integral_gain"}) {
@@ -59,6 +79,8 @@ class SpeedLoop {
   }
 
   [[nodiscard]] bool given() const noexcept { return given_; }
+  [[nodiscard]] bool reads_bit() const noexcept { return bit_; }
+  [[nodiscard]] double delay() const noexcept { return bit_ ? delay_ : 0.0; }
   [[nodiscard]] const SpeedLoopGains& gains() const noexcept { return gains_; }
   void set_gains(const SpeedLoopGains& gains) noexcept { gains_ = gains; }
   void set_speed(double set_speed) noexcept { set_speed_ = set_speed; }
@@ -82,13 +104,16 @@ class SpeedLoop {
   }
 
   [[nodiscard]] std::vector<std::pair<std::string, double>> report() const {
-    return {{"speed_gain_N_m_s_per_rad", gains_.speed_gain},
-            {"integral_gain_N_m_per_rad", gains_.integral_gain},
-            {"torque_compliance_rad_per_N_m_s", gains_.torque_compliance},
-            {"filter_time_s", gains_.filter_time},
-            {"max_torque_N_m", max_torque_},
-            {"max_power_W", max_power_},
-            {"set_speed_rad_per_s", set_speed_}};
+    std::vector<std::pair<std::string, double>> out = {{"speed_gain_N_m_s_per_rad", gains_.speed_gain},
+                                                       {"integral_gain_N_m_per_rad", gains_.integral_gain},
+                                                       {"torque_compliance_rad_per_N_m_s", gains_.torque_compliance},
+                                                       {"filter_time_s", gains_.filter_time},
+                                                       {"max_torque_N_m", max_torque_},
+                                                       {"max_power_W", max_power_},
+                                                       {"set_speed_rad_per_s", set_speed_}};
+    // Only a bit-speed loop reports its measurement, so a top-speed loop's summary keeps its keys.
+    if (bit_) out.emplace_back("bit_speed_measurement_delay_s", delay_);
+    return out;
   }
 
   static constexpr std::size_t state_size = 2;
@@ -105,9 +130,11 @@ class SpeedLoop {
     // Exact discretisation of the first-order low-pass over the step (stable for any dt / tau).
     const double blend =
         g.torque_compliance > 0.0 ? -std::expm1(-b.dt / g.filter_time) : 0.0;  // 1 - e^-x, no cancellation
+    // measured_speed = bit: the loop holds the (delayed) downhole speed; the drive's power limit stays on the top.
+    const double* measured = bit_ ? b.bit_speed : b.top_speed;
     for (std::size_t i = 0; i < n; ++i) {
       const double reference = set_speed_ - g.torque_compliance * (b.surface_torque[i] - low[i]);
-      const double error = reference - b.top_speed[i];
+      const double error = reference - measured[i];
       bool saturated = false;
       b.motor_torque[i] =
           limit_motor_torque(g.speed_gain * error + integral[i], b.top_speed[i], max_torque_, max_power_, saturated);
@@ -122,6 +149,8 @@ class SpeedLoop {
  private:
   double max_torque_, max_power_;
   bool given_;
+  bool bit_;      // measured_speed = bit
+  double delay_;  // s, measurement_delay
   SpeedLoopGains gains_ = {};
   double set_speed_ = 0.0;
 };
@@ -155,6 +184,8 @@ class SpeedLoopController final : public Controller {
     }
   }
   [[nodiscard]] std::size_t state_size() const noexcept override { return SpeedLoop::state_size; }
+  [[nodiscard]] bool uses_bit_speed() const noexcept override { return loop_.reads_bit(); }
+  [[nodiscard]] double downhole_delay() const noexcept override { return loop_.delay(); }
   Status initialise(std::size_t samples, const double* steady_torque, double* state) const noexcept override {
     loop_.initialise(samples, steady_torque, state);
     return Status::ok();

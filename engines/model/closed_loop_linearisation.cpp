@@ -87,15 +87,17 @@ Status linearise_closed_loop(const ModelSystem& s, const LinearCheckSetup& setup
       const Eigen::Index top = free_index(setup.top);
       if (top < 0) return Status::invalid("the controlled top DOF is driven at a prescribed speed");
       // The controller's step map by central differences: samples 0 (steady), then +-h for each state entry, the
-      // top speed and the surface torque.
-      const std::size_t nc = controller.state_size(), inputs = nc + 2, samples = 1 + 2 * inputs;
+      // top speed, the surface torque and (a controller that reads the bit) the delayed bit speed.
+      const bool reads_bit = controller.uses_bit_speed();
+      const std::size_t measured = reads_bit ? 3 : 2;
+      const std::size_t nc = controller.state_size(), inputs = nc + measured, samples = 1 + 2 * inputs;
       std::vector<double> held(samples, out.held_torque), state(nc * samples), speed(samples, setup.speed),
-          torque(samples, out.held_torque), motor(samples, 0.0);
+          torque(samples, out.held_torque), motor(samples, 0.0), bit_speed(samples, setup.speed);
       std::vector<std::uint64_t> saturated(samples, 0);
       DRILLSIM_TRY(controller.initialise(samples, held.data(), state.data()));
       std::vector<double> steps(inputs);
       for (std::size_t j = 0; j < inputs; ++j) {
-        const double base = j < nc ? state[j * samples] : (j == nc ? setup.speed : out.held_torque);
+        const double base = j < nc ? state[j * samples] : (j == nc + 1 ? out.held_torque : setup.speed);
         steps[j] = 1e-6 * std::max(1.0, std::abs(base));
         for (int side = 0; side < 2; ++side) {
           const std::size_t sample = 1 + 2 * j + static_cast<std::size_t>(side);
@@ -104,8 +106,10 @@ Status linearise_closed_loop(const ModelSystem& s, const LinearCheckSetup& setup
             state[j * samples + sample] += h;
           else if (j == nc)
             speed[sample] += h;
-          else
+          else if (j == nc + 1)
             torque[sample] += h;
+          else
+            bit_speed[sample] += h;
         }
       }
       ControllerBlock block;
@@ -114,6 +118,7 @@ Status linearise_closed_loop(const ModelSystem& s, const LinearCheckSetup& setup
       block.dt = setup.dt;
       block.top_speed = speed.data();
       block.surface_torque = torque.data();
+      if (reads_bit) block.bit_speed = bit_speed.data();
       block.state = state.data();
       block.motor_torque = motor.data();
       block.saturation_steps = saturated.data();
@@ -122,9 +127,10 @@ Status linearise_closed_loop(const ModelSystem& s, const LinearCheckSetup& setup
         out.saturated = true;
         return Status::ok();
       }
-      // x_c' = Ac x_c + Bc y, T_m = Cc x_c + Dc y with y = (top speed, surface torque).
+      // x_c' = Ac x_c + Bc y, T_m = Cc x_c + Dc y with y = (top speed, surface torque[, delayed bit speed]).
       const auto ncx = static_cast<Eigen::Index>(nc);
-      Eigen::MatrixXd Ac(ncx, ncx), Bc(ncx, 2), Cc(1, ncx), Dc(1, 2);
+      const auto ny = static_cast<Eigen::Index>(measured);
+      Eigen::MatrixXd Ac(ncx, ncx), Bc(ncx, ny), Cc(1, ncx), Dc(1, ny);
       for (std::size_t j = 0; j < inputs; ++j) {
         const std::size_t plus = 1 + 2 * j, minus = plus + 1;
         const double width = 2.0 * steps[j];
@@ -148,23 +154,48 @@ Status linearise_closed_loop(const ModelSystem& s, const LinearCheckSetup& setup
       const Eigen::MatrixXd map = exponential(augmented);
       const Eigen::MatrixXd Phi = map.topLeftCorner(2 * nf, 2 * nf);
       const Eigen::MatrixXd Gamma = map.block(0, 2 * nf, 2 * nf, 1);
-      // Measurements: y1 = dq'_top, y2 = (K dq + C dq')_top (the string's torque at the top, without friction).
-      Eigen::MatrixXd Cy = Eigen::MatrixXd::Zero(2, 2 * nf);
-      Cy(0, nf + top) = 1.0;
+      // The loop's state X = (dq, dq', x_c, d_1..d_n): the plant, the controller, the bit-speed delay slots.
+      const auto delay = static_cast<Eigen::Index>(reads_bit ? setup.bit_speed_delay_steps : 0);
+      const Eigen::Index size = 2 * nf + ncx + delay;
+      Eigen::Index bit = -1;
+      if (reads_bit) {
+        if (s.contacts.size() <= setup.bit_contact)
+          return Status::invalid("a controller that reads the bit speed needs the model's bit contact");
+        bit = free_index(s.contacts[setup.bit_contact].dof);
+        if (bit < 0) return Status::invalid("the bit DOF a bit-speed controller reads is not free");
+      }
+      // Measurements as functions of X: y1 = dq'_top, y2 = (K dq + C dq')_top (the string's torque at the top,
+      // without friction), y3 = the bit speed as the controller reads it (d_n, or dq'_bit without delay).
+      Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(ny, size);
+      Y(0, nf + top) = 1.0;
       for (Eigen::Index j = 0; j < nf; ++j) {
         const auto b = static_cast<Eigen::Index>(s.free_dofs[static_cast<std::size_t>(j)]);
         const auto t = static_cast<Eigen::Index>(setup.top);
-        Cy(1, j) = s.stiffness(t, b);
-        Cy(1, nf + j) = s.damping(t, b);
+        Y(1, j) = s.stiffness(t, b);
+        Y(1, nf + j) = s.damping(t, b);
       }
-      Eigen::MatrixXd loop(2 * nf + ncx, 2 * nf + ncx);
-      loop.topLeftCorner(2 * nf, 2 * nf) = Phi + Gamma * Dc * Cy;
-      loop.topRightCorner(2 * nf, ncx) = Gamma * Cc;
-      loop.bottomLeftCorner(ncx, 2 * nf) = Bc * Cy;
-      loop.bottomRightCorner(ncx, ncx) = Ac;
+      if (reads_bit) Y(2, delay > 0 ? 2 * nf + ncx + delay - 1 : nf + bit) = 1.0;
+      Eigen::MatrixXd loop = Eigen::MatrixXd::Zero(size, size);
+      loop.topLeftCorner(2 * nf, 2 * nf) = Phi;
+      loop.block(2 * nf, 2 * nf, ncx, ncx) = Ac;
+      // T_m = Cc x_c + Dc y acts on the plant through Gamma; the controller's state moves by Bc y.
+      Eigen::MatrixXd torque_row = Dc * Y;
+      torque_row.block(0, 2 * nf, 1, ncx) += Cc;
+      loop.topRows(2 * nf) += Gamma * torque_row;
+      loop.block(2 * nf, 0, ncx, size) += Bc * Y;
+      // The delay line shifts by one slot a step: d_1' = dq'_bit (measured this step), d_j' = d_(j-1).
+      for (Eigen::Index j = 0; j < delay; ++j) {
+        const Eigen::Index row = 2 * nf + ncx + j;
+        if (j == 0)
+          loop(row, nf + bit) = 1.0;
+        else
+          loop(row, row - 1) = 1.0;
+      }
       const Eigen::VectorXcd z = Eigen::EigenSolver<Eigen::MatrixXd>(loop).eigenvalues();
       s_values.resize(z.size());
-      for (Eigen::Index i = 0; i < z.size(); ++i) s_values(i) = std::log(z(i)) / setup.dt;
+      // z = 0 (a delay slot or filter nothing feeds back): infinitely damped, no mode; marked as s = 0 to be left out.
+      for (Eigen::Index i = 0; i < z.size(); ++i)
+        s_values(i) = std::abs(z(i)) > 1e-300 ? std::log(z(i)) / setup.dt : std::complex<double>(0.0, 0.0);
     }
     // The modes: one of each complex pair, the rigid rotation (s = 0 to rounding) left out. With a controller
     // s = log(z) / dt carries the central differences' rounding, |z - 1| ~ 1e-10: a mode with |z - 1| below 1e-7

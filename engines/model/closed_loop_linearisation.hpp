@@ -16,8 +16,12 @@
 // differences of Controller::control() around its steady state (initialise() at the steady torque), so any
 // controller plugin is covered, not only the four of plugins/control/; the plant is discretised exactly with the
 // torque held over the step (zero-order hold, matrix exponential), and the closed-loop map's eigenvalues z give
-// s = log(z) / dt. Damping ratio of a mode: zeta = -Re(s) / |s| (for a real s: +1 or -1). The rigid rotation of the
-// whole string (s = 0: K has the rigid mode and no feedback acts on the absolute angle) is left out.
+// s = log(z) / dt. A controller that reads the bit speed (uses_bit_speed()) with a delay of n steps: the loop's
+// state gains the n delayed samples d_1..d_n of the bit DOF's speed (d_1' = q'_bit, d_j' = d_(j-1), the controller
+// reads d_n; n = 0: q'_bit itself), the exact discrete-time form of the DelayLine the solvers run, so the delay is
+// in the map exactly, not approximated (no Pade). A mode with z = 0 (a delay slot nothing feeds back) is
+// infinitely damped and left out. Damping ratio of a mode: zeta = -Re(s) / |s| (for a real s: +1 or -1). The rigid
+// rotation of the whole string (s = 0: K has the rigid mode and no feedback acts on the absolute angle) is left out.
 #pragma once
 
 #include <complex>
@@ -46,11 +50,13 @@ struct LinearCheck {
 
 /// What the linearisation needs beyond the system.
 struct LinearCheckSetup {
-  double speed = 0.0;                // Omega, rad/s: every DOF's steady speed
-  Controller* controller = nullptr;  // null: no controller (a prescribed or absent top drive)
-  std::size_t top = 0;               // the controlled DOF (with a controller)
-  double dt = 0.0;                   // s, the controller's step (with a controller)
-  std::size_t bit_contact = 0;       // the contact whose slope is reported
+  double speed = 0.0;                     // Omega, rad/s: every DOF's steady speed
+  Controller* controller = nullptr;       // null: no controller (a prescribed or absent top drive)
+  std::size_t top = 0;                    // the controlled DOF (with a controller)
+  double dt = 0.0;                        // s, the controller's step (with a controller)
+  std::size_t bit_contact = 0;            // the contact whose slope is reported (and whose DOF's speed a bit-speed
+                                          // controller reads)
+  std::size_t bit_speed_delay_steps = 0;  // a controller that reads the bit: its measurement's delay / dt
 };
 
 /// The steady torque the top drive holds at speed Omega: 1^T (C 1 Omega - b) + sum F_N r mu(|u0|) sgn(u0) (the

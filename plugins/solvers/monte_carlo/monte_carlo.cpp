@@ -76,6 +76,12 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     };
     drillsim::adaptive::add_parameters(schema);
     add_linear_check_parameters(schema);
+    schema.push_back(drillsim::boolean("sample_table",
+                                       "write table `samples`: each sample's stick-slip indicator, stick ratio and "
+                                       "severity index (contact_model = stick_slip), from which a study with cases "
+                                       "over a two-range sweep gives the paired standard errors of its difference "
+                                       "maps (docs/control.md section 8)")
+                         .otherwise(false));
     return schema;
   }
   static std::vector<drillsim::Slot> slots() {
@@ -107,7 +113,12 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         response_role_(p.text("response_dof")),
         reference_(p.text("reference")),
         stick_(p.text("contact_model") == "stick_slip"),
-        steady_start_(p.text("initial_state") == "steady_rotation") {
+        steady_start_(p.text("initial_state") == "steady_rotation"),
+        sample_table_(p.boolean("sample_table")) {
+    if (sample_table_ && p.text("contact_model") != "stick_slip")
+      throw drillsim::ParameterError("sample_table",
+                                     "the per-sample table holds the stick-slip values: it needs "
+                                     "contact_model = \"stick_slip\"");
     if (steady_start_ && !stick_)
       throw drillsim::ParameterError("initial_state", "\"steady_rotation\" needs contact_model = \"stick_slip\"");
     width_ = values_per_sample + (stick_ ? stick_values : 0);
@@ -139,6 +150,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     std::size_t bit_contact = 0;  // the contact whose stick-slip is reported
     drillsim::Controller* controller = nullptr;
     std::size_t top = 0;
+    std::size_t bit_speed_delay_steps = 0;  // the downhole measurement's delay / dt (controller->uses_bit_speed())
     std::vector<double> steady_q = {}, steady_v = {};  // initial_state = steady_rotation: one sample's state
     double steady_torque = 0.0;                        // the top's torque at steady rotation, N m
     // Random friction coefficients per sample (null: the law's own).
@@ -222,9 +234,22 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                                "takes top_drive = \"controller\")");
     const Status lumped = mc::check_lumped(setup.system, setup.top, "its top DOF");
     if (!lumped) return report.failed("model", lumped);
-    if (setup.controller->uses_bit_speed())
-      report.error_at("controller", "plugin",
-                      "this controller reads a delayed downhole bit speed, which monte_carlo does not measure yet");
+    if (setup.controller->uses_bit_speed()) {
+      // A whole number of steps within 1e-9 relative, refused otherwise (never rounded: the delay sets the phase
+      // lag the loop is tuned against), as torsional_monte_carlo does.
+      const double delay = setup.controller->downhole_delay();
+      if (!(delay >= 0.0) || !std::isfinite(delay))
+        return report.error_at("controller", "measurement_delay",
+                               std::to_string(delay) + " s (rule: a finite delay >= 0)");
+      try {
+        setup.bit_speed_delay_steps =
+            delay > 0.0 ? static_cast<std::size_t>(drillsim::whole_count(delay, dt_, "controller.measurement_delay",
+                                                                         "'measurement_delay' / 'solver.dt'"))
+                        : 0;
+      } catch (const drillsim::ParameterError& error) {
+        return report.error_at("controller", "measurement_delay", error.what());
+      }
+    }
     const Status configured = setup.controller->configure(controller_setup(model, setup));
     if (!configured) report.failed("controller", configured);
   }
@@ -594,6 +619,15 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       control_state.assign(controller->state_size() * count, 0.0);
       DRILLSIM_TRY(controller->initialise(count, held.data(), control_state.data()));
     }
+    // A controller that reads the bit: the bit DOF's speed through a delay line per block (SDK controller.hpp),
+    // filled with the speed at the start (the telemetry's last value before the run).
+    const bool reads_bit = controller != nullptr && controller->uses_bit_speed();
+    std::vector<double> bit_speed(reads_bit ? count : 0);
+    drillsim::DelayLine bit_speed_line;
+    if (reads_bit) {
+      for (std::size_t i = 0; i < count; ++i) bit_speed[i] = v[bit.dof * count + i];
+      bit_speed_line = drillsim::DelayLine(count, setup.bit_speed_delay_steps, bit_speed.data());
+    }
     mc::DriveTorque drive;
     drive.dof = setup.top;
     drive.values = controller != nullptr ? motor_torque.data() : nullptr;
@@ -630,6 +664,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         block.dt = dt_;
         block.top_speed = top_speed.data();
         block.surface_torque = surface_torque.data();
+        if (reads_bit) {
+          for (std::size_t i = 0; i < count; ++i) bit_speed[i] = v[bit.dof * count + i];
+          block.bit_speed = bit_speed_line.push(bit_speed.data());
+        }
         block.state = control_state.data();
         block.motor_torque = motor_torque.data();
         block.saturation_steps = saturation.data();
@@ -732,6 +770,24 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                 std::sqrt(stalled * (1.0 - stalled) / static_cast<double>(ran)));
     publish("stick_slip.stick_ratio", ratio);
     publish("stick_slip.severity_index", column(2));
+    if (sample_table_) {
+      // One row per sample, by global sample index (NaN: undefined for that sample, as the estimates leave it out).
+      drillsim::Table table;
+      table.name = "samples";
+      table.doc = "each sample's stick-slip values: the means over the finite ones are the summary's estimates";
+      table.columns = {{"sample", "1", {}},
+                       {"stick_slip.probability", "1", {}},
+                       {"stick_slip.stick_ratio", "1", {}},
+                       {"stick_slip.severity_index", "1", {}}};
+      for (std::uint64_t s = 0; s < ran; ++s) {
+        const double* row = results.data() + s * width_ + values_per_sample;
+        table.columns[0].values.push_back(static_cast<double>(s));
+        table.columns[1].values.push_back(row[1]);
+        table.columns[2].values.push_back(row[0]);
+        table.columns[3].values.push_back(row[2]);
+      }
+      sink.table(std::move(table));
+    }
     sink.scalar("stick_slip.contact_dof", static_cast<double>(setup.system.contacts[setup.bit_contact].dof));
     report_random_friction(context, setup, column(4), column(5));
     if (setup.controller == nullptr) return;
@@ -799,6 +855,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     linear.top = setup.top;
     linear.dt = dt_;
     linear.bit_contact = setup.bit_contact;
+    linear.bit_speed_delay_steps = setup.bit_speed_delay_steps;
     auto at = [&](double speed, mc::LinearCheck& out) -> Status {
       linear.speed = speed;
       if (setup.controller != nullptr) {
@@ -913,6 +970,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   std::string response_role_, reference_;
   bool stick_, steady_start_;
   drillsim::adaptive::Settings adaptive_ = {};
+  bool sample_table_ = false;
   bool linear_check_ = false;
   double scan_min_ = 0.0, scan_max_ = 0.0;
   std::size_t scan_points_ = 0;  // 0: no speed scan
