@@ -305,6 +305,49 @@ void add_sweep_outputs(const CasePlan& case_plan, const std::string& prefix,
   store.tables.push_back(std::move(sweep_table));
 }
 
+double paired_difference_stderr(const std::vector<double>& a, const std::vector<double>& b) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t shared = std::min(a.size(), b.size());
+  // Every sample finite in both (the common case): the per-sample differences' standard error.
+  const auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  if (a.size() == b.size() && finite(a) && finite(b)) {
+    if (a.size() < 2) return nan;
+    const auto n = static_cast<double>(a.size());
+    double mean = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) mean += a[i] - b[i];
+    mean /= n;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) sum += (a[i] - b[i] - mean) * (a[i] - b[i] - mean);
+    return std::sqrt(sum / (n - 1.0) / n);
+  }
+  const auto moments = [](const std::vector<double>& v, double& mean, double& variance) {
+    double n = 0.0, sum = 0.0;
+    for (double x : v)
+      if (std::isfinite(x)) n += 1.0, sum += x;
+    mean = sum / n;
+    double squares = 0.0;
+    for (double x : v)
+      if (std::isfinite(x)) squares += (x - mean) * (x - mean);
+    variance = squares / (n - 1.0);
+    return n;
+  };
+  double mean_a = 0.0, mean_b = 0.0, var_a = 0.0, var_b = 0.0;
+  const double na = moments(a, mean_a, var_a), nb = moments(b, mean_b, var_b);
+  double m = 0.0, pa = 0.0, pb = 0.0;
+  for (std::size_t i = 0; i < shared; ++i)
+    if (std::isfinite(a[i]) && std::isfinite(b[i])) m += 1.0, pa += a[i], pb += b[i];
+  if (na < 2.0 || nb < 2.0 || m < 2.0) return nan;
+  pa /= m, pb /= m;
+  double covariance = 0.0;
+  for (std::size_t i = 0; i < shared; ++i)
+    if (std::isfinite(a[i]) && std::isfinite(b[i])) covariance += (a[i] - pa) * (b[i] - pb);
+  covariance /= m - 1.0;
+  const double variance = var_a / na + var_b / nb - 2.0 * covariance * m / (na * nb);
+  return variance >= 0.0 ? std::sqrt(variance) : nan;
+}
+
 void add_case_map_comparisons(const StudyPlan& plan, ResultStore& store) {
   if (!plan.has_cases || !plan.has_sweep || plan.cases.size() < 2 || plan.swept_paths.size() != 2) return;
   const std::string& x = plan.swept_paths[0];
@@ -365,6 +408,38 @@ void add_case_map_comparisons(const StudyPlan& plan, ResultStore& store) {
     plot.y_array = axes_prefix + "sweep_map/" + y;
     return plot;
   };
+  // Per case, its per-sample table (a solver's sample_table = true), or null: the paired standard errors need it.
+  std::vector<const Table*> sample_tables;
+  for (const CasePlan& c : plan.cases) {
+    const Table* t = find_table(c.name + "/samples");
+    sample_tables.push_back(t != nullptr && find_column(*t, x) != nullptr && find_column(*t, y) != nullptr &&
+                                    find_column(*t, "sample") != nullptr
+                                ? t
+                                : nullptr);
+  }
+  // One cell's per-sample values of q in case c, indexed by sample (NaN where a sample is missing); empty when the
+  // case has no per-sample q, or when their mean is not the map's value (then they are not that estimate's samples).
+  auto cell_samples = [&](std::size_t c, const std::string& q, double cx, double cy, double estimate) {
+    std::vector<double> values;
+    const Table* t = sample_tables[c];
+    if (t == nullptr) return values;
+    const Column* column = find_column(*t, q);
+    if (column == nullptr) return values;
+    const Column& tx = *find_column(*t, x);
+    const Column& ty = *find_column(*t, y);
+    const Column& index = *find_column(*t, "sample");
+    double sum = 0.0, count = 0.0;
+    for (std::size_t r = 0; r < column->values.size(); ++r) {
+      if (tx.values[r] != cx || ty.values[r] != cy) continue;
+      const auto i = static_cast<std::size_t>(index.values[r]);
+      if (values.size() <= i) values.resize(i + 1, std::numeric_limits<double>::quiet_NaN());
+      values[i] = column->values[r];
+      if (std::isfinite(column->values[r])) sum += column->values[r], count += 1.0;
+    }
+    if (!(count > 0.0) || !(std::abs(sum / count - estimate) <= 1e-9 * std::max(1.0, std::abs(estimate))))
+      values.clear();
+    return values;
+  };
   // The quantities some case maps (add_sweep_outputs drew a map for it: it varies there).
   std::vector<std::string> quantities;
   for (const CasePlan& c : plan.cases)
@@ -416,12 +491,24 @@ void add_case_map_comparisons(const StudyPlan& plan, ResultStore& store) {
     if (!with_errors) continue;
     for (std::size_t c = 1; c < plan.cases.size(); ++c) {
       const std::string group = "differences/" + plan.cases[c].name + "_minus_" + reference + "/";
-      std::vector<double> difference(maps[c].size()), error(maps[c].size());
+      std::vector<double> difference(maps[c].size()), error(maps[c].size()), paired(maps[c].size(), 0.0);
       double largest = 0.0;
+      std::size_t paired_cells = 0;
       for (std::size_t i = 0; i < difference.size(); ++i) {
         difference[i] = maps[c][i] - maps[0][i];
         if (std::isfinite(difference[i])) largest = std::max(largest, std::abs(difference[i]));
         error[i] = std::sqrt(errors[c][i] * errors[c][i] + errors[0][i] * errors[0][i]);
+        if (!std::isfinite(difference[i])) continue;
+        const double cx = xs[i % xs.size()], cy = ys[i / xs.size()];
+        const std::vector<double> mine = cell_samples(c, q, cx, cy, maps[c][i]);
+        const std::vector<double> theirs = cell_samples(0, q, cx, cy, maps[0][i]);
+        if (mine.empty() || theirs.empty()) continue;
+        // A cell where both cases agree in every sample has a paired error of 0, as it should.
+        const double se = paired_difference_stderr(mine, theirs);
+        if (std::isnan(se)) continue;
+        error[i] = se;
+        paired[i] = 1.0;
+        ++paired_cells;
       }
       if (std::none_of(store.arrays.begin(), store.arrays.end(),
                        [&](const Array& a) { return a.name == group + "sweep_map/" + x; })) {
@@ -440,13 +527,32 @@ void add_case_map_comparisons(const StudyPlan& plan, ResultStore& store) {
                        axis_label({name.label + ", difference", name.unit}), array, group);
       if (largest > 0.0) plot.colour_min = -largest, plot.colour_max = largest;
       store.plots.push_back(std::move(plot));
-      store.arrays.push_back({array + "_stderr",
-                              name.unit,
-                              "standard error of the difference, sqrt(se_case^2 + se_reference^2) (the cases share "
-                              "the seed, so this bounds it from above when their samples are positively correlated)",
+      const std::string bound =
+          "sqrt(se_case^2 + se_reference^2), the cases' samples taken as independent (they share the seed, so this "
+          "bounds the error from above when their samples are positively correlated)";
+      const std::string exact =
+          "the paired standard error (the cases share the seed: sample i of both shares its random draws), from "
+          "each sample's values in <case>/samples";
+      store.arrays.push_back(
+          {array + "_stderr",
+           name.unit,
+           "standard error of the difference: " +
+               (paired_cells == difference.size()
+                    ? exact
+                    : (paired_cells == 0 ? bound
+                                         : exact + " where " + array + "_stderr_paired is 1, elsewhere " + bound)),
+           {ys.size(), xs.size()},
+           {y, x},
+           error,
+           {}});
+      store.arrays.push_back({array + "_stderr_paired",
+                              "1",
+                              "1 where " + array +
+                                  "_stderr is the paired standard error, 0 where it is the bound "
+                                  "sqrt(se_case^2 + se_reference^2) (no per-sample values of both cases)",
                               {ys.size(), xs.size()},
                               {y, x},
-                              error,
+                              paired,
                               {}});
     }
   }

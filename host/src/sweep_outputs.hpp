@@ -46,6 +46,20 @@ void add_sweep_outputs(const CasePlan& case_plan, const std::string& prefix,
 /// in the file) a difference map, case minus reference, on a colour scale symmetric about 0, with its standard
 /// error sqrt(se_case^2 + se_reference^2) beside it, for the quantities with a standard error (the estimates) (arrays
 /// `differences/<case>_minus_<reference>/sweep_map/<quantity>` and `..._stderr`). Nothing for other studies.
+///
+/// The cases share the seed, so sample i of two cases shares its random draws and their estimates are correlated.
+/// Where both cases have a per-sample table `<case>/samples` (a solver's `sample_table = true`: columns `sample` and
+/// the quantity's per-sample values, whose mean over the cell's finite values is the map's value) the difference's
+/// standard error is the paired one (paired_difference_stderr); elsewhere it is the independent bound above, and
+/// `..._stderr_paired` (1 paired, 0 bound, per cell) says which.
 void add_case_map_comparisons(const StudyPlan& plan, ResultStore& store);
+
+/// Standard error of mean(a) - mean(b) for two samples of one Monte Carlo whose sample i shares its random draws
+/// (a[i] and b[i] from sample index i; NaN: undefined for that sample, left out as the estimates leave it out). With
+/// n_a, n_b finite values and the m samples finite in both:
+///   Var = s_a^2 / n_a + s_b^2 / n_b - 2 s_ab m / (n_a n_b),  s_ab the sample covariance over the m pairs,
+/// which with every sample finite in both is the standard error of the per-sample differences, s_d / sqrt(n).
+/// NaN when it is undefined (fewer than 2 values or pairs) or its estimate is negative.
+double paired_difference_stderr(const std::vector<double>& a, const std::vector<double>& b);
 
 }  // namespace drillsim::host
