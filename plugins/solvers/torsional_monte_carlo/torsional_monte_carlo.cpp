@@ -11,7 +11,8 @@
 // Every case first integrates the deterministic reference (xi replaced by its mean): its main slip stage that
 // starts nearest leave_reference_time gives the two representative points, leaving and entering stick (seed:
 // 184.2 s and 186.7 s at 10 rad/s). With a random input of positive variance the Monte Carlo then runs `samples`
-// samples in blocks (StudyContext::map_samples, structure of arrays inside a block), and each sample's
+// samples in blocks (StudyContext::map_samples, structure of arrays inside a block; with adaptive_quantities, batch
+// after batch through drillsim/adaptive_sampling.hpp until the targets hold), and each sample's
 // leave/enter instants nearest the reference ones give the distributions of Fig 3.9 (SampleSets for the
 // moments and histogram post-processors). docs/torsional-fem.md lists every output.
 #include <cmath>
