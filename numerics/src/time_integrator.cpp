@@ -17,6 +17,8 @@ namespace drillsim {
 IntegratorBlock::~IntegratorBlock() = default;
 IntegrationPlan::~IntegrationPlan() = default;
 TimeIntegrator::~TimeIntegrator() = default;
+ForceInstantDisplacement::~ForceInstantDisplacement() = default;
+StochasticScheme::~StochasticScheme() = default;
 
 Spectrum undamped_spectrum(const StructuralSystem& system) {
   const Eigen::MatrixXd& M = system.mass;

@@ -140,6 +140,42 @@ class TimeIntegrator {
                       std::shared_ptr<const IntegrationPlan>& out) const noexcept = 0;
 };
 
+/// Optional beside IntegratorBlock (found by dynamic_cast on the block; additive to ABI 4): the displacement at the
+/// force instant as a function of the interface forces, for a solver whose interface forces depend on the
+/// displacement (a nonlinear spring f(q, q', t) entered through the interface DOFs, e.g. monte_carlo's
+/// [integrator] path). After predict(), interface DOF j's displacement at the force instant is
+///     free_displacement(j) + sum_k displacement_gain()[j * m + k] g_k
+/// (central difference: q_k, gain 0; Newmark: q* + beta dt^2 a_free, gain beta dt^2 d a / d g).
+class ForceInstantDisplacement {
+ public:
+  ForceInstantDisplacement() = default;
+  ForceInstantDisplacement(const ForceInstantDisplacement&) = delete;
+  ForceInstantDisplacement& operator=(const ForceInstantDisplacement&) = delete;
+  virtual ~ForceInstantDisplacement();  // out of line: anchors the type_info for dynamic_cast
+
+  [[nodiscard]] virtual const double* free_displacement(std::size_t j) const noexcept = 0;
+  /// Row-major m x m: d displacement_j / d g_k (m/N, or rad/(N m) for a rotation).
+  [[nodiscard]] virtual const double* displacement_gain() const noexcept = 0;
+};
+
+/// A one-step scheme for systems driven by white noise or of first order (M w' = F(w, t) + e xi), a solver-side
+/// plugin of kind `solver` used through monte_carlo's [integrator] slot: `euler_maruyama` and `stochastic_heun`.
+/// The scheme's arithmetic runs in the solver's engine, over the rates of the model (engines/model/
+/// model_system.hpp), because the stick-event stepper shares it; the plugin names the scheme and its order.
+enum class StochasticSchemeKind { euler_maruyama, heun };
+
+class StochasticScheme {
+ public:
+  StochasticScheme() = default;
+  StochasticScheme(const StochasticScheme&) = delete;
+  StochasticScheme& operator=(const StochasticScheme&) = delete;
+  virtual ~StochasticScheme();  // out of line: anchors the type_info for dynamic_cast
+
+  [[nodiscard]] virtual StochasticSchemeKind scheme_kind() const noexcept = 0;
+  /// One line naming the scheme and its weak order, for reports.
+  [[nodiscard]] virtual std::string method() const = 0;
+};
+
 /// The message every integrator gives for a step above its limit (names the key, dt, the limit and the rule).
 [[nodiscard]] std::string step_too_large_message(const std::string& dt_key, double dt, const StabilityReport& report);
 

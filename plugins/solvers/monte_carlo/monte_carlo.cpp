@@ -18,6 +18,7 @@
 #include <drillsim/sdk.hpp>
 #include <drillsim/statistics.hpp>
 #include <drillsim/stick_slip.hpp>
+#include <drillsim/time_integrator.hpp>
 #include <numeric>
 #include <string>
 #include <tuple>
@@ -30,6 +31,7 @@
 #include "engines/model/model_system.hpp"
 #include "engines/model/moment_keys.hpp"
 #include "engines/model/stationary_reference.hpp"
+#include "engines/model/structural_stepping.hpp"
 
 namespace {
 
@@ -57,8 +59,9 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
             .at_least(1)
             .otherwise(std::int64_t{1}),
         drillsim::choice("scheme", {"heun", "euler_maruyama"},
-                         "stochastic Heun (weak order 2 for additive noise) or semi-implicit Euler-Maruyama (order 1)")
-            .otherwise(std::string("heun")),
+                         "deprecated (warns; removed in the next release): write [integrator] plugin = "
+                         "\"stochastic_heun\" or \"euler_maruyama\" instead. Without either, stochastic Heun")
+            .optional_without_default(),
         drillsim::text("response_dof", "DOF role whose statistics are reported").otherwise(std::string("response")),
         drillsim::choice("reference", {"none", "fokker_planck", "lyapunov"},
                          "exact stationary moments to compare with: the Fokker-Planck density of a one-DOF "
@@ -87,6 +90,9 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
             {"controller", drillsim::PluginKind::controller, false, false,
              "top-drive controller: the motor torque at the model's `top` DOF each step (contact_model = "
              "stick_slip)"},
+            {"integrator", drillsim::PluginKind::solver, false, false,
+             "time integrator: stochastic_heun (the default) or euler_maruyama for any model; central_difference or "
+             "newmark for a second-order model without prescribed speeds, contacts or controller"},
             {"static_friction", drillsim::PluginKind::random_input, false, false,
              "the friction law's static coefficient mu_s (mu1) per sample, eq 4.23 (unit \"1\"; contact_model = "
              "stick_slip)",
@@ -103,7 +109,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         duration_(p.real("duration")),
         start_(p.real("statistics_start")),
         record_every_(static_cast<std::uint64_t>(p.integer("record_every"))),
-        scheme_(p.text("scheme") == "heun" ? mc::Scheme::heun : mc::Scheme::euler_maruyama),
+        scheme_given_(p.has("scheme")),
+        scheme_(!scheme_given_ || p.text("scheme") == "heun" ? mc::Scheme::heun : mc::Scheme::euler_maruyama),
         response_role_(p.text("response_dof")),
         reference_(p.text("reference")),
         stick_(p.text("contact_model") == "stick_slip"),
@@ -135,6 +142,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
 
  private:
   struct Setup : mc::ModelSetup {
+    mc::Scheme scheme = mc::Scheme::heun;     // the stochastic scheme (structural = false)
+    bool structural = false;                  // [integrator] is central_difference or newmark
+    bool stochastic = true;                   // [integrator] is a stochastic scheme (or none: Heun)
+    mc::StructuralPlan structural_plan = {};  // its plan for this model and dt
     mc::StickRule rule = {};
     std::size_t bit_contact = 0;  // the contact whose stick-slip is reported
     drillsim::Controller* controller = nullptr;
@@ -157,6 +168,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     if (!mc::set_up_model(context, report, {"monte_carlo", response_role_, false, true}, dt_, setup)) return;
     const drillsim::ElementModel* model = setup.system.model;
     auto* excitation = context.get<drillsim::RandomInput>("excitation");
+    choose_integrator(context, report, *excitation, setup);
 
     // contact_model = slip_only: slip forces without a stick state (engines/model/model_system.hpp), right only
     // while white noise acts on each contact DOF, which leaves no stick phase of finite length. Anything else is
@@ -183,11 +195,11 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     if (steady_start_) steady_state(*model, report, setup);
     if (linear_check_ && !stick_)
       report.error("linear_check", "the linear check needs contact_model = \"stick_slip\" (a friction contact)");
-    const double radius = mc::step_map_radius(setup.system, scheme_, dt_);
+    const double radius = !setup.stochastic ? 0.0 : mc::step_map_radius(setup.system, setup.scheme, dt_);
     if (radius > 1.0 + 1e-12)
-      report.error("dt", "dt = " + std::to_string(dt_) + " s is above the " + mc::to_string(scheme_) +
+      report.error("dt", "dt = " + std::to_string(dt_) + " s is above the " + mc::to_string(setup.scheme) +
                              " stability limit of the model's linear part, " +
-                             std::to_string(mc::largest_stable_step(setup.system, scheme_, dt_)) +
+                             std::to_string(mc::largest_stable_step(setup.system, setup.scheme, dt_)) +
                              " s (the one-step map's spectral radius is " + std::to_string(radius) + " > 1)");
     const double mean = excitation->mean(dt_), variance = excitation->variance(dt_);
     if (!std::isfinite(mean) || !std::isfinite(variance))
@@ -443,6 +455,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
 
     auto kernel = [&](std::uint64_t first, std::size_t count, double* out) -> Status {
       if (stick_) return stick_kernel(context, setup, first, count, out);
+      if (setup.structural) return structural_kernel(context, setup, first, count, out);
       std::vector<double> q(second ? n * count : 0), v(n * count), xi(count), state(count * state_size, 0.0);
       std::vector<double> sums(window_values * count, 0.0);
       mc::Workspace work;
@@ -461,8 +474,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
           request.step = k;
           DRILLSIM_TRY(excitation->draw(request));
         }
-        DRILLSIM_TRY(mc::step(system, scheme_, count, static_cast<double>(k) * dt_, dt_, second ? q.data() : nullptr,
-                              v.data(), xi.data(), work));
+        DRILLSIM_TRY(mc::step(system, setup.scheme, count, static_cast<double>(k) * dt_, dt_,
+                              second ? q.data() : nullptr, v.data(), xi.data(), work));
         const std::uint64_t done = k + 1;
         if (done < first_recorded_ || (done - first_recorded_) % record_every_ != 0) continue;
         const double* x = second ? q.data() + response * count : nullptr;
@@ -504,7 +517,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     sink.scalar("samples", static_cast<double>(ran));
     sink.scalar("dt_s", dt_);
     sink.scalar("window_s", duration_ - static_cast<double>(first_recorded_) * dt_);
-    sink.scalar("stability_limit_dt_s", mc::largest_stable_step(system, scheme_, dt_));
+    sink.scalar("stability_limit_dt_s", setup.structural ? setup.structural_plan.plan->stability().dt_limit
+                                                         : mc::largest_stable_step(system, setup.scheme, dt_));
     std::vector<double> column(ran);
     auto estimate = [&](std::size_t j) {
       for (std::uint64_t s = 0; s < ran; ++s) column[s] = results[s * width_ + j];
@@ -635,7 +649,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         block.saturation_steps = saturation.data();
         DRILLSIM_TRY(controller->control(block));
       }
-      DRILLSIM_TRY(mc::step_with_stick(system, setup.rule, scheme_, count, time, dt_, second ? q.data() : nullptr,
+      DRILLSIM_TRY(mc::step_with_stick(system, setup.rule, setup.scheme, count, time, dt_, second ? q.data() : nullptr,
                                        v.data(), xi.data(), drive, sticks, work));
       const std::uint64_t done = k + 1;
       if (done == first_recorded_)
@@ -745,6 +759,100 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     if (steps > 0.0)
       context.warn("the top drive was at its torque or power limit in " + std::to_string(steps / total * 100.0) +
                    " % of the steps (controller.saturated_step_fraction): its response there is the drive's limit");
+  }
+
+  /// The [integrator] slot (or the deprecated `scheme`): a stochastic scheme for any model, or a structural
+  /// integrator planned for this model and dt (engines/model/structural_stepping.hpp), refused where it cannot serve.
+  void choose_integrator(drillsim::StudyContext& context, drillsim::ConfigReport& report,
+                         const drillsim::RandomInput& excitation, Setup& setup) const {
+    drillsim::Plugin* component = context.component("integrator");
+    setup.scheme = scheme_;
+    if (component == nullptr) {
+      if (scheme_given_)
+        report.warning("scheme",
+                       "'scheme' is deprecated and goes in the next release: write an [integrator] table with plugin = "
+                       "\"" +
+                           std::string(scheme_ == mc::Scheme::heun ? "stochastic_heun" : "euler_maruyama") + "\"");
+      return;
+    }
+    if (scheme_given_)
+      return report.error("scheme",
+                          "the config has both 'scheme' (deprecated) and an [integrator] table; remove 'scheme'");
+    if (const auto* scheme = dynamic_cast<const drillsim::StochasticScheme*>(component)) {
+      setup.scheme =
+          scheme->scheme_kind() == drillsim::StochasticSchemeKind::heun ? mc::Scheme::heun : mc::Scheme::euler_maruyama;
+      return;
+    }
+    setup.stochastic = false;
+    const auto* integrator = dynamic_cast<const drillsim::TimeIntegrator*>(component);
+    if (integrator == nullptr)
+      return report.error_at("integrator", "plugin",
+                             "this solver is not a time integrator (expected stochastic_heun, euler_maruyama, "
+                             "central_difference or newmark)");
+    const std::string why = mc::structural_refusal(setup.system, "the " + integrator->method());
+    if (!why.empty()) return report.error_at("integrator", "plugin", why);
+    if (stick_)
+      return report.error_at("integrator", "plugin",
+                             "contact_model = \"stick_slip\" runs with stochastic_heun or euler_maruyama only");
+    const double scale = std::sqrt(std::abs(excitation.variance(dt_))) + std::abs(excitation.mean(dt_));
+    const Status planned = mc::plan_structural(setup.system, *integrator, dt_, "dt", scale, setup.structural_plan);
+    if (!planned) return report.error("dt", planned.message());
+    setup.structural = true;
+  }
+
+  /// The slip-only kernel through a structural integrator: the same window averages as the kernel of run_checked,
+  /// of the state at the integrator's force instant of each recorded step.
+  Status structural_kernel(drillsim::StudyContext& context, const Setup& setup, std::uint64_t first, std::size_t count,
+                           double* out) const {
+    auto* excitation = context.get<drillsim::RandomInput>("excitation");
+    const mc::ModelSystem& system = setup.system;
+    const std::size_t response = setup.response;
+    const bool process = excitation->is_process();
+    const std::uint64_t recorded = (steps_ - first_recorded_) / record_every_ + 1;
+    std::vector<double> xi(count), state(count * excitation->state_size(), 0.0), x(count), w(count);
+    std::vector<double> sums(window_values * count, 0.0);
+    mc::StructuralBlock block;
+    DRILLSIM_TRY(block.start(system, setup.structural_plan, count));
+    drillsim::RandomRequest request;
+    request.seed = context.seed();
+    request.stream = context.stream("excitation");
+    request.first_sample = first;
+    request.sample_count = count;
+    request.dt = dt_;
+    request.state = state.data();
+    request.values = xi.data();
+    if (!process) DRILLSIM_TRY(excitation->draw(request));  // a random variable: one value per sample, held
+    for (std::uint64_t k = 0; k < steps_; ++k) {
+      if (process) {
+        request.step = k;
+        DRILLSIM_TRY(excitation->draw(request));
+      }
+      DRILLSIM_TRY(block.step(static_cast<double>(k) * dt_, xi.data()));
+      const std::uint64_t done = k + 1;
+      if (done < first_recorded_ || (done - first_recorded_) % record_every_ != 0) continue;
+      block.displacement(response, x.data());
+      block.velocity(response, w.data());
+      for (std::size_t s = 0; s < count; ++s) {
+        const double values[window_values] = {x[s], x[s] * x[s], x[s] < 0.0 ? 1.0 : 0.0,
+                                              w[s], w[s] * w[s], w[s] < 0.0 ? 1.0 : 0.0};
+        for (std::size_t j = 0; j < window_values; ++j) sums[j * count + s] += values[j];
+      }
+      if (context.stop_requested()) return Status::error(drillsim::StatusCode::cancelled, "interrupted");
+    }
+    block.displacement(response, x.data());
+    block.velocity(response, w.data());
+    for (std::size_t s = 0; s < count; ++s) {
+      double* row = out + s * width_;
+      for (std::size_t j = 0; j < window_values; ++j) row[j] = sums[j * count + s] / static_cast<double>(recorded);
+      row[window_values] = x[s];
+      row[window_values + 1] = w[s];
+      for (std::size_t j = 0; j < values_per_sample; ++j)
+        if (!std::isfinite(row[j]))
+          return Status::error(drillsim::StatusCode::diverged, "sample " + std::to_string(first + s) +
+                                                                   " diverged (a non-finite state at t = " +
+                                                                   std::to_string(duration_) + " s): reduce dt");
+    }
+    return Status::ok();
   }
 
   static void add_linear_check_parameters(drillsim::Schema& schema) {
@@ -909,6 +1017,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   std::uint64_t samples_;
   double dt_, duration_, start_;
   std::uint64_t record_every_, steps_ = 0, first_recorded_ = 0;
+  bool scheme_given_;
   mc::Scheme scheme_;
   std::string response_role_, reference_;
   bool stick_, steady_start_;

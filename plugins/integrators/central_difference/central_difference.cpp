@@ -52,7 +52,7 @@ enum class DampingForm { centred, lagged };
 
 class CentralDifferencePlan;
 
-class CentralDifferenceBlock final : public drillsim::IntegratorBlock {
+class CentralDifferenceBlock final : public drillsim::IntegratorBlock, public drillsim::ForceInstantDisplacement {
  public:
   CentralDifferenceBlock(const CentralDifferencePlan& plan, std::size_t samples);
 
@@ -70,6 +70,9 @@ class CentralDifferenceBlock final : public drillsim::IntegratorBlock {
   void displacement(std::size_t dof, double* out) const noexcept override;
   void velocity(std::size_t dof, double* out) const noexcept override;
   bool finite() const noexcept override;
+  // The force instant is t_k, where the displacement q_k is known before the step: no dependence on g.
+  const double* free_displacement(std::size_t j) const noexcept override;
+  const double* displacement_gain() const noexcept override;
 
  private:
   const CentralDifferencePlan& plan_;
@@ -115,6 +118,7 @@ class CentralDifferencePlan final : public drillsim::IntegrationPlan {
     // only the last row of the forward sweep, so predict() stops after the forward sweep and complete() runs
     // the backward sweep once, fused with the update.
     last_dof_only_ = m == 1 && interfaces_[0] + 1 == n_;
+    displacement_gain_.assign(m * m, 0.0);
     velocity_gain_.assign(m * m, 0.0);
     lock_gain_.assign(m * m, 0.0);
     acceleration_gain_.assign(m * m, 0.0);
@@ -152,6 +156,7 @@ class CentralDifferencePlan final : public drillsim::IntegrationPlan {
   banded::BandMatrix damping_term_, stiffness_term_, damping_, stiffness_;
   std::vector<double> gain_;  // n x m, row-major
   std::vector<double> velocity_gain_, lock_gain_, acceleration_gain_;
+  std::vector<double> displacement_gain_ = {};  // m x m zeros (ForceInstantDisplacement)
   bool last_dof_only_ = false;
 };
 
@@ -280,6 +285,12 @@ void CentralDifferenceBlock::velocity(std::size_t dof, double* out) const noexce
   const double half_inverse = 0.5 / plan_.dt_;
   for (std::size_t s = 0; s < count_; ++s) out[s] = (d[s] + old[s]) * half_inverse;  // eq 3.10
 }
+
+const double* CentralDifferenceBlock::free_displacement(std::size_t j) const noexcept {
+  return q_.data() + plan_.interfaces_[j] * count_;  // q_k: q_ holds it until complete()
+}
+
+const double* CentralDifferenceBlock::displacement_gain() const noexcept { return plan_.displacement_gain_.data(); }
 
 bool CentralDifferenceBlock::finite() const noexcept {
   const auto all_finite = [](const std::vector<double>& v) {

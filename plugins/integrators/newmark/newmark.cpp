@@ -47,7 +47,7 @@ class NewmarkPlan;
   });
 }
 
-class NewmarkBlock final : public drillsim::IntegratorBlock {
+class NewmarkBlock final : public drillsim::IntegratorBlock, public drillsim::ForceInstantDisplacement {
  public:
   NewmarkBlock(const NewmarkPlan& plan, std::size_t samples);
 
@@ -69,11 +69,15 @@ class NewmarkBlock final : public drillsim::IntegratorBlock {
     std::copy_n(v_.data() + dof * count_, count_, out);
   }
   bool finite() const noexcept override;
+  // q_{k+1} = q* + beta dt^2 a_{k+1}: the free part from the predictor, beta dt^2 times the acceleration gain.
+  const double* free_displacement(std::size_t j) const noexcept override;
+  const double* displacement_gain() const noexcept override;
 
  private:
   const NewmarkPlan& plan_;
   std::size_t n_, m_, count_;
   std::size_t steps_ = 0;
+  mutable std::vector<double> free_displacement_ = {};  // filled on request only (the torsional path never asks)
   // q, v, a at t_k; between predict() and complete() q and v hold the predictors q*, v* and x the free
   // acceleration.
   std::vector<double> q_, v_, a_, x_, free_velocity_, free_acceleration_;
@@ -111,10 +115,12 @@ class NewmarkPlan final : public drillsim::IntegrationPlan {
     last_dof_only_ = m == 1 && interfaces_[0] + 1 == n_;  // see central_difference.cpp
     velocity_gain_.assign(m * m, 0.0);
     acceleration_gain_.assign(m * m, 0.0);
+    displacement_gain_.assign(m * m, 0.0);
     for (std::size_t j = 0; j < m; ++j)
       for (std::size_t k = 0; k < m; ++k) {
         acceleration_gain_[j * m + k] = gain_[interfaces_[j] * m + k];
         velocity_gain_[j * m + k] = gamma * dt * gain_[interfaces_[j] * m + k];
+        displacement_gain_[j * m + k] = beta * dt * dt * gain_[interfaces_[j] * m + k];
       }
   }
 
@@ -143,6 +149,7 @@ class NewmarkPlan final : public drillsim::IntegrationPlan {
   banded::BandMatrix minus_damping_, minus_stiffness_;
   std::vector<double> gain_;  // n x m, row-major: d a_{k+1} / d g
   std::vector<double> velocity_gain_, acceleration_gain_;
+  std::vector<double> displacement_gain_ = {};  // beta dt^2 acceleration_gain_ (ForceInstantDisplacement)
   bool last_dof_only_ = false;
 };
 
@@ -247,6 +254,19 @@ void NewmarkBlock::hold(std::size_t j, const std::uint8_t* held) noexcept {
   for (std::size_t s = 0; s < count_; ++s)
     if (held[s] != 0) a[s] = 0.0;
 }
+
+const double* NewmarkBlock::free_displacement(std::size_t j) const noexcept {
+  // Between predict() and complete() q_ holds q* and free_acceleration_ the free a_{k+1} of the interface DOFs.
+  free_displacement_.resize(m_ * count_);
+  const double qa = plan_.beta_ * plan_.dt_ * plan_.dt_;
+  const double* q = q_.data() + plan_.interfaces_[j] * count_;
+  const double* a = free_acceleration_.data() + j * count_;
+  double* out = free_displacement_.data() + j * count_;
+  for (std::size_t s = 0; s < count_; ++s) out[s] = q[s] + qa * a[s];
+  return out;
+}
+
+const double* NewmarkBlock::displacement_gain() const noexcept { return plan_.displacement_gain_.data(); }
 
 bool NewmarkBlock::finite() const noexcept {
   const auto all_finite = [](const std::vector<double>& x) {

@@ -1,0 +1,169 @@
+#include "structural_stepping.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+namespace drillsim::model_mc {
+
+namespace {
+
+constexpr int max_iterations = 50;
+constexpr double relative_tolerance = 1e-13;
+
+/// The widest |i - j| with a non-zero entry in M, C or K.
+std::size_t half_bandwidth(const ModelSystem& s) {
+  std::size_t width = 0;
+  const auto n = static_cast<Eigen::Index>(s.dofs);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (s.mass(i, j) != 0.0 || s.damping(i, j) != 0.0 || s.stiffness(i, j) != 0.0)
+        width = std::max(width, static_cast<std::size_t>(i > j ? i - j : j - i));
+  return width;
+}
+
+}  // namespace
+
+std::string structural_refusal(const ModelSystem& s, const std::string& integrator) {
+  const std::string serve =
+      "; write [integrator] plugin = \"stochastic_heun\" (or \"euler_maruyama\"), which serves it";
+  if (s.first_order)
+    return integrator + " steps second-order models (M q'' + C q' + K q = f) and this model is first order (M w' = f)" +
+           serve;
+  if (!s.driven_dofs.empty())
+    return integrator + " in monte_carlo runs models without a DOF at a prescribed speed, and this one drives DOF " +
+           std::to_string(s.driven_dofs[0]) + " at one" + serve;
+  if (!s.contacts.empty())
+    return integrator +
+           " in monte_carlo runs models without friction contacts (their stick handling is the "
+           "stochastic schemes' path), and this one has one at DOF " +
+           std::to_string(s.contacts[0].dof) + serve;
+  if (!s.controlled_dofs.empty())
+    return integrator + " in monte_carlo runs models without a [controller] drive" + serve;
+  return "";
+}
+
+Status plan_structural(const ModelSystem& s, const TimeIntegrator& integrator, double dt, const std::string& dt_key,
+                       double force_scale, StructuralPlan& out) {
+  try {
+    out = StructuralPlan{};
+    StructuralSystem structure;
+    structure.mass = s.mass;
+    structure.damping = s.damping;
+    structure.stiffness = s.stiffness;
+    structure.half_bandwidth = half_bandwidth(s);
+    out.iterate = s.nonlinear;
+    if (out.iterate) {
+      // f(q, q', t) may act on every DOF: each is an interface DOF.
+      for (std::size_t i = 0; i < s.dofs; ++i) out.interfaces.push_back(i);
+      out.excitation_slot = s.excitation_dof;
+    } else {
+      out.interfaces.push_back(s.excitation_dof);
+    }
+    structure.interface_dofs = out.interfaces;
+    out.force_floor = relative_tolerance * (std::isfinite(force_scale) ? force_scale : 0.0);
+    return integrator.plan(structure, dt, dt_key, out.plan);
+  } catch (const std::exception& error) {
+    return Status::invalid(std::string("[integrator]: ") + error.what());
+  }
+}
+
+Status StructuralBlock::start(const ModelSystem& system, const StructuralPlan& plan, std::size_t samples) {
+  system_ = &system;
+  plan_ = &plan;
+  count_ = samples;
+  DRILLSIM_TRY(plan.plan->make_block(samples, block_));
+  instant_ = dynamic_cast<const ForceInstantDisplacement*>(block_.get());
+  if (plan.iterate && instant_ == nullptr)
+    return Status::invalid(
+        "[integrator]'s blocks do not state the displacement at the force instant (drillsim::"
+        "ForceInstantDisplacement), which a model with a nonlinear force needs");
+  const std::size_t n = system.dofs, m = plan.interfaces.size();
+  const std::vector<double> zero(n * samples, 0.0);
+  block_->start(zero.data(), zero.data(), system.load.data());
+  forces_.assign(m * samples, 0.0);
+  if (plan.iterate) {
+    next_.assign(m * samples, 0.0);
+    free_q_.assign(m * samples, 0.0);
+    free_v_.assign(m * samples, 0.0);
+    q_.assign(n * samples, 0.0);
+    v_.assign(n * samples, 0.0);
+    f_.assign(n * samples, 0.0);
+    converged_.assign(samples, 0);
+  }
+  return Status::ok();
+}
+
+Status StructuralBlock::step(double time, const double* xi) {
+  block_->predict(system_->load.data());
+  if (!plan_->iterate) {
+    std::copy(xi, xi + count_, forces_.begin());  // the one interface DOF: the excitation
+  } else {
+    DRILLSIM_TRY(solve_forces(time + plan_->plan->force_instant() * plan_->plan->dt(), xi));
+  }
+  block_->complete(forces_.data());
+  return Status::ok();
+}
+
+// The fixed point g = -f(q_free + G_q g, q'_free + G_v g, t) + e xi, per sample, from last step's g. A sample's
+// forces freeze once its own update is below tolerance, so its result does not depend on the others in the block.
+Status StructuralBlock::solve_forces(double time, const double* xi) {
+  const std::size_t m = plan_->interfaces.size(), B = count_;
+  const double* Gq = instant_->displacement_gain();
+  const double* Gv = plan_->plan->velocity_gain();
+  for (std::size_t j = 0; j < m; ++j) {
+    std::copy_n(instant_->free_displacement(j), B, free_q_.data() + j * B);
+    std::copy_n(block_->free_velocity(j), B, free_v_.data() + j * B);
+  }
+  std::fill(converged_.begin(), converged_.end(), 0);
+  std::size_t open = B;
+  for (int iteration = 0; iteration < max_iterations && open > 0; ++iteration) {
+    // The interface DOFs are all DOFs (plan_structural), so slot j is DOF j.
+    for (std::size_t j = 0; j < m; ++j)
+      for (std::size_t s = 0; s < B; ++s) {
+        double q = free_q_[j * B + s], v = free_v_[j * B + s];
+        for (std::size_t k = 0; k < m; ++k) {
+          q += Gq[j * m + k] * forces_[k * B + s];
+          v += Gv[j * m + k] * forces_[k * B + s];
+        }
+        q_[j * B + s] = q;
+        v_[j * B + s] = v;
+      }
+    ForceBlock request;
+    request.samples = B;
+    request.time = time;
+    request.displacement = q_.data();
+    request.velocity = v_.data();
+    request.force = f_.data();
+    DRILLSIM_TRY(system_->model->nonlinear_force(request));
+    for (std::size_t j = 0; j < m; ++j)
+      for (std::size_t s = 0; s < B; ++s)
+        next_[j * B + s] = -f_[j * B + s] + (j == plan_->excitation_slot ? xi[s] : 0.0);
+    for (std::size_t s = 0; s < B; ++s) {
+      if (converged_[s] != 0) continue;
+      double change = 0.0, size = 0.0;
+      for (std::size_t j = 0; j < m; ++j) {
+        change = std::max(change, std::abs(next_[j * B + s] - forces_[j * B + s]));
+        size = std::max(size, std::abs(next_[j * B + s]));
+        forces_[j * B + s] = next_[j * B + s];
+      }
+      if (!std::isfinite(change))
+        return Status::error(StatusCode::diverged,
+                             "a sample's state is not finite at t = " + std::to_string(time) + " s: reduce dt");
+      if (change <= relative_tolerance * size + plan_->force_floor) {
+        converged_[s] = 1;
+        --open;
+      }
+    }
+  }
+  if (open > 0)
+    return Status::error(StatusCode::diverged,
+                         "the nonlinear force's fixed point at the force instant did not converge in " +
+                             std::to_string(max_iterations) + " iterations at t = " + std::to_string(time) +
+                             " s (|G_q df/dq + G_v df/dq'| >= 1: the step does not resolve the force's tangent): "
+                             "reduce dt");
+  return Status::ok();
+}
+
+}  // namespace drillsim::model_mc

@@ -1,0 +1,1 @@
+drillsim_add_plugin(euler_maruyama SOURCES euler_maruyama.cpp)

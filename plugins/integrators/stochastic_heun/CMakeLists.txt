@@ -1,0 +1,1 @@
+drillsim_add_plugin(stochastic_heun SOURCES stochastic_heun.cpp)
