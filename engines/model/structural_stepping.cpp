@@ -34,11 +34,6 @@ std::string structural_refusal(const ModelSystem& s, const std::string& integrat
   if (!s.driven_dofs.empty())
     return integrator + " in monte_carlo runs models without a DOF at a prescribed speed, and this one drives DOF " +
            std::to_string(s.driven_dofs[0]) + " at one" + serve;
-  if (!s.contacts.empty())
-    return integrator +
-           " in monte_carlo runs models without friction contacts (their stick handling is the "
-           "stochastic schemes' path), and this one has one at DOF " +
-           std::to_string(s.contacts[0].dof) + serve;
   if (!s.controlled_dofs.empty())
     return integrator + " in monte_carlo runs models without a [controller] drive" + serve;
   return "";
@@ -53,9 +48,9 @@ Status plan_structural(const ModelSystem& s, const TimeIntegrator& integrator, d
     structure.damping = s.damping;
     structure.stiffness = s.stiffness;
     structure.half_bandwidth = half_bandwidth(s);
-    out.iterate = s.nonlinear;
+    out.iterate = s.nonlinear || !s.contacts.empty();
     if (out.iterate) {
-      // f(q, q', t) may act on every DOF: each is an interface DOF.
+      // f(q, q', t) may act on every DOF, a contact couples through M: each DOF is an interface DOF.
       for (std::size_t i = 0; i < s.dofs; ++i) out.interfaces.push_back(i);
       out.excitation_slot = s.excitation_dof;
     } else {
@@ -91,6 +86,12 @@ Status StructuralBlock::start(const ModelSystem& system, const StructuralPlan& p
     v_.assign(n * samples, 0.0);
     f_.assign(n * samples, 0.0);
     converged_.assign(samples, 0);
+    slip_.assign(samples, 0.0);
+    target_.assign(samples, 0.0);
+    mu_.assign(samples, 0.0);
+    slope_.assign(samples, 0.0);
+    zero_.assign(samples, 0.0);
+    slipping_.assign(samples, 0);
   }
   return Status::ok();
 }
@@ -130,16 +131,19 @@ Status StructuralBlock::solve_forces(double time, const double* xi) {
         q_[j * B + s] = q;
         v_[j * B + s] = v;
       }
-    ForceBlock request;
-    request.samples = B;
-    request.time = time;
-    request.displacement = q_.data();
-    request.velocity = v_.data();
-    request.force = f_.data();
-    DRILLSIM_TRY(system_->model->nonlinear_force(request));
+    if (system_->nonlinear) {
+      ForceBlock request;
+      request.samples = B;
+      request.time = time;
+      request.displacement = q_.data();
+      request.velocity = v_.data();
+      request.force = f_.data();
+      DRILLSIM_TRY(system_->model->nonlinear_force(request));
+    }
     for (std::size_t j = 0; j < m; ++j)
       for (std::size_t s = 0; s < B; ++s)
-        next_[j * B + s] = -f_[j * B + s] + (j == plan_->excitation_slot ? xi[s] : 0.0);
+        next_[j * B + s] = (system_->nonlinear ? -f_[j * B + s] : 0.0) + (j == plan_->excitation_slot ? xi[s] : 0.0);
+    if (!system_->contacts.empty()) DRILLSIM_TRY(solve_contacts(time));
     for (std::size_t s = 0; s < B; ++s) {
       if (converged_[s] != 0) continue;
       double change = 0.0, size = 0.0;
@@ -163,6 +167,54 @@ Status StructuralBlock::solve_forces(double time, const double* xi) {
                              std::to_string(max_iterations) + " iterations at t = " + std::to_string(time) +
                              " s (|G_q df/dq + G_v df/dq'| >= 1: the step does not resolve the force's tangent): "
                              "reduce dt");
+  return Status::ok();
+}
+
+Status StructuralBlock::solve_contacts(double time) {
+  const std::size_t m = plan_->interfaces.size(), B = count_;
+  const double* Gv = plan_->plan->velocity_gain();
+  for (const ContactPoint& contact : system_->contacts) {
+    const std::size_t c = contact.dof;  // slot c is DOF c (every DOF is an interface DOF)
+    const double h = Gv[c * m + c], scale = contact.normal_force * contact.lever_arm;
+    // u0: the sliding speed at the force instant with every force of this iterate but this contact's friction.
+    for (std::size_t s = 0; s < B; ++s) {
+      double u = free_v_[c * B + s] - contact.ground_speed;
+      for (std::size_t k = 0; k < m; ++k) u += Gv[c * m + k] * next_[k * B + s];
+      target_[s] = u;
+      slip_[s] = std::abs(u);  // Newton's start on the slip branch: w = |u0|
+    }
+    FrictionRequest request;
+    request.count = B;
+    request.coefficient = mu_.data();
+    request.derivative = slope_.data();
+    request.sliding_speed = zero_.data();  // mu(0+): the static branch holds while |u0| <= h S mu(0+)
+    system_->friction->kinetic(request);
+    for (std::size_t s = 0; s < B; ++s) slipping_[s] = std::abs(target_[s]) > h * scale * mu_[s] ? 1 : 0;
+    request.sliding_speed = slip_.data();
+    bool moved = true;
+    for (int iteration = 0; iteration < max_iterations && moved; ++iteration) {
+      system_->friction->kinetic(request);
+      moved = false;
+      for (std::size_t s = 0; s < B; ++s) {
+        if (slipping_[s] == 0) continue;
+        const double w = slip_[s], residual = w - std::abs(target_[s]) + h * scale * mu_[s];
+        // Newton on w - |u0| + h S mu(w); the step is kept inside (w / 2, ...) so w stays on the slip branch.
+        const double next = std::max(w - residual / std::max(1.0 + h * scale * slope_[s], 0.5), 0.5 * w);
+        if (std::abs(next - w) > relative_tolerance * std::abs(target_[s])) moved = true;
+        slip_[s] = next;
+      }
+    }
+    if (moved)
+      return Status::error(StatusCode::diverged,
+                           "the friction contact's implicit slip speed at DOF " + std::to_string(c) +
+                               " did not converge at t = " + std::to_string(time) +
+                               " s (h F_N r |mu'| >= 1: the step is too long for the law's slope): reduce dt");
+    system_->friction->kinetic(request);  // mu at the root
+    for (std::size_t s = 0; s < B; ++s) {
+      const double direction = target_[s] > 0.0 ? 1.0 : -1.0;
+      next_[c * B + s] += slipping_[s] != 0 ? -scale * mu_[s] * direction : -target_[s] / h;
+    }
+  }
   return Status::ok();
 }
 

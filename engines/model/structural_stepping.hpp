@@ -13,9 +13,16 @@
 // |G_q df/dq + G_v df/dq'| < 1, i.e. when dt resolves the stiffest tangent of f; a sample whose iteration does not
 // converge stops the run with a message (reduce dt), nothing is clamped.
 //
+// A friction contact (contact_model = "slip_only": white noise on its DOF) is a set-valued force solved exactly
+// within each iteration, given the other forces: with u0 the contact's sliding speed at the force instant without
+// its friction, h = G_v,cc > 0 and S = F_N r (eq 4.21's capacity per unit coefficient),
+//   |u0| <= h S mu(0+):  u = 0 and g_c = -u0 / h (the static friction holds the DOF at the ground speed),
+//   else:                u = sgn(u0) w, w > 0 the root of w = |u0| - h S mu(w)  (Newton, per sample),
+// the implicit (backward) rule for -S mu(|u|) sgn(u), whose slip branch has a root when h S |mu'| < 1.
+//
 // Not run here (refused by structural_refusal, for `check`): first-order models (no second-order integrator
-// applies), a DOF at a prescribed speed, a friction contact or a controller (their stick and drive handling is the
-// stochastic schemes' path today).
+// applies), a DOF at a prescribed speed or a controller (their drive handling is the stochastic schemes' path
+// today), and contact_model = "stick_slip" (monte_carlo refuses it).
 #pragma once
 
 #include <cstddef>
@@ -37,7 +44,7 @@ struct StructuralPlan {
   std::shared_ptr<const IntegrationPlan> plan = {};
   std::vector<std::size_t> interfaces = {};  // the DOFs whose per-sample force the solver sets
   std::size_t excitation_slot = 0;           // index of the excitation DOF in `interfaces`
-  bool iterate = false;                      // a nonlinear force: the fixed point of g each step
+  bool iterate = false;                      // a nonlinear force or a contact: the fixed point of g each step
   double force_floor = 0.0;                  // N (or N m): absolute tolerance of the fixed point
 };
 
@@ -59,6 +66,8 @@ class StructuralBlock {
 
  private:
   Status solve_forces(double time, const double* xi);
+  /// g at each contact DOF given the other interface forces (the implicit friction rule above).
+  Status solve_contacts(double time);
 
   const ModelSystem* system_ = nullptr;
   const StructuralPlan* plan_ = nullptr;
@@ -66,7 +75,8 @@ class StructuralBlock {
   const ForceInstantDisplacement* instant_ = nullptr;
   std::size_t count_ = 0;
   std::vector<double> forces_ = {}, next_ = {}, free_q_ = {}, free_v_ = {}, q_ = {}, v_ = {}, f_ = {};
-  std::vector<std::uint8_t> converged_ = {};
+  std::vector<double> slip_ = {}, target_ = {}, mu_ = {}, slope_ = {}, zero_ = {};  // per sample: the contact solve
+  std::vector<std::uint8_t> converged_ = {}, slipping_ = {};
 };
 
 }  // namespace drillsim::model_mc

@@ -22,8 +22,16 @@ foreach(integrator newmark central_difference)
                    "--set integrator.plugin=\\\"${integrator}\\\""
                    displacement.second_moment_m2~0.290706~1e-3=4 rate.second_moment_m2_per_s2~0.502655~3e-3=4)
 endforeach()
+# A friction contact (the pendulum's bit, velocity-weakening law, white noise on the bit): no closed form, so the
+# central difference (friction implicit at t_k) against stochastic Heun (friction explicit), each estimate's SE
+# combined, K = 4. Halving dt moved each estimate of either scheme by at most 1.1 SE, the sampling noise of two
+# runs on different paths (docs/benchmarks.md section 8): no step bias is resolved at this sample size.
+add_test(NAME benchmarks.integrator.pendulum_friction.central_difference_vs_heun
+         COMMAND bash "${integrator_script}" ${integrator_args} pendulum_friction_central_difference "" --against
+                 "--set integrator.plugin=\\\"stochastic_heun\\\"" rate.mean_rad_per_s=4
+                 rate.second_moment_rad2_per_s2=4 rate.negative_probability=4)
 # Reproducibility: the structural path's summary.json is bit-identical for 1 and 2 threads (and so block layouts).
-foreach(config linear_oscillator_central_difference duffing_newmark)
+foreach(config linear_oscillator_central_difference duffing_newmark pendulum_friction_central_difference)
   add_test(NAME benchmarks.integrator.threads.${config}
            COMMAND bash "${integrator_script}" ${integrator_args} ${config}
                    "--set solver.samples=64 --set solver.duration=30" --threads)

@@ -5,15 +5,18 @@
 # Usage: integrator_benchmarks.sh DRILLSIM SOURCE_DIR CONFIG "RUN ARGS" KEY~EXACT~BIAS=K...
 #        integrator_benchmarks.sh DRILLSIM SOURCE_DIR CONFIG "RUN ARGS" --threads   (summary.json bit-identical
 #        for 1 and 2 threads)
+#        integrator_benchmarks.sh DRILLSIM SOURCE_DIR CONFIG "RUN ARGS" --against "OTHER ARGS" KEY=K...
+#        (two methods without an exact value: |a - b| < K sqrt(SE_a^2 + SE_b^2))
 set -u
 drillsim=$1 source=$2 config=$3 arguments=$4
 shift 4
 work=$(mktemp -d "${TMPDIR:-/tmp}/drillsim-integrator-XXXXXX")
 trap 'rm -rf "$work"' EXIT
-run() {  # run OUT THREADS
+run() {  # run OUT THREADS [ARGS]
+  local words=${3:-$arguments}
   # shellcheck disable=SC2086  # the arguments are words
   if ! eval "\"$drillsim\" run \"$source/configs/benchmarks/$config.toml\" --out \"$1\" --quiet --threads $2 \
-      --set 'output.writers=[\"csv\"]' $arguments" >"$work/out" 2>"$work/err"; then
+      --set 'output.writers=[\"csv\"]' $words" >"$work/out" 2>"$work/err"; then
     cat "$work/out" "$work/err" >&2
     echo "FAIL: $config ($arguments) did not run" >&2
     exit 1
@@ -30,6 +33,28 @@ if [ "${1:-}" = "--threads" ]; then
   diff "$work/one/summary.json" "$work/two/summary.json" | head -20 >&2
   echo "FAIL: $config ($arguments): summary.json differs between 1 and 2 threads" >&2
   exit 1
+fi
+get() { jq -r --arg k "$2" '(.base // .) | getpath($k | split("."))' "$1"; }
+if [ "${1:-}" = "--against" ]; then
+  other=$2
+  shift 2
+  run "$work/a" 2
+  run "$work/b" 2 "$other"
+  failures=0
+  for check in "$@"; do
+    key=${check%%=*} k=${check#*=}
+    a=$(get "$work/a/summary.json" "$key") sa=$(get "$work/a/summary.json" "${key}_stderr")
+    b=$(get "$work/b/summary.json" "$key") sb=$(get "$work/b/summary.json" "${key}_stderr")
+    if awk -v a="$a" -v b="$b" -v sa="$sa" -v sb="$sb" -v k="$k" \
+        'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d < k * sqrt(sa * sa + sb * sb)) }'; then
+      echo "ok: $config: $key = $a +- $sa ($arguments) and $b +- $sb ($other) within $k combined SE"
+    else
+      echo "FAIL: $config: $key = $a +- $sa ($arguments) and $b +- $sb ($other): beyond $k combined SE" >&2
+      failures=$((failures + 1))
+    fi
+  done
+  [ "$failures" -eq 0 ]
+  exit
 fi
 run "$work/run" 2
 summary="$work/run/summary.json"
