@@ -13,9 +13,9 @@ constexpr int max_iterations = 50;
 constexpr double relative_tolerance = 1e-13;
 
 /// The widest |i - j| with a non-zero entry in M, C or K.
-std::size_t half_bandwidth(const ModelSystem& s) {
+std::size_t half_bandwidth(const StructuralSystem& s) {
   std::size_t width = 0;
-  const auto n = static_cast<Eigen::Index>(s.dofs);
+  const Eigen::Index n = s.mass.rows();
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < n; ++j)
       if (s.mass(i, j) != 0.0 || s.damping(i, j) != 0.0 || s.stiffness(i, j) != 0.0)
@@ -31,9 +31,6 @@ std::string structural_refusal(const ModelSystem& s, const std::string& integrat
   if (s.first_order)
     return integrator + " steps second-order models (M q'' + C q' + K q = f) and this model is first order (M w' = f)" +
            serve;
-  if (!s.driven_dofs.empty())
-    return integrator + " in monte_carlo runs models without a DOF at a prescribed speed, and this one drives DOF " +
-           std::to_string(s.driven_dofs[0]) + " at one" + serve;
   if (!s.controlled_dofs.empty())
     return integrator + " in monte_carlo runs models without a [controller] drive" + serve;
   return "";
@@ -43,18 +40,40 @@ Status plan_structural(const ModelSystem& s, const TimeIntegrator& integrator, d
                        double force_scale, StructuralPlan& out) {
   try {
     out = StructuralPlan{};
+    // The integrator steps the free DOFs; a driven DOF d (q_d = Omega_d t from rest, q_d'' = 0) loads them with
+    // -K_fd Omega_d t - C_fd Omega_d.
+    const auto nf = static_cast<Eigen::Index>(s.free_dofs.size());
+    out.free = s.free_dofs;
+    out.reduced.assign(s.dofs, -1);
+    for (std::size_t k = 0; k < s.free_dofs.size(); ++k) out.reduced[s.free_dofs[k]] = static_cast<std::ptrdiff_t>(k);
     StructuralSystem structure;
-    structure.mass = s.mass;
-    structure.damping = s.damping;
-    structure.stiffness = s.stiffness;
-    structure.half_bandwidth = half_bandwidth(s);
+    structure.mass.resize(nf, nf), structure.damping.resize(nf, nf), structure.stiffness.resize(nf, nf);
+    out.load.assign(s.free_dofs.size(), 0.0);
+    out.load_rate.assign(s.free_dofs.size(), 0.0);
+    for (Eigen::Index i = 0; i < nf; ++i) {
+      const auto row = static_cast<Eigen::Index>(s.free_dofs[static_cast<std::size_t>(i)]);
+      for (Eigen::Index j = 0; j < nf; ++j) {
+        const auto column = static_cast<Eigen::Index>(s.free_dofs[static_cast<std::size_t>(j)]);
+        structure.mass(i, j) = s.mass(row, column);
+        structure.damping(i, j) = s.damping(row, column);
+        structure.stiffness(i, j) = s.stiffness(row, column);
+      }
+      out.load[static_cast<std::size_t>(i)] = s.load(row);
+      for (std::size_t d = 0; d < s.driven_dofs.size(); ++d) {
+        const auto column = static_cast<Eigen::Index>(s.driven_dofs[d]);
+        out.load[static_cast<std::size_t>(i)] -= s.damping(row, column) * s.driven_speed[d];
+        out.load_rate[static_cast<std::size_t>(i)] -= s.stiffness(row, column) * s.driven_speed[d];
+      }
+    }
+    structure.half_bandwidth = half_bandwidth(structure);
+    const auto excitation = static_cast<std::size_t>(out.reduced[s.excitation_dof]);  // never driven (make_system)
     out.iterate = s.nonlinear || !s.contacts.empty();
     if (out.iterate) {
-      // f(q, q', t) may act on every DOF, a contact couples through M: each DOF is an interface DOF.
-      for (std::size_t i = 0; i < s.dofs; ++i) out.interfaces.push_back(i);
-      out.excitation_slot = s.excitation_dof;
+      // f(q, q', t) may act on every DOF, a contact couples through M: each free DOF is an interface DOF.
+      for (std::size_t i = 0; i < s.free_dofs.size(); ++i) out.interfaces.push_back(i);
+      out.excitation_slot = excitation;
     } else {
-      out.interfaces.push_back(s.excitation_dof);
+      out.interfaces.push_back(excitation);
     }
     structure.interface_dofs = out.interfaces;
     out.force_floor = relative_tolerance * (std::isfinite(force_scale) ? force_scale : 0.0);
@@ -74,9 +93,11 @@ Status StructuralBlock::start(const ModelSystem& system, const StructuralPlan& p
     return Status::invalid(
         "[integrator]'s blocks do not state the displacement at the force instant (drillsim::"
         "ForceInstantDisplacement), which a model with a nonlinear force needs");
-  const std::size_t n = system.dofs, m = plan.interfaces.size();
-  const std::vector<double> zero(n * samples, 0.0);
-  block_->start(zero.data(), zero.data(), system.load.data());
+  const std::size_t n = system.dofs, m = plan.interfaces.size(), nf = plan.free.size();
+  const std::vector<double> zero(nf * samples, 0.0);
+  load_ = plan.load;
+  block_->start(zero.data(), zero.data(), load_.data());
+  instant_time_ = 0.0;
   forces_.assign(m * samples, 0.0);
   if (plan.iterate) {
     next_.assign(m * samples, 0.0);
@@ -97,14 +118,35 @@ Status StructuralBlock::start(const ModelSystem& system, const StructuralPlan& p
 }
 
 Status StructuralBlock::step(double time, const double* xi) {
-  block_->predict(system_->load.data());
+  const double at = time + plan_->plan->force_instant() * plan_->plan->dt();
+  for (std::size_t i = 0; i < load_.size(); ++i) load_[i] = plan_->load[i] + at * plan_->load_rate[i];
+  block_->predict(load_.data());
   if (!plan_->iterate) {
     std::copy(xi, xi + count_, forces_.begin());  // the one interface DOF: the excitation
   } else {
-    DRILLSIM_TRY(solve_forces(time + plan_->plan->force_instant() * plan_->plan->dt(), xi));
+    DRILLSIM_TRY(solve_forces(at, xi));
   }
   block_->complete(forces_.data());
+  instant_time_ = at;
   return Status::ok();
+}
+
+void StructuralBlock::displacement(std::size_t dof, double* out) const noexcept {
+  const std::ptrdiff_t k = plan_->reduced[dof];
+  if (k >= 0) return block_->displacement(static_cast<std::size_t>(k), out);
+  std::fill(out, out + count_, driven_speed(dof) * instant_time_);
+}
+
+void StructuralBlock::velocity(std::size_t dof, double* out) const noexcept {
+  const std::ptrdiff_t k = plan_->reduced[dof];
+  if (k >= 0) return block_->velocity(static_cast<std::size_t>(k), out);
+  std::fill(out, out + count_, driven_speed(dof));
+}
+
+double StructuralBlock::driven_speed(std::size_t dof) const noexcept {
+  for (std::size_t d = 0; d < system_->driven_dofs.size(); ++d)
+    if (system_->driven_dofs[d] == dof) return system_->driven_speed[d];
+  return 0.0;
 }
 
 // The fixed point g = -f(q_free + G_q g, q'_free + G_v g, t) + e xi, per sample, from last step's g. A sample's
@@ -128,8 +170,13 @@ Status StructuralBlock::solve_forces(double time, const double* xi) {
           q += Gq[j * m + k] * forces_[k * B + s];
           v += Gv[j * m + k] * forces_[k * B + s];
         }
-        q_[j * B + s] = q;
-        v_[j * B + s] = v;
+        q_[plan_->free[j] * B + s] = q;
+        v_[plan_->free[j] * B + s] = v;
+      }
+    for (std::size_t d = 0; d < system_->driven_dofs.size(); ++d)
+      for (std::size_t s = 0; s < B; ++s) {
+        q_[system_->driven_dofs[d] * B + s] = system_->driven_speed[d] * time;
+        v_[system_->driven_dofs[d] * B + s] = system_->driven_speed[d];
       }
     if (system_->nonlinear) {
       ForceBlock request;
@@ -142,7 +189,8 @@ Status StructuralBlock::solve_forces(double time, const double* xi) {
     }
     for (std::size_t j = 0; j < m; ++j)
       for (std::size_t s = 0; s < B; ++s)
-        next_[j * B + s] = (system_->nonlinear ? -f_[j * B + s] : 0.0) + (j == plan_->excitation_slot ? xi[s] : 0.0);
+        next_[j * B + s] =
+            (system_->nonlinear ? -f_[plan_->free[j] * B + s] : 0.0) + (j == plan_->excitation_slot ? xi[s] : 0.0);
     if (!system_->contacts.empty()) DRILLSIM_TRY(solve_contacts(time));
     for (std::size_t s = 0; s < B; ++s) {
       if (converged_[s] != 0) continue;
@@ -174,7 +222,8 @@ Status StructuralBlock::solve_contacts(double time) {
   const std::size_t m = plan_->interfaces.size(), B = count_;
   const double* Gv = plan_->plan->velocity_gain();
   for (const ContactPoint& contact : system_->contacts) {
-    const std::size_t c = contact.dof;  // slot c is DOF c (every DOF is an interface DOF)
+    // Slot c is free DOF c (every free DOF is an interface DOF); a contact is never on a driven DOF (make_system).
+    const auto c = static_cast<std::size_t>(plan_->reduced[contact.dof]);
     const double h = Gv[c * m + c], scale = contact.normal_force * contact.lever_arm;
     // u0: the sliding speed at the force instant with every force of this iterate but this contact's friction.
     for (std::size_t s = 0; s < B; ++s) {
@@ -206,7 +255,7 @@ Status StructuralBlock::solve_contacts(double time) {
     }
     if (moved)
       return Status::error(StatusCode::diverged,
-                           "the friction contact's implicit slip speed at DOF " + std::to_string(c) +
+                           "the friction contact's implicit slip speed at DOF " + std::to_string(contact.dof) +
                                " did not converge at t = " + std::to_string(time) +
                                " s (h F_N r |mu'| >= 1: the step is too long for the law's slope): reduce dt");
     system_->friction->kinetic(request);  // mu at the root

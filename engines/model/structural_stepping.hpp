@@ -21,8 +21,9 @@
 // the implicit (backward) rule for -S mu(|u|) sgn(u), whose slip branch has a root when h S |mu'| < 1.
 //
 // Not run here (refused by structural_refusal, for `check`): first-order models (no second-order integrator
-// applies), a DOF at a prescribed speed or a controller (their drive handling is the stochastic schemes' path
-// today), and contact_model = "stick_slip" (monte_carlo refuses it).
+// applies), a [controller] drive, and contact_model = "stick_slip" (monte_carlo refuses it): their handling is the
+// stochastic schemes' path today. A DOF at a prescribed speed Omega is eliminated: the integrator steps the free
+// DOFs, loaded by -K_fd Omega t - C_fd Omega at the force instant (from rest, q_d = Omega t).
 #pragma once
 
 #include <cstddef>
@@ -42,10 +43,13 @@ namespace drillsim::model_mc {
 
 struct StructuralPlan {
   std::shared_ptr<const IntegrationPlan> plan = {};
-  std::vector<std::size_t> interfaces = {};  // the DOFs whose per-sample force the solver sets
-  std::size_t excitation_slot = 0;           // index of the excitation DOF in `interfaces`
-  bool iterate = false;                      // a nonlinear force or a contact: the fixed point of g each step
-  double force_floor = 0.0;                  // N (or N m): absolute tolerance of the fixed point
+  std::vector<std::size_t> free = {};             // the integrator's DOF k is the model's DOF free[k]
+  std::vector<std::ptrdiff_t> reduced = {};       // the model's DOF i is the integrator's reduced[i] (-1: driven)
+  std::vector<double> load = {}, load_rate = {};  // the free DOFs' load at t: load + t load_rate (N or N m)
+  std::vector<std::size_t> interfaces = {};       // the integrator's DOFs whose per-sample force the solver sets
+  std::size_t excitation_slot = 0;                // index of the excitation DOF in `interfaces`
+  bool iterate = false;                           // a nonlinear force or a contact: the fixed point of g each step
+  double force_floor = 0.0;                       // N (or N m): absolute tolerance of the fixed point
 };
 
 /// Assembles the StructuralSystem of `system` and plans `integrator` at dt (a step above its stability limit is
@@ -60,12 +64,14 @@ class StructuralBlock {
   Status start(const ModelSystem& system, const StructuralPlan& plan, std::size_t samples);
   /// Step k from t_k = time: `xi` holds the samples' random force values at the excitation DOF over the step.
   Status step(double time, const double* xi);
-  /// Response at the force instant of the last completed step (IntegratorBlock::displacement / velocity).
-  void displacement(std::size_t dof, double* out) const noexcept { block_->displacement(dof, out); }
-  void velocity(std::size_t dof, double* out) const noexcept { block_->velocity(dof, out); }
+  /// The model's DOF `dof` at the force instant of the last completed step (IntegratorBlock::displacement /
+  /// velocity; a driven DOF: Omega t and Omega).
+  void displacement(std::size_t dof, double* out) const noexcept;
+  void velocity(std::size_t dof, double* out) const noexcept;
 
  private:
   Status solve_forces(double time, const double* xi);
+  [[nodiscard]] double driven_speed(std::size_t dof) const noexcept;
   /// g at each contact DOF given the other interface forces (the implicit friction rule above).
   Status solve_contacts(double time);
 
@@ -74,6 +80,8 @@ class StructuralBlock {
   std::unique_ptr<IntegratorBlock> block_ = {};
   const ForceInstantDisplacement* instant_ = nullptr;
   std::size_t count_ = 0;
+  double instant_time_ = 0.0;      // s: the force instant of the last completed step
+  std::vector<double> load_ = {};  // the free DOFs' load at the current force instant
   std::vector<double> forces_ = {}, next_ = {}, free_q_ = {}, free_v_ = {}, q_ = {}, v_ = {}, f_ = {};
   std::vector<double> slip_ = {}, target_ = {}, mu_ = {}, slope_ = {}, zero_ = {};  // per sample: the contact solve
   std::vector<std::uint8_t> converged_ = {}, slipping_ = {};

@@ -30,6 +30,20 @@ add_test(NAME benchmarks.integrator.pendulum_friction.central_difference_vs_heun
          COMMAND bash "${integrator_script}" ${integrator_args} pendulum_friction_central_difference "" --against
                  "--set integrator.plugin=\\\"stochastic_heun\\\"" rate.mean_rad_per_s=4
                  rate.second_moment_rad2_per_s2=4 rate.negative_probability=4)
+# The same pendulum with its top at a prescribed speed Omega = 0.3 rad/s (the integrator steps the free DOF, loaded
+# by -K Omega t - C Omega): the bit's stationary mean speed is exactly Omega, since the twist stays bounded; no step
+# bias in a mean speed (each scheme's discrete twist stays bounded too), so 4 SE alone.
+foreach(integrator central_difference newmark)
+  add_test(NAME benchmarks.integrator.pendulum_prescribed_speed.${integrator}
+           COMMAND bash "${integrator_script}" ${integrator_args} pendulum_friction_central_difference
+                   "--set model.top_drive=speed --set model.top_speed=0.3 --set integrator.plugin=\\\"${integrator}\\\""
+                   rate.mean_rad_per_s~0.3~0=4)
+endforeach()
+add_test(NAME benchmarks.integrator.pendulum_prescribed_speed.central_difference_vs_heun
+         COMMAND bash "${integrator_script}" ${integrator_args} pendulum_friction_central_difference
+                 "--set model.top_drive=speed --set model.top_speed=0.3" --against
+                 "--set model.top_drive=speed --set model.top_speed=0.3 --set integrator.plugin=\\\"stochastic_heun\\\""
+                 rate.second_moment_rad2_per_s2=4 rate.negative_probability=4)
 # Reproducibility: the structural path's summary.json is bit-identical for 1 and 2 threads (and so block layouts).
 foreach(config linear_oscillator_central_difference duffing_newmark pendulum_friction_central_difference)
   add_test(NAME benchmarks.integrator.threads.${config}

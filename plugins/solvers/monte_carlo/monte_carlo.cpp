@@ -92,7 +92,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
              "stick_slip)"},
             {"integrator", drillsim::PluginKind::solver, false, false,
              "time integrator: stochastic_heun (the default) or euler_maruyama for any model; central_difference or "
-             "newmark for a second-order model without prescribed speeds or controller (contacts: slip_only)"},
+             "newmark for a second-order model without a controller (contacts: slip_only)"},
             {"static_friction", drillsim::PluginKind::random_input, false, false,
              "the friction law's static coefficient mu_s (mu1) per sample, eq 4.23 (unit \"1\"; contact_model = "
              "stick_slip)",
