@@ -35,47 +35,40 @@ if [ "${1:-}" = "--threads" ]; then
   exit 1
 fi
 get() { jq -r --arg k "$2" '(.base // .) | getpath($k | split("."))' "$1"; }
+failures=0
+judge() {  # judge X Y BOUND MESSAGE: passes when |X - Y| < BOUND
+  if [ "$1" != "null" ] && [ "$2" != "null" ] && [ "$3" != "nan" ] &&
+      awk -v x="$1" -v y="$2" -v b="$3" 'BEGIN { d = x - y; if (d < 0) d = -d; exit !(d < b) }'; then
+    echo "ok: $config: $4"
+  else
+    echo "FAIL: $config: $4" >&2
+    failures=$((failures + 1))
+  fi
+}
+bound() { awk "BEGIN { print $1 }" 2>/dev/null || echo nan; }
 if [ "${1:-}" = "--against" ]; then
   other=$2
   shift 2
   run "$work/a" 2
   run "$work/b" 2 "$other"
-  failures=0
   for check in "$@"; do
     key=${check%%=*} k=${check#*=}
     a=$(get "$work/a/summary.json" "$key") sa=$(get "$work/a/summary.json" "${key}_stderr")
     b=$(get "$work/b/summary.json" "$key") sb=$(get "$work/b/summary.json" "${key}_stderr")
-    if awk -v a="$a" -v b="$b" -v sa="$sa" -v sb="$sb" -v k="$k" \
-        'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d < k * sqrt(sa * sa + sb * sb)) }'; then
-      echo "ok: $config: $key = $a +- $sa ($arguments) and $b +- $sb ($other) within $k combined SE"
-    else
-      echo "FAIL: $config: $key = $a +- $sa ($arguments) and $b +- $sb ($other): beyond $k combined SE" >&2
-      failures=$((failures + 1))
-    fi
+    judge "$a" "$b" "$(bound "$k * sqrt($sa * $sa + $sb * $sb)")" \
+      "$key = $a +- $sa ($arguments) and $b +- $sb ($other): bound $k combined SE"
   done
   [ "$failures" -eq 0 ]
   exit
 fi
 run "$work/run" 2
 summary="$work/run/summary.json"
-failures=0
 for check in "$@"; do
   spec=${check%%=*} k=${check#*=}
   key=${spec%%~*} rest=${spec#*~}
   exact=${rest%%~*} bias=${rest#*~}
-  value=$(jq -r --arg k "$key" '(.base // .) | getpath($k | split("."))' "$summary")
-  stderr=$(jq -r --arg k "${key}_stderr" '(.base // .) | getpath($k | split("."))' "$summary")
-  if [ "$value" = "null" ] || [ "$stderr" = "null" ]; then
-    echo "FAIL: $config: summary.json has no $key or ${key}_stderr" >&2
-    failures=$((failures + 1))
-    continue
-  fi
-  if awk -v v="$value" -v e="$exact" -v s="$stderr" -v b="$bias" -v k="$k" \
-      'BEGIN { d = v - e; if (d < 0) d = -d; a = e < 0 ? -e : e; exit !(d < k * s + b * a) }'; then
-    echo "ok: $config ($arguments): $key = $value, exact $exact, stderr $stderr (bound $k SE + $bias relative)"
-  else
-    echo "FAIL: $config ($arguments): $key = $value, exact $exact, stderr $stderr: outside $k SE + $bias relative" >&2
-    failures=$((failures + 1))
-  fi
+  value=$(get "$summary" "$key") stderr=$(get "$summary" "${key}_stderr")
+  judge "$value" "$exact" "$(bound "$k * $stderr + $bias * ($exact < 0 ? -$exact : $exact)")" \
+    "$key = $value ($arguments), exact $exact, stderr $stderr: bound $k SE + $bias relative"
 done
 [ "$failures" -eq 0 ]

@@ -517,8 +517,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     sink.scalar("samples", static_cast<double>(ran));
     sink.scalar("dt_s", dt_);
     sink.scalar("window_s", duration_ - static_cast<double>(first_recorded_) * dt_);
-    sink.scalar("stability_limit_dt_s", setup.structural ? setup.structural_plan.plan->stability().dt_limit
-                                                         : mc::largest_stable_step(system, setup.scheme, dt_));
+    // An unconditionally stable integrator (Newmark) has no limit to write.
+    const double limit = setup.structural ? setup.structural_plan.plan->stability().dt_limit
+                                          : mc::largest_stable_step(system, setup.scheme, dt_);
+    if (!setup.structural || std::isfinite(limit)) sink.scalar("stability_limit_dt_s", limit);
     std::vector<double> column(ran);
     auto estimate = [&](std::size_t j) {
       for (std::uint64_t s = 0; s < ran; ++s) column[s] = results[s * width_ + j];
@@ -800,6 +802,20 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     setup.structural = true;
   }
 
+  /// The draw of the excitation for samples [first, first + count) (its step set per step for a process).
+  drillsim::RandomRequest excitation_request(drillsim::StudyContext& context, std::uint64_t first, std::size_t count,
+                                             double* state, double* values) const {
+    drillsim::RandomRequest request;
+    request.seed = context.seed();
+    request.stream = context.stream("excitation");
+    request.first_sample = first;
+    request.sample_count = count;
+    request.dt = dt_;
+    request.state = state;
+    request.values = values;
+    return request;
+  }
+
   /// The slip-only kernel through a structural integrator: the same window averages as the kernel of run_checked,
   /// of the state at the integrator's force instant of each recorded step.
   Status structural_kernel(drillsim::StudyContext& context, const Setup& setup, std::uint64_t first, std::size_t count,
@@ -813,14 +829,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     std::vector<double> sums(window_values * count, 0.0);
     mc::StructuralBlock block;
     DRILLSIM_TRY(block.start(system, setup.structural_plan, count));
-    drillsim::RandomRequest request;
-    request.seed = context.seed();
-    request.stream = context.stream("excitation");
-    request.first_sample = first;
-    request.sample_count = count;
-    request.dt = dt_;
-    request.state = state.data();
-    request.values = xi.data();
+    drillsim::RandomRequest request = excitation_request(context, first, count, state.data(), xi.data());
     if (!process) DRILLSIM_TRY(excitation->draw(request));  // a random variable: one value per sample, held
     for (std::uint64_t k = 0; k < steps_; ++k) {
       if (process) {
