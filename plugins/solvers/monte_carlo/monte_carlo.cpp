@@ -855,11 +855,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       for (std::size_t j = 0; j < window_values; ++j) row[j] = sums[j * count + s] / static_cast<double>(recorded);
       row[window_values] = x[s];
       row[window_values + 1] = w[s];
-      for (std::size_t j = 0; j < values_per_sample; ++j)
-        if (!std::isfinite(row[j]))
-          return Status::error(drillsim::StatusCode::diverged, "sample " + std::to_string(first + s) +
-                                                                   " diverged (a non-finite state at t = " +
-                                                                   std::to_string(duration_) + " s): reduce dt");
+      if (!std::all_of(row, row + values_per_sample, [](double value) { return std::isfinite(value); }))
+        return Status::error(drillsim::StatusCode::diverged, "sample " + std::to_string(first + s) +
+                                                                 " diverged (a non-finite state at t = " +
+                                                                 std::to_string(duration_) + " s): reduce dt");
     }
     return Status::ok();
   }
