@@ -185,7 +185,8 @@ PathIntegrator::PathIntegrator(const System& system, const Grid& grid, std::opti
 
 double PathIntegrator::v_top() const noexcept { return stick_ ? stick_->entry() : grid_->spec().v_max; }
 
-bool PathIntegrator::on_line(const PointSource& p) const noexcept { return stick_ && p.v >= stick_->entry(); }
+// Points on the line sit exactly at its velocity (start_point, releases); a point in the band below it slips.
+bool PathIntegrator::on_line(const PointSource& p) const noexcept { return stick_ && p.v >= stick_->velocity; }
 
 double truncated_variance_factor(double radius) {
   const double tail = std::exp(-0.5 * radius * radius);
@@ -282,6 +283,40 @@ void PathIntegrator::start_density(const std::vector<double>& nodes, double t) {
   outflow_ = 0.0;
   std::fill(std::begin(outflow_by_bound_), std::end(outflow_by_bound_), 0.0);
   unresolved_ = 0.0;
+}
+
+void PathIntegrator::start_points(std::vector<PointSource> points, std::vector<StuckMass> stuck, double t,
+                                  double outflow) {
+  for (const PointSource& p : points)
+    if (!(p.mass >= 0.0) || !std::isfinite(p.x) || !std::isfinite(p.v))
+      throw std::invalid_argument("path integration: point masses must be >= 0 at finite positions");
+  for (const StuckMass& s : stuck)
+    if (!(s.mass >= 0.0) || !std::isfinite(s.x))
+      throw std::invalid_argument("path integration: stuck masses must be >= 0 at finite positions");
+  time_ = t;
+  std::fill(density_.begin(), density_.end(), 0.0);
+  points_ = std::move(points);
+  for (PointSource& p : points_) {
+    p.delay = 0.0;
+    if (stick_ && p.v >= stick_->velocity) p.v = stick_->velocity;  // on the line
+  }
+  stuck_ = std::move(stuck);
+  outflow_ = outflow;
+  std::fill(std::begin(outflow_by_bound_), std::end(outflow_by_bound_), 0.0);
+  unresolved_ = 0.0;
+}
+
+std::vector<PointSource> PathIntegrator::state_as_points() const {
+  std::vector<PointSource> out;
+  const Grid& grid = *grid_;
+  const std::size_t nx = grid.x_nodes(), nv = grid.v_nodes();
+  for (std::size_t a = 0; a < nx; ++a)
+    for (std::size_t b = 0; b < nv; ++b) {
+      const double p = density_[a * nv + b];
+      if (p != 0.0) out.push_back(PointSource{grid.x()[a], grid.v()[b], grid.wx()[a] * grid.wv()[b] * p, 0.0});
+    }
+  for (const PointSource& p : points_) out.push_back(PointSource{p.x, p.v, p.mass, 0.0});
+  return out;
 }
 
 bool PathIntegrator::linear_now(double t, double tau) const {
@@ -405,13 +440,19 @@ StepReport PathIntegrator::step(double tau) {
   const double dv = grid.dv();
   const std::size_t order = grid.order();
   const std::size_t b_top = grid.first_v_node_at_or_above(top);
+  // Options::reflect_unheld: where the line cannot hold the bit (eq 4.21) the band [entry, line) is slip like any
+  // other speed (the Monte Carlo solver's unarmed or unheld sample crosses it and reverses at u = 0, eq 4.8), so
+  // those columns keep nodes up to the line itself and reflect about it.
+  const double line_v = stick_ ? stick_->velocity : top;
+  const std::size_t b_line = grid.first_v_node_at_or_above(line_v);
+  const auto reflects = [&](double x) { return stick_ && options_.reflect_unheld && x >= stick_->release_position; };
   const bool linear = linear_now(time_, tau);
 
   // 1. Sources: the grid nodes carrying probability, then the point masses, then stuck mass released in
   //    this step (it slips from the release position for the rest of the step).
   std::vector<Source> sources;
   for (std::size_t a = 0; a < nx; ++a)
-    for (std::size_t b = 0; b < b_top; ++b) {
+    for (std::size_t b = 0, b_end = reflects(grid.x()[a]) ? b_line : b_top; b < b_end; ++b) {
       const double p = density_[a * nv + b];
       if (p != 0.0) sources.push_back(Source{grid.x()[a], grid.v()[b], grid.wx()[a] * grid.wv()[b] * p, 0.0});
     }
@@ -482,9 +523,13 @@ StepReport PathIntegrator::step(double tau) {
         const double hv = radius * std::sqrt(gauss[j].var_v * widen);
         const std::size_t lo = all ? 0 : grid.first_x_node_at_or_above(k.mean_x - radius * k.sx * (1.0 + margin));
         const std::size_t hi = all ? nx : grid.first_x_node_at_or_above(k.mean_x + radius * k.sx * (1.0 + margin));
-        const std::size_t blo = all ? 0 : grid.first_v_node_at_or_above(k.mean_v - hv * (1.0 + margin));
+        // With reflection a column may hold the mirror image of its part above the line, down to 2 top - high.
+        const bool may_reflect = options_.reflect_unheld && stick_;
+        const double reach_low = may_reflect ? std::min(k.mean_v, 2.0 * line_v - k.mean_v) : k.mean_v;
+        const std::size_t b_reach = may_reflect ? b_line : b_top;
+        const std::size_t blo = all ? 0 : grid.first_v_node_at_or_above(reach_low - hv * (1.0 + margin));
         const std::size_t bhi =
-            all ? b_top : std::min(b_top, grid.first_v_node_at_or_above(k.mean_v + hv * (1.0 + margin)));
+            all ? b_reach : std::min(b_reach, grid.first_v_node_at_or_above(k.mean_v + hv * (1.0 + margin)));
         if (lo < hi) {
           a0 = std::min(a0, lo);
           a1 = std::max(a1, hi);
@@ -531,30 +576,41 @@ StepReport PathIntegrator::step(double tau) {
           const double norm = inv_sqrt_2pi * inv_sqrt_2pi / std::sqrt(det);
           for (std::size_t a = 0; a < nx; ++a) {
             const double ddx = grid.x()[a] - k.mean_x;
-            auto distance = [&](std::size_t b) {
-              const double ddv = grid.v()[b] - k.mean_v;
+            const bool reflect = reflects(grid.x()[a]);
+            const double col_top = reflect ? line_v : top;
+            const std::size_t col_end = reflect ? b_line : b_top;
+            auto distance_at = [&](double v) {
+              const double ddv = v - k.mean_v;
               return pxx * ddx * ddx + 2.0 * pxv * ddx * ddv + pvv * ddv * ddv;
             };
-            std::size_t c0 = b_top, c1 = b_top;
-            for (std::size_t b = 0; b < b_top; ++b)
-              if (distance(b) <= radius * radius) {
-                if (c0 == b_top) c0 = b;
+            auto value = [&](std::size_t b) {  // the kernel, plus its mirror image about the line if reflected
+              const double direct = distance_at(grid.v()[b]), mirror = distance_at(2.0 * col_top - grid.v()[b]);
+              double g = direct <= radius * radius ? norm * std::exp(-0.5 * direct) : 0.0;
+              if (reflect && mirror <= radius * radius) g += norm * std::exp(-0.5 * mirror);
+              return g;
+            };
+            std::size_t c0 = col_end, c1 = col_end;
+            for (std::size_t b = 0; b < col_end; ++b)
+              if (value(b) > 0.0) {
+                if (c0 == col_end) c0 = b;
                 c1 = b + 1;
               }
             Column c;
             if (!column_of(k, grid.x()[a], c)) continue;  // the column's chord (for the tails) is empty
-            if (c0 == b_top) c0 = c1 = 0;
+            if (c0 == col_end) c0 = c1 = 0;
             double column = 0.0;
             const std::size_t offset = scratch.size();
             for (std::size_t b = c0; b < c1; ++b) {
-              scratch.push_back(norm * std::exp(-0.5 * distance(b)) / c.fx);
+              scratch.push_back(value(b) / c.fx);
               column += grid.wv()[b] * scratch.back();
             }
-            const double moved = bridged ? bridge_column(scratch.data() + offset, grid.v().data() + c0,
-                                                         grid.wv().data() + c0, c1 - c0, top, d0, spread, bulge)
-                                         : 0.0;
+            const double moved = bridged && !reflect
+                                     ? bridge_column(scratch.data() + offset, grid.v().data() + c0,
+                                                     grid.wv().data() + c0, c1 - c0, top, d0, spread, bulge)
+                                     : 0.0;
             double above, below;
-            column_tails(k, c, spec.v_min, top, above, below);
+            column_tails(k, c, spec.v_min, col_top, above, below);
+            if (reflect) above = 0.0;  // carried by the mirror image in `column`
             Z += grid.wx()[a] * c.fx * (column + above + below);
             cols.push_back(Col{a, c0, c1, c.fx, above, below, moved});
           }
@@ -562,8 +618,14 @@ StepReport PathIntegrator::step(double tau) {
         for (std::size_t a = lo; a < hi && !all; ++a) {
           Column c;
           if (!column_of(k, grid.x()[a], c)) continue;
-          const std::size_t c0 = grid.first_v_node_at_or_above(std::max(c.low, spec.v_min));
-          const std::size_t c1 = std::max(c0, std::min(b_top, grid.first_v_node_above(c.high)));
+          // A reflected column that reaches above the line also holds the mirror image of that part, which
+          // reaches down to 2 top - high.
+          const bool unheld = reflects(grid.x()[a]);
+          const double col_top = unheld ? line_v : top;
+          const bool reflect = unheld && c.high > col_top;
+          const double low = reflect ? std::min(c.low, 2.0 * col_top - c.high) : c.low;
+          const std::size_t c0 = grid.first_v_node_at_or_above(std::max(low, spec.v_min));
+          const std::size_t c1 = std::max(c0, std::min(unheld ? b_line : b_top, grid.first_v_node_above(c.high)));
           const std::size_t offset = scratch.size();
           scratch.resize(offset + (c1 - c0));
           double* __restrict g = scratch.data() + offset;
@@ -571,7 +633,16 @@ StepReport PathIntegrator::step(double tau) {
           const double* __restrict wv = grid.wv().data() + c0;
           const std::size_t count = c1 - c0;
           const double mu = c.mu, inv = k.inv_two_s2, norm = k.g_norm;
-          if (count <= 2 * order) {
+          if (reflect) {
+            // Few columns (those near the leave point that reach the line): each value directly, the kernel inside
+            // its chord plus the mirror image inside the mirrored chord.
+            const double reach = c.half_chord * k.s;
+            for (std::size_t b = 0; b < count; ++b) {
+              const double d = vn[b] - mu, m = 2.0 * col_top - vn[b] - mu;
+              g[b] = (std::abs(d) <= reach ? norm * std::exp(-d * d * inv) : 0.0) +
+                     (std::abs(m) <= reach ? norm * std::exp(-m * m * inv) : 0.0);
+            }
+          } else if (count <= 2 * order) {
             for (std::size_t b = 0; b < count; ++b) {
               const double d = vn[b] - mu;
               g[b] = norm * exp_nonpositive(-d * d * inv);
@@ -598,9 +669,10 @@ StepReport PathIntegrator::step(double tau) {
           }
           double column = 0.0;
           for (std::size_t b = 0; b < count; ++b) column += wv[b] * g[b];
-          const double moved = bridged ? bridge_column(g, vn, wv, count, top, d0, spread, bulge) : 0.0;
+          const double moved = bridged && !unheld ? bridge_column(g, vn, wv, count, top, d0, spread, bulge) : 0.0;
           double above, below;
-          column_tails(k, c, spec.v_min, top, above, below);
+          column_tails(k, c, spec.v_min, col_top, above, below);
+          if (reflect) above = 0.0;  // carried by the mirror image in g
           Z += grid.wx()[a] * c.fx * (column + above + below);
           cols.push_back(Col{a, c0, c1, c.fx, above, below, moved});
         }

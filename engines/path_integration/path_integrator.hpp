@@ -61,6 +61,15 @@ struct Options {
   /// bridges of tau/2 joined at the midpoint value, N((v_s + v) / 2 + delta, G tau / 4), integrated in closed
   /// form (docs/path-integration.md 2.1). Off: the frozen-drift bridge exp(-2 d0 d1 / (G tau)) (delta = 0).
   bool bridge_curvature = true;
+  /// Where the line cannot hold the bit (x >= StickLine::release_position: the required friction exceeds the
+  /// static capacity, seed eq 4.21), a path that reaches the line does not stick: it slips through into back
+  /// rotation, where the friction reverses (eq 4.8, sgn(u)) and pushes it back below the line at once (a drift of
+  /// about f_k + (r - f_k) > f_s, against a noise of G). On: such a column's probability above the line is
+  /// reflected about it (the method of images: the kernel's value at the mirrored speed is added to each node
+  /// below the line) and its bridge share stays where it is, so the path continues in slip from where it is at
+  /// the step's end. Off (the seed's Fig 4.5 drag): it is dragged onto the line and re-released from the stick
+  /// speed at the next step, which holds it at u = 0 for the rest of the step (docs/path-integration.md 6.1).
+  bool reflect_unheld = false;
 };
 
 /// The four grid bounds probability can leave through.
@@ -119,6 +128,14 @@ class PathIntegrator {
   void start_stuck(std::vector<StuckMass> stuck, double t);
   /// A density given at the nodes (x-major), normalised to probability 1. Throws if it integrates to <= 0.
   void start_density(const std::vector<double>& nodes, double t);
+
+  /// Point masses (and stuck masses) at time t, e.g. another integrator's state_as_points() from a finer grid:
+  /// each point then transitions from its own position, so nothing is interpolated between the grids. `outflow`
+  /// is the probability that has already left (it stays counted). Throws if a mass is negative or not finite.
+  void start_points(std::vector<PointSource> points, std::vector<StuckMass> stuck, double t, double outflow);
+  /// The state as point masses: each grid node's probability w_a w_b p at its node, the line's point masses
+  /// (their delays, which are only set inside a step, are 0 between steps). Stuck masses: stuck().
+  [[nodiscard]] std::vector<PointSource> state_as_points() const;
 
   /// Advances by tau > 0 and reports the probability balance after the step.
   StepReport step(double tau);

@@ -19,6 +19,7 @@
 #include <drillsim/sdk.hpp>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -120,6 +121,20 @@ class PathIntegration final : public drillsim::Solver {
         integer("substeps", "path-integration steps per marked interval (1 is exact for a linear slip law)")
             .within(1, 64)
             .otherwise(std::int64_t{1}),
+        integer("release_substeps",
+                "0: the first marked interval (t1 -> t2, from the leave point) like any other; n > 0: in n steps on "
+                "a fine window grid around the leave point, handed to the main grid as point masses at t2. Right "
+                "after the leave most paths return to the stick speed inside the first step (velocity-weakening "
+                "law: 80-90 %) and the reversed friction (eq 4.8) pushes them back, which one step of the marked "
+                "interval cannot resolve (docs/path-integration.md 6.1)")
+            .within(0, 64)
+            .otherwise(std::int64_t{0}),
+        integer("release_x_cells", "cells along x of the release window grid (release_substeps > 0)")
+            .at_least(1)
+            .otherwise(std::int64_t{400}),
+        integer("release_v_cells", "cells along x' of the release window grid (release_substeps > 0)")
+            .at_least(1)
+            .otherwise(std::int64_t{110}),
         integer("rk4_substeps", "RK4 sub-steps of the transition mean and linearised covariance per PI step")
             .within(1, 256)
             .otherwise(std::int64_t{8}),
@@ -365,6 +380,9 @@ class PathIntegration final : public drillsim::Solver {
     options.moment_matched = p_.boolean("moment_matched");
     options.rk4_substeps = static_cast<std::size_t>(p_.integer("rk4_substeps"));
     options.bridge_crossings = p_.boolean("stick_line_crossings");
+    // Where the rock cannot hold the bit (eq 4.21) a path that reaches the stick speed slips through and is pushed
+    // back by the reversed friction (eq 4.8), as the Monte Carlo solver integrates it: reflected, not re-released.
+    options.reflect_unheld = true;
     results.scalar("pi.stick_line_crossings", options.bridge_crossings ? 1.0 : 0.0);
     const pi::ParallelFor parallel = [&context](std::size_t count,
                                                 const std::function<void(std::size_t, std::size_t)>& body) {
@@ -372,6 +390,35 @@ class PathIntegration final : public drillsim::Solver {
     };
     pi::PathIntegrator integrator(slip, grid, line, options, parallel);
     integrator.start_stuck(start, t0);
+
+    // The first marked interval on a fine window around the leave point (release_substeps): its extent from the
+    // one-step moments at t2 on the main grid (+-8 sd, and the leave points' x range), up to just above the line.
+    const auto release_substeps = static_cast<std::size_t>(p_.integer("release_substeps"));
+    std::optional<pi::Grid> window;
+    if (release_substeps > 0) {
+      for (double requested_time : p_.reals("output_times"))
+        if (requested_time / system.time_scale < delta)
+          return Status::invalid_key(
+              "output_times", "an output time inside the first marked interval (" + number(requested_time) + " s < " +
+                                  number(delta * system.time_scale) + " s) cannot be taken with release_substeps > 0");
+      pi::PathIntegrator trial = integrator;
+      trial.step(delta);
+      trial.step(delta);
+      const pi::Gaussian at_t2 = trial.total_moments();
+      const double sx = std::sqrt(at_t2.var_x), sv = std::sqrt(at_t2.var_v);
+      pi::GridSpec fine;
+      fine.x_min = std::min(x0 - truncation * x0_std, at_t2.mean_x - 8.0 * sx) - 1e-3;
+      fine.x_max = std::max(x0 + truncation * x0_std, at_t2.mean_x + 8.0 * sx) + 1e-3;
+      fine.v_min = std::min(system.stick_speed, at_t2.mean_v) - 8.0 * sv;
+      fine.v_max = system.stick_speed + 0.02;
+      fine.x_cells = static_cast<std::size_t>(p_.integer("release_x_cells"));
+      fine.v_cells = static_cast<std::size_t>(p_.integer("release_v_cells"));
+      fine.order = spec_.order;
+      window.emplace(fine);
+      results.scalar("pi.release_window_x_min", fine.x_min);
+      results.scalar("pi.release_window_x_max", fine.x_max);
+      results.scalar("pi.release_window_v_min", fine.v_min);
+    }
 
     // Output instants in time order.
     std::vector<Output> outputs;
@@ -438,6 +485,20 @@ class PathIntegration final : public drillsim::Solver {
         ++next;
       }
       if (next >= order.size()) break;
+      if (window && std::abs(t_now - t1) <= 1e-9 * delta) {
+        // t1 -> t2 in release_substeps steps on the window grid, then its state as point masses on the main grid.
+        pi::PathIntegrator fine(slip, *window, line, options, parallel);
+        fine.start_points(integrator.state_as_points(), integrator.stuck(), t_now, integrator.outflow());
+        const double h = delta / static_cast<double>(release_substeps);
+        for (std::size_t k = 0; k < release_substeps; ++k) fine.step(h);
+        const double window_outflow = fine.outflow() - integrator.outflow();
+        results.scalar("pi.release_window_outflow", window_outflow);
+        if (window_outflow > 1e-6)
+          return Status::invalid_key("release_x_cells", "the release window lost " + number(window_outflow) +
+                                                            " of the probability (rule: at most 1e-6)");
+        integrator.start_points(fine.state_as_points(), fine.stuck(), t1 + delta, fine.outflow());
+        continue;
+      }
       const double outflow_before = integrator.outflow();
       const pi::StepReport report = integrator.step(t_next - t_now);
       ++step_count;
