@@ -61,13 +61,13 @@ TEST_CASE("long: exponential law, the release interval in sub-steps: PI's t2 den
     const double z_substepped = (column(b, name)[t2] - column(m, name)[t2]) / se;
     const double z_one_step = (column(a, name)[t2] - column(m, name)[t2]) / se;
     CAPTURE(column(m, name)[t2], column(a, name)[t2], column(b, name)[t2], se, z_one_step, z_substepped);
-    // Measured: z = 0.0 (mean x), 0.1 (std x), -0.9 (mean x'), 0.1 (std x'); one step: 55, 47, 36, 25.
-    // Bound 3 se for each of the four (the PI is deterministic: only the Monte Carlo's error counts).
+    // Measured (this test's seed): z = 1.9 (mean x), 0.0 (std x), 0.5 (mean x'), 0.2 (std x'); one step: 58, 46,
+    // 38, 25. Bound 3 se for each of the four (the PI is deterministic: only the Monte Carlo's error counts).
     CHECK(std::abs(z_substepped) < 3.0);
   }
   // The one-step kernel from the leave point is far off (a test of the test: it must see the difference).
   CHECK((column(a, "std_x")[t2] - column(m, "std_x")[t2]) / column(m, "std_x_stderr")[t2] > 20.0);
-  // Stick mass at t13: 0.5314 with 16 sub-steps against the Monte Carlo's 0.5381 (0.0067, 2.7 se of 0.0025);
+  // Stick mass at t13: 0.5314 with 16 sub-steps against this Monte Carlo's 0.5376 (0.0062, 2.5 se of 0.0025);
   // one step per interval gives 0.4983 (16 se). Not yet the issue's 2 se (docs/path-integration.md 6.1): the
   // bound asserts what is measured, so that a regression shows.
   const double reference = mc.study.sink.at("mc.stick_mass.point_13");
