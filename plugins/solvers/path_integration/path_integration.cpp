@@ -372,6 +372,12 @@ class PathIntegration final : public drillsim::Solver {
     if (dry && resolution.ratio < pi::warn_ratio)
       check->warning("substeps", pi::describe(resolution, "step (marked interval / substeps)", "x_cells") +
                                      " (an error above the step's bias is likely)");
+    if (p_.integer("release_substeps") > 0)
+      for (double requested_time : p_.reals("output_times"))
+        if (requested_time / system.time_scale < delta)
+          return Status::invalid_key(
+              "output_times", "an output time inside the first marked interval (" + number(requested_time) + " s < " +
+                                  number(delta * system.time_scale) + " s) cannot be taken with release_substeps > 0");
     if (dry) return Status::ok();
     results.scalar("pi.x_kernel_sd_over_node_gap", resolution.ratio);
     const pi::SdofSlip slip(system, G, noise_mean);
@@ -396,11 +402,6 @@ class PathIntegration final : public drillsim::Solver {
     const auto release_substeps = static_cast<std::size_t>(p_.integer("release_substeps"));
     std::optional<pi::Grid> window;
     if (release_substeps > 0) {
-      for (double requested_time : p_.reals("output_times"))
-        if (requested_time / system.time_scale < delta)
-          return Status::invalid_key(
-              "output_times", "an output time inside the first marked interval (" + number(requested_time) + " s < " +
-                                  number(delta * system.time_scale) + " s) cannot be taken with release_substeps > 0");
       pi::PathIntegrator trial = integrator;
       trial.step(delta);
       trial.step(delta);
