@@ -1,7 +1,8 @@
 // [pi] Options::reflect_unheld: where the stick line cannot hold the bit (x >= release_position, seed eq 4.21), a
 // path reaching the line slips through and the reversed friction (eq 4.8) pushes it back at once, so the line is a
 // reflecting boundary there. The engine reflects the kernel's part above the line about it (method of images):
-// for a driftless speed the end speed is then exactly the reflected Brownian motion's, |N(0, G tau)| below the line.
+// for a driftless speed the end speed is then exactly the reflected Brownian motion's, |N(0, G tau)| below the line
+// (the line itself, not the band's lower edge, at which the Monte Carlo solver's sample would not reverse).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -19,6 +20,8 @@ engine::StepReport one_step_from_line(bool reflect, double release, engine::Opti
   const engine::Grid grid(engine::GridSpec{-0.3, 0.3, 40, -0.8, 0.0, 64, 4});
   engine::StickLine line;
   line.velocity = 0.0;
+  line.entry_velocity =
+      -0.025;  // a band (two cells) below the line: where the line cannot hold, it is slip up to the line
   line.release_position = release;
   engine::Options options;
   options.truncation = 8.0;  // far tails kept, so the images' moments are the exact ones to quadrature error
@@ -43,9 +46,10 @@ TEST_CASE("reflection where the line cannot hold: the speed is the reflected Bro
   // Half-normal below the line: mean -sqrt(2 G tau / pi), variance G tau (1 - 2 / pi).
   CHECK(m.mean_v == Approx(-std::sqrt(2.0 * s2 / std::numbers::pi)).epsilon(1e-4));
   CHECK(m.var_v == Approx(s2 * (1.0 - 2.0 / std::numbers::pi)).epsilon(1e-3));
-  // Without the reflection half the kernel is dragged onto the line (the seed's Fig 4.5 drag) and re-released.
+  // Without the reflection the kernel's part above the band's edge is dragged onto the line (the seed's Fig 4.5
+  // drag) and re-released.
   const engine::StepReport dragged = one_step_from_line(false, -1.0, engine::Options::Kernel::windowed);
-  CHECK(dragged.line_mass == Approx(0.5).epsilon(1e-6));
+  CHECK(dragged.line_mass == Approx(normal_cdf(0.025 / std::sqrt(s2))).epsilon(1e-6));
 }
 
 TEST_CASE("reflection: the windowed and all-pairs kernels agree; a line that holds is unchanged", "[pi]") {
