@@ -416,6 +416,21 @@ class PathIntegration final : public drillsim::Solver {
       fine.v_cells = static_cast<std::size_t>(p_.integer("release_v_cells"));
       fine.order = spec_.order;
       window.emplace(fine);
+      // The window's sub-step kernel against its x nodes, by the main grid's rule (docs/path-integration.md 8.1).
+      const double h = delta / static_cast<double>(release_substeps);
+      const pi::KernelResolution fine_resolution = pi::x_kernel_resolution(
+          G, h, 1.0, system.c, window->x(), window->order(), window->dx(), fine.x_max - fine.x_min);
+      results.scalar("pi.release_x_kernel_sd_over_node_gap", fine_resolution.ratio);
+      if (fine_resolution.ratio < pi::refuse_ratio)
+        return Status::invalid_key("release_x_cells", pi::describe(fine_resolution,
+                                                                   "release sub-step (marked interval / "
+                                                                   "release_substeps)",
+                                                                   "release_x_cells"));
+      if (fine_resolution.ratio < pi::warn_ratio)
+        context.warn(
+            "release_x_cells: " +
+            pi::describe(fine_resolution, "release sub-step (marked interval / release_substeps)", "release_x_cells") +
+            " (an error above the step's bias is likely)");
       results.scalar("pi.release_window_x_min", fine.x_min);
       results.scalar("pi.release_window_x_max", fine.x_max);
       results.scalar("pi.release_window_v_min", fine.v_min);
