@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <drillsim/random.hpp>
+#include <drillsim/random_block.hpp>
 #include <thread>
 #include <vector>
 
@@ -45,8 +46,18 @@ struct SWell {
   }
 };
 
-/// Strategy-1 friction N(0.22, 0.02) per element, drawn as the gaussian plugin draws it.
-void draw_friction(std::uint64_t first, std::size_t count, std::size_t elements, double* mu) {
+/// Strategy-1 friction N(0.22, 0.02) per element, drawn as the gaussian plugin draws it with generator =
+/// "block" (what the ch6 configs use): one block-generator call per element over the block's samples, then
+/// the scatter into the request's sample-major layout. `normals` holds `count` doubles.
+void draw_friction(std::uint64_t first, std::size_t count, std::size_t elements, double* normals, double* mu) {
+  for (std::size_t e = 0; e < elements; ++e) {
+    drillsim::fill_standard_normals({20261214, drillsim::stream_id("random.friction"), first, e}, count, normals);
+    for (std::size_t i = 0; i < count; ++i) mu[i * elements + e] = 0.22 + 0.02 * normals[i];
+  }
+}
+
+/// The same law with generator = "scalar" (the gaussian plugin's default): one Philox4x64 call per key.
+void draw_friction_scalar(std::uint64_t first, std::size_t count, std::size_t elements, double* mu) {
   for (std::size_t e = 0; e < elements; ++e) {
     drillsim::VariateKey key{20261214, drillsim::stream_id("random.friction"), first, e};
     for (std::size_t i = 0; i < count; ++i, ++key.sample)
@@ -112,14 +123,18 @@ void set_sample_rates(benchmark::State& state, std::size_t elements) {
 }
 
 /// Random draws plus drag, in blocks of 256 samples (as map_samples hands them out), on `threads` threads.
+template <bool block_generator>
 void monte_carlo(const SWell& w, std::size_t threads, std::vector<double>& tension) {
   const std::size_t n = w.elements.count, block = 256;
   const std::size_t blocks = (mc_samples + block - 1) / block;
   auto worker = [&](std::size_t t) {
-    std::vector<double> mu(block * n);
+    std::vector<double> mu(block * n), normals(block);
     for (std::size_t b = t; b < blocks; b += threads) {
       const std::size_t first = b * block, count = std::min(block, mc_samples - first);
-      draw_friction(first, count, n, mu.data());
+      if constexpr (block_generator)
+        draw_friction(first, count, n, normals.data(), mu.data());
+      else
+        draw_friction_scalar(first, count, n, mu.data());
       drillsim::DragRequest r;
       r.geometry = &w.geometry;
       r.sample_count = count;
@@ -134,23 +149,31 @@ void monte_carlo(const SWell& w, std::size_t threads, std::vector<double>& tensi
   for (auto& th : pool) th.join();
 }
 
-void BM_monte_carlo_20000_seed_elements(benchmark::State& state) {
+template <bool block_generator>
+void monte_carlo_benchmark(benchmark::State& state) {
   const SWell w(30.0, false);
   std::vector<double> tension(mc_samples * (w.elements.count + 1));
   for (auto _ : state) {
-    monte_carlo(w, static_cast<std::size_t>(state.range(0)), tension);
+    monte_carlo<block_generator>(w, static_cast<std::size_t>(state.range(0)), tension);
     benchmark::ClobberMemory();
   }
   state.counters["elements"] = static_cast<double>(w.elements.count);
   set_sample_rates(state, w.elements.count);
 }
+
+/// The suite's row (issue 15): friction from the block generator, as the ch6 configs draw it.
+void BM_monte_carlo_20000_seed_elements(benchmark::State& state) { monte_carlo_benchmark<true>(state); }
 BENCHMARK(BM_monte_carlo_20000_seed_elements)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The same with the scalar generator (the row's number before issue 15), for the ratio in one run.
+void BM_monte_carlo_scalar_draws_20000_seed_elements(benchmark::State& state) { monte_carlo_benchmark<false>(state); }
+BENCHMARK(BM_monte_carlo_scalar_draws_20000_seed_elements)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_drag_only_20000_seed_elements(benchmark::State& state) {
   const SWell w(30.0, false);
   const std::size_t n = w.elements.count;
   std::vector<double> mu(mc_samples * n), tension(mc_samples * (n + 1));
-  draw_friction(0, mc_samples, n, mu.data());
+  draw_friction_scalar(0, mc_samples, n, mu.data());
   drillsim::DragRequest r;
   r.geometry = &w.geometry;
   r.sample_count = mc_samples;
@@ -168,7 +191,7 @@ void BM_scalar_reference_drag_only_20000_seed_elements(benchmark::State& state) 
   const SWell w(30.0, false);
   const std::size_t n = w.elements.count;
   std::vector<double> mu(mc_samples * n), tension(mc_samples * (n + 1));
-  draw_friction(0, mc_samples, n, mu.data());
+  draw_friction_scalar(0, mc_samples, n, mu.data());
   for (auto _ : state) {
     scalar_hoisting(w.geometry, mc_samples, mu.data(), tension.data());
     benchmark::ClobberMemory();
@@ -192,15 +215,27 @@ BENCHMARK(BM_scalar_reference_profile_1m)->Unit(benchmark::kMicrosecond);
 
 void BM_draws_only_20000_seed_elements(benchmark::State& state) {
   const SWell w(30.0, false);
-  std::vector<double> mu(mc_samples * w.elements.count);
+  std::vector<double> mu(mc_samples * w.elements.count), normals(mc_samples);
   for (auto _ : state) {
-    draw_friction(0, mc_samples, w.elements.count, mu.data());
+    draw_friction(0, mc_samples, w.elements.count, normals.data(), mu.data());
     benchmark::ClobberMemory();
   }
   state.counters["values_per_s"] = benchmark::Counter(static_cast<double>(mc_samples * w.elements.count),
                                                       benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_draws_only_20000_seed_elements)->Unit(benchmark::kMillisecond);
+
+void BM_scalar_draws_only_20000_seed_elements(benchmark::State& state) {
+  const SWell w(30.0, false);
+  std::vector<double> mu(mc_samples * w.elements.count);
+  for (auto _ : state) {
+    draw_friction_scalar(0, mc_samples, w.elements.count, mu.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["values_per_s"] = benchmark::Counter(static_cast<double>(mc_samples * w.elements.count),
+                                                      benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_scalar_draws_only_20000_seed_elements)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -100,6 +100,12 @@ inline DragLoadCase load_of(DragOperation op) {
 
 /// The values a random input gives per element for `samples` samples (sample-major), stepping a process
 /// along MD with dt = element length.
+/// Strategy-1 friction N(mean, sigma) per element as the ch6 configs give it: the gaussian plugin with
+/// generator = "block" (the vectorised block generator, one call per element over a block of samples).
+inline std::shared_ptr<RandomInput> block_gaussian(double mean, double sigma) {
+  return make_plugin<RandomInput>("gaussian", {{"mean", mean}, {"std", sigma}, {"generator", std::string("block")}});
+}
+
 inline std::vector<double> per_element_draws(const RandomInput& input, std::uint64_t stream, std::size_t samples,
                                              const well::Elements& el, std::uint64_t seed = 20261214) {
   const std::size_t n = el.count;

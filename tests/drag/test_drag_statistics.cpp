@@ -17,8 +17,7 @@ constexpr std::size_t samples = 20000;  // seed 6.5.2
 const std::uint64_t friction_stream = stream_id("random.friction"), contact_stream = stream_id("random.contact");
 
 std::vector<double> gaussian_friction(const Case& c, double mean, double sigma, std::size_t n = samples) {
-  const auto g = make_plugin<RandomInput>("gaussian", {{"mean", mean}, {"std", sigma}});
-  return per_element_draws(*g, friction_stream, n, c.elements);
+  return per_element_draws(*block_gaussian(mean, sigma), friction_stream, n, c.elements);
 }
 
 /// gamma = [u <= p(kind)], u ~ U(0, 1) per element (seed eq 6.8 in other words); p: curved, hold 1, vertical 0.
@@ -114,7 +113,10 @@ TEST_CASE("correlated friction field: tends to strategy 1 as the correlation len
   const auto model = make_plugin<DragModel>("soft_string");
   const Case c = seed_s_well(30.0, true);
   const std::size_t n = 4000;
-  const auto iid = surface_hook_loads(*model, c, n, gaussian_friction(c, 0.22, 0.02, n));
+  // The field draws its innovations with the scalar generator: its twin is the gaussian law with the same one.
+  const auto scalar_gaussian = make_plugin<RandomInput>("gaussian", {{"mean", 0.22}, {"std", 0.02}});
+  const auto iid =
+      surface_hook_loads(*model, c, n, per_element_draws(*scalar_gaussian, friction_stream, n, c.elements));
   auto field = [&](double length) {
     const auto ou =
         make_plugin<RandomInput>("ornstein_uhlenbeck", {{"mean", 0.22}, {"std", 0.02}, {"correlation_time", length}});

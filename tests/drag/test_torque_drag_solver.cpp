@@ -35,18 +35,17 @@ struct Run {
 };
 
 Run run(const std::map<std::string, Value>& given,
-        std::vector<std::pair<std::string, std::shared_ptr<Plugin>>> random = {}) {
+        std::vector<std::pair<std::string, std::shared_ptr<Plugin>>> random = {}, std::uint64_t block = 256) {
   Run r;
   r.solver = make_plugin<Solver>("torque_drag", given);
   random.emplace_back("model", make_plugin<DragModel>("soft_string"));
   r.context = std::make_unique<FakeStudyContext>(full_parameters(given), std::move(random));
+  r.context->block = block;
   r.status = r.solver->run(*r.context);
   return r;
 }
 
-std::shared_ptr<Plugin> gaussian(double mean, double sigma) {
-  return make_plugin<RandomInput>("gaussian", {{"mean", mean}, {"std", sigma}});
-}
+std::shared_ptr<Plugin> gaussian(double mean, double sigma) { return block_gaussian(mean, sigma); }
 std::shared_ptr<Plugin> unit_uniform() { return make_plugin<RandomInput>("uniform", {{"lower", 0.0}, {"upper", 1.0}}); }
 
 TEST_CASE("deterministic case: the summary quantities of ch6_hoisting_drag", "[drag]") {
@@ -85,9 +84,9 @@ TEST_CASE("strategy 1 through the solver equals the direct computation sample by
   REQUIRE(hook->values.size() == 3000);
   REQUIRE(r.context->sink.set("torque_rotating_surface_Nm") != nullptr);
   const Case c = seed_s_well();
-  const auto g = make_plugin<RandomInput>("gaussian", {{"mean", 0.22}, {"std", 0.02}});
-  const auto direct = surface_hook_loads(*make_plugin<DragModel>("soft_string"), c, 3000,
-                                         per_element_draws(*g, stream_id("random.friction"), 3000, c.elements));
+  const auto direct = surface_hook_loads(
+      *make_plugin<DragModel>("soft_string"), c, 3000,
+      per_element_draws(*block_gaussian(0.22, 0.02), stream_id("random.friction"), 3000, c.elements));
   for (std::size_t i = 0; i < 3000; ++i) CHECK(hook->values[i] == direct[i]);
   // Seed Fig 6.6: the drawn friction has the planned mean and std (33 x 3000 values).
   const auto& s = r.context->sink.scalars;
@@ -108,6 +107,30 @@ TEST_CASE("strategy 1 through the solver equals the direct computation sample by
     if (plot.name == "hoisting_axial_force")
       for (const auto& series : plot.series) band = band || series.style == SeriesStyle::band;
   CHECK(band);
+}
+
+TEST_CASE("strategy 1 with the block generator: the same bits for any sample block the host hands out", "[drag]") {
+  // The host splits the samples into blocks of its choosing (threads, ranks, adaptive batches); the block
+  // generator pairs samples 2g and 2g + 1, so odd block sizes start blocks on either half of a pair.
+  const auto params =
+      seed_solver_parameters({{"strategy", std::string("random_friction_and_contact")},
+                              {"samples", std::int64_t{1000}},
+                              {"contact_probability_curved", 0.5},
+                              {"operations", std::vector<std::string>{"hoisting", "rotating_off_bottom"}}});
+  std::vector<std::vector<double>> hook, torque;
+  for (std::uint64_t block : {256u, 1u, 7u, 1000u}) {
+    const Run r = run(params, {{"random.friction", gaussian(0.22, 0.02)}, {"random.contact", unit_uniform()}}, block);
+    REQUIRE(r.status.is_ok());
+    hook.push_back(r.context->sink.set("hookload_surface_N")->values);
+    torque.push_back(r.context->sink.set("torque_rotating_surface_Nm")->values);
+  }
+  for (std::size_t k = 1; k < hook.size(); ++k) {
+    CHECK(hook[k] == hook[0]);
+    CHECK(torque[k] == torque[0]);
+  }
+  // Not a constant: the draws reach the hook load (sample spread of order sigma dF/dmu, some kN).
+  const stats::Moments m = stats::moments(hook[0].data(), hook[0].size());
+  CHECK(m.std > 1e3);
 }
 
 TEST_CASE("strategy 2 through the solver: contact fraction per section kind", "[drag]") {
@@ -135,7 +158,9 @@ TEST_CASE("both strategies and a correlated field run; the field of length ~0 is
                                               {"samples", std::int64_t{1000}},
                                               {"split_straight_sections", true},
                                               {"operations", std::vector<std::string>{"hoisting"}}});
-  const Run iid = run(params, {{"random.friction", gaussian(0.22, 0.02)}});
+  // The OU field draws its innovations with the scalar generator: its twin is the gaussian law with the same one.
+  const Run iid =
+      run(params, {{"random.friction", make_plugin<RandomInput>("gaussian", {{"mean", 0.22}, {"std", 0.02}})}});
   const Run field = run(
       params,
       {{"random.friction",

@@ -8,7 +8,13 @@
 // with a = (lower - mean) / std, b = (upper - mean) / std, Z = Phi(b) - Phi(a).
 // Untruncated values come from the SDK's Box-Muller normal; truncated ones from the inverse CDF of one uniform
 // (never rejection), so in both cases each random key maps to exactly one value.
+// `generator` picks the untruncated normal: "scalar" (default) is standard_normal(key), Philox4x64-10 and
+// Box-Muller per key (~41 ns); "block" is fill_standard_normals of drillsim/random_block.hpp, the vectorised
+// Philox4x32-10 and Box-Muller over the block of samples at one step (~6 ns with AVX2). Both are pure
+// functions of (seed, stream, sample, step) but give different values: "block" is for callers drawing many
+// values per sample (the soft-string Monte Carlo, one per element); the default keeps every other result.
 #include <drillsim/parameter_ranges.hpp>
+#include <drillsim/random_block.hpp>
 #include <drillsim/sdk.hpp>
 #include <limits>
 #include <sstream>
@@ -31,6 +37,10 @@ class Gaussian final : public drillsim::RandomInput {
         drillsim::real("lower", "(unit)", "lower truncation bound (none if absent)").optional_without_default(),
         drillsim::real("upper", "(unit)", "upper truncation bound (none if absent)").optional_without_default(),
         drillsim::text("unit", "SI unit of the values").otherwise(std::string("1")),
+        drillsim::choice("generator", {"scalar", "block"},
+                         "untruncated normals: scalar (Philox4x64 and Box-Muller per key) or block (vectorised "
+                         "Philox4x32 and Box-Muller over a block of samples, fill_standard_normals; other values)")
+            .otherwise(std::string("scalar")),
     };
   }
 
@@ -41,6 +51,7 @@ class Gaussian final : public drillsim::RandomInput {
         upper_(p.has("upper") ? p.real("upper") : std::numeric_limits<double>::infinity()),
         truncated_(p.has("lower") || p.has("upper")),
         unit_(p.text("unit")),
+        block_(p.text("generator") == "block"),
         law_(standardised(lower_), standardised(upper_)) {
     drillsim::random_inputs::enforce_ranges(schema(), p);
     std::ostringstream out;
@@ -52,6 +63,16 @@ class Gaussian final : public drillsim::RandomInput {
     if (std_ == 0.0 && !(lower_ <= mean_ && mean_ <= upper_)) {
       out << "parameter 'mean' = " << mean_ << " lies outside the truncation interval ['lower', 'upper'] = [" << lower_
           << ", " << upper_ << "] while 'std' = 0: the law would have no mass";
+      throw std::invalid_argument(out.str());
+    }
+    // The host's check refuses another name; a plugin made directly (tests, Python) must not read it as scalar.
+    if (p.text("generator") != "scalar" && !block_) {
+      out << "parameter 'generator' = \"" << p.text("generator") << "\" is not one of \"scalar\", \"block\"";
+      throw std::invalid_argument(out.str());
+    }
+    if (block_ && truncated_) {
+      out << "parameter 'generator' = \"block\" draws untruncated normals; a truncated law ('lower' or 'upper' "
+             "given) inverts one uniform per key: use generator = \"scalar\" (the default)";
       throw std::invalid_argument(out.str());
     }
     // Below ~1e-200 the far-tail quantiles lose their refinement step; such an interval is a config mistake.
@@ -76,6 +97,9 @@ class Gaussian final : public drillsim::RandomInput {
     if (truncated_ && std_ > 0.0) {
       for (std::size_t i = 0; i < request.sample_count; ++i, ++key.sample)
         request.values[i] = mean_ + std_ * law_.sample(drillsim::uniforms(key)[0]);
+    } else if (block_) {
+      drillsim::fill_standard_normals(key, request.sample_count, request.values);
+      for (std::size_t i = 0; i < request.sample_count; ++i) request.values[i] = mean_ + std_ * request.values[i];
     } else {
       for (std::size_t i = 0; i < request.sample_count; ++i, ++key.sample)
         request.values[i] = mean_ + std_ * drillsim::standard_normal(key);
@@ -89,6 +113,7 @@ class Gaussian final : public drillsim::RandomInput {
   double mean_, std_, lower_, upper_;
   bool truncated_;
   std::string unit_;
+  bool block_;
   TruncatedStandardNormal law_;
 };
 
