@@ -409,6 +409,17 @@ const ParamSpec* spec_for(const toml::table& tree, const std::vector<std::string
   return nullptr;
 }
 
+/// The string a --set value spells as TOML ("\"a b\"", "'C:\\x'"), or nothing when it is not exactly one TOML string.
+std::optional<std::string> quoted_string(const std::string& value) {
+  try {
+    const toml::table parsed = toml::parse("value = " + value);
+    if (const auto* text = parsed.get_as<std::string>("value"); text != nullptr && parsed.size() == 1)
+      return text->get();
+  } catch (const toml::parse_error&) {
+  }
+  return std::nullopt;
+}
+
 /// The override's value as a TOML node, typed by the schema where the target is known. False (nothing applied)
 /// when a value that is not a table stands on the path ("solver.samples.x").
 bool apply_override(toml::table& tree, const Override& override, const PluginRegistry& registry) {
@@ -419,7 +430,15 @@ bool apply_override(toml::table& tree, const Override& override, const PluginReg
   const bool wants_text = spec != nullptr && (spec->type == ParamType::text || spec->type == ParamType::choice ||
                                               spec->type == ParamType::file);
   if (wants_text) {
-    table->insert_or_assign(parts.back(), override.value);
+    // A quoted value is a TOML string, as in the file: 'solver.survey="/abs/path.csv"' sets /abs/path.csv, not
+    // a name with quotes in it (the trailing-text check has refused a quoted value that is not one string).
+    const std::string& v = override.value;
+    if (!v.empty() && (v.front() == '"' || v.front() == '\''))
+      if (const auto text = quoted_string(v)) {
+        table->insert_or_assign(parts.back(), *text);
+        return true;
+      }
+    table->insert_or_assign(parts.back(), v);  // a bare word: the string itself
     return true;
   }
   try {
@@ -1056,6 +1075,16 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
       if (!issue.message.empty()) issues.push_back(issue);
     }
   for (const auto& o : overrides) {
+    // A value that opens with a quote is a TOML string and must be one: "abc (unclosed) or "a" b would
+    // otherwise reach a text parameter with its quotes (a name no file has).
+    if (!o.value.empty() && (o.value.front() == '"' || o.value.front() == '\'') && !quoted_string(o.value)) {
+      ConfigIssue issue;
+      issue.file = "--set " + o.path + "=" + o.value;
+      issue.message =
+          "a value that opens with a quote must be one TOML string (e.g. --set 'solver.survey=\"a b.csv\"')";
+      issues.push_back(issue);
+      continue;
+    }
     // TOML would read "5 # five" as 5: a value with trailing text is a typo, not a comment.
     bool quoted = false;
     for (const char c : o.value) {

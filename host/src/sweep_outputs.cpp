@@ -28,13 +28,54 @@ bool is_statistic(const std::string& s) {
          std::all_of(s.begin() + 1, s.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
+const std::map<std::string, std::string>& two_token_units() {
+  static const std::map<std::string, std::string> two = {
+      {"rad_s", "rad/s"}, {"m_s", "m/s"}, {"N_m", "N m"}, {"kg_m2", "kg m^2"}, {"kg_m3", "kg/m^3"}};
+  return two;
+}
+
+/// Unit tokens of a key, SI and (in summary.json's display block) the field units of docs/units.md. "SI": a
+/// benchmark quantity in the SI unit of its response, whatever that is.
+const std::map<std::string, std::string>& one_token_units() {
+  static const std::map<std::string, std::string> one = {{"1", "1"},          {"s", "s"},
+                                                         {"m", "m"},          {"N", "N"},
+                                                         {"Nm", "N m"},       {"Pa", "Pa"},
+                                                         {"Hz", "Hz"},        {"rad", "rad"},
+                                                         {"kg", "kg"},        {"J", "J"},
+                                                         {"W", "W"},          {"deg", "deg"},
+                                                         {"m2", "m^2"},       {"m3", "m^3"},
+                                                         {"m4", "m^4"},       {"s2", "s^2"},
+                                                         {"rad2", "rad^2"},   {"rpm", "rpm"},
+                                                         {"kN", "kN"},        {"kNm", "kN m"},
+                                                         {"ft", "ft"},        {"in", "in"},
+                                                         {"lbf", "lbf"},      {"klbf", "klbf"},
+                                                         {"ftlbf", "ft lbf"}, {"kftlbf", "kft lbf"},
+                                                         {"ppg", "ppg"},      {"psi", "psi"},
+                                                         {"SI", "SI"}};
+  return one;
+}
+
+/// Names of dimensional quantities that keys carry without a unit suffix (a spectral density S0 is in the
+/// square of its excitation's unit times s): never read as dimensionless.
+bool dimensional_symbol(const std::string& token) { return token == "S0"; }
+
 /// The unit a key's last '_' token(s) name, with how many tokens it took (0: none).
 std::pair<std::string, std::size_t> unit_suffix(const std::vector<std::string>& tokens) {
-  static const std::map<std::string, std::string> two = {
-      {"rad_s", "rad/s"}, {"m_s", "m/s"}, {"N_m", "N/m"}, {"kg_m2", "kg m^2"}};
-  static const std::map<std::string, std::string> one = {
-      {"1", "1"},     {"s", "s"},   {"m", "m"}, {"N", "N"}, {"Nm", "N m"},  {"Pa", "Pa"},  {"Hz", "Hz"},
-      {"rad", "rad"}, {"kg", "kg"}, {"J", "J"}, {"W", "W"}, {"deg", "deg"}, {"m2", "m^2"}, {"rpm", "rpm"}};
+  const auto& two = two_token_units();
+  const auto& one = one_token_units();
+  // Words after the unit: <q>_<unit>_z and <q>_relative_error are ratios; <q>_<unit>_stderr, _exact and _error
+  // are in <q>'s unit, <q>_variance in its square.
+  if (tokens.size() >= 2) {
+    const std::string& last = tokens.back();
+    const std::vector<std::string> rest(tokens.begin(), tokens.end() - 1);
+    if (last == "z" || (last == "error" && rest.back() == "relative")) return {"1", 0};
+    if (last == "stderr" || last == "exact" || last == "error") return {unit_suffix(rest).first, 0};
+    if (last == "variance") {
+      const std::string u = unit_suffix(rest).first;
+      if (u.empty() || u == "1") return {u, 0};
+      return {(u.find_first_of(" /") == std::string::npos ? u : "(" + u + ")") + "^2", 0};
+    }
+  }
   // "<name>_N_m_per_rad": the unit tokens before `per` over those after it (N m/rad), at least one name token.
   const auto per = std::find(tokens.begin(), tokens.end(), "per");
   if (per != tokens.end() && per + 1 != tokens.end()) {
@@ -54,11 +95,14 @@ std::pair<std::string, std::size_t> unit_suffix(const std::vector<std::string>& 
       return {numerator + "/" + denominator, static_cast<std::size_t>(tokens.end() - first)};
     if (all_units) return {"", 0};  // "<name>_per_s" with no numerator: not a unit drillsim names
   }
-  // Counts, fractions and ratios are dimensionless by what they are, whatever their key's suffix.
-  static const std::set<std::string> dimensionless = {"count",       "fraction",  "ratio",  "samples",
-                                                      "probability", "crossings", "hits",   "multiplicity",
-                                                      "entries",     "steps",     "periods"};
+  // Counts, fractions, ratios, indices and flags are dimensionless by what they are, whatever their key's suffix.
+  static const std::set<std::string> dimensionless = {
+      "count",        "fraction",    "ratio",    "samples",    "probability", "crossings", "hits",
+      "multiplicity", "entries",     "steps",    "periods",    "iterations",  "order",     "points",
+      "changes",      "nodes",       "elements", "dimensions", "warnings",    "instants",  "index",
+      "dof",          "coefficient", "residual", "change",     "converged",   "exists"};
   if (!tokens.empty() && dimensionless.count(tokens.back()) > 0) return {"1", 0};
+  if (tokens.size() >= 2 && tokens.front() == "has") return {"1", 0};  // has_stick: a flag
   if (tokens.size() >= 3) {
     const auto it = two.find(tokens[tokens.size() - 2] + "_" + tokens.back());
     if (it != two.end()) return {it->second, 2};
@@ -68,6 +112,16 @@ std::pair<std::string, std::size_t> unit_suffix(const std::vector<std::string>& 
     if (it != one.end()) return {it->second, 1};
   }
   return {"", 0};
+}
+
+/// A key that names no unit anywhere (no unit token, no dimensional symbol in any of its parts) is dimensionless
+/// by the naming rule (docs/config.md, Results): ch4's dimensionless variables (eqs 4.12-4.19: x, t~, omega~, f0,
+/// ...), flags, counts. A key with a unit word the table cannot read is left without a unit, never guessed.
+bool names_no_unit(const std::vector<std::string>& parts) {
+  for (const std::string& part : parts)
+    for (const std::string& token : split(part, '_'))
+      if (one_token_units().count(token) > 0 || dimensional_symbol(token)) return false;
+  return true;
 }
 
 std::string words(const std::vector<std::string>& tokens, std::size_t drop) {
@@ -127,7 +181,8 @@ QuantityName describe_quantity(const std::string& key) {
   label += words(tokens, taken);
   if (!statistic.empty()) label += ", " + statistic;
   if (stderr_of) label += ", standard error";
-  const bool dimensionless = statistic == "skewness" || statistic == "kurtosis";
+  const bool dimensionless =
+      statistic == "skewness" || statistic == "kurtosis" || (unit.empty() && names_no_unit(parts));
   return {label, dimensionless ? std::string("1") : unit};
 }
 

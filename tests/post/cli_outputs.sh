@@ -186,6 +186,38 @@ ok = math.isfinite(mean) and mean > 0 and std >= 0 and abs(area - 1.0) < 1e-9 an
 ok = ok and abs(stderr - std / math.sqrt(40 - undefined)) <= 1e-12 * std
 sys.exit(0 if ok else 1)
 PY
+    # An outside reference with the noise on: with output_interval = duration = report_time the recorded speeds
+    # of sample i are w0 (the static state, t = 0) and w_i (t = T), so its severity is the whole history's
+    # (max - min) / (2 trapezoid mean) = g(w_i) = |w_i - w0| / (w0 + w_i). g falls below w0 and rises above it, so
+    # the largest severity is max(g(min w), g(max w)), from the moments of the bit-speed SampleSet (exact but for
+    # round-off; a rectangle-rule mean or a one-sided range misses it by ~|w - w0| / (2 w0) = 2e-3). At S0 = 1e4
+    # the response is linear (SN and MC stds agree), so w is Gaussian and the mean severity must equal
+    # E g(W), W ~ N(SN mean, SN std^2), by quadrature, within 4 standard errors of the Monte Carlo mean.
+    run w0 "$source/configs/ch5_axial_torsional.toml" --case Fh0.807 --set solver.duration=1 --set solver.report_time=1 \
+      --set solver.output_interval=1 --set solver.monte_carlo_samples=2 --set excitation.S0=0 --set 'output.writers=["csv"]'
+    run g "$source/configs/ch5_axial_torsional.toml" --case Fh0.807 --set solver.duration=1 --set solver.report_time=1 \
+      --set solver.output_interval=1 --set solver.monte_carlo_samples=2000 --set excitation.S0=1e4 \
+      --set 'output.writers=["csv"]'
+    python3 - w0 g <<'PY' || fail "ch5's per-sample severity with noise is not the two-point index of its bit speeds"
+import json, math, sys
+w0 = json.load(open(sys.argv[1] + "/summary.json"))["Fh0.807"]["mc_speed_mean_rad_per_s"]
+s = json.load(open(sys.argv[2] + "/summary.json"))["Fh0.807"]
+g = lambda w: abs(w - w0) / (w0 + w)
+speed, severity = s["bit_speed_rad_per_s"], s["stick_slip_severity_1"]
+largest = max(g(speed["minimum"]), g(speed["maximum"]))
+print("w0", w0, "largest severity", severity["maximum"], "from the extreme speeds", largest)
+ok = abs(severity["maximum"] - largest) <= 1e-9 * largest  # measured 6e-11 (w0 from the noise-free run)
+mu, sd = s["sn_speed_mean_rad_per_s"], s["sn_speed_std_rad_per_s"]
+ok = ok and abs(s["mc_speed_std_rad_per_s"] - sd) <= 4.0 * s["mc_speed_std_stderr_rad_per_s"]  # linear: Gaussian
+n, lo, hi = 4000, mu - 10.0 * sd, mu + 10.0 * sd
+h = (hi - lo) / n
+expected = sum((0.5 if i in (0, n) else 1.0) * g(lo + i * h) * math.exp(-0.5 * ((lo + i * h - mu) / sd) ** 2)
+               for i in range(n + 1)) * h / (sd * math.sqrt(2.0 * math.pi))
+mean, stderr = s["mc_stick_slip_severity_mean_1"], s["mc_stick_slip_severity_mean_stderr_1"]
+print("mean severity", mean, "+-", stderr, "Gaussian expectation", expected, "z", (mean - expected) / stderr)
+ok = ok and abs(mean - expected) <= 4.0 * stderr  # measured z = -0.44
+sys.exit(0 if ok else 1)
+PY
     # Without noise the string stays at its static state (its equilibrium): a steady bit, severity 0 exactly.
     run q "$source/configs/ch5_axial_torsional.toml" --case Fh0.807 --set solver.duration=1 --set solver.report_time=1 \
       --set solver.output_interval=0.01 --set solver.monte_carlo_samples=4 --set excitation.S0=0 \
@@ -228,6 +260,23 @@ east = [float(r["east [m]"]) for r in rows]
 print("nodes", len(rows), "east range", max(east) - min(east))
 sys.exit(0 if max(east) - min(east) > 500.0 else 1)
 PY
+    ;;
+  set_quoted_string)
+    # --set takes a TOML value: a quoted string loses its quotes, as in the file; an absolute survey path is used
+    # as it is (the quoted form once kept the quotes and resolved the name relative to the config's folder).
+    printf 'md [m],inclination [deg],azimuth [deg]\n0,0,0\n300,0,0\n600,30,0\n900,45,60\n1500,60,120\n' >turn.csv
+    mkdir elsewhere && cd elsewhere || fail "cannot enter a working folder"
+    run q "$source/configs/ch6_hoisting_drag.toml" --case deterministic --set solver.trajectory=survey \
+      --set "solver.survey=\"$work/turn.csv\"" --set 'output.writers=["csv"]'
+    run b "$source/configs/ch6_hoisting_drag.toml" --case deterministic --set solver.trajectory=survey \
+      --set "solver.survey=$work/turn.csv" --set 'output.writers=["csv"]'
+    cmp -s q/deterministic/trajectory.csv b/deterministic/trajectory.csv || fail "the quoted and bare paths differ"
+    grep -qxF "survey = '$work/turn.csv'" q/config.resolved.toml || fail "config.resolved.toml lacks the path without quotes"
+    # A value that opens with a quote but is not one TOML string is refused (exit 2), naming the argument.
+    "$drillsim" check "$source/configs/ch6_hoisting_drag.toml" --set 'solver.survey="unclosed.csv' >out 2>err
+    status=$?
+    [ "$status" -eq 2 ] || { cat out err >&2; fail "an unclosed quote was not refused with exit 2 (got $status)"; }
+    grep -qF 'solver.survey="unclosed.csv' out err || fail "the refusal does not name the --set argument"
     ;;
   *) fail "unknown scenario" ;;
 esac

@@ -47,10 +47,40 @@ TEST_CASE("sweep outputs: a quantity's label and unit come from its summary key"
   CHECK(describe_quantity("samples").unit == "1");  // counts, fractions and ratios are dimensionless
   CHECK(describe_quantity("leave_stick_count").unit == "1");
   CHECK(describe_quantity("stick_fraction").label == "stick fraction");
-  CHECK(describe_quantity("mc.stick_mass.point_03").unit.empty());  // no suffix drillsim knows: no unit claimed
-  CHECK(describe_quantity("S0").unit.empty());
   CHECK(axis_label(describe_quantity("S0")) == "S0");
   CHECK(axis_label(describe_quantity("stick_ratio_1")) == "stick ratio (1)");
+}
+
+TEST_CASE("sweep outputs: a key that names no unit is dimensionless; one with an unreadable unit gets none",
+          "[post][sweep]") {
+  // ch4's dimensionless variables (eqs 4.12-4.19: x = phi / 2 pi, t~ = omega_n t), its probability masses and
+  // flags: no unit token anywhere in the key, so unit 1 by the naming rule (docs/config.md).
+  for (const char* key : {"leave_x", "time_step", "omega_tilde", "f_cutting", "deterministic.period",
+                          "deterministic.strobe_x_07", "deterministic.has_stick", "mc.stick_mass.point_03",
+                          "mc.outside.point_13", "stick_entry_x.mean", "pi.leave_time", "model.lumped_mass"})
+    CHECK(describe_quantity(key).unit == "1");
+  // Counts, indices, coefficients and flags by what they are.
+  CHECK(describe_quantity("stick_slip.severity_index").unit == "1");
+  CHECK(describe_quantity("random_friction.static_coefficient_variance").unit == "1");
+  CHECK(describe_quantity("closure.iterations").unit == "1");
+  // A spectral density S0 and keys with a unit word the table cannot read: no unit claimed, never 1.
+  CHECK(describe_quantity("S0").unit.empty());
+  CHECK(describe_quantity("excitation_S0").unit.empty());
+  CHECK(describe_quantity("samples_per_s").unit.empty());
+  CHECK(describe_quantity("mean_m_per_furlong").unit.empty());
+  // Words after the unit: standard errors, exact values and errors keep it; z-scores and relative errors are 1.
+  CHECK(describe_quantity("controller.top_speed_error_max_rad_s_stderr").unit == "rad/s");
+  CHECK(describe_quantity("displacement.mean_m_exact").unit == "m");
+  CHECK(describe_quantity("rate.mean_m_per_s_error").unit == "m/s");
+  CHECK(describe_quantity("displacement.mean_m_z").unit == "1");
+  CHECK(describe_quantity("rate.second_moment_m2_per_s2_relative_error").unit == "1");
+  CHECK(describe_quantity("rate.second_moment_rad2_per_s2").unit == "rad^2/s^2");
+  CHECK(describe_quantity("model.section_0_pipe.polar_moment_m4").unit == "m^4");
+  // "_N_m" is a torque in every key that has it (N m, not N/m); summary.json's display block in field units.
+  CHECK(describe_quantity("controller.max_torque_N_m").unit == "N m");
+  CHECK(describe_quantity("deterministic.hookload_surface_klbf").unit == "klbf");
+  CHECK(describe_quantity("deterministic.torque_rotating_surface_kftlbf").unit == "kft lbf");
+  CHECK(describe_quantity("deterministic.well_depth_ft").unit == "ft");
 }
 
 TEST_CASE("sweep outputs: two swept ranges give one series per secondary value, bands and a map", "[post][sweep]") {
