@@ -81,6 +81,22 @@ void flatten(const Json& j, const std::string& path, std::vector<std::pair<std::
   }
 }
 
+/// The unit of summary leaf `key` (the path after the case's name) of case `case_name`: a sweep point's swept value
+/// ("sweep.point_KK.model.top_speed") in its schema's unit, as sweep.csv has it; its results and every other
+/// number in the unit its key names; text has none.
+std::string summary_unit(const std::string& case_name, const std::string& key, const Json& value,
+                         const StudyPlan& plan) {
+  if (std::get_if<double>(&value.value) == nullptr) return "";
+  const std::string sweep = "sweep.point_";
+  const std::size_t dot = key.rfind(sweep, 0) == 0 ? key.find('.', sweep.size()) : std::string::npos;
+  if (dot == std::string::npos) return describe_quantity(key).unit;
+  const std::string rest = key.substr(dot + 1);
+  if (rest.rfind("results.", 0) == 0) return describe_quantity(rest.substr(8)).unit;
+  for (const CasePlan& c : plan.cases)
+    if (c.name == case_name && !c.points.empty()) return swept_unit(c.points.front().study, rest);
+  return "";
+}
+
 const Json* member(const Json& j, const std::string& key) {
   if (const auto* object = std::get_if<std::shared_ptr<JsonObject>>(&j.value))
     for (const auto& [k, v] : **object)
@@ -154,7 +170,7 @@ std::string report_html(const fs::path& folder, const StudyPlan& plan, const Jso
     const std::size_t dot = path.find('.');
     const std::string key = dot == std::string::npos ? path : path.substr(dot + 1);
     html << "<tr><td>" << escape(path) << "</td><td class=\"number\">" << escape(scalar_text(*value)) << "</td><td>"
-         << escape(describe_quantity(key).unit) << "</td></tr>\n";
+         << escape(summary_unit(path.substr(0, dot), key, *value, plan)) << "</td></tr>\n";
   }
   html << "</table>\n";
 

@@ -39,6 +39,9 @@ case $scenario in
       grep -q "id=\"$id\"" dom.html || fail "the DOM has no #$id"
     done
     grep -qF 'mc.fraction_with_stick_slip' dom.html || fail "the summary table lacks mc.fraction_with_stick_slip"
+    # Every number of the summary table has its unit (item 6: keys that name none are dimensionless, "1").
+    unitless=$(grep -o '<td class="number">[^<]*</td><td></td>' dom.html | wc -l)
+    [ "$unitless" -eq 0 ] || fail "$unitless numbers in the summary table have no unit"
     grep -qF "$(grep -m1 '"git_revision"' r/run.json | sed -E 's/.*: *"([^"]*)".*/\1/')" dom.html ||
       fail "the provenance lacks run.json's git revision"
     grep -qF "plugin = 'stick_slip_monte_carlo'" dom.html || fail "the config text is not in the page"
