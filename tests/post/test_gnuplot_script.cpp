@@ -105,6 +105,9 @@ TEST_CASE("gnuplot script: density maps as an image or as cells", "[post][gnuplo
   CHECK_THAT(script, Catch::Contains("using 1:2:3 with image"));
   CHECK_THAT(script, Catch::Contains("set xrange [-0.5:2.5]") && Catch::Contains("set yrange [5:25]"));
   CHECK_THAT(script, Catch::Contains("set cblabel \"density (1/(m m))\""));
+  // Colour-bar ticks at least 8 characters wide, which is what gnuplot places the rotated label by: with '%.10g'
+  // the label of a sweep map ran across its 5-digit ticks.
+  CHECK_THAT(script, Catch::Contains("set format cb '%8.10g'"));
   // Row-major {ny, nx}: one scan line per y, blank line between.
   CHECK(slurp(scratch.path / "m_map.dat") == "0 10 1\n1 10 2\n2 10 3\n\n0 20 4\n1 20 5\n2 20 6\n\n");
 

@@ -422,8 +422,10 @@ Status make_gnuplot_script(const Plot& plot, const ResultStore& store, const std
   out << "set grid back lc rgb '#d9d9d9'\n";
   out << "set colorsequence podo\n";
   out << "set border lw 1.2\n";
-  // Plain numbers up to 10 digits (1225000, not 1.225e+06), exponents only where they are shorter.
-  out << "set format x '%.10g'\nset format y '%.10g'\nset format cb '%.10g'\n";
+  // Plain numbers up to 10 digits (1225000, not 1.225e+06), exponents only where they are shorter. The colour
+  // bar's are padded to 8 characters: gnuplot places the rotated colour-box label by the format's width, and with
+  // none it drew "hookload surface, std (N)" across 5-digit ticks (28000).
+  out << "set format x '%.10g'\nset format y '%.10g'\nset format cb '%8.10g'\n";
   if (three_d) {
     out << three_d_settings(plot, store, x_range, y_range, z_range, z_down);
   } else if (plot.map_array.empty()) {
