@@ -51,8 +51,10 @@ for config in $configs; do
         fail "$config" "${csv#"$out"/}: columns without a unit: $(head -1 "$csv" | tr ',' '\n' | grep -v '\[[^]][^]]*\]$' | head -5 | tr '\n' ' ')"
     done
     if [ "$mode" = plots ]; then
-      if grep -qi 'gnuplot' "$work/err" "$out/run.json"; then
-        grep -i 'gnuplot' "$work/err" "$out/run.json" | head -5 >&2
+      # The writer reports gnuplot's complaints as warnings "gnuplot: ..." (stderr and run.json's warnings).
+      jq -r '.warnings[]?' "$out/run.json" >"$work/warnings" || fail "$config" "run.json is not valid JSON"
+      if grep -qi 'gnuplot' "$work/err" "$work/warnings"; then
+        grep -hi 'gnuplot' "$work/err" "$work/warnings" | head -5 >&2
         fail "$config" "gnuplot warned"
       fi
       plots=$(find "$out/plots" -name 'sweep_*.svg' 2>/dev/null | wc -l)
