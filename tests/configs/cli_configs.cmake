@@ -21,4 +21,6 @@ add_test(NAME configs.sweep_units COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/sweep_
 set_tests_properties(configs.sweep_units PROPERTIES TIMEOUT 600)
 add_test(NAME long:configs.sweep_plots COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/sweep_outputs.sh" plots
                                                "${PROJECT_BINARY_DIR}/bin/drillsim" "${PROJECT_SOURCE_DIR}")
-set_tests_properties(long:configs.sweep_plots PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 3600)
+# COST: the longest test of the suite (about 2 min on two idle cores) starts first, so a fresh build's ctest, which has
+# no timing history yet, does not leave it running alone at the end.
+set_tests_properties(long:configs.sweep_plots PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 3600 COST 1000)
