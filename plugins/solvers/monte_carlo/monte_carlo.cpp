@@ -648,14 +648,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     drive.dof = setup.top;
     drive.values = controller != nullptr ? motor_torque.data() : nullptr;
     const auto top = static_cast<Eigen::Index>(setup.top);
-    drillsim::RandomRequest request;
-    request.seed = context.seed();
-    request.stream = context.stream("excitation");
-    request.first_sample = first;
-    request.sample_count = count;
-    request.dt = dt_;
-    request.state = state.data();
-    request.values = xi.data();
+    drillsim::RandomRequest request = excitation_request(context, first, count, state.data(), xi.data());
     if (!process) DRILLSIM_TRY(excitation->draw(request));
     std::uint64_t record = 0;
     for (std::uint64_t k = 0; k < steps_; ++k) {
