@@ -13,12 +13,13 @@ endforeach()
 # cli.quickstart_exact).
 add_test(NAME long:configs.quickstart_closed_form COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/quickstart_closed_form.sh"
                                                      "${PROJECT_BINARY_DIR}/bin/drillsim" "${PROJECT_SOURCE_DIR}")
-# Every sweep config's sweep.csv names a unit in every column (issue 17 item 6), a few seconds per config; and,
+# Every sweep config's sweep.csv names a unit in every column (issue 17 item 6), a few seconds per config (a "long:"
+# test: the sanitizer stage runs the same sweep code in configs.smoke_*, and 50 s of output checks there buy nothing); and,
 # as a "long:" test (the ch4 sweeps draw about 200 plots each, ~15 min on one core), its plots with labelled
 # axes and no gnuplot warning (item 4).
-add_test(NAME configs.sweep_units COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/sweep_outputs.sh" units
+add_test(NAME long:configs.sweep_units COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/sweep_outputs.sh" units
                                           "${PROJECT_BINARY_DIR}/bin/drillsim" "${PROJECT_SOURCE_DIR}")
-set_tests_properties(configs.sweep_units PROPERTIES TIMEOUT 600)
+set_tests_properties(long:configs.sweep_units PROPERTIES TIMEOUT 600)
 add_test(NAME long:configs.sweep_plots COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/sweep_outputs.sh" plots
                                                "${PROJECT_BINARY_DIR}/bin/drillsim" "${PROJECT_SOURCE_DIR}")
 # COST: the longest test of the suite (about 2 min on two idle cores) starts first, so a fresh build's ctest, which has

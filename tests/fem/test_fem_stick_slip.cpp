@@ -355,7 +355,10 @@ LeaveScatter leave_scatter(double S0, double dt, std::size_t samples) {
 
 }  // namespace
 
-TEST_CASE("single-DOF limit under bit-torque noise: the leave instant's scatter is the linear response", "[fem]") {
+// A "long:" test (4000 samples: 2 s in Release, 24 s under the sanitizers, which run the same noisy slip step in
+// the S0 = 15 test above).
+TEST_CASE("long: single-DOF limit under bit-torque noise: the leave instant's scatter is the linear response",
+          "[fem][long]") {
   // S0 = 15 (N m)^2 s: an RMS shift of ~1.6 ms (16 steps of 1e-4 s) against torques of 1e4 N m.
   const LeaveScatter r = leave_scatter(15.0, 1e-4, 4000);
   const double n = static_cast<double>(r.samples), m1 = r.m1, m2 = r.m2, expected = r.expected;

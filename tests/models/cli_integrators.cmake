@@ -22,11 +22,13 @@ foreach(integrator newmark central_difference)
                    "--set integrator.plugin=\\\"${integrator}\\\""
                    displacement.second_moment_m2~0.290706~1e-3=4 rate.second_moment_m2_per_s2~0.502655~3e-3=4)
 endforeach()
+# The pendulum comparisons are "long:" tests (Release only; 12-24 s each under the sanitizers, which see the same
+# structural stepping with a friction contact in benchmarks.integrator.threads.pendulum_friction_central_difference).
 # A friction contact (the pendulum's bit, velocity-weakening law, white noise on the bit): no closed form, so the
 # central difference (friction implicit at t_k) against stochastic Heun (friction explicit), each estimate's SE
 # combined, K = 4. Halving dt moved each estimate of either scheme by at most 1.1 SE, the sampling noise of two
 # runs on different paths (docs/benchmarks.md section 8): no step bias is resolved at this sample size.
-add_test(NAME benchmarks.integrator.pendulum_friction.central_difference_vs_heun
+add_test(NAME long:benchmarks.integrator.pendulum_friction.central_difference_vs_heun
          COMMAND bash "${integrator_script}" ${integrator_args} pendulum_friction_central_difference "" --against
                  "--set integrator.plugin=\\\"stochastic_heun\\\"" rate.mean_rad_per_s=4
                  rate.second_moment_rad2_per_s2=4 rate.negative_probability=4)
@@ -34,12 +36,12 @@ add_test(NAME benchmarks.integrator.pendulum_friction.central_difference_vs_heun
 # by -K Omega t - C Omega): the bit's stationary mean speed is exactly Omega, since the twist stays bounded; no step
 # bias in a mean speed (each scheme's discrete twist stays bounded too), so 4 SE alone.
 foreach(integrator central_difference newmark)
-  add_test(NAME benchmarks.integrator.pendulum_prescribed_speed.${integrator}
+  add_test(NAME long:benchmarks.integrator.pendulum_prescribed_speed.${integrator}
            COMMAND bash "${integrator_script}" ${integrator_args} pendulum_friction_central_difference
                    "--set model.top_drive=speed --set model.top_speed=0.3 --set integrator.plugin=\\\"${integrator}\\\""
                    rate.mean_rad_per_s~0.3~0=4)
 endforeach()
-add_test(NAME benchmarks.integrator.pendulum_prescribed_speed.central_difference_vs_heun
+add_test(NAME long:benchmarks.integrator.pendulum_prescribed_speed.central_difference_vs_heun
          COMMAND bash "${integrator_script}" ${integrator_args} pendulum_friction_central_difference
                  "--set model.top_drive=speed --set model.top_speed=0.3" --against
                  "--set model.top_drive=speed --set model.top_speed=0.3 --set integrator.plugin=\\\"stochastic_heun\\\""
