@@ -8,8 +8,11 @@ import time
 from conftest import CONFIGS, python_env
 
 CHILD = r"""
-import sys, time
+import signal, sys, time
 import drillsim
+# A shell that starts a background job without job control leaves SIGINT ignored in it, and Python then installs
+# no KeyboardInterrupt handler: restore it, so the test sees what a terminal user sees.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 study = drillsim.Study.from_toml(sys.argv[1])
 # ~20 s of work on two cores (200,000 steps per sample), little memory: only an interrupt ends it in time
 study.set("solver.samples", 20000).set("solver.dt", 0.0001)
