@@ -13,6 +13,7 @@
 #include "at/at_test_support.hpp"
 #include "engines/axial_torsional/monte_carlo_study.hpp"
 #include "engines/axial_torsional/newmark_sampler.hpp"
+#include "support/end_inertia_mode.hpp"
 
 namespace {
 
@@ -108,12 +109,7 @@ TEST_CASE("at top drive (a): first torsional mode of a bar with a lumped end ine
   const double Ip = pi / 32.0 * (std::pow(D, 4) - std::pow(d, 4)), J_bar = rho * Ip * L;
   const std::size_t elements = 200;
   for (const double mu : {0.5, 2.0}) {
-    double low = pi / 2.0 + 1e-12, high = pi - 1e-12;  // tan(b) + mu b changes sign once here
-    for (int i = 0; i < 200; ++i) {
-      const double mid = 0.5 * (low + high);
-      (std::tan(mid) + mu * mid < 0.0 ? low : high) = mid;
-    }
-    const double beta = 0.5 * (low + high), exact = beta * std::sqrt(G / rho) / L;
+    const double beta = drillsim::test::end_inertia_first_root(mu), exact = beta * std::sqrt(G / rho) / L;
     for (const char* mass : {"consistent", "lumped"}) {
       ParameterSet section;
       section.set("name", std::string("pipe"));

@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "fem/fem_test_support.hpp"
+#include "support/end_inertia_mode.hpp"
 
 namespace {
 
@@ -75,12 +76,7 @@ TEST_CASE("top drive (c): first mode of a bar with a lumped end inertia, tan(bet
   const double L = 1000.0, D = 0.127, d = 0.095, rho = 7850.0, G = 7.6923e10;
   const double Ip = polar_moment(D, d), J_bar = rho * Ip * L;
   for (const double mu : {0.5, 2.0}) {
-    double low = pi / 2.0 + 1e-12, high = pi - 1e-12;  // tan(b) + mu b changes sign once here
-    for (int i = 0; i < 200; ++i) {
-      const double mid = 0.5 * (low + high);
-      (std::tan(mid) + mu * mid < 0.0 ? low : high) = mid;
-    }
-    const double beta = 0.5 * (low + high), exact = beta * std::sqrt(G / rho) / L;
+    const double beta = drillsim::test::end_inertia_first_root(mu), exact = beta * std::sqrt(G / rho) / L;
     const std::int64_t elements = 200;
     double consistent = 0.0, lumped = 0.0;
     for (const std::string mass : {"consistent", "lumped"}) {
