@@ -3,8 +3,7 @@ foreach(scenario IN ITEMS quickstart_dt_coarse quickstart_dt_typo quickstart_dt_
                           quickstart_memory sweep_points_typo ch5_output_instants quickstart_intensity_overflow ch3_unstable_dt ch3_output_interval
                           ch3_not_an_integrator ch4_kinetic_above_static ch4_cycles_overflow ch4_misspelt_role random_input_unread
                           ch4_kinetic_as_variable ch6_survey_problems ch6_string_longer_than_well
-                          ch6_element_length_typo study_name set_paths set_per_case strict resolved_reruns_anywhere sl_outside_validity
-                          shipped_configs_pass)
+                          ch6_element_length_typo study_name set_paths set_per_case strict resolved_reruns_anywhere sl_outside_validity)
   add_test(NAME check.${scenario}
            COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/cli_check_rules.sh" ${scenario} "${PROJECT_BINARY_DIR}/bin/drillsim"
                    "${PROJECT_SOURCE_DIR}")

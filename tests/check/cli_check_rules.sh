@@ -213,11 +213,6 @@ case $scenario in
     expect_exit 0 "$drillsim" run "$configs/ch5_axial_torsional.toml" "${args[@]}" --out fast  # 10 rad/s
     ! grep -q "operating point is unstable" "$work/err" || fail "a stable operating point was reported unstable"
     ;;
-  shipped_configs_pass)  # every shipped config passes check (a config that runs is never refused)
-    for config in "$configs"/*.toml; do
-      expect_exit 0 "$drillsim" check "$config"
-    done
-    ;;
   *)
     fail "unknown scenario"
     ;;

@@ -328,6 +328,24 @@ TEST_CASE("gnuplot writer without gnuplot on PATH warns once and writes nothing"
   CHECK(files_under(results) == 0);
 }
 
+/// A stand-in gnuplot for the writer's batches (`print "marker"`, `reset session`, `load "plot.gp"` per plot): it
+/// answers the terminal probe, prints each marker, fails on a plot script containing BROKEN, prints a warning for
+/// one containing WARNME, and writes a small file to every `set output` of the others.
+constexpr const char* fake_gnuplot_script =
+    "#!/bin/sh\n"
+    "[ \"$1\" = -e ] && exit 0\n"
+    "while read -r command argument; do\n"
+    "  argument=${argument#\\\"}; argument=${argument%\\\"}\n"
+    "  case $command in\n"
+    "    print) echo \"$argument\" >&2 ;;\n"
+    "    load)\n"
+    "      if grep -q BROKEN \"$argument\"; then echo 'fake gnuplot: cannot draw' >&2; exit 1; fi\n"
+    "      if grep -q WARNME \"$argument\"; then echo 'fake gnuplot: warning: odd range' >&2; fi\n"
+    "      sed -n 's/^set output \"\\(.*\\)\"$/\\1/p' \"$argument\" | while read -r f; do echo image > \"$f\"; done "
+    ";;\n"
+    "  esac\n"
+    "done < \"$1\"\n";
+
 TEST_CASE("gnuplot writer: a plot that gnuplot fails on is named, earlier ones kept, none half-written",
           "[post][gnuplot]") {
   // A stand-in gnuplot: answers the terminal probe, fails on the script of the plot titled BROKEN, and writes a
@@ -340,10 +358,7 @@ TEST_CASE("gnuplot writer: a plot that gnuplot fails on is named, earlier ones k
   fs::create_directories(results);
   {
     std::ofstream fake(bin / "gnuplot");
-    fake << "#!/bin/sh\n"
-            "[ \"$1\" = -e ] && exit 0\n"
-            "if grep -q BROKEN \"$1\"; then echo 'fake gnuplot: cannot draw' >&2; exit 1; fi\n"
-            "sed -n 's/^set output \"\\(.*\\)\"$/\\1/p' \"$1\" | while read -r f; do echo image > \"$f\"; done\n";
+    fake << fake_gnuplot_script;
   }
   fs::permissions(bin / "gnuplot", fs::perms::owner_all);
   drillsim::ResultStore store = plotting_store();
@@ -362,6 +377,33 @@ TEST_CASE("gnuplot writer: a plot that gnuplot fails on is named, earlier ones k
   CHECK(report.files ==
         std::vector<std::string>{"plots/" + store.plots[0].name + ".png", "plots/" + store.plots[0].name + ".svg"});
   CHECK(files_under(results) == 2);
+}
+
+TEST_CASE("gnuplot writer: a warning printed while drawing one plot of a batch is reported for that plot only",
+          "[post][gnuplot]") {
+  ScratchFolder scratch;
+  const fs::path bin = scratch.path() / "bin";
+  const fs::path results = scratch.path() / "results";
+  fs::create_directories(bin);
+  fs::create_directories(results);
+  {
+    std::ofstream fake(bin / "gnuplot");
+    fake << fake_gnuplot_script;
+  }
+  fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+  drillsim::ResultStore store = plotting_store();
+  REQUIRE(store.plots.size() == 3);
+  store.plots[1].title = "WARNME";
+  drillsim::WriteReport report;
+  drillsim::Status status;
+  {
+    ScopedEnvironment path("PATH", bin.string() + ":/usr/bin:/bin");
+    status = make_plugin<PostProcessor>("gnuplot")->write(store, results.string(), report);
+  }
+  REQUIRE(status.is_ok());
+  CHECK(report.files.size() == 6);
+  CHECK(report.warnings ==
+        std::vector<std::string>{"gnuplot: plot '" + store.plots[1].name + "': fake gnuplot: warning: odd range"});
 }
 
 TEST_CASE("gnuplot writer rejects unknown formats and plots that read missing data", "[post][gnuplot]") {

@@ -1,9 +1,12 @@
 // Post-processor `gnuplot`: renders every Plot of the result store into <results>/plots/<name>.png and .svg.
 //
-// Each plot becomes a script and data files in a private temporary folder (removed afterwards), run as
-// `gnuplot script.gp`, as many at once as the machine has cores (one gnuplot process per plot, ~0.1 s each, was
-// most of a large config's run time when run one after another). Files are committed and reported in plot order:
-// a successful write gives the files and warnings, in the order, of a one-at-a-time loop. PNG uses the cairo terminal
+// Each plot becomes a script and data files in a private temporary folder (removed afterwards). The scripts run in
+// batches, one gnuplot process per batch and as many batches at once as the machine has cores: starting gnuplot
+// costs ~45 ms, rendering a plot into PNG and SVG ~25 ms, so one process per plot spent most of its time starting
+// (the 2,100 plots of the sweep configs). Each script in a batch starts from `reset session`, so no setting leaks
+// from one plot into the next, and a marker printed before it splits the batch's log into per-plot warnings.
+// Files are committed and reported in plot order: a successful write gives the files and warnings, in the order,
+// of a one-at-a-time loop. PNG uses the cairo terminal
 // when this gnuplot has it, else libgd's png. Series styles: line, points, steps, boxes, and band (grey filledcurves
 // between y and y_high, drawn behind everything else: "all samples as a grey band", seed Fig 6.7a). A density map
 // renders with `with image` on a uniform grid, else as one filled box per cell. Text is printed verbatim (noenhanced),
@@ -94,14 +97,6 @@ int wait_for(pid_t pid) {
   return status;
 }
 
-std::string read_text(const fs::path& file, std::size_t limit) {
-  std::ifstream in(file, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
-  if (text.size() > limit) text = "..." + text.substr(text.size() - limit);
-  return text;
-}
-
 /// A private folder under the system temporary directory, removed with everything in it on exit.
 class TemporaryFolder {
  public:
@@ -182,7 +177,7 @@ class GnuplotWriter final : public drillsim::PostProcessor {
           return prepared;
         }
       }
-      run_all(gnuplot, jobs);
+      run_all(gnuplot, jobs, work.path());
       for (std::size_t k = 0; k < jobs.size(); ++k) {
         const drillsim::Status finished = finish(store.plots[k], jobs[k], report);
         if (!finished) {
@@ -210,9 +205,11 @@ class GnuplotWriter final : public drillsim::PostProcessor {
   /// One plot's rendering: its script, its images written under temporary names, and how gnuplot ended.
   struct Job {
     std::vector<Target> targets;
-    fs::path script_file, log_file;
+    std::string name;  // the plot's name, to say which plot stopped a batch
+    fs::path script_file;
     std::string skipped;  // why there is nothing to draw (reported as a warning), or empty
-    int status = -1;      // gnuplot's wait status
+    int status = -1;      // gnuplot's wait status for this plot (0 when its batch went on past it)
+    std::string log;      // what gnuplot printed while drawing this plot (its tail)
     std::string start_error;
   };
 
@@ -243,8 +240,8 @@ class GnuplotWriter final : public drillsim::PostProcessor {
     std::string script;
     DRILLSIM_TRY(drillsim::post::make_gnuplot_script(plot, store, outputs, options, script, job.skipped));
     if (!job.skipped.empty()) return drillsim::Status::ok();
+    job.name = plot.name;
     job.script_file = work / (options.file_stem + ".gp");
-    job.log_file = work / (options.file_stem + ".log");
     std::ofstream out(job.script_file, std::ios::binary | std::ios::trunc);
     out << script;
     out.close();
@@ -252,21 +249,100 @@ class GnuplotWriter final : public drillsim::PostProcessor {
     return drillsim::Status::ok();
   }
 
-  /// Runs every prepared job, at most one gnuplot per core at a time, oldest first.
-  static void run_all(const std::string& gnuplot, std::vector<Job>& jobs) {
+  /// The line each plot's script is preceded by in a batch's log, so the log can be split per plot.
+  static std::string batch_marker(std::size_t k) { return "@@drillsim-gnuplot-plot " + std::to_string(k) + "@@"; }
+
+  /// Runs every prepared job in batches (a handful of plots per gnuplot process), at most one gnuplot per core at a
+  /// time, oldest first, and gives each job its own status and log. A script that fails stops its batch: the plots
+  /// after it in that batch are reported as not drawn, naming the plot that stopped it.
+  static void run_all(const std::string& gnuplot, std::vector<Job>& jobs, const fs::path& work) {
+    std::vector<std::size_t> drawable;
+    for (std::size_t k = 0; k < jobs.size(); ++k)
+      if (jobs[k].skipped.empty()) drawable.push_back(k);
+    if (drawable.empty()) return;
     const std::size_t limit = std::max(1u, std::thread::hardware_concurrency());
-    std::deque<std::pair<pid_t, Job*>> running;
+    // Batches no larger than 16 plots, and at least one per core while there are plots enough to share.
+    const std::size_t batch_size = std::clamp<std::size_t>((drawable.size() + limit - 1) / limit, 1, 16);
+    struct Batch {
+      std::vector<std::size_t> plots;
+      fs::path script_file, log_file;
+      int status = -1;
+      std::string start_error;
+    };
+    std::vector<Batch> batches;
+    for (std::size_t first = 0; first < drawable.size(); first += batch_size) {
+      Batch batch;
+      batch.plots.assign(drawable.begin() + static_cast<std::ptrdiff_t>(first),
+                         drawable.begin() + static_cast<std::ptrdiff_t>(std::min(first + batch_size, drawable.size())));
+      batch.script_file = work / ("batch" + std::to_string(batches.size()) + ".gp");
+      batch.log_file = work / ("batch" + std::to_string(batches.size()) + ".log");
+      std::ofstream out(batch.script_file, std::ios::binary | std::ios::trunc);
+      for (const std::size_t k : batch.plots) {
+        out << "print " << drillsim::post::gnuplot_string(batch_marker(k)) << "\n";
+        out << "reset session\n";
+        out << "load " << drillsim::post::gnuplot_string(jobs[k].script_file.string()) << "\n";
+      }
+      out.close();
+      if (!out) batch.start_error = "cannot write the batch script '" + batch.script_file.string() + "'";
+      batches.push_back(std::move(batch));
+    }
+    std::deque<std::pair<pid_t, Batch*>> running;
     const auto wait_oldest = [&] {
       running.front().second->status = wait_for(running.front().first);
       running.pop_front();
     };
-    for (Job& job : jobs) {
-      if (!job.skipped.empty()) continue;
+    for (Batch& batch : batches) {
+      if (!batch.start_error.empty()) continue;
       if (running.size() == limit) wait_oldest();
-      const pid_t pid = spawn_logged(gnuplot, job.script_file.string(), job.log_file, job.start_error);
-      if (pid != -1) running.emplace_back(pid, &job);
+      const pid_t pid = spawn_logged(gnuplot, batch.script_file.string(), batch.log_file, batch.start_error);
+      if (pid != -1) running.emplace_back(pid, &batch);
     }
     while (!running.empty()) wait_oldest();
+    for (const Batch& batch : batches) split_log(batch.plots, batch.log_file, batch.status, batch.start_error, jobs);
+  }
+
+  /// Gives each plot of a finished batch its part of the log (the text after its marker) and its status: a plot
+  /// whose marker is followed by the next one's, or that ends a batch which exited cleanly, was drawn; the last plot
+  /// whose marker appears in a failed batch failed; the plots after it never ran.
+  static void split_log(const std::vector<std::size_t>& plots, const fs::path& log_file, int status,
+                        const std::string& start_error, std::vector<Job>& jobs) {
+    if (!start_error.empty()) {
+      for (const std::size_t k : plots) jobs[k].start_error = start_error;
+      return;
+    }
+    std::ifstream in(log_file, std::ios::binary);
+    const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::size_t> starts;  // where each plot's part begins (after its marker line), or npos
+    for (const std::size_t k : plots) {
+      const std::string marker = batch_marker(k);
+      const std::size_t at = log.find(marker);
+      starts.push_back(at == std::string::npos ? at : at + marker.size());
+    }
+    const bool clean = exited_cleanly(status);
+    std::string stopped_by;
+    for (std::size_t i = 0; i < plots.size(); ++i) {
+      Job& job = jobs[plots[i]];
+      if (starts[i] == std::string::npos) {
+        job.status = -1;
+        job.log = stopped_by.empty() ? "gnuplot stopped before this plot"
+                                     : "not drawn: gnuplot stopped at plot " + stopped_by;
+        continue;
+      }
+      const bool last_started = i + 1 == plots.size() || starts[i + 1] == std::string::npos;
+      const std::size_t end = i + 1 < plots.size() && starts[i + 1] != std::string::npos
+                                  ? log.rfind(batch_marker(plots[i + 1]), starts[i + 1])
+                                  : log.size();
+      job.log = trimmed_tail(log.substr(starts[i], end - starts[i]), 600);
+      job.status = last_started && !clean ? status : 0;
+      if (last_started && !clean) stopped_by = "'" + job.name + "'";
+    }
+  }
+
+  static std::string trimmed_tail(std::string text, std::size_t limit) {
+    while (!text.empty() && (text.front() == '\n' || text.front() == ' ')) text.erase(text.begin());
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    if (text.size() > limit) text = "..." + text.substr(text.size() - limit);
+    return text;
   }
 
   static drillsim::Status finish(const drillsim::Plot& plot, const Job& job, drillsim::WriteReport& report) {
@@ -276,7 +352,7 @@ class GnuplotWriter final : public drillsim::PostProcessor {
     }
     if (!job.start_error.empty())
       return drillsim::Status::failure("gnuplot: plot '" + plot.name + "': " + job.start_error);
-    const std::string log = read_text(job.log_file, 600);
+    const std::string& log = job.log;
     if (!exited_cleanly(job.status)) {
       return drillsim::Status::failure("gnuplot: rendering plot '" + plot.name + "' into '" +
                                        job.targets.front().final_path.string() +
