@@ -346,30 +346,34 @@ constexpr const char* fake_gnuplot_script =
     "  esac\n"
     "done < \"$1\"\n";
 
+/// Writes plotting_store() (three plots, the second titled `second_title`) into <folder>/results with the fake
+/// gnuplot above first on PATH.
+drillsim::Status write_with_fake_gnuplot(const fs::path& folder, const std::string& second_title,
+                                         drillsim::ResultStore& store, drillsim::WriteReport& report) {
+  const fs::path bin = folder / "bin";
+  fs::create_directories(bin);
+  fs::create_directories(folder / "results");
+  {
+    std::ofstream fake(bin / "gnuplot");
+    fake << fake_gnuplot_script;
+  }
+  fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+  REQUIRE(store.plots.size() == 3);
+  store.plots[1].title = second_title;
+  ScopedEnvironment path("PATH", bin.string() + ":/usr/bin:/bin");
+  return make_plugin<PostProcessor>("gnuplot")->write(store, (folder / "results").string(), report);
+}
+
 TEST_CASE("gnuplot writer: a plot that gnuplot fails on is named, earlier ones kept, none half-written",
           "[post][gnuplot]") {
   // A stand-in gnuplot: answers the terminal probe, fails on the script of the plot titled BROKEN, and writes a
   // small file to every `set output` of the others. The plots are rendered several at a time, so the third one
   // has its images (under temporary names) by the time the second is found to have failed.
   ScratchFolder scratch;
-  const fs::path bin = scratch.path() / "bin";
   const fs::path results = scratch.path() / "results";
-  fs::create_directories(bin);
-  fs::create_directories(results);
-  {
-    std::ofstream fake(bin / "gnuplot");
-    fake << fake_gnuplot_script;
-  }
-  fs::permissions(bin / "gnuplot", fs::perms::owner_all);
   drillsim::ResultStore store = plotting_store();
-  REQUIRE(store.plots.size() == 3);
-  store.plots[1].title = "BROKEN";
   drillsim::WriteReport report;
-  drillsim::Status status;
-  {
-    ScopedEnvironment path("PATH", bin.string() + ":/usr/bin:/bin");
-    status = make_plugin<PostProcessor>("gnuplot")->write(store, results.string(), report);
-  }
+  const drillsim::Status status = write_with_fake_gnuplot(scratch.path(), "BROKEN", store, report);
   CHECK_FALSE(status.is_ok());
   CHECK_THAT(status.message(), Catch::Contains("rendering plot '" + store.plots[1].name + "'") &&
                                    Catch::Contains("fake gnuplot: cannot draw"));
@@ -382,24 +386,10 @@ TEST_CASE("gnuplot writer: a plot that gnuplot fails on is named, earlier ones k
 TEST_CASE("gnuplot writer: a warning printed while drawing one plot of a batch is reported for that plot only",
           "[post][gnuplot]") {
   ScratchFolder scratch;
-  const fs::path bin = scratch.path() / "bin";
   const fs::path results = scratch.path() / "results";
-  fs::create_directories(bin);
-  fs::create_directories(results);
-  {
-    std::ofstream fake(bin / "gnuplot");
-    fake << fake_gnuplot_script;
-  }
-  fs::permissions(bin / "gnuplot", fs::perms::owner_all);
   drillsim::ResultStore store = plotting_store();
-  REQUIRE(store.plots.size() == 3);
-  store.plots[1].title = "WARNME";
   drillsim::WriteReport report;
-  drillsim::Status status;
-  {
-    ScopedEnvironment path("PATH", bin.string() + ":/usr/bin:/bin");
-    status = make_plugin<PostProcessor>("gnuplot")->write(store, results.string(), report);
-  }
+  const drillsim::Status status = write_with_fake_gnuplot(scratch.path(), "WARNME", store, report);
   REQUIRE(status.is_ok());
   CHECK(report.files.size() == 6);
   CHECK(report.warnings ==
