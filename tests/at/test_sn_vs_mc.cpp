@@ -2,9 +2,10 @@
 // light, heavy hook load): the means and stds of the bit's depth of cut and rotary speed agree within k = 4 Monte
 // Carlo standard errors, plus, for the bit speed's std at t = 10 s only, the closure's documented bias (below).
 // Two spans: t = 0.3 s with 6000 samples (about 4 s each in Release; the medium load 24,000, about 16 s), and the
-// issue's t = 10 s with 400 samples
-// ("long:" tests, about 20 s each in a Release build; the sanitizer build of .ci/run leaves them out, it runs the
-// short ones). The seed's 2000 samples are the CLI run of configs/ch5_axial_torsional.toml
+// issue's t = 10 s with 400 samples (about 20 s each in Release). All six are "long:" tests: the sanitizer build of
+// .ci/run leaves them out (the t = 0.3 s three took 126 s there), because its other tests run the same code: the
+// nonlinear Newmark Monte Carlo and stochastic Newmark against the exact covariance of the linear system
+// (test_stochastic_newmark_linear.cpp), and the ch5 configs' smoke runs. The seed's 2000 samples are the CLI run of configs/ch5_axial_torsional.toml
 // (docs/axial-torsional.md).
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -65,16 +66,16 @@ void compare(double factor, double duration, std::uint64_t samples, double resol
   if (factor == 0.768) CHECK(md.mean - (duration > 1.0 ? 2.5 : 3.0) * md.std > critical_depth);
 }
 
-TEST_CASE("SN vs MC, medium load F_h = 0.807: means and stds agree (t = 0.3 s, 24000 samples)", "[at]") {
+TEST_CASE("long: SN vs MC, medium load F_h = 0.807: means and stds agree (t = 0.3 s, 24000 samples)", "[at][long]") {
   // 24,000 samples, not 6000: with the block normals (docs/seed-deviations.md) the first 6000 samples' depth-of-cut
   // std sits 3.7 of its SEs below the 24,000-sample value (4.2 SE from SN, a fluctuation of that stream); 24,000
   // put it 0.7 % (1.6 SE) from SN, under a bound twice as tight (SE 0.46 %).
   compare(0.807, 0.3, 24000, 0.0105);
 }
-TEST_CASE("SN vs MC, light load F_h = 0.983: means and stds agree (t = 0.3 s, 6000 samples)", "[at]") {
+TEST_CASE("long: SN vs MC, light load F_h = 0.983: means and stds agree (t = 0.3 s, 6000 samples)", "[at][long]") {
   compare(0.983, 0.3, 6000, 0.0105);
 }
-TEST_CASE("SN vs MC, heavy load F_h = 0.768: means and stds agree (t = 0.3 s, 6000 samples)", "[at]") {
+TEST_CASE("long: SN vs MC, heavy load F_h = 0.768: means and stds agree (t = 0.3 s, 6000 samples)", "[at][long]") {
   compare(0.768, 0.3, 6000, 0.0105);
 }
 TEST_CASE("long: SN vs MC, medium load F_h = 0.807: means and stds agree (t = 10 s, 400 samples)", "[at][long]") {

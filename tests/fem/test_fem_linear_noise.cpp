@@ -14,7 +14,7 @@ using drillsim::test::make_plugin;
 
 }  // namespace
 
-TEST_CASE("linear string, white-noise bit torque: MC variance vs the Lyapunov solution", "[fem]") {
+TEST_CASE("long: linear string, white-noise bit torque: MC variance vs the Lyapunov solution", "[fem][long]") {
   // A coarse string with mass-proportional damping only: every mode decays at zeta w = alpha / 2 = 1 1/s, so
   // the transient's share of the variance is below e^-8 = 3e-4 from t = 4 s. The centred velocity of eq 3.10 has
   // a weak error: for a mode with damping c = 2 zeta w its stationary variance is the exact one over
