@@ -5,8 +5,8 @@
 // issue's t = 10 s with 400 samples (about 20 s each in Release). All six are "long:" tests: the sanitizer build of
 // .ci/run leaves them out (the t = 0.3 s three took 126 s there), because its other tests run the same code: the
 // nonlinear Newmark Monte Carlo and stochastic Newmark against the exact covariance of the linear system
-// (test_stochastic_newmark_linear.cpp), and the ch5 configs' smoke runs. The seed's 2000 samples are the CLI run of configs/ch5_axial_torsional.toml
-// (docs/axial-torsional.md).
+// (test_stochastic_newmark_linear.cpp), and the ch5 configs' smoke runs. The seed's 2000 samples are the CLI run of
+// configs/ch5_axial_torsional.toml (docs/axial-torsional.md).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <drillsim/statistics.hpp>

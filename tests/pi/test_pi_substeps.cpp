@@ -46,7 +46,8 @@ std::map<std::string, drillsim::Value> window(std::int64_t substeps) {
 
 }  // namespace
 
-TEST_CASE("long: path_integration: substeps 1, 2, 4 agree on a grid that resolves the shortest sub-step", "[pi][long]") {
+TEST_CASE("long: path_integration: substeps 1, 2, 4 agree on a grid that resolves the shortest sub-step",
+          "[pi][long]") {
   for (const double decay : {0.0, 0.3}) {
     INFO("friction decay " << decay << " s/rad (0: Coulomb)");
     SubstepRun one, two, four;
