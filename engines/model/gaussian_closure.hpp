@@ -15,8 +15,14 @@
 // mean +- 10 sd of its speed, and its equivalent damping by Stein's identity E[h'] = E[(u - m) h] / s^2, which
 // needs only values and includes the jump's delta term.
 //
-// A prescribed speed leaves no stationary state in the model's coordinates (the driven DOF's angle grows as
-// Omega t), so such a model is refused, as is a bit-rock contact (make_system).
+// A prescribed speed (the seed's driven top, eq 5.14): the driven DOF's angle Omega t and speed Omega are
+// deterministic, so they leave the unknowns and their coupling -(C_FD Omega + K_FD Omega t) is a known load on the
+// free DOFs, which enters the mean equation and not the covariance (seed eqs 5.42, 5.44: H_n). The angles grow as
+// Omega t, so the stationary closure runs in coordinates relative to the rigid drift q = t w + y, w the free DOFs'
+// mean rates u_F = -K_FF^-1 K_FD Omega_D and the driven ones' Omega_D: y is stationary when the model's force is
+// invariant under q -> q + tau w and time (checked; refused otherwise, naming the transient mode). Its mean state
+// is y's angles with w's rates; P is y's (the drift is deterministic), the driven rows zero. A bit-rock contact is
+// refused (make_system).
 #pragma once
 
 #include <Eigen/Core>
@@ -41,6 +47,7 @@ struct ClosureResult {
   Eigen::VectorXd mean = {};        // state mean: (q, q') for a second-order model (q' = 0), w for first order
   Eigen::MatrixXd covariance = {};  // state covariance, same layout
   Eigen::MatrixXd equivalent_stiffness = {}, equivalent_damping = {};  // K_eq, C_eq, n x n
+  Eigen::VectorXd drift_rate = {};  // w: the rigid drift of a driven model (rad/s or m/s per DOF), 0 without a drive
   std::size_t iterations = 0;
   double change = 0.0;  // the last iteration's relative change
   bool converged = false;
@@ -75,10 +82,24 @@ struct TransientMoments {
 /// F the drift (M^-1 (b + mean_xi - C q' - K q - f) for the speeds; q' for the displacements), the expectations
 /// by the same Gauss-Hermite rule as the stationary closure (exact for a polynomial force of degree < 2 order).
 /// A linear model's equations are the exact moment equations (Lin & Cai 1995: the covariance equation of linear
-/// random vibration). Refuses a prescribed speed and a friction contact (see the .cpp); `diverged` on a
+/// random vibration). A driven DOF marches q_D' = Omega exactly; the start must give it that speed and no spread.
+/// A contact at its ground speed without spread exerts sgn(0) mu(0) = 0 (as in monte_carlo); `diverged` on a
 /// non-finite moment.
 Status gaussian_closure_transient(const ModelSystem& system, double spectral_density, double noise_mean,
                                   const ClosureOptions& options, const TransientPlan& plan,
                                   std::vector<TransientMoments>& out);
+
+/// Whether every friction contact of the system exerts no force: its law's coefficient is 0 at rest (static) and at
+/// seven probe speeds from 0 to 1e3 (a frictionless law, e.g. coulomb with both coefficients 0), or F_N r = 0.
+[[nodiscard]] bool frictionless(const ModelSystem& system);
+
+/// The exact transient moments of a linear model (no nonlinear force, frictionless contacts) from the plan's start
+/// at `times`: over the free state z_F' = A z_F + g0 + g1 t (g1 the ramp -M_FF^-1 K_FD Omega_D of the driven
+/// angles), mean z_F(t) = Phi(t) (z_F(0) - alpha) + alpha + beta t with A beta = -g1, A alpha = beta - g0, and
+/// P(t) = Phi P0 Phi^T + Qd(t), Phi = e^{A t}, Qd = int_0^t e^{A s} Q e^{A^T s} ds (Van Loan 1978); the driven
+/// angles q_D(0) + Omega t. Layout of TransientMoments.
+Status linear_transient_exact(const ModelSystem& system, double spectral_density, double noise_mean,
+                              const TransientPlan& plan, const std::vector<double>& times,
+                              std::vector<TransientMoments>& out);
 
 }  // namespace drillsim::model_mc

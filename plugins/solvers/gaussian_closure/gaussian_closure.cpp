@@ -14,6 +14,13 @@
 // model with reference = "lyapunov" the exact transient moments (Van Loan 1978) and the relative errors
 // (docs/benchmarks.md, section 7).
 //
+// A model with a DOF at a prescribed speed (two_inertia_pendulum with top_drive = "speed"): the driven angle Omega t
+// is a known load on the free DOFs (seed eqs 5.14, 5.42, 5.44). The transient mode marches the free DOFs' moments
+// with the driven ones at their known values; the stationary mode runs in coordinates relative to the rigid drift
+// q = t w + y (w: the mean rates at which the springs balance the drive), reporting y's displacement moments, the
+// absolute rate's moments and w (closure.drift_rate_*); it refuses, naming the transient mode, a model whose
+// force is not invariant under that drift. docs/benchmarks.md, section 9.
+//
 // A plugin of its own rather than a branch of `statistical_linearisation`: that one is the chapter-5 solver, whose
 // schema (hook load, bit laws, output times) and summary keys belong to the axial-torsional bar; one plugin with
 // two disjoint schemas would accept keys that mean nothing for the other model.
@@ -156,6 +163,9 @@ class GaussianClosure final : public mc::ContractSolver<GaussianClosure> {
     } else {
       plan.start_mean(r) = initial_displacement_;
       plan.start_mean(n + r) = initial_rate_;
+      // A driven DOF starts at its prescribed speed, angle 0 (as monte_carlo's start_at_rest).
+      for (std::size_t k = 0; k < s.driven_dofs.size(); ++k)
+        plan.start_mean(n + static_cast<Eigen::Index>(s.driven_dofs[k])) = s.driven_speed[k];
     }
     const Status marched =
         mc::gaussian_closure_transient(s, setup.spectral_density, setup.noise_mean, options_, plan, setup.transient);
@@ -168,35 +178,12 @@ class GaussianClosure final : public mc::ContractSolver<GaussianClosure> {
                           "\"fokker_planck\" is a stationary density: in mode = \"transient\" use "
                           "\"lyapunov\" (a linear model) or \"none\"");
     if (reference_ != "lyapunov") return;
-    if (s.nonlinear || !s.contacts.empty())
-      return report.error("reference",
-                          "\"lyapunov\" is exact for a linear model only (this one has a nonlinear "
-                          "force or a friction contact)");
-    // Exact: z(t) = Phi(t) (z0 - z_inf) + z_inf for the mean, P(t) = Phi P0 Phi^T + Qd(t) (Van Loan 1978).
-    Eigen::MatrixXd A, Q;
-    Eigen::VectorXd steady;
-    const auto e = static_cast<Eigen::Index>(s.excitation_dof);
-    Eigen::VectorXd load = s.load;
-    load(e) += setup.noise_mean;
-    if (s.first_order) {
-      A = -s.mass.inverse() * s.damping;
-      const Eigen::VectorXd b = s.mass.inverse().col(e);
-      Q = 2.0 * 3.141592653589793238462643383279502884 * setup.spectral_density * b * b.transpose();
-      steady = s.damping.fullPivLu().solve(load);
-    } else {
-      A = drillsim::linear::state_matrix(s.mass, s.damping, s.stiffness);
-      Q = drillsim::linear::force_noise_intensity(s.mass, e, setup.spectral_density);
-      steady = Eigen::VectorXd::Zero(size);
-      steady.head(n) = s.stiffness.fullPivLu().solve(load);
-    }
-    for (const mc::TransientMoments& m : setup.transient) {
-      const drillsim::linear::DiscreteMap map = drillsim::linear::discrete_covariance_map(A, Q, m.time);
-      mc::TransientMoments exact;
-      exact.time = m.time;
-      exact.mean = map.transition * (plan.start_mean - steady) + steady;
-      exact.covariance = map.transition * plan.start_covariance * map.transition.transpose() + map.noise_covariance;
-      setup.exact.push_back(std::move(exact));
-    }
+    // Exact (engines/model/gaussian_closure.hpp, linear_transient_exact: Van Loan 1978, with the drive's ramp).
+    std::vector<double> times;
+    for (const mc::TransientMoments& m : setup.transient) times.push_back(m.time);
+    const Status exact =
+        mc::linear_transient_exact(s, setup.spectral_density, setup.noise_mean, plan, times, setup.exact);
+    if (!exact) report.error("reference", "\"lyapunov\" does not apply: " + exact.message());
   }
 
   Status run_checked(drillsim::StudyContext& context, const Setup& setup) const {
@@ -216,6 +203,9 @@ class GaussianClosure final : public mc::ContractSolver<GaussianClosure> {
     const std::string& u = setup.unit;
     if (!s.first_order) sink.scalar("closure.equivalent_stiffness_SI", g.equivalent_stiffness(r, r));
     sink.scalar("closure.equivalent_damping_SI", g.equivalent_damping(r, r));
+    // A prescribed speed: the displacement keys are relative to the rigid drift q = t w + y (its mean rate w, the
+    // response DOF's below); the rate keys are the absolute rate's.
+    if (!s.driven_dofs.empty()) sink.scalar("closure.drift_rate_" + u + "_per_s", g.drift_rate(r));
 
     // The closure's Gaussian: E[z^2] = var + mean^2, P(z < 0) = Phi(-mean / sd).
     auto put = [&](const std::string& prefix, Eigen::Index i, const std::string& unit, const std::string& unit2,
@@ -292,9 +282,10 @@ class GaussianClosure final : public mc::ContractSolver<GaussianClosure> {
     sink.scalar("stationary.exists", setup.has_closure ? 1.0 : 0.0);
     if (setup.has_closure) {
       const mc::ClosureResult& g = setup.closure;
+      // A driven model's stationary displacement is relative to the rigid drift (the absolute one grows as w t).
       if (!s.first_order)
-        mc::write_moments(sink, "stationary.displacement", gaussian({0.0, g.mean, g.covariance}, x), u, u + "2",
-                          nullptr);
+        mc::write_moments(sink, s.driven_dofs.empty() ? "stationary.displacement" : "stationary.relative_displacement",
+                          gaussian({0.0, g.mean, g.covariance}, x), u, u + "2", nullptr);
       mc::write_moments(sink, "stationary.rate", gaussian({0.0, g.mean, g.covariance}, v), u + "_per_s", u + "2_per_s2",
                         nullptr);
     }

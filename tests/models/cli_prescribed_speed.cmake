@@ -1,0 +1,12 @@
+# A prescribed top speed through the Gaussian closure (docs/benchmarks.md, section 9). The linear driven pendulum
+# (frictionless bit) against its exact transient with the drive's ramp (Van Loan): RK4's error, ~1e-12 measured,
+# bound 1e-6, on the bit's mean angle and speed and both variances at the 5 instants.
+set(prescribed_checks "")
+foreach(k RANGE 0 4)
+  list(APPEND prescribed_checks transient.${k}.displacement.variance_relative_error=1e-6
+       transient.${k}.rate.variance_relative_error=1e-6 transient.${k}.displacement.mean_rad_relative_error=1e-6
+       transient.${k}.rate.mean_rad_per_s_relative_error=1e-6)
+endforeach()
+add_test(NAME benchmarks.pendulum_prescribed_speed_transient
+         COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/benchmarks.sh" "${PROJECT_BINARY_DIR}/bin/drillsim" "${PROJECT_SOURCE_DIR}"
+                 pendulum_prescribed_speed_transient ${prescribed_checks})
