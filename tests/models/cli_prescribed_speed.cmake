@@ -15,3 +15,9 @@ add_test(NAME benchmarks.pendulum_prescribed_speed_transient
 add_test(NAME benchmarks.pendulum_friction_prescribed_speed_stationary
          COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/prescribed_speed_benchmark.sh" "${PROJECT_BINARY_DIR}/bin/drillsim"
                  "${PROJECT_SOURCE_DIR}")
+# What still cannot run with a prescribed speed: refused by check and run, exit 2, located, naming what would serve.
+foreach(scenario stationary_reference controller driven_response exact_with_friction)
+  add_test(NAME check.gaussian_closure_prescribed_speed.${scenario}
+           COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/prescribed_speed_check.sh" ${scenario}
+                   "${PROJECT_BINARY_DIR}/bin/drillsim" "${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The stationary closure of a driven model, in coordinates relative to the drift (docs/benchmarks.md, section 9):
-# configs/benchmarks/pendulum_friction_prescribed_speed_transient.toml's stationary.* (the driven friction pendulum,
+# configs/benchmarks/pendulum_friction_prescribed_speed_statistical_linearisation.toml (the driven friction pendulum,
 # Omega = 0.5 rad/s) against monte_carlo (stochastic Heun) on the same pendulum (pendulum_friction_central_difference
 # .toml with top_drive = "speed", 1000 samples averaged over 10-60 s).
 # The closure is approximate: its error was measured once against 16 000 samples (the same run with
@@ -23,12 +23,12 @@ run() {
   fi
 }
 value() { jq -r --arg k "$2" '(.base // .) | getpath($k | split("."))' "$work/$1/summary.json"; }
-run closure "$source/configs/benchmarks/pendulum_friction_prescribed_speed_transient.toml"
+run closure "$source/configs/benchmarks/pendulum_friction_prescribed_speed_statistical_linearisation.toml"
 run mc "$source/configs/benchmarks/pendulum_friction_central_difference.toml" --set model.top_drive=speed \
   --set model.top_speed=0.5 --set 'integrator.plugin="stochastic_heun"'
-awk -v cm="$(value closure stationary.rate.mean_rad_per_s)" \
-  -v c2="$(value closure stationary.rate.second_moment_rad2_per_s2)" \
-  -v cp="$(value closure stationary.rate.negative_probability)" \
+awk -v cm="$(value closure rate.mean_rad_per_s)" \
+  -v c2="$(value closure rate.second_moment_rad2_per_s2)" \
+  -v cp="$(value closure rate.negative_probability)" \
   -v mm="$(value mc rate.mean_rad_per_s)" -v ms="$(value mc rate.mean_rad_per_s_stderr)" \
   -v m2="$(value mc rate.second_moment_rad2_per_s2)" -v m2s="$(value mc rate.second_moment_rad2_per_s2_stderr)" \
   -v mp="$(value mc rate.negative_probability)" -v mps="$(value mc rate.negative_probability_stderr)" 'BEGIN {

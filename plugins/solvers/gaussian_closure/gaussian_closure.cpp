@@ -142,6 +142,11 @@ class GaussianClosure final : public mc::ContractSolver<GaussianClosure> {
     if (!closed) return report.error_at("model", "plugin", closed.message());
     setup.has_closure = true;
     for (const std::string& warning : setup.closure.warnings) report.warning_at("model", "plugin", warning);
+    if (reference_ != "none" && !setup.system.driven_dofs.empty())
+      return report.error("reference", "\"" + reference_ +
+                                           "\" is a stationary reference of a model without a prescribed speed; "
+                                           "for a driven linear model use mode = \"transient\" with reference = "
+                                           "\"lyapunov\" (its exact transient, with the drive's ramp)");
     mc::set_up_reference(report, reference_, setup);
   }
 
