@@ -13,16 +13,7 @@ set -u
 drillsim=$1 source=$2
 work=$(mktemp -d "${TMPDIR:-/tmp}/drillsim-prescribed-XXXXXX")
 trap 'rm -rf "$work"' EXIT
-run() {
-  local out=$1
-  shift
-  if ! "$drillsim" run "$@" --out "$work/$out" --quiet --set 'output.writers=["csv"]' >"$work/$out.log" 2>&1; then
-    cat "$work/$out.log" >&2
-    echo "FAIL: $out did not run" >&2
-    exit 1
-  fi
-}
-value() { jq -r --arg k "$2" '(.base // .) | getpath($k | split("."))' "$work/$1/summary.json"; }
+. "$(dirname "$0")/summary_runs.sh"  # run NAME ARGS..., value NAME KEY
 run closure "$source/configs/benchmarks/pendulum_friction_prescribed_speed_statistical_linearisation.toml"
 run mc "$source/configs/benchmarks/pendulum_friction_central_difference.toml" --set model.top_drive=speed \
   --set model.top_speed=0.5 --set 'integrator.plugin="stochastic_heun"'

@@ -14,16 +14,7 @@ set -u
 drillsim=$1 source=$2 samples=${3:-20000}
 work=$(mktemp -d "${TMPDIR:-/tmp}/drillsim-transient-XXXXXX")
 trap 'rm -rf "$work"' EXIT
-run() {
-  local out=$1
-  shift
-  if ! "$drillsim" run "$@" --out "$work/$out" --quiet --set 'output.writers=["csv"]' >"$work/$out.log" 2>&1; then
-    cat "$work/$out.log" >&2
-    echo "FAIL: $out did not run" >&2
-    exit 1
-  fi
-}
-value() { jq -r --arg k "$2" '(.base // .) | getpath($k | split("."))' "$work/$1/summary.json"; }
+. "$(dirname "$0")/summary_runs.sh"  # run NAME ARGS..., value NAME KEY
 run closure "$source/configs/benchmarks/duffing_transient.toml"
 failures=0
 instants=$(value closure transient.instants)
