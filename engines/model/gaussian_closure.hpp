@@ -44,7 +44,7 @@ struct ClosureOptions {
 };
 
 struct ClosureResult {
-  Eigen::VectorXd mean = {};        // state mean: (q, q') for a second-order model (q' = 0), w for first order
+  Eigen::VectorXd mean = {};        // state mean: (q, q') for second order (q' = the drift w, 0 undriven), w for first
   Eigen::MatrixXd covariance = {};  // state covariance, same layout
   Eigen::MatrixXd equivalent_stiffness = {}, equivalent_damping = {};  // K_eq, C_eq, n x n
   Eigen::VectorXd drift_rate = {};  // w: the rigid drift of a driven model (rad/s or m/s per DOF), 0 without a drive
