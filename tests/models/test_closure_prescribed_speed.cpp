@@ -218,3 +218,109 @@ TEST_CASE("Prescribed speed: what the closure refuses", "[models]") {
     CHECK(mc::gaussian_closure_transient(rough, density, 0.0, {}, plan_from(0.0, {10}), out));
   }
 }
+
+namespace {
+
+/// A test-only model (no shipped one has a nonlinear force beside a prescribed speed): DOF 0 driven at Omega, DOF 1
+/// free, joined by a spring k and damper c, with a cubic spring eps y^3 on the twist y = q1 - q0 (invariant under
+/// the drift w = (Omega, Omega)) or on the absolute angle y = q1 (not invariant):
+///   J q1'' + c (q1' - Omega) + k (q1 - Omega t) + eps y^3 = xi.
+/// On the twist, y obeys J y'' + c y' + k y + eps y^3 = xi: the Duffing oscillator of docs/benchmarks.md, section 1.
+class CubicDriven final : public drillsim::ElementModel {
+ public:
+  explicit CubicDriven(bool on_twist) : on_twist_(on_twist) {}
+  std::size_t dof_count() const noexcept override { return 2; }
+  std::size_t half_bandwidth() const noexcept override { return 1; }
+  drillsim::Status assemble(double* mass, double* damping, double* stiffness) const noexcept override {
+    mass[0] = 1.0, mass[1] = 0.0, mass[2] = 0.0, mass[3] = 1.0;  // J = 1
+    damping[0] = damping[3] = 0.5, damping[1] = damping[2] = -0.5;
+    stiffness[0] = stiffness[3] = 1.0, stiffness[1] = stiffness[2] = -1.0;
+    return drillsim::Status::ok();
+  }
+  std::ptrdiff_t dof(const std::string& role) const noexcept override {
+    if (role == "top") return 0;
+    return role == "excitation" || role == "response" ? 1 : -1;
+  }
+  bool has_nonlinear_force() const noexcept override { return true; }
+  drillsim::Status nonlinear_force(const drillsim::ForceBlock& b) const noexcept override {
+    const std::size_t B = b.samples;
+    for (std::size_t s = 0; s < B; ++s) {
+      const double y = b.displacement[B + s] - (on_twist_ ? b.displacement[s] : 0.0), f = y * y * y;
+      const double slope = 3.0 * y * y;
+      b.force[s] = on_twist_ ? -f : 0.0;  // the twist spring's reaction on the top
+      b.force[B + s] = f;
+      if (b.displacement_jacobian != nullptr) {  // [(i n + j) B + s] = d f_i / d q_j
+        b.displacement_jacobian[0 * B + s] = on_twist_ ? slope : 0.0;
+        b.displacement_jacobian[1 * B + s] = on_twist_ ? -slope : 0.0;
+        b.displacement_jacobian[2 * B + s] = on_twist_ ? -slope : 0.0;
+        b.displacement_jacobian[3 * B + s] = slope;
+      }
+      if (b.velocity_jacobian != nullptr)
+        for (std::size_t k = 0; k < 4; ++k) b.velocity_jacobian[k * B + s] = 0.0;
+    }
+    return drillsim::Status::ok();
+  }
+  std::vector<drillsim::BoundaryDrive> drives() const override {
+    return {{drillsim::BoundaryDrive::Kind::prescribed_speed, 0, 2.0}};
+  }
+
+ private:
+  bool on_twist_;
+};
+
+}  // namespace
+
+TEST_CASE("Prescribed speed: a drift-invariant nonlinear force closes like its undriven twin", "[models]") {
+  const CubicDriven model(true);
+  mc::ModelSystem system;
+  REQUIRE(mc::make_system(model, nullptr, system));
+  mc::ClosureResult driven;
+  REQUIRE(mc::gaussian_closure(system, 0.08, 0.0, {}, driven));
+  // The undriven Duffing oscillator (nonlinear_oscillator, m = k = 1, c = 0.5, eps = 1, S0 = 0.08) through the
+  // closure's path without a drive, and its closed form 0.275294 m^2 (docs/benchmarks.md, section 4).
+  auto duffing = make_plugin<drillsim::ElementModel>("nonlinear_oscillator",
+                                                     {{"stiffness", 1.0}, {"damping", 0.5}, {"cubic_stiffness", 1.0}});
+  mc::ModelSystem plain;
+  REQUIRE(mc::make_system(*duffing, nullptr, plain));
+  mc::ClosureResult reference;
+  REQUIRE(mc::gaussian_closure(plain, 0.08, 0.0, {}, reference));
+  CHECK(driven.drift_rate(1) == Approx(2.0).epsilon(1e-15));
+  CHECK(driven.mean(1) == Approx(0.0).margin(1e-12));  // y's mean: no constant load (c_b = 0)
+  CHECK(driven.mean(3) == Approx(2.0).epsilon(1e-15));
+  CHECK(driven.covariance(1, 1) == Approx(reference.covariance(0, 0)).epsilon(1e-10));
+  CHECK(driven.covariance(3, 3) == Approx(reference.covariance(1, 1)).epsilon(1e-10));
+  CHECK(driven.covariance(1, 1) == Approx(0.275294).margin(5e-7));
+  CHECK(driven.equivalent_stiffness(1, 1) == Approx(reference.equivalent_stiffness(0, 0)).epsilon(1e-10));
+  // The transient from rest reaches it (80 s = 20 decay times 2 J / c), the twist's mean back at 0.
+  mc::TransientPlan plan;
+  plan.step = 1e-2;
+  plan.record_steps = {8000};
+  plan.start_mean = Eigen::VectorXd::Zero(4);
+  plan.start_mean(2) = 2.0;
+  plan.start_covariance = Eigen::MatrixXd::Zero(4, 4);
+  std::vector<mc::TransientMoments> out;
+  REQUIRE(mc::gaussian_closure_transient(system, 0.08, 0.0, {}, plan, out));
+  CHECK(out[0].covariance(1, 1) == Approx(driven.covariance(1, 1)).epsilon(1e-7));
+  CHECK(out[0].mean(1) - out[0].mean(0) == Approx(0.0).margin(1e-7));
+}
+
+TEST_CASE("Prescribed speed: a force on the absolute angle has no stationary closure", "[models]") {
+  const CubicDriven model(false);
+  mc::ModelSystem system;
+  REQUIRE(mc::make_system(model, nullptr, system));
+  mc::ClosureResult result;
+  const drillsim::Status status = mc::gaussian_closure(system, 0.08, 0.0, {}, result);
+  CHECK_FALSE(status);
+  CHECK_THAT(status.message(), Catch::Contains("rigid rotation") && Catch::Contains("mode = \"transient\""));
+  // The transient closure runs it (a few steps: the cubic on the growing angle stiffens without bound).
+  mc::TransientPlan plan;
+  plan.step = 1e-3;
+  plan.record_steps = {100};
+  plan.start_mean = Eigen::VectorXd::Zero(4);
+  plan.start_mean(2) = 2.0;
+  plan.start_covariance = Eigen::MatrixXd::Zero(4, 4);
+  std::vector<mc::TransientMoments> out;
+  REQUIRE(mc::gaussian_closure_transient(system, 0.08, 0.0, {}, plan, out));
+  CHECK(out[0].mean(0) == Approx(0.2).epsilon(1e-12));
+  CHECK(out[0].covariance(3, 3) > 0.0);
+}
