@@ -84,7 +84,7 @@ Exact bit_exact(double v0, double t) {
 
 mc::TransientPlan plan_from(double v0, std::vector<std::uint64_t> steps) {
   mc::TransientPlan plan;
-  plan.step = 1e-3;
+  plan.step = 2e-3;
   plan.record_steps = std::move(steps);
   plan.start_mean = Eigen::VectorXd::Zero(4);
   plan.start_mean(2) = top_speed;  // the driven top at its speed
@@ -120,7 +120,7 @@ TEST_CASE("Prescribed speed: the transient closure of the linear driven pendulum
   REQUIRE(mc::make_system(*model, friction.get(), system));
   REQUIRE(system.driven_dofs == std::vector<std::size_t>{0});
   const double v0 = 0.7;
-  const mc::TransientPlan plan = plan_from(v0, {300, 1000, 2500, 10000, 40000});  // 0.3 s to 40 s (4 decay times)
+  const mc::TransientPlan plan = plan_from(v0, {150, 500, 1250, 5000, 20000});  // 0.3 s to 40 s (4 decay times)
   std::vector<mc::TransientMoments> out;
   REQUIRE(mc::gaussian_closure_transient(system, density, 0.0, {}, plan, out));
   REQUIRE(out.size() == plan.record_steps.size());
@@ -128,7 +128,7 @@ TEST_CASE("Prescribed speed: the transient closure of the linear driven pendulum
     const double t = moments.time;
     const Exact e = bit_exact(v0, t);
     INFO("t = " << t);
-    // RK4 at omega h = 2e-3 (global error ~ (omega h)^4 omega t), far below the bounds.
+    // RK4 at omega h = 4e-3 (global error ~ (omega h)^4 omega t), far below the bounds.
     CHECK(moments.mean(1) == Approx(e.mean_x).epsilon(1e-9));
     CHECK(moments.mean(3) == Approx(e.mean_v).epsilon(1e-9));
     CHECK(moments.covariance(1, 1) == Approx(e.var_x).epsilon(1e-7));
@@ -291,10 +291,11 @@ TEST_CASE("Prescribed speed: a drift-invariant nonlinear force closes like its u
   CHECK(driven.covariance(3, 3) == Approx(reference.covariance(1, 1)).epsilon(1e-10));
   CHECK(driven.covariance(1, 1) == Approx(0.275294).margin(5e-7));
   CHECK(driven.equivalent_stiffness(1, 1) == Approx(reference.equivalent_stiffness(0, 0)).epsilon(1e-10));
-  // The transient from rest reaches it (80 s = 20 decay times 2 J / c), the twist's mean back at 0.
+  // The transient from rest reaches it (80 s = 20 decay times 2 J / c), the twist's mean back at 0. RK4's fixed
+  // point is the moment equations' own (the rates vanish there), so a coarse step (omega h = 0.02) serves.
   mc::TransientPlan plan;
-  plan.step = 1e-2;
-  plan.record_steps = {8000};
+  plan.step = 2e-2;
+  plan.record_steps = {4000};
   plan.start_mean = Eigen::VectorXd::Zero(4);
   plan.start_mean(2) = 2.0;
   plan.start_covariance = Eigen::MatrixXd::Zero(4, 4);
