@@ -82,12 +82,13 @@ Exact bit_exact(double v0, double t) {
   return e;
 }
 
-mc::TransientPlan plan_from(double v0, std::vector<std::uint64_t> steps) {
+/// From the bit at rate v0 (no spread), the top at its speed `drive`; RK4 step `step`.
+mc::TransientPlan plan_from(double v0, std::vector<std::uint64_t> steps, double step = 2e-3, double drive = top_speed) {
   mc::TransientPlan plan;
-  plan.step = 2e-3;
+  plan.step = step;
   plan.record_steps = std::move(steps);
   plan.start_mean = Eigen::VectorXd::Zero(4);
-  plan.start_mean(2) = top_speed;  // the driven top at its speed
+  plan.start_mean(2) = drive;
   plan.start_mean(3) = v0;
   plan.start_covariance = Eigen::MatrixXd::Zero(4, 4);
   return plan;
@@ -177,10 +178,8 @@ TEST_CASE("Prescribed speed: the stationary closure in coordinates relative to t
   CHECK(result.covariance.row(0).norm() == 0.0);
   // The transient's long-time limit at 120 s: the start's offset from the stationary covariance has decayed as
   // e^{-2 a t} = e^{-24} (a = C / 2 J_b = 0.1 / s), the mean's offset from the drift as e^{-a t} = e^{-12} (6e-6).
-  mc::TransientPlan plan = plan_from(0.0, {12000});
-  plan.step = 1e-2;
   std::vector<mc::TransientMoments> out;
-  REQUIRE(mc::gaussian_closure_transient(system, density, 0.0, {}, plan, out));
+  REQUIRE(mc::gaussian_closure_transient(system, density, 0.0, {}, plan_from(0.0, {12000}, 1e-2), out));
   CHECK(out[0].covariance(1, 1) == Approx(result.covariance(1, 1)).epsilon(1e-8));
   CHECK(out[0].covariance(3, 3) == Approx(result.covariance(3, 3)).epsilon(1e-8));
   CHECK(out[0].mean(1) - top_speed * out[0].time == Approx(result.mean(1)).epsilon(1e-4));
@@ -293,14 +292,8 @@ TEST_CASE("Prescribed speed: a drift-invariant nonlinear force closes like its u
   CHECK(driven.equivalent_stiffness(1, 1) == Approx(reference.equivalent_stiffness(0, 0)).epsilon(1e-10));
   // The transient from rest reaches it (80 s = 20 decay times 2 J / c), the twist's mean back at 0. RK4's fixed
   // point is the moment equations' own (the rates vanish there), so a coarse step (omega h = 0.02) serves.
-  mc::TransientPlan plan;
-  plan.step = 2e-2;
-  plan.record_steps = {4000};
-  plan.start_mean = Eigen::VectorXd::Zero(4);
-  plan.start_mean(2) = 2.0;
-  plan.start_covariance = Eigen::MatrixXd::Zero(4, 4);
   std::vector<mc::TransientMoments> out;
-  REQUIRE(mc::gaussian_closure_transient(system, 0.08, 0.0, {}, plan, out));
+  REQUIRE(mc::gaussian_closure_transient(system, 0.08, 0.0, {}, plan_from(0.0, {4000}, 2e-2, 2.0), out));
   CHECK(out[0].covariance(1, 1) == Approx(driven.covariance(1, 1)).epsilon(1e-7));
   CHECK(out[0].mean(1) - out[0].mean(0) == Approx(0.0).margin(1e-7));
 }
@@ -314,14 +307,8 @@ TEST_CASE("Prescribed speed: a force on the absolute angle has no stationary clo
   CHECK_FALSE(status);
   CHECK_THAT(status.message(), Catch::Contains("rigid rotation") && Catch::Contains("mode = \"transient\""));
   // The transient closure runs it (a few steps: the cubic on the growing angle stiffens without bound).
-  mc::TransientPlan plan;
-  plan.step = 1e-3;
-  plan.record_steps = {100};
-  plan.start_mean = Eigen::VectorXd::Zero(4);
-  plan.start_mean(2) = 2.0;
-  plan.start_covariance = Eigen::MatrixXd::Zero(4, 4);
   std::vector<mc::TransientMoments> out;
-  REQUIRE(mc::gaussian_closure_transient(system, 0.08, 0.0, {}, plan, out));
+  REQUIRE(mc::gaussian_closure_transient(system, 0.08, 0.0, {}, plan_from(0.0, {100}, 1e-3, 2.0), out));
   CHECK(out[0].mean(0) == Approx(0.2).epsilon(1e-12));
   CHECK(out[0].covariance(3, 3) > 0.0);
 }
