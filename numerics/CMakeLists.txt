@@ -5,6 +5,9 @@
 # plugin uses the same checks and integrators as the built-in ones.
 file(GLOB DRILLSIM_NUMERICS_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(drillsim_numerics SHARED ${DRILLSIM_NUMERICS_SOURCES})
+# banded.cpp's block kernels have an AVX-512F clone, and AVX-512F brings FMA: without contraction every clone gives
+# the same bits (drillsim/banded.hpp).
+set_source_files_properties(src/banded.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 add_library(drillsim::numerics ALIAS drillsim_numerics)
 set_target_properties(drillsim_numerics PROPERTIES OUTPUT_NAME drillsim_numerics VERSION ${PROJECT_VERSION}
                                                    SOVERSION ${PROJECT_VERSION_MAJOR} CXX_VISIBILITY_PRESET default

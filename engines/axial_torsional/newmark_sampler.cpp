@@ -21,6 +21,63 @@ std::string number(double value) {
   return out.str();
 }
 
+// The sampler's passes over the whole block (n DOFs x B samples, structure of arrays), cloned per instruction set.
+// The clones do the same operations in the same order (this file is compiled with -ffp-contract=off, since
+// AVX-512F has FMA), so every clone gives the same bits, and the same bits as the loops written inline before.
+
+/// r_i += dt F0_i (- c_i P for the bridge term's force, eq 5.34) for every DOF i.
+[[gnu::target_clones("avx512f", "avx2", "default")]] void add_loads(double* __restrict r, const double* load, double dt,
+                                                                    const double* bridge_force,
+                                                                    const double* __restrict bridge_normal,
+                                                                    std::size_t n, std::size_t count) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double f = dt * load[i];
+    double* __restrict row = r + i * count;
+    for (std::size_t s = 0; s < count; ++s) row[s] += f;
+    if (bridge_force != nullptr && bridge_force[i] != 0.0) {
+      const double c = bridge_force[i];
+      for (std::size_t s = 0; s < count; ++s) row[s] -= c * bridge_normal[s];
+    }
+  }
+}
+
+/// The predictor without the new bit forces: q += dt/2 (2 v + r) + b_i P, v += r (b null: no bridge term).
+[[gnu::target_clones("avx512f", "avx2", "default")]] void predict(double* __restrict q, double* __restrict v,
+                                                                  const double* __restrict r, const double* bridge,
+                                                                  const double* __restrict bridge_normal, double half,
+                                                                  std::size_t n, std::size_t count) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    double* __restrict qi = q + i * count;
+    double* __restrict vi = v + i * count;
+    const double* __restrict ri = r + i * count;
+    const double bi = bridge != nullptr ? bridge[i] : 0.0;
+    for (std::size_t s = 0; s < count; ++s) {
+      qi[s] += half * (2.0 * vi[s] + ri[s]) + bi * bridge_normal[s];
+      vi[s] += ri[s];
+    }
+  }
+}
+
+/// The corrector: the end-of-step bit forces through the fixed E0^-1 columns g_a, g_t.
+[[gnu::target_clones("avx512f", "avx2", "default")]] void correct(double* __restrict q, double* __restrict v,
+                                                                  const double* g_axial, const double* g_torsional,
+                                                                  const double* __restrict wob,
+                                                                  const double* __restrict tob, double half,
+                                                                  double quarter, std::size_t n,
+                                                                  std::size_t count) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ga = g_axial[i], gt = g_torsional[i];
+    if (ga == 0.0 && gt == 0.0) continue;
+    double* __restrict qi = q + i * count;
+    double* __restrict vi = v + i * count;
+    for (std::size_t s = 0; s < count; ++s) {
+      const double response = ga * wob[s] + gt * tob[s];
+      vi[s] -= half * response;
+      qi[s] -= quarter * response;
+    }
+  }
+}
+
 }  // namespace
 
 NewmarkSampler::NewmarkSampler(const BitSystem& system, const NewmarkStep& step, const StaticState& initial,
@@ -192,18 +249,10 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
       for (std::size_t s = 0; s < B; ++s) bridge_normal[s] = bridge_draws[(step - 1) % 4][s];
     }
     // Right side of eq 5.33 in the unknown v' - v, without the end-of-step bit forces.
-    for (std::size_t k = 0; k < n * B; ++k) w[k] = q[k] + half * v[k];
+    mid_step(q.data(), v.data(), half, w.data(), n * B);
     step_.damping_impulse().multiply(v.data(), r.data(), B);
     step_.stiffness_impulse().multiply_add(w.data(), r.data(), B);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double f = dt * F0[i];
-      double* row = r.data() + i * B;
-      for (std::size_t s = 0; s < B; ++s) row[s] += f;
-      if (bridged && bridge_force_[i] != 0.0) {
-        const double c = bridge_force_[i];
-        for (std::size_t s = 0; s < B; ++s) row[s] -= c * bridge_normal[s];
-      }
-    }
+    add_loads(r.data(), F0, dt, bridged ? bridge_force_.data() : nullptr, bridge_normal.data(), n, B);
     for (std::size_t s = 0; s < B; ++s) {
       r[settings_.noise_dof * B + s] += dt * noise[s];
       r[ba * B + s] -= half * wob[s];
@@ -213,16 +262,7 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
       for (std::size_t s = 0; s < B; ++s) r[top * B + s] += dt * motor_torque[s];
     step_.effective_mass().solve(r.data(), B);
     // Predictor without the new bit forces: v* = v + r, q* = q + dt/2 (v + v*) + b P.
-    for (std::size_t i = 0; i < n; ++i) {
-      double* qi = q.data() + i * B;
-      double* vi = v.data() + i * B;
-      const double* ri = r.data() + i * B;
-      const double bi = bridged ? bridge_[i] : 0.0;
-      for (std::size_t s = 0; s < B; ++s) {
-        qi[s] += half * (2.0 * vi[s] + ri[s]) + bi * bridge_normal[s];
-        vi[s] += ri[s];
-      }
-    }
+    predict(q.data(), v.data(), r.data(), bridged ? bridge_.data() : nullptr, bridge_normal.data(), half, n, B);
     // Implicit bit state: start from the predictor corrected with the previous step's forces.
     for (std::size_t s = 0; s < B; ++s) {
       d_pred[s] = q[ba * B + s];
@@ -288,17 +328,7 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
       tob[s] = (w_pred[s] - b_ta_ * wob[s]) / b_tt_;
     }
     // Corrector: add the end-of-step bit forces through the fixed E0^-1 columns.
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ga = g_axial_[i], gt = g_torsional_[i];
-      if (ga == 0.0 && gt == 0.0) continue;
-      double* qi = q.data() + i * B;
-      double* vi = v.data() + i * B;
-      for (std::size_t s = 0; s < B; ++s) {
-        const double response = ga * wob[s] + gt * tob[s];
-        vi[s] -= half * response;
-        qi[s] -= quarter * response;
-      }
-    }
+    correct(q.data(), v.data(), g_axial_.data(), g_torsional_.data(), wob.data(), tob.data(), half, quarter, n, B);
     // Exact bit values (the corrector reproduces them to rounding).
     for (std::size_t s = 0; s < B; ++s) {
       q[ba * B + s] = d_acc[s];

@@ -17,7 +17,31 @@ banded::BandMatrix band(const Eigen::MatrixXd& dense, std::size_t half_bandwidth
   return banded::BandMatrix(dense.data(), n, half_bandwidth);
 }
 
+/// The end of a step: q += dt/2 (2 v + r), v += r (r = v' - v).
+[[gnu::target_clones("avx512f", "avx2", "default")]] void close_step(double* __restrict q, double* __restrict v,
+                                                                     const double* __restrict r, double half,
+                                                                     std::size_t size) noexcept {
+  for (std::size_t k = 0; k < size; ++k) {
+    q[k] += half * (2.0 * v[k] + r[k]);
+    v[k] += r[k];
+  }
+}
+
+/// row -= g y1 + h y2 (the Woodbury correction of one row).
+[[gnu::target_clones("avx512f", "avx2", "default")]] void woodbury_row(double* __restrict row, double g, double h,
+                                                                       const double* __restrict y1,
+                                                                       const double* __restrict y2,
+                                                                       std::size_t columns) noexcept {
+  for (std::size_t k = 0; k < columns; ++k) row[k] -= g * y1[k] + h * y2[k];
+}
+
 }  // namespace
+
+[[gnu::target_clones("avx512f", "avx2", "default")]] void mid_step(const double* __restrict q,
+                                                                   const double* __restrict v, double half,
+                                                                   double* __restrict w, std::size_t size) noexcept {
+  for (std::size_t k = 0; k < size; ++k) w[k] = q[k] + half * v[k];
+}
 
 NewmarkStep::NewmarkStep(const Eigen::MatrixXd& mass, const Eigen::MatrixXd& damping, const Eigen::MatrixXd& stiffness,
                          std::size_t half_bandwidth, double dt)
@@ -90,8 +114,7 @@ void NewmarkStep::solve(double* x, std::size_t columns, Workspace& work) const {
     const double g = stiffness ? stiffness_weight_ * update_solution_[i] : 0.0;
     const double h = damped ? damping_weight_ * damping_solution_[i] : 0.0;
     if (g == 0.0 && h == 0.0) continue;
-    double* __restrict row = x + i * columns;
-    for (std::size_t k = 0; k < columns; ++k) row[k] -= g * y1[k] + h * y2[k];
+    woodbury_row(x + i * columns, g, h, y1, y2, columns);
   }
 }
 
@@ -103,7 +126,7 @@ void NewmarkStep::advance(double* q, double* v, std::size_t columns, const doubl
   double* __restrict w = work.half_step.data();
   double* __restrict r = work.right_side.data();
   const double half = 0.5 * dt_;
-  for (std::size_t k = 0; k < size; ++k) w[k] = q[k] + half * v[k];
+  mid_step(q, v, half, w, size);
   // r = -dt [C v + K_eq (q + dt/2 v)] (+ impulse) (- (C + dt/2 K_eq) bridge)
   damping_impulse_.multiply(v, r, columns);
   stiffness_impulse_.multiply_add(w, r, columns);
@@ -130,10 +153,7 @@ void NewmarkStep::advance(double* q, double* v, std::size_t columns, const doubl
     r[damping_update_.dof] -= damping_update_.value * bridge[damping_update_.dof];
   }
   solve(r, columns, work);  // r = v' - v
-  for (std::size_t k = 0; k < size; ++k) {
-    q[k] += half * (2.0 * v[k] + r[k]);
-    v[k] += r[k];
-  }
+  close_step(q, v, r, half, size);
   if (bridge != nullptr && columns == 1)
     for (std::size_t k = 0; k < n_; ++k) q[k] += bridge[k];
 }

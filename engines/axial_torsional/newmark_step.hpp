@@ -33,6 +33,10 @@ struct DampingUpdate {
   double value = 0.0;
 };
 
+/// w = q + dt/2 v over `size` values: the mid-step displacement the stiffness impulse acts on (eq 5.33). Cloned per
+/// instruction set (AVX-512F, AVX2, baseline) without contraction: every clone gives the same bits.
+void mid_step(const double* q, const double* v, double half, double* w, std::size_t size) noexcept;
+
 class NewmarkStep {
  public:
   /// Throws std::invalid_argument if M or E0 is not positive definite, dt <= 0, or a matrix has entries outside

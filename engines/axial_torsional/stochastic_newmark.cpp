@@ -1,5 +1,6 @@
 #include "stochastic_newmark.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -7,7 +8,33 @@ namespace drillsim::at {
 
 namespace {
 constexpr double two_pi = 6.283185307179586476925286766559;
+
+/// P += a a^T + b b^T (m x m, row-major): the two unit noises' responses (cloned per instruction set; this file is
+/// compiled without contraction, so every clone gives the same bits).
+[[gnu::target_clones("avx512f", "avx2", "default")]] void rank_two_update(double* P, const double* __restrict a,
+                                                                          const double* __restrict b,
+                                                                          std::size_t m) noexcept {
+  for (std::size_t i = 0; i < m; ++i) {
+    double* __restrict row = P + i * m;
+    const double ai = a[i], bi = b[i];
+    for (std::size_t j = 0; j < m; ++j) row[j] += ai * a[j] + bi * b[j];
+  }
 }
+
+/// P_ij = P_ji = (P_ij + P_ji) / 2 for i < j, in square tiles so that the column reads stay in L1 (each pair is
+/// averaged once, the same arithmetic as an untiled loop).
+void symmetrise(double* P, std::size_t m) noexcept {
+  constexpr std::size_t tile = 16;
+  for (std::size_t i0 = 0; i0 < m; i0 += tile)
+    for (std::size_t j0 = i0; j0 < m; j0 += tile)
+      for (std::size_t i = i0; i < std::min(m, i0 + tile); ++i)
+        for (std::size_t j = std::max(j0, i + 1); j < std::min(m, j0 + tile); ++j) {
+          const double s = 0.5 * (P[i * m + j] + P[j * m + i]);
+          P[i * m + j] = s;
+          P[j * m + i] = s;
+        }
+}
+}  // namespace
 
 Status StochasticNewmark::advance(GaussianState& state, const EquivalentLinearSystem& system) {
   const std::size_t n = step_.size(), m = 2 * n;
@@ -25,7 +52,7 @@ Status StochasticNewmark::advance(GaussianState& state, const EquivalentLinearSy
   step_.advance(P.data(), P.data() + n * m, m, nullptr, nullptr, work_);  // P <- A1 P
   scratch_ = P.transpose();                                               // (A1 P)^T = P A1^T
   step_.advance(scratch_.data(), scratch_.data() + n * m, m, nullptr, nullptr, work_);
-  P = scratch_;
+  P.swap(scratch_);  // the same values as a copy, without moving 2n x 2n doubles
 
   // A3 A3^T: the responses to the two unit noises N and P of eqs 5.33, 5.34 (independent, unit variance).
   const double G = two_pi * noise_.spectral_density;
@@ -41,20 +68,10 @@ Status StochasticNewmark::advance(GaussianState& state, const EquivalentLinearSy
     bridge_[noise_.dof] = std::sqrt(G) * dt * std::sqrt(dt) / std::sqrt(12.0);
     step_.mass_factor().solve(bridge_.data(), 1);
     step_.advance(direction_p_.data(), direction_p_.data() + n, 1, nullptr, bridge_.data(), work_);
-    for (std::size_t i = 0; i < m; ++i) {
-      double* row = P.data() + i * m;
-      const double a = direction_n_[i], b = direction_p_[i];
-      for (std::size_t j = 0; j < m; ++j) row[j] += a * direction_n_[j] + b * direction_p_[j];
-    }
+    rank_two_update(P.data(), direction_n_.data(), direction_p_.data(), m);
   }
   // Rounding makes the two triangles drift apart by ~1e-16 relative per step; keep P exactly symmetric.
-  for (std::size_t i = 0; i < m; ++i)
-    for (std::size_t j = i + 1; j < m; ++j) {
-      const double s = 0.5 * (P(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) +
-                              P(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)));
-      P(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = s;
-      P(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = s;
-    }
+  symmetrise(P.data(), m);
   return Status::ok();
 }
 

@@ -33,18 +33,43 @@ void BandMatrix::multiply(const double* x, double* y, std::size_t count) const n
   multiply_add(x, y, count);
 }
 
-void BandMatrix::multiply_add(const double* __restrict x, double* __restrict y, std::size_t count) const noexcept {
-  const std::size_t width = 2 * p_ + 1;
-  for (std::size_t i = 0; i < n_; ++i) {
+namespace {
+// The bodies of BandMatrix::multiply_add and SymmetricBandFactor::forward, cloned per instruction set (the same
+// operations in the same order in every clone, so the same bits).
+[[gnu::target_clones("avx512f", "avx2", "default")]] void band_multiply_add(const double* band, std::size_t n,
+                                                                            std::size_t p, const double* __restrict x,
+                                                                            double* __restrict y,
+                                                                            std::size_t count) noexcept {
+  const std::size_t width = 2 * p + 1;
+  for (std::size_t i = 0; i < n; ++i) {
     double* __restrict yi = y + i * count;
-    const std::size_t first = i > p_ ? i - p_ : 0, last = std::min(n_ - 1, i + p_);
+    const std::size_t first = i > p ? i - p : 0, last = std::min(n - 1, i + p);
     for (std::size_t j = first; j <= last; ++j) {
-      const double a = band_[i * width + (j + p_ - i)];
+      const double a = band[i * width + (j + p - i)];
       if (a == 0.0) continue;
       const double* __restrict xj = x + j * count;
       for (std::size_t s = 0; s < count; ++s) yi[s] += a * xj[s];
     }
   }
+}
+
+[[gnu::target_clones("avx512f", "avx2", "default")]] void forward_sweep(const double* lower, std::size_t n,
+                                                                        std::size_t p, double* __restrict x,
+                                                                        std::size_t count) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    double* __restrict xi = x + i * count;
+    const std::size_t first = i > p ? i - p : 0;
+    for (std::size_t k = first; k < i; ++k) {
+      const double l = lower[i * p + (i - k) - 1];
+      const double* __restrict xk = x + k * count;
+      for (std::size_t s = 0; s < count; ++s) xi[s] -= l * xk[s];
+    }
+  }
+}
+}  // namespace
+
+void BandMatrix::multiply_add(const double* x, double* y, std::size_t count) const noexcept {
+  band_multiply_add(band_.data(), n_, p_, x, y, count);
 }
 
 SymmetricBandFactor::SymmetricBandFactor(const double* dense, std::size_t n, std::size_t half_bandwidth)
@@ -82,21 +107,13 @@ void SymmetricBandFactor::solve(double* x, std::size_t count) const noexcept {
   backward(x, count);
 }
 
-void SymmetricBandFactor::forward(double* __restrict x, std::size_t count) const noexcept {
-  for (std::size_t i = 0; i < n_; ++i) {
-    double* __restrict xi = x + i * count;
-    const std::size_t first = i > p_ ? i - p_ : 0;
-    for (std::size_t k = first; k < i; ++k) {
-      const double l = lower_[i * p_ + (i - k) - 1];
-      const double* __restrict xk = x + k * count;
-      for (std::size_t s = 0; s < count; ++s) xi[s] -= l * xk[s];
-    }
-  }
+void SymmetricBandFactor::forward(double* x, std::size_t count) const noexcept {
+  forward_sweep(lower_.data(), n_, p_, x, count);
 }
 
 namespace {
-[[gnu::target_clones("avx2", "default")]] void backward_plain(const SymmetricBandFactor& factor, double* x,
-                                                              std::size_t count) noexcept {
+[[gnu::target_clones("avx512f", "avx2", "default")]] void backward_plain(const SymmetricBandFactor& factor, double* x,
+                                                                         std::size_t count) noexcept {
   backward_rows(factor, x, count, [](std::size_t) {});
 }
 }  // namespace
@@ -170,10 +187,11 @@ template <std::size_t P>
 
 }  // namespace
 
-[[gnu::target_clones("avx2", "default")]] void combine_forward(const BandMatrix& a, const double* y,
-                                                               const BandMatrix& b, const double* z, const double* f,
-                                                               const SymmetricBandFactor& factor, double* x,
-                                                               std::size_t count) noexcept {
+[[gnu::target_clones("avx512f", "avx2", "default")]] void combine_forward(const BandMatrix& a, const double* y,
+                                                                          const BandMatrix& b, const double* z,
+                                                                          const double* f,
+                                                                          const SymmetricBandFactor& factor, double* x,
+                                                                          std::size_t count) noexcept {
   switch (a.half_bandwidth()) {
     case 0: return combine_forward_fixed<0>(a, y, b, z, f, factor, x, count);
     case 1: return combine_forward_fixed<1>(a, y, b, z, f, factor, x, count);

@@ -2,8 +2,9 @@
 // string of two-node bar elements, p = 1) stored by rows, its product with a block of vectors, and the L D L^T
 // factorisation of a symmetric positive definite band, factorised once and solved for many right-hand sides.
 //
-// The block kernels are compiled twice (target_clones: AVX2 and the baseline x86-64) and chosen at load time;
-// they use no fused multiply-add, so both give bit-identical results.
+// The block kernels are compiled three times (target_clones: AVX-512F, AVX2 and the baseline x86-64) and chosen at
+// load time. They are compiled without floating-point contraction (-ffp-contract=off: AVX-512F has FMA), so every
+// clone does the same operations in the same order and gives bit-identical results.
 //
 // Blocks of vectors are in structure-of-arrays layout: component i of vector s is x[i * count + s], so every
 // inner loop runs over the samples of a block with unit stride (vectorised), and the sequential sweeps of a

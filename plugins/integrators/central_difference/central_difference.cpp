@@ -35,9 +35,9 @@ namespace banded = drillsim::banded;
 enum class DampingForm { centred, lagged };
 
 /// Backward sweep fused with the update d_{k+1} = d_k + x, q_{k+1} = q_k + d_{k+1} (AVX2 and baseline clones).
-[[gnu::target_clones("avx2", "default")]] void backward_and_update(const banded::SymmetricBandFactor& factor, double* x,
-                                                                   const double* d_old, double* d, double* q,
-                                                                   std::size_t count) noexcept {
+[[gnu::target_clones("avx512f", "avx2", "default")]] void backward_and_update(const banded::SymmetricBandFactor& factor,
+                                                                              double* x, const double* d_old, double* d,
+                                                                              double* q, std::size_t count) noexcept {
   banded::backward_rows(factor, x, count, [&](std::size_t i) {
     const double* __restrict old = d_old + i * count;
     const double* __restrict xi = x + i * count;

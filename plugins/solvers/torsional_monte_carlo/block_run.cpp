@@ -376,6 +376,9 @@ Status BlockSimulation::step(std::size_t j, double tau) {
     r.static_torque_capacity = law_capacity_.data();
     DRILLSIM_TRY(setup_.bit_law->evaluate(r));
 
+    // The full harmonic cutting torque in stick (eq 3.5) is the same for every sample at tau: one sin per step,
+    // not one per sticking sample.
+    const double harmonic_cutting = setup_.harmonic_in_stick ? setup_.stick_cutting(tau, 0.0) : 0.0;
     std::size_t flagged = 0;
     for (std::size_t s = 0; s < count_; ++s) {
       flags_[s] = 0;
@@ -383,8 +386,8 @@ Status BlockSimulation::step(std::size_t j, double tau) {
         const double held = free_lock_[s] / h_lock;  // the torque that keeps u_lock = 0
         // The friction the rock must transmit: the holding torque less the cutting torque (and less the noise
         // when it acts in stick: the friction then holds against it too).
-        const double required =
-            held - setup_.stick_cutting(tau, law_torque_[s]) - (options_.noise_in_stick ? noise_[s] : 0.0);
+        const double cutting = setup_.harmonic_in_stick ? harmonic_cutting : law_torque_[s];
+        const double required = held - cutting - (options_.noise_in_stick ? noise_[s] : 0.0);
         const double r0 = std::isnan(required_previous_[s]) ? required : required_previous_[s];
         const double c0 = std::isnan(capacity_previous_[s]) ? law_capacity_[s] : capacity_previous_[s];
         const ss::Located at = contact_.locate_stick(r0, required, c0, law_capacity_[s]);
