@@ -41,39 +41,37 @@ std::string number(double value) {
   }
 }
 
-/// The predictor without the new bit forces: q += dt/2 (2 v + r) + b_i P, v += r (b null: no bridge term).
-[[gnu::target_clones("avx512f", "avx2", "default")]] void predict(double* __restrict q, double* __restrict v,
-                                                                  const double* __restrict r, const double* bridge,
-                                                                  const double* __restrict bridge_normal, double half,
-                                                                  std::size_t n, std::size_t count) noexcept {
+/// The predictor without the new bit forces, q += dt/2 (2 v + r) + b_i P and v += r (b null: no bridge term),
+/// followed in the same pass by the corrector, the end-of-step bit forces through the fixed E0^-1 columns g_a, g_t:
+/// v -= dt/2 (g_a W + g_t T), q -= dt^2/4 (g_a W + g_t T). Each value sees the same operations in the same order as
+/// two separate passes would give it, with one pass over q and v instead of two.
+[[gnu::target_clones("avx512f", "avx2", "default")]] void predict_and_correct(
+    double* __restrict q, double* __restrict v, const double* __restrict r, const double* bridge,
+    const double* __restrict bridge_normal, const double* g_axial, const double* g_torsional,
+    const double* __restrict wob, const double* __restrict tob, double half, double quarter, std::size_t n,
+    std::size_t count) noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     double* __restrict qi = q + i * count;
     double* __restrict vi = v + i * count;
     const double* __restrict ri = r + i * count;
     const double bi = bridge != nullptr ? bridge[i] : 0.0;
-    for (std::size_t s = 0; s < count; ++s) {
-      qi[s] += half * (2.0 * vi[s] + ri[s]) + bi * bridge_normal[s];
-      vi[s] += ri[s];
-    }
-  }
-}
-
-/// The corrector: the end-of-step bit forces through the fixed E0^-1 columns g_a, g_t.
-[[gnu::target_clones("avx512f", "avx2", "default")]] void correct(double* __restrict q, double* __restrict v,
-                                                                  const double* g_axial, const double* g_torsional,
-                                                                  const double* __restrict wob,
-                                                                  const double* __restrict tob, double half,
-                                                                  double quarter, std::size_t n,
-                                                                  std::size_t count) noexcept {
-  for (std::size_t i = 0; i < n; ++i) {
     const double ga = g_axial[i], gt = g_torsional[i];
-    if (ga == 0.0 && gt == 0.0) continue;
-    double* __restrict qi = q + i * count;
-    double* __restrict vi = v + i * count;
+    if (ga == 0.0 && gt == 0.0) {
+      for (std::size_t s = 0; s < count; ++s) {
+        qi[s] += half * (2.0 * vi[s] + ri[s]) + bi * bridge_normal[s];
+        vi[s] += ri[s];
+      }
+      continue;
+    }
     for (std::size_t s = 0; s < count; ++s) {
+      double position = qi[s], rate = vi[s];
+      position += half * (2.0 * rate + ri[s]) + bi * bridge_normal[s];
+      rate += ri[s];
       const double response = ga * wob[s] + gt * tob[s];
-      vi[s] -= half * response;
-      qi[s] -= quarter * response;
+      rate -= half * response;
+      position -= quarter * response;
+      qi[s] = position;
+      vi[s] = rate;
     }
   }
 }
@@ -261,12 +259,13 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
     if (controlled)  // held motor torque: its impulse over the step (eq 5.33's dt/2 (F_n + F_n+1) with F_n = F_n+1)
       for (std::size_t s = 0; s < B; ++s) r[top * B + s] += dt * motor_torque[s];
     step_.effective_mass().solve(r.data(), B);
-    // Predictor without the new bit forces: v* = v + r, q* = q + dt/2 (v + v*) + b P.
-    predict(q.data(), v.data(), r.data(), bridged ? bridge_.data() : nullptr, bridge_normal.data(), half, n, B);
+    // Predictor without the new bit forces, v* = v + r, q* = q + dt/2 (v + v*) + b P: at the bit's two DOFs here
+    // (the same expressions as predict_and_correct), at every DOF with the corrector after the bit solve.
+    const double bridge_axial = bridged ? bridge_[ba] : 0.0;
     // Implicit bit state: start from the predictor corrected with the previous step's forces.
     for (std::size_t s = 0; s < B; ++s) {
-      d_pred[s] = q[ba * B + s];
-      w_pred[s] = omega_top + v[bt * B + s];
+      d_pred[s] = q[ba * B + s] + (half * (2.0 * v[ba * B + s] + r[ba * B + s]) + bridge_axial * bridge_normal[s]);
+      w_pred[s] = omega_top + (v[bt * B + s] + r[bt * B + s]);
       d_try[s] = d_pred[s] - a_aa_ * wob[s] - a_at_ * tob[s];
       w_try[s] = w_pred[s] - b_ta_ * wob[s] - b_tt_ * tob[s];
       state[s] = 0;
@@ -327,8 +326,9 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
       w_acc[s] = 0.0;
       tob[s] = (w_pred[s] - b_ta_ * wob[s]) / b_tt_;
     }
-    // Corrector: add the end-of-step bit forces through the fixed E0^-1 columns.
-    correct(q.data(), v.data(), g_axial_.data(), g_torsional_.data(), wob.data(), tob.data(), half, quarter, n, B);
+    // Predictor at every DOF, then the corrector: the end-of-step bit forces through the fixed E0^-1 columns.
+    predict_and_correct(q.data(), v.data(), r.data(), bridged ? bridge_.data() : nullptr, bridge_normal.data(),
+                        g_axial_.data(), g_torsional_.data(), wob.data(), tob.data(), half, quarter, n, B);
     // Exact bit values (the corrector reproduces them to rounding).
     for (std::size_t s = 0; s < B; ++s) {
       q[ba * B + s] = d_acc[s];
