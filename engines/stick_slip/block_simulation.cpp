@@ -180,6 +180,21 @@ Status BlockSimulation::advance(std::uint64_t steps) {
         // The smooth part of the step, then the node's noise impulse at t1: a transition in either is resolved.
         const double v_smooth = (v_half_[i] + half * (torque_[i] - x_end_[i])) * damping_divisor;
         const double v_end = v_smooth + half * noise_values_[i] * damping_divisor;
+        if (noise_.bridge && !contact_.armed(i)) {
+          bool reflected = false;
+          double v_reflected = 0.0;
+          DRILLSIM_TRY(reflect_at_zero(i, t1, dt, v_[i], v_end, x_end_[i], reflected, v_reflected));
+          if (reflected) {
+            double torque = 0.0;
+            DRILLSIM_TRY(torque_one(i, t1, speed_along(i, w - v_reflected), false, torque, nullptr));
+            x_[i] = x_end_[i];
+            v_[i] = v_reflected;
+            a_[i] = torque - c * v_reflected - x_end_[i] + noise_values_[i];
+            contact_.track(i, w - v_reflected);
+            flags_[i] = 0;
+            continue;
+          }
+        }
         if (contact_.locate_slip(i, w - v_[i], w - v_smooth).event == stick_slip::Event::none &&
             contact_.locate_slip(i, w - v_smooth, w - v_end).event == stick_slip::Event::none) {
           if (bridge_crossed(i, v_end)) {
@@ -237,6 +252,52 @@ bool BlockSimulation::bridge_crossed(std::size_t i, double v_end) const noexcept
   return u < std::exp(-exponent);
 }
 
+Status BlockSimulation::reflect_at_zero(std::size_t i, double t_end, double span, double v_start, double v_free,
+                                        double x_end, bool& applied, double& v_out) {
+  const double w = system_.stick_speed, c = system_.c, d = contact_.direction(i);
+  // Speeds along the slip direction, s = d u: s0 at the start (clamped: a sample that has just left stick starts
+  // on the line), s1 the free end, without any reversal.
+  const double s0 = std::max(0.0, d * (w - v_start)), s1 = d * (w - v_free);
+  const double variance = noise_.intensity * span;  // G h: the speed's diffusion over the step (eq 4.35)
+  if (!(variance > 0.0)) return Status::ok();
+  if (s1 > 0.0 && 2.0 * s0 * s1 > 40.0 * variance) return Status::ok();  // e^-40: the bridge stays above 0
+  double cutting = 0.0, capacity = 0.0;
+  DRILLSIM_TRY(torque_one(i, t_end, 0.0, true, cutting, &capacity));
+  const double required = x_end + c * w - cutting;
+  if (stick_slip::holds(required, capacity)) return Status::ok();  // the rock can hold: a real reversal (eq 4.21)
+  // Where the rock cannot hold the bit (|r| > f_s, eq 4.21) the friction reversed at u < 0 (eq 4.8) pushes the
+  // path back with the drift b = mu + 2 f_k(0) >> sqrt(G / h): at the step's scale u = 0 reflects. Testing the
+  // sign at the step ends only (and restarting a path from u = 0) misses the excursions inside a step: an
+  // O(sqrt(h)) error (docs/path-integration.md section 2.2). Instead the step is the Skorokhod reflection of the
+  // Brownian bridge from s0 to s1 (frozen drift, as in bridge_crossed): with the bridge's minimum m, drawn
+  // exactly from P(m < y) = exp(-2 (s0 - y)(s1 - y) / (G h)) by one uniform, the push is L = max(0, -m) and the
+  // reflected end s1 + L.
+  // The finite reversed friction delivers that push below u = 0 in a time L / b (to leading order in 1 / b),
+  // during which the forward drift mu of s is absent: a pause at the line. Its effect on the end speed is
+  // -mu L / b (on x it is second order: v = omega~ there either way). The drifts are the torques at u = 0 on
+  // either side (eq 4.22): s' = -d (T - c omega~ - x).
+  double forward = 0.0, reversed = 0.0;
+  constexpr double just_off_line = 1e-12;
+  DRILLSIM_TRY(torque_one(i, t_end, speed_along(i, just_off_line), false, forward, nullptr));
+  DRILLSIM_TRY(torque_one(i, t_end, -speed_along(i, just_off_line), false, reversed, nullptr));
+  const double mu = -d * (forward - c * w - x_end), b = -d * (reversed - c * w - x_end);
+  if (!(b > 0.0)) return Status::ok();  // the reversed friction does not push the path back: a real reversal
+  const double u = uniforms({noise_.seed, noise_.bridge_stream, first_sample_ + i, step_ + 1})[1];
+  const double minimum = 0.5 * (s0 + s1 - std::sqrt((s1 - s0) * (s1 - s0) - 2.0 * variance * std::log(u)));
+  if (!(minimum < 0.0)) {  // did not reach u = 0: the bridge decides, not the sign of the smooth part's end
+    v_out = v_free;
+    applied = true;
+    return Status::ok();
+  }
+  const double push = -minimum;
+  const double pause = push / b;
+  const double s_end = std::max(0.0, s1 + push - mu * pause);
+  v_out = w - d * s_end;
+  applied = true;
+  ++reflections_;
+  return Status::ok();
+}
+
 // One step of one sample from its node state at t0, with transitions located and handled in order.
 Status BlockSimulation::resolve(std::size_t i, double t0, double noise_start, double noise_end) {
   const double c = system_.c, w = system_.stick_speed, dt = dt_;
@@ -291,6 +352,21 @@ Status BlockSimulation::resolve(std::size_t i, double t0, double noise_start, do
     DRILLSIM_TRY(torque_one(i, t1, speed_along(i, w - (v + h * a)), false, torque_end, nullptr));
     const double v_smooth = (v_half + 0.5 * h * (torque_end - x_end)) * divisor;
     const double a_smooth = torque_end - c * v_smooth - x_end;
+    if (noise_.bridge && !contact_.armed(i) && may_switch) {  // e.g. the rest of the step after a leave
+      bool reflected = false;
+      double v_reflected = 0.0;
+      const double v_free = v_smooth + closing_weight * noise_end * divisor;
+      DRILLSIM_TRY(reflect_at_zero(i, t1, h, v, v_free, x_end, reflected, v_reflected));
+      if (reflected) {
+        double torque = 0.0;
+        DRILLSIM_TRY(torque_one(i, t1, speed_along(i, w - v_reflected), false, torque, nullptr));
+        x_[i] = x_end;
+        v_[i] = v_reflected;
+        a_[i] = torque - c * v_reflected - x_end + noise_end;
+        contact_.track(i, w - v_reflected);
+        return Status::ok();
+      }
+    }
     stick_slip::Located at = may_switch ? contact_.locate_slip(i, w - v, w - v_smooth) : stick_slip::Located{};
     // The speed along the slip direction, d u, has rate -d a: refine the linear location with the cubic
     // through both ends' speeds and accelerations (O(h^4) location; the integrator's O(h^2) remains).

@@ -72,6 +72,8 @@ class BlockSimulation {
   [[nodiscard]] std::uint64_t event_limit_hits() const noexcept { return event_limit_hits_; }
   /// Entries into stick found by the bridge test alone (no sign change at the step's ends).
   [[nodiscard]] std::uint64_t bridge_entries() const noexcept { return bridge_entries_; }
+  /// Steps in which a path reached u = 0 where the rock cannot hold and was reflected (reflect_at_zero).
+  [[nodiscard]] std::uint64_t reflections() const noexcept { return reflections_; }
 
  private:
   /// Node noise of every slipping sample (of all samples for a process with state, whose steps must all be
@@ -81,6 +83,14 @@ class BlockSimulation {
   [[nodiscard]] Status resolve(std::size_t i, double t0, double noise_start, double noise_end);
   /// The bridge test of a slipping sample whose step ends, without a located event, at speed v_end.
   [[nodiscard]] bool bridge_crossed(std::size_t i, double v_end) const noexcept;
+  /// The reversal at u = 0 of an unarmed slipping sample where the rock cannot hold the bit (eqs 4.8, 4.21), over
+  /// a (sub-)step of length `span` that ends at t_end, x_end: from speed v_start (along the slip direction at or
+  /// above 0) to the free end speed v_free. Sets `applied` and the end speed v_out if the path reached u = 0 in the
+  /// step (Skorokhod reflection of the bridge plus the pause of the finite reversed friction; docs/
+  /// path-integration.md section 2.2) or did not (v_out = v_free: the bridge decides); leaves them alone far from
+  /// the line or where the rock can hold.
+  [[nodiscard]] Status reflect_at_zero(std::size_t i, double t_end, double span, double v_start, double v_free,
+                                       double x_end, bool& applied, double& v_out);
   [[nodiscard]] Status torque_one(std::size_t i, double time, double speed, bool stuck, double& torque,
                                   double* capacity);
   [[nodiscard]] double speed_along(std::size_t i, double u) const noexcept {
@@ -101,7 +111,7 @@ class BlockSimulation {
   std::vector<double> x_end_, v_half_, speed_, torque_, capacity_end_, noise_values_, noise_previous_, noise_state_;
   std::vector<std::uint8_t> flags_;
   TorqueScratch scratch_;
-  std::uint64_t event_limit_hits_ = 0, bridge_entries_ = 0;
+  std::uint64_t event_limit_hits_ = 0, bridge_entries_ = 0, reflections_ = 0;
   double bridge_cutoff_ = 0.0;  // 2 d0 d1 above it: the bridge exponent exceeds 40 (bridge_crossed)
 };
 

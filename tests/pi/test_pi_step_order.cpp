@@ -69,6 +69,7 @@ constexpr double noise_density = 2e-4;  // S0 of the base case (eq 4.22)
 struct LevelRun {
   double stick_mass = 0.0;
   std::vector<std::uint8_t> stuck;  // per sample: entered stick by t13
+  std::vector<double> slip;         // per sample: first slip duration (s)
 };
 
 /// The base case's Monte Carlo with `per_interval` steps per marked interval (slip duration / 12), on the nested
@@ -89,7 +90,7 @@ LevelRun run_level(std::int64_t samples, int per_interval, int finest_per_interv
   // enter a cycle later), so that the first slip durations are one per sample, in sample order.
   auto solver = make_plugin<drillsim::Solver>(
       "stick_slip_monte_carlo",
-      {{"samples", samples}, {"duration", 3.0}, {"time_step", step}, {"stick_line_crossings", crossings}});
+      {{"samples", samples}, {"duration", 5.0}, {"time_step", step}, {"stick_line_crossings", crossings}});
   const drillsim::Status status = solver->run(study);
   REQUIRE(status);
   const MemoryResults& r = study.sink;
@@ -97,12 +98,12 @@ LevelRun run_level(std::int64_t samples, int per_interval, int finest_per_interv
   out.stick_mass = r.at("mc.stick_mass.point_13");
   // t13 - t1 = the deterministic slip duration.
   const double window = r.at("deterministic.slip_duration_s");
-  const auto& slip = r.set_named("slip_duration_s").values;
-  REQUIRE(slip.size() == static_cast<std::size_t>(samples));
-  out.stuck.resize(slip.size());
+  out.slip = r.set_named("slip_duration_s").values;
+  REQUIRE(out.slip.size() == static_cast<std::size_t>(samples));
+  out.stuck.resize(out.slip.size());
   double count = 0.0;
-  for (std::size_t i = 0; i < slip.size(); ++i) {
-    out.stuck[i] = slip[i] <= window * (1.0 + 1e-9) ? 1 : 0;
+  for (std::size_t i = 0; i < out.slip.size(); ++i) {
+    out.stuck[i] = out.slip[i] <= window * (1.0 + 1e-9) ? 1 : 0;
     count += out.stuck[i];
   }
   // The indicators reproduce the solver's own stick mass (an entry exactly at t13 counts as stuck there).
@@ -114,17 +115,31 @@ struct Difference {
   double value, se;
 };
 
-/// Mean and standard error of the paired difference of two runs' indicators.
-Difference paired(const LevelRun& a, const LevelRun& b) {
+/// Mean and standard error of the paired per-sample difference a - b.
+template <typename T>
+Difference paired(const std::vector<T>& a, const std::vector<T>& b) {
   double sum = 0.0, square = 0.0;
-  for (std::size_t i = 0; i < a.stuck.size(); ++i) {
-    const double d = static_cast<double>(a.stuck[i]) - static_cast<double>(b.stuck[i]);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double d = static_cast<double>(a[i]) - static_cast<double>(b[i]);
     sum += d;
     square += d * d;
   }
-  const double n = static_cast<double>(a.stuck.size());
+  const double n = static_cast<double>(a.size());
   const double mean = sum / n;
   return {mean, std::sqrt(std::max(square / n - mean * mean, 0.0) / (n - 1.0))};
+}
+
+/// The base case's marked interval (slip duration / 12, docs/stick-slip.md section 4), from a short run.
+double marked_interval() {
+  Components c = base_case();
+  FakeStudy study;
+  study.single["model"] = c.model;
+  study.single["bit_rock"] = c.bit;
+  study.single["friction"] = c.friction;
+  auto solver = make_plugin<drillsim::Solver>("stick_slip_monte_carlo",
+                                              {{"samples", std::int64_t{10}}, {"duration", 0.5}, {"time_step", 0.006}});
+  REQUIRE(solver->run(study));
+  return study.sink.at("deterministic.slip_duration_s") / 12.0;
 }
 
 }  // namespace
@@ -134,25 +149,13 @@ TEST_CASE(
     "the crossing correction",
     "[pi][long]") {
   constexpr std::int64_t samples = 40000;
-  // The base case's marked interval (slip duration / 12, docs/stick-slip.md section 4), from a short run.
-  double interval = 0.0;
-  {
-    Components c = base_case();
-    FakeStudy study;
-    study.single["model"] = c.model;
-    study.single["bit_rock"] = c.bit;
-    study.single["friction"] = c.friction;
-    auto solver = make_plugin<drillsim::Solver>(
-        "stick_slip_monte_carlo", {{"samples", std::int64_t{10}}, {"duration", 0.5}, {"time_step", 0.006}});
-    REQUIRE(solver->run(study));
-    interval = study.sink.at("deterministic.slip_duration_s") / 12.0;
-  }
+  const double interval = marked_interval();
   const LevelRun coarse = run_level(samples, 4, 16, true, interval);
   const LevelRun middle = run_level(samples, 8, 16, true, interval);
   const LevelRun fine = run_level(samples, 16, 16, true, interval);
   const LevelRun uncorrected = run_level(samples, 8, 16, false, interval);
-  const Difference first = paired(coarse, middle), second = paired(middle, fine);
-  const Difference correction = paired(middle, uncorrected);
+  const Difference first = paired(coarse.stuck, middle.stuck), second = paired(middle.stuck, fine.stuck);
+  const Difference correction = paired(middle.stuck, uncorrected.stuck);
   CAPTURE(coarse.stick_mass, middle.stick_mass, fine.stick_mass, uncorrected.stick_mass);
   CAPTURE(first.value, first.se, second.value, second.se, correction.value, correction.se);
   // k = 4 standard errors of the paired differences. Measured (docs/path-integration.md 6.1): 0.53308, 0.52773,
@@ -170,7 +173,6 @@ TEST_CASE(
   CHECK(second.value > 4.0 * second.se);
   CHECK(second.value < first.value);
 }
-
 namespace {
 
 /// n path-integration steps of tau / n of x'' = a0 + a1 t + sqrt(G) xi from (0, -d0), the stick line at v = 0
