@@ -40,12 +40,13 @@ TEST_CASE("MC release interval: the t2 moments at 0.0015 s agree with a fine-ste
   constexpr std::size_t t2 = 2;
   // Measured (CLI seed 20180127) before the reflection at u = 0 (block_simulation reflect_at_zero): mean x 7 se
   // and mean x' 3.8 se above the reference, converging as sqrt(step); after it: 2.1, 1.1, -1.0, -1.2 se.
-  // k = 4 standard errors of the difference (the Monte Carlo's and the reference's, independent).
+  // k = 3.5 standard errors of the difference (the Monte Carlo's and the reference's, independent): halving the
+  // push L moves mean x to z = 3.9.
   for (const Reference r : {Reference{"mean_x", 2.693202, 1.7e-5}, Reference{"std_x", 0.003430, 1.2e-5},
                             Reference{"mean_v", 0.191974, 9.3e-5}, Reference{"std_v", 0.018585, 6.5e-5}}) {
     const double value = column(m, r.name)[t2], se = column(m, std::string(r.name) + "_stderr")[t2];
     const double z = (value - r.value) / std::sqrt(se * se + r.se * r.se);
     CAPTURE(r.name, value, r.value, se, z);
-    CHECK(std::abs(z) < 4.0);
+    CHECK(std::abs(z) < 3.5);
   }
 }
