@@ -185,12 +185,7 @@ Status BlockSimulation::advance(std::uint64_t steps) {
           double v_reflected = 0.0;
           DRILLSIM_TRY(reflect_at_zero(i, t1, dt, v_[i], v_end, x_end_[i], reflected, v_reflected));
           if (reflected) {
-            double torque = 0.0;
-            DRILLSIM_TRY(torque_one(i, t1, speed_along(i, w - v_reflected), false, torque, nullptr));
-            x_[i] = x_end_[i];
-            v_[i] = v_reflected;
-            a_[i] = torque - c * v_reflected - x_end_[i] + noise_values_[i];
-            contact_.track(i, w - v_reflected);
+            DRILLSIM_TRY(commit_slip(i, t1, x_end_[i], v_reflected, noise_values_[i]));
             flags_[i] = 0;
             continue;
           }
@@ -250,6 +245,17 @@ bool BlockSimulation::bridge_crossed(std::size_t i, double v_end) const noexcept
   if (exponent > 40.0) return false;
   const double u = uniforms({noise_.seed, noise_.bridge_stream, first_sample_ + i, step_ + 1})[0];
   return u < std::exp(-exponent);
+}
+
+Status BlockSimulation::commit_slip(std::size_t i, double t_end, double x_end, double v_end, double node_noise) {
+  const double w = system_.stick_speed;
+  double torque = 0.0;
+  DRILLSIM_TRY(torque_one(i, t_end, speed_along(i, w - v_end), false, torque, nullptr));
+  x_[i] = x_end;
+  v_[i] = v_end;
+  a_[i] = torque - system_.c * v_end - x_end + node_noise;  // eq 4.22 at the node, its noise included
+  contact_.track(i, w - v_end);
+  return Status::ok();
 }
 
 Status BlockSimulation::reflect_at_zero(std::size_t i, double t_end, double span, double v_start, double v_free,
@@ -357,15 +363,7 @@ Status BlockSimulation::resolve(std::size_t i, double t0, double noise_start, do
       double v_reflected = 0.0;
       const double v_free = v_smooth + closing_weight * noise_end * divisor;
       DRILLSIM_TRY(reflect_at_zero(i, t1, h, v, v_free, x_end, reflected, v_reflected));
-      if (reflected) {
-        double torque = 0.0;
-        DRILLSIM_TRY(torque_one(i, t1, speed_along(i, w - v_reflected), false, torque, nullptr));
-        x_[i] = x_end;
-        v_[i] = v_reflected;
-        a_[i] = torque - c * v_reflected - x_end + noise_end;
-        contact_.track(i, w - v_reflected);
-        return Status::ok();
-      }
+      if (reflected) return commit_slip(i, t1, x_end, v_reflected, noise_end);
     }
     stick_slip::Located at = may_switch ? contact_.locate_slip(i, w - v, w - v_smooth) : stick_slip::Located{};
     // The speed along the slip direction, d u, has rate -d a: refine the linear location with the cubic

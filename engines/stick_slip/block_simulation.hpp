@@ -89,6 +89,8 @@ class BlockSimulation {
   /// step (Skorokhod reflection of the bridge plus the pause of the finite reversed friction; docs/
   /// path-integration.md section 2.2) or did not (v_out = v_free: the bridge decides); leaves them alone far from
   /// the line or where the rock can hold.
+  /// Ends a slip step at (x_end, v_end): the torque at the new speed, the node's acceleration, arming.
+  [[nodiscard]] Status commit_slip(std::size_t i, double t_end, double x_end, double v_end, double node_noise);
   [[nodiscard]] Status reflect_at_zero(std::size_t i, double t_end, double span, double v_start, double v_free,
                                        double x_end, bool& applied, double& v_out);
   [[nodiscard]] Status torque_one(std::size_t i, double time, double speed, bool stuck, double& torque,
