@@ -1,9 +1,12 @@
 #include "model_path_integration.hpp"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
+#include "engines/model/contact_events.hpp"
+#include "engines/path_integration/first_order_transient.hpp"
 #include "engines/path_integration/path_integrator.hpp"
 #include "engines/path_integration/system.hpp"
 
@@ -189,6 +192,136 @@ Status path_integrate_second_order(const ModelSystem& s, double S0, double noise
   } catch (const std::exception& error) {
     return Status::failure(std::string("path integration: ") + error.what());
   }
+}
+
+Status check_transient_path_integrable(const ModelSystem& s) {
+  DRILLSIM_TRY(check_path_integrable(s));
+  if (s.contacts.size() > 1)
+    return Status::invalid("[model] has " + std::to_string(s.contacts.size()) +
+                           " friction contacts on its one DOF: the path integration holds one stick state");
+  if (!s.first_order && !s.contacts.empty())
+    return Status::invalid(
+        "[model] is of second order with a friction contact: its stick line (x, v) is not served by the general "
+        "transient path integration yet; the chapter-4 solver `path_integration` serves the single-DOF stick-slip "
+        "model (sdof_torsional), `monte_carlo` with contact_model = \"stick_slip\" any model");
+  return Status::ok();
+}
+
+namespace {
+
+/// Status from the engines' exceptions: a rule they refuse (invalid_argument) or a failure.
+template <class Body>
+Status guarded(Body&& body) {
+  try {
+    body();
+    return Status::ok();
+  } catch (const std::invalid_argument& error) {
+    return Status::invalid(error.what());
+  } catch (const std::exception& error) {
+    return Status::failure(std::string("path integration: ") + error.what());
+  }
+}
+
+Status check_output_steps(const std::vector<std::uint64_t>& steps) {
+  if (steps.empty()) return Status::invalid("no output instant");
+  for (std::size_t k = 1; k < steps.size(); ++k)
+    if (steps[k] <= steps[k - 1]) return Status::invalid("the output instants are not ascending");
+  return Status::ok();
+}
+
+}  // namespace
+
+Status path_integrate_first_order_transient(const ModelSystem& s, double S0, double noise_mean,
+                                            const path_integration::ScalarGridSpec& grid, double tau,
+                                            const TransientStart& start, const std::vector<std::uint64_t>& output_steps,
+                                            std::vector<TransientSnapshot>& out) {
+  DRILLSIM_TRY(check_transient_path_integrable(s));
+  if (!s.first_order) return Status::invalid("[model] is of second order: its state is (x, v), not a rate");
+  DRILLSIM_TRY(check_output_steps(output_steps));
+  std::optional<path_integration::StickPoint> stick;
+  if (!s.contacts.empty()) {
+    // The stick rule monte_carlo's contact_model = "stick_slip" applies (contact_events.hpp): capacity F_N r mu_s
+    // (eq 4.21), the law's tolerance e (eq 4.10), and the force the contact must hold at u = 0, r = M a without the
+    // friction and without the random force (the static friction takes up the noise, as W(t) in eq 4.22).
+    StickRule rule;
+    DRILLSIM_TRY(make_stick_rule(s, rule));
+    ModelSystem bare = s;
+    bare.contacts.clear();
+    const OneDofDrift holding(bare, 0.0);
+    const double ground = s.contacts.front().ground_speed;
+    double a = 0.0;
+    holding(1, nullptr, &ground, &a, nullptr, nullptr);
+    const double r = holding.mass() * a;
+    path_integration::StickPoint point;
+    point.velocity = ground;
+    point.tolerance = rule.tolerance;
+    point.holds = stick_slip::holds(r, rule.capacity.front());
+    point.release_direction = r >= 0.0 ? 1 : -1;
+    stick = point;
+  }
+  out.clear();
+  return guarded([&] {
+    const FirstOrderSystem system(s, S0, noise_mean);
+    path_integration::ScalarTransient march(system, grid, stick);
+    march.start_gaussian(start.mean_v, start.sd_v);
+    std::uint64_t done = 0;
+    for (std::uint64_t target : output_steps) {
+      path_integration::ScalarTransientReport r = march.report();
+      for (; done < target; ++done) r = march.step(tau);
+      TransientSnapshot snap;
+      snap.time = static_cast<double>(done) * tau;
+      snap.mean_v = r.mean;
+      snap.second_moment_v = r.second_moment;
+      snap.stick_mass = r.stick_mass;
+      snap.outflow = r.outflow;
+      snap.sigma_per_node = done > 0 ? r.sigma_per_node : NAN;
+      out.push_back(snap);
+    }
+  });
+}
+
+Status path_integrate_second_order_transient(const ModelSystem& s, double S0, double noise_mean,
+                                             const path_integration::GridSpec& spec, double tau,
+                                             const TransientStart& start,
+                                             const std::vector<std::uint64_t>& output_steps,
+                                             std::vector<TransientSnapshot>& out) {
+  DRILLSIM_TRY(check_transient_path_integrable(s));
+  if (s.first_order) return Status::invalid("[model] is of first order: its state is one rate, not (x, v)");
+  DRILLSIM_TRY(check_output_steps(output_steps));
+  if ((start.sd_x > 0.0) != (start.sd_v > 0.0))
+    return Status::invalid("the start is a point (both sd 0) or a 2-D Gaussian (both sd > 0), not a line");
+  out.clear();
+  return guarded([&] {
+    const SecondOrderSystem system(s, S0, noise_mean);
+    const path_integration::Grid grid(spec);
+    path_integration::PathIntegrator march(system, grid, std::nullopt);
+    if (start.sd_x > 0.0) {
+      std::vector<double> density(grid.node_count());
+      for (std::size_t a = 0; a < grid.x_nodes(); ++a)
+        for (std::size_t b = 0; b < grid.v_nodes(); ++b) {
+          const double zx = (grid.x()[a] - start.mean_x) / start.sd_x, zv = (grid.v()[b] - start.mean_v) / start.sd_v;
+          density[grid.index(a, b)] = std::exp(-0.5 * (zx * zx + zv * zv));
+        }
+      march.start_density(density, 0.0);
+    } else {
+      march.start_point(start.mean_x, start.mean_v, 0.0);
+    }
+    std::uint64_t done = 0;
+    path_integration::StepReport report;
+    for (std::uint64_t target : output_steps) {
+      for (; done < target; ++done) report = march.step(tau);
+      const path_integration::Gaussian g = march.total_moments();
+      TransientSnapshot snap;
+      snap.time = static_cast<double>(done) * tau;
+      snap.mean_x = g.mean_x;
+      snap.second_moment_x = g.var_x + g.mean_x * g.mean_x;
+      snap.mean_v = g.mean_v;
+      snap.second_moment_v = g.var_v + g.mean_v * g.mean_v;
+      snap.outflow = march.outflow();
+      snap.sigma_per_node = done > 0 ? report.sigma_x_per_node : NAN;
+      out.push_back(snap);
+    }
+  });
 }
 
 }  // namespace drillsim::model_mc

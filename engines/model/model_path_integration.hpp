@@ -7,10 +7,18 @@
 //                           -> engines/path_integration/path_integrator.hpp, stepped from a Gaussian start to a
 //                              stationary state (no stick line: white noise on the DOF leaves no stick phase)
 // (G: E[dB^2] = 2 pi S0 dt for the force, docs/benchmarks.md; seed eq 4.35.)
+// The transient runs (the `model_path_integration` solver) march either state from a deterministic or Gaussian start
+// and report the moments at marked steps; a first-order model's friction contact is a stick point that holds
+// probability (engines/path_integration/first_order_transient.hpp), by the rule monte_carlo's contact_model =
+// "stick_slip" applies (engines/model/contact_events.hpp: capacity F_N r mu_s, tolerance e, the random force taken
+// up by the static friction in stick).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engines/model/model_system.hpp"
 #include "engines/path_integration/first_order.hpp"
@@ -41,5 +49,40 @@ struct SecondOrderRun {
 Status path_integrate_second_order(const ModelSystem& system, double S0, double noise_mean,
                                    const path_integration::GridSpec& grid, double tau, std::size_t steps,
                                    const double start_mean[2], const double start_covariance[3], SecondOrderRun& out);
+
+/// The moments of the transient density at one marked instant. For a first-order model the rate is w and x is
+/// unused (NaN); stick_mass is the probability held on the stick point (0 without a contact).
+struct TransientSnapshot {
+  double time = 0.0;
+  double mean_x = NAN, second_moment_x = NAN;
+  double mean_v = 0.0, second_moment_v = 0.0;
+  double stick_mass = 0.0;
+  double outflow = 0.0;         // probability that left the grid, cumulative
+  double sigma_per_node = NAN;  // the kernel's resolution at the last step (first order; 2-D: x, linear only)
+};
+
+/// The start: independent Gaussians (sd 0: deterministic) in x and v (first order: v is the rate, x unused).
+struct TransientStart {
+  double mean_x = 0.0, sd_x = 0.0, mean_v = 0.0, sd_v = 0.0;
+};
+
+/// Refuses (invalid, saying why and what would serve) a system the transient runs cannot represent: those of
+/// check_path_integrable, a bit-rock contact, a second-order model with a friction contact (its stick line is the
+/// chapter-4 solver's, path_integration), more than one contact.
+Status check_transient_path_integrable(const ModelSystem& system);
+
+/// The first-order model's rate from `start` (mean_v, sd_v), stepped by tau; a snapshot after every step count in
+/// `output_steps` (ascending; 0 is the start).
+Status path_integrate_first_order_transient(const ModelSystem& system, double S0, double noise_mean,
+                                            const path_integration::ScalarGridSpec& grid, double tau,
+                                            const TransientStart& start, const std::vector<std::uint64_t>& output_steps,
+                                            std::vector<TransientSnapshot>& out);
+
+/// The second-order model's (x, v) by the 2-D engine (path_integrator.hpp) from `start`, without a stick line.
+Status path_integrate_second_order_transient(const ModelSystem& system, double S0, double noise_mean,
+                                             const path_integration::GridSpec& grid, double tau,
+                                             const TransientStart& start,
+                                             const std::vector<std::uint64_t>& output_steps,
+                                             std::vector<TransientSnapshot>& out);
 
 }  // namespace drillsim::model_mc

@@ -1,0 +1,275 @@
+// Solver `model_path_integration`: the transient density of any one-DOF ElementModel under white noise at its DOF
+// by path integration, from a deterministic or Gaussian start, with its moments and the probability held in stick
+// at the marked `output_times` (engines/model/model_path_integration.hpp):
+//   first order (one rate w; rigid_rotor): the 1-D engine with a stick point where the model has a friction
+//     contact (engines/path_integration/first_order_transient.hpp): probability that reaches the law's band
+//     |u| <= e is held while the contact can hold the DOF (|r| <= F_N r mu_s, seed eqs 4.10, 4.21) and does not
+//     diffuse (the static friction takes up the noise, as W(t) of eq 4.22 acts in slip only), the rule monte_carlo
+//     applies with contact_model = "stick_slip" (engines/model/contact_events.hpp);
+//   second order (x, v; linear_oscillator, nonlinear_oscillator) without a contact: the 2-D engine
+//     (engines/path_integration/path_integrator.hpp, seed section 4.5.2).
+//
+// Its own plugin, not a mode of `stationary_path_integration`: that one has no start, no instants and starts the
+// 2-D march from the Gaussian closure; keys such as `duration` and `reference = "fokker_planck"` mean nothing here,
+// and a mode would make half of each schema refused by the other half. Not a branch of the chapter-4
+// `path_integration` either: that one is welded to the sdof stick-slip model and its marked cycle.
+#include "engines/model/model_path_integration.hpp"
+
+#include <cmath>
+#include <drillsim/sdk.hpp>
+#include <string>
+#include <vector>
+
+#include "engines/model/model_setup.hpp"
+#include "engines/model/model_system.hpp"
+#include "engines/path_integration/grid.hpp"
+#include "engines/path_integration/kernel_resolution.hpp"
+
+namespace {
+
+using drillsim::Status;
+namespace mc = drillsim::model_mc;
+namespace pi = drillsim::path_integration;
+constexpr double two_pi = 6.283185307179586476925286766559;
+
+class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegration> {
+ public:
+  static drillsim::Schema schema() {
+    using drillsim::integer;
+    using drillsim::real;
+    return {
+        real("dt", "s", "step at which the white-noise input is read to find its density S0").above(0.0),
+        real("tau", "s", "path-integration step (the short-time Gaussian's time)").above(0.0),
+        drillsim::reals("output_times", "s", "marked instants after the start, each a whole number of tau steps"),
+        real("rate_min", "m/s or rad/s", "low end of the grid's rate axis"),
+        real("rate_max", "m/s or rad/s", "high end of the grid's rate axis"),
+        integer("rate_cells", "cells of the rate axis").at_least(2),
+        real("x_min", "m or rad", "low end of the displacement axis (second-order models only)")
+            .optional_without_default(),
+        real("x_max", "m or rad", "high end of the displacement axis (second-order models only)")
+            .optional_without_default(),
+        integer("x_cells", "cells of the displacement axis (second-order models only)")
+            .at_least(2)
+            .optional_without_default(),
+        integer("gauss_points", "Gauss-Legendre nodes per cell and axis").within(1, 8).otherwise(std::int64_t{4}),
+        real("initial_rate", "m/s or rad/s", "mean of the start's rate").otherwise(0.0),
+        real("initial_rate_sd", "m/s or rad/s", "sd of the start's rate (0: deterministic)")
+            .at_least(0.0)
+            .otherwise(0.0),
+        real("initial_displacement", "m or rad", "mean of the start's displacement (second-order models only)")
+            .optional_without_default(),
+        real("initial_displacement_sd", "m or rad",
+             "sd of the start's displacement (second-order models only; 0 with initial_rate_sd = 0: a point)")
+            .at_least(0.0)
+            .optional_without_default(),
+        real("max_outside", "1", "probability that may leave the grid before the run fails naming the bound")
+            .within(0.0, 1.0)
+            .otherwise(1e-6),
+    };
+  }
+  static std::vector<drillsim::Slot> slots() {
+    return {{"model", drillsim::PluginKind::element_model, true, false, "a one-DOF element model (ABI 4 contract)"},
+            {"excitation", drillsim::PluginKind::random_input, true, false,
+             "white noise at the model's 'excitation' DOF", drillsim::RandomNature::process},
+            {"friction", drillsim::PluginKind::friction_law, false, false,
+             "the law of the model's friction contact (required when the model has one)"}};
+  }
+
+  explicit ModelPathIntegration(const drillsim::ParameterSet& p)
+      : dt_(p.real("dt")),
+        tau_(p.real("tau")),
+        rate_min_(p.real("rate_min")),
+        rate_max_(p.real("rate_max")),
+        rate_cells_(static_cast<std::size_t>(p.integer("rate_cells"))),
+        has_x_(p.has("x_min") || p.has("x_max") || p.has("x_cells")),
+        complete_x_(p.has("x_min") && p.has("x_max") && p.has("x_cells")),
+        x_min_(p.real("x_min")),
+        x_max_(p.real("x_max")),
+        x_cells_(p.has("x_cells") ? static_cast<std::size_t>(p.integer("x_cells")) : 0),
+        order_(static_cast<std::size_t>(p.integer("gauss_points"))),
+        max_outside_(p.real("max_outside")) {
+    if (!(rate_max_ > rate_min_))
+      throw drillsim::ParameterError("rate_max", "rate_max is not above rate_min (rule: a grid range)");
+    if (complete_x_ && !(x_max_ > x_min_))
+      throw drillsim::ParameterError("x_max", "x_max is not above x_min (rule: a grid range)");
+    start_.mean_v = p.real("initial_rate");
+    start_.sd_v = p.real("initial_rate_sd");
+    has_start_x_ = p.has("initial_displacement") || p.has("initial_displacement_sd");
+    start_.mean_x = p.has("initial_displacement") ? p.real("initial_displacement") : 0.0;
+    start_.sd_x = p.has("initial_displacement_sd") ? p.real("initial_displacement_sd") : 0.0;
+    const std::vector<double>& times = p.reals("output_times");
+    if (times.empty()) throw drillsim::ParameterError("output_times", "at least one output instant");
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      if (k > 0 && !(times[k] > times[k - 1]))
+        throw drillsim::ParameterError("output_times", "output_times are not ascending (rule: t_k < t_k+1)");
+      // On the step grid: a partial step's kernel is narrower than a full step's (docs/path-integration.md 8.1).
+      steps_.push_back(drillsim::whole_count(times[k], tau_, "output_times", "an output time / tau"));
+    }
+  }
+
+  friend class mc::ContractSolver<ModelPathIntegration>;
+
+ private:
+  struct Setup : mc::ModelSetup {
+    double kernel_ratio = NAN;  // the step's kernel sd over the widest node gap (x for second order, rate first)
+  };
+
+  void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
+    // What the general path integration cannot serve, named before the shared set-up refuses it in its own terms.
+    const auto* model = context.get<drillsim::ElementModel>("model");
+    if (model->dof_count() != 1)
+      return report.error_at(
+          "model", "plugin",
+          "the model has " + std::to_string(model->dof_count()) + " DOFs, a state of dimension " +
+              std::to_string(model->order() == drillsim::ModelOrder::first ? model->dof_count()
+                                                                           : 2 * model->dof_count()) +
+              ": path integration serves a 2-D state (one DOF of second order) or a 1-D first-order state; "
+              "monte_carlo or statistical_linearisation serve this model");
+    for (const drillsim::ContactPoint& contact : model->contacts())
+      if (contact.law == drillsim::ContactPoint::Law::bit_rock)
+        return report.error_at("model", "plugin",
+                               "the model's contact [" + contact.slot +
+                                   "] is a bit-rock law: the general path integration holds a friction contact's "
+                                   "stick state; the chapter-4 solver `path_integration` serves the sdof_torsional "
+                                   "model with its bit-rock law");
+    if (!mc::set_up_model(context, report, {"model_path_integration", ""}, dt_, setup)) return;
+    const Status fits = mc::check_transient_path_integrable(setup.system);
+    if (!fits) return report.error_at("model", "plugin", fits.message());
+    const mc::ModelSystem& s = setup.system;
+    const double m = s.mass(0, 0);
+    const double G = two_pi * setup.spectral_density / (m * m);
+    if (!(G > 0.0)) return report.error_at("excitation", "S0", "path integration needs a positive noise intensity");
+    if (s.first_order) {
+      if (has_x_) report.error("x_cells", "the model is of first order (one rate): the grid has no x axis");
+      if (has_start_x_)
+        report.error("initial_displacement", "a first-order model's state is its rate: give initial_rate only");
+      for (const drillsim::ContactPoint& contact : s.contacts) {
+        // The drift jumps at u = 0: the stick point must be a cell boundary (first_order_transient.hpp).
+        const double at =
+            (contact.ground_speed - rate_min_) / ((rate_max_ - rate_min_) / static_cast<double>(rate_cells_));
+        if (!(contact.ground_speed > rate_min_ && contact.ground_speed < rate_max_) ||
+            std::abs(at - std::round(at)) > 1e-9)
+          report.error("rate_cells", "the friction contact's stick point (rate " +
+                                         std::to_string(contact.ground_speed) +
+                                         ") is not on an inner cell boundary of [rate_min, rate_max] with rate_cells "
+                                         "cells");
+      }
+      // The chapter PI's kernel-resolution rule (kernel_resolution.hpp, docs/path-integration.md 8.1) at the step.
+      const double cell = (rate_max_ - rate_min_) / static_cast<double>(rate_cells_);
+      const pi::KernelResolution r =
+          pi::rate_kernel_resolution(G, tau_, s.damping(0, 0) / m, order_, cell, rate_max_ - rate_min_);
+      setup.kernel_ratio = r.ratio;
+      judge(report, r, "rate_cells");
+    } else {
+      if (!complete_x_) return report.error("x_cells", "a second-order model needs x_min, x_max and x_cells");
+      if ((start_.sd_x > 0.0) != (start_.sd_v > 0.0))
+        report.error("initial_displacement_sd",
+                     "the start is a point (both sd 0) or a 2-D Gaussian (both sd > 0), not a line");
+      pi::GridSpec spec = grid();
+      const pi::Grid g(spec);
+      const pi::KernelResolution r = pi::x_kernel_resolution(G, tau_, s.stiffness(0, 0) / m, s.damping(0, 0) / m, g.x(),
+                                                             order_, g.dx(), x_max_ - x_min_);
+      setup.kernel_ratio = r.ratio;
+      judge(report, r, "x_cells");
+      if (!(start_.mean_x > x_min_ && start_.mean_x < x_max_))
+        report.error("initial_displacement", "the start lies outside [x_min, x_max]");
+    }
+    if (!(start_.mean_v > rate_min_ && start_.mean_v < rate_max_))
+      report.error("initial_rate", "the start lies outside [rate_min, rate_max]");
+  }
+
+  /// Refused below refuse_ratio, warned below warn_ratio, at `tau` (as the chapter PI at `substeps`).
+  void judge(drillsim::ConfigReport& report, const pi::KernelResolution& r, const std::string& cells_key) const {
+    if (r.ratio < pi::refuse_ratio)
+      report.error("tau", pi::describe(r, "tau", cells_key));
+    else if (r.ratio < pi::warn_ratio)
+      report.warning("tau", pi::describe(r, "tau", cells_key) + " (an error above the step's bias is likely)");
+  }
+
+  [[nodiscard]] pi::GridSpec grid() const {
+    pi::GridSpec spec;
+    spec.x_min = x_min_, spec.x_max = x_max_, spec.x_cells = x_cells_;
+    spec.v_min = rate_min_, spec.v_max = rate_max_, spec.v_cells = rate_cells_;
+    spec.order = order_;
+    return spec;
+  }
+
+  Status run_checked(drillsim::StudyContext& context, const Setup& setup) const {
+    auto& sink = context.results();
+    const mc::ModelSystem& s = setup.system;
+    const std::string& u = setup.unit;
+    std::vector<std::uint64_t> outputs = {0};
+    outputs.insert(outputs.end(), steps_.begin(), steps_.end());
+    std::vector<mc::TransientSnapshot> snaps;
+    if (s.first_order) {
+      pi::ScalarGridSpec g;
+      g.low = rate_min_, g.high = rate_max_, g.cells = rate_cells_, g.order = order_;
+      g.break_point = NAN;
+      DRILLSIM_TRY(mc::path_integrate_first_order_transient(s, setup.spectral_density, setup.noise_mean, g, tau_,
+                                                            start_, outputs, snaps));
+    } else {
+      DRILLSIM_TRY(mc::path_integrate_second_order_transient(s, setup.spectral_density, setup.noise_mean, grid(), tau_,
+                                                             start_, outputs, snaps));
+    }
+    sink.scalar("excitation_S0", setup.spectral_density);
+    sink.scalar("tau_s", tau_);
+    sink.scalar("pi.kernel_sd_over_node_gap", setup.kernel_ratio);
+    sink.scalar("pi.has_stick_point", s.contacts.empty() ? 0.0 : 1.0);
+    sink.scalar("transient.instants", static_cast<double>(snaps.size()));
+    drillsim::Table table{"transient_moments", "the path-integration density's moments at the output instants", {}};
+    std::vector<double> columns[7];
+    for (std::size_t k = 0; k < snaps.size(); ++k) {
+      const mc::TransientSnapshot& snap = snaps[k];
+      if (snap.outflow > max_outside_)
+        return Status::error(drillsim::StatusCode::diverged,
+                             "model_path_integration: probability " + std::to_string(snap.outflow) +
+                                 " has left the grid by t = " + std::to_string(snap.time) +
+                                 " s, above 'max_outside': widen [rate_min, rate_max] (or [x_min, x_max])");
+      const std::string prefix = "transient." + std::to_string(k);
+      sink.scalar(prefix + ".time_s", snap.time);
+      if (!s.first_order) {
+        sink.scalar(prefix + ".displacement.mean_" + u, snap.mean_x);
+        sink.scalar(prefix + ".displacement.variance_" + u + "2", snap.second_moment_x - snap.mean_x * snap.mean_x);
+      }
+      sink.scalar(prefix + ".rate.mean_" + u + "_per_s", snap.mean_v);
+      sink.scalar(prefix + ".rate.variance_" + u + "2_per_s2", snap.second_moment_v - snap.mean_v * snap.mean_v);
+      sink.scalar(prefix + ".stick_probability", snap.stick_mass);
+      sink.scalar(prefix + ".outside", snap.outflow);
+      const double row[7] = {snap.time,
+                             snap.mean_x,
+                             snap.second_moment_x - snap.mean_x * snap.mean_x,
+                             snap.mean_v,
+                             snap.second_moment_v - snap.mean_v * snap.mean_v,
+                             snap.stick_mass,
+                             snap.outflow};
+      for (std::size_t c = 0; c < 7; ++c) columns[c].push_back(row[c]);
+    }
+    table.columns = {{"time", "s", columns[0]},
+                     {"displacement_mean", u, columns[1]},
+                     {"displacement_variance", u + "^2", columns[2]},
+                     {"rate_mean", u + "/s", columns[3]},
+                     {"rate_variance", u + "^2/s^2", columns[4]},
+                     {"stick_probability", "1", columns[5]},
+                     {"outside", "1", columns[6]}};
+    sink.table(std::move(table));
+    for (const auto& [name, value] : s.model->derived_quantities()) sink.scalar("model." + name, value);
+    return Status::ok();
+  }
+
+  double dt_, tau_, rate_min_, rate_max_;
+  std::size_t rate_cells_;
+  bool has_x_, complete_x_;
+  double x_min_, x_max_;
+  std::size_t x_cells_;
+  std::size_t order_;
+  double max_outside_;
+  mc::TransientStart start_ = {};
+  bool has_start_x_ = false;
+  std::vector<std::uint64_t> steps_ = {};
+};
+
+}  // namespace
+
+DRILLSIM_EXPORT_PLUGIN(ModelPathIntegration, "model_path_integration", "1.0.0",
+                       "transient density of a one-DOF model under white noise by path integration, from a "
+                       "deterministic or Gaussian start, with a friction contact's stick point (first-order models)")

@@ -1,0 +1,160 @@
+// [models] The transient general path integration (engines/model/model_path_integration.hpp, the
+// `model_path_integration` solver), each result against an independent reference:
+//   (a) the linear oscillator from a Gaussian start: the 2-D engine's variance and mean against the exact Lyapunov
+//       solution, P' = A P + P A^T + Q, m' = A m, integrated here by RK4 at a step 2000 times finer (error 1e-13);
+//   (b) rigid_rotor (J w' = T0 - c w - F_N r mu sgn w + xi) decelerating into a holding friction contact: the
+//       stick probability and the mean speed at marked instants against monte_carlo's engine (stochastic Heun with
+//       the stick events of engines/model/contact_events.hpp), within k = 3 standard errors.
+#include <Eigen/Core>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <drillsim/random.hpp>
+#include <drillsim/sdk.hpp>
+#include <vector>
+
+#include "engines/model/contact_events.hpp"
+#include "engines/model/model_path_integration.hpp"
+#include "engines/model/model_system.hpp"
+#include "support/plugin_fixture.hpp"
+
+namespace {
+
+using drillsim::test::make_plugin;
+namespace mc = drillsim::model_mc;
+namespace pie = drillsim::path_integration;
+constexpr double marked_pi = 3.141592653589793238462643383279502884;
+
+}  // namespace
+
+TEST_CASE("transient path integration: the linear oscillator's moments against the exact Lyapunov solution",
+          "[models]") {
+  const double k = 1.0, c = 0.5, S0 = 0.08, G = 2.0 * marked_pi * S0;
+  auto oscillator = make_plugin<drillsim::ElementModel>("nonlinear_oscillator", {{"stiffness", k}, {"damping", c}});
+  mc::ModelSystem system;
+  REQUIRE(mc::make_system(*oscillator, nullptr, system));
+  pie::GridSpec grid;
+  grid.x_min = -4.5, grid.x_max = 4.5, grid.x_cells = 60;
+  grid.v_min = -4.5, grid.v_max = 4.5, grid.v_cells = 60;
+  mc::TransientStart start;
+  start.mean_x = 1.0, start.sd_x = 0.3, start.mean_v = 0.0, start.sd_v = 0.3;
+  const double tau = 0.2;
+  const std::vector<std::uint64_t> steps = {0, 2, 5, 10, 20, 40};
+  std::vector<mc::TransientSnapshot> snaps;
+  REQUIRE(mc::path_integrate_second_order_transient(system, S0, 0.0, grid, tau, start, steps, snaps));
+  REQUIRE(snaps.size() == steps.size());
+
+  // The exact moments: m' = A m, P' = A P + P A^T + Q, A = [[0, 1], [-k, -c]], Q = diag(0, G), from
+  // m(0) = (1, 0), P(0) = diag(0.09, 0.09), by RK4 at h = 1e-4 (error ~ h^4 = 1e-16 per unit time).
+  Eigen::Matrix2d A;
+  A << 0.0, 1.0, -k, -c;
+  Eigen::Matrix2d Q = Eigen::Matrix2d::Zero();
+  Q(1, 1) = G;
+  Eigen::Vector2d m(1.0, 0.0);
+  Eigen::Matrix2d P = Eigen::Matrix2d::Identity() * 0.09;
+  auto rate = [&](const Eigen::Matrix2d& p) -> Eigen::Matrix2d { return A * p + p * A.transpose() + Q; };
+  const double h = 1e-4;
+  std::uint64_t done = 0;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    for (; done < steps[i] * 2000; ++done) {
+      const Eigen::Matrix2d k1 = rate(P), k2 = rate(P + 0.5 * h * k1), k3 = rate(P + 0.5 * h * k2),
+                            k4 = rate(P + h * k3);
+      P += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      const Eigen::Vector2d j1 = A * m, j2 = A * (m + 0.5 * h * j1), j3 = A * (m + 0.5 * h * j2), j4 = A * (m + h * j3);
+      m += h / 6.0 * (j1 + 2.0 * j2 + 2.0 * j3 + j4);
+    }
+    const mc::TransientSnapshot& s = snaps[i];
+    INFO("t = " << s.time << " s");
+    CHECK(s.time == Approx(static_cast<double>(steps[i]) * tau));
+    const double var_x = s.second_moment_x - s.mean_x * s.mean_x, var_v = s.second_moment_v - s.mean_v * s.mean_v;
+    // A linear model's kernel is the exact Gaussian transition (Van Loan), so what is left is the quadrature of
+    // the 60 x 60 grid and the kernel's truncation at 4 sd (moment matched): measured |relative error| of the
+    // variances <= 4.3e-5, of the means <= 2.6e-6 (absolute, against a mean of order 1), outflow 5.4e-9 by t = 8 s;
+    // bounds at 3-4x that (a start 0.2 sd wide on a 40-cell grid gives 1e-3: the start's quadrature dominates).
+    CHECK(std::abs(var_x / P(0, 0) - 1.0) < 1.5e-4);
+    CHECK(std::abs(var_v / P(1, 1) - 1.0) < 1.5e-4);
+    CHECK(std::abs(s.mean_x - m(0)) < 1e-5);
+    CHECK(std::abs(s.mean_v - m(1)) < 1e-5);
+    CHECK(s.outflow < 2e-8);
+  }
+}
+
+namespace {
+
+/// The rigid rotor's transient PI against monte_carlo's engine with `samples` samples at step dt.
+void rotor_against_monte_carlo(std::size_t samples, double dt) {
+  // J = 1, c = 0.5, T0 = 0.3 N m, F_N r = 1 N m, Coulomb mu_s = 0.6, mu_k = 0.5, e = 0.01 rad/s: in slip forwards
+  // w' = -0.2 - 0.5 w (+ noise), so the rotor reaches the band near t = 2 ln 3.5 = 2.5 s and sticks (T0 = 0.3 is
+  // below the capacity 0.6) for ever: the stick probability rises from 0 to 1 over the marked instants.
+  auto friction = make_plugin<drillsim::FrictionLaw>(
+      "coulomb", {{"static_coefficient", 0.6}, {"kinetic_coefficient", 0.5}, {"stick_tolerance", 0.01}});
+  auto rotor = make_plugin<drillsim::ElementModel>("rigid_rotor",
+                                                   {{"damping", 0.5}, {"applied_torque", 0.3}, {"normal_force", 1.0}});
+  mc::ModelSystem system;
+  REQUIRE(mc::make_system(*rotor, friction.get(), system));
+  const double S0 = 0.008, G = 2.0 * marked_pi * S0;  // G = 0.0503 rad^2/s^3
+  mc::TransientStart start;
+  start.mean_v = 1.0, start.sd_v = 0.1;
+  const double tau = 0.01;
+  const std::vector<std::uint64_t> steps = {100, 200, 250, 300, 400};
+  pie::ScalarGridSpec grid;
+  grid.low = -0.25, grid.high = 1.75, grid.cells = 400, grid.break_point = NAN;
+  std::vector<mc::TransientSnapshot> snaps;
+  REQUIRE(mc::path_integrate_first_order_transient(system, S0, 0.0, grid, tau, start, steps, snaps));
+
+  // monte_carlo's engine: stochastic Heun with the stick rule, the white-noise force sqrt(2 pi S0 / dt) U per step
+  // from the counter-based streams. Its stick test at the ends of the steps misses the paths that touch the band
+  // inside a step (the PI's bridge counts them): the band edge moves by 0.5826 sqrt(G dt) = 0.0021 rad/s at
+  // dt = 1e-4 (Broadie, Glasserman & Kou 1997), 0.0030 at 2e-4, which changes the stick probability by about
+  // 0.004-0.006 at most here (the density of the arrival speed near the band is below 2 per rad/s): under 1 SE.
+  mc::StickRule rule;
+  REQUIRE(mc::make_stick_rule(system, rule));
+  std::vector<double> v(samples), xi(samples);
+  for (std::size_t i = 0; i < samples; ++i) v[i] = 1.0 + 0.1 * drillsim::standard_normal({20261225, 1, i, 0});
+  mc::StickBlock sticks;
+  mc::start_stick(system, rule, samples, v.data(), 8, sticks);
+  mc::Workspace work;
+  const double amplitude = std::sqrt(2.0 * marked_pi * S0 / dt);
+  std::uint64_t step = 0;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const auto target = static_cast<std::uint64_t>(std::llround(static_cast<double>(steps[k]) * tau / dt));
+    for (; step < target; ++step) {
+      drillsim::standard_normals_across_samples({20261225, 2, 0, step}, samples, xi.data());
+      for (double& value : xi) value *= amplitude;
+      REQUIRE(mc::step_with_stick(system, rule, mc::Scheme::heun, samples, static_cast<double>(step) * dt, dt, nullptr,
+                                  v.data(), xi.data(), {}, sticks, work));
+    }
+    double stuck = 0.0, sum = 0.0, sum2 = 0.0;
+    for (std::size_t i = 0; i < samples; ++i) {
+      stuck += sticks.contacts[0].sticking(i) ? 1.0 : 0.0;
+      sum += v[i], sum2 += v[i] * v[i];
+    }
+    const double n = static_cast<double>(samples), p = stuck / n, mean = sum / n;
+    const double p_se = std::sqrt(std::max(p * (1.0 - p), 1.0 / n) / n);  // 1 / n: a floor for p near 0 or 1
+    const double mean_se = std::sqrt((sum2 / n - mean * mean) / (n - 1.0));
+    const mc::TransientSnapshot& s = snaps[k];
+    INFO("t = " << s.time << " s: PI stick " << s.stick_mass << " mean " << s.mean_v << "; MC stick " << p << " +- "
+                << p_se << " mean " << mean << " +- " << mean_se);
+    CHECK(s.time == Approx(static_cast<double>(target) * dt));
+    CHECK(std::abs(s.stick_mass - p) < 3.0 * p_se);
+    CHECK(std::abs(s.mean_v - mean) < 3.0 * mean_se);
+    CHECK(s.outflow < 1e-9);
+  }
+  (void)G;
+}
+
+}  // namespace
+
+// Measured (8000 samples, dt = 1e-4 s), PI vs MC at t = 1, 2, 2.5, 3, 4 s: stick 0.0162 / 0.0170 +- 0.0014,
+// 0.4385 / 0.4358 +- 0.0055, 0.6831 / 0.6750 +- 0.0052, 0.8385 / 0.8343 +- 0.0042, 0.9634 / 0.9615 +- 0.0022
+// (z = -0.6 ... +1.6); mean speed 0.4493 / 0.4493 +- 0.0021, ..., 0.00746 / 0.00812 +- 0.00052 (z within 1.3).
+TEST_CASE("long: transient path integration: the rigid rotor's stick probability against monte_carlo's Heun",
+          "[models][long]") {
+  rotor_against_monte_carlo(8000, 1e-4);
+}
+
+// The short twin for the sanitizer stage: 2000 samples at dt = 2e-4 s (1/8 of the work).
+TEST_CASE("transient path integration: the rigid rotor's stick probability against monte_carlo's Heun (short twin)",
+          "[models]") {
+  rotor_against_monte_carlo(2000, 2e-4);
+}
