@@ -132,6 +132,12 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                                    "] is a bit-rock law: the general path integration holds a friction contact's "
                                    "stick state; the chapter-4 solver `path_integration` serves the sdof_torsional "
                                    "model with its bit-rock law");
+    const auto* excitation = context.get<drillsim::RandomInput>("excitation");
+    if (!std::isfinite(mc::white_noise_density(*excitation, dt_)))
+      return report.error_at("excitation", "plugin",
+                             "the input is not white noise (its variance does not scale as 1 / dt): path "
+                             "integration needs a Markov state, which a coloured input is not; give white_noise, or "
+                             "run monte_carlo, which serves any input");
     if (!mc::set_up_model(context, report, {"model_path_integration", ""}, dt_, setup)) return;
     const Status fits = mc::check_transient_path_integrable(setup.system);
     if (!fits) return report.error_at("model", "plugin", fits.message());
