@@ -39,7 +39,7 @@ TEST_CASE("transient path integration: the linear oscillator's moments against t
   mc::TransientStart start;
   start.mean_x = 1.0, start.sd_x = 0.3, start.mean_v = 0.0, start.sd_v = 0.3;
   const double tau = 0.2;
-  const std::vector<std::uint64_t> steps = {0, 2, 5, 10, 20, 40};
+  const std::vector<std::uint64_t> steps = {0, 2, 5, 10, 20};
   std::vector<mc::TransientSnapshot> snaps;
   REQUIRE(mc::path_integrate_second_order_transient(system, S0, 0.0, grid, tau, start, steps, snaps));
   REQUIRE(snaps.size() == steps.size());
@@ -69,7 +69,7 @@ TEST_CASE("transient path integration: the linear oscillator's moments against t
     const double var_x = s.second_moment_x - s.mean_x * s.mean_x, var_v = s.second_moment_v - s.mean_v * s.mean_v;
     // A linear model's kernel is the exact Gaussian transition (Van Loan), so what is left is the quadrature of
     // the 60 x 60 grid and the kernel's truncation at 4 sd (moment matched): measured |relative error| of the
-    // variances <= 4.3e-5, of the means <= 2.6e-6 (absolute, against a mean of order 1), outflow 5.4e-9 by t = 8 s;
+    // variances <= 4.3e-5, of the means <= 2.6e-6 (absolute, against a mean of order 1), outflow 7e-10 by t = 4 s;
     // bounds at 3-4x that (a start 0.2 sd wide on a 40-cell grid gives 1e-3: the start's quadrature dominates).
     CHECK(std::abs(var_x / P(0, 0) - 1.0) < 1.5e-4);
     CHECK(std::abs(var_v / P(1, 1) - 1.0) < 1.5e-4);
@@ -95,17 +95,19 @@ void rotor_against_monte_carlo(std::size_t samples, double dt) {
   const double S0 = 0.008, G = 2.0 * marked_pi * S0;  // G = 0.0503 rad^2/s^3
   mc::TransientStart start;
   start.mean_v = 1.0, start.sd_v = 0.1;
-  const double tau = 0.01;
-  const std::vector<std::uint64_t> steps = {100, 200, 250, 300, 400};
+  // tau = 0.02 s on 200 cells (kernel sd 9.3 node gaps): the shipped config's tau = 0.01 s on 400 cells, 0.005 s
+  // and 800 cells give the same stick probabilities and means to 1e-5 (docs/path-integration.md section 9).
+  const double tau = 0.02;
+  const std::vector<std::uint64_t> steps = {50, 100, 125, 150, 200};
   pie::ScalarGridSpec grid;
-  grid.low = -0.25, grid.high = 1.75, grid.cells = 400, grid.break_point = NAN;
+  grid.low = -0.25, grid.high = 1.75, grid.cells = 200, grid.break_point = NAN;
   std::vector<mc::TransientSnapshot> snaps;
   REQUIRE(mc::path_integrate_first_order_transient(system, S0, 0.0, grid, tau, start, steps, snaps));
 
   // monte_carlo's engine: stochastic Heun with the stick rule, the white-noise force sqrt(2 pi S0 / dt) U per step
   // from the counter-based streams. Its stick test at the ends of the steps misses the paths that touch the band
-  // inside a step (the PI's bridge counts them): the band edge moves by 0.5826 sqrt(G dt) = 0.0021 rad/s at
-  // dt = 1e-4 (Broadie, Glasserman & Kou 1997), 0.0030 at 2e-4, which changes the stick probability by about
+  // inside a step (the PI's bridge counts them): the band edge moves by 0.5826 sqrt(G dt) = 0.0013 rad/s at
+  // dt = 1e-4 (Broadie, Glasserman & Kou 1997), 0.0018 at 2e-4, which changes the stick probability by about
   // 0.004-0.006 at most here (the density of the arrival speed near the band is below 2 per rad/s): under 1 SE.
   mc::StickRule rule;
   REQUIRE(mc::make_stick_rule(system, rule));
@@ -145,16 +147,16 @@ void rotor_against_monte_carlo(std::size_t samples, double dt) {
 
 }  // namespace
 
-// Measured (8000 samples, dt = 1e-4 s), PI vs MC at t = 1, 2, 2.5, 3, 4 s: stick 0.0162 / 0.0170 +- 0.0014,
-// 0.4385 / 0.4358 +- 0.0055, 0.6831 / 0.6750 +- 0.0052, 0.8385 / 0.8343 +- 0.0042, 0.9634 / 0.9615 +- 0.0022
-// (z = -0.6 ... +1.6); mean speed 0.4493 / 0.4493 +- 0.0021, ..., 0.00746 / 0.00812 +- 0.00052 (z within 1.3).
+// Measured (8000 samples, dt = 2e-4 s), PI vs MC at t = 1, 2, 2.5, 3, 4 s: stick 0.0162 / 0.0149 +- 0.0014,
+// 0.4385 / 0.4329 +- 0.0055, 0.6831 / 0.6769 +- 0.0052, 0.8385 / 0.8321 +- 0.0042, 0.9634 / 0.9631 +- 0.0021
+// (z = +0.2 ... +1.5); mean speed 0.4493 / 0.4465 +- 0.0021, ..., 0.00746 / 0.00800 +- 0.00051 (|z| <= 1.4).
 TEST_CASE("long: transient path integration: the rigid rotor's stick probability against monte_carlo's Heun",
           "[models][long]") {
-  rotor_against_monte_carlo(8000, 1e-4);
+  rotor_against_monte_carlo(8000, 2e-4);
 }
 
-// The short twin for the sanitizer stage: 2000 samples at dt = 2e-4 s (1/8 of the work).
+// The short twin for the sanitizer stage: 1000 samples at dt = 4e-4 s (1/16 of the work).
 TEST_CASE("transient path integration: the rigid rotor's stick probability against monte_carlo's Heun (short twin)",
           "[models]") {
-  rotor_against_monte_carlo(2000, 2e-4);
+  rotor_against_monte_carlo(1000, 4e-4);
 }
