@@ -81,26 +81,36 @@ TEST_CASE("transient path integration: the linear oscillator's moments against t
 
 namespace {
 
+/// One rigid-rotor case: the applied torque, the start and the PI grid.
+struct RotorCase {
+  double applied_torque = 0.3;              // N m
+  double start_mean = 1.0, start_sd = 0.1;  // rad/s
+  double low = -0.25, high = 1.75;          // rad/s
+  std::size_t cells = 200;
+  double tau = 0.02;                                            // s
+  std::vector<std::uint64_t> steps = {50, 100, 125, 150, 200};  // of tau
+};
+
 /// The rigid rotor's transient PI against monte_carlo's engine with `samples` samples at step dt.
-void rotor_against_monte_carlo(std::size_t samples, double dt) {
-  // J = 1, c = 0.5, T0 = 0.3 N m, F_N r = 1 N m, Coulomb mu_s = 0.6, mu_k = 0.5, e = 0.01 rad/s: in slip forwards
-  // w' = -0.2 - 0.5 w (+ noise), so the rotor reaches the band near t = 2 ln 3.5 = 2.5 s and sticks (T0 = 0.3 is
+void rotor_against_monte_carlo(std::size_t samples, double dt, const RotorCase& rotor_case = {}) {
+  // J = 1, c = 0.5, F_N r = 1 N m, Coulomb mu_s = 0.6, mu_k = 0.5, e = 0.01 rad/s. With T0 = 0.3 N m: in slip
+  // forwards w' = -0.2 - 0.5 w (+ noise), so the rotor reaches the band near t = 2 ln 3.5 = 2.5 s and sticks (T0 is
   // below the capacity 0.6) for ever: the stick probability rises from 0 to 1 over the marked instants.
   auto friction = make_plugin<drillsim::FrictionLaw>(
       "coulomb", {{"static_coefficient", 0.6}, {"kinetic_coefficient", 0.5}, {"stick_tolerance", 0.01}});
-  auto rotor = make_plugin<drillsim::ElementModel>("rigid_rotor",
-                                                   {{"damping", 0.5}, {"applied_torque", 0.3}, {"normal_force", 1.0}});
+  auto rotor = make_plugin<drillsim::ElementModel>(
+      "rigid_rotor", {{"damping", 0.5}, {"applied_torque", rotor_case.applied_torque}, {"normal_force", 1.0}});
   mc::ModelSystem system;
   REQUIRE(mc::make_system(*rotor, friction.get(), system));
   const double S0 = 0.008, G = 2.0 * marked_pi * S0;  // G = 0.0503 rad^2/s^3
   mc::TransientStart start;
-  start.mean_v = 1.0, start.sd_v = 0.1;
+  start.mean_v = rotor_case.start_mean, start.sd_v = rotor_case.start_sd;
   // tau = 0.02 s on 200 cells (kernel sd 9.3 node gaps): the shipped config's tau = 0.01 s on 400 cells, 0.005 s
   // and 800 cells give the same stick probabilities and means to 1e-5 (docs/path-integration.md section 9).
-  const double tau = 0.02;
-  const std::vector<std::uint64_t> steps = {50, 100, 125, 150, 200};
+  const double tau = rotor_case.tau;
+  const std::vector<std::uint64_t>& steps = rotor_case.steps;
   pie::ScalarGridSpec grid;
-  grid.low = -0.25, grid.high = 1.75, grid.cells = 200, grid.break_point = NAN;
+  grid.low = rotor_case.low, grid.high = rotor_case.high, grid.cells = rotor_case.cells, grid.break_point = NAN;
   std::vector<mc::TransientSnapshot> snaps;
   REQUIRE(mc::path_integrate_first_order_transient(system, S0, 0.0, grid, tau, start, steps, snaps));
 
@@ -112,7 +122,8 @@ void rotor_against_monte_carlo(std::size_t samples, double dt) {
   mc::StickRule rule;
   REQUIRE(mc::make_stick_rule(system, rule));
   std::vector<double> v(samples), xi(samples);
-  for (std::size_t i = 0; i < samples; ++i) v[i] = 1.0 + 0.1 * drillsim::standard_normal({20261225, 1, i, 0});
+  for (std::size_t i = 0; i < samples; ++i)
+    v[i] = rotor_case.start_mean + rotor_case.start_sd * drillsim::standard_normal({20261225, 1, i, 0});
   mc::StickBlock sticks;
   mc::start_stick(system, rule, samples, v.data(), 8, sticks);
   mc::Workspace work;
@@ -159,4 +170,20 @@ TEST_CASE("long: transient path integration: the rigid rotor's stick probability
 TEST_CASE("transient path integration: the rigid rotor's stick probability against monte_carlo's Heun (short twin)",
           "[models]") {
   rotor_against_monte_carlo(1000, 4e-4);
+}
+
+// The contact that cannot hold (T0 = 0.7 N m above the capacity 0.6 N m): the rotor starts stuck at w = 0 and is
+// released at once (eq 4.23), then passes through the band both ways (w' = 0.2 - 0.5 w forwards, 1.2 - 0.5 w
+// backwards: E[w] -> 0.4 rad/s, sd 0.22). The PI's stuck start leaves in the first step and nothing sticks again.
+// All the mass starts on the drift's jump, where the short-time Gaussian is wrong at O(tau): E[w] at 0.1 s is
+// 0.03936, 0.04400, 0.04532 at tau = 0.02, 0.005, 0.00125 s (extrapolated 0.0457; MC 0.0476 +- 0.0017), hence the
+// short step here (kernel sd 2.3 node gaps); by 2 s the three agree to 0.003.
+TEST_CASE("transient path integration: a rotor released from stick against monte_carlo's Heun", "[models]") {
+  RotorCase released;
+  released.applied_torque = 0.7;
+  released.start_mean = 0.0, released.start_sd = 0.0;
+  released.low = -0.5, released.high = 2.0, released.cells = 250;
+  released.tau = 0.00125;
+  released.steps = {80, 400, 800, 1600};
+  rotor_against_monte_carlo(1000, 4e-4, released);
 }
