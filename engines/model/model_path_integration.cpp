@@ -1,5 +1,6 @@
 #include "model_path_integration.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -194,7 +195,86 @@ Status path_integrate_second_order(const ModelSystem& s, double S0, double noise
   }
 }
 
+namespace {
+
+/// The drift of relative_frame's (theta, v) (see the header), the friction continued at u = 0+ above the stick line
+/// (the engine drags or reflects what crosses it, so the drift only meets u < 0 inside an RK4 step: the chapter's
+/// SdofSlip does the same).
+class RelativeSystem final : public path_integration::System {
+ public:
+  RelativeSystem(const ModelSystem& s, const RelativeFrame& f, double S0, double noise_mean)
+      : s_(s),
+        f_(static_cast<Eigen::Index>(f.free)),
+        m_(s.mass(f_, f_)),
+        c_(s.damping(f_, f_)),
+        k_(s.stiffness(f_, f_)),
+        constant_(s.load(f_) + noise_mean - s.damping(f_, static_cast<Eigen::Index>(f.driven)) * f.omega),
+        omega_(f.omega),
+        G_(two_pi * S0 / (m_ * m_)) {}
+  void drift(const path_integration::DriftBlock& b) const override {
+    const ContactPoint& contact = s_.contacts.front();
+    std::vector<double> speed(b.count), mu(b.count), slope(b.count);
+    for (std::size_t i = 0; i < b.count; ++i) speed[i] = std::max(omega_ - b.v[i] - contact.ground_speed, 0.0);
+    FrictionRequest request;
+    request.count = b.count;
+    request.sliding_speed = speed.data();
+    request.coefficient = mu.data();
+    request.derivative = slope.data();
+    s_.friction->kinetic(request);
+    const double scale = contact.normal_force * contact.lever_arm;
+    for (std::size_t i = 0; i < b.count; ++i) {
+      const double rate = omega_ - b.v[i];  // q_f'
+      b.acceleration[i] = -(constant_ - c_ * rate + k_ * b.x[i] - scale * mu[i]) / m_;
+      if (b.d_dx != nullptr) b.d_dx[i] = -k_ / m_;
+      if (b.d_dv != nullptr) b.d_dv[i] = -(c_ + scale * slope[i]) / m_;
+    }
+  }
+  double noise_intensity() const override { return G_; }
+  path_integration::Linearity linearity() const override { return path_integration::Linearity::nonlinear; }
+
+ private:
+  const ModelSystem& s_;
+  Eigen::Index f_;
+  double m_, c_, k_, constant_, omega_, G_;
+};
+
+}  // namespace
+
+Status relative_frame(const ModelSystem& s, RelativeFrame& frame) {
+  if (!(s.dofs == 2 && s.driven_dofs.size() == 1 && s.free_dofs.size() == 1))
+    return Status::invalid("[model] is not two DOFs of which one is driven at a prescribed speed");
+  frame.driven = s.driven_dofs.front(), frame.free = s.free_dofs.front(), frame.omega = s.driven_speed.front();
+  const auto f = static_cast<Eigen::Index>(frame.free), d = static_cast<Eigen::Index>(frame.driven);
+  if (s.contacts.size() != 1 || s.contacts.front().dof != frame.free)
+    return Status::invalid("[model]'s free DOF has no friction contact (or more than one)");
+  if (s.nonlinear) return Status::invalid("[model] has a nonlinear force, which sees the absolute angles");
+  if (s.excitation_dof != frame.free) return Status::invalid("[model]'s excitation is not on its free DOF");
+  const double kf = s.stiffness(f, f);
+  if (!(kf > 0.0) || std::abs(kf + s.stiffness(f, d)) > 1e-12 * kf)
+    return Status::invalid("[model]'s spring is not relative between the two DOFs (K_ff + K_fd != 0)");
+  if (s.mass(f, d) != 0.0) return Status::invalid("[model]'s free DOF is coupled through M");
+  if (!(frame.omega - s.contacts.front().ground_speed > 0.0))
+    return Status::invalid("[model]'s prescribed speed is not above the contact's ground speed");
+  StickRule rule;
+  DRILLSIM_TRY(make_stick_rule(s, rule));
+  const double g = s.contacts.front().ground_speed;
+  // r = b_f - C_ff g - C_fd Omega + K_ff theta reaches the capacity (eq 4.21).
+  frame.release_position =
+      (rule.capacity.front() - s.load(f) + s.damping(f, f) * g + s.damping(f, d) * frame.omega) / kf;
+  return Status::ok();
+}
+
 Status check_transient_path_integrable(const ModelSystem& s) {
+  if (s.dofs == 2 && s.driven_dofs.size() == 1) {
+    RelativeFrame frame;
+    const Status fits = relative_frame(s, frame);
+    if (!fits)
+      return Status::invalid(
+          fits.message() +
+          ": path integration serves two DOFs only as the lumped stick-slip pendulum (a top at a prescribed speed, a "
+          "relative spring, the friction contact on the other DOF); monte_carlo serves this model");
+    return Status::ok();
+  }
   DRILLSIM_TRY(check_path_integrable(s));
   if (s.contacts.size() > 1)
     return Status::invalid("[model] has " + std::to_string(s.contacts.size()) +
@@ -288,6 +368,54 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
   DRILLSIM_TRY(check_transient_path_integrable(s));
   if (s.first_order) return Status::invalid("[model] is of first order: its state is one rate, not (x, v)");
   DRILLSIM_TRY(check_output_steps(output_steps));
+  RelativeFrame frame;
+  if (s.dofs == 2 && relative_frame(s, frame)) {
+    out.clear();
+    return guarded([&] {
+      const RelativeSystem system(s, frame, S0, noise_mean);
+      const path_integration::Grid grid(spec);
+      const ContactPoint& contact = s.contacts.front();
+      StickRule rule;
+      if (!make_stick_rule(s, rule)) throw std::invalid_argument("the stick rule");
+      path_integration::StickLine line;
+      line.velocity = frame.omega - contact.ground_speed;    // q_f' = g
+      line.entry_velocity = line.velocity - rule.tolerance;  // eq 4.10: stick is entered at |u| = e
+      line.release_position = frame.release_position;        // eq 4.23
+      path_integration::Options options;
+      // Where the contact cannot hold (eq 4.21) a path that reaches the line slips through and the reversed friction
+      // (eq 4.8) pushes it back at once, as monte_carlo integrates it: reflected, as the chapter-4 solver does.
+      options.reflect_unheld = true;
+      path_integration::PathIntegrator march(system, grid, line, options);
+      // From rest (monte_carlo's initial_state = "rest"): q = 0, q_f' = 0, stuck at theta = 0 when g = 0 and the
+      // contact holds there; otherwise a point on the line that slips at the first step.
+      if (contact.ground_speed == 0.0 && frame.release_position > 0.0)
+        march.start_stuck({{0.0, 1.0}}, 0.0);
+      else
+        march.start_point(0.0, frame.omega, 0.0);
+      std::uint64_t done = 0;
+      path_integration::StepReport report;
+      for (std::uint64_t target : output_steps) {
+        for (; done < target; ++done) report = march.step(tau);
+        const path_integration::Gaussian g = march.total_moments();
+        TransientSnapshot snap;
+        snap.time = static_cast<double>(done) * tau;
+        snap.mean_x = g.mean_x;
+        snap.second_moment_x = g.var_x + g.mean_x * g.mean_x;
+        snap.mean_v = frame.omega - g.mean_v;  // q_f' = Omega - v
+        snap.second_moment_v = g.var_v + snap.mean_v * snap.mean_v;
+        snap.stick_mass = march.line_total();
+        snap.outflow = march.outflow();
+        std::size_t side = 0;
+        for (std::size_t b = 1; b < path_integration::bound_count; ++b)
+          if (march.outflow(static_cast<path_integration::Bound>(b)) >
+              march.outflow(static_cast<path_integration::Bound>(side)))
+            side = b;
+        snap.outflow_bound = path_integration::bound_names[side];
+        snap.sigma_per_node = NAN;
+        out.push_back(snap);
+      }
+    });
+  }
   if ((start.sd_x > 0.0) != (start.sd_v > 0.0))
     return Status::invalid("the start is a point (both sd 0) or a 2-D Gaussian (both sd > 0), not a line");
   out.clear();

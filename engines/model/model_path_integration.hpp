@@ -57,8 +57,9 @@ struct TransientSnapshot {
   double mean_x = NAN, second_moment_x = NAN;
   double mean_v = 0.0, second_moment_v = 0.0;
   double stick_mass = 0.0;
-  double outflow = 0.0;         // probability that left the grid, cumulative
-  double sigma_per_node = NAN;  // the kernel's resolution at the last step (first order; 2-D: x, linear only)
+  double outflow = 0.0;            // probability that left the grid, cumulative
+  std::string outflow_bound = {};  // the 2-D grid's bound most of it left through (x_min, x_max, v_min, v_max)
+  double sigma_per_node = NAN;     // the kernel's resolution at the last step (first order; 2-D: x, linear only)
 };
 
 /// The start: independent Gaussians (sd 0: deterministic) in x and v (first order: v is the rate, x unused).
@@ -66,9 +67,25 @@ struct TransientStart {
   double mean_x = 0.0, sd_x = 0.0, mean_v = 0.0, sd_v = 0.0;
 };
 
+/// The lumped stick-slip pendulum's kind (two_inertia_pendulum with top_drive = "speed"): two DOFs, one driven at
+/// a prescribed speed Omega, the other free with the friction contact, coupled only by a relative spring
+/// (K_ff + K_fd = 0, K_ff > 0) and damping, with no off-diagonal M entry in the free row and no nonlinear force.
+/// In the twist theta = q_d - q_f and v = Omega - q_f' its state is 2-D and autonomous:
+///   theta' = v,  v' = -(b_f + mean_xi - C_ff q_f' - C_fd Omega + K_ff theta - F_N r mu(|u|) sgn u) / M_ff + noise,
+/// u = q_f' - g, the chapter-4 form (eqs 4.21, 4.22) with the stick line v = Omega - g entered at Omega - g - e
+/// (eq 4.10), along which stuck probability moves at theta' = Omega - g until the holding torque
+/// r = b_f - C_ff g - C_fd Omega + K_ff theta reaches the capacity F_N r mu_s (release at theta_r, eq 4.23).
+struct RelativeFrame {
+  std::size_t free = 0, driven = 0;
+  double omega = 0.0;             // the driven DOF's speed
+  double release_position = 0.0;  // theta_r
+};
+/// Whether `system` is of that kind (the reason in the Status when not).
+Status relative_frame(const ModelSystem& system, RelativeFrame& frame);
+
 /// Refuses (invalid, saying why and what would serve) a system the transient runs cannot represent: those of
-/// check_path_integrable, a bit-rock contact, a second-order model with a friction contact (its stick line is the
-/// chapter-4 solver's, path_integration), more than one contact.
+/// check_path_integrable (but the kind of relative_frame), a bit-rock contact, a one-DOF second-order model with a
+/// friction contact, more than one contact.
 Status check_transient_path_integrable(const ModelSystem& system);
 
 /// The first-order model's rate from `start` (mean_v, sd_v), stepped by tau; a snapshot after every step count in
@@ -78,7 +95,10 @@ Status path_integrate_first_order_transient(const ModelSystem& system, double S0
                                             const TransientStart& start, const std::vector<std::uint64_t>& output_steps,
                                             std::vector<TransientSnapshot>& out);
 
-/// The second-order model's (x, v) by the 2-D engine (path_integrator.hpp) from `start`, without a stick line.
+/// The second-order model's (x, v) by the 2-D engine (path_integrator.hpp) from `start`, without a stick line; or,
+/// for the kind of relative_frame, (theta, v) from rest (stuck at theta = 0, as monte_carlo's initial_state =
+/// "rest") with the stick line, `grid` in (theta, v = Omega - q_f'), `start` unused; the snapshots then hold theta
+/// as x and the free DOF's speed q_f' as the rate.
 Status path_integrate_second_order_transient(const ModelSystem& system, double S0, double noise_mean,
                                              const path_integration::GridSpec& grid, double tau,
                                              const TransientStart& start,

@@ -187,3 +187,80 @@ TEST_CASE("transient path integration: a rotor released from stick against monte
   released.steps = {80, 400, 800, 1600};
   rotor_against_monte_carlo(1000, 4e-4, released);
 }
+
+// The lumped stick-slip pendulum (two_inertia_pendulum, the top at Omega = 1 rad/s) from rest, through the 2-D engine
+// with the stick line (mc::relative_frame): stuck until the twist reaches theta_r = 0.98 rad at t = 0.98 s (a step
+// instant, so the release is a whole step), one slip stage, then the first re-sticking, against monte_carlo's Heun
+// with the stick events, within k = 3 SE. The run stops before the re-stuck probability is released again: a release
+// inside a step leaves the engine a kernel of the rest of the step, which falls between the nodes when that rest is
+// short (docs/path-integration.md section 9).
+TEST_CASE("transient path integration: the stick-slip pendulum's stick line against monte_carlo's Heun", "[models]") {
+  auto friction = make_plugin<drillsim::FrictionLaw>(
+      "coulomb", {{"static_coefficient", 1.0}, {"kinetic_coefficient", 0.5}, {"stick_tolerance", 0.01}});
+  auto pendulum = make_plugin<drillsim::ElementModel>("two_inertia_pendulum", {{"top_inertia", 1.0},
+                                                                               {"bha_inertia", 1.0},
+                                                                               {"stiffness", 1.0},
+                                                                               {"damping", 0.02},
+                                                                               {"top_speed", 1.0},
+                                                                               {"weight_on_bit", 1.0},
+                                                                               {"bit_radius", 1.0}});
+  mc::ModelSystem system;
+  REQUIRE(mc::make_system(*pendulum, friction.get(), system));
+  mc::RelativeFrame frame;
+  REQUIRE(mc::relative_frame(system, frame));
+  CHECK(frame.release_position == Approx(0.98));  // (F_N r mu_s - c Omega) / k
+  const double S0 = 0.003, tau = 0.245;
+  pie::GridSpec grid;
+  grid.x_min = -1.5, grid.x_max = 3.0, grid.x_cells = 100;
+  grid.v_min = 1.0 - 3.0, grid.v_max = 1.0 + 1.0, grid.v_cells = 80;  // v = Omega - bit speed, bit in [-1, 3]
+  const std::vector<std::uint64_t> steps = {2, 4, 8, 16, 20, 24, 26};
+  std::vector<mc::TransientSnapshot> snaps;
+  REQUIRE(mc::path_integrate_second_order_transient(system, S0, 0.0, grid, tau, {}, steps, snaps));
+
+  mc::StickRule rule;
+  REQUIRE(mc::make_stick_rule(system, rule));
+  const std::size_t samples = 2000, n = 2;
+  const double dt = 1e-3;
+  std::vector<double> q(n * samples), v(n * samples), xi(samples);
+  mc::start_at_rest(system, samples, q.data(), v.data());
+  mc::StickBlock sticks;
+  mc::start_stick(system, rule, samples, v.data(), 8, sticks);
+  mc::Workspace work;
+  const double amplitude = std::sqrt(2.0 * marked_pi * S0 / dt);
+  std::uint64_t step = 0;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const auto target = static_cast<std::uint64_t>(std::llround(static_cast<double>(steps[k]) * tau / dt));
+    for (; step < target; ++step) {
+      drillsim::standard_normals_across_samples({20261225, 3, 0, step}, samples, xi.data());
+      for (double& value : xi) value *= amplitude;
+      REQUIRE(mc::step_with_stick(system, rule, mc::Scheme::heun, samples, static_cast<double>(step) * dt, dt, q.data(),
+                                  v.data(), xi.data(), {}, sticks, work));
+    }
+    double stuck = 0.0, sum = 0.0, sum2 = 0.0, twist = 0.0, twist2 = 0.0;
+    for (std::size_t i = 0; i < samples; ++i) {
+      stuck += sticks.contacts[0].sticking(i) ? 1.0 : 0.0;
+      const double speed = v[frame.free * samples + i],
+                   theta = q[frame.driven * samples + i] - q[frame.free * samples + i];
+      sum += speed, sum2 += speed * speed, twist += theta, twist2 += theta * theta;
+    }
+    const double count = static_cast<double>(samples), p = stuck / count, mean = sum / count,
+                 mean_twist = twist / count;
+    const double p_se = std::sqrt(std::max(p * (1.0 - p), 1.0 / count) / count);
+    const double mean_se = std::sqrt((sum2 / count - mean * mean) / (count - 1.0));
+    const double twist_se = std::sqrt(std::max(twist2 / count - mean_twist * mean_twist, 1e-12) / (count - 1.0));
+    const mc::TransientSnapshot& s = snaps[k];
+    INFO("t = " << s.time << " s: PI stick " << s.stick_mass << " speed " << s.mean_v << " twist " << s.mean_x
+                << "; MC stick " << p << " +- " << p_se << " speed " << mean << " +- " << mean_se << " twist "
+                << mean_twist << " +- " << twist_se);
+    CHECK(std::abs(s.stick_mass - p) < 3.0 * p_se);
+    // The means carry the PI's bias at the release: right after it, paths dip back across u = 0 within ~0.1 s and
+    // the reversed friction (eq 4.8) kicks them forward, which the one step of 0.245 s from the release point
+    // represents by reflecting the kernel about the line (the chapter solver's release_substeps resolve it on a
+    // window grid). Measured: |PI - MC| <= 0.011 rad in the twist, 0.013 rad/s in the bit speed, the same at
+    // MC's dt = 2.5e-4 s (so not MC's step); the linear solution without the reversal is the PI's to 4e-4.
+    // Bound: 3 SE plus that measured bias rounded up to 0.015.
+    CHECK(std::abs(s.mean_v - mean) < 3.0 * mean_se + 0.015);
+    CHECK(std::abs(s.mean_x - mean_twist) < 3.0 * twist_se + 0.015);
+    CHECK(s.outflow < 1e-5);
+  }
+}

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # `drillsim check` on model_path_integration (docs/path-integration.md section 9): a model of more than one DOF,
 # a bit-rock contact, a coloured input, a step whose kernel the grid cannot resolve, an output instant off the step
-# grid and a stick point off a cell boundary are refused (exit 2, file:line, the key, what would serve); the shipped
-# config passes.
+# grid, a stick point off a cell boundary and a pendulum start other than rest are refused (exit 2, file:line, the
+# key, what would serve); the shipped configs pass.
 # Usage: model_transient_check.sh DRILLSIM SOURCE_DIR
 set -u
 drillsim=$1 source=$2
@@ -32,7 +32,7 @@ sed '/^\[model\]/,$d' "$config" >"$work/head.toml"
   printf 'damping = 0.2\ntop_drive = "torque"\nmotor_torque = 0.4\nweight_on_bit = 1.0\nbit_radius = 1.0\n\n'
   printf '[friction]\nplugin = "coulomb"\n\n[excitation]\nplugin = "white_noise"\nS0 = 0.008\nunit = "N m"\n'
 } >"$work/pendulum.toml"
-expect "two DOFs refused" 2 "pendulum.toml:[0-9]*:[0-9]*: \[model\] plugin: the model has 2 DOFs, a state of dimension 4.*monte_carlo" \
+expect "two free DOFs refused" 2 "pendulum.toml:[0-9]*:[0-9]*: \[model\] plugin: the model has 2 DOFs (2 free of a prescribed speed), a state of dimension 4.*monte_carlo" \
   "$work/pendulum.toml"
 {
   cat "$work/head.toml"
@@ -52,4 +52,8 @@ expect "output off the step grid refused" 2 "\[solver\] output_times: an output 
   --set 'solver.output_times=[1.005]'
 expect "stick point off a cell boundary refused" 2 "\[solver\] rate_cells: the friction contact's stick point" "$config" \
   --set solver.rate_cells=401
+pendulum=$source/configs/benchmarks/pendulum_stick_slip_transient_path_integration.toml
+expect "stick-slip pendulum passes" 0 "" "$pendulum"
+expect "stick-slip pendulum starts from rest only" 2 "\[solver\] initial_rate: the pendulum with a prescribed top speed starts from rest" \
+  "$pendulum" --set solver.initial_rate=0.5
 [ "$failures" -eq 0 ]

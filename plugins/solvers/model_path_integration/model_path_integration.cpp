@@ -112,19 +112,14 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
  private:
   struct Setup : mc::ModelSetup {
     double kernel_ratio = NAN;  // the step's kernel sd over the widest node gap (x for second order, rate first)
+    bool relative = false;      // the lumped stick-slip pendulum (mc::relative_frame): x is the twist theta
+    double omega = 0.0;         // its top speed
+    std::size_t free = 0;       // its free DOF (0 for a one-DOF model)
   };
 
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
     // What the general path integration cannot serve, named before the shared set-up refuses it in its own terms.
     const auto* model = context.get<drillsim::ElementModel>("model");
-    if (model->dof_count() != 1)
-      return report.error_at(
-          "model", "plugin",
-          "the model has " + std::to_string(model->dof_count()) + " DOFs, a state of dimension " +
-              std::to_string(model->order() == drillsim::ModelOrder::first ? model->dof_count()
-                                                                           : 2 * model->dof_count()) +
-              ": path integration serves a 2-D state (one DOF of second order) or a 1-D first-order state; "
-              "monte_carlo or statistical_linearisation serve this model");
     for (const drillsim::ContactPoint& contact : model->contacts())
       if (contact.law == drillsim::ContactPoint::Law::bit_rock)
         return report.error_at("model", "plugin",
@@ -139,10 +134,33 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                              "integration needs a Markov state, which a coloured input is not; give white_noise, or "
                              "run monte_carlo, which serves any input");
     if (!mc::set_up_model(context, report, {"model_path_integration", ""}, dt_, setup)) return;
-    const Status fits = mc::check_transient_path_integrable(setup.system);
-    if (!fits) return report.error_at("model", "plugin", fits.message());
     const mc::ModelSystem& s = setup.system;
-    const double m = s.mass(0, 0);
+    const bool pendulum = s.dofs == 2 && s.driven_dofs.size() == 1;
+    if (s.dofs != 1 && !pendulum) {
+      const std::size_t free = s.free_dofs.size(), dimension = s.first_order ? free : 2 * free;
+      return report.error_at("model", "plugin",
+                             "the model has " + std::to_string(s.dofs) + " DOFs (" + std::to_string(free) +
+                                 " free of a prescribed speed), a state of dimension " + std::to_string(dimension) +
+                                 ": path integration serves a 2-D state (one DOF of second order, or the lumped "
+                                 "stick-slip pendulum with its top at a prescribed speed) or a 1-D first-order "
+                                 "state; monte_carlo or statistical_linearisation serve this model");
+    }
+    const Status fits = mc::check_transient_path_integrable(s);
+    if (!fits) return report.error_at("model", "plugin", fits.message());
+    if (pendulum) {
+      mc::RelativeFrame frame;
+      (void)mc::relative_frame(s, frame);
+      setup.omega = frame.omega;
+      setup.free = frame.free;
+      setup.relative = true;
+      setup.unit = mc::coordinate_unit(*model, frame.free);
+      if (start_.mean_v != 0.0 || start_.sd_v != 0.0 || start_.mean_x != 0.0 || start_.sd_x != 0.0)
+        report.error("initial_rate",
+                     "the pendulum with a prescribed top speed starts from rest (stuck, no twist), as monte_carlo's "
+                     "initial_state = \"rest\": leave the initial_* keys out");
+    }
+    const auto fi = static_cast<Eigen::Index>(setup.free);
+    const double m = s.mass(fi, fi);
     const double G = two_pi * setup.spectral_density / (m * m);
     if (!(G > 0.0)) return report.error_at("excitation", "S0", "path integration needs a positive noise intensity");
     if (s.first_order) {
@@ -171,14 +189,19 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       if ((start_.sd_x > 0.0) != (start_.sd_v > 0.0))
         report.error("initial_displacement_sd",
                      "the start is a point (both sd 0) or a 2-D Gaussian (both sd > 0), not a line");
-      pi::GridSpec spec = grid();
+      pi::GridSpec spec = grid(setup);
       const pi::Grid g(spec);
-      const pi::KernelResolution r = pi::x_kernel_resolution(G, tau_, s.stiffness(0, 0) / m, s.damping(0, 0) / m, g.x(),
-                                                             order_, g.dx(), x_max_ - x_min_);
+      const pi::KernelResolution r = pi::x_kernel_resolution(G, tau_, s.stiffness(fi, fi) / m, s.damping(fi, fi) / m,
+                                                             g.x(), order_, g.dx(), x_max_ - x_min_);
       setup.kernel_ratio = r.ratio;
       judge(report, r, "x_cells");
       if (!(start_.mean_x > x_min_ && start_.mean_x < x_max_))
         report.error("initial_displacement", "the start lies outside [x_min, x_max]");
+      if (setup.relative) {
+        const double ground = s.contacts.front().ground_speed;
+        if (!(ground >= rate_min_ && ground < rate_max_))
+          report.error("rate_min", "the contact's ground speed (the stick line) is outside [rate_min, rate_max)");
+      }
     }
     if (!(start_.mean_v > rate_min_ && start_.mean_v < rate_max_))
       report.error("initial_rate", "the start lies outside [rate_min, rate_max]");
@@ -192,10 +215,13 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       report.warning("tau", pi::describe(r, "tau", cells_key) + " (an error above the step's bias is likely)");
   }
 
-  [[nodiscard]] pi::GridSpec grid() const {
+  /// The 2-D grid; for the pendulum in (theta, v = Omega - q_f'), so the rate range [rate_min, rate_max] of the free
+  /// DOF's speed maps to v in [Omega - rate_max, Omega - rate_min].
+  [[nodiscard]] pi::GridSpec grid(const Setup& setup) const {
     pi::GridSpec spec;
     spec.x_min = x_min_, spec.x_max = x_max_, spec.x_cells = x_cells_;
     spec.v_min = rate_min_, spec.v_max = rate_max_, spec.v_cells = rate_cells_;
+    if (setup.relative) spec.v_min = setup.omega - rate_max_, spec.v_max = setup.omega - rate_min_;
     spec.order = order_;
     return spec;
   }
@@ -214,8 +240,8 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       DRILLSIM_TRY(mc::path_integrate_first_order_transient(s, setup.spectral_density, setup.noise_mean, g, tau_,
                                                             start_, outputs, snaps));
     } else {
-      DRILLSIM_TRY(mc::path_integrate_second_order_transient(s, setup.spectral_density, setup.noise_mean, grid(), tau_,
-                                                             start_, outputs, snaps));
+      DRILLSIM_TRY(mc::path_integrate_second_order_transient(s, setup.spectral_density, setup.noise_mean, grid(setup),
+                                                             tau_, start_, outputs, snaps));
     }
     sink.scalar("excitation_S0", setup.spectral_density);
     sink.scalar("tau_s", tau_);
@@ -230,7 +256,10 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
         return Status::error(drillsim::StatusCode::diverged,
                              "model_path_integration: probability " + std::to_string(snap.outflow) +
                                  " has left the grid by t = " + std::to_string(snap.time) +
-                                 " s, above 'max_outside': widen [rate_min, rate_max] (or [x_min, x_max])");
+                                 " s, above 'max_outside': widen [rate_min, rate_max] (or [x_min, x_max])" +
+                                 (snap.outflow_bound.empty() ? std::string()
+                                                             : " (most through the engine's " + snap.outflow_bound +
+                                                                   "; v = top speed - rate for the pendulum)"));
       const std::string prefix = "transient." + std::to_string(k);
       sink.scalar(prefix + ".time_s", snap.time);
       if (!s.first_order) {
