@@ -114,6 +114,14 @@ class SecondOrderSystem final : public path_integration::System {
 
 }  // namespace
 
+std::vector<Slot> path_integration_slots(const std::string& model_doc) {
+  return {{"model", PluginKind::element_model, true, false, model_doc},
+          {"excitation", PluginKind::random_input, true, false, "white noise at the model's 'excitation' DOF",
+           RandomNature::process},
+          {"friction", PluginKind::friction_law, false, false,
+           "the law of the model's friction contact (required when the model has one)"}};
+}
+
 Status check_path_integrable(const ModelSystem& s) {
   if (s.dofs != 1)
     return Status::invalid("[model] has " + std::to_string(s.dofs) +
@@ -360,6 +368,39 @@ Status path_integrate_first_order_transient(const ModelSystem& s, double S0, dou
   });
 }
 
+namespace {
+
+/// Steps a started 2-D march to each output step and takes its moments there: x as is, the rate as
+/// rate_offset + rate_sign v (the pendulum's q_f' = Omega - v; a one-DOF model's v), the stick line's probability,
+/// the outflow and the bound most of it left through.
+void march_to_outputs(path_integration::PathIntegrator& march, double tau, const std::vector<std::uint64_t>& steps,
+                      double rate_offset, double rate_sign, std::vector<TransientSnapshot>& out) {
+  std::uint64_t done = 0;
+  path_integration::StepReport report;
+  for (std::uint64_t target : steps) {
+    for (; done < target; ++done) report = march.step(tau);
+    const path_integration::Gaussian g = march.total_moments();
+    TransientSnapshot snap;
+    snap.time = static_cast<double>(done) * tau;
+    snap.mean_x = g.mean_x;
+    snap.second_moment_x = g.var_x + g.mean_x * g.mean_x;
+    snap.mean_v = rate_offset + rate_sign * g.mean_v;
+    snap.second_moment_v = g.var_v + snap.mean_v * snap.mean_v;
+    snap.stick_mass = march.line_total();
+    snap.outflow = march.outflow();
+    std::size_t side = 0;
+    for (std::size_t b = 1; b < path_integration::bound_count; ++b)
+      if (march.outflow(static_cast<path_integration::Bound>(b)) >
+          march.outflow(static_cast<path_integration::Bound>(side)))
+        side = b;
+    snap.outflow_bound = snap.outflow > 0.0 ? path_integration::bound_names[side] : "";
+    snap.sigma_per_node = done > 0 ? report.sigma_x_per_node : NAN;  // NaN for a nonlinear kernel
+    out.push_back(snap);
+  }
+}
+
+}  // namespace
+
 Status path_integrate_second_order_transient(const ModelSystem& s, double S0, double noise_mean,
                                              const path_integration::GridSpec& spec, double tau,
                                              const TransientStart& start,
@@ -392,28 +433,7 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
         march.start_stuck({{0.0, 1.0}}, 0.0);
       else
         march.start_point(0.0, frame.omega, 0.0);
-      std::uint64_t done = 0;
-      path_integration::StepReport report;
-      for (std::uint64_t target : output_steps) {
-        for (; done < target; ++done) report = march.step(tau);
-        const path_integration::Gaussian g = march.total_moments();
-        TransientSnapshot snap;
-        snap.time = static_cast<double>(done) * tau;
-        snap.mean_x = g.mean_x;
-        snap.second_moment_x = g.var_x + g.mean_x * g.mean_x;
-        snap.mean_v = frame.omega - g.mean_v;  // q_f' = Omega - v
-        snap.second_moment_v = g.var_v + snap.mean_v * snap.mean_v;
-        snap.stick_mass = march.line_total();
-        snap.outflow = march.outflow();
-        std::size_t side = 0;
-        for (std::size_t b = 1; b < path_integration::bound_count; ++b)
-          if (march.outflow(static_cast<path_integration::Bound>(b)) >
-              march.outflow(static_cast<path_integration::Bound>(side)))
-            side = b;
-        snap.outflow_bound = path_integration::bound_names[side];
-        snap.sigma_per_node = NAN;
-        out.push_back(snap);
-      }
+      march_to_outputs(march, tau, output_steps, frame.omega, -1.0, out);  // q_f' = Omega - v
     });
   }
   if ((start.sd_x > 0.0) != (start.sd_v > 0.0))
@@ -434,21 +454,7 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
     } else {
       march.start_point(start.mean_x, start.mean_v, 0.0);
     }
-    std::uint64_t done = 0;
-    path_integration::StepReport report;
-    for (std::uint64_t target : output_steps) {
-      for (; done < target; ++done) report = march.step(tau);
-      const path_integration::Gaussian g = march.total_moments();
-      TransientSnapshot snap;
-      snap.time = static_cast<double>(done) * tau;
-      snap.mean_x = g.mean_x;
-      snap.second_moment_x = g.var_x + g.mean_x * g.mean_x;
-      snap.mean_v = g.mean_v;
-      snap.second_moment_v = g.var_v + g.mean_v * g.mean_v;
-      snap.outflow = march.outflow();
-      snap.sigma_per_node = done > 0 ? report.sigma_x_per_node : NAN;
-      out.push_back(snap);
-    }
+    march_to_outputs(march, tau, output_steps, 0.0, 1.0, out);
   });
 }
 

@@ -81,6 +81,19 @@ TEST_CASE("transient path integration: the linear oscillator's moments against t
 
 namespace {
 
+/// monte_carlo's engine from `step` to `target` steps of dt: stochastic Heun with the stick events, the white-noise
+/// force amplitude U per step (amplitude = sqrt(2 pi S0 / dt)) from the counter-based stream `stream`.
+void advance_monte_carlo(const mc::ModelSystem& system, const mc::StickRule& rule, std::size_t samples, double dt,
+                         double amplitude, std::uint64_t stream, std::uint64_t target, std::uint64_t& step, double* q,
+                         double* v, std::vector<double>& xi, mc::StickBlock& sticks, mc::Workspace& work) {
+  for (; step < target; ++step) {
+    drillsim::standard_normals_across_samples({20261225, stream, 0, step}, samples, xi.data());
+    for (double& value : xi) value *= amplitude;
+    REQUIRE(mc::step_with_stick(system, rule, mc::Scheme::heun, samples, static_cast<double>(step) * dt, dt, q, v,
+                                xi.data(), {}, sticks, work));
+  }
+}
+
 /// One rigid-rotor case: the applied torque, the start and the PI grid.
 struct RotorCase {
   double applied_torque = 0.3;              // N m
@@ -131,12 +144,7 @@ void rotor_against_monte_carlo(std::size_t samples, double dt, const RotorCase& 
   std::uint64_t step = 0;
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const auto target = static_cast<std::uint64_t>(std::llround(static_cast<double>(steps[k]) * tau / dt));
-    for (; step < target; ++step) {
-      drillsim::standard_normals_across_samples({20261225, 2, 0, step}, samples, xi.data());
-      for (double& value : xi) value *= amplitude;
-      REQUIRE(mc::step_with_stick(system, rule, mc::Scheme::heun, samples, static_cast<double>(step) * dt, dt, nullptr,
-                                  v.data(), xi.data(), {}, sticks, work));
-    }
+    advance_monte_carlo(system, rule, samples, dt, amplitude, 2, target, step, nullptr, v.data(), xi, sticks, work);
     double stuck = 0.0, sum = 0.0, sum2 = 0.0;
     for (std::size_t i = 0; i < samples; ++i) {
       stuck += sticks.contacts[0].sticking(i) ? 1.0 : 0.0;
@@ -230,12 +238,7 @@ TEST_CASE("transient path integration: the stick-slip pendulum's stick line agai
   std::uint64_t step = 0;
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const auto target = static_cast<std::uint64_t>(std::llround(static_cast<double>(steps[k]) * tau / dt));
-    for (; step < target; ++step) {
-      drillsim::standard_normals_across_samples({20261225, 3, 0, step}, samples, xi.data());
-      for (double& value : xi) value *= amplitude;
-      REQUIRE(mc::step_with_stick(system, rule, mc::Scheme::heun, samples, static_cast<double>(step) * dt, dt, q.data(),
-                                  v.data(), xi.data(), {}, sticks, work));
-    }
+    advance_monte_carlo(system, rule, samples, dt, amplitude, 3, target, step, q.data(), v.data(), xi, sticks, work);
     double stuck = 0.0, sum = 0.0, sum2 = 0.0, twist = 0.0, twist2 = 0.0;
     for (std::size_t i = 0; i < samples; ++i) {
       stuck += sticks.contacts[0].sticking(i) ? 1.0 : 0.0;

@@ -68,11 +68,8 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     };
   }
   static std::vector<drillsim::Slot> slots() {
-    return {{"model", drillsim::PluginKind::element_model, true, false, "a one-DOF element model (ABI 4 contract)"},
-            {"excitation", drillsim::PluginKind::random_input, true, false,
-             "white noise at the model's 'excitation' DOF", drillsim::RandomNature::process},
-            {"friction", drillsim::PluginKind::friction_law, false, false,
-             "the law of the model's friction contact (required when the model has one)"}};
+    return mc::path_integration_slots(
+        "a one-DOF element model, or the stick-slip pendulum with its top at a prescribed speed (ABI 4 contract)");
   }
 
   explicit ModelPathIntegration(const drillsim::ParameterSet& p)

@@ -57,11 +57,7 @@ class StationaryPathIntegration final : public mc::ContractSolver<StationaryPath
     };
   }
   static std::vector<drillsim::Slot> slots() {
-    return {{"model", drillsim::PluginKind::element_model, true, false, "a one-DOF element model (ABI 4 contract)"},
-            {"excitation", drillsim::PluginKind::random_input, true, false,
-             "white noise at the model's 'excitation' DOF", drillsim::RandomNature::process},
-            {"friction", drillsim::PluginKind::friction_law, false, false,
-             "the law of the model's friction contact (required when the model has one)"}};
+    return mc::path_integration_slots("a one-DOF element model (ABI 4 contract)");
   }
 
   explicit StationaryPathIntegration(const drillsim::ParameterSet& p)
