@@ -122,6 +122,23 @@ std::vector<Slot> path_integration_slots(const std::string& model_doc) {
            "the law of the model's friction contact (required when the model has one)"}};
 }
 
+Schema path_integration_grid_keys() {
+  return {
+      real("dt", "s", "step at which the white-noise input is read to find its density S0").above(0.0),
+      real("tau", "s", "path-integration step (the short-time Gaussian's time)").above(0.0),
+      real("rate_min", "m/s or rad/s", "low end of the grid's rate axis"),
+      real("rate_max", "m/s or rad/s", "high end of the grid's rate axis"),
+      integer("rate_cells", "cells of the rate axis").at_least(2),
+      real("x_min", "m or rad", "low end of the displacement axis (second-order models only)")
+          .optional_without_default(),
+      real("x_max", "m or rad", "high end of the displacement axis (second-order models only)")
+          .optional_without_default(),
+      integer("x_cells", "cells of the displacement axis (second-order models only)")
+          .at_least(2)
+          .optional_without_default(),
+  };
+}
+
 Status check_path_integrable(const ModelSystem& s) {
   if (s.dofs != 1)
     return Status::invalid("[model] has " + std::to_string(s.dofs) +

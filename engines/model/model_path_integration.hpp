@@ -29,6 +29,8 @@ namespace drillsim::model_mc {
 /// The slots of the path-integration solvers over the contract (stationary_path_integration,
 /// model_path_integration): the model, white noise at its excitation DOF, the friction law of its contact.
 std::vector<Slot> path_integration_slots(const std::string& model_doc);
+/// Their common keys: dt (the white noise's S0), tau, the rate axis and the optional displacement axis.
+Schema path_integration_grid_keys();
 
 /// Refuses (invalid, saying why) a system the adapters cannot represent: more than one DOF, a prescribed speed.
 Status check_path_integrable(const ModelSystem& system);

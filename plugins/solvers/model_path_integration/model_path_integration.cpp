@@ -37,20 +37,9 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
   static drillsim::Schema schema() {
     using drillsim::integer;
     using drillsim::real;
-    return {
-        real("dt", "s", "step at which the white-noise input is read to find its density S0").above(0.0),
-        real("tau", "s", "path-integration step (the short-time Gaussian's time)").above(0.0),
+    drillsim::Schema schema = mc::path_integration_grid_keys();
+    const drillsim::Schema own = {
         drillsim::reals("output_times", "s", "marked instants after the start, each a whole number of tau steps"),
-        real("rate_min", "m/s or rad/s", "low end of the grid's rate axis"),
-        real("rate_max", "m/s or rad/s", "high end of the grid's rate axis"),
-        integer("rate_cells", "cells of the rate axis").at_least(2),
-        real("x_min", "m or rad", "low end of the displacement axis (second-order models only)")
-            .optional_without_default(),
-        real("x_max", "m or rad", "high end of the displacement axis (second-order models only)")
-            .optional_without_default(),
-        integer("x_cells", "cells of the displacement axis (second-order models only)")
-            .at_least(2)
-            .optional_without_default(),
         integer("gauss_points", "Gauss-Legendre nodes per cell and axis").within(1, 8).otherwise(std::int64_t{4}),
         real("initial_rate", "m/s or rad/s", "mean of the start's rate").otherwise(0.0),
         real("initial_rate_sd", "m/s or rad/s", "sd of the start's rate (0: deterministic)")
@@ -66,6 +55,8 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
             .within(0.0, 1.0)
             .otherwise(1e-6),
     };
+    schema.insert(schema.end(), own.begin(), own.end());
+    return schema;
   }
   static std::vector<drillsim::Slot> slots() {
     return mc::path_integration_slots(

@@ -34,19 +34,8 @@ class StationaryPathIntegration final : public mc::ContractSolver<StationaryPath
   static drillsim::Schema schema() {
     using drillsim::integer;
     using drillsim::real;
-    return {
-        real("dt", "s", "step at which the white-noise input is read to find its density S0").above(0.0),
-        real("tau", "s", "path-integration step (the short-time Gaussian's time)").above(0.0),
-        real("rate_min", "m/s or rad/s", "low end of the grid's rate axis"),
-        real("rate_max", "m/s or rad/s", "high end of the grid's rate axis"),
-        integer("rate_cells", "cells of the rate axis").at_least(2),
-        real("x_min", "m or rad", "low end of the displacement axis (second-order models only)")
-            .optional_without_default(),
-        real("x_max", "m or rad", "high end of the displacement axis (second-order models only)")
-            .optional_without_default(),
-        integer("x_cells", "cells of the displacement axis (second-order models only)")
-            .at_least(2)
-            .optional_without_default(),
+    drillsim::Schema schema = mc::path_integration_grid_keys();
+    const drillsim::Schema own = {
         real("duration", "s", "time stepped from the Gaussian-closure start (second-order models only)")
             .above(0.0)
             .optional_without_default(),
@@ -55,6 +44,8 @@ class StationaryPathIntegration final : public mc::ContractSolver<StationaryPath
                          "exact stationary moments to compare with: the Fokker-Planck density")
             .otherwise(std::string("none")),
     };
+    schema.insert(schema.end(), own.begin(), own.end());
+    return schema;
   }
   static std::vector<drillsim::Slot> slots() {
     return mc::path_integration_slots("a one-DOF element model (ABI 4 contract)");
