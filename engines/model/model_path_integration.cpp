@@ -1,9 +1,13 @@
 #include "model_path_integration.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
+#include "engines/model/contact_events.hpp"
+#include "engines/path_integration/first_order_transient.hpp"
 #include "engines/path_integration/path_integrator.hpp"
 #include "engines/path_integration/system.hpp"
 
@@ -110,6 +114,31 @@ class SecondOrderSystem final : public path_integration::System {
 
 }  // namespace
 
+std::vector<Slot> path_integration_slots(const std::string& model_doc) {
+  return {{"model", PluginKind::element_model, true, false, model_doc},
+          {"excitation", PluginKind::random_input, true, false, "white noise at the model's 'excitation' DOF",
+           RandomNature::process},
+          {"friction", PluginKind::friction_law, false, false,
+           "the law of the model's friction contact (required when the model has one)"}};
+}
+
+Schema path_integration_grid_keys() {
+  return {
+      real("dt", "s", "step at which the white-noise input is read to find its density S0").above(0.0),
+      real("tau", "s", "path-integration step (the short-time Gaussian's time)").above(0.0),
+      real("rate_min", "m/s or rad/s", "low end of the grid's rate axis"),
+      real("rate_max", "m/s or rad/s", "high end of the grid's rate axis"),
+      integer("rate_cells", "cells of the rate axis").at_least(2),
+      real("x_min", "m or rad", "low end of the displacement axis (second-order models only)")
+          .optional_without_default(),
+      real("x_max", "m or rad", "high end of the displacement axis (second-order models only)")
+          .optional_without_default(),
+      integer("x_cells", "cells of the displacement axis (second-order models only)")
+          .at_least(2)
+          .optional_without_default(),
+  };
+}
+
 Status check_path_integrable(const ModelSystem& s) {
   if (s.dofs != 1)
     return Status::invalid("[model] has " + std::to_string(s.dofs) +
@@ -189,6 +218,261 @@ Status path_integrate_second_order(const ModelSystem& s, double S0, double noise
   } catch (const std::exception& error) {
     return Status::failure(std::string("path integration: ") + error.what());
   }
+}
+
+namespace {
+
+/// The drift of relative_frame's (theta, v) (see the header), the friction continued at u = 0+ above the stick line
+/// (the engine drags or reflects what crosses it, so the drift only meets u < 0 inside an RK4 step: the chapter's
+/// SdofSlip does the same).
+class RelativeSystem final : public path_integration::System {
+ public:
+  RelativeSystem(const ModelSystem& s, const RelativeFrame& f, double S0, double noise_mean)
+      : s_(s),
+        f_(static_cast<Eigen::Index>(f.free)),
+        m_(s.mass(f_, f_)),
+        c_(s.damping(f_, f_)),
+        k_(s.stiffness(f_, f_)),
+        constant_(s.load(f_) + noise_mean - s.damping(f_, static_cast<Eigen::Index>(f.driven)) * f.omega),
+        omega_(f.omega),
+        G_(two_pi * S0 / (m_ * m_)) {}
+  void drift(const path_integration::DriftBlock& b) const override {
+    const ContactPoint& contact = s_.contacts.front();
+    std::vector<double> speed(b.count), mu(b.count), slope(b.count);
+    for (std::size_t i = 0; i < b.count; ++i) speed[i] = std::max(omega_ - b.v[i] - contact.ground_speed, 0.0);
+    FrictionRequest request;
+    request.count = b.count;
+    request.sliding_speed = speed.data();
+    request.coefficient = mu.data();
+    request.derivative = slope.data();
+    s_.friction->kinetic(request);
+    const double scale = contact.normal_force * contact.lever_arm;
+    for (std::size_t i = 0; i < b.count; ++i) {
+      const double rate = omega_ - b.v[i];  // q_f'
+      b.acceleration[i] = -(constant_ - c_ * rate + k_ * b.x[i] - scale * mu[i]) / m_;
+      if (b.d_dx != nullptr) b.d_dx[i] = -k_ / m_;
+      if (b.d_dv != nullptr) b.d_dv[i] = -(c_ + scale * slope[i]) / m_;
+    }
+  }
+  double noise_intensity() const override { return G_; }
+  path_integration::Linearity linearity() const override { return path_integration::Linearity::nonlinear; }
+
+ private:
+  const ModelSystem& s_;
+  Eigen::Index f_;
+  double m_, c_, k_, constant_, omega_, G_;
+};
+
+}  // namespace
+
+Status relative_frame(const ModelSystem& s, RelativeFrame& frame) {
+  if (!(s.dofs == 2 && s.driven_dofs.size() == 1 && s.free_dofs.size() == 1))
+    return Status::invalid("[model] is not two DOFs of which one is driven at a prescribed speed");
+  frame.driven = s.driven_dofs.front(), frame.free = s.free_dofs.front(), frame.omega = s.driven_speed.front();
+  const auto f = static_cast<Eigen::Index>(frame.free), d = static_cast<Eigen::Index>(frame.driven);
+  if (s.contacts.size() != 1 || s.contacts.front().dof != frame.free)
+    return Status::invalid("[model]'s free DOF has no friction contact (or more than one)");
+  if (s.nonlinear) return Status::invalid("[model] has a nonlinear force, which sees the absolute angles");
+  if (s.excitation_dof != frame.free) return Status::invalid("[model]'s excitation is not on its free DOF");
+  const double kf = s.stiffness(f, f);
+  if (!(kf > 0.0) || std::abs(kf + s.stiffness(f, d)) > 1e-12 * kf)
+    return Status::invalid("[model]'s spring is not relative between the two DOFs (K_ff + K_fd != 0)");
+  if (s.mass(f, d) != 0.0) return Status::invalid("[model]'s free DOF is coupled through M");
+  if (!(frame.omega - s.contacts.front().ground_speed > 0.0))
+    return Status::invalid("[model]'s prescribed speed is not above the contact's ground speed");
+  StickRule rule;
+  DRILLSIM_TRY(make_stick_rule(s, rule));
+  const double g = s.contacts.front().ground_speed;
+  // r = b_f - C_ff g - C_fd Omega + K_ff theta reaches the capacity (eq 4.21).
+  frame.release_position =
+      (rule.capacity.front() - s.load(f) + s.damping(f, f) * g + s.damping(f, d) * frame.omega) / kf;
+  return Status::ok();
+}
+
+Status check_transient_path_integrable(const ModelSystem& s) {
+  if (s.dofs == 2 && s.driven_dofs.size() == 1) {
+    RelativeFrame frame;
+    const Status fits = relative_frame(s, frame);
+    if (!fits)
+      return Status::invalid(
+          fits.message() +
+          ": path integration serves two DOFs only as the lumped stick-slip pendulum (a top at a prescribed speed, a "
+          "relative spring, the friction contact on the other DOF); monte_carlo serves this model");
+    return Status::ok();
+  }
+  DRILLSIM_TRY(check_path_integrable(s));
+  if (s.contacts.size() > 1)
+    return Status::invalid("[model] has " + std::to_string(s.contacts.size()) +
+                           " friction contacts on its one DOF: the path integration holds one stick state");
+  if (!s.first_order && !s.contacts.empty())
+    return Status::invalid(
+        "[model] is of second order with a friction contact: its stick line (x, v) is not served by the general "
+        "transient path integration yet; the chapter-4 solver `path_integration` serves the single-DOF stick-slip "
+        "model (sdof_torsional), `monte_carlo` with contact_model = \"stick_slip\" any model");
+  return Status::ok();
+}
+
+namespace {
+
+/// Status from the engines' exceptions: a rule they refuse (invalid_argument) or a failure.
+template <class Body>
+Status guarded(Body&& body) {
+  try {
+    body();
+    return Status::ok();
+  } catch (const std::invalid_argument& error) {
+    return Status::invalid(error.what());
+  } catch (const std::exception& error) {
+    return Status::failure(std::string("path integration: ") + error.what());
+  }
+}
+
+Status check_output_steps(const std::vector<std::uint64_t>& steps) {
+  if (steps.empty()) return Status::invalid("no output instant");
+  for (std::size_t k = 1; k < steps.size(); ++k)
+    if (steps[k] <= steps[k - 1]) return Status::invalid("the output instants are not ascending");
+  return Status::ok();
+}
+
+}  // namespace
+
+Status path_integrate_first_order_transient(const ModelSystem& s, double S0, double noise_mean,
+                                            const path_integration::ScalarGridSpec& grid, double tau,
+                                            const TransientStart& start, const std::vector<std::uint64_t>& output_steps,
+                                            std::vector<TransientSnapshot>& out) {
+  DRILLSIM_TRY(check_transient_path_integrable(s));
+  if (!s.first_order) return Status::invalid("[model] is of second order: its state is (x, v), not a rate");
+  DRILLSIM_TRY(check_output_steps(output_steps));
+  std::optional<path_integration::StickPoint> stick;
+  if (!s.contacts.empty()) {
+    // The stick rule monte_carlo's contact_model = "stick_slip" applies (contact_events.hpp): capacity F_N r mu_s
+    // (eq 4.21), the law's tolerance e (eq 4.10), and the force the contact must hold at u = 0, r = M a without the
+    // friction and without the random force (the static friction takes up the noise, as W(t) in eq 4.22).
+    StickRule rule;
+    DRILLSIM_TRY(make_stick_rule(s, rule));
+    ModelSystem bare = s;
+    bare.contacts.clear();
+    const OneDofDrift holding(bare, 0.0);
+    const double ground = s.contacts.front().ground_speed;
+    double a = 0.0;
+    holding(1, nullptr, &ground, &a, nullptr, nullptr);
+    const double r = holding.mass() * a;
+    path_integration::StickPoint point;
+    point.velocity = ground;
+    point.tolerance = rule.tolerance;
+    point.holds = stick_slip::holds(r, rule.capacity.front());
+    point.release_direction = r >= 0.0 ? 1 : -1;
+    stick = point;
+  }
+  out.clear();
+  return guarded([&] {
+    const FirstOrderSystem system(s, S0, noise_mean);
+    path_integration::ScalarTransient march(system, grid, stick);
+    march.start_gaussian(start.mean_v, start.sd_v);
+    std::uint64_t done = 0;
+    for (std::uint64_t target : output_steps) {
+      path_integration::ScalarTransientReport r = march.report();
+      for (; done < target; ++done) r = march.step(tau);
+      TransientSnapshot snap;
+      snap.time = static_cast<double>(done) * tau;
+      snap.mean_v = r.mean;
+      snap.second_moment_v = r.second_moment;
+      snap.stick_mass = r.stick_mass;
+      snap.outflow = r.outflow;
+      snap.sigma_per_node = done > 0 ? r.sigma_per_node : NAN;
+      out.push_back(snap);
+    }
+  });
+}
+
+namespace {
+
+/// Steps a started 2-D march to each output step and takes its moments there: x as is, the rate as
+/// rate_offset + rate_sign v (the pendulum's q_f' = Omega - v; a one-DOF model's v), the stick line's probability,
+/// the outflow and the bound most of it left through.
+void march_to_outputs(path_integration::PathIntegrator& march, double tau, const std::vector<std::uint64_t>& steps,
+                      double rate_offset, double rate_sign, std::vector<TransientSnapshot>& out) {
+  std::uint64_t done = 0;
+  path_integration::StepReport report;
+  for (std::uint64_t target : steps) {
+    for (; done < target; ++done) report = march.step(tau);
+    const path_integration::Gaussian g = march.total_moments();
+    TransientSnapshot snap;
+    snap.time = static_cast<double>(done) * tau;
+    snap.mean_x = g.mean_x;
+    snap.second_moment_x = g.var_x + g.mean_x * g.mean_x;
+    snap.mean_v = rate_offset + rate_sign * g.mean_v;
+    snap.second_moment_v = g.var_v + snap.mean_v * snap.mean_v;
+    snap.stick_mass = march.line_total();
+    snap.outflow = march.outflow();
+    std::size_t side = 0;
+    for (std::size_t b = 1; b < path_integration::bound_count; ++b)
+      if (march.outflow(static_cast<path_integration::Bound>(b)) >
+          march.outflow(static_cast<path_integration::Bound>(side)))
+        side = b;
+    snap.outflow_bound = snap.outflow > 0.0 ? path_integration::bound_names[side] : "";
+    snap.sigma_per_node = done > 0 ? report.sigma_x_per_node : NAN;  // NaN for a nonlinear kernel
+    out.push_back(snap);
+  }
+}
+
+}  // namespace
+
+Status path_integrate_second_order_transient(const ModelSystem& s, double S0, double noise_mean,
+                                             const path_integration::GridSpec& spec, double tau,
+                                             const TransientStart& start,
+                                             const std::vector<std::uint64_t>& output_steps,
+                                             std::vector<TransientSnapshot>& out) {
+  DRILLSIM_TRY(check_transient_path_integrable(s));
+  if (s.first_order) return Status::invalid("[model] is of first order: its state is one rate, not (x, v)");
+  DRILLSIM_TRY(check_output_steps(output_steps));
+  RelativeFrame frame;
+  if (s.dofs == 2 && relative_frame(s, frame)) {
+    out.clear();
+    return guarded([&] {
+      const RelativeSystem system(s, frame, S0, noise_mean);
+      const path_integration::Grid grid(spec);
+      const ContactPoint& contact = s.contacts.front();
+      StickRule rule;
+      if (!make_stick_rule(s, rule)) throw std::invalid_argument("the stick rule");
+      path_integration::StickLine line;
+      line.velocity = frame.omega - contact.ground_speed;    // q_f' = g
+      line.entry_velocity = line.velocity - rule.tolerance;  // eq 4.10: stick is entered at |u| = e
+      line.release_position = frame.release_position;        // eq 4.23
+      path_integration::Options options;
+      // Where the contact cannot hold (eq 4.21) a path that reaches the line slips through and the reversed friction
+      // (eq 4.8) pushes it back at once, as monte_carlo integrates it: reflected, as the chapter-4 solver does.
+      options.reflect_unheld = true;
+      path_integration::PathIntegrator march(system, grid, line, options);
+      // From rest (monte_carlo's initial_state = "rest"): q = 0, q_f' = 0, stuck at theta = 0 when g = 0 and the
+      // contact holds there; otherwise a point on the line that slips at the first step.
+      if (contact.ground_speed == 0.0 && frame.release_position > 0.0)
+        march.start_stuck({{0.0, 1.0}}, 0.0);
+      else
+        march.start_point(0.0, frame.omega, 0.0);
+      march_to_outputs(march, tau, output_steps, frame.omega, -1.0, out);  // q_f' = Omega - v
+    });
+  }
+  if ((start.sd_x > 0.0) != (start.sd_v > 0.0))
+    return Status::invalid("the start is a point (both sd 0) or a 2-D Gaussian (both sd > 0), not a line");
+  out.clear();
+  return guarded([&] {
+    const SecondOrderSystem system(s, S0, noise_mean);
+    const path_integration::Grid grid(spec);
+    path_integration::PathIntegrator march(system, grid, std::nullopt);
+    if (start.sd_x > 0.0) {
+      std::vector<double> density(grid.node_count());
+      for (std::size_t a = 0; a < grid.x_nodes(); ++a)
+        for (std::size_t b = 0; b < grid.v_nodes(); ++b) {
+          const double zx = (grid.x()[a] - start.mean_x) / start.sd_x, zv = (grid.v()[b] - start.mean_v) / start.sd_v;
+          density[grid.index(a, b)] = std::exp(-0.5 * (zx * zx + zv * zv));
+        }
+      march.start_density(density, 0.0);
+    } else {
+      march.start_point(start.mean_x, start.mean_v, 0.0);
+    }
+    march_to_outputs(march, tau, output_steps, 0.0, 1.0, out);
+  });
 }
 
 }  // namespace drillsim::model_mc

@@ -7,16 +7,30 @@
 //                           -> engines/path_integration/path_integrator.hpp, stepped from a Gaussian start to a
 //                              stationary state (no stick line: white noise on the DOF leaves no stick phase)
 // (G: E[dB^2] = 2 pi S0 dt for the force, docs/benchmarks.md; seed eq 4.35.)
+// The transient runs (the `model_path_integration` solver) march either state from a deterministic or Gaussian start
+// and report the moments at marked steps; a first-order model's friction contact is a stick point that holds
+// probability (engines/path_integration/first_order_transient.hpp), by the rule monte_carlo's contact_model =
+// "stick_slip" applies (engines/model/contact_events.hpp: capacity F_N r mu_s, tolerance e, the random force taken
+// up by the static friction in stick).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engines/model/model_system.hpp"
 #include "engines/path_integration/first_order.hpp"
 #include "engines/path_integration/grid.hpp"
 
 namespace drillsim::model_mc {
+
+/// The slots of the path-integration solvers over the contract (stationary_path_integration,
+/// model_path_integration): the model, white noise at its excitation DOF, the friction law of its contact.
+std::vector<Slot> path_integration_slots(const std::string& model_doc);
+/// Their common keys: dt (the white noise's S0), tau, the rate axis and the optional displacement axis.
+Schema path_integration_grid_keys();
 
 /// Refuses (invalid, saying why) a system the adapters cannot represent: more than one DOF, a prescribed speed.
 Status check_path_integrable(const ModelSystem& system);
@@ -41,5 +55,60 @@ struct SecondOrderRun {
 Status path_integrate_second_order(const ModelSystem& system, double S0, double noise_mean,
                                    const path_integration::GridSpec& grid, double tau, std::size_t steps,
                                    const double start_mean[2], const double start_covariance[3], SecondOrderRun& out);
+
+/// The moments of the transient density at one marked instant. For a first-order model the rate is w and x is
+/// unused (NaN); stick_mass is the probability held on the stick point (0 without a contact).
+struct TransientSnapshot {
+  double time = 0.0;
+  double mean_x = NAN, second_moment_x = NAN;
+  double mean_v = 0.0, second_moment_v = 0.0;
+  double stick_mass = 0.0;
+  double outflow = 0.0;            // probability that left the grid, cumulative
+  std::string outflow_bound = {};  // the 2-D grid's bound most of it left through (x_min, x_max, v_min, v_max)
+  double sigma_per_node = NAN;     // the kernel's resolution at the last step (first order; 2-D: x, linear only)
+};
+
+/// The start: independent Gaussians (sd 0: deterministic) in x and v (first order: v is the rate, x unused).
+struct TransientStart {
+  double mean_x = 0.0, sd_x = 0.0, mean_v = 0.0, sd_v = 0.0;
+};
+
+/// The lumped stick-slip pendulum's kind (two_inertia_pendulum with top_drive = "speed"): two DOFs, one driven at
+/// a prescribed speed Omega, the other free with the friction contact, coupled only by a relative spring
+/// (K_ff + K_fd = 0, K_ff > 0) and damping, with no off-diagonal M entry in the free row and no nonlinear force.
+/// In the twist theta = q_d - q_f and v = Omega - q_f' its state is 2-D and autonomous:
+///   theta' = v,  v' = -(b_f + mean_xi - C_ff q_f' - C_fd Omega + K_ff theta - F_N r mu(|u|) sgn u) / M_ff + noise,
+/// u = q_f' - g, the chapter-4 form (eqs 4.21, 4.22) with the stick line v = Omega - g entered at Omega - g - e
+/// (eq 4.10), along which stuck probability moves at theta' = Omega - g until the holding torque
+/// r = b_f - C_ff g - C_fd Omega + K_ff theta reaches the capacity F_N r mu_s (release at theta_r, eq 4.23).
+struct RelativeFrame {
+  std::size_t free = 0, driven = 0;
+  double omega = 0.0;             // the driven DOF's speed
+  double release_position = 0.0;  // theta_r
+};
+/// Whether `system` is of that kind (the reason in the Status when not).
+Status relative_frame(const ModelSystem& system, RelativeFrame& frame);
+
+/// Refuses (invalid, saying why and what would serve) a system the transient runs cannot represent: those of
+/// check_path_integrable (but the kind of relative_frame), a bit-rock contact, a one-DOF second-order model with a
+/// friction contact, more than one contact.
+Status check_transient_path_integrable(const ModelSystem& system);
+
+/// The first-order model's rate from `start` (mean_v, sd_v), stepped by tau; a snapshot after every step count in
+/// `output_steps` (ascending; 0 is the start).
+Status path_integrate_first_order_transient(const ModelSystem& system, double S0, double noise_mean,
+                                            const path_integration::ScalarGridSpec& grid, double tau,
+                                            const TransientStart& start, const std::vector<std::uint64_t>& output_steps,
+                                            std::vector<TransientSnapshot>& out);
+
+/// The second-order model's (x, v) by the 2-D engine (path_integrator.hpp) from `start`, without a stick line; or,
+/// for the kind of relative_frame, (theta, v) from rest (stuck at theta = 0, as monte_carlo's initial_state =
+/// "rest") with the stick line, `grid` in (theta, v = Omega - q_f'), `start` unused; the snapshots then hold theta
+/// as x and the free DOF's speed q_f' as the rate.
+Status path_integrate_second_order_transient(const ModelSystem& system, double S0, double noise_mean,
+                                             const path_integration::GridSpec& grid, double tau,
+                                             const TransientStart& start,
+                                             const std::vector<std::uint64_t>& output_steps,
+                                             std::vector<TransientSnapshot>& out);
 
 }  // namespace drillsim::model_mc
