@@ -12,6 +12,13 @@ namespace {
 constexpr int max_iterations = 50;
 constexpr double relative_tolerance = 1e-13;
 
+}  // namespace
+
+/// What contact_model = "stick_slip" decided for a contact and sample in the step (logged by commit_events()).
+enum class StructuralBlock::Decision : std::uint8_t { slip, hold, leave, enter, pass, reverse };
+
+namespace {
+
 /// The widest |i - j| with a non-zero entry in M, C or K.
 std::size_t half_bandwidth(const StructuralSystem& s) {
   std::size_t width = 0;
@@ -25,14 +32,14 @@ std::size_t half_bandwidth(const StructuralSystem& s) {
 
 }  // namespace
 
-std::string structural_refusal(const ModelSystem& s, const std::string& integrator) {
+std::string structural_refusal(const ModelSystem& s, const std::string& integrator, bool stick_events) {
   const std::string serve =
       "; write [integrator] plugin = \"stochastic_heun\" (or \"euler_maruyama\"), which serves it";
   if (s.first_order)
     return integrator + " steps second-order models (M q'' + C q' + K q = f) and this model is first order (M w' = f)" +
            serve;
-  if (!s.controlled_dofs.empty())
-    return integrator + " in monte_carlo runs models without a [controller] drive" + serve;
+  if (!s.controlled_dofs.empty() && !stick_events)
+    return integrator + " in monte_carlo runs a [controller] drive with contact_model = \"stick_slip\" only";
   return "";
 }
 
@@ -83,10 +90,14 @@ Status plan_structural(const ModelSystem& s, const TimeIntegrator& integrator, d
   }
 }
 
-Status StructuralBlock::start(const ModelSystem& system, const StructuralPlan& plan, std::size_t samples) {
+Status StructuralBlock::start(const ModelSystem& system, const StructuralPlan& plan, std::size_t samples,
+                              const StructuralStick* stick, const double* displacement, const double* velocity) {
   system_ = &system;
   plan_ = &plan;
   count_ = samples;
+  stick_ = stick != nullptr ? *stick : StructuralStick{};
+  if (stick_.block != nullptr && (!plan.iterate || stick_.rule == nullptr))
+    return Status::invalid("stick events on the structural path need a model with a friction contact");
   DRILLSIM_TRY(plan.plan->make_block(samples, block_));
   instant_ = dynamic_cast<const ForceInstantDisplacement*>(block_.get());
   if (plan.iterate && instant_ == nullptr)
@@ -94,9 +105,27 @@ Status StructuralBlock::start(const ModelSystem& system, const StructuralPlan& p
         "[integrator]'s blocks do not state the displacement at the force instant (drillsim::"
         "ForceInstantDisplacement), which a model with a nonlinear force needs");
   const std::size_t n = system.dofs, m = plan.interfaces.size(), nf = plan.free.size();
-  const std::vector<double> zero(nf * samples, 0.0);
+  std::vector<double> q0(nf * samples, 0.0), v0(nf * samples, 0.0);
+  for (std::size_t k = 0; k < nf; ++k)
+    for (std::size_t s = 0; s < samples; ++s) {
+      if (displacement != nullptr) q0[k * samples + s] = displacement[plan.free[k] * samples + s];
+      if (velocity != nullptr) v0[k * samples + s] = velocity[plan.free[k] * samples + s];
+    }
   load_ = plan.load;
-  block_->start(zero.data(), zero.data(), load_.data());
+  // A drive torque acts from t = 0: into the starting acceleration with it (InterfaceStart), where the block can.
+  auto* interface_start = dynamic_cast<InterfaceStart*>(block_.get());
+  if (stick_.drive.values != nullptr && interface_start == nullptr)
+    return Status::invalid(
+        "[integrator]'s blocks cannot start with interface forces (drillsim::InterfaceStart), which a [controller]'s "
+        "motor torque needs");
+  if (stick_.drive.values != nullptr) {
+    std::vector<double> forces(m * samples, 0.0);
+    const auto top = static_cast<std::size_t>(plan.reduced[stick_.drive.dof]);
+    std::copy_n(stick_.drive.values, samples, forces.data() + top * samples);
+    interface_start->start_with_forces(q0.data(), v0.data(), load_.data(), forces.data());
+  } else {
+    block_->start(q0.data(), v0.data(), load_.data());
+  }
   instant_time_ = 0.0;
   forces_.assign(m * samples, 0.0);
   if (plan.iterate) {
@@ -113,6 +142,22 @@ Status StructuralBlock::start(const ModelSystem& system, const StructuralPlan& p
     slope_.assign(samples, 0.0);
     zero_.assign(samples, 0.0);
     slipping_.assign(samples, 0);
+    friction_.assign(samples, 0.0);
+  }
+  if (stick_.block != nullptr) {
+    const std::size_t values = system.contacts.size() * samples;
+    mode_.assign(values, 0);
+    leave_direction_.assign(values, 0);
+    fraction_.assign(values, 1.0);
+    holding_.assign(values, 0.0);
+    lock_end_.assign(values, 0.0);
+    lock_previous_.assign(values, 0.0);
+    held_.assign(samples, 0);
+    position_.assign(samples, 0.0);
+    for (std::size_t k = 0; k < system.contacts.size(); ++k)
+      for (std::size_t s = 0; s < samples; ++s)
+        lock_previous_[k * samples + s] = (velocity != nullptr ? velocity[system.contacts[k].dof * samples + s] : 0.0) -
+                                          system.contacts[k].ground_speed;
   }
   return Status::ok();
 }
@@ -124,10 +169,12 @@ Status StructuralBlock::step(double time, const double* xi) {
   if (!plan_->iterate) {
     std::copy(xi, xi + count_, forces_.begin());  // the one interface DOF: the excitation
   } else {
+    xi_ = xi;
     DRILLSIM_TRY(solve_forces(at, xi));
   }
   block_->complete(forces_.data());
   instant_time_ = at;
+  if (stick_.block != nullptr) DRILLSIM_TRY(commit_events(at));
   return Status::ok();
 }
 
@@ -191,6 +238,11 @@ Status StructuralBlock::solve_forces(double time, const double* xi) {
       for (std::size_t s = 0; s < B; ++s)
         next_[j * B + s] =
             (system_->nonlinear ? -f_[plan_->free[j] * B + s] : 0.0) + (j == plan_->excitation_slot ? xi[s] : 0.0);
+    if (stick_.drive.values != nullptr) {
+      // The motor torque held over the step on its (lumped, free) DOF: part of that DOF's interface force.
+      double* row = next_.data() + static_cast<std::size_t>(plan_->reduced[stick_.drive.dof]) * B;
+      for (std::size_t s = 0; s < B; ++s) row[s] += stick_.drive.values[s];
+    }
     if (!system_->contacts.empty()) DRILLSIM_TRY(solve_contacts(time));
     for (std::size_t s = 0; s < B; ++s) {
       if (converged_[s] != 0) continue;
@@ -221,48 +273,162 @@ Status StructuralBlock::solve_forces(double time, const double* xi) {
 Status StructuralBlock::solve_contacts(double time) {
   const std::size_t m = plan_->interfaces.size(), B = count_;
   const double* Gv = plan_->plan->velocity_gain();
-  for (const ContactPoint& contact : system_->contacts) {
+  for (std::size_t k = 0; k < system_->contacts.size(); ++k) {
+    const ContactPoint& contact = system_->contacts[k];
     // Slot c is free DOF c (every free DOF is an interface DOF); a contact is never on a driven DOF (make_system).
     const auto c = static_cast<std::size_t>(plan_->reduced[contact.dof]);
-    const double h = Gv[c * m + c], scale = contact.normal_force * contact.lever_arm;
     // u0: the sliding speed at the force instant with every force of this iterate but this contact's friction.
     for (std::size_t s = 0; s < B; ++s) {
       double u = free_v_[c * B + s] - contact.ground_speed;
       for (std::size_t k = 0; k < m; ++k) u += Gv[c * m + k] * next_[k * B + s];
       target_[s] = u;
-      slip_[s] = std::abs(u);  // Newton's start on the slip branch: w = |u0|
     }
-    FrictionRequest request;
-    request.count = B;
-    request.coefficient = mu_.data();
-    request.derivative = slope_.data();
-    request.sliding_speed = zero_.data();  // mu(0+): the static branch holds while |u0| <= h S mu(0+)
-    system_->friction->kinetic(request);
-    for (std::size_t s = 0; s < B; ++s) slipping_[s] = std::abs(target_[s]) > h * scale * mu_[s] ? 1 : 0;
-    request.sliding_speed = slip_.data();
-    bool moved = true;
-    for (int iteration = 0; iteration < max_iterations && moved; ++iteration) {
-      system_->friction->kinetic(request);
-      moved = false;
-      for (std::size_t s = 0; s < B; ++s) {
-        if (slipping_[s] == 0) continue;
-        const double w = slip_[s], residual = w - std::abs(target_[s]) + h * scale * mu_[s];
-        // Newton on w - |u0| + h S mu(w); the step is kept inside (w / 2, ...) so w stays on the slip branch.
-        const double next = std::max(w - residual / std::max(1.0 + h * scale * slope_[s], 0.5), 0.5 * w);
-        if (std::abs(next - w) > relative_tolerance * std::abs(target_[s])) moved = true;
-        slip_[s] = next;
+    DRILLSIM_TRY(slip_friction(contact, c, time));
+    if (stick_.block != nullptr) {
+      stick_contact(k, c);
+      continue;
+    }
+    for (std::size_t s = 0; s < B; ++s) next_[c * B + s] += friction_[s];
+  }
+  return Status::ok();
+}
+
+void StructuralBlock::stick_contact(std::size_t k, std::size_t c) {
+  const std::size_t m = plan_->interfaces.size(), B = count_;
+  const ContactPoint& contact = system_->contacts[k];
+  const stick_slip::ContactBlock& state = stick_.block->contacts[k];
+  const double* L = plan_->plan->lock_gain();
+  const double* A = plan_->plan->acceleration_gain();
+  const double* free_lock = block_->free_lock_speed(c);
+  const double* free_acceleration = block_->free_acceleration(c);
+  const double lock_gain = L[c * m + c], acceleration_gain = A[c * m + c];
+  const double capacity = stick_.rule->capacity[k], slip_start = stick_.rule->slip_start[k];
+  const bool excited = c == plan_->excitation_slot && xi_ != nullptr;
+  for (std::size_t s = 0; s < B; ++s) {
+    if (converged_[s] != 0) continue;  // its forces are frozen, and so are its decisions (any block layout)
+    // The lock speed and the acceleration with every force of this iterate but this contact's friction.
+    double lock = free_lock[s] - contact.ground_speed, acceleration = free_acceleration[s];
+    for (std::size_t j = 0; j < m; ++j) {
+      lock += L[c * m + j] * next_[j * B + s];
+      acceleration += A[c * m + j] * next_[j * B + s];
+    }
+    // r: the friction that would zero the acceleration, negated, less the random force (eq 3.6 / 4.22).
+    const double required = acceleration / acceleration_gain - (excited ? xi_[s] : 0.0);
+    const double hold = -lock / lock_gain;  // the constraint force that keeps the lock speed at the ground's
+    const std::size_t at = k * B + s;
+    holding_[at] = required;
+    fraction_[at] = 1.0;
+    double friction = friction_[s];
+    if (state.sticking(s)) {
+      const stick_slip::Located event =
+          state.locate_stick(stick_.block->required[at], required, capacity, capacity);  // eq 4.23
+      if (event.event == stick_slip::Event::leave_stick) {
+        mode_[at] = static_cast<std::uint8_t>(Decision::leave);
+        leave_direction_[at] = static_cast<std::int8_t>(event.direction);
+        fraction_[at] = event.fraction;
+        friction = -slip_start * event.direction;  // the kinetic friction at 0+ opposes the new slip (eq 4.8)
+      } else {
+        mode_[at] = static_cast<std::uint8_t>(Decision::hold);
+        friction = hold;
+      }
+    } else {
+      const stick_slip::Located event = state.locate_slip(s, lock_previous_[at], lock + lock_gain * friction);
+      fraction_[at] = event.fraction;
+      if (event.event == stick_slip::Event::reach_band) {
+        const bool holds = stick_slip::holds(required, capacity);  // eq 4.21
+        mode_[at] = static_cast<std::uint8_t>(holds ? Decision::enter : Decision::pass);
+        if (holds) friction = hold;
+      } else {
+        mode_[at] =
+            static_cast<std::uint8_t>(event.event == stick_slip::Event::reverse ? Decision::reverse : Decision::slip);
       }
     }
-    if (moved)
-      return Status::error(StatusCode::diverged,
-                           "the friction contact's implicit slip speed at DOF " + std::to_string(contact.dof) +
-                               " did not converge at t = " + std::to_string(time) +
-                               " s (h F_N r |mu'| >= 1: the step is too long for the law's slope): reduce dt");
-    system_->friction->kinetic(request);  // mu at the root
-    for (std::size_t s = 0; s < B; ++s) {
-      const double direction = target_[s] > 0.0 ? 1.0 : -1.0;
-      next_[c * B + s] += slipping_[s] != 0 ? -scale * mu_[s] * direction : -target_[s] / h;
+    const auto decision = static_cast<Decision>(mode_[at]);
+    lock_end_[at] = decision == Decision::hold || decision == Decision::enter ? 0.0 : lock + lock_gain * friction;
+    next_[c * B + s] += friction;
+  }
+}
+
+Status StructuralBlock::commit_events(double time) {
+  const std::size_t B = count_;
+  const double dt = plan_->plan->dt();
+  // The lock speed belongs to the step's middle (central difference) or end (Newmark): time + dt (1 + f) / 2 - f dt
+  // from the force instant `time` at fraction f of the step.
+  const double instant = plan_->plan->force_instant();
+  const double lock_time = time + dt * (0.5 * (1.0 + instant) - instant);
+  try {
+    for (std::size_t k = 0; k < system_->contacts.size(); ++k) {
+      const auto c = static_cast<std::size_t>(plan_->reduced[system_->contacts[k].dof]);
+      stick_slip::ContactBlock& state = stick_.block->contacts[k];
+      block_->displacement(c, position_.data());
+      for (std::size_t s = 0; s < B; ++s) {
+        const std::size_t at = k * B + s;
+        held_[s] = 0;
+        switch (static_cast<Decision>(mode_[at])) {
+          case Decision::hold:
+            stick_.block->required[at] = holding_[at];
+            held_[s] = 1;
+            break;
+          case Decision::leave:
+            state.leave_stick(s, std::max(0.0, time - (1.0 - fraction_[at]) * dt), position_[s], leave_direction_[at]);
+            state.track(s, lock_end_[at]);
+            break;
+          case Decision::enter:
+            state.enter_stick(s, lock_time - (1.0 - fraction_[at]) * dt, position_[s]);
+            stick_.block->required[at] = holding_[at];
+            held_[s] = 1;
+            break;
+          case Decision::pass: state.pass_band(s); break;
+          case Decision::reverse:
+            state.reverse(s);
+            state.track(s, lock_end_[at]);
+            break;
+          case Decision::slip: state.track(s, lock_end_[at]); break;
+        }
+        lock_previous_[at] = lock_end_[at];
+      }
+      block_->hold(c, held_.data());
     }
+  } catch (const std::exception& error) {
+    return Status::failure(std::string("monte_carlo stick events: ") + error.what());
+  }
+  return Status::ok();
+}
+
+Status StructuralBlock::slip_friction(const ContactPoint& contact, std::size_t c, double time) {
+  const std::size_t m = plan_->interfaces.size(), B = count_;
+  const double h = plan_->plan->velocity_gain()[c * m + c], scale = contact.normal_force * contact.lever_arm;
+  for (std::size_t s = 0; s < B; ++s) slip_[s] = std::abs(target_[s]);  // Newton's start on the slip branch: |u0|
+  FrictionRequest request;
+  request.count = B;
+  request.coefficient = mu_.data();
+  request.derivative = slope_.data();
+  request.sliding_speed = zero_.data();  // mu(0+): the static branch holds while |u0| <= h S mu(0+)
+  system_->friction->kinetic(request);
+  for (std::size_t s = 0; s < B; ++s) slipping_[s] = std::abs(target_[s]) > h * scale * mu_[s] ? 1 : 0;
+  request.sliding_speed = slip_.data();
+  bool moved = true;
+  for (int iteration = 0; iteration < max_iterations && moved; ++iteration) {
+    system_->friction->kinetic(request);
+    moved = false;
+    for (std::size_t s = 0; s < B; ++s) {
+      if (slipping_[s] == 0) continue;
+      const double w = slip_[s], residual = w - std::abs(target_[s]) + h * scale * mu_[s];
+      // Newton on w - |u0| + h S mu(w); the step is kept inside (w / 2, ...) so w stays on the slip branch.
+      const double next = std::max(w - residual / std::max(1.0 + h * scale * slope_[s], 0.5), 0.5 * w);
+      if (std::abs(next - w) > relative_tolerance * std::abs(target_[s])) moved = true;
+      slip_[s] = next;
+    }
+  }
+  if (moved)
+    return Status::error(StatusCode::diverged,
+                         "the friction contact's implicit slip speed at DOF " + std::to_string(contact.dof) +
+                             " did not converge at t = " + std::to_string(time) +
+                             " s (h F_N r |mu'| >= 1: the step is too long for the law's slope): reduce dt");
+  system_->friction->kinetic(request);  // mu at the root
+  for (std::size_t s = 0; s < B; ++s) {
+    const double direction = target_[s] > 0.0 ? 1.0 : -1.0;
+    friction_[s] = slipping_[s] != 0 ? -scale * mu_[s] * direction : -target_[s] / h;
   }
   return Status::ok();
 }

@@ -20,10 +20,26 @@
 //   else:                u = sgn(u0) w, w > 0 the root of w = |u0| - h S mu(w)  (Newton, per sample),
 // the implicit (backward) rule for -S mu(|u|) sgn(u), whose slip branch has a root when h S |mu'| < 1.
 //
+// With contact_model = "stick_slip" (a StructuralStick given to start()) each contact carries the held-stick state of
+// engines/model/contact_events.hpp (stick_slip::ContactBlock: the seed's rule, eqs 3.6, 3.7, 4.10, 4.21-4.23), and
+// the tests run at the step, inside the same fixed point, on the integrator's own quantities (time_integrator.hpp):
+//   the lock speed l (the speed a held DOF keeps over the step: the mean speed for the central difference, the end
+//     velocity for Newmark) is the sliding speed the slip -> stick test reads (the band |l - ground| <= e);
+//   the holding torque r is the interface force that makes the step's free acceleration zero, less the other forces
+//     on the DOF (its nonlinear force, its random excitation: like eq 4.22, white noise is no bounded torque and
+//     the static friction takes it up): the torque static friction must balance (eq 3.6);
+//   stick:  while |r| <= s = F_N r mu_s (eq 4.21) the friction is the constraint force that holds l at the ground
+//           speed (the stick phase as a constraint on the contact DOF, no odd-even oscillation); once |r| > s
+//           (eq 4.23) the DOF leaves in the direction of r with the kinetic friction at 0+ over the step (eq 4.8);
+//   slip:   the implicit friction rule above; if l would fall into the band and r is within s the step holds
+//           instead (enter stick), else the contact passes the band (disarmed until |l| > e again) or reverses.
+// A per-sample torque on a lumped free DOF (a controller's motor torque, held over the step) adds to that DOF's
+// interface force. The integrator's hold() is told which contact DOFs were held (Newmark zeroes their acceleration).
+//
 // Not run here (refused by structural_refusal, for `check`): first-order models (no second-order integrator
-// applies), a [controller] drive, and contact_model = "stick_slip" (monte_carlo refuses it): their handling is the
-// stochastic schemes' path today. A DOF at a prescribed speed Omega is eliminated: the integrator steps the free
-// DOFs, loaded by -K_fd Omega t - C_fd Omega at the force instant (from rest, q_d = Omega t).
+// applies), and a [controller] drive without contact_model = "stick_slip". A DOF at a prescribed speed Omega is
+// eliminated: the integrator steps the free DOFs, loaded by -K_fd Omega t - C_fd Omega at the force instant (from
+// rest, q_d = Omega t).
 #pragma once
 
 #include <cstddef>
@@ -34,12 +50,15 @@
 #include <string>
 #include <vector>
 
+#include "engines/model/contact_events.hpp"
 #include "engines/model/model_system.hpp"
 
 namespace drillsim::model_mc {
 
-/// Why `integrator` cannot step this system ("" when it can), with what would serve.
-[[nodiscard]] std::string structural_refusal(const ModelSystem& system, const std::string& integrator);
+/// Why `integrator` cannot step this system ("" when it can), with what would serve; `stick_events`: with
+/// contact_model = "stick_slip" (which a [controller] needs).
+[[nodiscard]] std::string structural_refusal(const ModelSystem& system, const std::string& integrator,
+                                             bool stick_events);
 
 struct StructuralPlan {
   std::shared_ptr<const IntegrationPlan> plan = {};
@@ -58,10 +77,22 @@ struct StructuralPlan {
 Status plan_structural(const ModelSystem& system, const TimeIntegrator& integrator, double dt,
                        const std::string& dt_key, double force_scale, StructuralPlan& out);
 
-/// A block of samples, at rest at t = 0 (every DOF: structural_refusal excludes driven ones).
+/// contact_model = "stick_slip" on the structural path: the rule, the block's contact states (start_stick() of
+/// contact_events.hpp has set them from the initial state) and the per-sample drive torque, all owned by the caller.
+struct StructuralStick {
+  const StickRule* rule = nullptr;
+  StickBlock* block = nullptr;
+  DriveTorque drive = {};
+};
+
+/// A block of samples, at rest at t = 0 unless an initial state is given.
 class StructuralBlock {
  public:
-  Status start(const ModelSystem& system, const StructuralPlan& plan, std::size_t samples);
+  /// `displacement` / `velocity`: the model's DOFs at t = 0, n x samples (null: at rest; a driven DOF keeps its
+  /// prescribed motion, q_d = Omega t). `stick`: the held-stick state (null: contact_model = "slip_only").
+  Status start(const ModelSystem& system, const StructuralPlan& plan, std::size_t samples,
+               const StructuralStick* stick = nullptr, const double* displacement = nullptr,
+               const double* velocity = nullptr);
   /// Step k from t_k = time: `xi` holds the samples' random force values at the excitation DOF over the step.
   Status step(double time, const double* xi);
   /// The model's DOF `dof` at the force instant of the last completed step (IntegratorBlock::displacement /
@@ -74,6 +105,13 @@ class StructuralBlock {
   [[nodiscard]] double driven_speed(std::size_t dof) const noexcept;
   /// g at each contact DOF given the other interface forces (the implicit friction rule above).
   Status solve_contacts(double time);
+  /// The slip-only rule's friction at contact slot c for every sample, from target_ (the sliding speed without it).
+  Status slip_friction(const ContactPoint& contact, std::size_t c, double time);
+  /// contact_model = "stick_slip": the held-stick rule above at contact k (slot c), given its slip-only friction;
+  /// commit_events() logs the decisions of the converged iterate.
+  enum class Decision : std::uint8_t;
+  void stick_contact(std::size_t k, std::size_t c);
+  Status commit_events(double time);
 
   const ModelSystem* system_ = nullptr;
   const StructuralPlan* plan_ = nullptr;
@@ -85,6 +123,13 @@ class StructuralBlock {
   std::vector<double> forces_ = {}, next_ = {}, free_q_ = {}, free_v_ = {}, q_ = {}, v_ = {}, f_ = {};
   std::vector<double> slip_ = {}, target_ = {}, mu_ = {}, slope_ = {}, zero_ = {};  // per sample: the contact solve
   std::vector<std::uint8_t> converged_ = {}, slipping_ = {};
+  std::vector<double> friction_ = {};  // per sample: the contact's friction force of the current iterate
+  // contact_model = "stick_slip": per contact x sample, the decision of the last iterate and what it logs.
+  StructuralStick stick_ = {};
+  const double* xi_ = nullptr;  // the step's random force (the holding torque leaves it out)
+  std::vector<std::uint8_t> mode_ = {}, held_ = {};
+  std::vector<std::int8_t> leave_direction_ = {};
+  std::vector<double> fraction_ = {}, holding_ = {}, lock_end_ = {}, lock_previous_ = {}, position_ = {};
 };
 
 }  // namespace drillsim::model_mc

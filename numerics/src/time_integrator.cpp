@@ -18,6 +18,7 @@ IntegratorBlock::~IntegratorBlock() = default;
 IntegrationPlan::~IntegrationPlan() = default;
 TimeIntegrator::~TimeIntegrator() = default;
 ForceInstantDisplacement::~ForceInstantDisplacement() = default;
+InterfaceStart::~InterfaceStart() = default;
 StochasticScheme::~StochasticScheme() = default;
 
 Spectrum undamped_spectrum(const StructuralSystem& system) {

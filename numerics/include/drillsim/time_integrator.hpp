@@ -158,6 +158,21 @@ class ForceInstantDisplacement {
   [[nodiscard]] virtual const double* displacement_gain() const noexcept = 0;
 };
 
+/// Optional beside IntegratorBlock (found by dynamic_cast on the block; additive to ABI 4): start() with per-sample
+/// interface forces g_0 (m x samples) in the starting acceleration, M a_0 = f_0 + E g_0 - C v_0 - K q_0, for a solver
+/// whose interface carries a force from t = 0 on (a controller's motor torque held over the first step). Without it
+/// the start misses their impulse, g_0 dt / 2 for either scheme: a lasting momentum error where nothing damps it.
+class InterfaceStart {
+ public:
+  InterfaceStart() = default;
+  InterfaceStart(const InterfaceStart&) = delete;
+  InterfaceStart& operator=(const InterfaceStart&) = delete;
+  virtual ~InterfaceStart();  // out of line: anchors the type_info for dynamic_cast
+
+  virtual void start_with_forces(const double* displacement, const double* velocity, const double* load,
+                                 const double* forces) noexcept = 0;
+};
+
 /// A one-step scheme for systems driven by white noise or of first order (M w' = F(w, t) + e xi), a solver-side
 /// plugin of kind `solver` used through monte_carlo's [integrator] slot: `euler_maruyama` and `stochastic_heun`.
 /// The scheme's arithmetic runs in the solver's engine, over the rates of the model (engines/model/

@@ -52,12 +52,18 @@ enum class DampingForm { centred, lagged };
 
 class CentralDifferencePlan;
 
-class CentralDifferenceBlock final : public drillsim::IntegratorBlock, public drillsim::ForceInstantDisplacement {
+class CentralDifferenceBlock final : public drillsim::IntegratorBlock,
+                                     public drillsim::ForceInstantDisplacement,
+                                     public drillsim::InterfaceStart {
  public:
   CentralDifferenceBlock(const CentralDifferencePlan& plan, std::size_t samples);
 
   std::size_t samples() const noexcept override { return count_; }
-  void start(const double* displacement, const double* velocity, const double* load) noexcept override;
+  void start(const double* displacement, const double* velocity, const double* load) noexcept override {
+    start_with_forces(displacement, velocity, load, nullptr);
+  }
+  void start_with_forces(const double* displacement, const double* velocity, const double* load,
+                         const double* forces) noexcept override;
   void predict(const double* load) noexcept override;
   const double* free_velocity(std::size_t j) const noexcept override { return free_velocity_.data() + j * count_; }
   const double* free_lock_speed(std::size_t j) const noexcept override { return free_lock_.data() + j * count_; }
@@ -174,7 +180,8 @@ CentralDifferenceBlock::CentralDifferenceBlock(const CentralDifferencePlan& plan
       free_acceleration_(m_ * samples, 0.0),
       scaled_load_(n_, 0.0) {}
 
-void CentralDifferenceBlock::start(const double* displacement, const double* velocity, const double* load) noexcept {
+void CentralDifferenceBlock::start_with_forces(const double* displacement, const double* velocity, const double* load,
+                                               const double* forces) noexcept {
   const std::size_t size = n_ * count_;
   std::copy(displacement, displacement + size, q_.begin());
   // Starting acceleration M a_0 = f_0 - C v_0 - K q_0, and d_0 = q_0 - q_{-1} = dt v_0 - dt^2 a_0 / 2 (Taylor),
@@ -187,6 +194,9 @@ void CentralDifferenceBlock::start(const double* displacement, const double* vel
   for (double& v : minus_q) v = -v;
   plan_.damping_.multiply_add(minus_v.data(), a.data(), count_);
   plan_.stiffness_.multiply_add(minus_q.data(), a.data(), count_);
+  if (forces != nullptr)
+    for (std::size_t k = 0; k < m_; ++k)
+      for (std::size_t s = 0; s < count_; ++s) a[plan_.interfaces_[k] * count_ + s] += forces[k * count_ + s];
   plan_.mass_factor_.solve(a.data(), count_);
   const double dt = plan_.dt_;
   for (std::size_t k = 0; k < size; ++k) {

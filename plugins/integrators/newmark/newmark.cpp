@@ -47,12 +47,18 @@ class NewmarkPlan;
   });
 }
 
-class NewmarkBlock final : public drillsim::IntegratorBlock, public drillsim::ForceInstantDisplacement {
+class NewmarkBlock final : public drillsim::IntegratorBlock,
+                           public drillsim::ForceInstantDisplacement,
+                           public drillsim::InterfaceStart {
  public:
   NewmarkBlock(const NewmarkPlan& plan, std::size_t samples);
 
   std::size_t samples() const noexcept override { return count_; }
-  void start(const double* displacement, const double* velocity, const double* load) noexcept override;
+  void start(const double* displacement, const double* velocity, const double* load) noexcept override {
+    start_with_forces(displacement, velocity, load, nullptr);
+  }
+  void start_with_forces(const double* displacement, const double* velocity, const double* load,
+                         const double* forces) noexcept override;
   void predict(const double* load) noexcept override;
   const double* free_velocity(std::size_t j) const noexcept override { return free_velocity_.data() + j * count_; }
   const double* free_lock_speed(std::size_t j) const noexcept override { return free_velocity(j); }
@@ -165,7 +171,8 @@ NewmarkBlock::NewmarkBlock(const NewmarkPlan& plan, std::size_t samples)
       free_velocity_(m_ * samples, 0.0),
       free_acceleration_(m_ * samples, 0.0) {}
 
-void NewmarkBlock::start(const double* displacement, const double* velocity, const double* load) noexcept {
+void NewmarkBlock::start_with_forces(const double* displacement, const double* velocity, const double* load,
+                                     const double* forces) noexcept {
   const std::size_t size = n_ * count_;
   std::copy(displacement, displacement + size, q_.begin());
   std::copy(velocity, velocity + size, v_.begin());
@@ -173,6 +180,14 @@ void NewmarkBlock::start(const double* displacement, const double* velocity, con
   banded::combine_forward(plan_.minus_damping_, v_.data(), plan_.minus_stiffness_, q_.data(), load, plan_.mass_factor_,
                           a_.data(), count_);
   plan_.mass_factor_.backward(a_.data(), count_);
+  if (forces != nullptr) {
+    // + M^-1 E g_0, per sample (at the start only: one solve).
+    std::vector<double> push(size, 0.0);
+    for (std::size_t k = 0; k < m_; ++k)
+      for (std::size_t s = 0; s < count_; ++s) push[plan_.interfaces_[k] * count_ + s] = forces[k * count_ + s];
+    plan_.mass_factor_.solve(push.data(), count_);
+    for (std::size_t k = 0; k < size; ++k) a_[k] += push[k];
+  }
   steps_ = 0;
 }
 

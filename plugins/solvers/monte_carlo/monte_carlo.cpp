@@ -98,7 +98,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
              "stick_slip)"},
             {"integrator", drillsim::PluginKind::solver, false, false,
              "time integrator: stochastic_heun (the default) or euler_maruyama for any model; central_difference or "
-             "newmark for a second-order model without a controller (contacts: slip_only)"},
+             "newmark for a second-order model (a [controller] and random friction coefficients: see docs/plugins.md)"},
             {"static_friction", drillsim::PluginKind::random_input, false, false,
              "the friction law's static coefficient mu_s (mu1) per sample, eq 4.23 (unit \"1\"; contact_model = "
              "stick_slip)",
@@ -615,12 +615,16 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         }
     mc::StickBlock sticks;
     mc::start_stick(system, setup.rule, count, v.data(), 64, sticks);
-    std::vector<double> mu_s, mu_k;
+    std::vector<double> mu_s, mu_k, motor_torque(count, 0.0);
     DRILLSIM_TRY(draw_friction(context, setup, first, count, mu_s, mu_k));
     // From rest there is no torque to hold yet; at steady rotation the drive holds the steady torque.
     std::vector<double> held(count, steady_start_ ? setup.steady_torque : 0.0);
     if (setup.static_input != nullptr || setup.kinetic_input != nullptr)
       apply_sample_friction(setup, count, mu_s, mu_k, second ? q.data() : nullptr, held, sticks);
+    // A structural integrator (central difference, Newmark) steps the same held-stick rule at its force instant
+    // (engines/model/structural_stepping.hpp); q and v then hold its state there after each step.
+    mc::StructuralBlock structural;
+    const mc::StructuralStick structural_stick{&setup.rule, &sticks, drive_torque(setup, motor_torque)};
     const drillsim::ContactPoint& bit = system.contacts[setup.bit_contact];
     // The bit's sliding speed and phase at the recorded steps, for the severity index.
     std::vector<double> speed(recorded * count), times(recorded);
@@ -629,7 +633,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     std::vector<std::size_t> log_at_window(count, 0);
     // The controller: its state, measurements and torque, one entry per sample.
     drillsim::Controller* controller = setup.controller;
-    std::vector<double> control_state, top_speed(count), surface_torque(count), motor_torque(count, 0.0);
+    std::vector<double> control_state, top_speed(count), surface_torque(count);
     std::vector<std::uint64_t> saturation(count, 0);
     if (controller != nullptr) {
       control_state.assign(controller->state_size() * count, 0.0);
@@ -644,9 +648,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       for (std::size_t i = 0; i < count; ++i) bit_speed[i] = v[bit.dof * count + i];
       bit_speed_line = drillsim::DelayLine(count, setup.bit_speed_delay_steps, bit_speed.data());
     }
-    mc::DriveTorque drive;
-    drive.dof = setup.top;
-    drive.values = controller != nullptr ? motor_torque.data() : nullptr;
+    const mc::DriveTorque drive = drive_torque(setup, motor_torque);
     const auto top = static_cast<Eigen::Index>(setup.top);
     drillsim::RandomRequest request = excitation_request(context, first, count, state.data(), xi.data());
     if (!process) DRILLSIM_TRY(excitation->draw(request));
@@ -682,8 +684,19 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         block.saturation_steps = saturation.data();
         DRILLSIM_TRY(controller->control(block));
       }
-      DRILLSIM_TRY(mc::step_with_stick(system, setup.rule, setup.scheme, count, time, dt_, second ? q.data() : nullptr,
-                                       v.data(), xi.data(), drive, sticks, work));
+      if (setup.structural) {
+        // Started here, once the controller has set the motor torque that acts from t = 0.
+        if (k == 0)
+          DRILLSIM_TRY(structural.start(system, setup.structural_plan, count, &structural_stick, q.data(), v.data()));
+        DRILLSIM_TRY(structural.step(time, xi.data()));
+        for (std::size_t j = 0; j < n; ++j) {
+          structural.displacement(j, q.data() + j * count);
+          structural.velocity(j, v.data() + j * count);
+        }
+      } else {
+        DRILLSIM_TRY(mc::step_with_stick(system, setup.rule, setup.scheme, count, time, dt_,
+                                         second ? q.data() : nullptr, v.data(), xi.data(), drive, sticks, work));
+      }
       const std::uint64_t done = k + 1;
       if (done == first_recorded_)
         for (std::size_t i = 0; i < count; ++i) {
@@ -745,6 +758,14 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                                                                    std::to_string(duration_) + " s): reduce dt");
     }
     return Status::ok();
+  }
+
+  /// The controller's motor torque on the top DOF (none without a controller).
+  static mc::DriveTorque drive_torque(const Setup& setup, std::vector<double>& motor_torque) {
+    mc::DriveTorque drive;
+    drive.dof = setup.top;
+    drive.values = setup.controller != nullptr ? motor_torque.data() : nullptr;
+    return drive;
   }
 
   /// summary.json of the stick-slip columns: each estimate with its standard error over the samples.
@@ -840,11 +861,14 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       return report.error_at("integrator", "plugin",
                              "this solver is not a time integrator (expected stochastic_heun, euler_maruyama, "
                              "central_difference or newmark)");
-    const std::string why = mc::structural_refusal(setup.system, "the " + integrator->method());
+    const std::string why = mc::structural_refusal(setup.system, "the " + integrator->method(), stick_);
     if (!why.empty()) return report.error_at("integrator", "plugin", why);
-    if (stick_)
-      return report.error_at("integrator", "plugin",
-                             "contact_model = \"stick_slip\" runs with stochastic_heun or euler_maruyama only");
+    if (stick_ && (context.component("static_friction") != nullptr || context.component("kinetic_friction") != nullptr))
+      return report.error_at(context.component("static_friction") != nullptr ? "static_friction" : "kinetic_friction",
+                             "plugin",
+                             "random friction coefficients per sample run with [integrator] plugin = "
+                             "\"stochastic_heun\" or \"euler_maruyama\" (the " +
+                                 integrator->method() + " steps the law's own coefficients)");
     const double scale = std::sqrt(std::abs(excitation.variance(dt_))) + std::abs(excitation.mean(dt_));
     const Status planned = mc::plan_structural(setup.system, *integrator, dt_, "dt", scale, setup.structural_plan);
     if (!planned) return report.error("dt", planned.message());
