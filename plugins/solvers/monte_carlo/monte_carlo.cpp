@@ -10,7 +10,8 @@
 // rule through drillsim/stick_slip.hpp) under any drive and input, and the solver also reports per sample the stick
 // ratio, whether it has stick-slip (a complete stick-slip cycle in the window) and the severity index of the bit's
 // sliding speed; an optional [controller] then drives the model's `top` DOF with the motor torque it sets each step
-// from the measured top speed and surface torque (docs/control.md).
+// from the measured top speed and surface torque (docs/control.md). With [integrator] central_difference or newmark
+// the same stick-slip rule and controller run through the structural stepper (engines/model/structural_stepping.hpp).
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
