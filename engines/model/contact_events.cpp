@@ -161,80 +161,106 @@ void start_stick(const ModelSystem& s, const StickRule& rule, std::size_t sample
   }
 }
 
-Status step_with_stick(const ModelSystem& s, const StickRule& rule, Scheme scheme, std::size_t B, double time,
-                       double dt, double* q, double* v, const double* xi, const DriveTorque& drive, StickBlock& block,
-                       Workspace& w) noexcept {
-  try {
+namespace {
+
+/// The rates step_with_stick hands the stepper: the model's, corrected for per-sample friction, with the drive torque,
+/// and the stick rule between the stages: at the step's start (stage 0) the holding torque decides whether each
+/// sticking contact still holds (eq 4.23; held: a_c = 0, leaving: the kinetic friction at 0+ in the new direction),
+/// at a predictor (stage 1) a held contact keeps a_c = 0.
+class StickRates final : public StochasticRates {
+ public:
+  StickRates(const ModelSystem& s, const StickRule& rule, std::size_t samples, double dt, const double* xi,
+             const DriveTorque& drive, StickBlock& block, Workspace& work)
+      : s_(s), rule_(rule), B_(samples), dt_(dt), xi_(xi), drive_(drive), block_(block), w_(work) {
     // The drive's torque, held over the step, on its (lumped) DOF: a_d += T / M_dd.
-    const double drive_inverse_mass = drive.values != nullptr ? 1.0 / s.mass(static_cast<Eigen::Index>(drive.dof),
-                                                                             static_cast<Eigen::Index>(drive.dof))
-                                                              : 0.0;
-    auto add_drive = [&](double* a) {
-      if (drive.values == nullptr) return;
-      double* row = a + drive.dof * B;
-      for (std::size_t i = 0; i < B; ++i) row[i] += drive.values[i] * drive_inverse_mass;
-    };
-    const std::size_t values = s.dofs * B, contacts = s.contacts.size();
-    const bool second = !s.first_order;
-    block.old_v.assign(v, v + values);
-    w.a0.resize(values);
-    DRILLSIM_TRY(rates(s, B, time, q, v, xi, w.a0.data(), w));
-    correct_sample_friction(s, rule, B, v, w.a0.data(), block);
-    add_drive(w.a0.data());
-    const bool per_sample = !block.capacity.empty();
-    auto capacity = [&](std::size_t k, std::size_t i) {
-      return per_sample ? block.capacity[k * B + i] : rule.capacity[k];
-    };
-    // Stick phase: the holding torque at the step's start decides whether the contact still holds (eq 4.23).
-    for (std::size_t k = 0; k < contacts; ++k) {
-      const ContactPoint& c = s.contacts[k];
-      stick_slip::ContactBlock& contact = block.contacts[k];
-      double* a = w.a0.data() + c.dof * B;
-      double* required = block.required.data() + k * B;
-      std::uint8_t* leaving = block.leaving.data() + k * B;
-      const bool excited = xi != nullptr && s.excitation_dof == c.dof;
-      for (std::size_t i = 0; i < B; ++i) {
+    drive_inverse_mass_ = drive.values != nullptr
+                              ? 1.0 / s.mass(static_cast<Eigen::Index>(drive.dof), static_cast<Eigen::Index>(drive.dof))
+                              : 0.0;
+  }
+
+  void add_drive(double* a) const noexcept {
+    if (drive_.values == nullptr) return;
+    double* row = a + drive_.dof * B_;
+    for (std::size_t i = 0; i < B_; ++i) row[i] += drive_.values[i] * drive_inverse_mass_;
+  }
+
+  Status rates(int stage, double time, const double* q, const double* v, double* a) noexcept override {
+    try {
+      DRILLSIM_TRY(model_mc::rates(s_, B_, time, q, v, xi_, a, w_));
+      correct_sample_friction(s_, rule_, B_, v, a, block_);
+      add_drive(a);
+      if (stage == 0) {
+        hold_or_leave(time, q, a);
+      } else {
+        for (std::size_t k = 0; k < s_.contacts.size(); ++k) {
+          const std::size_t dof = s_.contacts[k].dof;
+          for (std::size_t i = 0; i < B_; ++i)
+            if (block_.contacts[k].sticking(i) && block_.leaving[k * B_ + i] == 0) a[dof * B_ + i] = 0.0;
+        }
+      }
+      return Status::ok();
+    } catch (const std::exception& error) {
+      return Status::failure(std::string("monte_carlo stick events: ") + error.what());
+    }
+  }
+
+ private:
+  // Stick phase: the holding torque at the step's start decides whether the contact still holds (eq 4.23).
+  void hold_or_leave(double time, const double* q, double* rate) {
+    const bool per_sample = !block_.capacity.empty();
+    for (std::size_t k = 0; k < s_.contacts.size(); ++k) {
+      const ContactPoint& c = s_.contacts[k];
+      stick_slip::ContactBlock& contact = block_.contacts[k];
+      double* a = rate + c.dof * B_;
+      double* required = block_.required.data() + k * B_;
+      std::uint8_t* leaving = block_.leaving.data() + k * B_;
+      const bool excited = xi_ != nullptr && s_.excitation_dof == c.dof;
+      for (std::size_t i = 0; i < B_; ++i) {
         leaving[i] = 0;
         if (!contact.sticking(i)) continue;
+        const double capacity = per_sample ? block_.capacity[k * B_ + i] : rule_.capacity[k];
         // rates() applied no friction (u = 0, sgn 0): M_cc a_c is the net force the friction must balance.
-        const double r = rule.mass[k] * a[i] - (excited ? xi[i] : 0.0);
-        const stick_slip::Located at = contact.locate_stick(required[i], r, capacity(k, i), capacity(k, i));
+        const double r = rule_.mass[k] * a[i] - (excited ? xi_[i] : 0.0);
+        const stick_slip::Located at = contact.locate_stick(required[i], r, capacity, capacity);
         if (at.event == stick_slip::Event::leave_stick) {
-          const double instant = std::max(0.0, time - (1.0 - at.fraction) * dt);
-          contact.leave_stick(i, instant, second ? q[c.dof * B + i] : 0.0, at.direction);
+          const double instant = std::max(0.0, time - (1.0 - at.fraction) * dt_);
+          contact.leave_stick(i, instant, q != nullptr ? q[c.dof * B_ + i] : 0.0, at.direction);
           leaving[i] = 1;
-          const double start = per_sample ? block.slip_start[k * B + i] : rule.slip_start[k];
-          a[i] -= start * at.direction / rule.mass[k];  // friction opposes the new slip (eq 4.8)
+          const double start = per_sample ? block_.slip_start[k * B_ + i] : rule_.slip_start[k];
+          a[i] -= start * at.direction / rule_.mass[k];  // friction opposes the new slip (eq 4.8)
         } else {
           a[i] = 0.0;  // held: the reaction is -r
           required[i] = r;
         }
       }
     }
-    if (scheme == Scheme::euler_maruyama) {
-      for (std::size_t k = 0; k < values; ++k) v[k] += dt * w.a0[k];
-      if (second)
-        for (std::size_t k = 0; k < values; ++k) q[k] += dt * v[k];
-    } else {
-      w.v1.resize(values);
-      w.a1.resize(values);
-      for (std::size_t k = 0; k < values; ++k) w.v1[k] = v[k] + dt * w.a0[k];
-      if (second) {
-        w.q1.resize(values);
-        for (std::size_t k = 0; k < values; ++k) w.q1[k] = q[k] + dt * v[k];
-      }
-      DRILLSIM_TRY(rates(s, B, time + dt, second ? w.q1.data() : nullptr, w.v1.data(), xi, w.a1.data(), w));
-      correct_sample_friction(s, rule, B, w.v1.data(), w.a1.data(), block);
-      add_drive(w.a1.data());
-      for (std::size_t k = 0; k < contacts; ++k) {
-        const std::size_t dof = s.contacts[k].dof;
-        for (std::size_t i = 0; i < B; ++i)
-          if (block.contacts[k].sticking(i) && block.leaving[k * B + i] == 0) w.a1[dof * B + i] = 0.0;
-      }
-      if (second)
-        for (std::size_t k = 0; k < values; ++k) q[k] += 0.5 * dt * (v[k] + w.v1[k]);
-      for (std::size_t k = 0; k < values; ++k) v[k] += 0.5 * dt * (w.a0[k] + w.a1[k]);
-    }
+  }
+
+  const ModelSystem& s_;
+  const StickRule& rule_;
+  std::size_t B_;
+  double dt_;
+  const double* xi_;
+  const DriveTorque& drive_;
+  StickBlock& block_;
+  Workspace& w_;
+  double drive_inverse_mass_ = 0.0;
+};
+
+}  // namespace
+
+Status step_with_stick(const ModelSystem& s, const StickRule& rule, const StochasticStepper& stepper, std::size_t B,
+                       double time, double dt, double* q, double* v, const double* xi, const DriveTorque& drive,
+                       StickBlock& block, Workspace& w) noexcept {
+  try {
+    const std::size_t values = s.dofs * B, contacts = s.contacts.size();
+    const bool second = !s.first_order;
+    const auto capacity = [&](std::size_t k, std::size_t i) {
+      return !block.capacity.empty() ? block.capacity[k * B + i] : rule.capacity[k];
+    };
+    block.old_v.assign(v, v + values);
+    StickRates rates(s, rule, B, dt, xi, drive, block, w);
+    DRILLSIM_TRY(stepper.step(rates, stochastic_step(s, B, time, dt, q, v, w)));
     // Slip phase: a sliding speed that reaches the band sticks if the contact can hold it there (eqs 4.10, 4.21).
     bool any_band = false;
     block.scratch_v.assign(v, v + values);
@@ -263,8 +289,8 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, Scheme schem
     if (!any_band) return Status::ok();
     // The holding torque at the step's end with the candidates moved onto the ground speed (no friction, no noise).
     block.scratch_a.resize(values);
-    DRILLSIM_TRY(rates(s, B, time + dt, q, block.scratch_v.data(), nullptr, block.scratch_a.data(), w));
-    add_drive(block.scratch_a.data());
+    DRILLSIM_TRY(model_mc::rates(s, B, time + dt, q, block.scratch_v.data(), nullptr, block.scratch_a.data(), w));
+    rates.add_drive(block.scratch_a.data());
     for (std::size_t k = 0; k < contacts; ++k) {
       const ContactPoint& c = s.contacts[k];
       stick_slip::ContactBlock& contact = block.contacts[k];

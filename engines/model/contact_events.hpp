@@ -92,10 +92,10 @@ struct DriveTorque {
 /// Refuses (invalid Status naming `what`) a DOF coupled to another through M.
 Status check_lumped(const ModelSystem& system, std::size_t dof, const std::string& what);
 
-/// One step of `scheme` from t to t + dt with the stick rule: as step() of model_system.hpp for slipping
-/// contacts; a sticking contact DOF keeps u = 0 while |r| <= s.
-Status step_with_stick(const ModelSystem& system, const StickRule& rule, Scheme scheme, std::size_t samples,
-                       double time, double dt, double* q, double* v, const double* xi, const DriveTorque& drive,
-                       StickBlock& block, Workspace& work) noexcept;
+/// One step of `stepper` from t to t + dt with the stick rule: as step() of model_system.hpp for slipping
+/// contacts; a sticking contact DOF keeps u = 0 while |r| <= s (imposed on the rates between the stepper's stages).
+Status step_with_stick(const ModelSystem& system, const StickRule& rule, const StochasticStepper& stepper,
+                       std::size_t samples, double time, double dt, double* q, double* v, const double* xi,
+                       const DriveTorque& drive, StickBlock& block, Workspace& work) noexcept;
 
 }  // namespace drillsim::model_mc

@@ -216,30 +216,70 @@ Status rates(const ModelSystem& s, std::size_t samples, double time, const doubl
   }
 }
 
-Status step(const ModelSystem& s, Scheme scheme, std::size_t samples, double time, double dt, double* q, double* v,
-            const double* xi, Workspace& w) noexcept {
+namespace {
+
+/// The model's rates with the step's random force, for a StochasticStepper.
+class ModelRates final : public StochasticRates {
+ public:
+  ModelRates(const ModelSystem& system, std::size_t samples, const double* xi, Workspace& work)
+      : system_(system), samples_(samples), xi_(xi), work_(work) {}
+  Status rates(int, double time, const double* q, const double* v, double* a) noexcept override {
+    return model_mc::rates(system_, samples_, time, q, v, xi_, a, work_);
+  }
+
+ private:
+  const ModelSystem& system_;
+  std::size_t samples_;
+  const double* xi_;
+  Workspace& work_;
+};
+
+class BuiltinStepper final : public StochasticStepper {
+ public:
+  explicit BuiltinStepper(Scheme scheme) : scheme_(scheme) {}
+  Status step(StochasticRates& rates, const StochasticStep& step) const noexcept override {
+    return scheme_ == Scheme::heun ? stochastic_heun_step(rates, step) : euler_maruyama_step(rates, step);
+  }
+
+ private:
+  Scheme scheme_;
+};
+
+}  // namespace
+
+const StochasticStepper& builtin_stepper(Scheme scheme) noexcept {
+  static const BuiltinStepper heun(Scheme::heun), euler_maruyama(Scheme::euler_maruyama);
+  return scheme == Scheme::heun ? static_cast<const StochasticStepper&>(heun) : euler_maruyama;
+}
+
+StochasticStep stochastic_step(const ModelSystem& s, std::size_t samples, double time, double dt, double* q, double* v,
+                               Workspace& w) {
   const std::size_t values = s.dofs * samples;
   w.a0.resize(values);
-  DRILLSIM_TRY(rates(s, samples, time, q, v, xi, w.a0.data(), w));
-  if (scheme == Scheme::euler_maruyama) {
-    for (std::size_t k = 0; k < values; ++k) v[k] += dt * w.a0[k];
-    if (!s.first_order)
-      for (std::size_t k = 0; k < values; ++k) q[k] += dt * v[k];
-    return Status::ok();
-  }
-  // Heun: the same random force in predictor and corrector (additive noise).
-  w.v1.resize(values);
   w.a1.resize(values);
-  for (std::size_t k = 0; k < values; ++k) w.v1[k] = v[k] + dt * w.a0[k];
-  if (!s.first_order) {
-    w.q1.resize(values);
-    for (std::size_t k = 0; k < values; ++k) w.q1[k] = q[k] + dt * v[k];
+  w.v1.resize(values);
+  if (!s.first_order) w.q1.resize(values);
+  StochasticStep out;
+  out.values = values;
+  out.time = time;
+  out.dt = dt;
+  out.displacement = s.first_order ? nullptr : q;
+  out.velocity = v;
+  out.rate = w.a0.data();
+  out.predicted_rate = w.a1.data();
+  out.predicted_displacement = s.first_order ? nullptr : w.q1.data();
+  out.predicted_velocity = w.v1.data();
+  return out;
+}
+
+Status step(const ModelSystem& s, const StochasticStepper& stepper, std::size_t samples, double time, double dt,
+            double* q, double* v, const double* xi, Workspace& w) noexcept {
+  try {
+    ModelRates rates(s, samples, xi, w);
+    return stepper.step(rates, stochastic_step(s, samples, time, dt, q, v, w));
+  } catch (const std::exception& error) {
+    return Status::failure(std::string("monte_carlo step: ") + error.what());
   }
-  DRILLSIM_TRY(rates(s, samples, time + dt, s.first_order ? nullptr : w.q1.data(), w.v1.data(), xi, w.a1.data(), w));
-  if (!s.first_order)
-    for (std::size_t k = 0; k < values; ++k) q[k] += 0.5 * dt * (v[k] + w.v1[k]);
-  for (std::size_t k = 0; k < values; ++k) v[k] += 0.5 * dt * (w.a0[k] + w.a1[k]);
-  return Status::ok();
 }
 
 double white_noise_density(const RandomInput& input, double dt) {

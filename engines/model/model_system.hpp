@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <drillsim/sdk.hpp>
+#include <drillsim/time_integrator.hpp>
 #include <string>
 #include <vector>
 
@@ -67,14 +68,20 @@ struct Workspace {
 Status rates(const ModelSystem& system, std::size_t samples, double time, const double* q, const double* v,
              const double* xi, double* a, Workspace& work) noexcept;
 
-/// Advances (q, v) of B samples from t to t + dt; xi is the random force held over the step (the white-noise
-/// value sqrt(2 pi S0 / dt) U carries the increment of the Wiener process over the step: xi dt).
-///   euler_maruyama, second order: v += dt a(q, v); q += dt v   (semi-implicit: stable for omega dt < 2)
-///   euler_maruyama, first order:  w += dt a(w)
-///   heun: predictor z~ = z + dt F(z) + G xi dt, corrector z += dt (F(z) + F(z~)) / 2 + G xi dt (additive noise:
-///         weak order 2 for smooth F; Kloeden & Platen 1992, Numerical Solution of SDEs)
-Status step(const ModelSystem& system, Scheme scheme, std::size_t samples, double time, double dt, double* q, double* v,
-            const double* xi, Workspace& work) noexcept;
+/// The built-in stepper of a scheme (drillsim::euler_maruyama_step / stochastic_heun_step of the integrator SDK, the
+/// same functions the euler_maruyama and stochastic_heun plugins step with): monte_carlo's default without an
+/// [integrator] table. Immutable, shared.
+[[nodiscard]] const StochasticStepper& builtin_stepper(Scheme scheme) noexcept;
+
+/// Advances (q, v) of B samples from t to t + dt with `stepper` (a plugin's StochasticStepper, or builtin_stepper())
+/// over the model's rates; xi is the random force held over the step (the white-noise value sqrt(2 pi S0 / dt) U
+/// carries the increment of the Wiener process over the step: xi dt).
+Status step(const ModelSystem& system, const StochasticStepper& stepper, std::size_t samples, double time, double dt,
+            double* q, double* v, const double* xi, Workspace& work) noexcept;
+
+/// Sizes the workspace's scratch for a step of `samples` samples and returns the step's description (state in place).
+StochasticStep stochastic_step(const ModelSystem& system, std::size_t samples, double time, double dt, double* q,
+                               double* v, Workspace& work);
 
 /// S0 of an input whose sampled variance scales as 1 / dt with no state (white noise: variance(dt / 2) is twice
 /// variance(dt)), S0 = variance(dt) dt / (2 pi); NaN for any other input.

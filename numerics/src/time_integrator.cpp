@@ -20,6 +20,40 @@ TimeIntegrator::~TimeIntegrator() = default;
 ForceInstantDisplacement::~ForceInstantDisplacement() = default;
 InterfaceStart::~InterfaceStart() = default;
 StochasticScheme::~StochasticScheme() = default;
+StochasticStepper::~StochasticStepper() = default;
+
+Status euler_maruyama_step(StochasticRates& rates, const StochasticStep& step) noexcept {
+  const std::size_t values = step.values;
+  double* q = step.displacement;
+  double* v = step.velocity;
+  const double* a = step.rate;
+  const double dt = step.dt;
+  DRILLSIM_TRY(rates.rates(0, step.time, q, v, step.rate));
+  for (std::size_t k = 0; k < values; ++k) v[k] += dt * a[k];
+  if (q != nullptr)
+    for (std::size_t k = 0; k < values; ++k) q[k] += dt * v[k];
+  return Status::ok();
+}
+
+Status stochastic_heun_step(StochasticRates& rates, const StochasticStep& step) noexcept {
+  const std::size_t values = step.values;
+  double* q = step.displacement;
+  double* v = step.velocity;
+  double* q1 = step.predicted_displacement;
+  double* v1 = step.predicted_velocity;
+  const double* a0 = step.rate;
+  const double* a1 = step.predicted_rate;
+  const double dt = step.dt;
+  DRILLSIM_TRY(rates.rates(0, step.time, q, v, step.rate));
+  for (std::size_t k = 0; k < values; ++k) v1[k] = v[k] + dt * a0[k];
+  if (q != nullptr)
+    for (std::size_t k = 0; k < values; ++k) q1[k] = q[k] + dt * v[k];
+  DRILLSIM_TRY(rates.rates(1, step.time + dt, q != nullptr ? q1 : nullptr, v1, step.predicted_rate));
+  if (q != nullptr)
+    for (std::size_t k = 0; k < values; ++k) q[k] += 0.5 * dt * (v[k] + v1[k]);
+  for (std::size_t k = 0; k < values; ++k) v[k] += 0.5 * dt * (a0[k] + a1[k]);
+  return Status::ok();
+}
 
 Spectrum undamped_spectrum(const StructuralSystem& system) {
   const Eigen::MatrixXd& M = system.mass;

@@ -175,9 +175,56 @@ class InterfaceStart {
 
 /// A one-step scheme for systems driven by white noise or of first order (M w' = F(w, t) + e xi), a solver-side
 /// plugin of kind `solver` used through monte_carlo's [integrator] slot: `euler_maruyama` and `stochastic_heun`.
-/// The scheme's arithmetic runs in the solver's engine, over the rates of the model (engines/model/
-/// model_system.hpp), because the stick-event stepper shares it; the plugin names the scheme and its order.
+/// The plugin steps (StochasticStepper below); the solver supplies the rates of its model (StochasticRates), with
+/// whatever it imposes between the stages (a stuck contact's zero acceleration, a drive torque).
 enum class StochasticSchemeKind { euler_maruyama, heun };
+
+/// The rates of a block of samples, supplied by the solver to a StochasticStepper: a = q'' (second order) or w'
+/// (first order) at (t, q, v), `values` = n x samples each in the solver's layout; q is null for a first-order
+/// state. `stage` 0 is the step's start (t_k, the state), 1 a predictor (stochastic Heun's, at t_{k+1}).
+class StochasticRates {
+ public:
+  StochasticRates() = default;
+  StochasticRates(const StochasticRates&) = delete;
+  StochasticRates& operator=(const StochasticRates&) = delete;
+
+  virtual Status rates(int stage, double time, const double* displacement, const double* velocity,
+                       double* rate) noexcept = 0;
+
+ protected:
+  ~StochasticRates() = default;
+};
+
+/// One step of a block from t to t + dt. The state is updated in place; the scratch arrays (values each, owned by
+/// the solver so that a step allocates nothing) receive the rates and the predictor. The random force is held over
+/// the step inside the solver's rates (xi dt is the Wiener increment).
+struct StochasticStep {
+  std::size_t values = 0;          // n x samples
+  double time = 0.0, dt = 0.0;     // s
+  double* displacement = nullptr;  // q (null: a first-order state)
+  double* velocity = nullptr;      // v, or the first-order state w
+  double* rate = nullptr;          // scratch: a at the step's start
+  double *predicted_rate = nullptr, *predicted_displacement = nullptr, *predicted_velocity = nullptr;  // scratch
+};
+
+/// Optional beside StochasticScheme (found by dynamic_cast on the plugin; additive to ABI 4): the scheme's step.
+class StochasticStepper {
+ public:
+  StochasticStepper() = default;
+  StochasticStepper(const StochasticStepper&) = delete;
+  StochasticStepper& operator=(const StochasticStepper&) = delete;
+  virtual ~StochasticStepper();  // out of line: anchors the type_info for dynamic_cast
+
+  virtual Status step(StochasticRates& rates, const StochasticStep& step) const noexcept = 0;
+};
+
+/// The two schemes' steps (the plugins' StochasticStepper, and a solver's default without an [integrator]):
+///   euler_maruyama, second order: v += dt a(q, v); q += dt v   (semi-implicit: stable for omega dt < 2)
+///   euler_maruyama, first order:  w += dt a(w)
+///   heun: predictor z~ = z + dt F(z) + G xi dt, corrector z += dt (F(z) + F(z~)) / 2 + G xi dt, the same random
+///         force in both (additive noise: weak order 2 for smooth F; Kloeden & Platen 1992, sec. 15.1)
+Status euler_maruyama_step(StochasticRates& rates, const StochasticStep& step) noexcept;
+Status stochastic_heun_step(StochasticRates& rates, const StochasticStep& step) noexcept;
 
 class StochasticScheme {
  public:

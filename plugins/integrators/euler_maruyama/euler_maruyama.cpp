@@ -5,15 +5,18 @@
 //   first order:  w_{k+1} = w_k + dt a(w_k, t_k) + dt xi_k / m
 // xi_k is the white-noise value held over the step, sqrt(2 pi S0 / dt) N(0, 1), so xi_k dt is the Wiener
 // increment (Kloeden & Platen 1992, Numerical Solution of SDEs, ch. 9 and 10). Weak order 1: a stationary
-// moment carries a bias of order omega dt (docs/benchmarks.md). The arithmetic runs in monte_carlo's engine
-// (engines/model/model_system.cpp, step()), which its stick-event stepper shares.
+// moment carries a bias of order omega dt (docs/benchmarks.md). The step (StochasticStepper) is
+// drillsim::euler_maruyama_step of the integrator SDK, over the rates the solver supplies (monte_carlo: its model's,
+// with the stick events).
 #include <drillsim/sdk.hpp>
 #include <drillsim/time_integrator.hpp>
 #include <string>
 
 namespace {
 
-class EulerMaruyama final : public drillsim::Solver, public drillsim::StochasticScheme {
+class EulerMaruyama final : public drillsim::Solver,
+                            public drillsim::StochasticScheme,
+                            public drillsim::StochasticStepper {
  public:
   static drillsim::Schema schema() { return {}; }
   explicit EulerMaruyama(const drillsim::ParameterSet&) {}
@@ -26,6 +29,10 @@ class EulerMaruyama final : public drillsim::Solver, public drillsim::Stochastic
     return drillsim::StochasticSchemeKind::euler_maruyama;
   }
   std::string method() const override { return "Euler-Maruyama, semi-implicit for second order (weak order 1)"; }
+  drillsim::Status step(drillsim::StochasticRates& rates,
+                        const drillsim::StochasticStep& step) const noexcept override {
+    return drillsim::euler_maruyama_step(rates, step);
+  }
 };
 
 }  // namespace

@@ -154,7 +154,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
 
  private:
   struct Setup : mc::ModelSetup {
-    mc::Scheme scheme = mc::Scheme::heun;     // the stochastic scheme (structural = false)
+    mc::Scheme scheme = mc::Scheme::heun;  // the stochastic scheme (structural = false)
+    // Its step: the [integrator] plugin's StochasticStepper, or the SDK's own for the scheme (no [integrator], or a
+    // scheme plugin that only names its kind).
+    const drillsim::StochasticStepper* stepper = nullptr;
     bool structural = false;                  // [integrator] is central_difference or newmark
     bool stochastic = true;                   // [integrator] is a stochastic scheme (or none: Heun)
     mc::StructuralPlan structural_plan = {};  // its plan for this model and dt
@@ -500,7 +503,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
           request.step = k;
           DRILLSIM_TRY(excitation->draw(request));
         }
-        DRILLSIM_TRY(mc::step(system, setup.scheme, count, static_cast<double>(k) * dt_, dt_,
+        DRILLSIM_TRY(mc::step(system, *setup.stepper, count, static_cast<double>(k) * dt_, dt_,
                               second ? q.data() : nullptr, v.data(), xi.data(), work));
         const std::uint64_t done = k + 1;
         if (done < first_recorded_ || (done - first_recorded_) % record_every_ != 0) continue;
@@ -695,7 +698,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
           structural.velocity(j, v.data() + j * count);
         }
       } else {
-        DRILLSIM_TRY(mc::step_with_stick(system, setup.rule, setup.scheme, count, time, dt_,
+        DRILLSIM_TRY(mc::step_with_stick(system, setup.rule, *setup.stepper, count, time, dt_,
                                          second ? q.data() : nullptr, v.data(), xi.data(), drive, sticks, work));
       }
       const std::uint64_t done = k + 1;
@@ -840,6 +843,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                          const drillsim::RandomInput& excitation, Setup& setup) const {
     drillsim::Plugin* component = context.component("integrator");
     setup.scheme = scheme_;
+    setup.stepper = &mc::builtin_stepper(scheme_);
     if (component == nullptr) {
       if (scheme_given_)
         report.warning("scheme",
@@ -854,6 +858,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     if (const auto* scheme = dynamic_cast<const drillsim::StochasticScheme*>(component)) {
       setup.scheme =
           scheme->scheme_kind() == drillsim::StochasticSchemeKind::heun ? mc::Scheme::heun : mc::Scheme::euler_maruyama;
+      const auto* stepper = dynamic_cast<const drillsim::StochasticStepper*>(component);
+      setup.stepper = stepper != nullptr ? stepper : &mc::builtin_stepper(setup.scheme);
       return;
     }
     setup.stochastic = false;
