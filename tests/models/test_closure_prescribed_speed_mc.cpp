@@ -77,8 +77,9 @@ std::vector<Sampled> monte_carlo(const mc::ModelSystem& system, std::uint64_t sa
     for (std::uint64_t k = 0; k < instant_steps.back(); ++k) {
       request.step = k;
       const drillsim::Status drawn = noise->draw(request);
-      const drillsim::Status stepped = mc::step(system, mc::Scheme::heun, count, static_cast<double>(k) * pendulum_dt,
-                                                pendulum_dt, q.data(), v.data(), xi.data(), work);
+      const drillsim::Status stepped =
+          mc::step(system, mc::builtin_stepper(mc::Scheme::heun), count, static_cast<double>(k) * pendulum_dt,
+                   pendulum_dt, q.data(), v.data(), xi.data(), work);
       if (!drawn || !stepped) FAIL("the Monte Carlo step failed: " << drawn.message() << stepped.message());
       if (k + 1 == instant_steps[next]) {
         for (std::size_t s = 0; s < count; ++s) speeds[next][first + s] = v[1 * count + s];

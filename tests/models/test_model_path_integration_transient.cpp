@@ -89,8 +89,8 @@ void advance_monte_carlo(const mc::ModelSystem& system, const mc::StickRule& rul
   for (; step < target; ++step) {
     drillsim::standard_normals_across_samples({20261225, stream, 0, step}, samples, xi.data());
     for (double& value : xi) value *= amplitude;
-    REQUIRE(mc::step_with_stick(system, rule, mc::Scheme::heun, samples, static_cast<double>(step) * dt, dt, q, v,
-                                xi.data(), {}, sticks, work));
+    REQUIRE(mc::step_with_stick(system, rule, mc::builtin_stepper(mc::Scheme::heun), samples,
+                                static_cast<double>(step) * dt, dt, q, v, xi.data(), {}, sticks, work));
   }
 }
 
