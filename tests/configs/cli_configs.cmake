@@ -1,6 +1,6 @@
 # Every config in configs/ and examples/ (found when the test runs): `drillsim check` on each, and a smoke run of
 # each with the reduced settings of reduced_settings.txt in two shards (ctest -j2 runs them side by side).
-add_test(NAME configs.check COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/check_configs.sh" check
+add_test(NAME long:configs.check COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/check_configs.sh" check
                                     "${PROJECT_BINARY_DIR}/bin/drillsim" "${PROJECT_SOURCE_DIR}")
 foreach(shard IN ITEMS 0 1)
   add_test(NAME configs.smoke_${shard}

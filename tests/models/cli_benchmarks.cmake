@@ -11,7 +11,7 @@ add_test(NAME benchmarks.linear_oscillator_monte_carlo
 add_test(NAME benchmarks.duffing_monte_carlo
          COMMAND bash "${benchmark_script}" ${benchmark_args} duffing_monte_carlo
                  displacement.second_moment_m2_z=4 rate.second_moment_m2_per_s2_z=4 displacement.negative_probability_z=4)
-add_test(NAME benchmarks.friction_equation_monte_carlo
+add_test(NAME long:benchmarks.friction_equation_monte_carlo
          COMMAND bash "${benchmark_script}" ${benchmark_args} friction_equation_monte_carlo
                  rate.mean_rad_per_s_z=4 rate.negative_probability_z=4 rate.second_moment_rad2_per_s2_z=4)
 # Gaussian closure: the Duffing closure's closed form 0.275294 (printed to 6 digits: the bound is their rounding),
@@ -30,7 +30,7 @@ add_test(NAME benchmarks.friction_equation_path_integration
          COMMAND bash "${benchmark_script}" ${benchmark_args} friction_equation_path_integration
                  rate.mean_rad_per_s_relative_error=1.5e-3 rate.negative_probability_relative_error=6e-3
                  rate.second_moment_rad2_per_s2_relative_error=5e-4 pi.edge_density_over_peak=1e-12)
-add_test(NAME benchmarks.duffing_path_integration
+add_test(NAME long:benchmarks.duffing_path_integration
          COMMAND bash "${benchmark_script}" ${benchmark_args} duffing_path_integration
                  displacement.second_moment_m2_relative_error=1.5e-3 rate.second_moment_m2_per_s2_relative_error=1e-4
                  displacement.negative_probability_relative_error=1e-9 pi.outflow=1e-4)
@@ -51,6 +51,6 @@ foreach(k RANGE 0 6)
 endforeach()
 add_test(NAME benchmarks.linear_oscillator_transient
          COMMAND bash "${benchmark_script}" ${benchmark_args} linear_oscillator_transient ${transient_checks})
-add_test(NAME benchmarks.duffing_transient
+add_test(NAME long:benchmarks.duffing_transient
          COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/transient_benchmark.sh" "${PROJECT_BINARY_DIR}/bin/drillsim"
                  "${PROJECT_SOURCE_DIR}")

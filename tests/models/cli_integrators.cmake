@@ -17,7 +17,7 @@ foreach(integrator central_difference newmark stochastic_heun euler_maruyama)
                    displacement.second_moment_m2~1.266514e-3~1e-4=4 rate.second_moment_m2_per_s2~0.05~1e-3=4)
 endforeach()
 foreach(integrator newmark central_difference)
-  add_test(NAME benchmarks.integrator.duffing.${integrator}
+  add_test(NAME long:benchmarks.integrator.duffing.${integrator}
            COMMAND bash "${integrator_script}" ${integrator_args} duffing_newmark
                    "--set integrator.plugin=\\\"${integrator}\\\""
                    displacement.second_moment_m2~0.290706~1e-3=4 rate.second_moment_m2_per_s2~0.502655~3e-3=4)

@@ -12,7 +12,7 @@ add_test(NAME benchmarks.pendulum_prescribed_speed_transient
                  pendulum_prescribed_speed_transient ${prescribed_checks})
 # The driven friction pendulum's stationary closure (relative to the drift) against monte_carlo, bounded by its
 # measured error within 4 SE (tests/models/prescribed_speed_benchmark.sh).
-add_test(NAME benchmarks.pendulum_friction_prescribed_speed_stationary
+add_test(NAME long:benchmarks.pendulum_friction_prescribed_speed_stationary
          COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/prescribed_speed_benchmark.sh" "${PROJECT_BINARY_DIR}/bin/drillsim"
                  "${PROJECT_SOURCE_DIR}")
 # What still cannot run with a prescribed speed: refused by check and run, exit 2, located, naming what would serve.

@@ -57,7 +57,7 @@ TEST_CASE("first-order path integration: Ornstein-Uhlenbeck and the friction equ
   CHECK_FALSE(mc::path_integrate_first_order(system, 0.01, 0.0, grid, 1e-3, run));
 }
 
-TEST_CASE("second-order path integration: the linear oscillator's exact variance", "[models]") {
+TEST_CASE("long: second-order path integration: the linear oscillator's exact variance", "[models][long]") {
   auto oscillator = make_plugin<drillsim::ElementModel>("nonlinear_oscillator", {{"stiffness", 1.0}, {"damping", 0.5}});
   mc::ModelSystem system;
   REQUIRE(mc::make_system(*oscillator, nullptr, system));

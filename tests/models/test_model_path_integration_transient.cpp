@@ -202,7 +202,8 @@ TEST_CASE("transient path integration: a rotor released from stick against monte
 // with the stick events, within k = 3 SE. The run stops before the re-stuck probability is released again: a release
 // inside a step leaves the engine a kernel of the rest of the step, which falls between the nodes when that rest is
 // short (docs/path-integration.md section 9).
-TEST_CASE("transient path integration: the stick-slip pendulum's stick line against monte_carlo's Heun", "[models]") {
+TEST_CASE("long: transient path integration: the stick-slip pendulum's stick line against monte_carlo's Heun",
+          "[models][long]") {
   auto friction = make_plugin<drillsim::FrictionLaw>(
       "coulomb", {{"static_coefficient", 1.0}, {"kinetic_coefficient", 0.5}, {"stick_tolerance", 0.01}});
   auto pendulum = make_plugin<drillsim::ElementModel>("two_inertia_pendulum", {{"top_inertia", 1.0},
