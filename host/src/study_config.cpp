@@ -1075,6 +1075,18 @@ StudyPlan load_study(const fs::path& file, const PluginRegistry& registry, const
       if (!issue.message.empty()) issues.push_back(issue);
     }
   for (const auto& o : overrides) {
+    // The swept values and the comparisons are read from the file before any override is applied, so a --set
+    // under [sweep] or [compare] would land in a table nothing reads again: refused rather than silently ignored.
+    for (const std::string table : {"sweep", "compare"}) {
+      if (o.path == table || o.path.rfind(table + ".", 0) == 0) {
+        ConfigIssue issue;
+        issue.file = "--set " + o.path + "=" + o.value;
+        issue.message = "--set cannot change [" + table +
+                        "]: its paths and values are read from the config file; "
+                        "edit the file (or a copy of it)";
+        issues.push_back(issue);
+      }
+    }
     // A value that opens with a quote is a TOML string and must be one: "abc (unclosed) or "a" b would
     // otherwise reach a text parameter with its quotes (a name no file has).
     if (!o.value.empty() && (o.value.front() == '"' || o.value.front() == '\'') && !quoted_string(o.value)) {

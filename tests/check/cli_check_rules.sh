@@ -171,6 +171,13 @@ case $scenario in
     expect_err "did you mean"
     expect_exit 2 "$drillsim" run "$configs/quickstart.toml" --threads 0
     expect_err "from 1 to"
+    # [sweep] and [compare] are read from the file before overrides: a --set there would be silently ignored.
+    refused "$configs/ch4_damping.toml" --set 'sweep."model.damping_ratio".steps=4'
+    expect_err "cannot change [sweep]"
+    expect_exit 2 "$drillsim" run "$configs/ch4_damping.toml" --set sweep.nonsense=4
+    expect_err "cannot change [sweep]"
+    refused "$configs/ch4_sdof_stick_slip.toml" --set compare.anything=1
+    expect_err "cannot change [compare]"
     ;;
   set_per_case)  # cases.<name>.<path> reaches that case only; a key some cases' solvers lack is skipped there
     expect_exit 0 "$drillsim" run "$configs/ch4_sdof_stick_slip.toml" --case deterministic_mu1 --case random_mu1 \
