@@ -9,19 +9,8 @@ bench=$source/configs/benchmarks
 work=$(mktemp -d "${TMPDIR:-/tmp}/drillsim-kernel-XXXXXX")
 trap 'rm -rf "$work"' EXIT
 failures=0
-expect() {  # expect NAME EXIT PATTERN ARGS...
-  local name=$1 code=$2 pattern=$3
-  shift 3
-  "$drillsim" check "$@" >"$work/out" 2>"$work/err"
-  local got=$?
-  if [ "$got" -ne "$code" ] || ! grep -q -- "$pattern" "$work/out" "$work/err"; then
-    echo "FAIL: $name: exit $got (expected $code), output:" >&2
-    cat "$work/out" "$work/err" >&2
-    failures=$((failures + 1))
-  else
-    echo "ok: $name"
-  fi
-}
+# shellcheck source=tests/pi/check_expect.sh
+source "$source/tests/pi/check_expect.sh"
 # The Duffing benchmark at tau = 0.1 s on 40 cells: +6.4 % when it ran.
 expect "duffing tau 0.1 refused" 2 "\[solver\] tau: one step's transition kernel" "$bench/duffing_path_integration.toml" \
   --set solver.tau=0.1 --set solver.duration=20.0

@@ -10,19 +10,8 @@ config=$source/configs/benchmarks/rigid_rotor_transient_path_integration.toml
 work=$(mktemp -d "${TMPDIR:-/tmp}/drillsim-model-transient-XXXXXX")
 trap 'rm -rf "$work"' EXIT
 failures=0
-expect() {  # expect NAME EXIT PATTERN ARGS...
-  local name=$1 code=$2 pattern=$3
-  shift 3
-  "$drillsim" check "$@" >"$work/out" 2>"$work/err"
-  local got=$?
-  if [ "$got" -ne "$code" ] || ! grep -q -- "$pattern" "$work/out" "$work/err"; then
-    echo "FAIL: $name: exit $got (expected $code), output:" >&2
-    cat "$work/out" "$work/err" >&2
-    failures=$((failures + 1))
-  else
-    echo "ok: $name"
-  fi
-}
+# shellcheck source=tests/pi/check_expect.sh
+source "$source/tests/pi/check_expect.sh"
 expect "shipped config passes" 0 "" "$config"
 # The [study] and [solver] tables of the shipped config with another model.
 sed '/^\[model\]/,$d' "$config" >"$work/head.toml"
