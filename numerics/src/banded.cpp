@@ -2,6 +2,7 @@
 #include "drillsim/banded.hpp"
 
 #include <algorithm>
+#include <drillsim/random_block.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -33,43 +34,42 @@ void BandMatrix::multiply(const double* x, double* y, std::size_t count) const n
   multiply_add(x, y, count);
 }
 
-namespace {
-// The bodies of BandMatrix::multiply_add and SymmetricBandFactor::forward, cloned per instruction set (the same
-// operations in the same order in every clone, so the same bits).
-[[gnu::target_clones("avx512f", "avx2", "default")]] void band_multiply_add(const double* band, std::size_t n,
-                                                                            std::size_t p, const double* __restrict x,
-                                                                            double* __restrict y,
-                                                                            std::size_t count) noexcept {
-  const std::size_t width = 2 * p + 1;
-  for (std::size_t i = 0; i < n; ++i) {
-    double* __restrict yi = y + i * count;
-    const std::size_t first = i > p ? i - p : 0, last = std::min(n - 1, i + p);
-    for (std::size_t j = first; j <= last; ++j) {
-      const double a = band[i * width + (j + p - i)];
-      if (a == 0.0) continue;
-      const double* __restrict xj = x + j * count;
-      for (std::size_t s = 0; s < count; ++s) yi[s] += a * xj[s];
-    }
-  }
-}
+// The block kernels, compiled once per instruction-set level (banded_kernels.inc); which copy runs is the level
+// of drillsim/random_block.hpp's active_simd_level(), decided once when the SDK loads (DRILLSIM_ISA forces it).
+// Explicit copies rather than target_clones: an ifunc resolver picks the CPU's best and cannot be forced.
+namespace {  // internal: the copies are not part of the library's interface
 
-[[gnu::target_clones("avx512f", "avx2", "default")]] void forward_sweep(const double* lower, std::size_t n,
-                                                                        std::size_t p, double* __restrict x,
-                                                                        std::size_t count) noexcept {
-  for (std::size_t i = 0; i < n; ++i) {
-    double* __restrict xi = x + i * count;
-    const std::size_t first = i > p ? i - p : 0;
-    for (std::size_t k = first; k < i; ++k) {
-      const double l = lower[i * p + (i - k) - 1];
-      const double* __restrict xk = x + k * count;
-      for (std::size_t s = 0; s < count; ++s) xi[s] -= l * xk[s];
-    }
-  }
-}
+namespace simd_sse2 {
+#include "banded_kernels.inc"
+}  // namespace simd_sse2
+
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace simd_avx2 {
+#include "banded_kernels.inc"
+}  // namespace simd_avx2
+#pragma GCC pop_options
+
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+namespace simd_avx512 {
+#include "banded_kernels.inc"
+}  // namespace simd_avx512
+#pragma GCC pop_options
+
 }  // namespace
 
+// Calls the copy of `kernel` for the active level.
+#define DRILLSIM_BANDED_DISPATCH(kernel, ...)                        \
+  switch (active_simd_level()) {                                     \
+    case SimdLevel::avx512: return simd_avx512::kernel(__VA_ARGS__); \
+    case SimdLevel::avx2: return simd_avx2::kernel(__VA_ARGS__);     \
+    case SimdLevel::sse2: break;                                     \
+  }                                                                  \
+  return simd_sse2::kernel(__VA_ARGS__)
+
 void BandMatrix::multiply_add(const double* x, double* y, std::size_t count) const noexcept {
-  band_multiply_add(band_.data(), n_, p_, x, y, count);
+  DRILLSIM_BANDED_DISPATCH(band_multiply_add, band_.data(), n_, p_, x, y, count);
 }
 
 SymmetricBandFactor::SymmetricBandFactor(const double* dense, std::size_t n, std::size_t half_bandwidth)
@@ -108,98 +108,18 @@ void SymmetricBandFactor::solve(double* x, std::size_t count) const noexcept {
 }
 
 void SymmetricBandFactor::forward(double* x, std::size_t count) const noexcept {
-  forward_sweep(lower_.data(), n_, p_, x, count);
+  DRILLSIM_BANDED_DISPATCH(forward_sweep, lower_.data(), n_, p_, x, count);
 }
 
-namespace {
-[[gnu::target_clones("avx512f", "avx2", "default")]] void backward_plain(const SymmetricBandFactor& factor, double* x,
-                                                                         std::size_t count) noexcept {
-  backward_rows(factor, x, count, [](std::size_t) {});
-}
-}  // namespace
-
-void SymmetricBandFactor::backward(double* x, std::size_t count) const noexcept { backward_plain(*this, x, count); }
-
-namespace {
-
-/// Rows whose band lies inside the matrix, with the band width fixed at compile time so the loop over the
-/// band unrolls inside the vectorised loop over the samples.
-template <std::size_t P>
-[[gnu::always_inline]] inline void combine_forward_interior(const BandMatrix& a, const double* __restrict y,
-                                                            const BandMatrix& b, const double* __restrict z,
-                                                            const double* f, const SymmetricBandFactor& factor,
-                                                            double* __restrict x, std::size_t count,
-                                                            std::size_t row) noexcept {
-  const double* ar = a.row(row);
-  const double* br = b.row(row);
-  const double* lr = factor.lower_row(row);
-  double ac[2 * P + 1], bc[2 * P + 1], lc[P + 1];
-  for (std::size_t o = 0; o < 2 * P + 1; ++o) ac[o] = ar[o], bc[o] = br[o];
-  for (std::size_t k = 0; k < P; ++k) lc[k] = lr[k];
-  const double load = f != nullptr ? f[row] : 0.0;
-  const double* __restrict yb = y + (row - P) * count;
-  const double* __restrict zb = z + (row - P) * count;
-  double* __restrict xi = x + row * count;
-  for (std::size_t s = 0; s < count; ++s) {
-    double acc = load;
-    for (std::size_t o = 0; o < 2 * P + 1; ++o) acc += ac[o] * yb[o * count + s] + bc[o] * zb[o * count + s];
-    for (std::size_t k = 1; k <= P; ++k) acc -= lc[k - 1] * xi[s - k * count];
-    xi[s] = acc;
-  }
+void SymmetricBandFactor::backward(double* x, std::size_t count) const noexcept {
+  DRILLSIM_BANDED_DISPATCH(backward_plain, *this, x, count);
 }
 
-/// Any row (boundary rows, or any band width): the same arithmetic with explicit bounds.
-[[gnu::always_inline]] inline void combine_forward_row(const BandMatrix& a, const double* y, const BandMatrix& b,
-                                                       const double* z, const double* f,
-                                                       const SymmetricBandFactor& factor, double* x, std::size_t count,
-                                                       std::size_t row) noexcept {
-  const std::size_t n = a.size(), p = a.half_bandwidth();
-  const std::size_t first = row > p ? row - p : 0, last = std::min(n - 1, row + p);
-  double* __restrict xi = x + row * count;
-  const double load = f != nullptr ? f[row] : 0.0;
-  for (std::size_t s = 0; s < count; ++s) xi[s] = load;
-  for (std::size_t j = first; j <= last; ++j) {
-    const double ac = a.row(row)[j + p - row], bc = b.row(row)[j + p - row];
-    const double* __restrict yj = y + j * count;
-    const double* __restrict zj = z + j * count;
-    for (std::size_t s = 0; s < count; ++s) xi[s] += ac * yj[s] + bc * zj[s];
-  }
-  for (std::size_t k = 1; k <= std::min(row, p); ++k) {
-    const double l = factor.lower_row(row)[k - 1];
-    const double* __restrict xk = x + (row - k) * count;
-    for (std::size_t s = 0; s < count; ++s) xi[s] -= l * xk[s];
-  }
+void combine_forward(const BandMatrix& a, const double* y, const BandMatrix& b, const double* z, const double* f,
+                     const SymmetricBandFactor& factor, double* x, std::size_t count) noexcept {
+  DRILLSIM_BANDED_DISPATCH(combine_forward_any, a, y, b, z, f, factor, x, count);
 }
 
-template <std::size_t P>
-[[gnu::always_inline]] inline void combine_forward_fixed(const BandMatrix& a, const double* y, const BandMatrix& b,
-                                                         const double* z, const double* f,
-                                                         const SymmetricBandFactor& factor, double* x,
-                                                         std::size_t count) noexcept {
-  const std::size_t n = a.size();
-  for (std::size_t row = 0; row < n; ++row) {
-    if (row >= P && row + P < n)
-      combine_forward_interior<P>(a, y, b, z, f, factor, x, count, row);
-    else
-      combine_forward_row(a, y, b, z, f, factor, x, count, row);
-  }
-}
-
-}  // namespace
-
-[[gnu::target_clones("avx512f", "avx2", "default")]] void combine_forward(const BandMatrix& a, const double* y,
-                                                                          const BandMatrix& b, const double* z,
-                                                                          const double* f,
-                                                                          const SymmetricBandFactor& factor, double* x,
-                                                                          std::size_t count) noexcept {
-  switch (a.half_bandwidth()) {
-    case 0: return combine_forward_fixed<0>(a, y, b, z, f, factor, x, count);
-    case 1: return combine_forward_fixed<1>(a, y, b, z, f, factor, x, count);
-    case 2: return combine_forward_fixed<2>(a, y, b, z, f, factor, x, count);
-    case 3: return combine_forward_fixed<3>(a, y, b, z, f, factor, x, count);
-    default:
-      for (std::size_t row = 0; row < a.size(); ++row) combine_forward_row(a, y, b, z, f, factor, x, count, row);
-  }
-}
+#undef DRILLSIM_BANDED_DISPATCH
 
 }  // namespace drillsim::banded

@@ -80,7 +80,7 @@ TEST_CASE("random_block: bit-identical for every instruction-set level and block
       for (std::size_t i = 0; i < n; ++i) REQUIRE(pieces[i] == whole[i]);
     }
   }
-  // The active level (DRILLSIM_SIMD or the CPU's best) gives the same bits too.
+  // The active level (DRILLSIM_ISA or the CPU's best) gives the same bits too.
   std::vector<double> active(n);
   drillsim::fill_standard_normals({9, 4, 10, 77}, n, active.data());
   for (std::size_t i = 0; i < n; ++i) REQUIRE(active[i] == whole[i]);

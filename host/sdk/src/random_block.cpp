@@ -6,6 +6,7 @@
 #include <Random123/philox.h>
 #include <immintrin.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <drillsim/random_block.hpp>
@@ -55,14 +56,44 @@ namespace simd_avx512 {
 
 namespace {
 
-SimdLevel detect_level() noexcept {
+SimdLevel best_supported_level() noexcept {
   SimdLevel level = SimdLevel::sse2;
-  if (__builtin_cpu_supports("avx2")) level = SimdLevel::avx2;
-  if (__builtin_cpu_supports("avx512f")) level = SimdLevel::avx512;
-  const char* requested = std::getenv("DRILLSIM_SIMD");
-  if (requested == nullptr) return level;
-  for (const SimdLevel lower : {SimdLevel::sse2, SimdLevel::avx2})
-    if (std::strcmp(requested, simd_level_name(lower)) == 0 && lower < level) return lower;
+  if (simd_level_supported(SimdLevel::avx2)) level = SimdLevel::avx2;
+  if (simd_level_supported(SimdLevel::avx512)) level = SimdLevel::avx512;
+  return level;
+}
+
+/// A forcing the process cannot honour is a configuration error: say so and stop with exit code 2 (the code of a
+/// refused config), rather than run at another level than the one asked for.
+[[noreturn]] void refuse_isa(const char* what) noexcept {
+  std::fputs("drillsim: ", stderr);
+  std::fputs(what, stderr);
+  std::fputs("\n", stderr);
+  std::exit(2);
+}
+
+SimdLevel decide_level() noexcept {
+  if (std::getenv("DRILLSIM_SIMD") != nullptr)
+    refuse_isa(
+        "the environment variable DRILLSIM_SIMD was renamed DRILLSIM_ISA (values baseline, avx2, avx512); "
+        "unset DRILLSIM_SIMD");
+  const char* requested = std::getenv("DRILLSIM_ISA");
+  if (requested == nullptr) return best_supported_level();
+  SimdLevel level = SimdLevel::sse2;
+  if (std::strcmp(requested, "baseline") == 0 || std::strcmp(requested, "sse2") == 0)
+    level = SimdLevel::sse2;
+  else if (std::strcmp(requested, "avx2") == 0)
+    level = SimdLevel::avx2;
+  else if (std::strcmp(requested, "avx512") == 0)
+    level = SimdLevel::avx512;
+  else
+    refuse_isa(
+        "DRILLSIM_ISA must be one of baseline, avx2, avx512 (or unset: the CPU's best level); it is not one "
+        "of them");
+  if (!simd_level_supported(level)) {
+    if (level == SimdLevel::avx2) refuse_isa("DRILLSIM_ISA=avx2, but this CPU lacks AVX2");
+    refuse_isa("DRILLSIM_ISA=avx512, but this CPU lacks AVX-512F");
+  }
   return level;
 }
 
@@ -99,9 +130,15 @@ bool simd_level_supported(SimdLevel level) noexcept {
 }
 
 SimdLevel active_simd_level() noexcept {
-  static const SimdLevel level = detect_level();  // immutable once set: the CPU and environment do not change
+  static const SimdLevel level = decide_level();  // immutable once set: the CPU and environment do not change
   return level;
 }
+
+namespace {
+// Decide when the library loads, so a bad DRILLSIM_ISA stops the process before it does any work (and not in the
+// middle of a run, on the first vectorised call).
+[[maybe_unused]] const SimdLevel level_at_load = active_simd_level();
+}  // namespace
 
 const char* simd_level_name(SimdLevel level) noexcept {
   switch (level) {

@@ -2,9 +2,13 @@
 // string of two-node bar elements, p = 1) stored by rows, its product with a block of vectors, and the L D L^T
 // factorisation of a symmetric positive definite band, factorised once and solved for many right-hand sides.
 //
-// The block kernels are compiled three times (target_clones: AVX-512F, AVX2 and the baseline x86-64) and chosen at
-// load time. They are compiled without floating-point contraction (-ffp-contract=off: AVX-512F has FMA), so every
-// clone does the same operations in the same order and gives bit-identical results.
+// The block kernels are compiled three times (AVX-512F, AVX2 and the baseline x86-64) and the copy that runs is the
+// level of drillsim/random_block.hpp's active_simd_level(): the CPU's best, or the one the environment variable
+// DRILLSIM_ISA forces (baseline, avx2, avx512; decided once when the SDK loads, refused with exit code 2 if unknown
+// or beyond the CPU). They are compiled without floating-point contraction (-ffp-contract=off: AVX-512F has FMA),
+// so every copy does the same operations in the same order and gives bit-identical results
+// (tests/numerics/isa_levels.sh forces each level and compares the bits). backward_rows below is inline: it runs
+// at the level its caller is compiled for.
 //
 // Blocks of vectors are in structure-of-arrays layout: component i of vector s is x[i * count + s], so every
 // inner loop runs over the samples of a block with unit stride (vectorised), and the sequential sweeps of a

@@ -10,7 +10,7 @@
 // starts or ends, on the thread or rank that draws it, or on the instruction set. ln, sin and cos are this
 // library's own (fdlibm's polynomials, within 1 ulp of the correctly rounded values) written with the same
 // operations in the same order for every vector width and compiled without FMA contraction, so the SSE2,
-// AVX2 and AVX-512 code paths give the same bits (tests/random/test_random_block.cpp forces each one).
+// AVX2 and AVX-512 code paths give the same bits (tests/random/test_random_block.cpp runs each one).
 #pragma once
 
 #include <cstddef>
@@ -25,9 +25,12 @@ enum class SimdLevel : int { sse2 = 0, avx2 = 1, avx512 = 2 };
 
 /// Whether this CPU (and its operating system) can run `level`.
 [[nodiscard]] bool simd_level_supported(SimdLevel level) noexcept;
-/// The level the kernels use: the highest this CPU supports, lowered by the environment variable DRILLSIM_SIMD
-/// (sse2, avx2 or avx512) when it names a lower one; a value above the CPU's level or an unknown value leaves
-/// the CPU's level. Decided once per process (the results do not depend on it).
+/// The level every vectorised kernel of drillsim uses (these normals and the banded block kernels of
+/// drillsim/banded.hpp): the highest this CPU supports, or the one the environment variable DRILLSIM_ISA forces
+/// (baseline, avx2 or avx512; "sse2" is accepted for baseline). Decided once, when the SDK library loads, and
+/// never changed. A value that is not one of those, or a level this CPU lacks, is refused: a message on stderr
+/// and exit code 2, before any work (so is the old name DRILLSIM_SIMD). The results do not depend on the level
+/// (tests/numerics/isa_levels.sh forces each one and compares the bits).
 [[nodiscard]] SimdLevel active_simd_level() noexcept;
 [[nodiscard]] const char* simd_level_name(SimdLevel level) noexcept;
 
