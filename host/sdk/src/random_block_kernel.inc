@@ -81,9 +81,9 @@ inline void cos_sin_two_pi(f64v u, f64v& cosine, f64v& sine) {
 }
 
 /// The normals of the sample pairs (groups) first_group .. first_group + lanes - 1 at `step`: the even
-/// samples' values to even_out[0..lanes), the odd samples' to odd_out[0..lanes).
+/// samples' values in `even`, the odd samples' in `odd`.
 inline void normal_pairs(const u64v* key0, const u64v* key1, std::uint64_t first_group, std::uint64_t step,
-                         double* even_out, double* odd_out) {
+                         f64v& even, f64v& odd) {
   constexpr std::uint64_t low = 0xffffffff;
   const u64v mask = broadcast(low);
   u64v group;
@@ -91,53 +91,81 @@ inline void normal_pairs(const u64v* key0, const u64v* key1, std::uint64_t first
   // Philox4x32-10 (Random123's philox4x32round, ten rounds with the key bumped by the Weyl constants).
   u64v c0 = group & mask, c1 = group >> 32, c2 = broadcast(step & low), c3 = broadcast(step >> 32);
   const u64v m0 = broadcast(std::uint64_t{0xD2511F53}), m1 = broadcast(std::uint64_t{0xCD9E8D57});
+  // The 32-bit words live in the low halves of the lanes. The high halves of c1 and c3 (a product's high word,
+  // not masked off) only reach c0 and c2 through the xors, and c0, c2 are read by the multiplier's low 32 bits
+  // and by the final shift left: so no mask is needed inside the rounds, only on the last c1 and c3.
   for (int round = 0; round < 10; ++round) {
     const u64v p0 = DRILLSIM_MUL32(c0, m0), p1 = DRILLSIM_MUL32(c2, m1);
     const u64v n0 = (p1 >> 32) ^ c1 ^ key0[round];
     const u64v n2 = (p0 >> 32) ^ c3 ^ key1[round];
-    c1 = p1 & mask;
-    c3 = p0 & mask;
+    c1 = p1;
+    c3 = p0;
     c0 = n0;
     c2 = n2;
   }
-  const f64v u1 = open_unit((c0 << 32) | c1), u2 = open_unit((c2 << 32) | c3);
+  const f64v u1 = open_unit((c0 << 32) | (c1 & mask)), u2 = open_unit((c2 << 32) | (c3 & mask));
   const f64v radius = DRILLSIM_SQRT(-2.0 * log_unit(u1));
   f64v cosine, sine;
   cos_sin_two_pi(u2, cosine, sine);
-  const f64v even = radius * cosine, odd = radius * sine;
-  for (std::size_t l = 0; l < lanes; ++l) {
-    even_out[l] = even[l];
-    odd_out[l] = odd[l];
-  }
+  even = radius * cosine;
+  odd = radius * sine;
+}
+
+/// The samples 2g, 2g + 1 of the lanes in sample order: (even[0], odd[0], even[1], odd[1], ...) in low, high.
+inline void interleave(f64v even, f64v odd, f64v& low, f64v& high) {
+#if DRILLSIM_LANES == 2
+  low = __builtin_shuffle(even, odd, u64v{0, 2});
+  high = __builtin_shuffle(even, odd, u64v{1, 3});
+#elif DRILLSIM_LANES == 4
+  low = __builtin_shuffle(even, odd, u64v{0, 4, 1, 5});
+  high = __builtin_shuffle(even, odd, u64v{2, 6, 3, 7});
+#else
+  low = __builtin_shuffle(even, odd, u64v{0, 8, 1, 9, 2, 10, 3, 11});
+  high = __builtin_shuffle(even, odd, u64v{4, 12, 5, 13, 6, 14, 7, 15});
+#endif
 }
 
 /// Samples [first_sample, first_sample + count) into out (see fill_standard_normals).
 inline void fill(const std::uint32_t* key0, const std::uint32_t* key1, std::uint64_t first_sample, std::uint64_t step,
                  std::size_t count, double* out) {
   const std::uint64_t end = first_sample + count;
-  alignas(64) double even[lanes], odd[lanes];
   u64v k0[10], k1[10];  // the round keys in every lane, once per call
   for (int round = 0; round < 10; ++round) {
     k0[round] = broadcast(std::uint64_t{key0[round]});
     k1[round] = broadcast(std::uint64_t{key1[round]});
   }
-  for (std::uint64_t group = first_sample / 2; 2 * group < end; group += lanes) {
+  // One vector of pairs, storing only the samples inside [first_sample, end) (any vector, used at the edges).
+  const auto one_vector = [&](std::uint64_t group) {
+    f64v even, odd, low, high;
     normal_pairs(k0, k1, group, step, even, odd);
-    const std::uint64_t begin_sample = 2 * group;
-    if (begin_sample >= first_sample && begin_sample + 2 * lanes <= end) {
-      double* to = out + (begin_sample - first_sample);
-      for (std::size_t l = 0; l < lanes; ++l) {
-        to[2 * l] = even[l];
-        to[2 * l + 1] = odd[l];
-      }
-      continue;
-    }
-    // The block's first or last vector: only the samples inside [first_sample, end).
+    interleave(even, odd, low, high);
+    alignas(64) double ordered[2 * lanes];
+    std::memcpy(ordered, &low, sizeof low);
+    std::memcpy(ordered + lanes, &high, sizeof high);
     for (std::size_t l = 0; l < 2 * lanes; ++l) {
-      const std::uint64_t sample = begin_sample + l;
-      // Subscript the named vectors, not a conditional's temporary: GCC 12 at -O1 with UBSan read that temporary
-      // out of bounds (garbage index), so the block's edge samples changed with the block layout.
-      if (sample >= first_sample && sample < end) out[sample - first_sample] = l % 2 == 0 ? even[l / 2] : odd[l / 2];
+      const std::uint64_t sample = 2 * group + l;
+      if (sample >= first_sample && sample < end) out[sample - first_sample] = ordered[l];
+    }
+  };
+  std::uint64_t group = first_sample / 2;
+  if (2 * group < first_sample) one_vector(group), group += lanes;  // an odd first sample: its pair straddles
+  // Several vectors of pairs per iteration while all lie inside the block: their dependency chains (ten Philox
+  // rounds, then log, division and square root) are independent, and with -fschedule-insns (host/CMakeLists.txt)
+  // GCC interleaves them, so the CPU overlaps them.
+  // Four vectors: 1.15 ns per normal on AVX-512 against 1.64 with two and 2.5 with one (6 and 8 no better on AVX2
+  // and SSE2, whose 16 registers then spill).
+  constexpr std::size_t batch = 4;
+  for (; 2 * (group + batch * lanes) <= end; group += batch * lanes) {
+    f64v even[batch], odd[batch];
+#pragma GCC unroll 4
+    for (std::size_t b = 0; b < batch; ++b) normal_pairs(k0, k1, group + b * lanes, step, even[b], odd[b]);
+    double* to = out + (2 * group - first_sample);
+    for (std::size_t b = 0; b < batch; ++b) {
+      f64v low, high;
+      interleave(even[b], odd[b], low, high);
+      std::memcpy(to + 2 * b * lanes, &low, sizeof low);  // unaligned vector stores: a block may start anywhere
+      std::memcpy(to + (2 * b + 1) * lanes, &high, sizeof high);
     }
   }
+  for (; 2 * group < end; group += lanes) one_vector(group);
 }
