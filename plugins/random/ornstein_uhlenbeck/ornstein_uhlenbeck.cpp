@@ -11,9 +11,18 @@
 // index. The friction of two elements a distance L apart then has correlation exp(-L / tau); as tau -> 0
 // the elements become independent and as tau -> infinity the field is one random variable.
 // State: the previous value, one double per sample.
+//
+// `generator` picks the normals U_k: "scalar" (default) is standard_normal(key), Philox4x64-10 and Box-Muller per
+// key; "block" is fill_standard_normals of drillsim/random_block.hpp, the vectorised Philox4x32-10 and Box-Muller
+// over the request's block of samples at one step (several times faster). Both are pure functions of (seed,
+// stream, sample, step) but give different values (docs/seed-deviations.md): "block" matches the `gaussian`
+// input's generator = "block", so a field along measured depth and its i.i.d. twin share their normals.
 #include <cmath>
 #include <drillsim/parameter_ranges.hpp>
+#include <drillsim/random_block.hpp>
 #include <drillsim/sdk.hpp>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace {
@@ -28,12 +37,26 @@ class OrnsteinUhlenbeck final : public drillsim::RandomInput {
                        "tau in exp(-|lag| / tau); a correlation length in m when the process runs along measured depth")
             .above(0.0),
         drillsim::text("unit", "SI unit of the values").otherwise(std::string("1")),
+        drillsim::choice("generator", {"scalar", "block"},
+                         "normals: scalar (Philox4x64 and Box-Muller per key) or block (vectorised Philox4x32 and "
+                         "Box-Muller over a block of samples, fill_standard_normals; other values)")
+            .otherwise(std::string("scalar")),
     };
   }
 
   explicit OrnsteinUhlenbeck(const drillsim::ParameterSet& p)
-      : mean_(p.real("mean")), std_(p.real("std")), tau_(p.real("correlation_time")), unit_(p.text("unit")) {
+      : mean_(p.real("mean")),
+        std_(p.real("std")),
+        tau_(p.real("correlation_time")),
+        unit_(p.text("unit")),
+        block_(p.text("generator") == "block") {
     drillsim::random_inputs::enforce_ranges(schema(), p);
+    // The host's check refuses another name; a plugin made directly (tests, Python) must not read it as scalar.
+    if (p.text("generator") != "scalar" && !block_) {
+      std::ostringstream out;
+      out << "parameter 'generator' = \"" << p.text("generator") << "\" is not one of \"scalar\", \"block\"";
+      throw std::invalid_argument(out.str());
+    }
   }
 
   static constexpr drillsim::RandomNature nature = drillsim::RandomNature::process;
@@ -46,9 +69,16 @@ class OrnsteinUhlenbeck final : public drillsim::RandomInput {
   drillsim::Status draw(const drillsim::RandomRequest& request) const noexcept override {
     DRILLSIM_TRY(drillsim::random_inputs::check_request("ornstein_uhlenbeck", request, 1, request.step > 0));
     drillsim::VariateKey key{request.seed, request.stream, request.first_sample, request.step};
+    // The normals U_k first, into the values (the block generator fills the whole block in one call).
+    if (block_) {
+      drillsim::fill_standard_normals(key, request.sample_count, request.values);
+    } else {
+      for (std::size_t i = 0; i < request.sample_count; ++i, ++key.sample)
+        request.values[i] = drillsim::standard_normal(key);
+    }
     if (request.step == 0) {
-      for (std::size_t i = 0; i < request.sample_count; ++i, ++key.sample) {
-        request.values[i] = mean_ + std_ * drillsim::standard_normal(key);
+      for (std::size_t i = 0; i < request.sample_count; ++i) {
+        request.values[i] = mean_ + std_ * request.values[i];
         request.state[i] = request.values[i];
       }
       return drillsim::Status::ok();
@@ -56,8 +86,8 @@ class OrnsteinUhlenbeck final : public drillsim::RandomInput {
     const double ratio = request.dt / tau_;
     const double decay = std::exp(-ratio);
     const double innovation = std_ * std::sqrt(-std::expm1(-2.0 * ratio));  // expm1: exact for dt << tau
-    for (std::size_t i = 0; i < request.sample_count; ++i, ++key.sample) {
-      request.values[i] = mean_ + (request.state[i] - mean_) * decay + innovation * drillsim::standard_normal(key);
+    for (std::size_t i = 0; i < request.sample_count; ++i) {
+      request.values[i] = mean_ + (request.state[i] - mean_) * decay + innovation * request.values[i];
       request.state[i] = request.values[i];
     }
     return drillsim::Status::ok();
@@ -66,6 +96,7 @@ class OrnsteinUhlenbeck final : public drillsim::RandomInput {
  private:
   double mean_, std_, tau_;
   std::string unit_;
+  bool block_;
 };
 
 }  // namespace
