@@ -69,3 +69,18 @@ TEST_CASE("ornstein_uhlenbeck: an unknown generator is refused", "[random]") {
       rt::make("ornstein_uhlenbeck", {{"std", 0.05}, {"correlation_time", 2.0}, {"generator", std::string("blocks")}}),
       Catch::Contains("generator") && Catch::Contains("blocks"));
 }
+
+TEST_CASE("ornstein_uhlenbeck block generator: a correlation length far below the step is the block gaussian",
+          "[random]") {
+  // dt / tau = 3e4: exp(-dt / tau) is 0 and sqrt(-expm1(-2 dt / tau)) is 1 in double, so every value is
+  // m + std U with the block normals, the same bits as gaussian with generator = "block" at the same keys (the
+  // ch6 "length -> 0 equals strategy 1" comparison, for the block generators).
+  auto field =
+      rt::make("ornstein_uhlenbeck",
+               {{"mean", 0.22}, {"std", 0.02}, {"correlation_time", 1e-3}, {"generator", std::string("block")}});
+  auto iid = rt::make("gaussian", {{"mean", 0.22}, {"std", 0.02}, {"generator", std::string("block")}});
+  const auto along = rt::draw_paths(*field, 25, 3, 515, 4, {30.0});
+  const auto independent = rt::draw_paths(*iid, 25, 3, 515, 4, {30.0});
+  for (std::size_t k = 0; k < 4; ++k)
+    for (std::size_t i = 0; i < 515; ++i) REQUIRE(along[k][i] == independent[k][i]);
+}
