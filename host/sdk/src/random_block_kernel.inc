@@ -152,8 +152,8 @@ inline void fill(const std::uint32_t* key0, const std::uint32_t* key1, std::uint
   // Several vectors of pairs per iteration while all lie inside the block: their dependency chains (ten Philox
   // rounds, then log, division and square root) are independent, and with -fschedule-insns (host/CMakeLists.txt)
   // GCC interleaves them, so the CPU overlaps them.
-  // Four vectors: 1.15 ns per normal on AVX-512 against 1.64 with two and 2.5 with one (6 and 8 no better on AVX2
-  // and SSE2, whose 16 registers then spill).
+  // Four vectors: 1.15 ns per normal on AVX-512 against 1.64 with two and 2.5 with one; eight gain 10 % on AVX-512
+  // but lose 12-15 % on AVX2 and SSE2, whose 16 registers then spill.
   constexpr std::size_t batch = 4;
   for (; 2 * (group + batch * lanes) <= end; group += batch * lanes) {
     f64v even[batch], odd[batch];
