@@ -19,6 +19,8 @@ Status make_stick_rule(const ModelSystem& s, StickRule& rule) {
   rule = StickRule{};
   if (s.contacts.empty()) return Status::ok();
   if (s.friction == nullptr) return Status::invalid("[model] has a friction contact but the config has no [friction]");
+  // A bit-rock contact's friction part is a friction contact of scale W r_b (make_system), so the rule below is eq
+  // 4.8's: capacity W r_b mu1, leaving with W r_b mu2; its cutting torque is in rates() (a in stick).
   rule.tolerance = s.friction->stick_tolerance();
   if (!(rule.tolerance > 0.0)) return Status::invalid("[friction] has no positive stick tolerance");
   double zero = 0.0, mu0 = 0.0;
@@ -215,6 +217,9 @@ class StickRates final : public StochasticRates {
       double* required = block_.required.data() + k * B_;
       std::uint8_t* leaving = block_.leaving.data() + k * B_;
       const bool excited = xi_ != nullptr && s_.excitation_dof == c.dof;
+      const double leave_cutting = c.law == ContactPoint::Law::bit_rock
+                                       ? cutting_torque(s_, c, time, false) - cutting_torque(s_, c, time, true)
+                                       : 0.0;  // eq 4.7: a + b sin(omega_1 t) in slip, a in stick
       for (std::size_t i = 0; i < B_; ++i) {
         leaving[i] = 0;
         if (!contact.sticking(i)) continue;
@@ -228,6 +233,7 @@ class StickRates final : public StochasticRates {
           leaving[i] = 1;
           const double start = per_sample ? block_.slip_start[k * B_ + i] : rule_.slip_start[k];
           a[i] -= start * at.direction / rule_.mass[k];  // friction opposes the new slip (eq 4.8)
+          a[i] += leave_cutting / rule_.mass[k];         // a bit's cutting torque from its stick to its slip value
         } else {
           a[i] = 0.0;  // held: the reaction is -r
           required[i] = r;

@@ -15,7 +15,16 @@ bool set_up_model(StudyContext& context, ConfigReport& report, const SetupNeeds&
                                      "' (its roles: " + dof_role_list(*model) + ")");
     return false;
   }
-  const Status built = make_system(*model, friction, out.system);
+  const auto* bit_rock = needs.bit_rock ? context.get<BitRockLaw>("bit_rock") : nullptr;
+  if (needs.bit_rock && bit_rock == nullptr)
+    for (const ContactPoint& contact : model->contacts())
+      if (contact.law == ContactPoint::Law::bit_rock) {
+        report.error_at("model", "plugin",
+                        "this model has a bit-rock contact at DOF " + std::to_string(contact.dof) +
+                            " and the config has no [bit_rock] table (e.g. plugin = \"harmonic_cutting\")");
+        return false;
+      }
+  const Status built = make_system(*model, friction, out.system, bit_rock);
   if (!built) {
     report.failed("model", built);
     return false;

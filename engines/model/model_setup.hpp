@@ -24,6 +24,7 @@ struct SetupNeeds {
   bool white_noise = true;         // the excitation must be white noise (S0 defined)
   bool controller = false;         // a top driven by a [controller] is accepted (monte_carlo only)
   bool friction = true;            // the optional [friction] slot is read (a contact's law)
+  bool bit_rock = false;           // the optional [bit_rock] slot is read (a bit-rock contact's law: monte_carlo)
 };
 
 /// The result of the shared set-up; a solver's own Setup derives from it for its extra state.

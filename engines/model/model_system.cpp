@@ -3,7 +3,9 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <string>
 
 namespace drillsim::model_mc {
 
@@ -31,7 +33,85 @@ Eigen::MatrixXd free_state_matrix(const ModelSystem& s) {
   return A;
 }
 
+/// One sample of the bit-rock law at the law's relative speed `speed` (ground - q', the seed's omega_0 - omega_b).
+Status evaluate_bit(const BitRockLaw& law, const FrictionLaw& friction, double weight, double top_speed, double time,
+                    double speed, bool sticking, double& torque, double* capacity) noexcept {
+  const std::uint8_t stick = sticking ? 1 : 0;
+  BitRockRequest request;
+  request.count = 1;
+  request.time = time;
+  request.top_speed = top_speed;
+  request.angular_velocity = &speed;
+  request.sticking = &stick;
+  request.friction = &friction;
+  request.applied_weight_on_bit = &weight;
+  request.torque_on_bit = &torque;
+  request.static_torque_capacity = capacity;
+  return law.evaluate(request);
+}
+
+double friction_coefficient(const FrictionLaw& friction, double speed) {
+  double magnitude = std::abs(speed), mu = 0.0;
+  FrictionRequest request;
+  request.count = 1;
+  request.sliding_speed = &magnitude;
+  request.coefficient = &mu;
+  friction.kinetic(request);
+  return mu;
+}
+
+/// A bit-rock contact as a friction contact plus a cutting torque (model_system.hpp): r_b from the law's static
+/// capacity W r_b mu_s (eq 4.8), then the form TOB(u, t) - W r_b mu(|u|) sgn(u) = T_cut(t) checked at three instants
+/// and seven speeds of both signs to 1e-9 relative; a law with another form (a depth-of-cut law) is refused.
+Status bit_rock_as_friction(const BitRockLaw& law, const FrictionLaw& friction, const ElementModel& model,
+                            ContactPoint& contact, ModelSystem& out) {
+  const std::string where = "[bit_rock] at DOF " + std::to_string(contact.dof) + ": ";
+  const double weight = contact.normal_force, mu_s = friction.static_coefficient();
+  if (!(weight > 0.0)) return Status::invalid(where + "the model gives the contact no positive weight on bit");
+  if (!(mu_s > 0.0)) return Status::invalid(where + "the [friction] law has no positive static coefficient");
+  const double point_speed = model.operating_point().top_speed;
+  out.bit_top_speed = std::isfinite(point_speed) ? point_speed : std::abs(contact.ground_speed);
+  const double e = friction.stick_tolerance();
+  out.bit_reference_speed = 100.0 * (e > 0.0 ? e : 1e-3);
+  out.bit_reference_coefficient = friction_coefficient(friction, out.bit_reference_speed);
+  double stick_torque = 0.0, capacity = 0.0;
+  DRILLSIM_TRY(evaluate_bit(law, friction, weight, out.bit_top_speed, 0.0, 0.0, true, stick_torque, &capacity));
+  if (!(capacity > 0.0) || !std::isfinite(capacity))
+    return Status::invalid(where + "the law gives no positive static torque capacity (W r_b mu_s, eq 4.8)");
+  contact.lever_arm = capacity / (weight * mu_s);  // r_b
+  const double arm = weight * contact.lever_arm;
+  const double reference = e > 0.0 ? e : 1e-3;
+  for (double time : {0.0, 0.7, 2.9}) {
+    double torque = 0.0;
+    DRILLSIM_TRY(
+        evaluate_bit(law, friction, weight, out.bit_top_speed, time, out.bit_reference_speed, false, torque, nullptr));
+    const double cutting = torque - arm * out.bit_reference_coefficient;
+    for (double speed : {0.5, -0.5, 3.0, -3.0, 1e3, -1e3, -100.0}) {
+      const double u = speed * reference;
+      DRILLSIM_TRY(evaluate_bit(law, friction, weight, out.bit_top_speed, time, u, false, torque, nullptr));
+      const double predicted = cutting + std::copysign(arm * friction_coefficient(friction, u), u);
+      if (!(std::abs(torque - predicted) <= 1e-9 * std::max({1.0, std::abs(torque), arm})))
+        return Status::invalid(where + "the law's torque at t = " + std::to_string(time) + " s, bit speed " +
+                               std::to_string(u) + " rad/s is " + std::to_string(torque) +
+                               " N m, not a cutting torque plus the [friction] law's W r_b mu sgn (" +
+                               std::to_string(predicted) +
+                               " N m, eqs 4.7-4.8): this law runs with the chapter solvers only");
+    }
+  }
+  return Status::ok();
+}
+
 }  // namespace
+
+double cutting_torque(const ModelSystem& s, const ContactPoint& c, double time, bool sticking) noexcept {
+  if (c.law != ContactPoint::Law::bit_rock || s.bit_rock == nullptr) return 0.0;
+  double torque = 0.0;
+  const double speed = sticking ? 0.0 : s.bit_reference_speed;
+  const Status status =
+      evaluate_bit(*s.bit_rock, *s.friction, c.normal_force, s.bit_top_speed, time, speed, sticking, torque, nullptr);
+  if (!status) return std::numeric_limits<double>::quiet_NaN();
+  return sticking ? torque : torque - c.normal_force * c.lever_arm * s.bit_reference_coefficient;
+}
 
 Status require_no_controller(const ModelSystem& system, const std::string& solver) {
   if (system.controlled_dofs.empty()) return Status::ok();
@@ -39,10 +119,12 @@ Status require_no_controller(const ModelSystem& system, const std::string& solve
                          " does not run: use monte_carlo with a [controller], or top_drive = \"speed\" / \"torque\"");
 }
 
-Status make_system(const ElementModel& model, const FrictionLaw* friction, ModelSystem& out) {
+Status make_system(const ElementModel& model, const FrictionLaw* friction, ModelSystem& out,
+                   const BitRockLaw* bit_rock) {
   out = ModelSystem{};
   out.model = &model;
   out.friction = friction;
+  out.bit_rock = bit_rock;
   out.dofs = model.dof_count();
   out.first_order = model.order() == ModelOrder::first;
   out.nonlinear = model.has_nonlinear_force();
@@ -83,20 +165,22 @@ Status make_system(const ElementModel& model, const FrictionLaw* friction, Model
   Eigen::LLT<Eigen::MatrixXd> factor(free_mass);
   if (factor.info() != Eigen::Success) return Status::invalid("[model] M is not positive definite");
   out.free_mass_inverse = factor.solve(Eigen::MatrixXd::Identity(nf, nf));
-  for (const ContactPoint& contact : model.contacts()) {
-    if (contact.law == ContactPoint::Law::bit_rock)
-      return Status::invalid("[model] has a bit-rock contact at DOF " + std::to_string(contact.dof) + " (slot [" +
-                             contact.slot +
-                             "]): monte_carlo runs friction contacts only; the bit-rock models run with the "
-                             "chapter solvers (stick_slip_monte_carlo, torsional_monte_carlo, "
-                             "statistical_linearisation)");
+  for (ContactPoint contact : model.contacts()) {
     if (contact.dof >= out.dofs)
       return Status::invalid("[model] declares a contact on DOF " + std::to_string(contact.dof));
-    if (driven[contact.dof])
-      return Status::invalid("[model] has a friction contact on a DOF driven at a prescribed speed");
+    const bool bit = contact.law == ContactPoint::Law::bit_rock;
+    if (bit && bit_rock == nullptr)
+      return Status::invalid("[model] has a bit-rock contact at DOF " + std::to_string(contact.dof) + " (slot [" +
+                             contact.slot +
+                             "]), which this solver does not run: use monte_carlo (with [bit_rock] and [friction]) or "
+                             "the chapter solvers (stick_slip_monte_carlo, path_integration, torsional_monte_carlo, "
+                             "statistical_linearisation)");
+    if (driven[contact.dof]) return Status::invalid("[model] has a contact on a DOF driven at a prescribed speed");
     if (friction == nullptr)
-      return Status::invalid("[model] has a friction contact at DOF " + std::to_string(contact.dof) + " (slot [" +
-                             contact.slot + "]) but the config has no [friction] law");
+      return Status::invalid("[model] has a " + std::string(bit ? "bit-rock" : "friction") + " contact at DOF " +
+                             std::to_string(contact.dof) + " (slot [" + contact.slot +
+                             "]) but the config has no [friction] law");
+    if (bit) DRILLSIM_TRY(bit_rock_as_friction(*bit_rock, *friction, model, contact, out));
     out.contacts.push_back(contact);
   }
   const std::ptrdiff_t excitation = model.dof(dof_roles::excitation);
@@ -190,6 +274,13 @@ Status rates(const ModelSystem& s, std::size_t samples, double time, const doubl
           const double relative = u[k] - c.ground_speed;
           const double sign = relative > 0.0 ? 1.0 : (relative < 0.0 ? -1.0 : 0.0);
           r[k] -= scale * w.coefficient[k] * sign;
+        }
+        if (c.law == ContactPoint::Law::bit_rock) {
+          // The cutting torque (eq 4.7): its stick value on a DOF held at the ground speed, its slip value otherwise.
+          const double held = cutting_torque(s, c, time, true), slipping = cutting_torque(s, c, time, false);
+          if (!std::isfinite(held) || !std::isfinite(slipping))
+            return Status::failure("monte_carlo rates: the [bit_rock] law failed at t = " + std::to_string(time));
+          for (std::size_t k = 0; k < samples; ++k) r[k] += u[k] == c.ground_speed ? held : slipping;
         }
       }
     }

@@ -25,6 +25,7 @@ namespace drillsim::model_mc {
 struct ModelSystem {
   const ElementModel* model = nullptr;
   const FrictionLaw* friction = nullptr;
+  const BitRockLaw* bit_rock = nullptr;  // the law of the bit-rock contacts (null: the model has none)
   std::size_t dofs = 0;
   bool first_order = false;
   bool nonlinear = false;
@@ -35,13 +36,27 @@ struct ModelSystem {
   std::vector<double> driven_speed;          // their speeds
   std::vector<std::size_t> controlled_dofs;  // DOFs whose torque a [controller] sets each step (free DOFs)
   Eigen::MatrixXd free_mass_inverse;         // (M restricted to the free DOFs)^-1
-  std::vector<ContactPoint> contacts;        // friction contacts only
+  // Friction contacts, and bit-rock contacts as their friction part (law = bit_rock, normal_force W, lever_arm r_b).
+  std::vector<ContactPoint> contacts;
   std::size_t excitation_dof = 0;
+  // Bit-rock contacts: the law's rotary speed (its harmonic's frequency), and the sliding speed at which cutting_torque
+  // evaluates the slip branch with the [friction] law's coefficient there (the friction part it takes off).
+  double bit_top_speed = 0.0;              // rad/s
+  double bit_reference_speed = 0.0;        // rad/s
+  double bit_reference_coefficient = 0.0;  // mu(bit_reference_speed)
 };
 
-/// Assembles the system; refuses (invalid Status) what these schemes cannot run: a bit-rock contact, a friction
-/// contact without a [friction] law, a first-order model with a non-zero K or a prescribed speed.
-Status make_system(const ElementModel& model, const FrictionLaw* friction, ModelSystem& out);
+/// Assembles the system; refuses (invalid Status) what these schemes cannot run: a bit-rock contact without a
+/// `bit_rock` law (the solvers that do not pass one), or whose law is not of the cutting-plus-friction form above, a
+/// friction contact without a [friction] law, a first-order model with a non-zero K or a prescribed speed.
+Status make_system(const ElementModel& model, const FrictionLaw* friction, ModelSystem& out,
+                   const BitRockLaw* bit_rock = nullptr);
+
+/// The cutting torque of a bit-rock contact at time t (N m, on its DOF, positive along the ground's rotation): the
+/// law's torque without its friction part, in stick (eq 4.7: a) or in slip (a + b sin(omega_1 t)). 0 for a friction
+/// contact. NaN if the law fails.
+[[nodiscard]] double cutting_torque(const ModelSystem& system, const ContactPoint& contact, double time,
+                                    bool sticking) noexcept;
 
 /// Refuses (invalid Status naming `solver`) a model whose top drive waits for a [controller]: only monte_carlo
 /// runs one, and without it the top would run free.

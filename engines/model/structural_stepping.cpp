@@ -277,6 +277,15 @@ Status StructuralBlock::solve_contacts(double time) {
     const ContactPoint& contact = system_->contacts[k];
     // Slot c is free DOF c (every free DOF is an interface DOF); a contact is never on a driven DOF (make_system).
     const auto c = static_cast<std::size_t>(plan_->reduced[contact.dof]);
+    if (contact.law == ContactPoint::Law::bit_rock) {
+      // A bit's cutting torque (eq 4.7), explicit in the fixed point: a in stick, a + b sin(omega_1 t) in slip.
+      const double held = cutting_torque(*system_, contact, time, true);
+      const double slipping = cutting_torque(*system_, contact, time, false);
+      if (!std::isfinite(held) || !std::isfinite(slipping))
+        return Status::failure("the [bit_rock] law failed at t = " + std::to_string(time) + " s");
+      for (std::size_t s = 0; s < B; ++s)
+        next_[c * B + s] += stick_.block != nullptr && stick_.block->contacts[k].sticking(s) ? held : slipping;
+    }
     // u0: the sliding speed at the force instant with every force of this iterate but this contact's friction.
     for (std::size_t s = 0; s < B; ++s) {
       double u = free_v_[c * B + s] - contact.ground_speed;

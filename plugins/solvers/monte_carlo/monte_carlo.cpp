@@ -94,6 +94,9 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
              "random force at the model's 'excitation' DOF (N, or N m on a rotation)"},
             {"friction", drillsim::PluginKind::friction_law, false, false,
              "the law of the model's friction contacts (required when the model has one)"},
+            {"bit_rock", drillsim::PluginKind::bit_rock_law, false, false,
+             "the law of the model's bit-rock contact (sdof_torsional): a cutting torque plus the [friction] law's "
+             "W r_b mu sgn (harmonic_cutting, eqs 4.7-4.8)"},
             {"controller", drillsim::PluginKind::controller, false, false,
              "top-drive controller: the motor torque at the model's `top` DOF each step (contact_model = "
              "stick_slip)"},
@@ -181,7 +184,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
 
   /// Every rule run_checked() relies on, before any sample is drawn.
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
-    if (!mc::set_up_model(context, report, {"monte_carlo", response_role_, false, true}, dt_, setup)) return;
+    if (!mc::set_up_model(context, report, {"monte_carlo", response_role_, false, true, true, true}, dt_, setup))
+      return;
     const drillsim::ElementModel* model = setup.system.model;
     auto* excitation = context.get<drillsim::RandomInput>("excitation");
     choose_integrator(context, report, *excitation, setup);
@@ -208,7 +212,16 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       report.error_at("model", "plugin",
                       "this model's top drive is driven by a controller (top_drive = \"controller\") and the config "
                       "has no [controller] table (e.g. plugin = \"pi_speed\"); without one the top would run free");
-    if (steady_start_) steady_state(*model, report, setup);
+    const bool bit_rock = setup.system.bit_rock != nullptr &&
+                          std::any_of(setup.system.contacts.begin(), setup.system.contacts.end(),
+                                      [](const auto& c) { return c.law == drillsim::ContactPoint::Law::bit_rock; });
+    if (bit_rock && steady_start_)
+      report.error("initial_state",
+                   "\"steady_rotation\" is not built for a bit-rock contact (its cutting torque is not in the steady "
+                   "twist); use \"rest\", or stick_slip_monte_carlo's initial_state = \"leave_stick\"");
+    if (bit_rock && linear_check_)
+      report.error("linear_check", "the linear check does not linearise a bit-rock contact's cutting torque");
+    if (steady_start_ && !bit_rock) steady_state(*model, report, setup);
     if (linear_check_ && !stick_)
       report.error("linear_check", "the linear check needs contact_model = \"stick_slip\" (a friction contact)");
     const double radius = !setup.stochastic ? 0.0 : mc::step_map_radius(setup.system, setup.scheme, dt_);
