@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# monte_carlo with a bit-rock contact (engines/model/model_system.hpp: the law split into its cutting torque and a
+# friction contact of scale W r_b, eqs 4.7-4.8) on seed chapter 4's own model, sdof_torsional + harmonic_cutting +
+# coulomb, against the chapter solver stick_slip_monte_carlo (configs/ch4_sdof_stick_slip.toml's base case,
+# deterministic mu1). Usage: bit_rock_monte_carlo.sh DRILLSIM SOURCE_DIR PART, PART one of
+#   deterministic  S0 = 0: the stick ratio and severity index of every integrator (Heun, Euler-Maruyama, central
+#                  difference, Newmark; dt = 2 ms) against the chapter's deterministic cycle;
+#   noise          configs/benchmarks/ch4_base_case_general_solvers.toml (2000 samples) against the chapter solver on
+#                  the same case (2000 samples, stick-line crossings on) within 3 combined standard errors;
+#   layout         summary.json bit-identical for 1 and 2 threads and sample blocks of 7 (Heun and Newmark);
+#   refusals       what still cannot run is refused by check (exit 2, file:line).
+set -u
+# shellcheck source=tests/control/cli_common.sh
+source "$2/tests/control/cli_common.sh"
+part=$3
+config="$source/configs/benchmarks/ch4_base_case_general_solvers.toml"
+within() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }'; }
+run() {  # run CONFIG OUT ARGS...
+  local config=$1 out=$2
+  shift 2
+  "$drillsim" run "$config" --out "$out" --quiet "$@" >"$out.log" 2>&1 || { cat "$out.log" >&2; fail "$out did not run"; }
+}
+# The chapter solver on the base case with the harmonic (b = 2500 N m), S0 = 0 or the seed's 0.0002.
+sed 's/^harmonic_amplitude = 0.0$/harmonic_amplitude = 2500.0/' "$here/sdof_deterministic.toml" >chapter.toml
+grep -q '^harmonic_amplitude = 2500.0$' chapter.toml || fail "chapter.toml: the harmonic was not set"
+
+case "$part" in
+deterministic)
+  run chapter.toml chapter
+  c_ratio=$(value chapter/summary.json deterministic.stick_ratio)
+  c_ssi=$(value chapter/summary.json deterministic.stick_slip_severity_1)
+  period=$(value chapter/summary.json deterministic.period_s)
+  for integrator in stochastic_heun euler_maruyama central_difference newmark; do
+    run "$config" "$integrator" --set solver.samples=2 --set solver.dt=0.002 --set excitation.S0=0.0 \
+      --set integrator.plugin="\"$integrator\""
+    ratio=$(value "$integrator/summary.json" stick_slip.stick_ratio)
+    ssi=$(value "$integrator/summary.json" stick_slip.severity_index)
+    [ "$(value "$integrator/summary.json" stick_slip.probability)" = "1" ] || fail "$integrator: no stick-slip cycle"
+    # The general schemes switch stick <-> slip at a step's end: each stick phase is off by O(dt), the stick ratio by
+    # O(dt / period) = 1.2e-3 at dt = 2 ms (measured: 1.9e-4 Heun, 4.5e-5 Euler-Maruyama, 6.6e-5 central difference,
+    # 7.0e-5 Newmark). The severity index (peak bit speed / top speed) by the same relative amount, 5e-3 allowed.
+    bound=$(awk -v p="$period" 'BEGIN { print 0.002 / p }')
+    within "$ratio" "$c_ratio" "$bound" || fail "$integrator: stick ratio $ratio vs the chapter's $c_ratio (bound $bound)"
+    within "$ssi" "$c_ssi" 5e-3 || fail "$integrator: severity index $ssi vs the chapter's $c_ssi"
+    echo "ok: $integrator stick ratio $ratio, severity $ssi; chapter $c_ratio, $c_ssi (bound $bound)"
+  done
+  ;;
+noise)
+  run chapter.toml chapter --set solver.samples=2000 --set random.kinetic_friction.S0=0.0002 \
+    --set solver.stick_line_crossings=true
+  b=$(value chapter/summary.json mc.stick_ratio.mean)
+  bs=$(value chapter/summary.json mc.stick_ratio.mean_stderr)
+  run "$config" general
+  a=$(value general/summary.json stick_slip.stick_ratio)
+  as=$(value general/summary.json stick_slip.stick_ratio_stderr)
+  # k = 3 combined SE (SE ~ 1.1e-4 each at 2000 samples: a 5e-4 change fails). Measured: 0.272441 +- 0.000107
+  # against the chapter's 0.272720 +- 0.000114, 1.8 SE. monte_carlo's step bias from missed stick-line crossings,
+  # measured by halving dt (-0.0019 at 2 ms, -0.0006 at 1 ms), is below one SE at 0.5 ms.
+  awk -v a="$a" -v as="$as" -v b="$b" -v bs="$bs" 'BEGIN { d = a - b; if (d < 0) d = -d;
+    exit !(as > 0 && bs > 0 && d <= 3 * sqrt(as * as + bs * bs)) }' ||
+    fail "mean stick ratio under noise $a +- $as vs the chapter's $b +- $bs"
+  echo "ok: mean stick ratio $a +- $as; chapter $b +- $bs"
+  ;;
+layout)
+  for integrator in stochastic_heun newmark; do
+    args=(--set solver.samples=12 --set solver.dt=0.002 --set solver.duration=8 --set solver.statistics_start=2
+      --set integrator.plugin="\"$integrator\"")
+    run "$config" one "${args[@]}" --threads 1
+    run "$config" two "${args[@]}" --threads 2
+    run "$config" seven "${args[@]}" --threads 2 --sample-block 7
+    cmp -s one/summary.json two/summary.json || fail "$integrator: summary.json differs between 1 and 2 threads"
+    cmp -s one/summary.json seven/summary.json || fail "$integrator: summary.json differs for sample blocks of 7"
+    [ "$(value one/summary.json stick_slip.probability)" = "1" ] || fail "$integrator: no stick-slip in the layout run"
+    rm -rf one two seven
+    echo "ok: $integrator summary.json identical for 1 and 2 threads and blocks of 7"
+  done
+  ;;
+refusals)
+  refused() {  # refused CONFIG EXPECTED ARGS...
+    local config=$1 expected=$2
+    shift 2
+    "$drillsim" check "$config" "$@" >out 2>err
+    local status=$?
+    [ "$status" = 2 ] || fail "check exited $status (expected 2) for $config $*: $(cat err)"
+    grep -q -- "$expected" err || fail "check's message for $config $* lacks '$expected': $(cat err)"
+  }
+  # No [bit_rock] table: named, at the model's plugin key.
+  grep -v -e '^\[bit_rock\]' -e '^plugin = "harmonic_cutting"' -e '^mean_torque' -e '^harmonic_amplitude' \
+    -e '^cutters' -e '^bit_radius' -e '^harmonic_frequency' "$config" >no_bit.toml
+  refused no_bit.toml "no_bit.toml:[0-9]*:[0-9]*: \[model\] plugin: .*no \[bit_rock\] table"
+  # A steady-rotation start is not built for the cutting torque.
+  refused "$config" "initial_state" --set solver.initial_state='"steady_rotation"'
+  "$drillsim" check "$config" >out 2>err || fail "check refused the general-solver config: $(cat err)"
+  echo "ok: check refuses a bit-rock contact without [bit_rock] and a steady-rotation start"
+  ;;
+*) fail "unknown part $part" ;;
+esac
