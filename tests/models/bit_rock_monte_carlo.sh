@@ -7,6 +7,7 @@
 #                  difference, Newmark; dt = 2 ms) against the chapter's deterministic cycle;
 #   noise          configs/benchmarks/ch4_base_case_general_solvers.toml (2000 samples) against the chapter solver on
 #                  the same case (2000 samples, stick-line crossings on) within 3 combined standard errors;
+#   random_mu1     the same with mu1 ~ N(0.3, 0.01) per sample ([static_friction], stochastic Heun);
 #   layout         summary.json bit-identical for 1 and 2 threads and sample blocks of 7 (Heun and Newmark);
 #   refusals       what still cannot run is refused by check (exit 2, file:line).
 set -u
@@ -61,6 +62,26 @@ noise)
     fail "mean stick ratio under noise $a +- $as vs the chapter's $b +- $bs"
   echo "ok: mean stick ratio $a +- $as; chapter $b +- $bs"
   ;;
+random_mu1)
+  # The chapter's second scenario, mu1 ~ N(0.3, 0.01) per sample (eq 4.23): [static_friction] through stochastic Heun
+  # (harmonic_cutting's capacity W r_b mu1_i is the friction part's per-sample capacity). Measured: 0.266825 +-
+  # 0.000273 against the chapter's 0.267139 +- 0.000280, 0.8 combined SE; k = 3.
+  cp chapter.toml chapter_random.toml
+  printf '\n[random.static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\n' >>chapter_random.toml
+  cp "$config" general_random.toml
+  printf '\n[static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\nunit = "1"\n' >>general_random.toml
+  run chapter_random.toml chapter --set solver.samples=2000 --set random.kinetic_friction.S0=0.0002 \
+    --set solver.stick_line_crossings=true
+  b=$(value chapter/summary.json mc.stick_ratio.mean)
+  bs=$(value chapter/summary.json mc.stick_ratio.mean_stderr)
+  run general_random.toml general
+  a=$(value general/summary.json stick_slip.stick_ratio)
+  as=$(value general/summary.json stick_slip.stick_ratio_stderr)
+  awk -v a="$a" -v as="$as" -v b="$b" -v bs="$bs" 'BEGIN { d = a - b; if (d < 0) d = -d;
+    exit !(as > 0 && bs > 0 && d <= 3 * sqrt(as * as + bs * bs)) }' ||
+    fail "random mu1: mean stick ratio $a +- $as vs the chapter's $b +- $bs"
+  echo "ok: random mu1: mean stick ratio $a +- $as; chapter $b +- $bs"
+  ;;
 layout)
   for integrator in stochastic_heun newmark; do
     args=(--set solver.samples=12 --set solver.dt=0.002 --set solver.duration=8 --set solver.statistics_start=2
@@ -90,8 +111,12 @@ refusals)
   refused no_bit.toml "no_bit.toml:[0-9]*:[0-9]*: \[model\] plugin: .*no \[bit_rock\] table"
   # A steady-rotation start is not built for the cutting torque.
   refused "$config" "initial_state" --set solver.initial_state='"steady_rotation"'
+  # The closure does not run a bit-rock contact yet: refused at the model's plugin key, naming what serves.
+  sed -e 's/^plugin = "monte_carlo"$/plugin = "gaussian_closure"/' -e '/^contact_model\|^samples\|^duration\|^statistics_start\|^record_every/d' \
+    -e '/^\[integrator\]/,/^$/d' -e '/^\[bit_rock\]/,/^$/d' "$config" >closure.toml
+  refused closure.toml "closure.toml:[0-9]*:[0-9]*: \[model\]: .*bit-rock contact .*use monte_carlo"
   "$drillsim" check "$config" >out 2>err || fail "check refused the general-solver config: $(cat err)"
-  echo "ok: check refuses a bit-rock contact without [bit_rock] and a steady-rotation start"
+  echo "ok: check refuses a bit-rock contact without [bit_rock], a steady-rotation start, and in the closure"
   ;;
 *) fail "unknown part $part" ;;
 esac
