@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "engines/model/contact_events.hpp"
@@ -265,6 +266,75 @@ class RelativeSystem final : public path_integration::System {
 
 }  // namespace
 
+namespace {
+
+/// The drift of one_dof_line's (x, v) (see the header): forward slip v < g, the friction continued at u = 0+ above
+/// the line (the engine drags or reflects what crosses it), the cutting torque's slip value (eq 4.7).
+class OneDofStickSystem final : public path_integration::System {
+ public:
+  OneDofStickSystem(const ModelSystem& s, double S0, double noise_mean)
+      : s_(s),
+        m_(s.mass(0, 0)),
+        c_(s.damping(0, 0)),
+        k_(s.stiffness(0, 0)),
+        constant_(s.load(0) + noise_mean),
+        G_(two_pi * S0 / (m_ * m_)) {}
+  void drift(const path_integration::DriftBlock& b) const override {
+    const ContactPoint& contact = s_.contacts.front();
+    std::vector<double> speed(b.count), mu(b.count), slope(b.count);
+    for (std::size_t i = 0; i < b.count; ++i) speed[i] = std::max(contact.ground_speed - b.v[i], 0.0);
+    FrictionRequest request;
+    request.count = b.count;
+    request.sliding_speed = speed.data();
+    request.coefficient = mu.data();
+    request.derivative = slope.data();
+    s_.friction->kinetic(request);
+    const double scale = contact.normal_force * contact.lever_arm;
+    const double cutting = cutting_torque(s_, contact, b.time, false);  // 0 for a friction contact
+    if (!std::isfinite(cutting)) throw std::runtime_error("the [bit_rock] law failed at t = " + std::to_string(b.time));
+    for (std::size_t i = 0; i < b.count; ++i) {
+      b.acceleration[i] = (constant_ + cutting - c_ * b.v[i] - k_ * b.x[i] + scale * mu[i]) / m_;
+      if (b.d_dx != nullptr) b.d_dx[i] = -k_ / m_;
+      if (b.d_dv != nullptr) b.d_dv[i] = -(c_ + scale * slope[i]) / m_;
+    }
+  }
+  double noise_intensity() const override { return G_; }
+  path_integration::Linearity linearity() const override { return path_integration::Linearity::nonlinear; }
+
+ private:
+  const ModelSystem& s_;
+  double m_, c_, k_, constant_, G_;
+};
+
+}  // namespace
+
+Status one_dof_line(const ModelSystem& s, OneDofLine& line) {
+  if (!(s.dofs == 1 && !s.first_order && s.driven_dofs.empty() && s.contacts.size() == 1))
+    return Status::invalid("[model] is not one free DOF of second order with one contact");
+  if (s.nonlinear) return Status::invalid("[model] has a nonlinear force beside its contact");
+  const ContactPoint& contact = s.contacts.front();
+  line.ground = contact.ground_speed;
+  if (!(line.ground > 0.0))
+    return Status::invalid(
+        "[model]'s contact has no positive ground speed (the stick line v = g > 0 is entered from "
+        "forward slip below it)");
+  const double k = s.stiffness(0, 0);
+  if (!(k > 0.0))
+    return Status::invalid(
+        "[model] has no positive stiffness (the stuck probability is released at a "
+        "position where the spring exceeds the capacity)");
+  StickRule rule;
+  DRILLSIM_TRY(make_stick_rule(s, rule));
+  // The torque held in stick is time-independent (harmonic_cutting: a), so the release point is one x_r.
+  const double held = cutting_torque(s, contact, 0.0, true);
+  for (double t : {0.37, 1.9, 7.3})
+    if (!(std::abs(cutting_torque(s, contact, t, true) - held) <= 1e-12 * std::max(1.0, std::abs(held))))
+      return Status::invalid("[bit_rock]'s torque in stick depends on time: the stick line's release point moves");
+  // r = b + T_stick - C g - K x reaches -F_N r mu_s (eq 4.23: the seed's x0 = f_a + f_s - c omega~).
+  line.release_position = (rule.capacity.front() + s.load(0) + held - s.damping(0, 0) * line.ground) / k;
+  return Status::ok();
+}
+
 Status relative_frame(const ModelSystem& s, RelativeFrame& frame) {
   if (!(s.dofs == 2 && s.driven_dofs.size() == 1 && s.free_dofs.size() == 1))
     return Status::invalid("[model] is not two DOFs of which one is driven at a prescribed speed");
@@ -304,11 +374,15 @@ Status check_transient_path_integrable(const ModelSystem& s) {
   if (s.contacts.size() > 1)
     return Status::invalid("[model] has " + std::to_string(s.contacts.size()) +
                            " friction contacts on its one DOF: the path integration holds one stick state");
-  if (!s.first_order && !s.contacts.empty())
-    return Status::invalid(
-        "[model] is of second order with a friction contact: its stick line (x, v) is not served by the general "
-        "transient path integration yet; the chapter-4 solver `path_integration` serves the single-DOF stick-slip "
-        "model (sdof_torsional), `monte_carlo` with contact_model = \"stick_slip\" any model");
+  if (!s.first_order && !s.contacts.empty()) {
+    OneDofLine line;
+    const Status fits = one_dof_line(s, line);
+    if (!fits)
+      return Status::invalid(fits.message() +
+                             ": the general transient path integration serves a one-DOF second-order model with a "
+                             "contact as a stick line in (x, v) (sdof_torsional); `monte_carlo` with contact_model = "
+                             "\"stick_slip\" serves any model");
+  }
   return Status::ok();
 }
 
@@ -455,6 +529,38 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
   }
   if ((start.sd_x > 0.0) != (start.sd_v > 0.0))
     return Status::invalid("the start is a point (both sd 0) or a 2-D Gaussian (both sd > 0), not a line");
+  OneDofLine stick;
+  if (!s.contacts.empty() && one_dof_line(s, stick)) {
+    out.clear();
+    return guarded([&] {
+      const OneDofStickSystem system(s, S0, noise_mean);
+      const path_integration::Grid grid(spec);
+      StickRule rule;
+      if (!make_stick_rule(s, rule)) throw std::invalid_argument("the stick rule");
+      path_integration::StickLine line;
+      line.velocity = stick.ground;
+      line.entry_velocity = stick.ground - rule.tolerance;  // eq 4.10: stick is entered at |u| = e
+      line.release_position = stick.release_position;       // eq 4.23
+      path_integration::Options options;
+      options.reflect_unheld = true;  // as RelativeFrame's and the chapter-4 solver's (eq 4.21 fails: reflected)
+      path_integration::PathIntegrator march(system, grid, line, options);
+      if (start.sd_x > 0.0) {
+        std::vector<double> density(grid.node_count());
+        for (std::size_t a = 0; a < grid.x_nodes(); ++a)
+          for (std::size_t b = 0; b < grid.v_nodes(); ++b) {
+            const double zx = (grid.x()[a] - start.mean_x) / start.sd_x;
+            const double zv = (grid.v()[b] - start.mean_v) / start.sd_v;
+            density[grid.index(a, b)] = std::exp(-0.5 * (zx * zx + zv * zv));
+          }
+        march.start_density(density, 0.0);
+      } else if (std::abs(start.mean_v - stick.ground) <= 1e-9 * stick.ground) {
+        march.start_stuck({{start.mean_x, 1.0}}, 0.0);  // on the line: stuck, released at x_r
+      } else {
+        march.start_point(start.mean_x, start.mean_v, 0.0);
+      }
+      march_to_outputs(march, tau, output_steps, 0.0, 1.0, out);
+    });
+  }
   out.clear();
   return guarded([&] {
     const SecondOrderSystem system(s, S0, noise_mean);

@@ -89,9 +89,21 @@ struct RelativeFrame {
 /// Whether `system` is of that kind (the reason in the Status when not).
 Status relative_frame(const ModelSystem& system, RelativeFrame& frame);
 
+/// A one-DOF second-order model with one contact (a friction contact, or a bit-rock contact of make_system's
+/// cutting-plus-friction form: sdof_torsional, seed eqs 4.21-4.23): (x, v) = (q, q') with the stick line v = g (the
+/// ground speed, g > 0), entered from forward slip v < g at g - e (eq 4.10), along which stuck probability moves at
+/// x' = g until the holding torque r = b + T_stick - C g - K x falls to -F_N r mu_s (release at x_r, eq 4.23):
+///   x' = v,  v' = (b + mean_xi - C v - K x + T_cut(t) + F_N r mu(g - v)) / M + noise  (forward slip, eq 4.22),
+/// the friction continued at u = 0+ above the line, as RelativeFrame's.
+struct OneDofLine {
+  double ground = 0.0;            // g, the line's speed
+  double release_position = 0.0;  // x_r
+};
+/// Whether `system` is of that kind (the reason in the Status when not).
+Status one_dof_line(const ModelSystem& system, OneDofLine& line);
+
 /// Refuses (invalid, saying why and what would serve) a system the transient runs cannot represent: those of
-/// check_path_integrable (but the kind of relative_frame), a bit-rock contact, a one-DOF second-order model with a
-/// friction contact, more than one contact.
+/// check_path_integrable (but the kinds of relative_frame and one_dof_line), more than one contact.
 Status check_transient_path_integrable(const ModelSystem& system);
 
 /// The first-order model's rate from `start` (mean_v, sd_v), stepped by tau; a snapshot after every step count in
@@ -101,7 +113,8 @@ Status path_integrate_first_order_transient(const ModelSystem& system, double S0
                                             const TransientStart& start, const std::vector<std::uint64_t>& output_steps,
                                             std::vector<TransientSnapshot>& out);
 
-/// The second-order model's (x, v) by the 2-D engine (path_integrator.hpp) from `start`, without a stick line; or,
+/// The second-order model's (x, v) by the 2-D engine (path_integrator.hpp) from `start`, without a stick line (with
+/// one for the kind of one_dof_line: a point start on the line, mean_v = g, starts stuck there); or,
 /// for the kind of relative_frame, (theta, v) from rest (stuck at theta = 0, as monte_carlo's initial_state =
 /// "rest") with the stick line, `grid` in (theta, v = Omega - q_f'), `start` unused; the snapshots then hold theta
 /// as x and the free DOF's speed q_f' as the rate.

@@ -19,9 +19,11 @@ bool set_up_model(StudyContext& context, ConfigReport& report, const SetupNeeds&
   if (needs.bit_rock && bit_rock == nullptr)
     for (const ContactPoint& contact : model->contacts())
       if (contact.law == ContactPoint::Law::bit_rock) {
-        report.error_at("model", "plugin",
-                        "this model has a bit-rock contact at DOF " + std::to_string(contact.dof) +
-                            " and the config has no [bit_rock] table (e.g. plugin = \"harmonic_cutting\")");
+        report.error_at(
+            "model", "plugin",
+            "this model has a bit-rock contact at DOF " + std::to_string(contact.dof) +
+                " and the config has no [bit_rock] table (e.g. plugin = \"harmonic_cutting\"; the chapter-4 "
+                "solvers `stick_slip_monte_carlo` and `path_integration` run the same model)");
         return false;
       }
   const Status built = make_system(*model, friction, out.system, bit_rock);

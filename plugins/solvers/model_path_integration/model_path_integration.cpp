@@ -59,8 +59,12 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     return schema;
   }
   static std::vector<drillsim::Slot> slots() {
-    return mc::path_integration_slots(
+    std::vector<drillsim::Slot> slots = mc::path_integration_slots(
         "a one-DOF element model, or the stick-slip pendulum with its top at a prescribed speed (ABI 4 contract)");
+    slots.push_back({"bit_rock", drillsim::PluginKind::bit_rock_law, false, false,
+                     "the law of the model's bit-rock contact (sdof_torsional): a cutting torque plus the [friction] "
+                     "law's W r_b mu sgn (harmonic_cutting, eqs 4.7-4.8)"});
+    return slots;
   }
 
   explicit ModelPathIntegration(const drillsim::ParameterSet& p)
@@ -108,20 +112,13 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
     // What the general path integration cannot serve, named before the shared set-up refuses it in its own terms.
     const auto* model = context.get<drillsim::ElementModel>("model");
-    for (const drillsim::ContactPoint& contact : model->contacts())
-      if (contact.law == drillsim::ContactPoint::Law::bit_rock)
-        return report.error_at("model", "plugin",
-                               "the model's contact [" + contact.slot +
-                                   "] is a bit-rock law: the general path integration holds a friction contact's "
-                                   "stick state; the chapter-4 solver `path_integration` serves the sdof_torsional "
-                                   "model with its bit-rock law");
     const auto* excitation = context.get<drillsim::RandomInput>("excitation");
     if (!std::isfinite(mc::white_noise_density(*excitation, dt_)))
       return report.error_at("excitation", "plugin",
                              "the input is not white noise (its variance does not scale as 1 / dt): path "
                              "integration needs a Markov state, which a coloured input is not; give white_noise, or "
                              "run monte_carlo, which serves any input");
-    if (!mc::set_up_model(context, report, {"model_path_integration", ""}, dt_, setup)) return;
+    if (!mc::set_up_model(context, report, {"model_path_integration", "", true, false, true, true}, dt_, setup)) return;
     const mc::ModelSystem& s = setup.system;
     const bool pendulum = s.dofs == 2 && s.driven_dofs.size() == 1;
     if (s.dofs != 1 && !pendulum) {
@@ -185,7 +182,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       judge(report, r, "x_cells");
       if (!(start_.mean_x > x_min_ && start_.mean_x < x_max_))
         report.error("initial_displacement", "the start lies outside [x_min, x_max]");
-      if (setup.relative) {
+      if (setup.relative || !s.contacts.empty()) {
         const double ground = s.contacts.front().ground_speed;
         if (!(ground >= rate_min_ && ground < rate_max_))
           report.error("rate_min", "the contact's ground speed (the stick line) is outside [rate_min, rate_max)");
