@@ -11,19 +11,22 @@ models="$source/tests/models"
   { cat chapter.log >&2; fail "the chapter solver did not run"; }
 "$drillsim" run "$models/sdof_stick_line_pi.toml" --out general --quiet >general.log 2>&1 ||
   { cat general.log >&2; fail "model_path_integration did not run"; }
-[ "$(value general/summary.json transient.instants)" = "14" ] || fail "model_path_integration: not 14 instants"
 # Both march the same grid with one step per marked interval; the grid's own error, measured by refining the chapter's
 # grid to 300 x 180 cells, is 5.5e-4 at t12 and 4.0e-3 at t13. Measured difference of the two solvers: <= 1.6e-8
 # (they differ in the drift's linearisation only: linear in the chapter, linearised along the mean path here, which
 # for Coulomb friction in slip is the same drift). Bound 1e-5: a change of the stick rule (release point, entry at
-# g - e, the cutting torque) moves the t12 / t13 masses by far more.
-for k in 00 01 02 03 04 05 06 07 08 09 10 11 12 13; do
-  c=$(value chapter/summary.json "pi.stick_mass.point_$k")
-  g=$(value general/summary.json "transient.$((10#$k)).stick_probability")
-  awk -v a="$g" -v b="$c" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-5) }' ||
-    fail "stick probability at t$k: model_path_integration $g vs the chapter's $c"
-done
-c13=$(value chapter/summary.json pi.stick_mass.point_13)
-awk -v a="$c13" 'BEGIN { exit !(a > 0.4 && a < 0.6) }' || fail "the chapter's t13 stick mass $c13 is not the re-entry"
-echo "ok: stick probability at t0..t13 within 1e-5 of the chapter's (t12 $(value general/summary.json \
-transient.12.stick_probability), t13 $(value general/summary.json transient.13.stick_probability))"
+# g - e, the cutting torque) moves the t12 / t13 masses by far more. The chapter's t13 mass must be the re-entry.
+/usr/bin/python3 - chapter/summary.json general/summary.json <<'PY' || fail "model_path_integration against the chapter"
+import json, sys
+chapter = json.load(open(sys.argv[1]))["base"]["pi"]["stick_mass"]
+general = json.load(open(sys.argv[2]))["base"]["transient"]
+ok = general["instants"] == 14 and 0.4 < chapter["point_13"] < 0.6
+for k in range(14):
+    c, g = chapter["point_%02d" % k], general[str(k)]["stick_probability"]
+    if not abs(g - c) <= 1e-5:
+        print("stick probability at t%d: model_path_integration %r vs the chapter's %r" % (k, g, c), file=sys.stderr)
+        ok = False
+print("t12 %r, t13 %r" % (general["12"]["stick_probability"], general["13"]["stick_probability"]))
+sys.exit(0 if ok else 1)
+PY
+echo "ok: stick probability at t0..t13 within 1e-5 of the chapter's"
