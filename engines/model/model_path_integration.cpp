@@ -552,11 +552,11 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
             const double zv = (grid.v()[b] - start.mean_v) / start.sd_v;
             density[grid.index(a, b)] = std::exp(-0.5 * (zx * zx + zv * zv));
           }
-        march.start_density(density, 0.0);
+        march.start_density(density, start.time);
       } else if (std::abs(start.mean_v - stick.ground) <= 1e-9 * stick.ground) {
-        march.start_stuck({{start.mean_x, 1.0}}, 0.0);  // on the line: stuck, released at x_r
+        march.start_stuck({{start.mean_x, 1.0}}, start.time);  // on the line: stuck, released at x_r
       } else {
-        march.start_point(start.mean_x, start.mean_v, 0.0);
+        march.start_point(start.mean_x, start.mean_v, start.time);
       }
       march_to_outputs(march, tau, output_steps, 0.0, 1.0, out);
     });

@@ -71,6 +71,9 @@ struct TransientSnapshot {
 /// The start: independent Gaussians (sd 0: deterministic) in x and v (first order: v is the rate, x unused).
 struct TransientStart {
   double mean_x = 0.0, sd_x = 0.0, mean_v = 0.0, sd_v = 0.0;
+  // s: the drift's time at the start (a time-dependent bit-rock torque: the harmonic's phase, eq 4.7); the snapshots'
+  // times stay relative to it. Only the kind of one_dof_line uses it.
+  double time = 0.0;
 };
 
 /// The lumped stick-slip pendulum's kind (two_inertia_pendulum with top_drive = "speed"): two DOFs, one driven at

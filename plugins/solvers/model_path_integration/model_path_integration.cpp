@@ -40,6 +40,10 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     drillsim::Schema schema = mc::path_integration_grid_keys();
     const drillsim::Schema own = {
         drillsim::reals("output_times", "s", "marked instants after the start, each a whole number of tau steps"),
+        real("start_time", "s",
+             "the model's time at the start (the phase of a time-dependent bit-rock torque; one-DOF model with a "
+             "contact only)")
+            .otherwise(0.0),
         integer("gauss_points", "Gauss-Legendre nodes per cell and axis").within(1, 8).otherwise(std::int64_t{4}),
         real("initial_rate", "m/s or rad/s", "mean of the start's rate").otherwise(0.0),
         real("initial_rate_sd", "m/s or rad/s", "sd of the start's rate (0: deterministic)")
@@ -89,6 +93,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     has_start_x_ = p.has("initial_displacement") || p.has("initial_displacement_sd");
     start_.mean_x = p.has("initial_displacement") ? p.real("initial_displacement") : 0.0;
     start_.sd_x = p.has("initial_displacement_sd") ? p.real("initial_displacement_sd") : 0.0;
+    start_.time = p.real("start_time");
     const std::vector<double>& times = p.reals("output_times");
     if (times.empty()) throw drillsim::ParameterError("output_times", "at least one output instant");
     for (std::size_t k = 0; k < times.size(); ++k) {
@@ -144,6 +149,11 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                      "the pendulum with a prescribed top speed starts from rest (stuck, no twist), as monte_carlo's "
                      "initial_state = \"rest\": leave the initial_* keys out");
     }
+    mc::OneDofLine line;
+    if (start_.time != 0.0 && !(s.contacts.size() == 1 && mc::one_dof_line(s, line)))
+      report.error("start_time",
+                   "only a one-DOF second-order model with a contact has a time-dependent drift here (its bit-rock "
+                   "torque); the other kinds are autonomous: leave start_time out");
     const auto fi = static_cast<Eigen::Index>(setup.free);
     const double m = s.mass(fi, fi);
     const double G = two_pi * setup.spectral_density / (m * m);
