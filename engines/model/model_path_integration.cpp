@@ -223,6 +223,19 @@ Status path_integrate_second_order(const ModelSystem& s, double S0, double noise
 
 namespace {
 
+/// The law's kinetic coefficient and its slope at each sliding speed (magnitudes), for a stick line's drift.
+void kinetic_with_slope(const FrictionLaw& law, const std::vector<double>& speed, std::vector<double>& mu,
+                        std::vector<double>& slope) {
+  mu.resize(speed.size());
+  slope.resize(speed.size());
+  FrictionRequest request;
+  request.count = speed.size();
+  request.sliding_speed = speed.data();
+  request.coefficient = mu.data();
+  request.derivative = slope.data();
+  law.kinetic(request);
+}
+
 /// The drift of relative_frame's (theta, v) (see the header), the friction continued at u = 0+ above the stick line
 /// (the engine drags or reflects what crosses it, so the drift only meets u < 0 inside an RK4 step: the chapter's
 /// SdofSlip does the same).
@@ -239,14 +252,9 @@ class RelativeSystem final : public path_integration::System {
         G_(two_pi * S0 / (m_ * m_)) {}
   void drift(const path_integration::DriftBlock& b) const override {
     const ContactPoint& contact = s_.contacts.front();
-    std::vector<double> speed(b.count), mu(b.count), slope(b.count);
+    std::vector<double> speed(b.count), mu, slope;
     for (std::size_t i = 0; i < b.count; ++i) speed[i] = std::max(omega_ - b.v[i] - contact.ground_speed, 0.0);
-    FrictionRequest request;
-    request.count = b.count;
-    request.sliding_speed = speed.data();
-    request.coefficient = mu.data();
-    request.derivative = slope.data();
-    s_.friction->kinetic(request);
+    kinetic_with_slope(*s_.friction, speed, mu, slope);
     const double scale = contact.normal_force * contact.lever_arm;
     for (std::size_t i = 0; i < b.count; ++i) {
       const double rate = omega_ - b.v[i];  // q_f'
@@ -281,14 +289,9 @@ class OneDofStickSystem final : public path_integration::System {
         G_(two_pi * S0 / (m_ * m_)) {}
   void drift(const path_integration::DriftBlock& b) const override {
     const ContactPoint& contact = s_.contacts.front();
-    std::vector<double> speed(b.count), mu(b.count), slope(b.count);
+    std::vector<double> speed(b.count), mu, slope;
     for (std::size_t i = 0; i < b.count; ++i) speed[i] = std::max(contact.ground_speed - b.v[i], 0.0);
-    FrictionRequest request;
-    request.count = b.count;
-    request.sliding_speed = speed.data();
-    request.coefficient = mu.data();
-    request.derivative = slope.data();
-    s_.friction->kinetic(request);
+    kinetic_with_slope(*s_.friction, speed, mu, slope);
     const double scale = contact.normal_force * contact.lever_arm;
     const double cutting = cutting_torque(s_, contact, b.time, false);  // 0 for a friction contact
     if (!std::isfinite(cutting)) throw std::runtime_error("the [bit_rock] law failed at t = " + std::to_string(b.time));

@@ -25,6 +25,22 @@ run() {  # run CONFIG OUT ARGS...
 sed 's/^harmonic_amplitude = 0.0$/harmonic_amplitude = 2500.0/' "$here/sdof_deterministic.toml" >chapter.toml
 grep -q '^harmonic_amplitude = 2500.0$' chapter.toml || fail "chapter.toml: the harmonic was not set"
 
+# The mean stick ratio under the seed's noise: the chapter solver (2000 samples, stick-line crossings on) against
+# monte_carlo's config, within k = 3 combined standard errors.
+against_chapter() {  # against_chapter CHAPTER_CONFIG GENERAL_CONFIG NAME
+  run "$1" chapter --set solver.samples=2000 --set random.kinetic_friction.S0=0.0002 --set solver.stick_line_crossings=true
+  local b bs a as
+  b=$(value chapter/summary.json mc.stick_ratio.mean)
+  bs=$(value chapter/summary.json mc.stick_ratio.mean_stderr)
+  run "$2" general
+  a=$(value general/summary.json stick_slip.stick_ratio)
+  as=$(value general/summary.json stick_slip.stick_ratio_stderr)
+  awk -v a="$a" -v as="$as" -v b="$b" -v bs="$bs" 'BEGIN { d = a - b; if (d < 0) d = -d;
+    exit !(as > 0 && bs > 0 && d <= 3 * sqrt(as * as + bs * bs)) }' ||
+    fail "$3: mean stick ratio under noise $a +- $as vs the chapter's $b +- $bs"
+  echo "ok: $3: mean stick ratio $a +- $as; chapter $b +- $bs"
+}
+
 case "$part" in
 deterministic)
   run chapter.toml chapter
@@ -47,20 +63,10 @@ deterministic)
   done
   ;;
 noise)
-  run chapter.toml chapter --set solver.samples=2000 --set random.kinetic_friction.S0=0.0002 \
-    --set solver.stick_line_crossings=true
-  b=$(value chapter/summary.json mc.stick_ratio.mean)
-  bs=$(value chapter/summary.json mc.stick_ratio.mean_stderr)
-  run "$config" general
-  a=$(value general/summary.json stick_slip.stick_ratio)
-  as=$(value general/summary.json stick_slip.stick_ratio_stderr)
   # k = 3 combined SE (SE ~ 1.1e-4 each at 2000 samples: a 5e-4 change fails). Measured: 0.272441 +- 0.000107
   # against the chapter's 0.272720 +- 0.000114, 1.8 SE. monte_carlo's step bias from missed stick-line crossings,
   # measured by halving dt (-0.0019 at 2 ms, -0.0006 at 1 ms), is below one SE at 0.5 ms.
-  awk -v a="$a" -v as="$as" -v b="$b" -v bs="$bs" 'BEGIN { d = a - b; if (d < 0) d = -d;
-    exit !(as > 0 && bs > 0 && d <= 3 * sqrt(as * as + bs * bs)) }' ||
-    fail "mean stick ratio under noise $a +- $as vs the chapter's $b +- $bs"
-  echo "ok: mean stick ratio $a +- $as; chapter $b +- $bs"
+  against_chapter chapter.toml "$config" "deterministic mu1"
   ;;
 random_mu1)
   # The chapter's second scenario, mu1 ~ N(0.3, 0.01) per sample (eq 4.23): [static_friction] through stochastic Heun
@@ -70,17 +76,7 @@ random_mu1)
   printf '\n[random.static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\n' >>chapter_random.toml
   cp "$config" general_random.toml
   printf '\n[static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\nunit = "1"\n' >>general_random.toml
-  run chapter_random.toml chapter --set solver.samples=2000 --set random.kinetic_friction.S0=0.0002 \
-    --set solver.stick_line_crossings=true
-  b=$(value chapter/summary.json mc.stick_ratio.mean)
-  bs=$(value chapter/summary.json mc.stick_ratio.mean_stderr)
-  run general_random.toml general
-  a=$(value general/summary.json stick_slip.stick_ratio)
-  as=$(value general/summary.json stick_slip.stick_ratio_stderr)
-  awk -v a="$a" -v as="$as" -v b="$b" -v bs="$bs" 'BEGIN { d = a - b; if (d < 0) d = -d;
-    exit !(as > 0 && bs > 0 && d <= 3 * sqrt(as * as + bs * bs)) }' ||
-    fail "random mu1: mean stick ratio $a +- $as vs the chapter's $b +- $bs"
-  echo "ok: random mu1: mean stick ratio $a +- $as; chapter $b +- $bs"
+  against_chapter chapter_random.toml general_random.toml "random mu1"
   ;;
 layout)
   for integrator in stochastic_heun newmark; do
