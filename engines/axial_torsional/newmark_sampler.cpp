@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "right_side_sweep.hpp"
+
 namespace drillsim::at {
 
 namespace {
@@ -25,20 +27,53 @@ std::string number(double value) {
 // The clones do the same operations in the same order (this file is compiled with -ffp-contract=off, since
 // AVX-512F has FMA), so every clone gives the same bits, and the same bits as the loops written inline before.
 
-/// r_i += dt F0_i (- c_i P for the bridge term's force, eq 5.34) for every DOF i.
-[[gnu::target_clones("avx512f", "avx2", "default")]] void add_loads(double* __restrict r, const double* load, double dt,
-                                                                    const double* bridge_force,
-                                                                    const double* __restrict bridge_normal,
-                                                                    std::size_t n, std::size_t count) noexcept {
-  for (std::size_t i = 0; i < n; ++i) {
-    const double f = dt * load[i];
-    double* __restrict row = r + i * count;
-    for (std::size_t s = 0; s < count; ++s) row[s] += f;
-    if (bridge_force != nullptr && bridge_force[i] != 0.0) {
-      const double c = bridge_force[i];
-      for (std::size_t s = 0; s < count; ++s) row[s] -= c * bridge_normal[s];
-    }
-  }
+/// The terms of eq 5.33's right side beyond the two band products, per sample (SoA) where they vary.
+struct RowTerms {
+  const double* load = nullptr;  // F0 (n)
+  double dt = 0.0, half = 0.0;
+  const double* bridge_force = nullptr;   // (C + dt/2 K) b (n), or null without the bridge term
+  const double* bridge_normal = nullptr;  // P (B)
+  std::size_t noise_dof = 0, axial = 0, torsional = 0, top = 0;
+  const double* noise = nullptr;  // w (B): dt w at the noise DOF
+  const double* wob = nullptr;    // the previous step's bit forces (B): -dt/2 WOB, -dt/2 TOB
+  const double* tob = nullptr;
+  const double* motor_torque = nullptr;  // (B), or null without a controlled top: dt T_m at the top
+};
+
+/// r = -dt [C v + K (q + dt/2 v)] + dt F0 (- c P) + dt w e_noise - dt/2 (WOB e_a + TOB e_t) (+ dt T_m e_top), then
+/// the forward sweep of the E0 solve, in one pass over the DOFs (right_side_sweep.hpp). Each value sees the
+/// operations of the former passes (mid-step, products, loads, the per-sample rows) in their order.
+[[gnu::target_clones("avx512f", "avx2", "default")]] void right_side_forward(
+    const banded::BandMatrix& damping, const banded::BandMatrix& stiffness, const banded::SymmetricBandFactor& factor,
+    const double* q, const double* v, const RowTerms& terms, double* r, std::size_t count) noexcept {
+  // Local copies: through `terms` every row write could alias the pointers, and the loops would not vectorise.
+  const double dt = terms.dt, half = terms.half;
+  const double* __restrict load = terms.load;
+  const double* __restrict bridge_force = terms.bridge_force;
+  const double* __restrict bridge_normal = terms.bridge_normal;
+  const double* __restrict noise = terms.noise;
+  const double* __restrict wob = terms.wob;
+  const double* __restrict tob = terms.tob;
+  const double* __restrict motor_torque = terms.motor_torque;
+  const std::size_t noise_dof = terms.noise_dof, axial = terms.axial, torsional = terms.torsional, top = terms.top;
+  detail::right_side_forward(
+      damping, stiffness, factor, q, v, half, r,
+      count, [&](std::size_t i, double* __restrict row) __attribute__((always_inline)) {
+        const double f = dt * load[i];
+        for (std::size_t s = 0; s < count; ++s) row[s] += f;
+        if (bridge_force != nullptr && bridge_force[i] != 0.0) {
+          const double c = bridge_force[i];
+          for (std::size_t s = 0; s < count; ++s) row[s] -= c * bridge_normal[s];
+        }
+        if (i == noise_dof)
+          for (std::size_t s = 0; s < count; ++s) row[s] += dt * noise[s];
+        if (i == axial)
+          for (std::size_t s = 0; s < count; ++s) row[s] -= half * wob[s];
+        if (i == torsional)
+          for (std::size_t s = 0; s < count; ++s) row[s] -= half * tob[s];
+        if (motor_torque != nullptr && i == top)
+          for (std::size_t s = 0; s < count; ++s) row[s] += dt * motor_torque[s];
+      });
 }
 
 /// The predictor without the new bit forces, q += dt/2 (2 v + r) + b_i P and v += r (b null: no bridge term),
@@ -139,7 +174,7 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
   const std::size_t records = settings_.record_steps.size(), values = values_per_sample();
   const bool bridged = bridge_[settings_.noise_dof] != 0.0;
 
-  std::vector<double> q(n * B), v(n * B, 0.0), w(n * B), r(n * B);
+  std::vector<double> q(n * B), v(n * B, 0.0), r(n * B);
   for (std::size_t i = 0; i < n; ++i)
     std::fill(q.begin() + static_cast<std::ptrdiff_t>(i * B), q.begin() + static_cast<std::ptrdiff_t>((i + 1) * B),
               initial_.displacement(static_cast<Eigen::Index>(i)));
@@ -224,6 +259,13 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
   drive.motor_torque = motor_torque.data();
   drive.saturation_steps = saturation.data();
   std::vector<double> bit_speed(controlled ? B : 0);
+  RowTerms terms;
+  terms.load = F0;
+  terms.dt = dt, terms.half = half;
+  terms.bridge_force = bridged ? bridge_force_.data() : nullptr;
+  terms.bridge_normal = bridge_normal.data();
+  terms.noise_dof = settings_.noise_dof, terms.axial = ba, terms.torsional = bt, terms.top = top;
+  terms.noise = noise.data(), terms.wob = wob.data(), terms.tob = tob.data();
   for (std::size_t step = 1; step <= settings_.steps; ++step) {
     if (controlled) {  // the motor torque over [t_n, t_n+1] from the measurements at t_n
       measure();
@@ -246,19 +288,11 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
         }
       for (std::size_t s = 0; s < B; ++s) bridge_normal[s] = bridge_draws[(step - 1) % 4][s];
     }
-    // Right side of eq 5.33 in the unknown v' - v, without the end-of-step bit forces.
-    mid_step(q.data(), v.data(), half, w.data(), n * B);
-    step_.damping_impulse().multiply(v.data(), r.data(), B);
-    step_.stiffness_impulse().multiply_add(w.data(), r.data(), B);
-    add_loads(r.data(), F0, dt, bridged ? bridge_force_.data() : nullptr, bridge_normal.data(), n, B);
-    for (std::size_t s = 0; s < B; ++s) {
-      r[settings_.noise_dof * B + s] += dt * noise[s];
-      r[ba * B + s] -= half * wob[s];
-      r[bt * B + s] -= half * tob[s];
-    }
-    if (controlled)  // held motor torque: its impulse over the step (eq 5.33's dt/2 (F_n + F_n+1) with F_n = F_n+1)
-      for (std::size_t s = 0; s < B; ++s) r[top * B + s] += dt * motor_torque[s];
-    step_.effective_mass().solve(r.data(), B);
+    // Right side of eq 5.33 in the unknown v' - v, without the end-of-step bit forces, and its E0 solve.
+    terms.motor_torque = controlled ? motor_torque.data() : nullptr;
+    right_side_forward(step_.damping_impulse(), step_.stiffness_impulse(), step_.effective_mass(), q.data(), v.data(),
+                       terms, r.data(), B);
+    step_.effective_mass().backward(r.data(), B);
     // Predictor without the new bit forces, v* = v + r, q* = q + dt/2 (v + v*) + b P: at the bit's two DOFs here
     // (the same expressions as predict_and_correct), at every DOF with the corrector after the bit solve.
     const double bridge_axial = bridged ? bridge_[ba] : 0.0;

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "right_side_sweep.hpp"
+
 namespace drillsim::at {
 
 namespace {
@@ -33,6 +35,58 @@ banded::BandMatrix band(const Eigen::MatrixXd& dense, std::size_t half_bandwidth
                                                                        const double* __restrict y2,
                                                                        std::size_t columns) noexcept {
   for (std::size_t k = 0; k < columns; ++k) row[k] -= g * y1[k] + h * y2[k];
+}
+
+/// The right side of eq 5.33 for a block without impulse or bridge (the covariance's columns), K_eq's column
+/// update and C_eq's diagonal update added to their rows, and the forward sweep of the E0 solve, in one pass
+/// (right_side_sweep.hpp): per value the operations of mid_step, the two products, the updates and the sweep.
+[[gnu::target_clones("avx512f", "avx2", "default")]] void right_side_forward_updated(
+    const banded::BandMatrix& damping, const banded::BandMatrix& stiffness, const banded::SymmetricBandFactor& factor,
+    const double* q, const double* v, double half, double dt, const StiffnessUpdate& update,
+    const DampingUpdate& damping_update, double* r, std::size_t columns) noexcept {
+  const double* __restrict qc = q + update.column * columns;
+  const double* __restrict vc = v + update.column * columns;
+  const double* __restrict vt = v + damping_update.dof * columns;
+  detail::right_side_forward(
+      damping, stiffness, factor, q, v, half, r,
+      columns, [&](std::size_t i, double* __restrict ri) __attribute__((always_inline)) {
+        for (const auto& [row, value] : update.entries) {
+          if (row != i) continue;
+          const double a = -dt * value;
+          for (std::size_t k = 0; k < columns; ++k) ri[k] += a * (qc[k] + half * vc[k]);
+        }
+        if (damping_update.value != 0.0 && damping_update.dof == i) {
+          const double a = -dt * damping_update.value;
+          for (std::size_t k = 0; k < columns; ++k) ri[k] += a * vt[k];
+        }
+      });
+}
+
+/// The Woodbury rows of the solve and the end of the step in one pass: r_i -= g_i y1 + h_i y2 (rows with g_i or h_i
+/// nonzero), then q += dt/2 (2 v + r), v += r, the operations of woodbury_row and close_step in their order.
+[[gnu::target_clones("avx512f", "avx2", "default")]] void correct_and_close(
+    double* __restrict q, double* __restrict v, const double* __restrict r, const double* g, double g_weight,
+    const double* h, double h_weight, const double* __restrict y1, const double* __restrict y2, double half,
+    std::size_t n, std::size_t columns) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double gi = g != nullptr ? g_weight * g[i] : 0.0;
+    const double hi = h != nullptr ? h_weight * h[i] : 0.0;
+    double* __restrict qi = q + i * columns;
+    double* __restrict vi = v + i * columns;
+    const double* __restrict ri = r + i * columns;
+    if (gi == 0.0 && hi == 0.0) {
+      for (std::size_t k = 0; k < columns; ++k) {
+        qi[k] += half * (2.0 * vi[k] + ri[k]);
+        vi[k] += ri[k];
+      }
+      continue;
+    }
+    for (std::size_t k = 0; k < columns; ++k) {
+      const double x = ri[k] - (gi * y1[k] + hi * y2[k]);
+      qi[k] += half * (2.0 * vi[k] + x);
+      vi[k] += x;
+    }
+  }
 }
 
 }  // namespace
@@ -94,22 +148,28 @@ bool NewmarkStep::set_update(const StiffnessUpdate& update, const DampingUpdate&
   return true;
 }
 
-void NewmarkStep::solve(double* x, std::size_t columns, Workspace& work) const {
-  effective_.solve(x, columns);
+void NewmarkStep::woodbury_coefficients(const double* z, std::size_t columns, Workspace& work) const {
   const bool stiffness = stiffness_weight_ != 0.0, damped = damping_weight_ != 0.0;
-  if (!stiffness && !damped) return;
-  // Woodbury: E_eq^-1 b = z - a g y1 - b h y2 with y = S^-1 (z_c, z_t) per column, computed before any row changes.
-  const std::size_t c = update_.column, t = damping_update_.dof;
   work.pivots.resize(2 * columns);
   double* __restrict y1 = work.pivots.data();
   double* __restrict y2 = y1 + columns;
-  const double* zc = x + c * columns;
-  const double* zt = x + t * columns;
+  const double* zc = z + update_.column * columns;
+  const double* zt = z + damping_update_.dof * columns;
   for (std::size_t k = 0; k < columns; ++k) {
     const double first = stiffness ? zc[k] : 0.0, second = damped ? zt[k] : 0.0;
     y1[k] = capacitance_inverse_[0] * first + capacitance_inverse_[1] * second;
     y2[k] = capacitance_inverse_[2] * first + capacitance_inverse_[3] * second;
   }
+}
+
+void NewmarkStep::solve(double* x, std::size_t columns, Workspace& work) const {
+  effective_.solve(x, columns);
+  const bool stiffness = stiffness_weight_ != 0.0, damped = damping_weight_ != 0.0;
+  if (!stiffness && !damped) return;
+  // Woodbury: E_eq^-1 b = z - a g y1 - b h y2 with y = S^-1 (z_c, z_t) per column, computed before any row changes.
+  woodbury_coefficients(x, columns, work);
+  const double* __restrict y1 = work.pivots.data();
+  const double* __restrict y2 = y1 + columns;
   for (std::size_t i = 0; i < n_; ++i) {
     const double g = stiffness ? stiffness_weight_ * update_solution_[i] : 0.0;
     const double h = damped ? damping_weight_ * damping_solution_[i] : 0.0;
@@ -121,6 +181,22 @@ void NewmarkStep::solve(double* x, std::size_t columns, Workspace& work) const {
 void NewmarkStep::advance(double* q, double* v, std::size_t columns, const double* impulse, const double* bridge,
                           Workspace& work) const {
   const std::size_t size = n_ * columns;
+  if (impulse == nullptr && bridge == nullptr) {  // a block of free responses (the covariance's columns): two passes
+    work.right_side.resize(size);
+    double* __restrict r = work.right_side.data();
+    right_side_forward_updated(damping_impulse_, stiffness_impulse_, effective_, q, v, 0.5 * dt_, dt_, update_,
+                               damping_update_, r, columns);
+    effective_.backward(r, columns);
+    const bool stiffness = stiffness_weight_ != 0.0, damped = damping_weight_ != 0.0;
+    const double *y1 = nullptr, *y2 = nullptr;
+    if (stiffness || damped) {
+      woodbury_coefficients(r, columns, work);
+      y1 = work.pivots.data(), y2 = y1 + columns;
+    }
+    correct_and_close(q, v, r, stiffness ? update_solution_.data() : nullptr, stiffness_weight_,
+                      damped ? damping_solution_.data() : nullptr, damping_weight_, y1, y2, 0.5 * dt_, n_, columns);
+    return;
+  }
   work.half_step.resize(size);
   work.right_side.resize(size);
   double* __restrict w = work.half_step.data();

@@ -75,6 +75,10 @@ class NewmarkStep {
                Workspace& work) const;
 
  private:
+  /// y = S^-1 (z_c, z_t) per column into work.pivots (y1, then y2): the Woodbury correction's coefficients, from
+  /// z = E0^-1 b before any row is corrected.
+  void woodbury_coefficients(const double* z, std::size_t columns, Workspace& work) const;
+
   std::size_t n_ = 0;
   double dt_ = 0.0;
   Eigen::MatrixXd damping_, stiffness_;

@@ -9,30 +9,39 @@ namespace drillsim::at {
 namespace {
 constexpr double two_pi = 6.283185307179586476925286766559;
 
-/// P += a a^T + b b^T (m x m, row-major): the two unit noises' responses (cloned per instruction set; this file is
-/// compiled without contraction, so every clone gives the same bits).
-[[gnu::target_clones("avx512f", "avx2", "default")]] void rank_two_update(double* P, const double* __restrict a,
-                                                                          const double* __restrict b,
-                                                                          std::size_t m) noexcept {
-  for (std::size_t i = 0; i < m; ++i) {
-    double* __restrict row = P + i * m;
-    const double ai = a[i], bi = b[i];
-    for (std::size_t j = 0; j < m; ++j) row[j] += ai * a[j] + bi * b[j];
-  }
-}
-
-/// P_ij = P_ji = (P_ij + P_ji) / 2 for i < j, in square tiles so that the column reads stay in L1 (each pair is
-/// averaged once, the same arithmetic as an untiled loop).
-void symmetrise(double* P, std::size_t m) noexcept {
+/// Rounding makes the two triangles of A1 P A1^T drift apart by ~1e-16 relative per step, so P is kept exactly
+/// symmetric: P_ij = P_ji = ((P_ij + u_ij) + (P_ji + u_ij)) / 2 with u = a a^T + b b^T the two unit noises'
+/// responses (a, b null: u = 0), in one pass of 16 x 16 tile pairs so that the column reads stay in L1. Each value
+/// sees the operations of the former separate passes (P += a a^T + b b^T row by row, then the average: a_j a_i is
+/// a_i a_j exactly). Cloned per instruction set; this file is compiled without contraction, so every clone gives
+/// the same bits.
+[[gnu::target_clones("avx512f", "avx2", "default")]] void add_noise_and_symmetrise(double* P, const double* a,
+                                                                                   const double* b,
+                                                                                   std::size_t m) noexcept {
   constexpr std::size_t tile = 16;
+  const bool noise = a != nullptr;
   for (std::size_t i0 = 0; i0 < m; i0 += tile)
     for (std::size_t j0 = i0; j0 < m; j0 += tile)
-      for (std::size_t i = i0; i < std::min(m, i0 + tile); ++i)
+      for (std::size_t i = i0; i < std::min(m, i0 + tile); ++i) {
+        double* __restrict row = P + i * m;
+        if (noise && j0 == i0) row[i] += a[i] * a[i] + b[i] * b[i];
         for (std::size_t j = std::max(j0, i + 1); j < std::min(m, j0 + tile); ++j) {
-          const double s = 0.5 * (P[i * m + j] + P[j * m + i]);
-          P[i * m + j] = s;
-          P[j * m + i] = s;
+          const double u = noise ? a[i] * a[j] + b[i] * b[j] : 0.0;
+          const double upper = noise ? row[j] + u : row[j], lower = noise ? P[j * m + i] + u : P[j * m + i];
+          const double average = 0.5 * (upper + lower);
+          row[j] = average;
+          P[j * m + i] = average;
         }
+      }
+}
+
+/// T = P^T (m x m, row-major), in 16 x 16 tiles so that the strided reads stay in L1.
+void transpose(const double* __restrict P, double* __restrict T, std::size_t m) noexcept {
+  constexpr std::size_t tile = 16;
+  for (std::size_t i0 = 0; i0 < m; i0 += tile)
+    for (std::size_t j0 = 0; j0 < m; j0 += tile)
+      for (std::size_t i = i0; i < std::min(m, i0 + tile); ++i)
+        for (std::size_t j = j0; j < std::min(m, j0 + tile); ++j) T[j * m + i] = P[i * m + j];
 }
 }  // namespace
 
@@ -50,7 +59,8 @@ Status StochasticNewmark::advance(GaussianState& state, const EquivalentLinearSy
   // A1 P A1^T: the columns of P are states; P is row-major, so rows 0..n-1 are the q block, n..2n-1 the v block.
   RowMatrix& P = state.covariance;
   step_.advance(P.data(), P.data() + n * m, m, nullptr, nullptr, work_);  // P <- A1 P
-  scratch_ = P.transpose();                                               // (A1 P)^T = P A1^T
+  scratch_.resize(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+  transpose(P.data(), scratch_.data(), m);  // (A1 P)^T = P A1^T
   step_.advance(scratch_.data(), scratch_.data() + n * m, m, nullptr, nullptr, work_);
   P.swap(scratch_);  // the same values as a copy, without moving 2n x 2n doubles
 
@@ -68,10 +78,9 @@ Status StochasticNewmark::advance(GaussianState& state, const EquivalentLinearSy
     bridge_[noise_.dof] = std::sqrt(G) * dt * std::sqrt(dt) / std::sqrt(12.0);
     step_.mass_factor().solve(bridge_.data(), 1);
     step_.advance(direction_p_.data(), direction_p_.data() + n, 1, nullptr, bridge_.data(), work_);
-    rank_two_update(P.data(), direction_n_.data(), direction_p_.data(), m);
   }
-  // Rounding makes the two triangles drift apart by ~1e-16 relative per step; keep P exactly symmetric.
-  symmetrise(P.data(), m);
+  add_noise_and_symmetrise(P.data(), G > 0.0 ? direction_n_.data() : nullptr, G > 0.0 ? direction_p_.data() : nullptr,
+                           m);
   return Status::ok();
 }
 
