@@ -62,31 +62,72 @@ banded::BandMatrix band(const Eigen::MatrixXd& dense, std::size_t half_bandwidth
       });
 }
 
-/// The Woodbury rows of the solve and the end of the step in one pass: r_i -= g_i y1 + h_i y2 (rows with g_i or h_i
-/// nonzero), then q += dt/2 (2 v + r), v += r, the operations of woodbury_row and close_step in their order.
-[[gnu::target_clones("avx512f", "avx2", "default")]] void correct_and_close(
-    double* __restrict q, double* __restrict v, const double* __restrict r, const double* g, double g_weight,
-    const double* h, double h_weight, const double* __restrict y1, const double* __restrict y2, double half,
-    std::size_t n, std::size_t columns) noexcept {
-  for (std::size_t i = 0; i < n; ++i) {
-    const double gi = g != nullptr ? g_weight * g[i] : 0.0;
-    const double hi = h != nullptr ? h_weight * h[i] : 0.0;
+/// What the backward sweep of a block of free responses needs to finish the step (see backward_and_close).
+struct CloseTerms {
+  const double* g = nullptr;  // E0^-1 u with its weight dt^2/4 (null: no stiffness update)
+  double g_weight = 0.0;
+  const double* h = nullptr;  // E0^-1 e_t with its weight c dt/2 (null: no damping update)
+  double h_weight = 0.0;
+  std::size_t column = 0, dof = 0;      // c and t
+  const double* capacitance = nullptr;  // S^-1, row-major 2 x 2
+  double* y1 = nullptr;                 // scratch, one value per column each
+  double* y2 = nullptr;
+  double* transposed = nullptr;  // null: q, v in place; else [q'; v']^T, columns x 2n
+};
+
+/// The backward sweep of the E0 solve, the Woodbury rows and the end of the step in one pass, row by row from the
+/// bottom: r_i -= g_i y1 + h_i y2 (rows with g_i or h_i nonzero), then q += dt/2 (2 v + r), v += r. The Woodbury
+/// coefficients y = S^-1 (z_c, z_t) need rows c and t of z = E0^-1 b, so the rows below them (the last rows:
+/// the bit's) wait until the sweep has passed both. Each value sees the operations of the sweep, woodbury_row and
+/// close_step in their order; r keeps z (the correction goes into q and v only).
+[[gnu::target_clones("avx512f", "avx2", "default")]] void backward_and_close(const banded::SymmetricBandFactor& factor,
+                                                                             double* q, double* v, double* r,
+                                                                             const CloseTerms& terms, double half,
+                                                                             std::size_t columns) noexcept {
+  const std::size_t n = factor.size(), m = 2 * n;
+  const bool stiffness = terms.g != nullptr, damped = terms.h != nullptr;
+  const std::size_t ready = stiffness && damped ? std::min(terms.column, terms.dof)
+                            : stiffness         ? terms.column
+                            : damped            ? terms.dof
+                                                : n;
+  double* __restrict y1 = terms.y1;
+  double* __restrict y2 = terms.y2;
+  double* __restrict out = terms.transposed;
+  const auto close = [&](std::size_t i) __attribute__((always_inline)) {
+    const double gi = stiffness ? terms.g_weight * terms.g[i] : 0.0;
+    const double hi = damped ? terms.h_weight * terms.h[i] : 0.0;
     double* __restrict qi = q + i * columns;
     double* __restrict vi = v + i * columns;
     const double* __restrict ri = r + i * columns;
-    if (gi == 0.0 && hi == 0.0) {
-      for (std::size_t k = 0; k < columns; ++k) {
-        qi[k] += half * (2.0 * vi[k] + ri[k]);
-        vi[k] += ri[k];
-      }
-      continue;
-    }
+    const bool corrected = gi != 0.0 || hi != 0.0;
     for (std::size_t k = 0; k < columns; ++k) {
-      const double x = ri[k] - (gi * y1[k] + hi * y2[k]);
-      qi[k] += half * (2.0 * vi[k] + x);
-      vi[k] += x;
+      const double x = corrected ? ri[k] - (gi * y1[k] + hi * y2[k]) : ri[k];
+      const double position = qi[k] + half * (2.0 * vi[k] + x), rate = vi[k] + x;
+      if (out != nullptr) {
+        out[k * m + i] = position;
+        out[k * m + n + i] = rate;
+      } else {
+        qi[k] = position;
+        vi[k] = rate;
+      }
     }
-  }
+  };
+  banded::backward_rows(
+      factor, r, columns, [&](std::size_t i) __attribute__((always_inline)) {
+        if (i > ready) return;
+        if (i == ready) {
+          const double* zc = r + terms.column * columns;
+          const double* zt = r + terms.dof * columns;
+          const double* S = terms.capacitance;
+          for (std::size_t k = 0; k < columns; ++k) {
+            const double first = stiffness ? zc[k] : 0.0, second = damped ? zt[k] : 0.0;
+            y1[k] = S[0] * first + S[1] * second;
+            y2[k] = S[2] * first + S[3] * second;
+          }
+          for (std::size_t row = n - 1; row > ready; --row) close(row);
+        }
+        close(i);
+      });
 }
 
 }  // namespace
@@ -148,6 +189,28 @@ bool NewmarkStep::set_update(const StiffnessUpdate& update, const DampingUpdate&
   return true;
 }
 
+void NewmarkStep::advance_transposed(const double* q, const double* v, std::size_t columns, double* out,
+                                     Workspace& work) const {
+  // free_response reads q and v and, given an output, writes only that.
+  free_response(const_cast<double*>(q), const_cast<double*>(v), columns, out, work);
+}
+
+void NewmarkStep::free_response(double* q, double* v, std::size_t columns, double* transposed, Workspace& work) const {
+  work.right_side.resize(n_ * columns);
+  work.pivots.resize(2 * columns);
+  double* r = work.right_side.data();
+  right_side_forward_updated(damping_impulse_, stiffness_impulse_, effective_, q, v, 0.5 * dt_, dt_, update_,
+                             damping_update_, r, columns);
+  CloseTerms terms;
+  if (stiffness_weight_ != 0.0) terms.g = update_solution_.data(), terms.g_weight = stiffness_weight_;
+  if (damping_weight_ != 0.0) terms.h = damping_solution_.data(), terms.h_weight = damping_weight_;
+  terms.column = update_.column, terms.dof = damping_update_.dof;
+  terms.capacitance = capacitance_inverse_;
+  terms.y1 = work.pivots.data(), terms.y2 = terms.y1 + columns;
+  terms.transposed = transposed;
+  backward_and_close(effective_, q, v, r, terms, 0.5 * dt_, columns);
+}
+
 void NewmarkStep::woodbury_coefficients(const double* z, std::size_t columns, Workspace& work) const {
   const bool stiffness = stiffness_weight_ != 0.0, damped = damping_weight_ != 0.0;
   work.pivots.resize(2 * columns);
@@ -181,20 +244,8 @@ void NewmarkStep::solve(double* x, std::size_t columns, Workspace& work) const {
 void NewmarkStep::advance(double* q, double* v, std::size_t columns, const double* impulse, const double* bridge,
                           Workspace& work) const {
   const std::size_t size = n_ * columns;
-  if (impulse == nullptr && bridge == nullptr) {  // a block of free responses (the covariance's columns): two passes
-    work.right_side.resize(size);
-    double* __restrict r = work.right_side.data();
-    right_side_forward_updated(damping_impulse_, stiffness_impulse_, effective_, q, v, 0.5 * dt_, dt_, update_,
-                               damping_update_, r, columns);
-    effective_.backward(r, columns);
-    const bool stiffness = stiffness_weight_ != 0.0, damped = damping_weight_ != 0.0;
-    const double *y1 = nullptr, *y2 = nullptr;
-    if (stiffness || damped) {
-      woodbury_coefficients(r, columns, work);
-      y1 = work.pivots.data(), y2 = y1 + columns;
-    }
-    correct_and_close(q, v, r, stiffness ? update_solution_.data() : nullptr, stiffness_weight_,
-                      damped ? damping_solution_.data() : nullptr, damping_weight_, y1, y2, 0.5 * dt_, n_, columns);
+  if (impulse == nullptr && bridge == nullptr) {  // a block of free responses (the covariance's columns)
+    free_response(q, v, columns, nullptr, work);
     return;
   }
   work.half_step.resize(size);

@@ -74,7 +74,15 @@ class NewmarkStep {
   void advance(double* q, double* v, std::size_t columns, const double* impulse, const double* bridge,
                Workspace& work) const;
 
+  /// The same step for a block of free responses (no impulse, no bridge) with q, v unchanged and the result
+  /// written transposed: out (columns x 2n, row-major) gets [q'; v']^T, so that the covariance's A1 P comes out
+  /// as (A1 P)^T without a separate transpose. q, v must not overlap out.
+  void advance_transposed(const double* q, const double* v, std::size_t columns, double* out, Workspace& work) const;
+
  private:
+  /// advance() without impulse or bridge: the right side and forward sweep in one pass, then the backward sweep,
+  /// the Woodbury rows and the close in another; q, v in place (transposed null) or the result into transposed.
+  void free_response(double* q, double* v, std::size_t columns, double* transposed, Workspace& work) const;
   /// y = S^-1 (z_c, z_t) per column into work.pivots (y1, then y2): the Woodbury correction's coefficients, from
   /// z = E0^-1 b before any row is corrected.
   void woodbury_coefficients(const double* z, std::size_t columns, Workspace& work) const;

@@ -35,14 +35,6 @@ constexpr double two_pi = 6.283185307179586476925286766559;
       }
 }
 
-/// T = P^T (m x m, row-major), in 16 x 16 tiles so that the strided reads stay in L1.
-void transpose(const double* __restrict P, double* __restrict T, std::size_t m) noexcept {
-  constexpr std::size_t tile = 16;
-  for (std::size_t i0 = 0; i0 < m; i0 += tile)
-    for (std::size_t j0 = 0; j0 < m; j0 += tile)
-      for (std::size_t i = i0; i < std::min(m, i0 + tile); ++i)
-        for (std::size_t j = j0; j < std::min(m, j0 + tile); ++j) T[j * m + i] = P[i * m + j];
-}
 }  // namespace
 
 Status StochasticNewmark::advance(GaussianState& state, const EquivalentLinearSystem& system) {
@@ -58,9 +50,8 @@ Status StochasticNewmark::advance(GaussianState& state, const EquivalentLinearSy
 
   // A1 P A1^T: the columns of P are states; P is row-major, so rows 0..n-1 are the q block, n..2n-1 the v block.
   RowMatrix& P = state.covariance;
-  step_.advance(P.data(), P.data() + n * m, m, nullptr, nullptr, work_);  // P <- A1 P
   scratch_.resize(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-  transpose(P.data(), scratch_.data(), m);  // (A1 P)^T = P A1^T
+  step_.advance_transposed(P.data(), P.data() + n * m, m, scratch_.data(), work_);  // (A1 P)^T = P A1^T
   step_.advance(scratch_.data(), scratch_.data() + n * m, m, nullptr, nullptr, work_);
   P.swap(scratch_);  // the same values as a copy, without moving 2n x 2n doubles
 
