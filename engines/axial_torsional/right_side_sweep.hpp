@@ -4,8 +4,8 @@
 // caller's terms and the sweep of a row run while it is in L1, instead of five passes over the block (zero fill,
 // mid-step displacement, two products, sweep). Each value sees the operations of those passes in their order:
 // the products' terms by ascending column, then the caller's, then the sweep's by ascending column, so the bits
-// are those of the separate passes (for finite states: an interior row's products do not skip a zero
-// coefficient, and 0 x inf would be NaN where the separate products skipped the term).
+// are those of the separate passes (for finite states: an interior row's products skip its zero odd
+// offsets but not other zero coefficients, and 0 x inf would be NaN where the separate products skipped the term).
 #pragma once
 
 #include <algorithm>
@@ -38,23 +38,35 @@ namespace drillsim::at::detail {
 }
 
 /// Row i of the two products for a row whose band lies inside the matrix, the band width fixed at compile time
-/// so that the terms unroll inside the vectorised loop over the columns and the sum stays in a register.
-template <std::size_t P>
+/// so that the terms unroll inside the vectorised loop over the columns and the sum stays in a register. Step 2:
+/// only the even offsets from the diagonal (a string whose axial and torsional DOFs alternate and do not couple
+/// in C and K, as the seed's bar: the odd offsets are zero, and skipping them is what the separate products did).
+template <std::size_t P, std::size_t Step>
 [[gnu::always_inline]] inline void right_side_interior(const banded::BandMatrix& damping,
                                                        const banded::BandMatrix& stiffness, const double* q,
                                                        const double* v, double half, double* r, std::size_t count,
                                                        std::size_t i) noexcept {
-  double dc[2 * P + 1], kc[2 * P + 1];
-  for (std::size_t o = 0; o < 2 * P + 1; ++o) dc[o] = damping.row(i)[o], kc[o] = stiffness.row(i)[o];
+  constexpr std::size_t terms = 2 * P / Step + 1;
+  double dc[terms], kc[terms];
+  for (std::size_t o = 0; o < terms; ++o) dc[o] = damping.row(i)[o * Step], kc[o] = stiffness.row(i)[o * Step];
   const double* __restrict qb = q + (i - P) * count;
   const double* __restrict vb = v + (i - P) * count;
   double* __restrict ri = r + i * count;
   for (std::size_t s = 0; s < count; ++s) {
     double sum = 0.0;
-    for (std::size_t o = 0; o < 2 * P + 1; ++o) sum += dc[o] * vb[o * count + s];
-    for (std::size_t o = 0; o < 2 * P + 1; ++o) sum += kc[o] * (qb[o * count + s] + half * vb[o * count + s]);
+    for (std::size_t o = 0; o < terms; ++o) sum += dc[o] * vb[o * Step * count + s];
+    for (std::size_t o = 0; o < terms; ++o) sum += kc[o] * (qb[o * Step * count + s] + half * vb[o * Step * count + s]);
     ri[s] = sum;
   }
+}
+
+/// True if row i's odd offsets from the diagonal are zero in both matrices.
+[[gnu::always_inline]] inline bool odd_offsets_zero(const banded::BandMatrix& damping,
+                                                    const banded::BandMatrix& stiffness, std::size_t i) noexcept {
+  const std::size_t p = damping.half_bandwidth();
+  for (std::size_t o = 1; o < 2 * p + 1; o += 2)
+    if (damping.row(i)[o] != 0.0 || stiffness.row(i)[o] != 0.0) return false;
+  return true;
 }
 
 /// Row i of x <- L^-1 x, the terms by ascending column as in SymmetricBandFactor::forward.
@@ -92,11 +104,16 @@ template <std::size_t P, class Hook>
                                                             Hook&& hook) noexcept {
   const std::size_t n = damping.size();
   for (std::size_t i = 0; i < n; ++i) {
-    bool interior = false;
+    bool interior = false, done = false;
     if constexpr (P > 0) interior = i >= P && i + P < n;
+    if constexpr (P > 0 && P % 2 == 0)
+      if (interior && odd_offsets_zero(damping, stiffness, i)) {
+        right_side_interior<P, 2>(damping, stiffness, q, v, half, r, count, i);
+        interior = false, done = true;
+      }
     if constexpr (P > 0)
-      if (interior) right_side_interior<P>(damping, stiffness, q, v, half, r, count, i);
-    if (!interior) right_side_row(damping, stiffness, q, v, half, r, count, i);
+      if (interior) right_side_interior<P, 1>(damping, stiffness, q, v, half, r, count, i);
+    if (!interior && !done) right_side_row(damping, stiffness, q, v, half, r, count, i);
     hook(i, r + i * count);
     forward_row<P>(factor, r, count, i);
   }
