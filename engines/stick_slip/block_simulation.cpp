@@ -190,6 +190,22 @@ Status BlockSimulation::advance(std::uint64_t steps) {
             continue;
           }
         }
+        if (noise_.bridge && contact_.armed(i)) {
+          PathEntry outcome = PathEntry::cannot_hold;
+          DRILLSIM_TRY(enter_on_path(i, t0, noise_previous_[i], v_end, noise_values_[i], outcome));
+          if (outcome == PathEntry::entered) {
+            flags_[i] = 0;
+            continue;
+          }
+          if (outcome == PathEntry::stays_in_slip) {
+            x_[i] = x_end_[i];
+            v_[i] = v_end;
+            a_[i] = torque_[i] - c * v_end - x_end_[i] + noise_values_[i];
+            contact_.track(i, w - v_end);
+            flags_[i] = 0;
+            continue;
+          }
+        }
         if (contact_.locate_slip(i, w - v_[i], w - v_smooth).event == stick_slip::Event::none &&
             contact_.locate_slip(i, w - v_smooth, w - v_end).event == stick_slip::Event::none) {
           if (bridge_crossed(i, v_end)) {
@@ -245,6 +261,61 @@ bool BlockSimulation::bridge_crossed(std::size_t i, double v_end) const noexcept
   if (exponent > 40.0) return false;
   const double u = uniforms({noise_.seed, noise_.bridge_stream, first_sample_ + i, step_ + 1})[0];
   return u < std::exp(-exponent);
+}
+
+Status BlockSimulation::enter_on_path(std::size_t i, double t0, double noise_start, double v_end, double noise_end,
+                                      PathEntry& outcome) {
+  const double w = system_.stick_speed, c = system_.c, e = system_.tolerance, d = contact_.direction(i), dt = dt_;
+  // The central-difference step's noise is an impulse dt W_n at each node, half before and half after it (eq
+  // 4.39): the points on the speed's Brownian path are the values right after an impulse, v_n + dt/2 W_n, and
+  // between two of them the path is a Brownian bridge of variance G dt (frozen drift). The node value v_n is the
+  // mean of the values before and after the impulse and the smooth part's end v_n+1 - dt/2 W_n+1 carries the
+  // step's drift without its noise: neither lies on the path, and testing the band at them (with a bridge between
+  // node values) gave the stick mass an error that is not first order in the step (docs/path-integration.md
+  // section 6.1). So an armed sample enters the band (eq 4.10) where the path points after the impulses at t0
+  // and t1 reach it, or where the bridge between them touches it.
+  const double d0 = d * (w - (v_[i] + 0.5 * dt * noise_start)) - e;
+  const double d1 = d * (w - (v_end + 0.5 * dt * noise_end)) - e;
+  double fraction = 1.0;
+  bool by_bridge = false;
+  if (d0 <= 0.0) {
+    fraction = 0.0;
+  } else if (d1 <= 0.0) {
+    fraction = d0 / (d0 - d1);
+  } else {
+    outcome = PathEntry::stays_in_slip;
+    const double variance = noise_.intensity * dt;
+    if (!(variance > 0.0) || 2.0 * d0 * d1 > bridge_cutoff_) return Status::ok();
+    const double exponent = 2.0 * d0 * d1 / variance;
+    if (exponent > 40.0) return Status::ok();
+    if (!(uniforms({noise_.seed, noise_.bridge_stream, first_sample_ + i, step_ + 1})[0] < std::exp(-exponent)))
+      return Status::ok();
+    // Touched the band inside the step and came back: the touching time is not known; the step's middle is
+    // the mean of a bridge's first passage to the order kept here.
+    fraction = 0.5;
+    by_bridge = true;
+  }
+  const double t_entry = t0 + fraction * dt;
+  const double x_entry = stick_slip::hermite(x_[i], v_[i], x_end_[i], v_end, dt, fraction);
+  double cutting = 0.0, capacity = 0.0;
+  DRILLSIM_TRY(torque_one(i, t_entry, 0.0, true, cutting, &capacity));
+  if (!stick_slip::holds(x_entry + c * w - cutting, capacity)) {  // eq 4.21: cannot hold, passes the band
+    outcome = PathEntry::cannot_hold;
+    return Status::ok();
+  }
+  contact_.enter_stick(i, t_entry, x_entry);
+  if (by_bridge) ++bridge_entries_;
+  // The rest of the step in stick (eq 4.21): x moves with the ground.
+  const double t1 = t0 + dt;
+  double cutting_end = 0.0, capacity_end = 0.0;
+  DRILLSIM_TRY(torque_one(i, t1, 0.0, true, cutting_end, &capacity_end));
+  x_[i] = x_entry + w * (t1 - t_entry);
+  v_[i] = w;
+  a_[i] = not_set;
+  required_[i] = x_[i] + c * w - cutting_end;
+  capacity_[i] = capacity_end;
+  outcome = PathEntry::entered;
+  return Status::ok();
 }
 
 Status BlockSimulation::commit_slip(std::size_t i, double t_end, double x_end, double v_end, double node_noise) {

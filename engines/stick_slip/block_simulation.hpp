@@ -89,6 +89,12 @@ class BlockSimulation {
   /// step (Skorokhod reflection of the bridge plus the pause of the finite reversed friction; docs/
   /// path-integration.md section 2.2) or did not (v_out = v_free: the bridge decides); leaves them alone far from
   /// the line or where the rock can hold.
+  enum class PathEntry : std::uint8_t { entered, stays_in_slip, cannot_hold };
+  /// The band test of an armed slipping sample on the path points after the node impulses at t0 and t1 (eq
+  /// 4.39), with the Brownian bridge between them: enters stick inside the step where the rock holds (eqs 4.10,
+  /// 4.21), or stays in slip, or reports that the rock cannot hold (the caller's band logic decides).
+  [[nodiscard]] Status enter_on_path(std::size_t i, double t0, double noise_start, double v_end, double noise_end,
+                                     PathEntry& outcome);
   /// Ends a slip step at (x_end, v_end): the torque at the new speed, the node's acceleration, arming.
   [[nodiscard]] Status commit_slip(std::size_t i, double t_end, double x_end, double v_end, double node_noise);
   [[nodiscard]] Status reflect_at_zero(std::size_t i, double t_end, double span, double v_start, double v_free,

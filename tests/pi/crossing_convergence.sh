@@ -5,7 +5,8 @@
 # path integration at substeps 1, 2, 4 on a grid that resolves the shortest sub-step, for the Coulomb law and the
 # exponential law (friction.decay = 0.3 s/rad), and prints one line per run:
 #   law method step crossings stick_mass(t1..t13) slip_duration_s(p10 p50 p90)
-# Usage: tests/pi/crossing_convergence.sh [build/bin/drillsim] [samples]
+# Usage: tests/pi/crossing_convergence.sh [build/bin/drillsim] [samples]   (MC_ONLY=1: the Monte Carlo rows alone,
+# about 5 minutes)
 set -euo pipefail
 drillsim=${1:-build/bin/drillsim}
 samples=${2:-40000}
@@ -65,6 +66,7 @@ for law in coulomb exponential; do
         --out "$out" >/dev/null 2>&1 || { echo "$law mc $step $crossings FAILED"; continue; }
       report "$law" mc "$step" "$crossings" "$out" deterministic_mu1
     done
+    [[ ${MC_ONLY:-0} == 1 ]] && continue
     for substeps in 1 2 4; do
       out="$work/pi-$law-$crossings-$substeps"
       "$drillsim" run "$law_config" --case pi_deterministic_mu1 --set solver.substeps="$substeps" \

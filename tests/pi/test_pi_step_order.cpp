@@ -44,8 +44,9 @@ class NestedWhiteNoise final : public drillsim::RandomInput {
   drillsim::Status draw(const drillsim::RandomRequest& request) const noexcept override {
     const double ratio = request.dt / finest_step_;
     const auto r = static_cast<std::uint64_t>(std::llround(ratio));
-    // The steps differ from exact multiples by the reference cycle's dependence on the step (1e-4 relative).
-    if (r < 1 || std::abs(ratio - static_cast<double>(r)) > 1e-3 * ratio)
+    // The steps differ from exact multiples by the reference cycle's dependence on the step (1e-4 relative for
+    // the Coulomb law, 1.6e-3 for the exponential law at 4 steps per interval).
+    if (r < 1 || std::abs(ratio - static_cast<double>(r)) > 5e-3 * ratio)
       return drillsim::Status::invalid("nested noise: step " + std::to_string(request.dt) + " is not a multiple of " +
                                        std::to_string(finest_step_));
     const double scale = std::sqrt(two_pi * spectral_density_ / request.dt / static_cast<double>(r));
@@ -74,9 +75,24 @@ struct LevelRun {
 
 /// The base case's Monte Carlo with `per_interval` steps per marked interval (slip duration / 12), on the nested
 /// noise whose finest step is the marked interval / `finest_per_interval`.
-LevelRun run_level(std::int64_t samples, int per_interval, int finest_per_interval, bool crossings,
-                   double marked_interval_s) {
+/// The friction law of a run: the base case's Coulomb law or the exponential (velocity-weakening) law with
+/// decay 0.3 s/rad (tests/pi/crossing_convergence.sh), both mu1 = 0.3, mu2 = 0.21.
+enum class Law { coulomb, exponential };
+
+Components law_case(Law law) {
   Components c = base_case();
+  if (law == Law::exponential)
+    c.friction = make_plugin<drillsim::FrictionLaw>("exponential",
+                                                    {{"static_coefficient", 0.3},
+                                                     {"coulomb_coefficient", 0.21},
+                                                     {"decay", 0.3},
+                                                     {"stick_tolerance", tolerance_rad_s(0.003, text_omega_n())}});
+  return c;
+}
+
+LevelRun run_level(std::int64_t samples, int per_interval, int finest_per_interval, bool crossings,
+                   double marked_interval_s, Law law = Law::coulomb) {
+  Components c = law_case(law);
   FakeStudy study;
   study.single["model"] = c.model;
   study.single["bit_rock"] = c.bit;
@@ -92,6 +108,7 @@ LevelRun run_level(std::int64_t samples, int per_interval, int finest_per_interv
       "stick_slip_monte_carlo",
       {{"samples", samples}, {"duration", 5.0}, {"time_step", step}, {"stick_line_crossings", crossings}});
   const drillsim::Status status = solver->run(study);
+  INFO(status.message());
   REQUIRE(status);
   const MemoryResults& r = study.sink;
   LevelRun out;
@@ -130,8 +147,8 @@ Difference paired(const std::vector<T>& a, const std::vector<T>& b) {
 }
 
 /// The base case's marked interval (slip duration / 12, docs/stick-slip.md section 4), from a short run.
-double marked_interval() {
-  Components c = base_case();
+double marked_interval(Law law = Law::coulomb) {
+  Components c = law_case(law);
   FakeStudy study;
   study.single["model"] = c.model;
   study.single["bit_rock"] = c.bit;
@@ -158,20 +175,18 @@ TEST_CASE(
   const Difference correction = paired(middle.stuck, uncorrected.stuck);
   CAPTURE(coarse.stick_mass, middle.stick_mass, fine.stick_mass, uncorrected.stick_mass);
   CAPTURE(first.value, first.se, second.value, second.se, correction.value, correction.se);
-  // k = 4 standard errors of the paired differences. Measured (docs/path-integration.md 6.1): 0.53308, 0.52773,
-  // 0.52338 at 4, 8, 16 steps, 0.51843 uncorrected at 8.
-  // 1. The correction adds the crossings inside a step: +0.0093 at 8 steps (se 4.8e-4); a bridge probability
-  //    that is off by a factor moves it by about its own size.
+  // 1. The correction adds the crossings inside a step (a bridge probability that is off by a factor moves it
+  //    by about its own size). k = 4 standard errors of the paired difference.
   CHECK(correction.value > 4.0 * correction.se);
   CHECK(correction.value > 0.004);
-  CHECK(correction.value < 0.016);
-  // 2. The stick mass falls as the step shrinks, by differences resolved on common paths (0.00535, se 8.4e-4;
-  //    0.00435, se 7.3e-4) that shrink by 1.2 per halving here (1.6 from 8 to 32 steps with a finer nested
-  //    noise, docs 6.1), not 2: the step error is not first order at these steps and shrinks alike without the
-  //    correction. A first-order claim would need these to halve.
-  CHECK(first.value > 4.0 * first.se);
-  CHECK(second.value > 4.0 * second.se);
-  CHECK(second.value < first.value);
+  CHECK(correction.value < 0.020);
+  // 2. With the band tested on the path points after the node impulses (block_simulation enter_on_path, eq
+  //    4.39) the stick mass no longer moves with the step: the paired differences 4 -> 8 and 8 -> 16 steps are
+  //    within k = 3.5 of their standard errors (se 1.0-1.2e-3). Testing the band at the node values and at the
+  //    smooth part's end (before the fix) gave 0.00535 (6.4 se) and 0.00435 (6.0 se), falling by 1.2-1.6 per
+  //    halving: the error the issue-19 measurements showed.
+  CHECK(std::abs(first.value) < 3.5 * first.se);
+  CHECK(std::abs(second.value) < 3.5 * second.se);
 }
 namespace {
 
