@@ -8,8 +8,7 @@
 #include <cstdint>
 #include <string>
 
-#include "sdof/fake_study.hpp"
-#include "sdof/sdof_test_support.hpp"
+#include "pi/mc_test_support.hpp"
 
 namespace {
 
@@ -25,12 +24,9 @@ struct Reference {
 
 TEST_CASE("MC release interval: the t2 moments at 0.0015 s agree with a fine-step Euler-Maruyama reference",
           "[pi][sdof]") {
-  Components c = base_case();
+  const Components c = base_case();
   FakeStudy study;
-  study.single["model"] = c.model;
-  study.single["bit_rock"] = c.bit;
-  study.single["friction"] = c.friction;
-  study.random.emplace_back("kinetic_friction", make_plugin<drillsim::RandomInput>("white_noise", {{"S0", 2e-4}}));
+  fill_base_case_study(study, c);
   constexpr std::int64_t samples = 40000;
   auto solver = make_plugin<drillsim::Solver>(
       "stick_slip_monte_carlo",

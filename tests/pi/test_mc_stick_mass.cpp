@@ -6,18 +6,14 @@
 #include <cmath>
 #include <cstdint>
 
-#include "sdof/fake_study.hpp"
-#include "sdof/sdof_test_support.hpp"
+#include "pi/mc_test_support.hpp"
 
 using drillsim::test::make_plugin;
 
 TEST_CASE("MC stick mass at t13 at the config's step agrees with a fine-step reference (Coulomb law)", "[pi][sdof]") {
-  drillsim::test::sdof::Components c = drillsim::test::sdof::base_case();
+  const drillsim::test::sdof::Components c = drillsim::test::sdof::base_case();
   drillsim::test::sdof::FakeStudy study;
-  study.single["model"] = c.model;
-  study.single["bit_rock"] = c.bit;
-  study.single["friction"] = c.friction;
-  study.random.emplace_back("kinetic_friction", make_plugin<drillsim::RandomInput>("white_noise", {{"S0", 2e-4}}));
+  drillsim::test::sdof::fill_base_case_study(study, c);
   constexpr std::int64_t samples = 40000;
   auto solver = make_plugin<drillsim::Solver>(
       "stick_slip_monte_carlo",
