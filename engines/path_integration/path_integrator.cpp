@@ -447,6 +447,25 @@ StepReport PathIntegrator::step(double tau) {
   const std::size_t b_line = grid.first_v_node_at_or_above(line_v);
   const auto reflects = [&](double x) { return stick_ && options_.reflect_unheld && x >= stick_->release_position; };
   const bool linear = linear_now(time_, tau);
+  // Options::reflection_pause: the share of each reflected column's mirror image that stays a mirror image,
+  // (1 - kappa) / (1 + kappa); the rest goes onto the line. For the Brownian motion from s0 reflected with the push
+  // L and the end s + L - kappa L (the pause L / b of the finite reversed friction, eqs 4.8, 4.21): the free end s
+  // and the push l have the joint density 2 z phi(z) / sigma^2, z = s0 + s + 2 l, phi the N(0, sigma^2) density, so
+  // the touched paths end at y = s + (1 - kappa) l > 0 with the density 2 phi(s0 + y) / (1 + kappa) (without the
+  // pause 2 phi(s0 + y), the image), and 2 kappa / (1 + kappa) of the free kernel's part beyond the line ends below
+  // y = 0, clipped onto the line (docs/path-integration.md 6.2).
+  std::vector<double> mirror_kept(nx, 1.0);
+  if (stick_ && options_.reflect_unheld && options_.reflection_pause)
+    for (std::size_t a = 0; a < nx; ++a) {
+      if (!reflects(grid.x()[a])) continue;
+      const double kappa = options_.reflection_pause(grid.x()[a], time_ + tau);
+      if (std::isinf(kappa)) throw std::runtime_error("path integration: the reflection pause mu / b is infinite");
+      // NaN: the reversed friction does not push back. kappa <= 0 (the forward drift points at the line) is left a
+      // pure reflection: there the pause shortens the touched paths' ends only below y = -kappa l, which is not
+      // an image (docs/path-integration.md 7).
+      if (!(kappa > 0.0)) continue;
+      mirror_kept[a] = (1.0 - kappa) / (1.0 + kappa);
+    }
 
   // 1. Sources: the grid nodes carrying probability, then the point masses, then stuck mass released in
   //    this step (it slips from the release position for the rest of the step).
@@ -586,7 +605,7 @@ StepReport PathIntegrator::step(double tau) {
             auto value = [&](std::size_t b) {  // the kernel, plus its mirror image about the line if reflected
               const double direct = distance_at(grid.v()[b]), mirror = distance_at(2.0 * col_top - grid.v()[b]);
               double g = direct <= radius * radius ? norm * std::exp(-0.5 * direct) : 0.0;
-              if (reflect && mirror <= radius * radius) g += norm * std::exp(-0.5 * mirror);
+              if (reflect && mirror <= radius * radius) g += mirror_kept[a] * norm * std::exp(-0.5 * mirror);
               return g;
             };
             std::size_t c0 = col_end, c1 = col_end;
@@ -610,7 +629,7 @@ StepReport PathIntegrator::step(double tau) {
                                      : 0.0;
             double above, below;
             column_tails(k, c, spec.v_min, col_top, above, below);
-            if (reflect) above = 0.0;  // carried by the mirror image in `column`
+            if (reflect) above *= 1.0 - mirror_kept[a];  // the rest is carried by the mirror image in `column`
             Z += grid.wx()[a] * c.fx * (column + above + below);
             cols.push_back(Col{a, c0, c1, c.fx, above, below, moved});
           }
@@ -636,11 +655,11 @@ StepReport PathIntegrator::step(double tau) {
           if (reflect) {
             // Few columns (those near the leave point that reach the line): each value directly, the kernel inside
             // its chord plus the mirror image inside the mirrored chord.
-            const double reach = c.half_chord * k.s;
+            const double reach = c.half_chord * k.s, kept = mirror_kept[a];
             for (std::size_t b = 0; b < count; ++b) {
               const double d = vn[b] - mu, m = 2.0 * col_top - vn[b] - mu;
               g[b] = (std::abs(d) <= reach ? norm * std::exp(-d * d * inv) : 0.0) +
-                     (std::abs(m) <= reach ? norm * std::exp(-m * m * inv) : 0.0);
+                     (std::abs(m) <= reach ? kept * norm * std::exp(-m * m * inv) : 0.0);
             }
           } else if (count <= 2 * order) {
             for (std::size_t b = 0; b < count; ++b) {
@@ -672,7 +691,7 @@ StepReport PathIntegrator::step(double tau) {
           const double moved = bridged && !unheld ? bridge_column(g, vn, wv, count, top, d0, spread, bulge) : 0.0;
           double above, below;
           column_tails(k, c, spec.v_min, col_top, above, below);
-          if (reflect) above = 0.0;  // carried by the mirror image in g
+          if (reflect) above *= 1.0 - mirror_kept[a];  // the rest is carried by the mirror image in g
           Z += grid.wx()[a] * c.fx * (column + above + below);
           cols.push_back(Col{a, c0, c1, c.fx, above, below, moved});
         }

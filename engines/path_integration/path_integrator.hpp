@@ -70,6 +70,15 @@ struct Options {
   /// the step's end. Off (the seed's Fig 4.5 drag): it is dragged onto the line and re-released from the stick
   /// speed at the next step, which holds it at u = 0 for the rest of the step (docs/path-integration.md 6.1).
   bool reflect_unheld = false;
+  /// With reflect_unheld: the pause that a finite reversed friction costs at the line (docs/path-integration.md
+  /// 2.2 and 6.2, seed eqs 4.8, 4.21). Returns kappa = mu / b at a column's x and the step's end time: mu the drift
+  /// of the slip speed s = v_s - v at s = 0+ (away from the line), b > 0 its drift at s = 0- (back, the reversed
+  /// friction). A path pushed back by L spends L / b below the line without its forward drift, so its end is
+  /// s + L - kappa L, clipped at the line (the Monte Carlo solver's reflect_at_zero). For the method of images
+  /// this keeps (1 - kappa) / (1 + kappa) of the mirror image and puts the rest, 2 kappa / (1 + kappa) of the
+  /// kernel's part above the line, onto the line (it slips on from there). Empty, or NaN where b <= 0: the pure
+  /// reflection (the limit b -> infinity).
+  std::function<double(double x, double time)> reflection_pause;
 };
 
 /// The four grid bounds probability can leave through.

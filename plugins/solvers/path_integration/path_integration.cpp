@@ -143,6 +143,11 @@ class PathIntegration final : public drillsim::Solver {
                           "inside the step onto the line (Brownian bridge, docs/path-integration.md 2.1); off: only "
                           "probability beyond the line at the step's end is dragged onto it (seed Fig 4.5)")
             .otherwise(false),
+        drillsim::boolean("reflection_pause",
+                          "where the line cannot hold the bit, the reflected paths pause at the line for the time "
+                          "the finite reversed friction takes to push them back, as the Monte Carlo solver's "
+                          "reflection does (eqs 4.8, 4.21, docs/path-integration.md 6.2); off: the pure reflection")
+            .otherwise(true),
         real("max_outside", "1",
              "probability that may leave the grid (cumulative) before the run fails naming the bound to widen "
              "(1: never fails, e.g. for a grid that covers only the first marked points)")
@@ -391,6 +396,10 @@ class PathIntegration final : public drillsim::Solver {
     // Where the rock cannot hold the bit (eq 4.21) a path that reaches the stick speed slips through and is pushed
     // back by the reversed friction (eq 4.8), as the Monte Carlo solver integrates it: reflected, not re-released.
     options.reflect_unheld = true;
+    // The finite reversed friction's pause at the line (eqs 4.8, 4.21; the Monte Carlo's reflect_at_zero).
+    if (p_.boolean("reflection_pause"))
+      options.reflection_pause = [&slip](double x, double time) { return slip.reflection_pause(x, time); };
+    results.scalar("pi.reflection_pause", p_.boolean("reflection_pause") ? 1.0 : 0.0);
     results.scalar("pi.stick_line_crossings", options.bridge_crossings ? 1.0 : 0.0);
     const pi::ParallelFor parallel = [&context](std::size_t count,
                                                 const std::function<void(std::size_t, std::size_t)>& body) {

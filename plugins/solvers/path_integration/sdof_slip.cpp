@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -45,6 +46,23 @@ void SdofSlip::drift(const DriftBlock& block) const {
     const double slope = (torque_shifted[i] - torque[i]) / (shifted[i] - speed[i]);
     block.d_dv[i] = -slope - s.c;  // du/dv = -1
   }
+}
+
+double SdofSlip::reflection_pause(double x, double time) const {
+  const sdof::SdofSystem& s = *system_;
+  sdof::TorqueScratch scratch;
+  // Just off the line on either side, as the Monte Carlo solver's reflect_at_zero evaluates them: the friction's
+  // sign is that of u (eq 4.8).
+  constexpr double just_off_line = 1e-12;
+  const double speed[2] = {just_off_line, -just_off_line};
+  const std::uint8_t slipping[2] = {0, 0};
+  double torque[2] = {0.0, 0.0};
+  const Status status = s.torque({2, time, speed, slipping, nullptr, torque, nullptr}, scratch);
+  if (!status) throw std::runtime_error("path integration: the bit-rock law failed at the line: " + status.message());
+  // s' = -v' = -(torque - c omega~ - x + mean noise) (eq 4.22) on either side.
+  const double mu = -(torque[0] - s.c * s.stick_speed - x + noise_mean_);
+  const double b = -(torque[1] - s.c * s.stick_speed - x + noise_mean_);
+  return b > 0.0 ? mu / b : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace drillsim::path_integration

@@ -20,6 +20,10 @@ class SdofSlip final : public System {
   /// Throws std::runtime_error if the bit-rock law refuses an evaluation. Thread-safe.
   void drift(const DriftBlock& block) const override;
   [[nodiscard]] double noise_intensity() const override { return noise_intensity_; }
+  /// kappa = mu / b at (x, the stick speed, time) for Options::reflection_pause: mu the drift of the slip speed
+  /// s = omega~ - v at s = 0+ (forward friction), b at s = 0- (reversed friction, eq 4.8). NaN where b <= 0 (the
+  /// reversed friction does not push the path back). Throws std::runtime_error if the bit-rock law fails.
+  [[nodiscard]] double reflection_pause(double x, double time) const;
 
  private:
   const sdof::SdofSystem* system_;
