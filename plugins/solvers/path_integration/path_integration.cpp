@@ -400,6 +400,8 @@ class PathIntegration final : public drillsim::Solver {
     if (p_.boolean("reflection_pause"))
       options.reflection_pause = [&slip](double x, double time) { return slip.reflection_pause(x, time); };
     results.scalar("pi.reflection_pause", p_.boolean("reflection_pause") ? 1.0 : 0.0);
+    // mu / b at the leave point (x0, t1): the share of a reflected path's push that its pause costs.
+    results.scalar("pi.reflection_pause_kappa_at_leave", slip.reflection_pause(x0, t1));
     results.scalar("pi.stick_line_crossings", options.bridge_crossings ? 1.0 : 0.0);
     const pi::ParallelFor parallel = [&context](std::size_t count,
                                                 const std::function<void(std::size_t, std::size_t)>& body) {
