@@ -25,10 +25,15 @@ run() {  # run CONFIG OUT ARGS...
 sed 's/^harmonic_amplitude = 0.0$/harmonic_amplitude = 2500.0/' "$here/sdof_deterministic.toml" >chapter.toml
 grep -q '^harmonic_amplitude = 2500.0$' chapter.toml || fail "chapter.toml: the harmonic was not set"
 
-# The mean stick ratio under the seed's noise: the chapter solver (2000 samples, stick-line crossings on) against
-# monte_carlo's config, within k = 3 combined standard errors.
+# The mean stick ratio under the seed's noise: the chapter solver (2000 samples) against monte_carlo's config, within
+# k = 3 combined standard errors, both at dt = 0.5 ms and both without the Brownian-bridge stick-line crossings
+# (monte_carlo has none): the same model and the same numerics must give the same answer. What the crossings add is
+# measured, not asserted here (session 11, 4000 samples, SE 8e-5): the chapter solver with crossings gives 0.2729-0.2730
+# at every step from 2 ms to 0.25 ms; without them 0.27245 / 0.27270 / 0.27266 at 2 / 0.5 / 0.125 ms, and monte_carlo
+# 0.27264 at 0.125 ms: a missed-crossing bias of -5e-4 at 2 ms that shrinks like sqrt(dt).
 against_chapter() {  # against_chapter CHAPTER_CONFIG GENERAL_CONFIG NAME
-  run "$1" chapter --set solver.samples=2000 --set random.kinetic_friction.S0=0.0002 --set solver.stick_line_crossings=true
+  run "$1" chapter --set solver.samples=2000 --set random.kinetic_friction.S0=0.0002 --set solver.stick_line_crossings=false \
+    --set solver.time_step=0.0005
   local b bs a as
   b=$(value chapter/summary.json mc.stick_ratio.mean)
   bs=$(value chapter/summary.json mc.stick_ratio.mean_stderr)
@@ -63,15 +68,15 @@ deterministic)
   done
   ;;
 noise)
-  # k = 3 combined SE (SE ~ 1.1e-4 each at 2000 samples: a 5e-4 change fails). Measured: 0.272441 +- 0.000107
-  # against the chapter's 0.272720 +- 0.000114, 1.8 SE. monte_carlo's step bias from missed stick-line crossings,
-  # measured by halving dt (-0.0019 at 2 ms, -0.0006 at 1 ms), is below one SE at 0.5 ms.
+  # k = 3 combined SE (SE ~ 1.1e-4 each at 2000 samples: a 5e-4 change fails). Measured (session 11, after the
+  # chapter's stick entry moved onto the noise path's points): 0.272441 +- 0.000107 against the chapter's
+  # crossing-free run at the same step, 0.272717 +- 0.000115: 1.8 combined SE.
   against_chapter chapter.toml "$config" "deterministic mu1"
   ;;
 random_mu1)
   # The chapter's second scenario, mu1 ~ N(0.3, 0.01) per sample (eq 4.23): [static_friction] through stochastic Heun
   # (harmonic_cutting's capacity W r_b mu1_i is the friction part's per-sample capacity). Measured: 0.266825 +-
-  # 0.000273 against the chapter's 0.267139 +- 0.000280, 0.8 combined SE; k = 3.
+  # 0.000273 against the chapter's 0.267104 +- 0.000284 (crossing-free, 0.5 ms), 0.7 combined SE; k = 3.
   cp chapter.toml chapter_random.toml
   printf '\n[random.static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\n' >>chapter_random.toml
   cp "$config" general_random.toml
