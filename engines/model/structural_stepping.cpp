@@ -154,6 +154,17 @@ Status StructuralBlock::start(const ModelSystem& system, const StructuralPlan& p
     lock_previous_.assign(values, 0.0);
     held_.assign(samples, 0);
     position_.assign(samples, 0.0);
+    // Per-sample coefficients (set_sample_friction): sample s's law is the law at static coefficient
+    // mu_s[s] - shift[s], plus shift[s] (eq 4.8's mu2 made random), as on the stochastic path.
+    shifted_static_.clear();
+    if (!stick_.block->capacity.empty()) {
+      if (stick_.block->capacity.size() != system.contacts.size() * samples ||
+          stick_.block->static_coefficient.size() != samples || stick_.block->kinetic_shift.size() != samples)
+        return Status::invalid("the per-sample friction coefficients are not sized for this block");
+      shifted_static_.resize(samples);
+      for (std::size_t s = 0; s < samples; ++s)
+        shifted_static_[s] = stick_.block->static_coefficient[s] - stick_.block->kinetic_shift[s];
+    }
     for (std::size_t k = 0; k < system.contacts.size(); ++k)
       for (std::size_t s = 0; s < samples; ++s)
         lock_previous_[k * samples + s] = (velocity != nullptr ? velocity[system.contacts[k].dof * samples + s] : 0.0) -
@@ -311,7 +322,7 @@ void StructuralBlock::stick_contact(std::size_t k, std::size_t c) {
   const double* free_lock = block_->free_lock_speed(c);
   const double* free_acceleration = block_->free_acceleration(c);
   const double lock_gain = L[c * m + c], acceleration_gain = A[c * m + c];
-  const double capacity = stick_.rule->capacity[k], slip_start = stick_.rule->slip_start[k];
+  const bool per_sample = !shifted_static_.empty();
   const bool excited = c == plan_->excitation_slot && xi_ != nullptr;
   for (std::size_t s = 0; s < B; ++s) {
     if (converged_[s] != 0) continue;  // its forces are frozen, and so are its decisions (any block layout)
@@ -325,6 +336,9 @@ void StructuralBlock::stick_contact(std::size_t k, std::size_t c) {
     const double required = acceleration / acceleration_gain - (excited ? xi_[s] : 0.0);
     const double hold = -lock / lock_gain;  // the constraint force that keeps the lock speed at the ground's
     const std::size_t at = k * B + s;
+    // eq 4.21's capacity F_N r mu1 and eq 4.8's F_N r mu2(0+), of the sample's coefficients when they are random.
+    const double capacity = per_sample ? stick_.block->capacity[at] : stick_.rule->capacity[k];
+    const double slip_start = per_sample ? stick_.block->slip_start[at] : stick_.rule->slip_start[k];
     holding_[at] = required;
     fraction_[at] = 1.0;
     double friction = friction_[s];
@@ -413,12 +427,21 @@ Status StructuralBlock::slip_friction(const ContactPoint& contact, std::size_t c
   request.coefficient = mu_.data();
   request.derivative = slope_.data();
   request.sliding_speed = zero_.data();  // mu(0+): the static branch holds while |u0| <= h S mu(0+)
-  system_->friction->kinetic(request);
+  // Per-sample coefficients: the law at the sample's shifted static coefficient, plus its kinetic shift (the same
+  // law set_sample_friction gives the stochastic path; the slope is the law's, the shift being constant in |u|).
+  const bool per_sample = !shifted_static_.empty();
+  if (per_sample) request.static_coefficient = shifted_static_.data();
+  const auto evaluate = [&] {
+    system_->friction->kinetic(request);
+    if (per_sample)
+      for (std::size_t s = 0; s < B; ++s) mu_[s] += stick_.block->kinetic_shift[s];
+  };
+  evaluate();
   for (std::size_t s = 0; s < B; ++s) slipping_[s] = std::abs(target_[s]) > h * scale * mu_[s] ? 1 : 0;
   request.sliding_speed = slip_.data();
   bool moved = true;
   for (int iteration = 0; iteration < max_iterations && moved; ++iteration) {
-    system_->friction->kinetic(request);
+    evaluate();
     moved = false;
     for (std::size_t s = 0; s < B; ++s) {
       if (slipping_[s] == 0) continue;
@@ -434,7 +457,7 @@ Status StructuralBlock::slip_friction(const ContactPoint& contact, std::size_t c
                          "the friction contact's implicit slip speed at DOF " + std::to_string(contact.dof) +
                              " did not converge at t = " + std::to_string(time) +
                              " s (h F_N r |mu'| >= 1: the step is too long for the law's slope): reduce dt");
-  system_->friction->kinetic(request);  // mu at the root
+  evaluate();  // mu at the root
   for (std::size_t s = 0; s < B; ++s) {
     const double direction = target_[s] > 0.0 ? 1.0 : -1.0;
     friction_[s] = slipping_[s] != 0 ? -scale * mu_[s] * direction : -target_[s] / h;

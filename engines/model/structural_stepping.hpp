@@ -33,6 +33,8 @@
 //           (eq 4.23) the DOF leaves in the direction of r with the kinetic friction at 0+ over the step (eq 4.8);
 //   slip:   the implicit friction rule above; if l would fall into the band and r is within s the step holds
 //           instead (enter stick), else the contact passes the band (disarmed until |l| > e again) or reverses.
+// Random friction coefficients per sample (StickBlock's set_sample_friction, [static_friction] / [kinetic_friction]):
+// each sample's capacity, its leaving friction and its slip law are its own, as on the stochastic path.
 // A per-sample torque on a lumped free DOF (a controller's motor torque, held over the step) adds to that DOF's
 // interface force. The integrator's hold() is told which contact DOFs were held (Newmark zeroes their acceleration).
 //
@@ -130,6 +132,7 @@ class StructuralBlock {
   std::vector<std::uint8_t> mode_ = {}, held_ = {};
   std::vector<std::int8_t> leave_direction_ = {};
   std::vector<double> fraction_ = {}, holding_ = {}, lock_end_ = {}, lock_previous_ = {}, position_ = {};
+  std::vector<double> shifted_static_ = {};  // per sample: mu_s - shift (empty: the law's own coefficients)
 };
 
 }  // namespace drillsim::model_mc

@@ -8,7 +8,7 @@ foreach(part deterministic noise controller)
            COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/structural_stick_slip.sh" "${PROJECT_BINARY_DIR}/bin/drillsim"
                    "${PROJECT_SOURCE_DIR}" ${part})
 endforeach()
-foreach(part layout refusals)
+foreach(part layout refusals random_friction)
   add_test(NAME cli.structural_stick_slip.${part}
            COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/structural_stick_slip.sh" "${PROJECT_BINARY_DIR}/bin/drillsim"
                    "${PROJECT_SOURCE_DIR}" ${part})

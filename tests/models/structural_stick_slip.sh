@@ -8,6 +8,8 @@
 #                  within the switching bound O(dt / period), and the error shrinking with dt;
 #   noise          white noise in slip: the mean stick ratio of each integrator against Heun and the single-DOF
 #                  engine within 4 combined standard errors;
+#   random_friction per-sample friction coefficients: drawn equal to the law's, the law's run bit for bit (central
+#                  difference, Newmark); a random mu1, central difference against Heun within 3 combined SE;
 #   layout         summary.json bit-identical for 1 and 2 threads and sample blocks of 64 and 7;
 #   controller     a [controller] (pi_speed) through each integrator against Heun within the step bound, and a
 #                  torque-limited controller (held at max_torque every step) against the same constant torque as
@@ -110,14 +112,55 @@ refusals)
   }
   refused "$source/configs/benchmarks/friction_equation_monte_carlo.toml" "this model is first order" \
     --set integrator.plugin='"central_difference"'
-  refused "$source/configs/control_regime_map_sdof.toml" "control_regime_map_sdof.toml:[0-9]*:[0-9]*: \[static_friction\] plugin: random friction coefficients per sample run with \[integrator\] plugin = \"stochastic_heun\"" \
-    --set integrator.plugin='"newmark"'
   refused "$control/pendulum_controller.toml" "runs a \[controller\] drive with contact_model = \"stick_slip\" only" \
     --set integrator.plugin='"newmark"' --set solver.contact_model=slip_only
   # And what it now runs passes check.
   "$drillsim" check "$control/pendulum_controller.toml" --set integrator.plugin='"central_difference"' >out 2>err ||
     fail "check refused a controller through central_difference: $(cat err)"
-  echo "ok: check refuses first-order models, random friction and a controller without stick events"
+  "$drillsim" check "$source/configs/control_regime_map_sdof.toml" --set integrator.plugin='"newmark"' >out 2>err ||
+    fail "check refused random friction coefficients through newmark: $(cat err)"
+  echo "ok: check refuses first-order models and a controller without stick events; random friction passes"
+  ;;
+random_friction)
+  # Per-sample friction coefficients through the structural integrators (StickBlock's per-sample capacity and law,
+  # as on the stochastic path). (1) Coefficients drawn equal to the law's own (gaussian, std = 0: the constant mean)
+  # give the deterministic run's summary bit for bit, random_friction.* aside.
+  short=(--set solver.duration=20 --set solver.statistics_start=4 --set excitation.S0=4592)
+  constant=$'\n[static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.0\nunit = "1"\n'
+  constant+=$'\n[kinetic_friction]\nplugin = "gaussian"\nmean = 0.21\nstd = 0.0\nunit = "1"\n'
+  cp "$control/pendulum_speed.toml" constant.toml
+  printf '%s' "$constant" >>constant.toml
+  for integrator in central_difference newmark; do
+    args=("${speed[@]}" "${short[@]}" --set solver.samples=8 --set integrator.plugin="\"$integrator\"")
+    run "$control/pendulum_speed.toml" law "${args[@]}"
+    run constant.toml drawn "${args[@]}"
+    /usr/bin/python3 - law/summary.json drawn/summary.json <<'PY' || fail "$integrator: drawn = law's coefficients changed the run"
+import json, sys
+a, b = (json.load(open(f))["base"] for f in sys.argv[1:3])
+for d in (a, b): d.pop("random_friction", None)
+assert a == b, sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
+assert a["stick_slip"]["probability"] >= 0.5, a["stick_slip"]
+PY
+    rm -rf law drawn
+    echo "ok: $integrator: per-sample coefficients equal to the law's give the law's run bit for bit"
+  done
+  # (2) A random mu1 ~ N(0.3, 0.01) (eq 4.23) under white noise: the mean stick ratio of the central difference
+  # against stochastic Heun within k = 3 combined standard errors plus 1e-4 (the step bias at dt = 2 ms, noise part).
+  cp "$control/pendulum_speed.toml" random.toml
+  printf '\n[static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\nunit = "1"\n' >>random.toml
+  args=("${speed[@]}" "${short[@]}" --set solver.samples=200)
+  run random.toml heun "${args[@]}"
+  run random.toml cd "${args[@]}" --set integrator.plugin='"central_difference"'
+  h=$(value heun/summary.json stick_slip.stick_ratio)
+  hs=$(value heun/summary.json stick_slip.stick_ratio_stderr)
+  a=$(value cd/summary.json stick_slip.stick_ratio)
+  as=$(value cd/summary.json stick_slip.stick_ratio_stderr)
+  [ "$(value cd/summary.json random_friction.static_coefficient)" = "$(value heun/summary.json random_friction.static_coefficient)" ] ||
+    fail "central difference and Heun drew different mu1"
+  awk -v a="$a" -v as="$as" -v b="$h" -v bs="$hs" 'BEGIN { d = a - b; if (d < 0) d = -d;
+    exit !(as > 0 && bs > 0 && d <= 3 * sqrt(as * as + bs * bs) + 1e-4) }' ||
+    fail "random mu1: central difference stick ratio $a +- $as vs Heun's $h +- $hs"
+  echo "ok: random mu1: central difference stick ratio $a +- $as; Heun $h +- $hs"
   ;;
 controller)
   run "$control/pendulum_controller.toml" heun

@@ -883,12 +883,6 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                              "central_difference or newmark)");
     const std::string why = mc::structural_refusal(setup.system, "the " + integrator->method(), stick_);
     if (!why.empty()) return report.error_at("integrator", "plugin", why);
-    if (stick_ && (context.component("static_friction") != nullptr || context.component("kinetic_friction") != nullptr))
-      return report.error_at(context.component("static_friction") != nullptr ? "static_friction" : "kinetic_friction",
-                             "plugin",
-                             "random friction coefficients per sample run with [integrator] plugin = "
-                             "\"stochastic_heun\" or \"euler_maruyama\" (the " +
-                                 integrator->method() + " steps the law's own coefficients)");
     const double scale = std::sqrt(std::abs(excitation.variance(dt_))) + std::abs(excitation.mean(dt_));
     const Status planned = mc::plan_structural(setup.system, *integrator, dt_, "dt", scale, setup.structural_plan);
     if (!planned) return report.error("dt", planned.message());
