@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace drillsim::model_mc {
@@ -13,6 +14,35 @@ Status check_lumped(const ModelSystem& s, std::size_t dof, const std::string& wh
       return Status::invalid("[model] couples " + what + " (DOF " + std::to_string(dof) + ") to DOF " +
                              std::to_string(j) + " through M (rule: a lumped DOF, M diagonal in its row)");
   return Status::ok();
+}
+
+SlipPhases slip_phases(const double* times, const std::int8_t* kinds, std::size_t n, bool sticking_at_start) noexcept {
+  SlipPhases out;
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  out.first = none;
+  double total = 0.0;
+  bool slipping = !sticking_at_start;
+  double leave = none;  // NaN: the phase began before the window
+  for (std::size_t j = 0; j < n; ++j) {
+    if (kinds[j] == static_cast<std::int8_t>(stick_slip::Transition::leave_stick)) {
+      slipping = true;
+      leave = times[j];
+    } else if (slipping) {
+      if (std::isnan(leave)) {
+        ++out.cut;
+      } else {
+        const double duration = times[j] - leave;
+        if (out.complete == 0) out.first = duration;
+        total += duration;
+        ++out.complete;
+      }
+      slipping = false;
+      leave = none;
+    }
+  }
+  if (slipping) ++out.cut;  // still slipping at the window's end (or through the whole window)
+  out.mean = out.complete > 0 ? total / static_cast<double>(out.complete) : none;
+  return out;
 }
 
 Status make_stick_rule(const ModelSystem& s, StickRule& rule) {

@@ -82,6 +82,21 @@ double kinetic_at(const FrictionLaw& law, double u, const double* static_coeffic
 /// law with the sample's coefficients. Empty string when it has; else why not.
 [[nodiscard]] std::string affine_kinetic_branch(const FrictionLaw& law, bool own_kinetic);
 
+/// The slip phases of one sample's transition log inside a window: a slip phase runs from leaving stick to the next
+/// entry into stick (the seed's first-passage time of Fig 4.13 is the first of them). A phase cut by either end of
+/// the window (in slip at its start, or still slipping at its end) has no duration there: it is counted in `cut`,
+/// never in the durations.
+struct SlipPhases {
+  std::size_t complete = 0, cut = 0;
+  double mean = 0.0;   // s, over the complete phases (NaN without one)
+  double first = 0.0;  // s, the first complete phase (NaN without one)
+};
+
+/// `times` / `kinds`: the log's `n` entries inside the window, in time order; `sticking_at_start`: the contact's
+/// state at the window's start.
+[[nodiscard]] SlipPhases slip_phases(const double* times, const std::int8_t* kinds, std::size_t n,
+                                     bool sticking_at_start) noexcept;
+
 /// A per-sample torque (or force) on one DOF, held over the step (a digital drive's zero-order hold): the motor
 /// torque of a controller at the top. The DOF's row of M must be diagonal (check_lumped).
 struct DriveTorque {

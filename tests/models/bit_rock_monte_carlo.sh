@@ -8,6 +8,10 @@
 #   noise          configs/benchmarks/ch4_base_case_general_solvers.toml (2000 samples) against the chapter solver on
 #                  the same case (2000 samples, stick-line crossings on) within 3 combined standard errors;
 #   random_mu1     the same with mu1 ~ N(0.3, 0.01) per sample ([static_friction], stochastic Heun);
+#   slip_duration  the first complete slip phase in the window (leave stick -> next entry) under the seed's noise
+#                  against the chapter's first-passage time mc.slip_duration_s: mean and std within 3 combined SE;
+#   slip_phases    S0 = 0: each integrator's slip duration against the chapter's deterministic cycle, the phases cut
+#                  by the window's ends counted, and none reported (with a warning) for a window without a complete one;
 #   layout         summary.json bit-identical for 1 and 2 threads and sample blocks of 7 (Heun and Newmark);
 #   refusals       what still cannot run is refused by check (exit 2, file:line).
 set -u
@@ -77,6 +81,67 @@ random_mu1)
   cp "$config" general_random.toml
   printf '\n[static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\nunit = "1"\n' >>general_random.toml
   against_chapter chapter_random.toml general_random.toml "random mu1"
+  ;;
+slip_duration)
+  # The chapter's first-passage time (Fig 4.13: each sample's first slip, from its leave_stick start to its first
+  # entry) against monte_carlo's first complete slip phase in [20, 60] s of each sample (leave -> next entry; a
+  # slip starts from the same state, the twist at the capacity and the bit at rest). 1000 samples each; the chapter
+  # at time_step = 0.0005 (at its default 0.002 its slip duration is 0.005 s short, 2.6 SE: measured). Mean and std
+  # within k = 3 combined SE (the chapter reports no SE of its std: ours stands for both, as under the hypothesis
+  # both estimate one distribution's std). Measured: 1.215694 +- 0.001047 s (std 0.03310 +- 0.00094) against the
+  # chapter's 1.213877 +- 0.001016 s (std 0.03214), 1.2 combined SE.
+  run chapter.toml chapter --set solver.samples=1000 --set random.kinetic_friction.S0=0.0002 \
+    --set solver.stick_line_crossings=true --set solver.time_step=0.0005
+  b=$(value chapter/summary.json mc.slip_duration_s.mean)
+  bs=$(value chapter/summary.json mc.slip_duration_s.mean_stderr)
+  bd=$(value chapter/summary.json mc.slip_duration_s.std)
+  run "$config" general --set solver.samples=1000
+  a=$(value general/summary.json stick_slip.first_slip_duration_s)
+  as=$(value general/summary.json stick_slip.first_slip_duration_s_stderr)
+  ad=$(value general/summary.json stick_slip.first_slip_duration_s_std)
+  ads=$(value general/summary.json stick_slip.first_slip_duration_s_std_stderr)
+  awk -v a="$a" -v as="$as" -v b="$b" -v bs="$bs" 'BEGIN { d = a - b; if (d < 0) d = -d;
+    exit !(as > 0 && bs > 0 && d <= 3 * sqrt(as * as + bs * bs)) }' ||
+    fail "first slip duration under noise $a +- $as s vs the chapter's first-passage time $b +- $bs s"
+  awk -v a="$ad" -v as="$ads" -v b="$bd" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(as > 0 && d <= 3 * sqrt(2) * as) }' ||
+    fail "first slip duration std $ad +- $ads s vs the chapter's $bd s"
+  echo "ok: first slip duration $a +- $as s (std $ad +- $ads s); chapter $b +- $bs s (std $bd s)"
+  echo "    mean over all complete slip phases: $(value general/summary.json stick_slip.slip_duration_s) +- $(value general/summary.json stick_slip.slip_duration_s_stderr) s"
+  ;;
+slip_phases)
+  run chapter.toml chapter
+  c_slip=$(value chapter/summary.json deterministic.slip_duration_s)
+  period=$(value chapter/summary.json deterministic.period_s)
+  for integrator in stochastic_heun central_difference; do
+    run "$config" "$integrator" --set solver.samples=2 --set solver.dt=0.002 --set solver.duration=30 --set solver.statistics_start=10 \
+      --set excitation.S0=0.0 --set integrator.plugin="\"$integrator\""
+    slip=$(value "$integrator/summary.json" stick_slip.slip_duration_s)
+    complete=$(value "$integrator/summary.json" stick_slip.slip_phases_complete)
+    cut=$(value "$integrator/summary.json" stick_slip.slip_phases_cut)
+    # A switch at a step's end moves each transition by at most dt: the slip duration by 2 dt = 4 ms.
+    within "$slip" "$c_slip" 0.004 || fail "$integrator: slip duration $slip s vs the chapter's cycle $c_slip s"
+    # [10, 30] s holds floor(20 / period) or one fewer complete slips per sample; 0 to 2 cut (one at each end).
+    awk -v n="$complete" -v c="$cut" -v p="$period" 'BEGIN { m = int(20 / p);
+      exit !(n >= 2 * (m - 1) && n <= 2 * m && c >= 0 && c <= 4 && n + c >= 2 * m) }' ||
+      fail "$integrator: $complete complete and $cut cut slip phases in [10, 30] s for a period of $period s"
+    echo "ok: $integrator slip duration $slip s (chapter $c_slip s), $complete complete, $cut cut"
+  done
+  # A window shorter than a slip phase: no complete phase, so no duration, a warning, and the phases counted as cut.
+  "$drillsim" run "$config" --out short --set solver.samples=2 --set solver.dt=0.002 --set solver.duration=10.3 \
+    --set solver.statistics_start=10.0 --set excitation.S0=0.0 >short.log 2>&1 || fail "the short window did not run"
+  /usr/bin/python3 - short/summary.json <<'PY' || fail "a window without a complete slip phase reported a duration"
+import json, sys
+d = json.load(open(sys.argv[1]))["base"]["stick_slip"]
+assert "slip_duration_s" not in d and d["slip_duration_s_samples"] == 0 and d["slip_phases_complete"] == 0, d
+PY
+  grep -q "complete slip phase" short.log || fail "no warning for a window without a complete slip phase"
+  echo "ok: a window without a complete slip phase reports none, with a warning"
+  # A model without a contact has no slip phase: contact_model = "stick_slip" (which the statistics need) is refused.
+  "$drillsim" check "$source/configs/benchmarks/linear_oscillator_monte_carlo.toml" \
+    --set solver.contact_model='"stick_slip"' >out 2>err
+  [ $? = 2 ] && grep -q "needs a model with a friction contact" err ||
+    fail "check did not refuse stick_slip statistics for a model without a contact: $(cat err)"
+  echo "ok: check refuses contact_model = stick_slip (the slip statistics) for a model without a contact"
   ;;
 layout)
   for integrator in stochastic_heun newmark; do

@@ -139,7 +139,7 @@ import json, sys
 a, b = (json.load(open(f))["base"] for f in sys.argv[1:3])
 for d in (a, b): d.pop("random_friction", None)
 assert a == b, sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
-assert a["stick_slip"]["probability"] >= 0.5, a["stick_slip"]
+assert a["stick_slip"]["probability"] >= 0.5 and a["stick_slip"]["slip_phases_complete"] > 0, a["stick_slip"]
 PY
     rm -rf law drawn
     echo "ok: $integrator: per-sample coefficients equal to the law's give the law's run bit for bit"

@@ -8,10 +8,12 @@
 // the benchmarks of configs/benchmarks/ (docs/benchmarks.md).
 // With contact_model = "stick_slip" the friction contacts stick and slip (engines/model/contact_events.hpp: the seed's
 // rule through drillsim/stick_slip.hpp) under any drive and input, and the solver also reports per sample the stick
-// ratio, whether it has stick-slip (a complete stick-slip cycle in the window) and the severity index of the bit's
-// sliding speed; an optional [controller] then drives the model's `top` DOF with the motor torque it sets each step
-// from the measured top speed and surface torque (docs/control.md). With [integrator] central_difference or newmark
-// the same stick-slip rule and controller run through the structural stepper (engines/model/structural_stepping.hpp).
+// ratio, whether it has stick-slip (a complete stick-slip cycle in the window), the severity index of the bit's
+// sliding speed and its slip phases (leave stick -> next entry, those cut by the window's ends counted apart: mean
+// and first duration, mc::slip_phases); an optional [controller] then drives the model's `top` DOF with the motor
+// torque it sets each step from the measured top speed and surface torque (docs/control.md). With [integrator]
+// central_difference or newmark the same stick-slip rule and controller run through the structural stepper
+// (engines/model/structural_stepping.hpp).
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -43,8 +45,10 @@ namespace stick_slip = drillsim::stick_slip;
 constexpr std::size_t window_values = 6;  // x, x^2, 1{x<0}, v, v^2, 1{v<0}, averaged over the window
 constexpr std::size_t values_per_sample = window_values + 2;  // and the final x, v
 // With stick events: stick ratio, 1{stick-slip}, severity index, steps the drive was at a limit, and the sample's
-// static and kinetic friction coefficients (the law's own unless [static_friction] / [kinetic_friction] draw them).
-constexpr std::size_t stick_values = 6;
+// static and kinetic friction coefficients (the law's own unless [static_friction] / [kinetic_friction] draw them),
+// and the slip phases in the window (mc::slip_phases): their mean duration, the first one's, how many were complete
+// and how many the window's ends cut.
+constexpr std::size_t stick_values = 10;
 
 class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
  public:
@@ -768,6 +772,12 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       extra[3] = static_cast<double>(saturation[i]);
       extra[4] = mu_s[i];
       extra[5] = mu_k[i];
+      const mc::SlipPhases slips = mc::slip_phases(contact.log_times(i) + from, contact.log_kinds(i) + from,
+                                                   logged - from, stuck_at_window[i] != 0);
+      extra[6] = slips.mean;
+      extra[7] = slips.first;
+      extra[8] = static_cast<double>(slips.complete);
+      extra[9] = static_cast<double>(slips.cut);
       for (std::size_t j = 0; j < values_per_sample; ++j)
         if (!std::isfinite(row[j]))
           return Status::error(drillsim::StatusCode::diverged, "sample " + std::to_string(first + i) +
@@ -775,6 +785,32 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                                                                    std::to_string(duration_) + " s): reduce dt");
     }
     return Status::ok();
+  }
+
+  /// summary.json of the slip phases (mc::slip_phases: leave stick -> next entry, phases cut by the window's ends
+  /// left out and counted): each sample's mean over its complete phases, and its first complete phase, over samples.
+  static void report_slip_durations(drillsim::StudyContext& context, const std::vector<double>& sample_mean,
+                                    const std::vector<double>& first, const std::vector<double>& complete,
+                                    const std::vector<double>& cut) {
+    auto& sink = context.results();
+    sink.scalar("stick_slip.slip_phases_complete", std::accumulate(complete.begin(), complete.end(), 0.0));
+    sink.scalar("stick_slip.slip_phases_cut", std::accumulate(cut.begin(), cut.end(), 0.0));
+    for (const auto& [key, values] :
+         {std::pair<std::string, const std::vector<double>*>{"stick_slip.slip_duration_s", &sample_mean},
+          {"stick_slip.first_slip_duration_s", &first}}) {
+      // Samples without a complete slip phase have no duration: left out, counted by _samples.
+      sink.scalar(key + "_samples", static_cast<double>(values->size()));
+      if (values->size() < 2) continue;  // no spread to estimate: absent, with the warning below
+      const auto m = drillsim::stats::moments(values->data(), values->size());
+      sink.scalar(key, m.mean);
+      sink.scalar(key + "_stderr", m.mean_stderr);
+      sink.scalar(key + "_std", m.std);
+      sink.scalar(key + "_std_stderr", m.std_stderr);
+    }
+    if (first.size() < 2)
+      context.warn(
+          "fewer than 2 samples have a complete slip phase (leave stick -> enter stick) inside [statistics_start, "
+          "duration]: stick_slip.slip_duration_s is not reported (see stick_slip.slip_phases_cut)");
   }
 
   /// The controller's motor torque on the top DOF (none without a controller).
@@ -836,6 +872,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       sink.table(std::move(table));
     }
     sink.scalar("stick_slip.contact_dof", static_cast<double>(setup.system.contacts[setup.bit_contact].dof));
+    report_slip_durations(context, column(6), column(7), column(8), column(9));
     report_random_friction(context, setup, column(4), column(5));
     if (setup.controller == nullptr) return;
     const std::vector<double> saturated = column(3);
