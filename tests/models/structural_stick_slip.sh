@@ -9,7 +9,8 @@
 #   noise          white noise in slip: the mean stick ratio of each integrator against Heun and the single-DOF
 #                  engine within 4 combined standard errors;
 #   random_friction per-sample friction coefficients: drawn equal to the law's, the law's run bit for bit (central
-#                  difference, Newmark); a random mu1, central difference against Heun within 3 combined SE;
+#                  difference, Newmark); a random mu1 (central difference), random mu1 and mu2 (Newmark) against
+#                  Heun within 3 combined SE;
 #   layout         summary.json bit-identical for 1 and 2 threads and sample blocks of 64 and 7;
 #   controller     a [controller] (pi_speed) through each integrator against Heun within the step bound, and a
 #                  torque-limited controller (held at max_torque every step) against the same constant torque as
@@ -144,10 +145,12 @@ PY
     rm -rf law drawn
     echo "ok: $integrator: per-sample coefficients equal to the law's give the law's run bit for bit"
   done
-  # (2) A random mu1 ~ N(0.3, 0.01) (eq 4.23) under white noise: the mean stick ratio of the central difference
-  # against stochastic Heun within k = 3 combined standard errors plus 1e-4 (the step bias at dt = 2 ms, noise part).
+  # (2) A random mu1 ~ N(0.32, 0.01) (eq 4.23, off the law's 0.3) under white noise: the mean stick ratio of the
+  # central difference against stochastic Heun within k = 3 combined standard errors plus 1e-4 (the step bias at
+  # dt = 2 ms, noise part). Measured: 0.693990 +- 0.001788 against 0.693393 +- 0.001795; the law's own mu1 gives
+  # 0.633759 +- 0.000872 (30 SE away), so an integrator that dropped the sample's coefficient fails.
   cp "$control/pendulum_speed.toml" random.toml
-  printf '\n[static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\nunit = "1"\n' >>random.toml
+  printf '\n[static_friction]\nplugin = "gaussian"\nmean = 0.32\nstd = 0.01\nunit = "1"\n' >>random.toml
   args=("${speed[@]}" "${short[@]}" --set solver.samples=200)
   run random.toml heun "${args[@]}"
   run random.toml cd "${args[@]}" --set integrator.plugin='"central_difference"'
@@ -161,6 +164,20 @@ PY
     exit !(as > 0 && bs > 0 && d <= 3 * sqrt(as * as + bs * bs) + 1e-4) }' ||
     fail "random mu1: central difference stick ratio $a +- $as vs Heun's $h +- $hs"
   echo "ok: random mu1: central difference stick ratio $a +- $as; Heun $h +- $hs"
+  # (3) Random mu1 and mu2 (mu2 ~ U(0.20, 0.24), eq 4.8's kinetic coefficient per sample, off the law's 0.21): Newmark
+  # against Heun, the same bound. Measured: 0.663042 +- 0.003460 against 0.662715 +- 0.003449 (mu1 alone: 0.694).
+  printf '\n[kinetic_friction]\nplugin = "uniform"\nlower = 0.2\nupper = 0.24\nunit = "1"\n' >>random.toml
+  rm -rf heun
+  run random.toml heun "${args[@]}"
+  run random.toml newmark "${args[@]}" --set integrator.plugin='"newmark"'
+  h=$(value heun/summary.json stick_slip.stick_ratio)
+  hs=$(value heun/summary.json stick_slip.stick_ratio_stderr)
+  a=$(value newmark/summary.json stick_slip.stick_ratio)
+  as=$(value newmark/summary.json stick_slip.stick_ratio_stderr)
+  awk -v a="$a" -v as="$as" -v b="$h" -v bs="$hs" 'BEGIN { d = a - b; if (d < 0) d = -d;
+    exit !(as > 0 && bs > 0 && d <= 3 * sqrt(as * as + bs * bs) + 1e-4) }' ||
+    fail "random mu1 and mu2: Newmark stick ratio $a +- $as vs Heun's $h +- $hs"
+  echo "ok: random mu1 and mu2: Newmark stick ratio $a +- $as; Heun $h +- $hs"
   ;;
 controller)
   run "$control/pendulum_controller.toml" heun
