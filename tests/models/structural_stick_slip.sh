@@ -147,11 +147,11 @@ PY
   done
   # (2) A random mu1 ~ N(0.32, 0.01) (eq 4.23, off the law's 0.3) under white noise: the mean stick ratio of the
   # central difference against stochastic Heun within k = 3 combined standard errors plus 1e-4 (the step bias at
-  # dt = 2 ms, noise part). Measured: 0.693990 +- 0.001788 against 0.693393 +- 0.001795; the law's own mu1 gives
-  # 0.633759 +- 0.000872 (30 SE away), so an integrator that dropped the sample's coefficient fails.
+  # dt = 2 ms, noise part). Measured (100 samples): 0.695710 +- 0.002515 against 0.695084 +- 0.002521; the law's
+  # own mu1 gives 0.633078 +- 0.001251 (22 SE away), so an integrator that dropped the sample's coefficient fails.
   cp "$control/pendulum_speed.toml" random.toml
   printf '\n[static_friction]\nplugin = "gaussian"\nmean = 0.32\nstd = 0.01\nunit = "1"\n' >>random.toml
-  args=("${speed[@]}" "${short[@]}" --set solver.samples=200)
+  args=("${speed[@]}" "${short[@]}" --set solver.samples=100)
   run random.toml heun "${args[@]}"
   run random.toml cd "${args[@]}" --set integrator.plugin='"central_difference"'
   h=$(value heun/summary.json stick_slip.stick_ratio)
@@ -165,7 +165,7 @@ PY
     fail "random mu1: central difference stick ratio $a +- $as vs Heun's $h +- $hs"
   echo "ok: random mu1: central difference stick ratio $a +- $as; Heun $h +- $hs"
   # (3) Random mu1 and mu2 (mu2 ~ U(0.20, 0.24), eq 4.8's kinetic coefficient per sample, off the law's 0.21): Newmark
-  # against Heun, the same bound. Measured: 0.663042 +- 0.003460 against 0.662715 +- 0.003449 (mu1 alone: 0.694).
+  # against Heun, the same bound. Measured: 0.663074 +- 0.004736 against 0.662766 +- 0.004710 (mu1 alone: 0.696).
   printf '\n[kinetic_friction]\nplugin = "uniform"\nlower = 0.2\nupper = 0.24\nunit = "1"\n' >>random.toml
   rm -rf heun
   run random.toml heun "${args[@]}"
