@@ -152,32 +152,28 @@ PY
   cp "$control/pendulum_speed.toml" random.toml
   printf '\n[static_friction]\nplugin = "gaussian"\nmean = 0.32\nstd = 0.01\nunit = "1"\n' >>random.toml
   args=("${speed[@]}" "${short[@]}" --set solver.samples=100)
-  run random.toml heun "${args[@]}"
-  run random.toml cd "${args[@]}" --set integrator.plugin='"central_difference"'
-  h=$(value heun/summary.json stick_slip.stick_ratio)
-  hs=$(value heun/summary.json stick_slip.stick_ratio_stderr)
-  a=$(value cd/summary.json stick_slip.stick_ratio)
-  as=$(value cd/summary.json stick_slip.stick_ratio_stderr)
-  [ "$(value cd/summary.json random_friction.static_coefficient)" = "$(value heun/summary.json random_friction.static_coefficient)" ] ||
-    fail "central difference and Heun drew different mu1"
-  awk -v a="$a" -v as="$as" -v b="$h" -v bs="$hs" 'BEGIN { d = a - b; if (d < 0) d = -d;
-    exit !(as > 0 && bs > 0 && d <= 3 * sqrt(as * as + bs * bs) + 1e-4) }' ||
-    fail "random mu1: central difference stick ratio $a +- $as vs Heun's $h +- $hs"
-  echo "ok: random mu1: central difference stick ratio $a +- $as; Heun $h +- $hs"
+  # against_heun NAME INTEGRATOR: the mean stick ratios within 3 combined SE plus the 1e-4 step bias.
+  against_heun() {
+    rm -rf heun "$2"
+    run random.toml heun "${args[@]}"
+    run random.toml "$2" "${args[@]}" --set integrator.plugin="\"$2\""
+    local h hs a as
+    h=$(value heun/summary.json stick_slip.stick_ratio)
+    hs=$(value heun/summary.json stick_slip.stick_ratio_stderr)
+    a=$(value "$2/summary.json" stick_slip.stick_ratio)
+    as=$(value "$2/summary.json" stick_slip.stick_ratio_stderr)
+    [ "$(value "$2/summary.json" random_friction.static_coefficient)" = "$(value heun/summary.json random_friction.static_coefficient)" ] ||
+      fail "$1: $2 and Heun drew different mu1"
+    awk -v a="$a" -v as="$as" -v b="$h" -v bs="$hs" 'BEGIN { d = a - b; if (d < 0) d = -d;
+      exit !(as > 0 && bs > 0 && d <= 3 * sqrt(as * as + bs * bs) + 1e-4) }' ||
+      fail "$1: $2 stick ratio $a +- $as vs Heun's $h +- $hs"
+    echo "ok: $1: $2 stick ratio $a +- $as; Heun $h +- $hs"
+  }
+  against_heun "random mu1" central_difference
   # (3) Random mu1 and mu2 (mu2 ~ U(0.20, 0.24), eq 4.8's kinetic coefficient per sample, off the law's 0.21): Newmark
   # against Heun, the same bound. Measured: 0.663074 +- 0.004736 against 0.662766 +- 0.004710 (mu1 alone: 0.696).
   printf '\n[kinetic_friction]\nplugin = "uniform"\nlower = 0.2\nupper = 0.24\nunit = "1"\n' >>random.toml
-  rm -rf heun
-  run random.toml heun "${args[@]}"
-  run random.toml newmark "${args[@]}" --set integrator.plugin='"newmark"'
-  h=$(value heun/summary.json stick_slip.stick_ratio)
-  hs=$(value heun/summary.json stick_slip.stick_ratio_stderr)
-  a=$(value newmark/summary.json stick_slip.stick_ratio)
-  as=$(value newmark/summary.json stick_slip.stick_ratio_stderr)
-  awk -v a="$a" -v as="$as" -v b="$h" -v bs="$hs" 'BEGIN { d = a - b; if (d < 0) d = -d;
-    exit !(as > 0 && bs > 0 && d <= 3 * sqrt(as * as + bs * bs) + 1e-4) }' ||
-    fail "random mu1 and mu2: Newmark stick ratio $a +- $as vs Heun's $h +- $hs"
-  echo "ok: random mu1 and mu2: Newmark stick ratio $a +- $as; Heun $h +- $hs"
+  against_heun "random mu1 and mu2" newmark
   ;;
 controller)
   run "$control/pendulum_controller.toml" heun
