@@ -183,9 +183,11 @@ Status BlockSimulation::advance(std::uint64_t steps) {
         if (noise_.bridge && !contact_.armed(i)) {
           bool reflected = false;
           double v_reflected = 0.0;
-          DRILLSIM_TRY(reflect_at_zero(i, t1, dt, v_[i], v_end, x_end_[i], reflected, v_reflected));
+          // On the path points after the node impulses at t0 and t1 (eq 4.39), as enter_on_path.
+          DRILLSIM_TRY(reflect_at_zero(i, t1, dt, v_[i] + half * noise_previous_[i], v_end, half * noise_values_[i],
+                                       x_end_[i], reflected, v_reflected));
           if (reflected) {
-            DRILLSIM_TRY(commit_slip(i, t1, x_end_[i], v_reflected, noise_values_[i]));
+            DRILLSIM_TRY(commit_slip(i, t1, x_end_[i], v_reflected, noise_values_[i], half * noise_values_[i]));
             flags_[i] = 0;
             continue;
           }
@@ -318,23 +320,29 @@ Status BlockSimulation::enter_on_path(std::size_t i, double t0, double noise_sta
   return Status::ok();
 }
 
-Status BlockSimulation::commit_slip(std::size_t i, double t_end, double x_end, double v_end, double node_noise) {
+Status BlockSimulation::commit_slip(std::size_t i, double t_end, double x_end, double v_end, double node_noise,
+                                    double closing_impulse) {
   const double w = system_.stick_speed;
   double torque = 0.0;
   DRILLSIM_TRY(torque_one(i, t_end, speed_along(i, w - v_end), false, torque, nullptr));
   x_[i] = x_end;
   v_[i] = v_end;
   a_[i] = torque - system_.c * v_end - x_end + node_noise;  // eq 4.22 at the node, its noise included
-  contact_.track(i, w - v_end);
+  // Armed (eq 4.10) where the path point, not the node value before the impulse's second half, leaves the band.
+  contact_.track(i, w - (v_end + closing_impulse));
   return Status::ok();
 }
 
 Status BlockSimulation::reflect_at_zero(std::size_t i, double t_end, double span, double v_start, double v_free,
-                                        double x_end, bool& applied, double& v_out) {
+                                        double closing_impulse, double x_end, bool& applied, double& v_out) {
   const double w = system_.stick_speed, c = system_.c, d = contact_.direction(i);
-  // Speeds along the slip direction, s = d u: s0 at the start (clamped: a sample that has just left stick starts
-  // on the line), s1 the free end, without any reversal.
-  const double s0 = std::max(0.0, d * (w - v_start)), s1 = d * (w - v_free);
+  // Speeds along the slip direction, s = d u, on the path points after the node impulses (eq 4.39; as in
+  // enter_on_path): s0 at the start (clamped: a sample that has just left stick starts on the line), s1 the free
+  // end after the second half of the impulse at t_end, without any reversal. The node values are not on the
+  // speed's Brownian path (the mean of the values before and after an impulse), and testing u = 0 on them, with
+  // a bridge between node values, left the exponential law's t2 moments and t13 stick mass moving with the step
+  // (docs/path-integration.md section 6.1).
+  const double s0 = std::max(0.0, d * (w - v_start)), s1 = d * (w - (v_free + closing_impulse));
   const double variance = noise_.intensity * span;  // G h: the speed's diffusion over the step (eq 4.35)
   if (!(variance > 0.0)) return Status::ok();
   if (s1 > 0.0 && 2.0 * s0 * s1 > 40.0 * variance) return Status::ok();  // e^-40: the bridge stays above 0
@@ -362,14 +370,14 @@ Status BlockSimulation::reflect_at_zero(std::size_t i, double t_end, double span
   const double u = uniforms({noise_.seed, noise_.bridge_stream, first_sample_ + i, step_ + 1})[1];
   const double minimum = 0.5 * (s0 + s1 - std::sqrt((s1 - s0) * (s1 - s0) - 2.0 * variance * std::log(u)));
   if (!(minimum < 0.0)) {  // did not reach u = 0: the bridge decides, not the sign of the smooth part's end
-    v_out = v_free;
+    v_out = v_free;        // the node value: the path point less the impulse's second half
     applied = true;
     return Status::ok();
   }
   const double push = -minimum;
   const double pause = push / b;
   const double s_end = std::max(0.0, s1 + push - mu * pause);
-  v_out = w - d * s_end;
+  v_out = w - d * s_end - closing_impulse;  // back to the node value; the next kick adds the impulse's second half
   applied = true;
   ++reflections_;
   return Status::ok();
@@ -381,6 +389,9 @@ Status BlockSimulation::resolve(std::size_t i, double t0, double noise_start, do
   const double t1 = t0 + dt;
   double tau = t0, x = x_[i], v = v_[i], a = a_[i], required = required_[i], capacity = capacity_[i];
   double closing_weight = 0.5 * dt;  // of the node impulse at t1 in the closing kick
+  // The part of node t0's impulse that comes after the node: v + it is the path point (eq 4.39). Zero once the
+  // sub-step starts inside the step (the speed there already carries it) or for a sample stuck at t0.
+  double opening_impulse = contact_.sticking(i) ? 0.0 : 0.5 * dt * noise_start;
   for (int events = 0;; ++events) {
     const bool may_switch = events < max_events_per_step;
     if (!may_switch) ++event_limit_hits_;
@@ -417,6 +428,7 @@ Status BlockSimulation::resolve(std::size_t i, double t0, double noise_start, do
       DRILLSIM_TRY(torque_one(i, t_leave, speed_along(i, w - v), false, torque, nullptr));
       a = torque - c * v - x;
       tau = t_leave;
+      opening_impulse = 0.0;
       continue;
     }
     // Slip sub-step of length h, first without the node's noise impulse at t1 (the smooth path), so that a
@@ -433,8 +445,9 @@ Status BlockSimulation::resolve(std::size_t i, double t0, double noise_start, do
       bool reflected = false;
       double v_reflected = 0.0;
       const double v_free = v_smooth + closing_weight * noise_end * divisor;
-      DRILLSIM_TRY(reflect_at_zero(i, t1, h, v, v_free, x_end, reflected, v_reflected));
-      if (reflected) return commit_slip(i, t1, x_end, v_reflected, noise_end);
+      DRILLSIM_TRY(
+          reflect_at_zero(i, t1, h, v + opening_impulse, v_free, 0.5 * dt * noise_end, x_end, reflected, v_reflected));
+      if (reflected) return commit_slip(i, t1, x_end, v_reflected, noise_end, 0.5 * dt * noise_end);
     }
     stick_slip::Located at = may_switch ? contact_.locate_slip(i, w - v, w - v_smooth) : stick_slip::Located{};
     // The speed along the slip direction, d u, has rate -d a: refine the linear location with the cubic
@@ -458,6 +471,7 @@ Status BlockSimulation::resolve(std::size_t i, double t0, double noise_start, do
         required = required_band;
         capacity = capacity_band;
         tau = t_band;
+        opening_impulse = 0.0;
         continue;
       }
       contact_.pass_band(i);
@@ -473,6 +487,7 @@ Status BlockSimulation::resolve(std::size_t i, double t0, double noise_start, do
       DRILLSIM_TRY(torque_one(i, t_zero, speed_along(i, w - v), false, torque, nullptr));
       a = torque - c * v - x;
       tau = t_zero;
+      opening_impulse = 0.0;
       continue;
     }
     // The node's noise impulse; a transition it causes happens at t1 exactly.

@@ -84,11 +84,11 @@ class BlockSimulation {
   /// The bridge test of a slipping sample whose step ends, without a located event, at speed v_end.
   [[nodiscard]] bool bridge_crossed(std::size_t i, double v_end) const noexcept;
   /// The reversal at u = 0 of an unarmed slipping sample where the rock cannot hold the bit (eqs 4.8, 4.21), over
-  /// a (sub-)step of length `span` that ends at t_end, x_end: from speed v_start (along the slip direction at or
-  /// above 0) to the free end speed v_free. Sets `applied` and the end speed v_out if the path reached u = 0 in the
-  /// step (Skorokhod reflection of the bridge plus the pause of the finite reversed friction; docs/
-  /// path-integration.md section 2.2) or did not (v_out = v_free: the bridge decides); leaves them alone far from
-  /// the line or where the rock can hold.
+  /// a (sub-)step of length `span` that ends at t_end, x_end: from the path point v_start (after node t0's impulse)
+  /// to the free end's node value v_free, whose path point is v_free + closing_impulse (eq 4.39). Sets `applied` and
+  /// the end speed v_out if the path reached u = 0 in the step (Skorokhod reflection of the bridge plus the pause of
+  /// the finite reversed friction; docs/ path-integration.md section 2.2) or did not (v_out = v_free: the bridge
+  /// decides); leaves them alone far from the line or where the rock can hold.
   enum class PathEntry : std::uint8_t { entered, stays_in_slip, cannot_hold };
   /// The band test of an armed slipping sample on the path points after the node impulses at t0 and t1 (eq
   /// 4.39), with the Brownian bridge between them: enters stick inside the step where the rock holds (eqs 4.10,
@@ -96,9 +96,11 @@ class BlockSimulation {
   [[nodiscard]] Status enter_on_path(std::size_t i, double t0, double noise_start, double v_end, double noise_end,
                                      PathEntry& outcome);
   /// Ends a slip step at (x_end, v_end): the torque at the new speed, the node's acceleration, arming.
-  [[nodiscard]] Status commit_slip(std::size_t i, double t_end, double x_end, double v_end, double node_noise);
+  /// `closing_impulse` is the part of the node's impulse after t_end: v_end + it is the path point (eq 4.39).
+  [[nodiscard]] Status commit_slip(std::size_t i, double t_end, double x_end, double v_end, double node_noise,
+                                   double closing_impulse);
   [[nodiscard]] Status reflect_at_zero(std::size_t i, double t_end, double span, double v_start, double v_free,
-                                       double x_end, bool& applied, double& v_out);
+                                       double closing_impulse, double x_end, bool& applied, double& v_out);
   [[nodiscard]] Status torque_one(std::size_t i, double time, double speed, bool stuck, double& torque,
                                   double* capacity);
   [[nodiscard]] double speed_along(std::size_t i, double u) const noexcept {

@@ -24,8 +24,9 @@ TEST_CASE("MC stick mass at t13 at the config's step agrees with a fine-step ref
   constexpr double reference = 0.52087, reference_se = 0.00112;
   const double z = (mass - reference) / std::sqrt(se * se + reference_se * reference_se);
   CAPTURE(mass, se, z);
-  // k = 2 standard errors of the difference (the issue's criterion). Measured z = 0.67 (0.5227). It does not
-  // resolve the step error the path-point band test removed (0.5251, z = 1.55 with the old node-value test at
-  // this seed): the long order test in test_pi_step_order.cpp does.
+  // k = 2 standard errors of the difference (the issue's criterion). Measured z = 0.80 (0.52305; 0.5227 before the
+  // reflection at u = 0 moved onto the path points). It does not resolve the step error the path-point band test
+  // removed (0.5251, z = 1.55 with the old node-value test at this seed): the long order test in test_pi_step_order.cpp
+  // does.
   CHECK(std::abs(z) < 2.0);
 }

@@ -188,6 +188,28 @@ TEST_CASE(
   CHECK(std::abs(first.value) < 3.5 * first.se);
   CHECK(std::abs(second.value) < 3.5 * second.se);
 }
+
+TEST_CASE("long: MC stick mass at t13 on common Brownian paths at 8, 16, 32 steps per interval (exponential law)",
+          "[pi][long]") {
+  constexpr std::int64_t samples = 40000;
+  const double interval = marked_interval(Law::exponential);
+  const LevelRun coarse = run_level(samples, 8, 32, true, interval, Law::exponential);
+  const LevelRun middle = run_level(samples, 16, 32, true, interval, Law::exponential);
+  const LevelRun fine = run_level(samples, 32, 32, true, interval, Law::exponential);
+  const Difference first = paired(coarse.stuck, middle.stuck), second = paired(middle.stuck, fine.stuck);
+  const Difference overall = paired(coarse.stuck, fine.stuck);
+  CAPTURE(coarse.stick_mass, middle.stick_mass, fine.stick_mass);
+  CAPTURE(first.value, first.se, second.value, second.se, overall.value, overall.se);
+  // With the reflection at u = 0 (eqs 4.8, 4.21) tested on the path points after the node impulses, as the band
+  // entry is (block_simulation reflect_at_zero, enter_on_path, eq 4.39), the paired differences are within
+  // k = 3.5 of their standard errors: measured -0.00118 (se 0.00093) and -0.00183 (se 0.00078), 8 -> 32 steps
+  // -0.0030 (se 0.0010), stick mass 0.54008, 0.54125, 0.54308. Testing the reflection at the node values (before
+  // the fix) gave -0.0032 (se 0.0009) and -0.0028 (se 0.0008), a drift of 0.003 per halving that did not shrink:
+  // the 8 -> 32 difference (about -0.006) resolves it.
+  CHECK(std::abs(first.value) < 3.5 * first.se);
+  CHECK(std::abs(second.value) < 3.5 * second.se);
+  CHECK(std::abs(overall.value) < 3.5 * overall.se);
+}
 namespace {
 
 /// n path-integration steps of tau / n of x'' = a0 + a1 t + sqrt(G) xi from (0, -d0), the stick line at v = 0
