@@ -15,6 +15,10 @@ set -u
 # shellcheck source=tests/control/cli_common.sh
 source "$2/tests/control/cli_common.sh"
 config="$here/pendulum_bit_speed.toml"
+# The third argument picks the parts: "short" (a) and (c), the sanitizer stage's; "onset" (b) only, the Monte Carlo
+# delay grid (7 runs of 20 samples x 200 s: 17 s under the sanitizers), a long: test; none for all three.
+part=${3:-all}
+if [ "$part" != onset ]; then
 for dt in 0.001 0.0005; do
   "$drillsim" run "$config" --out "a$dt" --quiet --set solver.dt=$dt >/dev/null 2>err || fail "linear check dt = $dt: $(cat err)"
 done
@@ -41,6 +45,9 @@ extrapolated = 2 * runs[1]["damping_ratio"] - runs[0]["damping_ratio"]
 if not abs(extrapolated - least) <= 0.1 * abs(runs[1]["damping_ratio"] - least): sys.exit("least damping ratio")
 PY
 
+fi
+
+if [ "$part" != short ]; then
 # (b) kp = 300 N m s/rad, ki = 1000 N m/rad at 2 rad/s: stable at delay 0, unstable from ~0.25 s. 200 s per sample
 # (window from 100 s) so that a growth rate of a few 0.01 /s reaches stick within the run; S0 = 4.592 N^2 m^2 s.
 rows=""
@@ -70,6 +77,9 @@ if not abs(mc - linear) <= tolerance: sys.exit("outside the tolerance")
 if p[0] != 0.0 or p[-1] != 1.0: sys.exit("the grid does not span the boundary")
 PY
 
+fi
+
+if [ "$part" != onset ]; then
 # (c) refusals.
 "$drillsim" check "$config" --set controller.measurement_delay=0.003 >out 2>err
 [ $? -eq 2 ] || fail "check accepted a delay of 1.5 steps"
@@ -77,4 +87,5 @@ grep -q "measurement_delay" err || fail "the delay refusal does not name the key
 "$drillsim" check "$config" --set controller.measured_speed=top --set controller.measurement_delay=0.1 >out 2>err
 [ $? -eq 2 ] || fail "check accepted measurement_delay with measured_speed = top"
 grep -q "measured_speed" err || fail "the refusal does not give the rule: $(cat err)"
+fi
 echo ok

@@ -9,8 +9,9 @@
 #   noise          white noise in slip: the mean stick ratio of each integrator against Heun and the single-DOF
 #                  engine within 4 combined standard errors;
 #   random_friction per-sample friction coefficients: drawn equal to the law's, the law's run bit for bit (central
-#                  difference, Newmark); a random mu1 (central difference), random mu1 and mu2 (Newmark) against
-#                  Heun within 3 combined SE;
+#                  difference, Newmark);
+#   random_friction_statistics  a random mu1 (central difference), random mu1 and mu2 (Newmark) against Heun within
+#                  3 combined SE;
 #   layout         summary.json bit-identical for 1 and 2 threads and sample blocks of 64 and 7;
 #   controller     a [controller] (pi_speed) through each integrator against Heun within the step bound, and a
 #                  torque-limited controller (held at max_torque every step) against the same constant torque as
@@ -145,6 +146,9 @@ PY
     rm -rf law drawn
     echo "ok: $integrator: per-sample coefficients equal to the law's give the law's run bit for bit"
   done
+  ;;
+random_friction_statistics)
+  short=(--set solver.duration=20 --set solver.statistics_start=4 --set excitation.S0=4592)
   # (2) A random mu1 ~ N(0.32, 0.01) (eq 4.23, off the law's 0.3) under white noise: the mean stick ratio of the
   # central difference against stochastic Heun within k = 3 combined standard errors plus 1e-4 (the step bias at
   # dt = 2 ms, noise part). Measured (100 samples): 0.695710 +- 0.002515 against 0.695084 +- 0.002521; the law's
