@@ -19,12 +19,6 @@ set -u
 source "$2/tests/control/cli_common.sh"
 part=$3
 config="$source/configs/benchmarks/ch4_base_case_general_solvers.toml"
-within() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }'; }
-run() {  # run CONFIG OUT ARGS...
-  local config=$1 out=$2
-  shift 2
-  "$drillsim" run "$config" --out "$out" --quiet "$@" >"$out.log" 2>&1 || { cat "$out.log" >&2; fail "$out did not run"; }
-}
 # The chapter solver on the base case with the harmonic (b = 2500 N m), S0 = 0 or the seed's 0.0002.
 sed 's/^harmonic_amplitude = 0.0$/harmonic_amplitude = 2500.0/' "$here/sdof_deterministic.toml" >chapter.toml
 grep -q '^harmonic_amplitude = 2500.0$' chapter.toml || fail "chapter.toml: the harmonic was not set"

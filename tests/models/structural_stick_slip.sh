@@ -21,12 +21,6 @@ set -u
 source "$2/tests/control/cli_common.sh"
 part=$3
 control="$source/tests/control"
-within() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }'; }
-run() {  # run CONFIG OUT ARGS...
-  local config=$1 out=$2
-  shift 2
-  "$drillsim" run "$config" --out "$out" --quiet "$@" >"$out.log" 2>&1 || { cat "$out.log" >&2; fail "$out did not run"; }
-}
 # omega~ = 0.1 (18.78 rev/min): the base case without the harmonic sticks and slips.
 speed=(--set model.top_speed=1.96684)
 rpm=(--set model.top_speed_rpm=18.78191)
