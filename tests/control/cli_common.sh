@@ -1,6 +1,7 @@
 # Shared by the control CLI tests (sourced after `set -u`, with DRILLSIM and SOURCE as $1 and $2): a scratch folder
 # removed at exit, `fail`, `value FILE KEY [CASE]` (a summary.json value, dots nest; case `base` by default),
-# `within A B TOLERANCE` (|A - B| <= TOLERANCE) and `run CONFIG OUT ARGS...` (a quiet run whose log is shown on failure).
+# `within A B TOLERANCE` (|A - B| <= TOLERANCE), `run CONFIG OUT ARGS...` (a quiet run whose log is shown on failure)
+# and `refused CONFIG EXPECTED ARGS...` (check exits 2 and its message contains EXPECTED).
 # A script may define its own `run` or `within` after sourcing this file.
 drillsim=$1
 source=$2
@@ -17,4 +18,12 @@ run() {  # run CONFIG OUT ARGS...
   local config=$1 out=$2
   shift 2
   "$drillsim" run "$config" --out "$out" --quiet "$@" >"$out.log" 2>&1 || { cat "$out.log" >&2; fail "$out did not run"; }
+}
+refused() {  # refused CONFIG EXPECTED ARGS...
+  local config=$1 expected=$2
+  shift 2
+  "$drillsim" check "$config" "$@" >out 2>err
+  local status=$?
+  [ "$status" = 2 ] || fail "check exited $status (expected 2) for $config $*: $(cat err)"
+  grep -q -- "$expected" err || fail "check's message for $config $* lacks '$expected': $(cat err)"
 }

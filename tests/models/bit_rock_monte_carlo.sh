@@ -157,14 +157,6 @@ layout)
   done
   ;;
 refusals)
-  refused() {  # refused CONFIG EXPECTED ARGS...
-    local config=$1 expected=$2
-    shift 2
-    "$drillsim" check "$config" "$@" >out 2>err
-    local status=$?
-    [ "$status" = 2 ] || fail "check exited $status (expected 2) for $config $*: $(cat err)"
-    grep -q -- "$expected" err || fail "check's message for $config $* lacks '$expected': $(cat err)"
-  }
   # No [bit_rock] table: named, at the model's plugin key.
   grep -v -e '^\[bit_rock\]' -e '^plugin = "harmonic_cutting"' -e '^mean_torque' -e '^harmonic_amplitude' \
     -e '^cutters' -e '^bit_radius' -e '^harmonic_frequency' "$config" >no_bit.toml

@@ -98,14 +98,6 @@ layout)
   ;;
 refusals)
   # What the structural path still cannot run: check exits 2 naming the file, line, table and what would serve.
-  refused() {  # refused CONFIG EXPECTED ARGS...
-    local config=$1 expected=$2
-    shift 2
-    "$drillsim" check "$config" "$@" >out 2>err
-    local status=$?
-    [ "$status" = 2 ] || fail "check exited $status (expected 2) for $config $*: $(cat err)"
-    grep -q -- "$expected" err || fail "check's message for $config $* lacks '$expected': $(cat err)"
-  }
   refused "$source/configs/benchmarks/friction_equation_monte_carlo.toml" "this model is first order" \
     --set integrator.plugin='"central_difference"'
   refused "$control/pendulum_controller.toml" "runs a \[controller\] drive with contact_model = \"stick_slip\" only" \
