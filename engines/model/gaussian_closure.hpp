@@ -21,8 +21,9 @@
 // Omega t, so the stationary closure runs in coordinates relative to the rigid drift q = t w + y, w the free DOFs'
 // mean rates u_F = -K_FF^-1 K_FD Omega_D and the driven ones' Omega_D: y is stationary when the model's force is
 // invariant under q -> q + tau w and time (checked; refused otherwise, naming the transient mode). Its mean state
-// is y's angles with w's rates; P is y's (the drift is deterministic), the driven rows zero. A bit-rock contact is
-// refused (make_system).
+// is y's angles with w's rates; P is y's (the drift is deterministic), the driven rows zero. A bit-rock contact runs
+// as its friction contact once its cutting torque is a constant load (stationary_reference.hpp:
+// time_invariant_bit_rock, which the gaussian_closure solver calls).
 #pragma once
 
 #include <Eigen/Core>

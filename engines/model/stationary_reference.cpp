@@ -128,6 +128,38 @@ Status fokker_planck_reference(const ModelSystem& s, double S0, double noise_mea
   return Status::ok();
 }
 
+bool time_invariant_bit_rock(ConfigReport& report, const std::string& solver, ModelSystem& s) {
+  for (ContactPoint& contact : s.contacts) {
+    if (contact.law != ContactPoint::Law::bit_rock) continue;
+    // Slip values only: white noise on the contact DOF leaves u = 0 on a set of zero measure (model_system.hpp).
+    const double torque = cutting_torque(s, contact, 0.0, false);
+    bool constant = std::isfinite(torque);
+    // Instants unrelated to any harmonic's period: a sine of non-zero amplitude vanishes at all of them only by
+    // accident; the law's own harmonic amplitude (where it reports one) is checked as well.
+    for (const double t : {0.37, 1.9, 7.3, 13.1, 29.7, 101.3})
+      constant = constant &&
+                 std::abs(cutting_torque(s, contact, t, false) - torque) <= 1e-12 * std::max(1.0, std::abs(torque));
+    HarmonicTorque harmonic;
+    const bool reported = s.bit_rock != nullptr && s.bit_rock->harmonic_torque(s.bit_top_speed, harmonic);
+    if (reported && harmonic.amplitude != 0.0) constant = false;
+    if (!constant) {
+      report.error_at(
+          "bit_rock", reported ? "harmonic_amplitude" : "plugin",
+          "the cutting torque varies in time (a + b sin(omega_1 t) in slip, eq 4.7" +
+              (reported ? ": b = " + std::to_string(harmonic.amplitude) + " N m" : std::string()) +
+              "): under a periodic cutting torque there is no stationary state for " + solver +
+              " to find. Use monte_carlo (its long-run statistics over [statistics_start, duration]) or "
+              "model_path_integration (the transient density), or a constant cutting torque (harmonic_amplitude = "
+              "0)");
+      return false;
+    }
+    // Eqs 4.7-4.8: TOB = T_cut + W r_b mu(|u|) sgn(u), the cutting part a constant torque on the DOF.
+    s.load(static_cast<Eigen::Index>(contact.dof)) += torque;
+    contact.law = ContactPoint::Law::friction;
+  }
+  return true;
+}
+
 Status lyapunov_reference(const ModelSystem& s, std::size_t dof, double S0, double noise_mean,
                           StationaryReference& out) {
   if (s.nonlinear || !s.contacts.empty() || !s.driven_dofs.empty())

@@ -7,8 +7,13 @@
 //     for white noise of two-sided density S0 (E[xi(t) xi(t + tau)] = 2 pi S0 delta(tau)) and mean mu_xi;
 //   lyapunov  any linear model (no nonlinear force, no contact, no prescribed speed): the mean from the static
 //     equations and the covariance from A P + P A^T + Q = 0 (drillsim/linear_response.hpp), Gaussian.
+//
+// A bit-rock contact (make_system's cutting torque plus friction, eqs 4.7-4.8) has a stationary state only when its
+// cutting torque does not vary in time: then it is the friction contact plus a constant applied torque, and the
+// stationary solvers run it as that (time_invariant_bit_rock below).
 #pragma once
 
+#include <drillsim/sdk.hpp>
 #include <string>
 
 #include "engines/model/model_system.hpp"
@@ -29,6 +34,13 @@ struct StationaryReference {
 /// Refuses (not_provided, saying why) a system outside the method's assumptions. `dof` is the response DOF.
 Status fokker_planck_reference(const ModelSystem& system, double spectral_density, double noise_mean,
                                StationaryReference& out);
+/// The stationary solvers' form of a bit-rock contact: when the cutting torque T_cut of every bit-rock contact is
+/// one constant (harmonic_cutting with b = 0: a, eq 4.7), adds it to the load of its DOF and makes the contact a
+/// friction contact of scale W r_b (eq 4.8), the same physics (model_system.hpp's rates). A cutting torque that varies
+/// in time (a + b sin(omega_1 t)) has no stationary state: refused in `report` at [bit_rock] (its harmonic_amplitude
+/// where the law reports one, else its plugin), naming `solver` and the solvers that do run it; returns false then.
+bool time_invariant_bit_rock(ConfigReport& report, const std::string& solver, ModelSystem& system);
+
 Status lyapunov_reference(const ModelSystem& system, std::size_t dof, double spectral_density, double noise_mean,
                           StationaryReference& out);
 

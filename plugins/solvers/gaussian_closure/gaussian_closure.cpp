@@ -21,6 +21,10 @@
 // absolute rate's moments and w (closure.drift_rate_*); it refuses, naming the transient mode, a model whose
 // force is not invariant under that drift. docs/benchmarks.md, section 9.
 //
+// A bit-rock contact (sdof_torsional + harmonic_cutting) runs when its cutting torque is constant (b = 0): it is then
+// the friction contact plus that torque (eqs 4.7-4.8, engines/model/stationary_reference.hpp); a periodic cutting
+// torque has no stationary state and is refused by `check`, naming monte_carlo and model_path_integration.
+//
 // A plugin of its own rather than a branch of `statistical_linearisation`: that one is the chapter-5 solver, whose
 // schema (hook load, bit laws, output times) and summary keys belong to the axial-torsional bar; one plugin with
 // two disjoint schemas would accept keys that mean nothing for the other model.
@@ -92,7 +96,10 @@ class GaussianClosure final : public mc::ContractSolver<GaussianClosure> {
             {"excitation", drillsim::PluginKind::random_input, true, false,
              "white noise at the model's 'excitation' DOF", drillsim::RandomNature::process},
             {"friction", drillsim::PluginKind::friction_law, false, false,
-             "the law of the model's friction contacts (required when the model has one)"}};
+             "the law of the model's friction contacts (required when the model has one)"},
+            {"bit_rock", drillsim::PluginKind::bit_rock_law, false, false,
+             "the law of the model's bit-rock contact (sdof_torsional): a constant cutting torque plus the "
+             "[friction] law's W r_b mu sgn (harmonic_cutting with harmonic_amplitude = 0, eqs 4.7-4.8)"}};
   }
 
   explicit GaussianClosure(const drillsim::ParameterSet& p)
@@ -135,7 +142,10 @@ class GaussianClosure final : public mc::ContractSolver<GaussianClosure> {
 
   /// Runs the closure itself (it is cheap): a closure without a stationary solution is a config error.
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
-    if (!mc::set_up_model(context, report, {"gaussian_closure", role_}, dt_, setup)) return;
+    mc::SetupNeeds needs{"gaussian_closure", role_};
+    needs.bit_rock = true;
+    if (!mc::set_up_model(context, report, needs, dt_, setup)) return;
+    if (!mc::time_invariant_bit_rock(report, "gaussian_closure", setup.system)) return;
     if (transient_) return check_transient(report, setup);
     const Status closed =
         mc::gaussian_closure(setup.system, setup.spectral_density, setup.noise_mean, options_, setup.closure);

@@ -5,6 +5,8 @@
 // (engines/path_integration/path_integrator.hpp, seed section 4.5.2) stepped from the Gaussian closure's density
 // (engines/model/gaussian_closure.hpp) for `duration`. It reports E[.], E[.^2] and P(. < 0) of the density and,
 // with `reference = "fokker_planck"`, the exact values and the relative errors (docs/benchmarks.md).
+// A bit-rock contact with a constant cutting torque (harmonic_cutting, b = 0) runs as the friction contact plus that
+// torque (eqs 4.7-4.8, engines/model/stationary_reference.hpp); a periodic one has no stationary state: refused.
 //
 // Its own plugin, not a branch of the chapter-4 `path_integration`: that one integrates the single-DOF stick-slip
 // model with its stick line and released-mass bookkeeping, and its results must stay bit for bit; here white noise
@@ -48,7 +50,11 @@ class StationaryPathIntegration final : public mc::ContractSolver<StationaryPath
     return schema;
   }
   static std::vector<drillsim::Slot> slots() {
-    return mc::path_integration_slots("a one-DOF element model (ABI 4 contract)");
+    std::vector<drillsim::Slot> slots = mc::path_integration_slots("a one-DOF element model (ABI 4 contract)");
+    slots.push_back({"bit_rock", drillsim::PluginKind::bit_rock_law, false, false,
+                     "the law of the model's bit-rock contact (sdof_torsional): a constant cutting torque plus the "
+                     "[friction] law's W r_b mu sgn (harmonic_cutting with harmonic_amplitude = 0, eqs 4.7-4.8)"});
+    return slots;
   }
 
   explicit StationaryPathIntegration(const drillsim::ParameterSet& p)
@@ -82,7 +88,10 @@ class StationaryPathIntegration final : public mc::ContractSolver<StationaryPath
   };
 
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
-    if (!mc::set_up_model(context, report, {"stationary_path_integration", ""}, dt_, setup)) return;
+    mc::SetupNeeds needs{"stationary_path_integration", ""};
+    needs.bit_rock = true;
+    if (!mc::set_up_model(context, report, needs, dt_, setup)) return;
+    if (!mc::time_invariant_bit_rock(report, "stationary_path_integration", setup.system)) return;
     const Status fits = mc::check_path_integrable(setup.system);
     if (!fits) return report.error_at("model", "plugin", fits.message());
     const bool first = setup.system.first_order;
