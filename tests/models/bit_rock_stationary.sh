@@ -9,10 +9,10 @@
 #                     stationary), so the closure must give it to round-off and monte_carlo within k = 4 SE; the
 #                     closure's error against monte_carlo is its approximation error, asserted at its measured value
 #                     within 4 SE;
-#   path_integration  (long) the config as shipped (tau = 0.3 s) and at tau = 0.15 s (80 x cells): their O(tau) bias
-#                     removed by Richardson extrapolation, 2 PI(tau / 2) - PI(tau), against monte_carlo within k = 4
+#   path_integration  (long) the config as shipped (tau = 0.15 s) and at tau = 0.3 s (40 x cells): their O(tau) bias
+#                     removed by Richardson extrapolation, 2 PI(tau) - PI(2 tau), against monte_carlo within k = 4
 #                     SE for E[x], E[x^2], E[v^2], P(v < 0);
-#   path_integration_short  its twin: 10 steps on the shipped grid, E[v] within 0.01 rad/s of the exact 0.
+#   path_integration_short  its twin: 10 steps of the shipped config, E[v] within 0.01 rad/s of the exact 0.
 # The same system written as a friction contact plus an applied torque gives the same numbers to rounding: that is
 # tests/models/test_bit_rock_stationary.cpp (the CLI has no one-DOF second-order model with a friction contact).
 set -u
@@ -67,8 +67,8 @@ closure)
   echo "ok: closure"
   ;;
 path_integration)
-  run "$config" coarse
-  run "$config" fine --set solver.tau=0.15 --set solver.x_cells=80
+  run "$config" coarse --set solver.tau=0.3 --set solver.x_cells=40
+  run "$config" fine
   run mc.toml mc --set solver.samples=4000
   for key in displacement.mean_rad displacement.second_moment_rad2 rate.second_moment_rad2_per_s2 rate.negative_probability; do
     a=$(value coarse/summary.json "$key") b=$(value fine/summary.json "$key")
@@ -78,7 +78,7 @@ path_integration)
   echo "ok: path_integration"
   ;;
 path_integration_short)
-  run "$config" short --set solver.duration=3
+  run "$config" short --set solver.duration=1.5
   v=$(value short/summary.json rate.mean_rad_per_s)
   within "$v" 0 0.01 || fail "PI E[v] = $v, not within 0.01 rad/s of the exact 0"
   echo "ok: path_integration_short: E[v] = $v"
