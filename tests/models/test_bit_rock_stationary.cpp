@@ -40,6 +40,13 @@ struct BitRockCase {
     return make_plugin<drillsim::BitRockLaw>(
         "harmonic_cutting", {{"mean_torque", cutting}, {"harmonic_amplitude", amplitude}, {"bit_radius", 1.0}});
   }
+  std::shared_ptr<drillsim::BitRockLaw> wired = {};  // the assembled system's law (it points to it)
+  mc::ModelSystem assemble(double amplitude) {
+    wired = law(amplitude);
+    mc::ModelSystem system;
+    REQUIRE(mc::make_system(*model, friction.get(), system, wired.get()));
+    return system;
+  }
 };
 
 /// The same DOF as a friction contact (F_N r = W r_b = 1 N m) plus the cutting torque as an applied torque.
@@ -80,9 +87,7 @@ struct Recorder final : drillsim::ConfigReport {
 
 TEST_CASE("bit-rock stationary: a constant cutting torque is the friction contact plus an applied torque", "[models]") {
   BitRockCase c;
-  const auto law = c.law(0.0);
-  mc::ModelSystem bit;
-  REQUIRE(mc::make_system(*c.model, c.friction.get(), bit, law.get()));
+  mc::ModelSystem bit = c.assemble(0.0);
   Recorder report;
   REQUIRE(mc::time_invariant_bit_rock(report, "gaussian_closure", bit));
   CHECK(report.errors.empty());
@@ -152,9 +157,7 @@ TEST_CASE("bit-rock stationary: the closure is exact where the contact never cha
 
 TEST_CASE("bit-rock stationary: a periodic cutting torque is refused at [bit_rock] harmonic_amplitude", "[models]") {
   BitRockCase c;
-  const auto law = c.law(0.05);
-  mc::ModelSystem bit;
-  REQUIRE(mc::make_system(*c.model, c.friction.get(), bit, law.get()));
+  mc::ModelSystem bit = c.assemble(0.05);
   Recorder report;
   CHECK_FALSE(mc::time_invariant_bit_rock(report, "stationary_path_integration", bit));
   REQUIRE(report.errors.size() == 1);
