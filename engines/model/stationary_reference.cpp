@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <drillsim/linear_response.hpp>
+#include <drillsim/parameter_checks.hpp>
 #include <functional>
 #include <vector>
 
@@ -146,7 +147,7 @@ bool time_invariant_bit_rock(ConfigReport& report, const std::string& solver, Mo
       report.error_at(
           "bit_rock", reported ? "harmonic_amplitude" : "plugin",
           "the cutting torque varies in time (a + b sin(omega_1 t) in slip, eq 4.7" +
-              (reported ? ": b = " + std::to_string(harmonic.amplitude) + " N m" : std::string()) +
+              (reported ? ": b = " + law_checks::number(harmonic.amplitude) + " N m" : std::string()) +
               "): under a periodic cutting torque there is no stationary state for " + solver +
               " to find. Use monte_carlo (its long-run statistics over [statistics_start, duration]) or "
               "model_path_integration (the transient density), or a constant cutting torque (harmonic_amplitude = "
