@@ -5,10 +5,12 @@
 #   refusals          a periodic cutting torque (b > 0, given or by default) is refused by check (exit 2) at
 #                     [bit_rock] harmonic_amplitude's file:line in both solvers, naming monte_carlo and
 #                     model_path_integration; a config without [bit_rock] is refused at [model];
-#   closure           gaussian_closure against monte_carlo (2000 samples): E[v] = 0 is exact in stationarity (x is
+#   closure           (long) gaussian_closure against monte_carlo (2000 samples): E[v] = 0 is exact in stationarity (x is
 #                     stationary), so the closure must give it to round-off and monte_carlo within k = 4 SE; the
 #                     closure's error against monte_carlo is its approximation error, asserted at its measured value
 #                     within 4 SE;
+#   closure_short     its twin for the sanitizer pass: the closure alone against the same relation, the Monte Carlo
+#                     side the 4000-sample values of docs/benchmarks.md section 10 (stored below with their SE);
 #   path_integration  (long) the config as shipped (tau = 0.15 s) and at tau = 0.3 s (40 x cells): their O(tau) bias
 #                     removed by Richardson extrapolation, 2 PI(tau) - PI(2 tau), against monte_carlo within k = 4
 #                     SE for E[x], E[x^2], E[v^2], P(v < 0);
@@ -65,6 +67,19 @@ closure)
     within_se "closure $key / (1 + $e)" "$(awk -v g="$g" -v e="$e" 'BEGIN { print g / (1 + e) }')" "$m" "$s" 4
   done
   echo "ok: closure"
+  ;;
+closure_short)
+  run closure.toml closure
+  v=$(value closure/summary.json rate.mean_rad_per_s)
+  within "$v" 0 1e-12 || fail "closure E[v] = $v, not the exact 0"
+  # monte_carlo, 4000 samples, Euler-Maruyama at 0.5 ms (docs/benchmarks.md, section 10): value, SE, closure error.
+  for entry in displacement.mean_rad:0.30316:0.0018:-0.019 displacement.second_moment_rad2:0.63279:0.0025:-0.018 \
+    rate.second_moment_rad2_per_s2:0.53671:0.0020:-0.0074; do
+    IFS=: read -r key m s e <<<"$entry"
+    g=$(value closure/summary.json "$key")
+    within_se "closure $key / (1 + $e)" "$(awk -v g="$g" -v e="$e" 'BEGIN { print g / (1 + e) }')" "$m" "$s" 4
+  done
+  echo "ok: closure_short"
   ;;
 path_integration)
   run "$config" coarse --set solver.tau=0.3 --set solver.x_cells=40
