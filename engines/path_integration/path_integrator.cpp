@@ -10,6 +10,7 @@
 #include <string>
 
 #include "fast_exp.hpp"
+#include "reflected_kernel.hpp"
 
 namespace drillsim::path_integration {
 
@@ -104,13 +105,6 @@ void column_tails(const KernelShape& k, const Column& c, double bottom, double t
 /// Mass of N(mean, sx) below x_min and above x_max: it leaves the grid sideways.
 double outflow_below(const KernelShape& k, double x_min) { return normal_below((x_min - k.mean_x) / k.sx); }
 double outflow_above(const KernelShape& k, double x_max) { return normal_below(-(x_max - k.mean_x) / k.sx); }
-
-/// exp(y^2) erfc(y) for y >= 0 without overflow (the asymptotic series beyond y = 25, relative error < 1e-8).
-double erfc_scaled(double y) {
-  if (y < 25.0) return std::exp(y * y) * std::erfc(y);
-  const double r = 1.0 / (y * y);
-  return (1.0 - 0.5 * r + 0.75 * r * r) / (y * std::sqrt(std::numbers::pi));
-}
 
 /// E[e^{-lambda D}; D > 0] for D ~ N(mu, s^2), lambda >= 0: e^{-lambda mu + lambda^2 s^2 / 2} Phi(mu / s - lambda s),
 /// written with q = lambda s - mu / s as e^{-mu^2 / (2 s^2)} e^{q^2 / 2} Phi(-q) so that no factor overflows.
@@ -454,7 +448,7 @@ StepReport PathIntegrator::step(double tau) {
   // the touched paths end at y = s + (1 - kappa) l > 0 with the density 2 phi(s0 + y) / (1 + kappa) (without the
   // pause 2 phi(s0 + y), the image), and 2 kappa / (1 + kappa) of the free kernel's part beyond the line ends below
   // y = 0, clipped onto the line (docs/path-integration.md 6.2).
-  std::vector<double> mirror_kept(nx, 1.0);
+  std::vector<double> mirror_kept(nx, 1.0), column_pause(nx, 0.0);
   if (stick_ && options_.reflect_unheld && options_.reflection_pause)
     for (std::size_t a = 0; a < nx; ++a) {
       if (!reflects(grid.x()[a])) continue;
@@ -465,6 +459,7 @@ StepReport PathIntegrator::step(double tau) {
       // an image (docs/path-integration.md 7).
       if (!(kappa > 0.0)) continue;
       mirror_kept[a] = (1.0 - kappa) / (1.0 + kappa);
+      column_pause[a] = kappa;
     }
 
   // 1. Sources: the grid nodes carrying probability, then the point masses, then stuck mass released in
@@ -519,6 +514,7 @@ StepReport PathIntegrator::step(double tau) {
     double outflow = 0.0;
     double out[bound_count] = {};
     double unresolved = 0.0;
+    std::size_t fallbacks = 0;
   };
   std::vector<Unit> parts(units);
   const double radius = options_.truncation;
@@ -580,6 +576,41 @@ StepReport PathIntegrator::step(double tau) {
         const double spread = system_->noise_intensity() * (tau - source.delay);
         // The mean path's bulge off its chord at mid-step (Options::bridge_curvature; 0 for a constant drift).
         const double bulge = bridged && !midpoint.empty() ? midpoint[j] - 0.5 * (source.v + gauss[j].mean_v) : 0.0;
+        // Options::reflection_drift: the speed's marginal over the step, a Brownian motion from the source's
+        // distance s0 to the line whose mean end the drift moves by m (from the system's torques, through the
+        // transition's mean), reflected at the line with the pause (docs/path-integration.md 6.4). Each
+        // reflected column gets the image of this marginal's reflected transition over its mirror image, so
+        // that the columns' image integrates over x to the marginal's exactly.
+        const bool drift_aware = stick_ && options_.reflect_unheld && options_.reflection_drift;
+        ReflectedStep marginal;
+        double touch = 0.0, log_marginal_at_line = 0.0;
+        if (drift_aware) {
+          const double var_v = gauss[j].var_v * widen, mean = line_v - k.mean_v;
+          marginal.start = line_v - source.v;
+          marginal.drift = source.v - k.mean_v;
+          marginal.sigma = std::sqrt(var_v);
+          if (reflected_step_valid(marginal)) {
+            touch = reflected_touch_probability(marginal);
+            log_marginal_at_line = std::log(inv_sqrt_2pi / marginal.sigma) - 0.5 * mean * mean / var_v;
+          }
+        }
+        // A path from near the line touches it even where the column's chord stays below it (a source on the
+        // line: always); below the kernel's own truncation level the image is left out as the kernel's tails are.
+        const bool touches = touch >= normal_below(-radius);
+        // The column's reflected step (the marginal with the column's pause); false where the formula does not
+        // hold: the mirror image about the line is used and counted.
+        auto column_step = [&](std::size_t a, ReflectedStep& r) {
+          r = marginal;
+          r.pause = column_pause[a];
+          if (reflected_step_valid(r)) return true;
+          ++unit.fallbacks;
+          return false;
+        };
+        // The clipped share of the marginal, spread over the columns as the joint density at the line.
+        auto clipped_in_column = [&](const ReflectedStep& r, double column_mean) {
+          const double log_column_at_line = std::log(k.g_norm) - column_mean * column_mean * k.inv_two_s2;
+          return reflected_clipped_share(r) * std::exp(log_column_at_line - log_marginal_at_line);
+        };
         const std::size_t lo = all ? 0 : grid.first_x_node_at_or_above(k.mean_x - radius * k.sx * (1.0 + margin));
         const std::size_t hi = all ? nx : grid.first_x_node_at_or_above(k.mean_x + radius * k.sx * (1.0 + margin));
         scratch.clear();
@@ -598,24 +629,32 @@ StepReport PathIntegrator::step(double tau) {
             const bool reflect = reflects(grid.x()[a]);
             const double col_top = reflect ? line_v : top;
             const std::size_t col_end = reflect ? b_line : b_top;
+            Column c;
+            if (!column_of(k, grid.x()[a], c)) continue;  // the column's chord (for the tails) is empty
+            ReflectedStep step;
+            const bool drifted = drift_aware && reflect && (c.high > col_top || touches) && column_step(a, step);
+            // norm e^{-z2 / 2}: the 2-D density's factor of the column, times the conditional Gaussian's exponent.
+            const double column_norm = norm * std::exp(-0.5 * c.z2);
             auto distance_at = [&](double v) {
               const double ddv = v - k.mean_v;
               return pxx * ddx * ddx + 2.0 * pxv * ddx * ddv + pvv * ddv * ddv;
             };
             auto value = [&](std::size_t b) {  // the kernel, plus its mirror image about the line if reflected
               const double direct = distance_at(grid.v()[b]), mirror = distance_at(2.0 * col_top - grid.v()[b]);
-              double g = direct <= radius * radius ? norm * std::exp(-0.5 * direct) : 0.0;
-              if (reflect && mirror <= radius * radius) g += mirror_kept[a] * norm * std::exp(-0.5 * mirror);
+              const bool inside = direct <= radius * radius, mirrored = mirror <= radius * radius;
+              double g = inside ? norm * std::exp(-0.5 * direct) : 0.0;
+              if (drifted && (inside || mirrored))
+                g += column_norm * reflected_image(step, col_top - grid.v()[b], col_top - c.mu, k.inv_two_s2);
+              else if (!drifted && reflect && mirrored)
+                g += mirror_kept[a] * norm * std::exp(-0.5 * mirror);
               return g;
             };
             std::size_t c0 = col_end, c1 = col_end;
             for (std::size_t b = 0; b < col_end; ++b)
-              if (value(b) > 0.0) {
+              if (value(b) != 0.0) {
                 if (c0 == col_end) c0 = b;
                 c1 = b + 1;
               }
-            Column c;
-            if (!column_of(k, grid.x()[a], c)) continue;  // the column's chord (for the tails) is empty
             if (c0 == col_end) c0 = c1 = 0;
             double column = 0.0;
             const std::size_t offset = scratch.size();
@@ -629,7 +668,10 @@ StepReport PathIntegrator::step(double tau) {
                                      : 0.0;
             double above, below;
             column_tails(k, c, spec.v_min, col_top, above, below);
-            if (reflect) above *= 1.0 - mirror_kept[a];  // the rest is carried by the mirror image in `column`
+            if (drifted)  // the image carries the part beyond the line but the clipped share
+              above = clipped_in_column(step, col_top - c.mu);
+            else if (reflect)
+              above *= 1.0 - mirror_kept[a];  // the rest is carried by the mirror image in `column`
             Z += grid.wx()[a] * c.fx * (column + above + below);
             cols.push_back(Col{a, c0, c1, c.fx, above, below, moved});
           }
@@ -641,7 +683,9 @@ StepReport PathIntegrator::step(double tau) {
           // reaches down to 2 top - high.
           const bool unheld = reflects(grid.x()[a]);
           const double col_top = unheld ? line_v : top;
-          const bool reflect = unheld && c.high > col_top;
+          ReflectedStep step;
+          const bool drifted = drift_aware && unheld && (c.high > col_top || touches) && column_step(a, step);
+          const bool reflect = drifted || (unheld && c.high > col_top);
           const double low = reflect ? std::min(c.low, 2.0 * col_top - c.high) : c.low;
           const std::size_t c0 = grid.first_v_node_at_or_above(std::max(low, spec.v_min));
           const std::size_t c1 = std::max(c0, std::min(unheld ? b_line : b_top, grid.first_v_node_above(c.high)));
@@ -658,8 +702,12 @@ StepReport PathIntegrator::step(double tau) {
             const double reach = c.half_chord * k.s, kept = mirror_kept[a];
             for (std::size_t b = 0; b < count; ++b) {
               const double d = vn[b] - mu, m = 2.0 * col_top - vn[b] - mu;
-              g[b] = (std::abs(d) <= reach ? norm * std::exp(-d * d * inv) : 0.0) +
-                     (std::abs(m) <= reach ? kept * norm * std::exp(-m * m * inv) : 0.0);
+              const bool inside = std::abs(d) <= reach, mirrored = std::abs(m) <= reach;
+              g[b] = inside ? norm * std::exp(-d * d * inv) : 0.0;
+              if (drifted && (inside || mirrored))
+                g[b] += norm * reflected_image(step, col_top - vn[b], col_top - mu, inv);
+              else if (!drifted && mirrored)
+                g[b] += kept * norm * std::exp(-m * m * inv);
             }
           } else if (count <= 2 * order) {
             for (std::size_t b = 0; b < count; ++b) {
@@ -691,7 +739,10 @@ StepReport PathIntegrator::step(double tau) {
           const double moved = bridged && !unheld ? bridge_column(g, vn, wv, count, top, d0, spread, bulge) : 0.0;
           double above, below;
           column_tails(k, c, spec.v_min, col_top, above, below);
-          if (reflect) above *= 1.0 - mirror_kept[a];  // the rest is carried by the mirror image in g
+          if (drifted)  // the image in g carries the part beyond the line but the clipped share
+            above = clipped_in_column(step, col_top - mu);
+          else if (reflect)
+            above *= 1.0 - mirror_kept[a];  // the rest is carried by the mirror image in g
           Z += grid.wx()[a] * c.fx * (column + above + below);
           cols.push_back(Col{a, c0, c1, c.fx, above, below, moved});
         }
@@ -751,6 +802,7 @@ StepReport PathIntegrator::step(double tau) {
     outflow_ += unit.outflow;
     for (std::size_t side = 0; side < bound_count; ++side) outflow_by_bound_[side] += unit.out[side];
     unresolved_ += unit.unresolved;
+    reflection_fallbacks_ += unit.fallbacks;
   }
 
   // 5. Mass dragged onto the stick line either slips on (released) or sticks.

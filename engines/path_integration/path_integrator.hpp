@@ -79,6 +79,10 @@ struct Options {
   /// kernel's part above the line, onto the line (it slips on from there). Empty, or NaN where b <= 0: the pure
   /// reflection (the limit b -> infinity).
   std::function<double(double x, double time)> reflection_pause;
+  /// With reflect_unheld: the reflected kernel takes the speed's drift over the step into account (the exact
+  /// transition of the drifted Brownian motion reflected at the line, with the pause; docs/path-integration.md
+  /// 6.4, seed eqs 4.8, 4.21, 4.22). Off: the mirror image about the line (exact only without drift).
+  bool reflection_drift = true;
 };
 
 /// The four grid bounds probability can leave through.
@@ -177,6 +181,10 @@ class PathIntegrator {
   [[nodiscard]] std::vector<double> line_marginal() const;
   /// Marginal density of x per cell of everything in the domain (slipping + on the line), and of v of the
   /// slipping part only (the line is a point mass at the stick velocity, left out).
+  /// Reflected (source, column) pairs where the drift-aware kernel's formula did not hold (Options::
+  /// reflection_drift: a pause kappa >= 1 or a non-finite input) and the mirror image was used, cumulative.
+  [[nodiscard]] std::size_t reflection_fallbacks() const noexcept { return reflection_fallbacks_; }
+
   [[nodiscard]] std::vector<double> x_marginal() const;
   [[nodiscard]] std::vector<double> v_marginal() const;
 
@@ -201,6 +209,7 @@ class PathIntegrator {
   double outflow_ = 0.0;
   double outflow_by_bound_[bound_count] = {};
   double unresolved_ = 0.0;
+  std::size_t reflection_fallbacks_ = 0;
   mutable std::optional<LinearFit> fit_;
 };
 

@@ -80,15 +80,17 @@ struct PausedEnd {
   double second = 0.0;   // E[end^2]
 };
 
-PausedEnd paused_reflection(double s0, double s2, double kappa) {
+// With a constant drift the free end is N(s0 + m, s2) (m the drift's share of the mean end) and the bridge's
+// minimum keeps its law (the drift's likelihood ratio depends on the ends only).
+PausedEnd paused_reflection(double s0, double s2, double kappa, double m = 0.0) {
   const double sigma = std::sqrt(s2);
   const int ns = 3000, nu = 1500;
-  const double lo = s0 - 9.0 * sigma, hi = s0 + 9.0 * sigma, ds = (hi - lo) / ns;
+  const double lo = s0 + m - 9.0 * sigma, hi = s0 + m + 9.0 * sigma, ds = (hi - lo) / ns;
   PausedEnd r;
   double weight_sum = 0.0;
   for (int i = 0; i < ns; ++i) {
     const double s = lo + (i + 0.5) * ds;
-    const double w = std::exp(-0.5 * (s - s0) * (s - s0) / s2) * ds / std::sqrt(2.0 * std::numbers::pi * s2);
+    const double w = std::exp(-0.5 * (s - s0 - m) * (s - s0 - m) / s2) * ds / std::sqrt(2.0 * std::numbers::pi * s2);
     weight_sum += w;
     for (int j = 0; j < nu; ++j) {
       const double u = (j + 0.5) / nu;
@@ -154,4 +156,65 @@ TEST_CASE("reflection pause: one step equals the Monte Carlo's reflection with t
       one_paused_step(0.1, std::numeric_limits<double>::quiet_NaN(), engine::Options::Kernel::windowed, m);
   CHECK(pure.line_mass < 1e-15);
   CHECK(-m.mean_v * pure.density_mass > expected.mean * 1.02);
+}
+
+namespace {
+
+// One step of a speed with the constant drift a (m = -a tau along the slip direction s = -v) from s0 below a line
+// that cannot hold anywhere, on a grid deep enough for the drifted kernel.
+engine::StepReport one_drifted_step(double s0, double a, double kappa, bool drift_aware, engine::Options::Kernel kernel,
+                                    engine::Gaussian& m) {
+  const double G = 0.04, tau = 0.5;
+  const ConstantAcceleration system(a, G);
+  const engine::Grid grid(engine::GridSpec{-0.7, 0.5, 48, -1.6, 0.0, 128, 4});
+  engine::StickLine line;
+  line.velocity = 0.0;
+  line.entry_velocity = -0.025;
+  line.release_position = -1.0;
+  engine::Options options;
+  options.truncation = 8.0;
+  options.moment_matched = false;
+  options.reflect_unheld = true;
+  options.reflection_drift = drift_aware;
+  options.kernel = kernel;
+  if (kappa > 0.0) options.reflection_pause = [kappa](double, double) { return kappa; };
+  engine::PathIntegrator pi(system, grid, line, options);
+  pi.start_point(0.0, -s0, 0.0);
+  const engine::StepReport report = pi.step(tau);
+  m = pi.density_moments();
+  CHECK(pi.reflection_fallbacks() == 0);
+  return report;
+}
+
+}  // namespace
+
+TEST_CASE("reflection with drift: one step equals the Monte Carlo's reflection of the drifted speed (eq 4.22)",
+          "[pi]") {
+  // The exact reflected transition with the drift and the pause (docs/path-integration.md 6.4) against the Monte
+  // Carlo solver's map integrated by the midpoint rule: the drift away from the line (a < 0) and towards it, from
+  // the line and from below it, with and without the pause.
+  const double s2 = 0.04 * 0.5, tau = 0.5;
+  struct Case {
+    double s0, a, kappa;
+  };
+  for (const Case c : {Case{0.0, -0.4, 0.3}, Case{0.0, -0.4, 0.0}, Case{0.1, -0.2, 0.2}, Case{0.05, 0.2, 0.3}}) {
+    const PausedEnd expected = paused_reflection(c.s0, s2, c.kappa, -c.a * tau);
+    for (const auto kernel : {engine::Options::Kernel::windowed, engine::Options::Kernel::all_pairs}) {
+      engine::Gaussian m;
+      const engine::StepReport r = one_drifted_step(c.s0, c.a, c.kappa, true, kernel, m);
+      INFO("s0 = " << c.s0 << ", a = " << c.a << ", kappa = " << c.kappa
+                   << ", all pairs: " << (kernel == engine::Options::Kernel::all_pairs));
+      CHECK(std::abs(r.total - 1.0) < 1e-13);
+      CHECK(r.outflow < 1e-12);
+      CHECK(r.line_mass == Approx(expected.on_line).margin(2e-4));
+      const double mean_s = -m.mean_v * r.density_mass, second_s = (m.var_v + m.mean_v * m.mean_v) * r.density_mass;
+      CHECK(mean_s == Approx(expected.mean).epsilon(2e-4));
+      CHECK(second_s == Approx(expected.second).epsilon(1e-3));
+    }
+    // The mirror image about the line (the drift term dropped) misses the mean by more than the tolerance.
+    engine::Gaussian image;
+    const engine::StepReport r = one_drifted_step(c.s0, c.a, c.kappa, false, engine::Options::Kernel::windowed, image);
+    INFO("mirror image: s0 = " << c.s0 << ", a = " << c.a << ", kappa = " << c.kappa);
+    CHECK(std::abs(-image.mean_v * r.density_mass - expected.mean) > 1e-3 * expected.mean);
+  }
 }

@@ -148,6 +148,12 @@ class PathIntegration final : public drillsim::Solver {
                           "the finite reversed friction takes to push them back, as the Monte Carlo solver's "
                           "reflection does (eqs 4.8, 4.21, docs/path-integration.md 6.2); off: the pure reflection")
             .otherwise(true),
+        drillsim::boolean("reflection_drift",
+                          "where the line cannot hold the bit, the reflected kernel is the exact transition of the "
+                          "speed with its drift reflected at the line (with the pause), not the mirror image about "
+                          "the line, which leaves out what the drift does to the paths that touch it (eqs 4.8, "
+                          "4.21, 4.22, docs/path-integration.md 6.4)")
+            .otherwise(true),
         real("max_outside", "1",
              "probability that may leave the grid (cumulative) before the run fails naming the bound to widen "
              "(1: never fails, e.g. for a grid that covers only the first marked points)")
@@ -400,6 +406,8 @@ class PathIntegration final : public drillsim::Solver {
     if (p_.boolean("reflection_pause"))
       options.reflection_pause = [&slip](double x, double time) { return slip.reflection_pause(x, time); };
     results.scalar("pi.reflection_pause", p_.boolean("reflection_pause") ? 1.0 : 0.0);
+    options.reflection_drift = p_.boolean("reflection_drift");
+    results.scalar("pi.reflection_drift", options.reflection_drift ? 1.0 : 0.0);
     // mu / b at the leave point (x0, t1): the share of a reflected path's push that its pause costs.
     results.scalar("pi.reflection_pause_kappa_at_leave", slip.reflection_pause(x0, t1));
     results.scalar("pi.stick_line_crossings", options.bridge_crossings ? 1.0 : 0.0);
@@ -494,6 +502,7 @@ class PathIntegration final : public drillsim::Solver {
     };
     const double end_time = outputs[order.back()].time;
     std::size_t next = 0;
+    std::size_t window_fallbacks = 0;  // the release window's (Options::reflection_drift)
     // t0 itself.
     while (next < order.size() && outputs[order[next]].time <= t0 + 1e-12 * delta)
       take(integrator, snapshots[order[next++]]);
@@ -520,6 +529,7 @@ class PathIntegration final : public drillsim::Solver {
         fine.start_points(integrator.state_as_points(), integrator.stuck(), t_now, integrator.outflow());
         const double h = delta / static_cast<double>(release_substeps);
         for (std::size_t k = 0; k < release_substeps; ++k) fine.step(h);
+        window_fallbacks = fine.reflection_fallbacks();
         const double window_outflow = fine.outflow() - integrator.outflow();
         results.scalar("pi.release_window_outflow", window_outflow);
         if (window_outflow > 1e-6)
@@ -567,6 +577,13 @@ class PathIntegration final : public drillsim::Solver {
     results.scalar("pi.outside_total", integrator.outflow());
     results.scalar("pi.max_step_outflow", worst_step_outflow);
     results.scalar("pi.unresolved", integrator.balance().unresolved);
+    // Reflected (source, column) pairs outside the drift-aware kernel's formula, given the mirror image instead.
+    const std::size_t fallbacks = integrator.reflection_fallbacks() + window_fallbacks;
+    results.scalar("pi.reflection_drift_fallbacks", static_cast<double>(fallbacks));
+    if (fallbacks > 0)
+      context.warn("the drift-aware reflected kernel did not hold for " + std::to_string(fallbacks) +
+                   " reflected transitions (a pause mu / b >= 1): the mirror image about the line was used there "
+                   "(docs/path-integration.md 6.4)");
     for (std::size_t side = 0; side < pi::bound_count; ++side)
       results.scalar(std::string("pi.outflow_") + pi::bound_names[side],
                      integrator.outflow(static_cast<pi::Bound>(side)));

@@ -1,0 +1,40 @@
+// The slip speed's transition reflected at the stick line where the rock cannot hold the bit, with the speed's
+// drift and the reversed friction's pause (seed eqs 4.8, 4.21, 4.22; docs/path-integration.md 6.2, 6.4). In the
+// distance y = v_line - v >= 0 to the line, over one step: a Brownian motion from s0 with the drift's share m of
+// the mean end (mean end s0 + m) and the end's standard deviation sigma, reflected at y = 0, each touched path
+// pushed back by L ending at y = s + L - kappa L (kappa = mu / b, the pause), clipped at the line.
+#pragma once
+
+namespace drillsim::path_integration {
+
+/// exp(y^2) erfc(y) for y >= 0 without overflow (the asymptotic series beyond y = 25, relative error < 1e-8).
+double erfc_scaled(double y);
+
+struct ReflectedStep {
+  double start = 0.0;  // s0 >= 0: the source's distance to the line
+  double drift = 0.0;  // m: the mean end is s0 + m (m > 0: the drift carries away from the line)
+  double sigma = 0.0;  // the end's standard deviation (the speed's marginal, not a column's conditional one)
+  double pause = 0.0;  // kappa in [0, 1): 0 is the pure reflection (b -> infinity)
+};
+
+/// The formula holds (finite inputs, s0 >= 0, sigma > 0, 0 <= kappa < 1). Outside it the engine falls back to
+/// the mirror image about the line and counts the fallback.
+[[nodiscard]] bool reflected_step_valid(const ReflectedStep& r);
+
+/// What the drift and the pause do to the mirror image of a 2-D column: the reflected end density at distance
+/// y >= 0 is free(y) + image(y), and this returns image(y) / (norm e^{-(y + column_mean)^2 inv_two_s2}) where the
+/// column's free kernel is norm e^{-(y - column_mean)^2 inv_two_s2} (its mirror image about the line is the
+/// exponential), times that exponential, i.e. image(y) / norm. For the column of the marginal itself
+/// (column_mean = s0 + m, inv_two_s2 = 1 / (2 sigma^2)) image(y) is exact; m = 0 gives (1 - kappa) / (1 + kappa)
+/// times the mirror image (the engine's kernel before the drift was taken into account). Evaluated in log space:
+/// no factor overflows.
+[[nodiscard]] double reflected_image(const ReflectedStep& r, double y, double column_mean, double inv_two_s2);
+
+/// Probability that the free path touches the line within the step (the first passage of the drifted Brownian
+/// motion): Phi(-(s0 + m) / sigma) + e^{-2 m s0 / sigma^2} Phi((m - s0) / sigma).
+[[nodiscard]] double reflected_touch_probability(const ReflectedStep& r);
+
+/// Probability that ends on the line (the paths whose pause outlasts their push), of the 1-D step.
+[[nodiscard]] double reflected_clipped_share(const ReflectedStep& r);
+
+}  // namespace drillsim::path_integration
