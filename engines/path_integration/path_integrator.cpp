@@ -579,20 +579,17 @@ StepReport PathIntegrator::step(double tau) {
         // Options::reflection_drift: the speed's marginal over the step, a Brownian motion from the source's
         // distance s0 to the line whose mean end the drift moves by m (from the system's torques, through the
         // transition's mean), reflected at the line with the pause (docs/path-integration.md 6.4). Each
-        // reflected column gets the image of this marginal's reflected transition over its mirror image, so
-        // that the columns' image integrates over x to the marginal's exactly.
+        // reflected column keeps its mirror image and adds its free kernel times the marginal's correction
+        // D(y) (reflected_correction), so that the columns integrate over x to the marginal's exact reflected
+        // transition; the column's share on the line keeps it conserved.
         const bool drift_aware = stick_ && options_.reflect_unheld && options_.reflection_drift;
         ReflectedStep marginal;
-        double touch = 0.0, log_marginal_at_line = 0.0;
+        double touch = 0.0;
         if (drift_aware) {
-          const double var_v = gauss[j].var_v * widen, mean = line_v - k.mean_v;
           marginal.start = line_v - source.v;
           marginal.drift = source.v - k.mean_v;
-          marginal.sigma = std::sqrt(var_v);
-          if (reflected_step_valid(marginal)) {
-            touch = reflected_touch_probability(marginal);
-            log_marginal_at_line = std::log(inv_sqrt_2pi / marginal.sigma) - 0.5 * mean * mean / var_v;
-          }
+          marginal.sigma = std::sqrt(gauss[j].var_v * widen);
+          if (reflected_step_valid(marginal)) touch = reflected_touch_probability(marginal);
         }
         // A path from near the line touches it even where the column's chord stays below it (a source on the
         // line: always); below the kernel's own truncation level the image is left out as the kernel's tails are.
@@ -606,10 +603,13 @@ StepReport PathIntegrator::step(double tau) {
           ++unit.fallbacks;
           return false;
         };
-        // The clipped share of the marginal, spread over the columns as the joint density at the line.
-        auto clipped_in_column = [&](const ReflectedStep& r, double column_mean) {
-          const double log_column_at_line = std::log(k.g_norm) - column_mean * column_mean * k.inv_two_s2;
-          return reflected_clipped_share(r) * std::exp(log_column_at_line - log_marginal_at_line);
+        // The marginal's clipped share over its free part beyond the line: each reflected column puts this share
+        // of its own free part beyond the line onto the line (for m = 0, 2 kappa / (1 + kappa) as before).
+        const double marginal_beyond = normal_below(-(marginal.start + marginal.drift) / marginal.sigma);
+        // (max: the share is -(1 - kappa) B / c, of order e^{-(s0 + m)^2 / (2 sigma^2)}, where nothing reaches
+        // the line, and may round below zero.)
+        auto clipped_ratio = [&](const ReflectedStep& r) {
+          return marginal_beyond > 0.0 ? std::max(0.0, reflected_clipped_share(r)) / marginal_beyond : 0.0;
         };
         const std::size_t lo = all ? 0 : grid.first_x_node_at_or_above(k.mean_x - radius * k.sx * (1.0 + margin));
         const std::size_t hi = all ? nx : grid.first_x_node_at_or_above(k.mean_x + radius * k.sx * (1.0 + margin));
@@ -633,8 +633,7 @@ StepReport PathIntegrator::step(double tau) {
             if (!column_of(k, grid.x()[a], c)) continue;  // the column's chord (for the tails) is empty
             ReflectedStep step;
             const bool drifted = drift_aware && reflect && (c.high > col_top || touches) && column_step(a, step);
-            // norm e^{-z2 / 2}: the 2-D density's factor of the column, times the conditional Gaussian's exponent.
-            const double column_norm = norm * std::exp(-0.5 * c.z2);
+            const double clipped_per_free_above = drifted ? clipped_ratio(step) : 0.0;
             auto distance_at = [&](double v) {
               const double ddv = v - k.mean_v;
               return pxx * ddx * ddx + 2.0 * pxv * ddx * ddv + pvv * ddv * ddv;
@@ -643,10 +642,9 @@ StepReport PathIntegrator::step(double tau) {
               const double direct = distance_at(grid.v()[b]), mirror = distance_at(2.0 * col_top - grid.v()[b]);
               const bool inside = direct <= radius * radius, mirrored = mirror <= radius * radius;
               double g = inside ? norm * std::exp(-0.5 * direct) : 0.0;
-              if (drifted && (inside || mirrored))
-                g += column_norm * reflected_image(step, col_top - grid.v()[b], col_top - c.mu, k.inv_two_s2);
-              else if (!drifted && reflect && mirrored)
-                g += mirror_kept[a] * norm * std::exp(-0.5 * mirror);
+              if (reflect && mirrored) g += mirror_kept[a] * norm * std::exp(-0.5 * mirror);
+              if (drifted && inside)
+                g += reflected_correction(step, col_top - grid.v()[b], std::log(norm) - 0.5 * direct);
               return g;
             };
             std::size_t c0 = col_end, c1 = col_end;
@@ -656,26 +654,36 @@ StepReport PathIntegrator::step(double tau) {
                 c1 = b + 1;
               }
             if (c0 == col_end) c0 = c1 = 0;
+            double above, below;
+            column_tails(k, c, spec.v_min, col_top, above, below);
+            const double free_above = above;
+            if (reflect) above *= 1.0 - mirror_kept[a];  // the rest is carried by the mirror image in `column`
             double column = 0.0;
             const std::size_t offset = scratch.size();
             for (std::size_t b = c0; b < c1; ++b) {
               scratch.push_back(value(b) / c.fx);
               column += grid.wv()[b] * scratch.back();
             }
+            if (drifted) above = free_above * clipped_per_free_above;
             const double moved = bridged && !reflect
                                      ? bridge_column(scratch.data() + offset, grid.v().data() + c0,
                                                      grid.wv().data() + c0, c1 - c0, top, d0, spread, bulge)
                                      : 0.0;
-            double above, below;
-            column_tails(k, c, spec.v_min, col_top, above, below);
-            if (drifted)  // the image carries the part beyond the line but the clipped share
-              above = clipped_in_column(step, col_top - c.mu);
-            else if (reflect)
-              above *= 1.0 - mirror_kept[a];  // the rest is carried by the mirror image in `column`
             Z += grid.wx()[a] * c.fx * (column + above + below);
             cols.push_back(Col{a, c0, c1, c.fx, above, below, moved});
           }
         }
+        // A reflected column's values: the kernel inside its chord plus the kept mirror image inside the mirrored
+        // chord.
+        auto fill_reflected = [&](double* out, const double* vn, std::size_t count, const Column& c, double col_top,
+                                  double kept) {
+          const double reach = c.half_chord * k.s, mu = c.mu, inv = k.inv_two_s2, norm = k.g_norm;
+          for (std::size_t b = 0; b < count; ++b) {
+            const double d = vn[b] - mu, m = 2.0 * col_top - vn[b] - mu;
+            out[b] = (std::abs(d) <= reach ? norm * std::exp(-d * d * inv) : 0.0) +
+                     (std::abs(m) <= reach ? kept * norm * std::exp(-m * m * inv) : 0.0);
+          }
+        };
         for (std::size_t a = lo; a < hi && !all; ++a) {
           Column c;
           if (!column_of(k, grid.x()[a], c)) continue;
@@ -699,15 +707,16 @@ StepReport PathIntegrator::step(double tau) {
           if (reflect) {
             // Few columns (those near the leave point that reach the line): each value directly, the kernel inside
             // its chord plus the mirror image inside the mirrored chord.
-            const double reach = c.half_chord * k.s, kept = mirror_kept[a];
-            for (std::size_t b = 0; b < count; ++b) {
-              const double d = vn[b] - mu, m = 2.0 * col_top - vn[b] - mu;
-              const bool inside = std::abs(d) <= reach, mirrored = std::abs(m) <= reach;
-              g[b] = inside ? norm * std::exp(-d * d * inv) : 0.0;
-              if (drifted && (inside || mirrored))
-                g[b] += norm * reflected_image(step, col_top - vn[b], col_top - mu, inv);
-              else if (!drifted && mirrored)
-                g[b] += kept * norm * std::exp(-m * m * inv);
+            // With Options::reflection_drift the free kernel inside its chord also gets the drift's correction.
+            fill_reflected(g, vn, count, c, col_top, mirror_kept[a]);
+            if (drifted) {
+              const double reach = c.half_chord * k.s;
+              const double log_norm = std::log(norm);
+              for (std::size_t b = 0; b < count; ++b) {
+                const double d = vn[b] - mu;
+                if (std::abs(d) > reach) continue;
+                g[b] += reflected_correction(step, col_top - vn[b], log_norm - d * d * inv);
+              }
             }
           } else if (count <= 2 * order) {
             for (std::size_t b = 0; b < count; ++b) {
@@ -739,8 +748,8 @@ StepReport PathIntegrator::step(double tau) {
           const double moved = bridged && !unheld ? bridge_column(g, vn, wv, count, top, d0, spread, bulge) : 0.0;
           double above, below;
           column_tails(k, c, spec.v_min, col_top, above, below);
-          if (drifted)  // the image in g carries the part beyond the line but the clipped share
-            above = clipped_in_column(step, col_top - mu);
+          if (drifted)
+            above *= clipped_ratio(step);
           else if (reflect)
             above *= 1.0 - mirror_kept[a];  // the rest is carried by the mirror image in g
           Z += grid.wx()[a] * c.fx * (column + above + below);

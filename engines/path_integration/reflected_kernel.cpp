@@ -38,23 +38,24 @@ bool reflected_step_valid(const ReflectedStep& r) {
 // z = (s0 + y + beta) / sigma, phi the N(0, sigma^2) density:
 //     touched(y) = (2 / c) E(y) - (2 beta / (c sigma^2)) C(y) Phi(-z),    E(y) = e^{-2 m s0 / sigma^2} phi(y + s0 - m),
 // and the untouched ones end with phi(y - s0 - m) - E(y) (the reflection principle; the drift's likelihood ratio
-// cancels in the bridge), so the image is touched(y) - E(y). Divided by the mirror image phi(y + s0 + m):
-//     E / phi(y + s0 + m) = e^{2 m y / sigma^2},  C Phi(-z) / phi(y + s0 + m) = sigma sqrt(2 pi) e^{2 m y / sigma^2}
-//     e^{z^2 / 2} Phi(-z),
-// so image / mirror = e^{2 m y / sigma^2} [(1 - kappa) / (1 + kappa) - (2 beta / (c sigma)) sqrt(2 pi) e^{z^2/2}
-// Phi(-z)]. With kappa = 0 this is the exact transition of the reflected Brownian motion with drift,
+// cancels in the bridge). Relative to the free kernel phi(y - s0 - m): E / free = e^{-2 s0 y / sigma^2} and
+// C Phi(-z) / free = sigma sqrt(2 pi) e^{-2 s0 y / sigma^2} e^{z^2 / 2} Phi(-z), so reflected / free =
+// 1 + e^{-2 s0 y / sigma^2} [(2 / c - 1) - (2 beta / (c sigma)) sqrt(2 pi) e^{z^2 / 2} Phi(-z)], and the mirror
+// image k phi(y + s0 + m) is k e^{-2 (s0 + m) y / sigma^2} times the free kernel. With kappa = 0 this is the exact
+// transition of the reflected Brownian motion with drift (seed eq 4.22 with the drift frozen over the step),
 // phi(y - s0 - m) + e^{-2 mu s0 / G} phi(y + s0 - m) - (2 mu / G) e^{2 mu y / G} Phi(-(y + s0 + m) / sigma).
-double reflected_image(const ReflectedStep& r, double y, double column_mean, double inv_two_s2) {
+double reflected_correction(const ReflectedStep& r, double y, double log_free) {
   const double s2 = r.sigma * r.sigma;
   const double c = 1.0 + r.pause;
   const double beta = r.drift * (1.0 - r.pause) / c;
   const double z = (r.start + y + beta) / r.sigma;
-  const double mirror = -(y + column_mean) * (y + column_mean) * inv_two_s2 + 2.0 * r.drift * y / s2;
   double log_factor = 0.0;
   const double tail = scaled_upper_tail(z, log_factor);
   const double kept = (1.0 - r.pause) / c;
   const double pushed = 2.0 * beta / (c * r.sigma) * std::sqrt(2.0 * std::numbers::pi) * tail;
-  return kept * std::exp(mirror) - pushed * std::exp(mirror + log_factor);
+  const double touched = log_free - 2.0 * r.start * y / s2;
+  return kept * std::exp(touched) - pushed * std::exp(touched + log_factor) -
+         kept * std::exp(log_free - 2.0 * (r.start + r.drift) * y / s2);
 }
 
 namespace {

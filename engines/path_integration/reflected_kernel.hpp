@@ -21,14 +21,16 @@ struct ReflectedStep {
 /// the mirror image about the line and counts the fallback.
 [[nodiscard]] bool reflected_step_valid(const ReflectedStep& r);
 
-/// What the drift and the pause do to the mirror image of a 2-D column: the reflected end density at distance
-/// y >= 0 is free(y) + image(y), and this returns image(y) / (norm e^{-(y + column_mean)^2 inv_two_s2}) where the
-/// column's free kernel is norm e^{-(y - column_mean)^2 inv_two_s2} (its mirror image about the line is the
-/// exponential), times that exponential, i.e. image(y) / norm. For the column of the marginal itself
-/// (column_mean = s0 + m, inv_two_s2 = 1 / (2 sigma^2)) image(y) is exact; m = 0 gives (1 - kappa) / (1 + kappa)
-/// times the mirror image (the engine's kernel before the drift was taken into account). Evaluated in log space:
-/// no factor overflows.
-[[nodiscard]] double reflected_image(const ReflectedStep& r, double y, double column_mean, double inv_two_s2);
+/// What the drift does to the reflected transition beyond the mirror image. In 1-D the reflected end density at
+/// y >= 0 is free(y) + k free(-y) + D(y) free(y), k = (1 - kappa) / (1 + kappa) the kept share of the mirror image
+/// (the engine's kernel without the drift) and
+///     D(y) = e^{-2 s0 y / sigma^2} [k - (2 beta / ((1 + kappa) sigma)) sqrt(2 pi) e^{z^2 / 2} Phi(-z)] - k e^{-2 (s0 +
+///     m) y / sigma^2},
+/// beta = m (1 - kappa) / (1 + kappa), z = (s0 + y + beta) / sigma; D = 0 for m = 0. Returns D(y) e^{log_free}
+/// (log_free: the log of the free kernel's value at y), evaluated in log space so that no factor overflows. The
+/// engine multiplies a 2-D column's free kernel by D of the speed's marginal: the columns' correction then
+/// integrates over x to the marginal's exactly.
+[[nodiscard]] double reflected_correction(const ReflectedStep& r, double y, double log_free);
 
 /// Probability that the free path touches the line within the step (the first passage of the drifted Brownian
 /// motion): Phi(-(s0 + m) / sigma) + e^{-2 m s0 / sigma^2} Phi((m - s0) / sigma).

@@ -51,7 +51,10 @@ void run(Run& r, const std::string& solver_name, std::map<std::string, drillsim:
 
 TEST_CASE("path_integration: outputs, probability balance and the exact slip Gaussians at t2..t12", "[pi]") {
   Run r;
-  run(r, "path_integration", {}, 2e-4);
+  // The free slip Gaussians are the exact transition only without the drift-aware reflection at the unheld line
+  // (from the leave point on the line every path touches it; docs/path-integration.md 6.4 moves the t2 mean x' by
+  // -6e-4 towards the fine reference), so the kernel's Gaussians are checked with the mirror image.
+  run(r, "path_integration", {{"reflection_drift", false}}, 2e-4);
   REQUIRE(r.status);
   const MemoryResults& s = r.study.sink;
   CHECK(s.at("pi.linear") == 1.0);  // Coulomb friction: the exact kernel (eqs 4.30-4.32)
