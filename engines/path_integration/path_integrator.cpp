@@ -579,9 +579,9 @@ StepReport PathIntegrator::step(double tau) {
         // Options::reflection_drift: the speed's marginal over the step, a Brownian motion from the source's
         // distance s0 to the line whose mean end the drift moves by m (from the system's torques, through the
         // transition's mean), reflected at the line with the pause (docs/path-integration.md 6.4). Each
-        // reflected column keeps its mirror image and adds its free kernel times the marginal's correction
-        // D(y) (reflected_correction), so that the columns integrate over x to the marginal's exact reflected
-        // transition; the column's share on the line keeps it conserved.
+        // reflected column's free kernel is multiplied by the marginal's 1 + D(y) (reflected_correction) in
+        // place of its mirror image, so that the columns integrate over x to the marginal's exact reflected
+        // transition; the reflected paths end at the free kernel's x given their end speed.
         const bool drift_aware = stick_ && options_.reflect_unheld && options_.reflection_drift;
         ReflectedStep marginal;
         double touch = 0.0;
@@ -642,7 +642,7 @@ StepReport PathIntegrator::step(double tau) {
               const double direct = distance_at(grid.v()[b]), mirror = distance_at(2.0 * col_top - grid.v()[b]);
               const bool inside = direct <= radius * radius, mirrored = mirror <= radius * radius;
               double g = inside ? norm * std::exp(-0.5 * direct) : 0.0;
-              if (reflect && mirrored) g += mirror_kept[a] * norm * std::exp(-0.5 * mirror);
+              if (reflect && !drifted && mirrored) g += mirror_kept[a] * norm * std::exp(-0.5 * mirror);
               if (drifted && inside)
                 g += reflected_correction(step, col_top - grid.v()[b], std::log(norm) - 0.5 * direct);
               return g;
@@ -708,7 +708,7 @@ StepReport PathIntegrator::step(double tau) {
             // Few columns (those near the leave point that reach the line): each value directly, the kernel inside
             // its chord plus the mirror image inside the mirrored chord.
             // With Options::reflection_drift the free kernel inside its chord also gets the drift's correction.
-            fill_reflected(g, vn, count, c, col_top, mirror_kept[a]);
+            fill_reflected(g, vn, count, c, col_top, drifted ? 0.0 : mirror_kept[a]);
             if (drifted) {
               const double reach = c.half_chord * k.s;
               const double log_norm = std::log(norm);

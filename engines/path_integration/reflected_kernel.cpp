@@ -40,8 +40,8 @@ bool reflected_step_valid(const ReflectedStep& r) {
 // and the untouched ones end with phi(y - s0 - m) - E(y) (the reflection principle; the drift's likelihood ratio
 // cancels in the bridge). Relative to the free kernel phi(y - s0 - m): E / free = e^{-2 s0 y / sigma^2} and
 // C Phi(-z) / free = sigma sqrt(2 pi) e^{-2 s0 y / sigma^2} e^{z^2 / 2} Phi(-z), so reflected / free =
-// 1 + e^{-2 s0 y / sigma^2} [(2 / c - 1) - (2 beta / (c sigma)) sqrt(2 pi) e^{z^2 / 2} Phi(-z)], and the mirror
-// image k phi(y + s0 + m) is k e^{-2 (s0 + m) y / sigma^2} times the free kernel. With kappa = 0 this is the exact
+// 1 + e^{-2 s0 y / sigma^2} [(2 / c - 1) - (2 beta / (c sigma)) sqrt(2 pi) e^{z^2 / 2} Phi(-z)]. With kappa = 0 this
+// is the exact
 // transition of the reflected Brownian motion with drift (seed eq 4.22 with the drift frozen over the step),
 // phi(y - s0 - m) + e^{-2 mu s0 / G} phi(y + s0 - m) - (2 mu / G) e^{2 mu y / G} Phi(-(y + s0 + m) / sigma).
 double reflected_correction(const ReflectedStep& r, double y, double log_free) {
@@ -54,8 +54,7 @@ double reflected_correction(const ReflectedStep& r, double y, double log_free) {
   const double kept = (1.0 - r.pause) / c;
   const double pushed = 2.0 * beta / (c * r.sigma) * std::sqrt(2.0 * std::numbers::pi) * tail;
   const double touched = log_free - 2.0 * r.start * y / s2;
-  return kept * std::exp(touched) - pushed * std::exp(touched + log_factor) -
-         kept * std::exp(log_free - 2.0 * (r.start + r.drift) * y / s2);
+  return kept * std::exp(touched) - pushed * std::exp(touched + log_factor);
 }
 
 namespace {

@@ -21,15 +21,14 @@ struct ReflectedStep {
 /// the mirror image about the line and counts the fallback.
 [[nodiscard]] bool reflected_step_valid(const ReflectedStep& r);
 
-/// What the drift does to the reflected transition beyond the mirror image. In 1-D the reflected end density at
-/// y >= 0 is free(y) + k free(-y) + D(y) free(y), k = (1 - kappa) / (1 + kappa) the kept share of the mirror image
-/// (the engine's kernel without the drift) and
-///     D(y) = e^{-2 s0 y / sigma^2} [k - (2 beta / ((1 + kappa) sigma)) sqrt(2 pi) e^{z^2 / 2} Phi(-z)] - k e^{-2 (s0 +
-///     m) y / sigma^2},
-/// beta = m (1 - kappa) / (1 + kappa), z = (s0 + y + beta) / sigma; D = 0 for m = 0. Returns D(y) e^{log_free}
-/// (log_free: the log of the free kernel's value at y), evaluated in log space so that no factor overflows. The
-/// engine multiplies a 2-D column's free kernel by D of the speed's marginal: the columns' correction then
-/// integrates over x to the marginal's exactly.
+/// The reflected transition relative to the free one. In 1-D the reflected end density at y >= 0 is
+/// free(y) (1 + D(y)) with
+///     D(y) = e^{-2 s0 y / sigma^2} [k - (2 beta / ((1 + kappa) sigma)) sqrt(2 pi) e^{z^2 / 2} Phi(-z)],
+/// k = (1 - kappa) / (1 + kappa), beta = m (1 - kappa) / (1 + kappa), z = (s0 + y + beta) / sigma; for m = 0,
+/// free(y) D(y) = k free(-y), the kept mirror image. Returns D(y) e^{log_free} (log_free: the log of the free
+/// kernel's value at y), in log space so that no factor overflows. The engine multiplies each 2-D column's free
+/// kernel by 1 + D of the speed's marginal: the columns then integrate over x to the marginal's exact reflected
+/// transition, and no value is negative (1 + D >= 0 as a ratio of densities).
 [[nodiscard]] double reflected_correction(const ReflectedStep& r, double y, double log_free);
 
 /// Probability that the free path touches the line within the step (the first passage of the drifted Brownian
