@@ -1,8 +1,8 @@
 // [pi][long] The path integration against the fine references of tests/pi/fine_reference.csv (docs/path-integration.md
-// 6.2): what agrees within 2 standard errors today, asserted; what does not (the t2 moments and the t13 stick mass
-// of both laws) is documented there with its measured z and is not asserted here. The Coulomb
-// base case on the seed grid, one step per marked interval (the shipped config's PI): 0.7 s in Release, several under
-// the sanitizers, so "long:" (the pause has its short test in test_pi_reflection.cpp).
+// 6.2, 6.4): what agrees within 2 standard errors, asserted; what does not (one step from the leave point: the t2 x
+// moments) is documented there with its measured z and is not asserted here. The Coulomb base case on the seed
+// grid, one step per marked interval (the shipped config's PI), and both laws with 8 release sub-steps: several
+// seconds, so "long:" (the reflection has its short tests in test_pi_reflection.cpp).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
@@ -44,9 +44,15 @@ std::map<std::string, FineReference> read_fine_references() {
   return out;
 }
 
+/// The mc19 reference's standard error (200,000 paths) scaled to 40,000 samples, the Monte Carlo's sample count.
+double mc19_se_of_40000(const std::map<std::string, FineReference>& refs, const std::string& law) {
+  return refs.at(law + ",13,stick_mass_mc19").se * std::sqrt(200000.0 / 40000.0);
+}
+
 }  // namespace
 
-TEST_CASE("long: PI against the fine references: Coulomb stick mass at t2..t12 within 2 se", "[pi][long]") {
+TEST_CASE("long: PI against the fine references: Coulomb stick mass at t2..t13 and t2 speed moments within 2 se",
+          "[pi][long]") {
   const auto refs = read_fine_references();
   REQUIRE(refs.count("coulomb,2-12,stick_mass") == 1);
   FakeStudy study;
@@ -61,6 +67,49 @@ TEST_CASE("long: PI against the fine references: Coulomb stick mass at t2..t12 w
   const auto& mass = column(study.sink.table_named("pi/marked_points"), "stick_mass");
   const FineReference early = refs.at("coulomb,2-12,stick_mass");
   for (std::size_t k = 2; k <= 12; ++k) CHECK(std::abs(mass[k] - early.value) < 2.0 * early.se);
-  // t13 is NOT asserted: the PI's 0.5144 is 1.2 se below the 0.0003 s run (0.5173) but 2.6 se (of 40,000 samples)
-  // below the mc19 reference (0.52087, docs/path-integration.md 6.2).
+  // With the drift-aware reflection (docs/path-integration.md 6.4) the t13 stick mass (0.5176: z = -1.3 in
+  // 40,000-sample se against mc19) and the t2 speed moments agree too. Not asserted: the t2 mean x (z = +8.3) and
+  // std x (+3.3), which one step from the leave point cannot resolve (8 release sub-steps do, below).
+  CHECK(std::abs(mass[13] - refs.at("coulomb,13,stick_mass_mc19").value) < 2.0 * mc19_se_of_40000(refs, "coulomb"));
+  const auto& marks = study.sink.table_named("pi/marked_points");
+  for (const std::string q : {"mean_v", "std_v"}) {
+    const FineReference r = refs.at("coulomb,2," + q);
+    INFO(q << " = " << column(marks, q)[2] << " against " << r.value << " +- " << r.se);
+    CHECK(std::abs(column(marks, q)[2] - r.value) < 2.0 * r.se);
+  }
+}
+
+TEST_CASE(
+    "long: PI with 8 release sub-steps against the fine references: t2 moments and t1..t13 stick mass "
+    "within 2 se, both friction laws",
+    "[pi][long]") {
+  const auto refs = read_fine_references();
+  for (const std::string law : {"coulomb", "exponential"}) {
+    INFO(law);
+    FakeStudy study;
+    Components c = base_case();
+    study.single["model"] = c.model;
+    study.single["bit_rock"] = c.bit;
+    study.single["friction"] =
+        law == "coulomb"
+            ? c.friction
+            : make_plugin<drillsim::FrictionLaw>(
+                  "exponential", {{"stick_tolerance", tolerance_rad_s(0.003, text_omega_n())}, {"decay", 0.3}});
+    study.random.emplace_back("kinetic_friction", make_plugin<drillsim::RandomInput>("white_noise", {{"S0", 2e-4}}));
+    const drillsim::Status status =
+        make_plugin<drillsim::Solver>("path_integration", {{"stick_line_crossings", true}, {"release_substeps", 8}})
+            ->run(study);
+    REQUIRE(status);
+    const auto& marks = study.sink.table_named("pi/marked_points");
+    for (const std::string q : {"mean_x", "std_x", "mean_v", "std_v"}) {
+      const FineReference r = refs.at(law + ",2," + q);
+      INFO(q << " = " << column(marks, q)[2] << " against " << r.value << " +- " << r.se);
+      CHECK(std::abs(column(marks, q)[2] - r.value) < 2.0 * r.se);
+    }
+    const auto& mass = column(marks, "stick_mass");
+    const FineReference early = refs.at(law + ",2-12,stick_mass");
+    for (std::size_t k = 2; k <= 12; ++k) CHECK(std::abs(mass[k] - early.value) < 2.0 * early.se);
+    INFO("t13 stick mass " << mass[13]);
+    CHECK(std::abs(mass[13] - refs.at(law + ",13,stick_mass_mc19").value) < 2.0 * mc19_se_of_40000(refs, law));
+  }
 }
