@@ -66,13 +66,10 @@ TEST_CASE("long: with crossings counted, MC at the base step and PI agree with M
   CAPTURE(reference, mc, path, se);
   CHECK(std::abs(mc - reference) < 2.0 * std::sqrt(2.0) * se);  // two runs: the difference has sqrt(2) se
   // The path integration is deterministic: only the reference's error counts. With the curved bridge
-  // (Options::bridge_curvature) it gives 0.5144 at one step per marked interval: 0.0062 (2.5 se) below this
-  // reference's 0.5206 and 0.0044 (1.8 se) below the CLI's 0.0003 s run; with the frozen-drift bridge 0.5127,
-  // without any correction 0.4965 (9.6 se; docs/path-integration.md 6.1). The issue's 2 se is reached against
-  // one fine reference and not the other. The bound asserts what is measured (below the reference, by less
-  // than 4 se), so that a regression of either shows.
-  CHECK(path < reference);
-  CHECK(reference - path < 4.0 * se);
+  // (Options::bridge_curvature) and the drift-aware reflection (docs/path-integration.md 6.4) it gives 0.5176 at
+  // one step per marked interval: 0.003 (1.2 se) below this reference's 0.5206 (with the mirror image 0.5144,
+  // 2.5 se; with the frozen-drift bridge 0.5127, without any crossing correction 0.4965, 9.6 se, section 6.1).
+  CHECK(std::abs(reference - path) < 2.0 * se);
   for (std::size_t k = 2; k <= 12; ++k) {  // t0, t1: all on the line
     const std::string name = std::string("point_") + (k < 10 ? "0" : "") + std::to_string(k);
     CHECK(c.at("mc.stick_mass." + name) < 1e-3);

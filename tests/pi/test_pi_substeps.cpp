@@ -38,10 +38,14 @@ void run_substeps(SubstepRun& r, std::map<std::string, drillsim::Value> solver, 
 /// The first two marked intervals (t1 -> t3) on a grid around them: x nodes at most 5.4e-4 apart against
 /// sigma_x = 4.5e-4 of a quarter interval, v nodes at most 4e-3 apart against sigma_v|x = 5e-3. The density
 /// leaves this grid after t3 (through v_min), so the outflow limit is lifted and only t2, t3 are compared.
+/// With the mirror image at the unheld line (reflection_drift = false): the drift-aware reflection freezes the
+/// drift over a step and places a reflected path at its free x, so its sub-steps converge (towards the fine
+/// reference, docs/path-integration.md 6.4: t2 mean x 2.693343 at one step, 2.693205 at 16) instead of agreeing
+/// with the one exact step this test checks the quadrature against.
 std::map<std::string, drillsim::Value> window(std::int64_t substeps) {
-  return {{"x_min", 2.55},        {"x_max", 2.8},      {"x_cells", std::int64_t{160}},
-          {"v_min", -0.2},        {"v_max", 0.45},     {"v_cells", std::int64_t{55}},
-          {"substeps", substeps}, {"max_outside", 1.0}};
+  return {{"x_min", 2.55},        {"x_max", 2.8},       {"x_cells", std::int64_t{160}},
+          {"v_min", -0.2},        {"v_max", 0.45},      {"v_cells", std::int64_t{55}},
+          {"substeps", substeps}, {"max_outside", 1.0}, {"reflection_drift", false}};
 }
 
 }  // namespace
