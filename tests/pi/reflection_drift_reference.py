@@ -9,7 +9,8 @@
 2. The clipped share ("atom") and the mean end of the Monte Carlo solver's reflection with the pause (block_simulation
    reflect_at_zero: free end s ~ N(s0 + m1, s^2), bridge minimum by one uniform, end max(0, s + L - kappa L)) by
    2,000,000 draws, against closed forms for the drifted reflection with the pause (docs/path-integration.md 6.2;
-   derived there for a drift-aware PI kernel that is NOT in the engine: a first version failed the 2-D tests).
+   derived there for the drift-aware PI kernel, engines/path_integration/reflected_kernel, section 6.4; its unit test
+   tests/pi/test_pi_reflected_kernel.cpp asserts these four cases' clipped share and mean end).
 Usage: /usr/bin/python3 tests/pi/reflection_drift_reference.py   (numpy, scipy; about a minute)
 """
 import numpy as np
