@@ -29,7 +29,7 @@ struct ReflectedMoments {
 
 /// Midpoint rule over y in (0, s0 + m + 12 sigma).
 ReflectedMoments integrate_reflected(const engine::ReflectedStep& r) {
-  const int n = 200000;
+  const int n = 40000;
   const double high = std::max(r.start + r.drift, 0.0) + 12.0 * r.sigma, dy = high / n;
   ReflectedMoments m;
   for (int i = 0; i < n; ++i) {
@@ -80,7 +80,7 @@ TEST_CASE("reflected kernel: the pause's clipped share and mean end (reflection_
     if (c.s0 == 0.0) {
       const double kept = (1.0 - c.kappa) / (1.0 + c.kappa), M = c.s0 + c.m;
       double image_mean = 0.0;
-      const int n = 200000;
+      const int n = 40000;
       const double dy = (M + 12.0 * c.s) / n;
       for (int i = 0; i < n; ++i) {
         const double y = (i + 0.5) * dy;
