@@ -10,6 +10,7 @@
 #include <string>
 
 #include "fast_exp.hpp"
+#include "reflected_kernel.hpp"
 
 namespace drillsim::path_integration {
 
@@ -104,13 +105,6 @@ void column_tails(const KernelShape& k, const Column& c, double bottom, double t
 /// Mass of N(mean, sx) below x_min and above x_max: it leaves the grid sideways.
 double outflow_below(const KernelShape& k, double x_min) { return normal_below((x_min - k.mean_x) / k.sx); }
 double outflow_above(const KernelShape& k, double x_max) { return normal_below(-(x_max - k.mean_x) / k.sx); }
-
-/// exp(y^2) erfc(y) for y >= 0 without overflow (the asymptotic series beyond y = 25, relative error < 1e-8).
-double erfc_scaled(double y) {
-  if (y < 25.0) return std::exp(y * y) * std::erfc(y);
-  const double r = 1.0 / (y * y);
-  return (1.0 - 0.5 * r + 0.75 * r * r) / (y * std::sqrt(std::numbers::pi));
-}
 
 /// E[e^{-lambda D}; D > 0] for D ~ N(mu, s^2), lambda >= 0: e^{-lambda mu + lambda^2 s^2 / 2} Phi(mu / s - lambda s),
 /// written with q = lambda s - mu / s as e^{-mu^2 / (2 s^2)} e^{q^2 / 2} Phi(-q) so that no factor overflows.
@@ -454,7 +448,7 @@ StepReport PathIntegrator::step(double tau) {
   // the touched paths end at y = s + (1 - kappa) l > 0 with the density 2 phi(s0 + y) / (1 + kappa) (without the
   // pause 2 phi(s0 + y), the image), and 2 kappa / (1 + kappa) of the free kernel's part beyond the line ends below
   // y = 0, clipped onto the line (docs/path-integration.md 6.2).
-  std::vector<double> mirror_kept(nx, 1.0);
+  std::vector<double> mirror_kept(nx, 1.0), column_pause(nx, 0.0);
   if (stick_ && options_.reflect_unheld && options_.reflection_pause)
     for (std::size_t a = 0; a < nx; ++a) {
       if (!reflects(grid.x()[a])) continue;
@@ -465,6 +459,7 @@ StepReport PathIntegrator::step(double tau) {
       // an image (docs/path-integration.md 7).
       if (!(kappa > 0.0)) continue;
       mirror_kept[a] = (1.0 - kappa) / (1.0 + kappa);
+      column_pause[a] = kappa;
     }
 
   // 1. Sources: the grid nodes carrying probability, then the point masses, then stuck mass released in
@@ -519,6 +514,7 @@ StepReport PathIntegrator::step(double tau) {
     double outflow = 0.0;
     double out[bound_count] = {};
     double unresolved = 0.0;
+    std::size_t fallbacks = 0;
   };
   std::vector<Unit> parts(units);
   const double radius = options_.truncation;
@@ -580,6 +576,41 @@ StepReport PathIntegrator::step(double tau) {
         const double spread = system_->noise_intensity() * (tau - source.delay);
         // The mean path's bulge off its chord at mid-step (Options::bridge_curvature; 0 for a constant drift).
         const double bulge = bridged && !midpoint.empty() ? midpoint[j] - 0.5 * (source.v + gauss[j].mean_v) : 0.0;
+        // Options::reflection_drift: the speed's marginal over the step, a Brownian motion from the source's
+        // distance s0 to the line whose mean end the drift moves by m (from the system's torques, through the
+        // transition's mean), reflected at the line with the pause (docs/path-integration.md 6.4). Each
+        // reflected column's free kernel is multiplied by the marginal's 1 + D(y) (reflected_correction) in
+        // place of its mirror image, so that the columns integrate over x to the marginal's exact reflected
+        // transition; the reflected paths end at the free kernel's x given their end speed.
+        const bool drift_aware = stick_ && options_.reflect_unheld && options_.reflection_drift;
+        ReflectedStep marginal;
+        double touch = 0.0;
+        if (drift_aware) {
+          marginal.start = line_v - source.v;
+          marginal.drift = source.v - k.mean_v;
+          marginal.sigma = std::sqrt(gauss[j].var_v * widen);
+          if (reflected_step_valid(marginal)) touch = reflected_touch_probability(marginal);
+        }
+        // A path from near the line touches it even where the column's chord stays below it (a source on the
+        // line: always); below the kernel's own truncation level the image is left out as the kernel's tails are.
+        const bool touches = touch >= normal_below(-radius);
+        // The column's reflected step (the marginal with the column's pause); false where the formula does not
+        // hold: the mirror image about the line is used and counted.
+        auto column_step = [&](std::size_t a, ReflectedStep& r) {
+          r = marginal;
+          r.pause = column_pause[a];
+          if (reflected_step_valid(r)) return true;
+          ++unit.fallbacks;
+          return false;
+        };
+        // The marginal's clipped share over its free part beyond the line: each reflected column puts this share
+        // of its own free part beyond the line onto the line (for m = 0, 2 kappa / (1 + kappa) as before).
+        const double marginal_beyond = normal_below(-(marginal.start + marginal.drift) / marginal.sigma);
+        // (max: the share is -(1 - kappa) B / c, of order e^{-(s0 + m)^2 / (2 sigma^2)}, where nothing reaches
+        // the line, and may round below zero.)
+        auto clipped_ratio = [&](const ReflectedStep& r) {
+          return marginal_beyond > 0.0 ? std::max(0.0, reflected_clipped_share(r)) / marginal_beyond : 0.0;
+        };
         const std::size_t lo = all ? 0 : grid.first_x_node_at_or_above(k.mean_x - radius * k.sx * (1.0 + margin));
         const std::size_t hi = all ? nx : grid.first_x_node_at_or_above(k.mean_x + radius * k.sx * (1.0 + margin));
         scratch.clear();
@@ -598,42 +629,61 @@ StepReport PathIntegrator::step(double tau) {
             const bool reflect = reflects(grid.x()[a]);
             const double col_top = reflect ? line_v : top;
             const std::size_t col_end = reflect ? b_line : b_top;
+            Column c;
+            if (!column_of(k, grid.x()[a], c)) continue;  // the column's chord (for the tails) is empty
+            ReflectedStep step;
+            const bool drifted = drift_aware && reflect && (c.high > col_top || touches) && column_step(a, step);
+            const double clipped_per_free_above = drifted ? clipped_ratio(step) : 0.0;
             auto distance_at = [&](double v) {
               const double ddv = v - k.mean_v;
               return pxx * ddx * ddx + 2.0 * pxv * ddx * ddv + pvv * ddv * ddv;
             };
             auto value = [&](std::size_t b) {  // the kernel, plus its mirror image about the line if reflected
               const double direct = distance_at(grid.v()[b]), mirror = distance_at(2.0 * col_top - grid.v()[b]);
-              double g = direct <= radius * radius ? norm * std::exp(-0.5 * direct) : 0.0;
-              if (reflect && mirror <= radius * radius) g += mirror_kept[a] * norm * std::exp(-0.5 * mirror);
+              const bool inside = direct <= radius * radius, mirrored = mirror <= radius * radius;
+              double g = inside ? norm * std::exp(-0.5 * direct) : 0.0;
+              if (reflect && !drifted && mirrored) g += mirror_kept[a] * norm * std::exp(-0.5 * mirror);
+              if (drifted && inside)
+                g += reflected_correction(step, col_top - grid.v()[b], std::log(norm) - 0.5 * direct);
               return g;
             };
             std::size_t c0 = col_end, c1 = col_end;
             for (std::size_t b = 0; b < col_end; ++b)
-              if (value(b) > 0.0) {
+              if (value(b) != 0.0) {
                 if (c0 == col_end) c0 = b;
                 c1 = b + 1;
               }
-            Column c;
-            if (!column_of(k, grid.x()[a], c)) continue;  // the column's chord (for the tails) is empty
             if (c0 == col_end) c0 = c1 = 0;
+            double above, below;
+            column_tails(k, c, spec.v_min, col_top, above, below);
+            const double free_above = above;
+            if (reflect) above *= 1.0 - mirror_kept[a];  // the rest is carried by the mirror image in `column`
             double column = 0.0;
             const std::size_t offset = scratch.size();
             for (std::size_t b = c0; b < c1; ++b) {
               scratch.push_back(value(b) / c.fx);
               column += grid.wv()[b] * scratch.back();
             }
+            if (drifted) above = free_above * clipped_per_free_above;
             const double moved = bridged && !reflect
                                      ? bridge_column(scratch.data() + offset, grid.v().data() + c0,
                                                      grid.wv().data() + c0, c1 - c0, top, d0, spread, bulge)
                                      : 0.0;
-            double above, below;
-            column_tails(k, c, spec.v_min, col_top, above, below);
-            if (reflect) above *= 1.0 - mirror_kept[a];  // the rest is carried by the mirror image in `column`
             Z += grid.wx()[a] * c.fx * (column + above + below);
             cols.push_back(Col{a, c0, c1, c.fx, above, below, moved});
           }
         }
+        // A reflected column's values: the kernel inside its chord plus the kept mirror image inside the mirrored
+        // chord.
+        auto fill_reflected = [&](double* out, const double* vn, std::size_t count, const Column& c, double col_top,
+                                  double kept) {
+          const double reach = c.half_chord * k.s, mu = c.mu, inv = k.inv_two_s2, norm = k.g_norm;
+          for (std::size_t b = 0; b < count; ++b) {
+            const double d = vn[b] - mu, m = 2.0 * col_top - vn[b] - mu;
+            out[b] = (std::abs(d) <= reach ? norm * std::exp(-d * d * inv) : 0.0) +
+                     (std::abs(m) <= reach ? kept * norm * std::exp(-m * m * inv) : 0.0);
+          }
+        };
         for (std::size_t a = lo; a < hi && !all; ++a) {
           Column c;
           if (!column_of(k, grid.x()[a], c)) continue;
@@ -641,7 +691,9 @@ StepReport PathIntegrator::step(double tau) {
           // reaches down to 2 top - high.
           const bool unheld = reflects(grid.x()[a]);
           const double col_top = unheld ? line_v : top;
-          const bool reflect = unheld && c.high > col_top;
+          ReflectedStep step;
+          const bool drifted = drift_aware && unheld && (c.high > col_top || touches) && column_step(a, step);
+          const bool reflect = drifted || (unheld && c.high > col_top);
           const double low = reflect ? std::min(c.low, 2.0 * col_top - c.high) : c.low;
           const std::size_t c0 = grid.first_v_node_at_or_above(std::max(low, spec.v_min));
           const std::size_t c1 = std::max(c0, std::min(unheld ? b_line : b_top, grid.first_v_node_above(c.high)));
@@ -655,11 +707,16 @@ StepReport PathIntegrator::step(double tau) {
           if (reflect) {
             // Few columns (those near the leave point that reach the line): each value directly, the kernel inside
             // its chord plus the mirror image inside the mirrored chord.
-            const double reach = c.half_chord * k.s, kept = mirror_kept[a];
-            for (std::size_t b = 0; b < count; ++b) {
-              const double d = vn[b] - mu, m = 2.0 * col_top - vn[b] - mu;
-              g[b] = (std::abs(d) <= reach ? norm * std::exp(-d * d * inv) : 0.0) +
-                     (std::abs(m) <= reach ? kept * norm * std::exp(-m * m * inv) : 0.0);
+            // With Options::reflection_drift the free kernel inside its chord also gets the drift's correction.
+            fill_reflected(g, vn, count, c, col_top, drifted ? 0.0 : mirror_kept[a]);
+            if (drifted) {
+              const double reach = c.half_chord * k.s;
+              const double log_norm = std::log(norm);
+              for (std::size_t b = 0; b < count; ++b) {
+                const double d = vn[b] - mu;
+                if (std::abs(d) > reach) continue;
+                g[b] += reflected_correction(step, col_top - vn[b], log_norm - d * d * inv);
+              }
             }
           } else if (count <= 2 * order) {
             for (std::size_t b = 0; b < count; ++b) {
@@ -691,7 +748,10 @@ StepReport PathIntegrator::step(double tau) {
           const double moved = bridged && !unheld ? bridge_column(g, vn, wv, count, top, d0, spread, bulge) : 0.0;
           double above, below;
           column_tails(k, c, spec.v_min, col_top, above, below);
-          if (reflect) above *= 1.0 - mirror_kept[a];  // the rest is carried by the mirror image in g
+          if (drifted)
+            above *= clipped_ratio(step);
+          else if (reflect)
+            above *= 1.0 - mirror_kept[a];  // the rest is carried by the mirror image in g
           Z += grid.wx()[a] * c.fx * (column + above + below);
           cols.push_back(Col{a, c0, c1, c.fx, above, below, moved});
         }
@@ -751,6 +811,7 @@ StepReport PathIntegrator::step(double tau) {
     outflow_ += unit.outflow;
     for (std::size_t side = 0; side < bound_count; ++side) outflow_by_bound_[side] += unit.out[side];
     unresolved_ += unit.unresolved;
+    reflection_fallbacks_ += unit.fallbacks;
   }
 
   // 5. Mass dragged onto the stick line either slips on (released) or sticks.
