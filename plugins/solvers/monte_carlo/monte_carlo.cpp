@@ -35,6 +35,7 @@
 #include "engines/model/moment_keys.hpp"
 #include "engines/model/stationary_reference.hpp"
 #include "engines/model/structural_stepping.hpp"
+#include "leave_stick.hpp"
 
 namespace {
 
@@ -76,11 +77,19 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                          "slip_only: contact forces without a stick state (white noise on the contact DOF only); "
                          "stick_slip: the contacts stick and slip by the seed's rule (eqs 4.10, 4.21-4.23)")
             .otherwise(std::string("slip_only")),
-        drillsim::choice("initial_state", {"rest", "steady_rotation"},
+        drillsim::choice("initial_state", {"rest", "steady_rotation", "leave_stick"},
                          "rest: every DOF at rest but the driven ones; steady_rotation (contact_model = stick_slip): "
                          "every DOF turning at the model's top speed, the string wound to carry the steady torque, "
-                         "the contacts slipping (the state a linear stability analysis perturbs)")
+                         "the contacts slipping (the state a linear stability analysis perturbs); leave_stick "
+                         "(contact_model = stick_slip, a one-DOF model with one contact): every sample on the stick "
+                         "line at t0, leaving stick at the deterministic cycle's leave instant t1 at its own static "
+                         "capacity (eq 4.23, Fig 4.4), with the state reported at the marked instants t0..t13")
             .otherwise(std::string("rest")),
+        real("leave_stick_search_duration", "s",
+             "initial_state = leave_stick: the deterministic run from rest in which the stick-slip cycle (its leave "
+             "instant t1 and slip duration) is found")
+            .above(0.0)
+            .otherwise(120.0),
     };
     drillsim::adaptive::add_parameters(schema);
     add_linear_check_parameters(schema);
@@ -129,6 +138,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         reference_(p.text("reference")),
         stick_(p.text("contact_model") == "stick_slip"),
         steady_start_(p.text("initial_state") == "steady_rotation"),
+        leave_start_(p.text("initial_state") == "leave_stick"),
+        search_duration_(p.real("leave_stick_search_duration")),
         sample_table_(p.boolean("sample_table")) {
     if (sample_table_ && p.text("contact_model") != "stick_slip")
       throw drillsim::ParameterError("sample_table",
@@ -136,6 +147,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                                      "contact_model = \"stick_slip\"");
     if (steady_start_ && !stick_)
       throw drillsim::ParameterError("initial_state", "\"steady_rotation\" needs contact_model = \"stick_slip\"");
+    if (leave_start_ && !stick_)
+      throw drillsim::ParameterError("initial_state", "\"leave_stick\" needs contact_model = \"stick_slip\"");
     width_ = values_per_sample + (stick_ ? stick_values : 0);
     steps_ = drillsim::whole_count(duration_, dt_, "dt", "the number of steps duration / dt");
     if (!(start_ < duration_))
@@ -184,6 +197,11 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     // top torque it adds; a sample whose friction differs from the law's is wound by that much more or less.
     std::vector<std::vector<double>> steady_q_per_load = {};
     std::vector<double> steady_torque_per_load = {};
+    // initial_state = leave_stick: the deterministic cycle's leave instant, the marked instants and where each falls
+    // between two steps (leave_stick.hpp); the per-sample columns of the marked states: per mark the stick flag and
+    // every DOF's coordinate and rate.
+    mc::LeaveStickPlan leave = {};
+    std::size_t marked_columns = 0;
   };
 
   /// Every rule run_checked() relies on, before any sample is drawn.
@@ -222,10 +240,11 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     if (bit_rock && steady_start_)
       report.error("initial_state",
                    "\"steady_rotation\" is not built for a bit-rock contact (its cutting torque is not in the steady "
-                   "twist); use \"rest\", or stick_slip_monte_carlo's initial_state = \"leave_stick\"");
+                   "twist); use \"rest\" or \"leave_stick\"");
     if (bit_rock && linear_check_)
       report.error("linear_check", "the linear check does not linearise a bit-rock contact's cutting torque");
     if (steady_start_ && !bit_rock) steady_state(*model, report, setup);
+    if (leave_start_ && stick_) plan_leave_stick(context, report, setup);
     if (linear_check_ && !stick_)
       report.error("linear_check", "the linear check needs contact_model = \"stick_slip\" (a friction contact)");
     const double radius = !setup.stochastic ? 0.0 : mc::step_map_radius(setup.system, setup.scheme, dt_);
@@ -241,7 +260,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     mc::set_up_reference(report, reference_, setup);
     const std::uint64_t most = adaptive_.enabled() ? adaptive_.max_samples : samples_;
     drillsim::require_memory(report, adaptive_.enabled() ? "max_samples" : "samples",
-                             8.0 * static_cast<double>(most) * width_,
+                             8.0 * static_cast<double>(most) * static_cast<double>(width_ + setup.marked_columns),
                              std::to_string(most) + " samples x " + std::to_string(width_) + " values");
   }
 
@@ -335,6 +354,95 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     // The torque the drive supplies at the top: (K q + C v)_top - b_top.
     setup.steady_torque = (s.stiffness.row(fixed) * q + s.damping.row(fixed) * v)(0) - s.load(fixed);
     steady_load_responses(s, fixed, rest, lu, setup);
+  }
+
+  /// initial_state = leave_stick: where it applies, and the deterministic cycle that places t0..t13 (leave_stick.hpp).
+  void plan_leave_stick(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
+    const std::string why = mc::leave_stick_refusal(setup.system);
+    if (!why.empty()) return report.error("initial_state", "\"leave_stick\": " + why);
+    if (!setup.stochastic)
+      return report.error("initial_state",
+                          "\"leave_stick\" runs with the stochastic schemes (stochastic_heun, euler_maruyama): a "
+                          "structural integrator holds its state at its own force instant, not at the step ends the "
+                          "marked states are read between");
+    if (context.get<drillsim::Controller>("controller") != nullptr)
+      return report.error("initial_state", "\"leave_stick\" starts a model whose top is fixed: no [controller]");
+    if (setup.rule.capacity.empty()) return;  // the stick rule was refused (reported by check_stick)
+    const Status planned =
+        mc::plan_leave_stick(setup.system, setup.rule, *setup.stepper, dt_, search_duration_, setup.leave);
+    if (!planned) return report.error("initial_state", planned.message());
+    const mc::LeaveStickPlan& plan = setup.leave;
+    if (std::abs(plan.period - plan.previous_period) > 2.0 * dt_)
+      report.warning("leave_stick_search_duration",
+                     "the deterministic stick-slip period changed from " + std::to_string(plan.previous_period) +
+                         " s to " + std::to_string(plan.period) +
+                         " s over the last two cycles of the search (not settled, or not period-1): the marked "
+                         "instants use the last cycle");
+    if (!(plan.mark_times.back() + dt_ <= duration_))
+      return report.error("duration", "duration = " + std::to_string(duration_) +
+                                          " s ends before the last marked instant t13 = t0 + " +
+                                          std::to_string(plan.mark_times.back()) + " s (rule: duration beyond it)");
+    setup.marked_columns = mc::leave_stick_marks * (1 + 2 * setup.system.dofs);
+  }
+
+  /// summary.json of the marked instants (leave_stick): at t0..t13, the stick mass (the fraction of samples in stick)
+  /// and every DOF's mean and std of coordinate and rate, each with its standard error over the samples; the stick
+  /// mass under the chapter solver's key mc.stick_mass.point_KK. Also the table `mc/marked_points`.
+  void report_marked(drillsim::StudyContext& context, const Setup& setup, const std::vector<double>& results) const {
+    auto& sink = context.results();
+    const mc::LeaveStickPlan& plan = setup.leave;
+    const drillsim::ElementModel& model = *setup.system.model;
+    sink.scalar("leave_stick.leave_time_s", plan.leave_time);
+    sink.scalar("leave_stick.start_time_s", plan.t_start);
+    sink.scalar("leave_stick.marked_interval_s", plan.delta);
+    sink.scalar("leave_stick.period_s", plan.period);
+    sink.scalar("leave_stick.slip_duration_s", plan.slip_duration);
+    const std::size_t n = setup.system.dofs, per_mark = 1 + 2 * n, ran = results.size() / width_;
+    const std::size_t base = values_per_sample + stick_values;
+    const std::vector<drillsim::DofInfo> infos = model.dofs();
+    drillsim::Table table;
+    table.name = "mc/marked_points";
+    table.doc = "Monte Carlo statistics at the marked instants t0..t13 (initial_state = leave_stick)";
+    table.columns = {{"index", "1", {}}, {"t_s", "s", {}}, {"stick_mass", "1", {}}, {"stick_mass_stderr", "1", {}}};
+    std::vector<std::string> stems;
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::string name = j < infos.size() && !infos[j].name.empty() ? infos[j].name : "dof_" + std::to_string(j);
+      const std::string u = mc::coordinate_unit(model, j);
+      for (const auto& [stem, unit] : {std::pair<std::string, std::string>{name + ".mean_" + u, u},
+                                       {name + ".std_" + u, u},
+                                       {name + ".rate_mean_" + u + "_per_s", u + "/s"},
+                                       {name + ".rate_std_" + u + "_per_s", u + "/s"}}) {
+        stems.push_back(stem);
+        table.columns.push_back({stem, unit, {}});
+        table.columns.push_back({stem + "_stderr", unit, {}});
+      }
+    }
+    std::vector<double> column(ran);
+    for (std::size_t m = 0; m < mc::leave_stick_marks; ++m) {
+      const auto values = [&](std::size_t c) {
+        for (std::size_t s = 0; s < ran; ++s) column[s] = results[s * width_ + base + m * per_mark + c];
+        return drillsim::stats::moments(column.data(), ran);
+      };
+      const std::string point = std::string(m < 10 ? "point_0" : "point_") + std::to_string(m);
+      const double p = values(0).mean, p_stderr = std::sqrt(std::max(p * (1.0 - p), 0.0) / static_cast<double>(ran));
+      sink.scalar("mc.stick_mass." + point, p);
+      sink.scalar("marked." + point + ".stick_mass_stderr", p_stderr);
+      sink.scalar("marked." + point + ".time_s", plan.mark_times[m]);
+      std::vector<double> row = {static_cast<double>(m), plan.mark_times[m], p, p_stderr};
+      for (std::size_t j = 0; j < n; ++j)
+        for (std::size_t r = 0; r < 2; ++r) {  // coordinate, rate
+          const drillsim::stats::Moments moments = values(1 + r * n + j);
+          const double estimates[] = {moments.mean, moments.mean_stderr, moments.std, moments.std_stderr};
+          for (std::size_t e = 0; e < 2; ++e) {  // mean, std
+            const std::string& stem = stems[4 * j + 2 * r + e];
+            sink.scalar("marked." + point + "." + stem, estimates[2 * e]);
+            sink.scalar("marked." + point + "." + stem + "_stderr", estimates[2 * e + 1]);
+          }
+          for (double estimate : estimates) row.push_back(estimate);
+        }
+      for (std::size_t c = 0; c < row.size(); ++c) table.columns[c].values.push_back(row[c]);
+    }
+    sink.table(std::move(table));
   }
 
   /// Per contact: the steady twist per unit load at its DOF, K^-1 e_c with the top fixed, and the top torque
@@ -498,6 +606,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     const bool process = excitation->is_process(), second = !system.first_order;
     const std::uint64_t seed = context.seed(), stream = context.stream("excitation");
     const std::uint64_t recorded = (steps_ - first_recorded_) / record_every_ + 1;
+    width_ = values_per_sample + (stick_ ? stick_values : 0) + setup.marked_columns;
 
     auto kernel = [&](std::uint64_t first, std::size_t count, double* out) -> Status {
       if (stick_) return stick_kernel(context, setup, first, count, out);
@@ -611,6 +720,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     for (std::uint64_t s = 0; s < ran; ++s) final_rate.values.push_back(results[s * width_ + window_values + 1]);
     sink.samples(std::move(final_rate));
     if (stick_) report_stick(context, setup, results);
+    if (leave_start_) report_marked(context, setup, results);
     return Status::ok();
   }
 
@@ -623,7 +733,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     const std::size_t n = system.dofs, response = setup.response, state_size = excitation->state_size();
     const bool process = excitation->is_process(), second = !system.first_order;
     const std::uint64_t recorded = (steps_ - first_recorded_) / record_every_ + 1;
-    const double window_start = static_cast<double>(first_recorded_) * dt_;
+    // leave_stick runs from the deterministic cycle's t0 in model time (the harmonic's phase at the leave is the
+    // cycle's): duration and statistics_start count from there.
+    const double t0 = leave_start_ ? setup.leave.t_start : 0.0;
+    const double window_start = t0 + static_cast<double>(first_recorded_) * dt_;
     std::vector<double> q(second ? n * count : 0), v(n * count), xi(count), state(count * state_size, 0.0);
     std::vector<double> sums(window_values * count, 0.0);
     mc::Workspace work;
@@ -638,6 +751,45 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     mc::start_stick(system, setup.rule, count, v.data(), 64, sticks);
     std::vector<double> mu_s, mu_k, motor_torque(count, 0.0);
     DRILLSIM_TRY(draw_friction(context, setup, first, count, mu_s, mu_k));
+    if (leave_start_) {
+      // Each sample on the stick line, Omega (Delta + 1e-6 dt) before the twist at which its own capacity W r_b mu1_i
+      // is reached (eq 4.23): all leave at t1 (leave_stick.hpp).
+      const drillsim::ContactPoint& contact = system.contacts[setup.bit_contact];
+      for (std::size_t i = 0; i < count; ++i) {
+        q[setup.leave.dof * count + i] =
+            mc::leave_stick_start(setup.leave, contact.normal_force * contact.lever_arm * mu_s[i], dt_);
+        v[setup.leave.dof * count + i] = setup.leave.ground_speed;
+      }
+      mc::start_stick(system, setup.rule, count, v.data(), 64, sticks);
+    }
+    // The marked states (leave_stick): per mark, the stick flag and each DOF's coordinate and rate, read between the
+    // two step ends around the mark (coordinate and rate linearly interpolated, the flag of the nearer end).
+    const std::size_t marks = leave_start_ ? mc::leave_stick_marks : 0, per_mark = 1 + 2 * n;
+    std::vector<double> marked(marks * per_mark * count, 0.0), previous_q(q), previous_v(v);
+    std::vector<std::uint8_t> previous_stuck(count, 0);
+    std::size_t next_mark = 0;
+    const auto capture = [&](std::uint64_t done) {
+      const stick_slip::ContactBlock& contact = sticks.contacts[setup.bit_contact];
+      for (; next_mark < marks; ++next_mark) {
+        const double node = setup.leave.mark_times[next_mark] / dt_;
+        if (node > static_cast<double>(done) + 1e-9) break;
+        const double f = done == 0 ? 1.0 : std::clamp(node - static_cast<double>(done - 1), 0.0, 1.0);
+        double* at = marked.data() + next_mark * per_mark * count;
+        for (std::size_t i = 0; i < count; ++i)
+          at[i] = (f < 0.5 ? previous_stuck[i] != 0 : contact.sticking(i)) ? 1.0 : 0.0;
+        for (std::size_t j = 0; j < n; ++j)
+          for (std::size_t i = 0; i < count; ++i) {
+            const std::size_t c = j * count + i;
+            at[(1 + j) * count + i] = previous_q[c] + f * (q[c] - previous_q[c]);
+            at[(1 + n + j) * count + i] = previous_v[c] + f * (v[c] - previous_v[c]);
+          }
+      }
+      if (next_mark == marks) return;
+      previous_q = q;
+      previous_v = v;
+      for (std::size_t i = 0; i < count; ++i) previous_stuck[i] = contact.sticking(i) ? 1 : 0;
+    };
+    if (marks > 0) capture(0);
     // From rest there is no torque to hold yet; at steady rotation the drive holds the steady torque.
     std::vector<double> held(count, steady_start_ ? setup.steady_torque : 0.0);
     if (setup.static_input != nullptr || setup.kinetic_input != nullptr)
@@ -675,7 +827,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     if (!process) DRILLSIM_TRY(excitation->draw(request));
     std::uint64_t record = 0;
     for (std::uint64_t k = 0; k < steps_; ++k) {
-      const double time = static_cast<double>(k) * dt_;
+      const double time = t0 + static_cast<double>(k) * dt_;
       if (process) {
         request.step = k;
         DRILLSIM_TRY(excitation->draw(request));
@@ -719,6 +871,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                                          second ? q.data() : nullptr, v.data(), xi.data(), drive, sticks, work));
       }
       const std::uint64_t done = k + 1;
+      if (next_mark < marks) capture(done);
       if (done == first_recorded_)
         for (std::size_t i = 0; i < count; ++i) {
           stuck_at_window[i] = sticks.contacts[setup.bit_contact].sticking(i) ? 1 : 0;
@@ -739,7 +892,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         speed[record * count + i] = v[bit.dof * count + i] - bit.ground_speed;
         stuck[record * count + i] = sticks.contacts[setup.bit_contact].sticking(i) ? 1 : 0;
       }
-      times[record] = static_cast<double>(done) * dt_;
+      times[record] = t0 + static_cast<double>(done) * dt_;
       ++record;
       if (context.stop_requested()) return Status::error(drillsim::StatusCode::cancelled, "interrupted");
     }
@@ -755,7 +908,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       const std::size_t logged = contact.logged(i), from = std::min(log_at_window[i], logged);
       const stick_slip::CycleSummary cycles =
           stick_slip::summarize_cycles(contact.log_times(i) + from, contact.log_kinds(i) + from, logged - from,
-                                       stuck_at_window[i] != 0, window_start, duration_);
+                                       stuck_at_window[i] != 0, window_start, t0 + duration_);
       double mean = 0.0;
       for (std::uint64_t r = 0; r < recorded; ++r) mean += speed[r * count + i];
       const double direction = mean < 0.0 ? -1.0 : 1.0;  // the bit's speed along its mean sense of rotation
@@ -778,6 +931,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       extra[7] = slips.first;
       extra[8] = static_cast<double>(slips.complete);
       extra[9] = static_cast<double>(slips.cut);
+      for (std::size_t m = 0; m < marks * per_mark; ++m) extra[stick_values + m] = marked[m * count + i];
       for (std::size_t j = 0; j < values_per_sample; ++j)
         if (!std::isfinite(row[j]))
           return Status::error(drillsim::StatusCode::diverged, "sample " + std::to_string(first + i) +
@@ -1154,6 +1308,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   mc::Scheme scheme_;
   std::string response_role_, reference_;
   bool stick_, steady_start_;
+  bool leave_start_ = false;
+  double search_duration_ = 0.0;  // s, leave_stick's deterministic run
   drillsim::adaptive::Settings adaptive_ = {};
   bool sample_table_ = false;
   bool linear_check_ = false;
