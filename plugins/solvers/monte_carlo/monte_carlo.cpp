@@ -13,7 +13,9 @@
 // and first duration, mc::slip_phases); an optional [controller] then drives the model's `top` DOF with the motor
 // torque it sets each step from the measured top speed and surface torque (docs/control.md). With [integrator]
 // central_difference or newmark the same stick-slip rule and controller run through the structural stepper
-// (engines/model/structural_stepping.hpp).
+// (engines/model/structural_stepping.hpp). With initial_state = "leave_stick" (a one-DOF model with one contact: seed
+// chapter 4) every sample leaves stick at the deterministic cycle's leave instant t1 at its own static capacity, and
+// the solver reports the stick mass and each DOF's moments at the marked instants t0..t13 (leave_stick.hpp).
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -239,8 +241,9 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                                       [](const auto& c) { return c.law == drillsim::ContactPoint::Law::bit_rock; });
     if (bit_rock && steady_start_)
       report.error("initial_state",
-                   "\"steady_rotation\" is not built for a bit-rock contact (its cutting torque is not in the steady "
-                   "twist); use \"rest\" or \"leave_stick\"");
+                   "\"steady_rotation\" is not built for a bit-rock contact (its cutting torque a + b sin(omega_1 t) "
+                   "has no steady state for b != 0, and the steady twist does not carry it); use \"rest\" or "
+                   "\"leave_stick\"");
     if (bit_rock && linear_check_)
       report.error("linear_check", "the linear check does not linearise a bit-rock contact's cutting torque");
     if (steady_start_ && !bit_rock) steady_state(*model, report, setup);
