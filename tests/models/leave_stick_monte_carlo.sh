@@ -37,7 +37,7 @@ against_chapter() {  # against_chapter CHAPTER_CONFIG CASE NAME
 
 case "$part" in
 start)
-  args=(--set solver.samples=50 --set solver.duration=1.5)
+  args=(--set solver.samples=50 --set solver.duration=1.5 --set solver.leave_stick_search_duration=40)
   run "$config" one --case deterministic_mu1 "${args[@]}" --threads 1
   run "$config" two --case deterministic_mu1 "${args[@]}" --threads 2
   run "$config" seven --case deterministic_mu1 "${args[@]}" --threads 2 --sample-block 7
@@ -64,7 +64,7 @@ start)
   echo "ok: every sample stuck at t0, t1 at the twist at capacity, $q1 rad (eq 4.23)"
   # The marked spacing: the slip duration of monte_carlo's own deterministic cycle against the chapter's, within 4 dt
   # (each finds it with its own numerics: here the switch at a step's end, O(dt) per transition; measured 1.5e-5 s).
-  run chapter.toml chapter --set solver.time_step=0.0005 --set solver.cycles=1
+  run chapter.toml chapter --set solver.time_step=0.0005 --set solver.cycles=1 --set solver.settle_periods=150
   cs=$(value chapter/summary.json deterministic.slip_duration_s)
   cp=$(value chapter/summary.json deterministic.period_s)
   gs=$(value $s leave_stick.slip_duration_s $c)
