@@ -15,11 +15,13 @@ set -u
 source "$2/tests/control/cli_common.sh"
 part=$3
 config="$source/configs/benchmarks/ch4_sdof_stick_slip_composed.toml"
-# The chapter solver on the base case with the harmonic (b = 2500 N m).
-sed 's/^harmonic_amplitude = 0.0$/harmonic_amplitude = 2500.0/' "$here/sdof_deterministic.toml" >chapter.toml
-grep -q '^harmonic_amplitude = 2500.0$' chapter.toml || fail "chapter.toml: the harmonic was not set"
-cp chapter.toml chapter_random.toml
-printf '\n[random.static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\n' >>chapter_random.toml
+chapter_base_case() {  # chapter_base_case OUT [EXTRA_TOML]: the chapter solver on the base case, b = 2500 N m
+  sed 's/^harmonic_amplitude = 0.0$/harmonic_amplitude = 2500.0/' "$here/sdof_deterministic.toml" >"$1"
+  grep -q '^harmonic_amplitude = 2500.0$' "$1" || fail "$1: the harmonic was not set"
+  printf '%s' "${2:-}" >>"$1"
+}
+chapter_base_case chapter.toml
+chapter_base_case chapter_random.toml $'\n[random.static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\n'
 
 # Like for like: both at dt = 0.5 ms, the chapter without its Brownian-bridge stick-line crossings (monte_carlo has
 # none: docs/plugins.md, "monte_carlo"). k = 3.5 combined SE for each of the 14 x 5 statistics: 70 of them, so a
