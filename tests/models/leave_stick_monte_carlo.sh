@@ -9,7 +9,8 @@
 #   refusals       where it does not apply, check refuses it (exit 2, naming the key);
 #   deterministic  2000 samples, every marked statistic (stick mass, mean and std of x and x') within k combined SE
 #                  of the chapter solver's on the same case at the same step without stick-line crossings;
-#   random_mu1     the same with mu1 ~ N(0.3, 0.01) per sample.
+#   random_mu1     the same with mu1 ~ N(0.3, 0.01) per sample;
+#   steady         initial_state = "steady_rotation" with the bit-rock contact (b = 0) against its closed form.
 set -u
 # shellcheck source=tests/control/cli_common.sh
 source "$2/tests/control/cli_common.sh"
@@ -95,6 +96,33 @@ refusals)
     --set solver.contact_model='"stick_slip"' \
     --set integrator.plugin='"stochastic_heun"'
   echo "ok: check refuses leave_stick without stick_slip, with a structural integrator, a short duration or search, a multi-DOF model"
+  ;;
+steady)
+  # initial_state = "steady_rotation" with the bit-rock contact (b = 0: a constant cutting torque a in slip, eq 4.7).
+  # sdof_torsional is in the rotating-ground frame: the bit turns with the fixed top, q' = 0, slipping at -Omega, the
+  # twist carrying a + W r_b mu2: q = (a + W r_b mu2) / K = 14.260302 rad; without noise the run stays there (the
+  # rates vanish), so the window's mean twist is that and the bit never sticks. With mu2 drawn per sample
+  # ([kinetic_friction]) each sample is wound to its own mu2_i: the mean twist is (a + W r_b mean(mu2_i)) / K.
+  general="$source/configs/benchmarks/ch4_base_case_general_solvers.toml"
+  cp "$general" kinetic.toml
+  printf '\n[kinetic_friction]\nplugin = "uniform"\nlower = 0.20\nupper = 0.24\nunit = "1"\n' >>kinetic.toml
+  for input in law drawn; do
+    file=$general
+    [ $input = drawn ] && file=kinetic.toml
+    run "$file" $input --set solver.samples=20 --set solver.duration=10 --set solver.statistics_start=0 \
+      --set excitation.S0=0.0 --set bit_rock.harmonic_amplitude=0.0 --set solver.initial_state='"steady_rotation"'
+    mu=0.21
+    [ $input = drawn ] && mu=$(value $input/summary.json random_friction.kinetic_coefficient)
+    q=$(value $input/summary.json displacement.mean_rad)
+    within "$q" "$(awk -v mu="$mu" 'BEGIN { printf "%.17g", (1.0e4 + 2.0e5 * 0.22 * mu) / 1349.2 }')" 1e-9 ||
+      fail "$input mu2: steady twist $q rad, not (a + W r_b mu2) / K for mu2 = $mu"
+    within "$(value $input/summary.json rate.mean_rad_per_s)" 0 1e-9 || fail "$input mu2: the steady bit moved"
+    within "$(value $input/summary.json stick_slip.stick_ratio)" 0 0 || fail "$input mu2: the steady bit stuck"
+    echo "ok: steady rotation with the bit-rock contact ($input mu2 = $mu): twist $q rad held, no stick"
+  done
+  # The harmonic (b != 0) leaves no steady state: refused, naming it.
+  refused "$general" "initial_state.*varies in time" --set solver.initial_state='"steady_rotation"'
+  echo "ok: check refuses steady_rotation with the harmonic b sin(omega_1 t)"
   ;;
 deterministic) against_chapter chapter.toml deterministic_mu1 "deterministic mu1" ;;
 random_mu1) against_chapter chapter_random.toml random_mu1 "random mu1" ;;

@@ -81,8 +81,9 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
             .otherwise(std::string("slip_only")),
         drillsim::choice("initial_state", {"rest", "steady_rotation", "leave_stick"},
                          "rest: every DOF at rest but the driven ones; steady_rotation (contact_model = stick_slip): "
-                         "every DOF turning at the model's top speed, the string wound to carry the steady torque, "
-                         "the contacts slipping (the state a linear stability analysis perturbs); leave_stick "
+                         "every DOF turning at the model's top speed (in a rotating-ground model without a top DOF, "
+                         "sdof_torsional: with the fixed top), the string wound to carry the steady torque, the "
+                         "contacts slipping (the state a linear stability analysis perturbs); leave_stick "
                          "(contact_model = stick_slip, a one-DOF model with one contact): every sample on the stick "
                          "line at t0, leaving stick at the deterministic cycle's leave instant t1 at its own static "
                          "capacity (eq 4.23, Fig 4.4), with the state reported at the marked instants t0..t13")
@@ -190,6 +191,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     std::size_t bit_speed_delay_steps = 0;  // the downhole measurement's delay / dt (controller->uses_bit_speed())
     std::vector<double> steady_q = {}, steady_v = {};  // initial_state = steady_rotation: one sample's state
     double steady_torque = 0.0;                        // the top's torque at steady rotation, N m
+    double steady_speed = 0.0;  // the DOFs' speed at steady rotation in the model's frame, rad/s (0: ground frame)
     // Random friction coefficients per sample (null: the law's own).
     const drillsim::RandomInput* static_input = nullptr;
     const drillsim::RandomInput* kinetic_input = nullptr;
@@ -239,14 +241,24 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     const bool bit_rock = setup.system.bit_rock != nullptr &&
                           std::any_of(setup.system.contacts.begin(), setup.system.contacts.end(),
                                       [](const auto& c) { return c.law == drillsim::ContactPoint::Law::bit_rock; });
-    if (bit_rock && steady_start_)
-      report.error("initial_state",
-                   "\"steady_rotation\" is not built for a bit-rock contact (its cutting torque a + b sin(omega_1 t) "
-                   "has no steady state for b != 0, and the steady twist does not carry it); use \"rest\" or "
-                   "\"leave_stick\"");
+    if (bit_rock && steady_start_) {
+      // Steady rotation needs a cutting torque constant in slip (eq 4.7 with b = 0): a + b sin(omega_1 t) has no
+      // steady state. Probed at instants spread over many harmonic periods.
+      for (const drillsim::ContactPoint& c : setup.system.contacts)
+        for (double t : {0.1, 0.37, 1.3, 2.9, 7.1})
+          if (c.law == drillsim::ContactPoint::Law::bit_rock &&
+              !(mc::cutting_torque(setup.system, c, t, false) == mc::cutting_torque(setup.system, c, 0.0, false)))
+            return report.error("initial_state",
+                                "\"steady_rotation\" with a bit-rock contact needs a cutting torque constant in "
+                                "slip: this one varies in time (a harmonic b sin(omega_1 t), eq 4.7), so there is no "
+                                "steady state; use \"rest\" or \"leave_stick\", or harmonic_amplitude = 0");
+    }
     if (bit_rock && linear_check_)
-      report.error("linear_check", "the linear check does not linearise a bit-rock contact's cutting torque");
-    if (steady_start_ && !bit_rock) steady_state(*model, report, setup);
+      report.error("linear_check",
+                   "the linear check does not run a bit-rock contact: it linearises about every DOF at the top "
+                   "speed, the stuck bit in this model's rotating-ground frame, and a harmonic cutting torque leaves "
+                   "a periodic motion, not a steady one (docs/plugins.md)");
+    if (steady_start_) steady_state(*model, report, setup);
     if (leave_start_ && stick_) plan_leave_stick(context, report, setup);
     if (linear_check_ && !stick_)
       report.error("linear_check", "the linear check needs contact_model = \"stick_slip\" (a friction contact)");
@@ -312,12 +324,20 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   /// initial_state = steady_rotation: every free DOF at the top speed Omega, the contacts slipping at Omega minus
   /// their ground speed with their kinetic friction, and the twist q solving K q = b - C Omega 1 - friction with
   /// the top's rotation 0 (K's rigid mode: a free top). The top's torque that holds this is the controller's start.
+  /// A model in the rotating-ground frame without a `top` DOF (sdof_torsional: the top fixed, the rock turning at
+  /// Omega, eq 4.1) turns with the top at q' = 0 and slips at -Omega: its whole K q = b - friction + cutting torque
+  /// (a bit-rock contact's constant slip value, eq 4.7 with b = 0) is solved, no DOF held.
   void steady_state(const drillsim::ElementModel& model, drillsim::ConfigReport& report, Setup& setup) const {
     const mc::ModelSystem& s = setup.system;
-    const double omega = model.operating_point().top_speed;
-    if (!(omega > 0.0))
+    const double top_speed = model.operating_point().top_speed;
+    if (!(top_speed > 0.0))
       return report.error("initial_state",
                           "\"steady_rotation\" needs the model's top speed (its operating point has none)");
+    const std::ptrdiff_t top_role = model.dof(drillsim::dof_roles::top);
+    const bool ground_frame =
+        top_role < 0 && model.operating_point().frame == drillsim::OperatingPoint::Frame::rotating_ground;
+    const double omega = ground_frame ? 0.0 : top_speed;
+    setup.steady_speed = omega;
     const auto n = static_cast<Eigen::Index>(s.dofs);
     const Eigen::VectorXd v = Eigen::VectorXd::Constant(n, omega);
     Eigen::VectorXd f = s.load - s.damping * v;
@@ -330,10 +350,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       request.coefficient = &mu;
       s.friction->kinetic(request);
       f(static_cast<Eigen::Index>(c.dof)) -= c.normal_force * c.lever_arm * mu * (omega > c.ground_speed ? 1.0 : -1.0);
+      f(static_cast<Eigen::Index>(c.dof)) += mc::cutting_torque(s, c, 0.0, false);  // 0 for a friction contact
     }
-    // Fix the top (or the first driven DOF) at q = 0 and solve the others' twist.
-    const std::ptrdiff_t top_role = model.dof(drillsim::dof_roles::top);
-    const Eigen::Index fixed = top_role >= 0 ? static_cast<Eigen::Index>(top_role) : 0;
+    // Fix the top (or the first driven DOF) at q = 0 and solve the others' twist; none in the ground's frame.
+    const Eigen::Index fixed = ground_frame ? -1 : top_role >= 0 ? static_cast<Eigen::Index>(top_role) : 0;
     std::vector<Eigen::Index> rest;
     for (Eigen::Index i = 0; i < n; ++i)
       if (i != fixed) rest.push_back(i);
@@ -355,7 +375,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     setup.steady_q.assign(q.data(), q.data() + n);
     setup.steady_v.assign(v.data(), v.data() + n);
     // The torque the drive supplies at the top: (K q + C v)_top - b_top.
-    setup.steady_torque = (s.stiffness.row(fixed) * q + s.damping.row(fixed) * v)(0) - s.load(fixed);
+    setup.steady_torque = fixed < 0 ? 0.0 : (s.stiffness.row(fixed) * q + s.damping.row(fixed) * v)(0) - s.load(fixed);
     steady_load_responses(s, fixed, rest, lu, setup);
   }
 
@@ -465,7 +485,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
       for (Eigen::Index i = 0; i < m; ++i) q(rest[i]) = twist(i);
       setup.steady_q_per_load[k].assign(q.data(), q.data() + n);
-      setup.steady_torque_per_load[k] = (s.stiffness.row(fixed) * q)(0);
+      setup.steady_torque_per_load[k] = fixed < 0 ? 0.0 : (s.stiffness.row(fixed) * q)(0);
     }
   }
 
@@ -546,7 +566,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       shift[i] = setup.kinetic_input != nullptr ? mu_k[i] - setup.kinetic_coefficient : 0.0;
     mc::set_sample_friction(s, count, mu_s.data(), shift.data(), sticks);
     if (!steady_start_) return;
-    const double omega = s.model->operating_point().top_speed;
+    const double omega = setup.steady_speed;
     std::vector<double> speed(count), shifted(count), nominal(count), sample(count);
     for (std::size_t k = 0; k < s.contacts.size(); ++k) {
       const drillsim::ContactPoint& c = s.contacts[k];
