@@ -120,7 +120,7 @@ void BM_integrator_only(benchmark::State& state) {
   state.counters["sample_steps_per_s"] =
       benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_integrator_only)->Arg(64)->Arg(100);
+BENCHMARK(BM_integrator_only)->Arg(8)->Arg(15)->Arg(16)->Arg(25)->Arg(32)->Arg(64)->Arg(100);
 
 void BM_white_noise_draw(benchmark::State& state) {
   const SeedCase& c = seed_case();
