@@ -393,6 +393,31 @@ TEST_CASE("Monte Carlo: vanishing noise gives the deterministic instants; block 
   }
 }
 
+TEST_CASE("Monte Carlo at S0 = 15: the same bits at any block size (the integrator's groups of 8 samples)", "[fem]") {
+  // central_difference steps a tridiagonal block in interleaved groups of 8 samples, then single groups, then
+  // the last 8 again, and one sample at a time below 8: 37 samples in one block take every path, 13 the
+  // overlapping remainder, 8 one group, 1 the scalar path. The noise makes every sample's path its own.
+  auto run = short_run(8.0);
+  run["samples"] = std::int64_t{37};
+  std::vector<double> first_leave, first_entry;
+  for (std::size_t block : {37, 13, 8, 1}) {
+    auto c = seed_context({{"top_speed", 10.0}}, "central_difference", 15.0);
+    c->block = block;
+    run_solver(*c, run);
+    const auto& leave = c->sink.find_set("leave_stick_time_s").values;
+    const auto& entry = c->sink.find_set("enter_stick_time_s").values;
+    REQUIRE(leave.size() == 37);
+    if (first_leave.empty()) {
+      first_leave = leave, first_entry = entry;
+      // The noise spreads the instants: identical values would mean the samples are not independent.
+      CHECK(*std::min_element(leave.begin(), leave.end()) < *std::max_element(leave.begin(), leave.end()));
+    } else {
+      CHECK(leave == first_leave);  // bit-identical
+      CHECK(entry == first_entry);
+    }
+  }
+}
+
 TEST_CASE("Monte Carlo at S0 = 15: densities normalised over all samples (eqs 3.18, 3.19)", "[fem]") {
   // The noise's effect on the instants is checked against a derived reference in the single-DOF limit above; on
   // the seed's string it has none (docs/testing.md, "Known gaps": the shifts do not scale with sqrt(S0)).
