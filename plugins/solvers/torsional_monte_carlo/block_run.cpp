@@ -13,6 +13,8 @@ namespace drillsim::torsional {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+// Samples stepped together (bench/bench_torsional_fem.cpp: BM_integrator_only/32 against /100).
+constexpr std::size_t sub_block_samples = 32;
 namespace ss = stick_slip;
 
 /// A transition decided inside a step; logged after the step, when the bit angle at its end is known.
@@ -605,9 +607,19 @@ Status run_block(const StringSetup& setup, const RunOptions& options, std::uint6
   if (setup.controlled && setup.controller == nullptr)  // make_setup() without attach_controller()
     return Status::invalid("torsional_monte_carlo: the model's top is controlled and no controller is attached");
   try {
-    BlockSimulation simulation(setup, options, first_sample, count, with_noise);
-    DRILLSIM_TRY(simulation.run(out));
-    if (log != nullptr && count > 0) simulation.copy_log(*log);
+    // The block runs as sub-blocks of sub_block_samples (the last one takes the remainder): a sub-block's
+    // integrator state (q, q_next, d, d_old, x: 5 x 30 DOFs x 32 samples x 8 B = 38 KiB for the seed's string)
+    // stays in L1 through a step, a block of 100 does not. Every sample is a pure function of its own keys, so
+    // the split changes no bit (tests/fem: block sizes).
+    const std::size_t values = values_per_sample(options);
+    const std::size_t parts = std::max<std::size_t>(1, count / sub_block_samples);
+    for (std::size_t part = 0; part < parts; ++part) {
+      const std::size_t begin = part * sub_block_samples;
+      const std::size_t size = part + 1 < parts ? sub_block_samples : count - begin;
+      BlockSimulation simulation(setup, options, first_sample + begin, size, with_noise);
+      DRILLSIM_TRY(simulation.run(out + begin * values));
+      if (log != nullptr && part == 0 && size > 0) simulation.copy_log(*log);
+    }
     return Status::ok();
   } catch (const std::exception& error) {
     return Status::failure(std::string("torsional_monte_carlo: ") + error.what());
