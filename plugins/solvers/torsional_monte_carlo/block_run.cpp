@@ -86,7 +86,7 @@ class BlockSimulation {
 
  private:
   Status start();
-  Status step(std::size_t j, double tau);
+  [[gnu::target_clones("avx512f", "avx2", "default")]] Status step(std::size_t j, double tau);
   Status draw_noise();  // the noise of step noise_step_, once per step
   Status evaluate_one(std::size_t s, double tau, double speed, bool stuck, double& torque, double& slope,
                       double& capacity) const noexcept;
