@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstring>
 #include <drillsim/banded.hpp>
+#include <drillsim/random_block.hpp>
 #include <drillsim/sdk.hpp>
 #include <drillsim/time_integrator.hpp>
 #include <memory>
@@ -185,19 +186,16 @@ template <std::size_t W, std::size_t G>
 
 #pragma GCC diagnostic pop
 
-// The clones below run the lane kernels over the samples: `interleaved` groups of 8 (independent recurrences
-// in one pass over the DOFs: a single group is latency-bound), then single groups of 8, and a remainder as the
-// last 8 samples again (overlapping the group before: every output is a function of inputs the kernel does not
-// write, so the overlap rewrites the same bits), never a scalar tail (its 30-row recurrence costs as much as a
-// group of 8). Blocks of fewer than 8 samples run one sample at a time. The loops are written out in each
-// clone, not passed in as a lambda: a lambda's body is a function of its own, compiled for the baseline target
-// when GCC does not inline it.
+// The sweeps run the lane kernels over the samples: `interleaved` groups of 8 (independent recurrences in one
+// pass over the DOFs: a single group is latency-bound), then single groups of 8, and a remainder as the last 8
+// samples again (overlapping the group before: every output is a function of inputs the kernel does not write,
+// so the overlap rewrites the same bits), never a scalar tail (its 30-row recurrence costs as much as a group of
+// 8). Blocks of fewer than 8 samples run one sample at a time.
 constexpr std::size_t interleaved = 4;
 
-[[gnu::target_clones("avx512f", "avx2", "default")]] void tridiagonal_predict(const TridiagonalStep& t, const double* f,
-                                                                              const double* d, const double* q,
-                                                                              double* x, double* velocity, double* lock,
-                                                                              double* acceleration) noexcept {
+[[gnu::always_inline]] inline void tridiagonal_predict_all(const TridiagonalStep& t, const double* f, const double* d,
+                                                           const double* q, double* x, double* velocity, double* lock,
+                                                           double* acceleration) noexcept {
   const std::size_t count = t.count;
   std::size_t s = 0;
   if (count < 8) {
@@ -210,11 +208,9 @@ constexpr std::size_t interleaved = 4;
   if (s < count) tridiagonal_predict_lanes<8, 1>(t, f, d, q, x, velocity, lock, acceleration, count - 8);
 }
 
-[[gnu::target_clones("avx512f", "avx2", "default")]] void tridiagonal_complete(const TridiagonalStep& t,
-                                                                               const double* forces, const double* x,
-                                                                               const double* d_old, double* d,
-                                                                               const double* q,
-                                                                               double* q_next) noexcept {
+[[gnu::always_inline]] inline void tridiagonal_complete_all(const TridiagonalStep& t, const double* forces,
+                                                            const double* x, const double* d_old, double* d,
+                                                            const double* q, double* q_next) noexcept {
   const std::size_t count = t.count;
   std::size_t s = 0;
   if (count < 8) {
@@ -225,6 +221,53 @@ constexpr std::size_t interleaved = 4;
     tridiagonal_complete_lanes<8, interleaved>(t, forces, x, d_old, d, q, q_next, s);
   for (; s + 8 <= count; s += 8) tridiagonal_complete_lanes<8, 1>(t, forces, x, d_old, d, q, q_next, s);
   if (s < count) tridiagonal_complete_lanes<8, 1>(t, forces, x, d_old, d, q, q_next, count - 8);
+}
+
+// One copy per instruction-set level, picked by drillsim/random_block.hpp's active_simd_level() (DRILLSIM_ISA
+// forces it, as for the banded kernels): explicit copies rather than target_clones, whose ifunc resolver cannot
+// be forced. The kernels above are always inlined, so each copy compiles them for its own level.
+#define DRILLSIM_TRIDIAGONAL_COPY                                                                                \
+  void predict(const TridiagonalStep& t, const double* f, const double* d, const double* q, double* x,           \
+               double* velocity, double* lock, double* acceleration) noexcept {                                  \
+    tridiagonal_predict_all(t, f, d, q, x, velocity, lock, acceleration);                                        \
+  }                                                                                                              \
+  void complete(const TridiagonalStep& t, const double* forces, const double* x, const double* d_old, double* d, \
+                const double* q, double* q_next) noexcept {                                                      \
+    tridiagonal_complete_all(t, forces, x, d_old, d, q, q_next);                                                 \
+  }
+namespace tridiagonal_sse2 {
+DRILLSIM_TRIDIAGONAL_COPY
+}  // namespace tridiagonal_sse2
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace tridiagonal_avx2 {
+DRILLSIM_TRIDIAGONAL_COPY
+}  // namespace tridiagonal_avx2
+#pragma GCC pop_options
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+namespace tridiagonal_avx512 {
+DRILLSIM_TRIDIAGONAL_COPY
+}  // namespace tridiagonal_avx512
+#pragma GCC pop_options
+#undef DRILLSIM_TRIDIAGONAL_COPY
+
+void tridiagonal_predict(const TridiagonalStep& t, const double* f, const double* d, const double* q, double* x,
+                         double* velocity, double* lock, double* acceleration) noexcept {
+  switch (drillsim::active_simd_level()) {
+    case drillsim::SimdLevel::avx512: return tridiagonal_avx512::predict(t, f, d, q, x, velocity, lock, acceleration);
+    case drillsim::SimdLevel::avx2: return tridiagonal_avx2::predict(t, f, d, q, x, velocity, lock, acceleration);
+    default: return tridiagonal_sse2::predict(t, f, d, q, x, velocity, lock, acceleration);
+  }
+}
+
+void tridiagonal_complete(const TridiagonalStep& t, const double* forces, const double* x, const double* d_old,
+                          double* d, const double* q, double* q_next) noexcept {
+  switch (drillsim::active_simd_level()) {
+    case drillsim::SimdLevel::avx512: return tridiagonal_avx512::complete(t, forces, x, d_old, d, q, q_next);
+    case drillsim::SimdLevel::avx2: return tridiagonal_avx2::complete(t, forces, x, d_old, d, q, q_next);
+    default: return tridiagonal_sse2::complete(t, forces, x, d_old, d, q, q_next);
+  }
 }
 
 class CentralDifferencePlan;
