@@ -5,6 +5,8 @@
 #include <drillsim/random.hpp>
 #include <limits>
 
+#include "step_kernels.hpp"
+
 namespace drillsim::sdof {
 
 namespace {
@@ -161,89 +163,116 @@ Status BlockSimulation::advance(std::uint64_t steps) {
     DRILLSIM_TRY(draw_noise(step_ + 1, false));
     DRILLSIM_TRY(system_.torque(
         {n, t1, speed_.data(), contact_.sticking_flags(), static_, torque_.data(), capacity_end_.data()}, scratch_));
-    // Close the step; flag the samples whose end values show a transition.
-    std::size_t flagged = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (contact_.sticking(i)) {
-        const double required = x_end_[i] + c * w - torque_[i];
-        const stick_slip::Located at = contact_.locate_stick(required_[i], required, capacity_[i], capacity_end_[i]);
-        if (at.event == stick_slip::Event::none) {
-          x_[i] = x_end_[i];
-          required_[i] = required;
-          capacity_[i] = capacity_end_[i];
-          flags_[i] = 0;
-        } else {
-          flags_[i] = 1;
-          ++flagged;
-        }
-      } else {
-        // The smooth part of the step, then the node's noise impulse at t1: a transition in either is resolved.
-        const double v_smooth = (v_half_[i] + half * (torque_[i] - x_end_[i])) * damping_divisor;
-        const double v_end = v_smooth + half * noise_values_[i] * damping_divisor;
-        if (noise_.bridge && !contact_.armed(i)) {
-          bool reflected = false;
-          double v_reflected = 0.0;
-          // On the path points after the node impulses at t0 and t1 (eq 4.39), as enter_on_path.
-          DRILLSIM_TRY(reflect_at_zero(i, t1, dt, v_[i] + half * noise_previous_[i], v_end, half * noise_values_[i],
-                                       x_end_[i], reflected, v_reflected));
-          if (reflected) {
-            DRILLSIM_TRY(commit_slip(i, t1, x_end_[i], v_reflected, noise_values_[i], half * noise_values_[i]));
-            flags_[i] = 0;
-            continue;
-          }
-        }
-        if (noise_.bridge && contact_.armed(i)) {
-          PathEntry outcome = PathEntry::cannot_hold;
-          DRILLSIM_TRY(enter_on_path(i, t0, noise_previous_[i], v_end, noise_values_[i], outcome));
-          if (outcome == PathEntry::entered) {
-            flags_[i] = 0;
-            continue;
-          }
-          if (outcome == PathEntry::stays_in_slip) {
-            x_[i] = x_end_[i];
-            v_[i] = v_end;
-            a_[i] = torque_[i] - c * v_end - x_end_[i] + noise_values_[i];
-            contact_.track(i, w - v_end);
-            flags_[i] = 0;
-            continue;
-          }
-        }
-        if (contact_.locate_slip(i, w - v_[i], w - v_smooth).event == stick_slip::Event::none &&
-            contact_.locate_slip(i, w - v_smooth, w - v_end).event == stick_slip::Event::none) {
-          if (bridge_crossed(i, v_end)) {
-            // Touched the band inside the step and came back: placed at the step's end, like a crossing the node
-            // impulse causes (eqs 4.10, 4.21).
-            double cutting = 0.0, capacity_end = 0.0;
-            DRILLSIM_TRY(torque_one(i, t1, 0.0, true, cutting, &capacity_end));
-            const double required_end = x_end_[i] + c * w - cutting;
-            if (stick_slip::holds(required_end, capacity_end)) {
-              contact_.enter_stick(i, t1, x_end_[i]);
-              ++bridge_entries_;
-              x_[i] = x_end_[i];
-              v_[i] = w;
-              a_[i] = not_set;
-              required_[i] = required_end;
-              capacity_[i] = capacity_end;
-              flags_[i] = 0;
-              continue;
-            }
-            contact_.pass_band(i);  // cannot hold: passes through the band, as a located reach_band would
-          }
-          x_[i] = x_end_[i];
-          v_[i] = v_end;
-          a_[i] = torque_[i] - c * v_end - x_end_[i] + noise_values_[i];
-          contact_.track(i, w - v_end);
-          flags_[i] = 0;
-        } else {
-          flags_[i] = 1;
-          ++flagged;
-        }
+    // Close the step: the samples that stay in their stage without an event in one sample-inner loop, the
+    // others (transitions, reflections, bridge draws: a few per cent) one by one from their unchanged state.
+    StepClose close;
+    close.count = n;
+    close.sticking = contact_.sticking_flags();
+    close.armed = contact_.armed_flags();
+    close.direction = contact_.directions();
+    close.x_end = x_end_.data();
+    close.v_half = v_half_.data();
+    close.torque = torque_.data();
+    close.capacity_end = capacity_end_.data();
+    close.noise_start = noise_previous_.data();
+    close.noise_end = noise_values_.data();
+    close.x = x_.data();
+    close.v = v_.data();
+    close.a = a_.data();
+    close.required = required_.data();
+    close.capacity = capacity_.data();
+    close.flags = flags_.data();
+    close.c = c;
+    close.stick_speed = w;
+    close.half_step = half;
+    close.damping_divisor = damping_divisor;
+    close.tolerance = system_.tolerance;
+    close.bridge = noise_.bridge;
+    close.variance = noise_.intensity * dt;
+    close.bridge_cutoff = bridge_cutoff_;
+    if (close_common(close) > 0)
+      for (std::size_t i = 0; i < n; ++i) {
+        if (flags_[i] == 0) continue;
+        bool unresolved = false;
+        DRILLSIM_TRY(close_one(i, t0, t1, unresolved));
+        if (unresolved) DRILLSIM_TRY(resolve(i, t0, noise_previous_[i], noise_values_[i]));
+      }
+    ++step_;
+  }
+  return Status::ok();
+}
+
+// One sample's close from its state at the step's start, as the scalar form of close_common() with the events
+// handled; `unresolved` asks for resolve(), which locates the transitions inside the step.
+Status BlockSimulation::close_one(std::size_t i, double t0, double t1, bool& unresolved) {
+  const double c = system_.c, w = system_.stick_speed, dt = dt_, half = 0.5 * dt;
+  const double damping_divisor = 1.0 / (1.0 + c * half);
+  if (contact_.sticking(i)) {
+    const double required = x_end_[i] + c * w - torque_[i];
+    const stick_slip::Located at = contact_.locate_stick(required_[i], required, capacity_[i], capacity_end_[i]);
+    if (at.event == stick_slip::Event::none) {
+      x_[i] = x_end_[i];
+      required_[i] = required;
+      capacity_[i] = capacity_end_[i];
+    } else {
+      unresolved = true;
+    }
+  } else {
+    // The smooth part of the step, then the node's noise impulse at t1: a transition in either is resolved.
+    const double v_smooth = (v_half_[i] + half * (torque_[i] - x_end_[i])) * damping_divisor;
+    const double v_end = v_smooth + half * noise_values_[i] * damping_divisor;
+    if (noise_.bridge && !contact_.armed(i)) {
+      bool reflected = false;
+      double v_reflected = 0.0;
+      // On the path points after the node impulses at t0 and t1 (eq 4.39), as enter_on_path.
+      DRILLSIM_TRY(reflect_at_zero(i, t1, dt, v_[i] + half * noise_previous_[i], v_end, half * noise_values_[i],
+                                   x_end_[i], reflected, v_reflected));
+      if (reflected) {
+        DRILLSIM_TRY(commit_slip(i, t1, x_end_[i], v_reflected, noise_values_[i], half * noise_values_[i]));
+        return Status::ok();
       }
     }
-    if (flagged > 0)
-      for (std::size_t i = 0; i < n; ++i)
-        if (flags_[i] != 0) DRILLSIM_TRY(resolve(i, t0, noise_previous_[i], noise_values_[i]));
-    ++step_;
+    if (noise_.bridge && contact_.armed(i)) {
+      PathEntry outcome = PathEntry::cannot_hold;
+      DRILLSIM_TRY(enter_on_path(i, t0, noise_previous_[i], v_end, noise_values_[i], outcome));
+      if (outcome == PathEntry::entered) {
+        return Status::ok();
+      }
+      if (outcome == PathEntry::stays_in_slip) {
+        x_[i] = x_end_[i];
+        v_[i] = v_end;
+        a_[i] = torque_[i] - c * v_end - x_end_[i] + noise_values_[i];
+        contact_.track(i, w - v_end);
+        return Status::ok();
+      }
+    }
+    if (contact_.locate_slip(i, w - v_[i], w - v_smooth).event == stick_slip::Event::none &&
+        contact_.locate_slip(i, w - v_smooth, w - v_end).event == stick_slip::Event::none) {
+      if (bridge_crossed(i, v_end)) {
+        // Touched the band inside the step and came back: placed at the step's end, like a crossing the node
+        // impulse causes (eqs 4.10, 4.21).
+        double cutting = 0.0, capacity_end = 0.0;
+        DRILLSIM_TRY(torque_one(i, t1, 0.0, true, cutting, &capacity_end));
+        const double required_end = x_end_[i] + c * w - cutting;
+        if (stick_slip::holds(required_end, capacity_end)) {
+          contact_.enter_stick(i, t1, x_end_[i]);
+          ++bridge_entries_;
+          x_[i] = x_end_[i];
+          v_[i] = w;
+          a_[i] = not_set;
+          required_[i] = required_end;
+          capacity_[i] = capacity_end;
+          return Status::ok();
+        }
+        contact_.pass_band(i);  // cannot hold: passes through the band, as a located reach_band would
+      }
+      x_[i] = x_end_[i];
+      v_[i] = v_end;
+      a_[i] = torque_[i] - c * v_end - x_end_[i] + noise_values_[i];
+      contact_.track(i, w - v_end);
+    } else {
+      unresolved = true;
+    }
   }
   return Status::ok();
 }

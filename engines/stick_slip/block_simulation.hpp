@@ -81,6 +81,9 @@ class BlockSimulation {
   [[nodiscard]] Status draw_noise(std::uint64_t step, bool all);
   [[nodiscard]] Status noise_one(std::size_t i, std::uint64_t step, double& value);
   [[nodiscard]] Status resolve(std::size_t i, double t0, double noise_start, double noise_end);
+  /// The close of a sample that step_kernels.hpp's common case left: its events at the step's end, or
+  /// `unresolved` when a transition inside the step needs resolve().
+  [[nodiscard]] Status close_one(std::size_t i, double t0, double t1, bool& unresolved);
   /// The bridge test of a slipping sample whose step ends, without a located event, at speed v_end.
   [[nodiscard]] bool bridge_crossed(std::size_t i, double v_end) const noexcept;
   /// The reversal at u = 0 of an unarmed slipping sample where the rock cannot hold the bit (eqs 4.8, 4.21), over

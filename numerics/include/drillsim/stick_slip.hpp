@@ -128,6 +128,9 @@ class ContactBlock {
   [[nodiscard]] bool armed(std::size_t i) const noexcept { return armed_[i] != 0; }
   /// 1 while sticking, per sample: the BitRockRequest::sticking input.
   [[nodiscard]] const std::uint8_t* sticking_flags() const noexcept { return sticking_.data(); }
+  /// 1 while armed, and the slip directions, per sample: for kernels that test a whole block at once.
+  [[nodiscard]] const std::uint8_t* armed_flags() const noexcept { return armed_.data(); }
+  [[nodiscard]] const std::int8_t* directions() const noexcept { return direction_.data(); }
 
   [[nodiscard]] Located locate_slip(std::size_t i, double u0, double u1) const noexcept {
     return locate_in_slip(u0, u1, direction_[i], armed_[i] != 0, tolerance_);
