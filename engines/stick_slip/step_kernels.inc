@@ -8,8 +8,11 @@
 using vector_double = double __attribute__((vector_size(8 * lanes)));
 using vector_mask = std::int64_t __attribute__((vector_size(8 * lanes)));
 
-template <class T>
-[[gnu::always_inline]] inline T load(const double* p) noexcept {
+using vector_int = std::int32_t __attribute__((vector_size(4 * lanes)));
+using vector_byte = std::int8_t __attribute__((vector_size(lanes)));
+
+template <class T, class E>
+[[gnu::always_inline]] inline T load(const E* p) noexcept {
   T value;
   std::memcpy(&value, p, sizeof value);
   return value;
@@ -66,25 +69,39 @@ template <bool bridge>
   const vector_mask all_no_variance = vector_mask{} - static_cast<std::int64_t>(no_variance);
   const std::size_t count = s.count;  // a local: the byte stores to flags may alias the struct
   std::size_t flagged = 0, i = 0;
+  const std::uint8_t* __restrict sticking = s.sticking;
+  const std::uint8_t* __restrict armed_flags = s.armed;
+  const std::int8_t* __restrict direction = s.direction;
+  const double* __restrict x_end = s.x_end;
+  const double* __restrict v_half = s.v_half;
+  const double* __restrict torque = s.torque;
+  const double* __restrict capacity_end = s.capacity_end;
+  const double* __restrict noise_start = s.noise_start;
+  const double* __restrict noise_end_values = s.noise_end;
+  double* __restrict x_values = s.x;
+  double* __restrict v_values = s.v;
+  double* __restrict a_values = s.a;
+  double* __restrict required_values = s.required;
+  double* __restrict capacity_values = s.capacity;
+  std::uint8_t* __restrict flags = s.flags;
+  vector_mask flagged_lanes{};
   for (; i + lanes <= count; i += lanes) {
-    vector_mask stuck, armed;
-    vector_double d;
-    for (std::size_t k = 0; k < lanes; ++k) {
-      stuck[k] = s.sticking[i + k] != 0 ? -1 : 0;
-      armed[k] = s.armed[i + k] != 0 ? -1 : 0;
-      d[k] = s.direction[i + k];
-    }
-    const auto xe = load<vector_double>(s.x_end + i), te = load<vector_double>(s.torque + i);
-    const auto ce = load<vector_double>(s.capacity_end + i), noise_end = load<vector_double>(s.noise_end + i);
-    const auto x = load<vector_double>(s.x + i), v = load<vector_double>(s.v + i);
+    // The byte flags widened to 64-bit lanes, the directions to doubles (exact: +1 or -1).
+    const vector_mask stuck = __builtin_convertvector(load<vector_byte>(sticking + i), vector_mask) != 0;
+    const vector_mask armed = __builtin_convertvector(load<vector_byte>(armed_flags + i), vector_mask) != 0;
+    const vector_double d =
+        __builtin_convertvector(__builtin_convertvector(load<vector_byte>(direction + i), vector_int), vector_double);
+    const auto xe = load<vector_double>(x_end + i), te = load<vector_double>(torque + i);
+    const auto ce = load<vector_double>(capacity_end + i), noise_end = load<vector_double>(noise_end_values + i);
+    const auto x = load<vector_double>(x_values + i), v = load<vector_double>(v_values + i);
     const vector_double required_end = xe + cw - te;
     const vector_mask holds_on = ~(required_end - ce > 0.0) & ~(-required_end - ce > 0.0);
-    const vector_double v_smooth = (load<vector_double>(s.v_half + i) + half * (te - xe)) * divisor;
+    const vector_double v_smooth = (load<vector_double>(v_half + i) + half * (te - xe)) * divisor;
     const vector_double v_end = v_smooth + half * noise_end * divisor;
     const vector_double a_end = te - c * v_end - xe + noise_end;
     vector_mask stays;
     if constexpr (bridge) {
-      const vector_double d0 = d * (w - (v + half * load<vector_double>(s.noise_start + i))) - e;
+      const vector_double d0 = d * (w - (v + half * load<vector_double>(noise_start + i))) - e;
       const vector_double d1 = d * (w - (v_end + half * noise_end)) - e;
       stays = (d0 > 0.0) & (d1 > 0.0) & (all_no_variance | (2.0 * d0 * d1 > cutoff));
     } else {
@@ -92,16 +109,17 @@ template <bool bridge>
     }
     const vector_mask slip_ok = ~stuck & armed & stays, stick_ok = stuck & holds_on;
     const vector_mask ok = slip_ok | stick_ok;
-    store(s.x + i, ok != 0 ? xe : x);
-    store(s.v + i, slip_ok != 0 ? v_end : v);
-    store(s.a + i, slip_ok != 0 ? a_end : load<vector_double>(s.a + i));
-    store(s.required + i, stick_ok != 0 ? required_end : load<vector_double>(s.required + i));
-    store(s.capacity + i, stick_ok != 0 ? ce : load<vector_double>(s.capacity + i));
-    for (std::size_t k = 0; k < lanes; ++k) {
-      s.flags[i + k] = ok[k] != 0 ? 0 : 1;
-      flagged += ok[k] != 0 ? 0 : 1;
-    }
+    store(x_values + i, ok != 0 ? xe : x);
+    store(v_values + i, slip_ok != 0 ? v_end : v);
+    store(a_values + i, slip_ok != 0 ? a_end : load<vector_double>(a_values + i));
+    store(required_values + i, stick_ok != 0 ? required_end : load<vector_double>(required_values + i));
+    store(capacity_values + i, stick_ok != 0 ? ce : load<vector_double>(capacity_values + i));
+    const vector_mask flag = ok + 1;  // 0 where committed, 1 where flagged
+    flagged_lanes += flag;
+    const vector_byte flag_bytes = __builtin_convertvector(flag, vector_byte);
+    std::memcpy(flags + i, &flag_bytes, sizeof flag_bytes);
   }
+  for (std::size_t k = 0; k < lanes; ++k) flagged += static_cast<std::size_t>(flagged_lanes[k]);
   for (; i < count; ++i) {
     const bool ok = close_sample<bridge>(s, i, no_variance);
     s.flags[i] = ok ? 0 : 1;
