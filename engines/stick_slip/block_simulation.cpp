@@ -149,16 +149,19 @@ Status BlockSimulation::advance(std::uint64_t steps) {
     // Predict every sample to the step's end in its current stage: both stages' values, then a select, so the
     // loop has no branch and packs (a stuck sample's a_ is NaN: its slip values are computed and dropped;
     // v_half_ is read only for slipping samples).
-    const std::uint8_t* stuck = contact_.sticking_flags();
-    for (std::size_t i = 0; i < n; ++i) {
-      const double v_half = v_[i] + half * a_[i];
-      const double x_slip = x_[i] + dt * v_half;
-      const double speed_slip = speed_along(i, w - (v_[i] + dt * a_[i]));
-      const double x_stick = x_[i] + w * dt;
-      v_half_[i] = v_half;
-      x_end_[i] = stuck[i] != 0 ? x_stick : x_slip;
-      speed_[i] = stuck[i] != 0 ? 0.0 : speed_slip;
-    }
+    StepPredict predict;
+    predict.count = n;
+    predict.sticking = contact_.sticking_flags();
+    predict.direction = contact_.directions();
+    predict.x = x_.data();
+    predict.v = v_.data();
+    predict.a = a_.data();
+    predict.v_half = v_half_.data();
+    predict.x_end = x_end_.data();
+    predict.speed = speed_.data();
+    predict.stick_speed = w;
+    predict.step = dt;
+    predict_all(predict);
     noise_previous_.swap(noise_values_);
     DRILLSIM_TRY(draw_noise(step_ + 1, false));
     DRILLSIM_TRY(system_.torque(

@@ -1,7 +1,9 @@
 #include "step_kernels.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <drillsim/random_block.hpp>
+#include <limits>
 
 namespace drillsim::sdof {
 
@@ -29,6 +31,15 @@ constexpr std::size_t lanes = 8;
 #pragma GCC pop_options
 
 }  // namespace
+
+void predict_all(const StepPredict& step) noexcept {
+  switch (active_simd_level()) {
+    case SimdLevel::avx512: return simd_avx512::predict_all(step);
+    case SimdLevel::avx2: return simd_avx2::predict_all(step);
+    case SimdLevel::sse2: break;
+  }
+  simd_sse2::predict_all(step);
+}
 
 std::size_t close_common(const StepClose& step) noexcept {
   switch (active_simd_level()) {

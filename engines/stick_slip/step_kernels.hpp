@@ -32,6 +32,23 @@ struct StepClose {
   double bridge_cutoff = 0.0;  // BlockSimulation's 40 G dt (1 + 1e-12)
 };
 
+/// The arrays and constants of one prediction: every sample to the step's end in its current stage.
+struct StepPredict {
+  std::size_t count = 0;
+  const std::uint8_t* sticking = nullptr;
+  const std::int8_t* direction = nullptr;
+  const double* x = nullptr;  // node state at the step's start (a stuck sample's a is NaN)
+  const double* v = nullptr;
+  const double* a = nullptr;
+  double* v_half = nullptr;  // out: v + dt/2 a
+  double* x_end = nullptr;   // out: slip x + dt v_half, stick x + omega~ dt (eq 4.21)
+  double* speed = nullptr;   // out: slip the predicted relative speed along the direction, stick 0
+  double stick_speed = 0.0, step = 0.0;
+};
+
+/// Both stages' values, then a select (block_simulation.hpp: the torque is taken at v_n + dt a_n).
+void predict_all(const StepPredict& step) noexcept;
+
 /// Commits the samples that need no event handling and flags the others; returns the number flagged. The
 /// copy of the instruction set active_simd_level() names runs (drillsim/random_block.hpp): every copy does the
 /// same IEEE operations in the same order, so the bits do not depend on the level.

@@ -128,6 +128,48 @@ template <bool bridge>
   return flagged;
 }
 
+inline void predict_all(const StepPredict& s) noexcept {
+  const double w = s.stick_speed, dt = s.step, half = 0.5 * dt, stick_advance = w * dt;
+  const std::size_t count = s.count;
+  const std::uint8_t* __restrict sticking = s.sticking;
+  const std::int8_t* __restrict direction = s.direction;
+  const double* __restrict x_values = s.x;
+  const double* __restrict v_values = s.v;
+  const double* __restrict a_values = s.a;
+  double* __restrict v_half_out = s.v_half;
+  double* __restrict x_end_out = s.x_end;
+  double* __restrict speed_out = s.speed;
+  std::size_t i = 0;
+  const vector_mask sign = vector_mask{} + std::numeric_limits<std::int64_t>::min();
+  for (; i + lanes <= count; i += lanes) {
+    const vector_mask stuck = __builtin_convertvector(load<vector_byte>(sticking + i), vector_mask) != 0;
+    const vector_double d =
+        __builtin_convertvector(__builtin_convertvector(load<vector_byte>(direction + i), vector_int), vector_double);
+    const auto x = load<vector_double>(x_values + i), v = load<vector_double>(v_values + i);
+    const auto a = load<vector_double>(a_values + i);
+    const vector_double v_half = v + half * a;
+    const vector_double x_slip = x + dt * v_half;
+    // copysign(|u|, d), as BlockSimulation::speed_along: the magnitude's bits with the direction's sign bit.
+    // copysign(|u|, d), as BlockSimulation::speed_along: the magnitude's bits with the direction's sign bit (a
+    // C-style cast between GCC vectors of one size reinterprets the bits).
+    const vector_double u = w - (v + dt * a);
+    const vector_double speed_slip = (vector_double)(((vector_mask)u & ~sign) | ((vector_mask)d & sign));
+    const vector_double x_stick = x + stick_advance;
+    store(v_half_out + i, v_half);
+    store(x_end_out + i, stuck != 0 ? x_stick : x_slip);
+    store(speed_out + i, stuck != 0 ? vector_double{} : speed_slip);
+  }
+  for (; i < count; ++i) {
+    const double v_half = v_values[i] + half * a_values[i];
+    const double x_slip = x_values[i] + dt * v_half;
+    const double speed_slip =
+        std::copysign(std::abs(w - (v_values[i] + dt * a_values[i])), static_cast<double>(direction[i]));
+    v_half_out[i] = v_half;
+    x_end_out[i] = sticking[i] != 0 ? x_values[i] + stick_advance : x_slip;
+    speed_out[i] = sticking[i] != 0 ? 0.0 : speed_slip;
+  }
+}
+
 inline std::size_t close_common(const StepClose& step) noexcept {
   return step.bridge ? close_common_loop<true>(step) : close_common_loop<false>(step);
 }
