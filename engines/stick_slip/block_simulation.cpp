@@ -142,58 +142,49 @@ Status BlockSimulation::torque_one(std::size_t i, double time, double speed, boo
 Status BlockSimulation::advance(std::uint64_t steps) {
   const std::size_t n = size();
   const double c = system_.c, w = system_.stick_speed, dt = dt_, half = 0.5 * dt;
-  const double damping_divisor = 1.0 / (1.0 + c * half);
+  // The block's arrays (stable: none is resized after construction) and the step's constants, for the kernels
+  // of step_kernels.hpp; only the noise buffers move, with each step's swap.
+  StepBlock step_block{.count = n,
+                       .sticking = contact_.sticking_flags(),
+                       .armed = contact_.armed_flags(),
+                       .direction = contact_.directions(),
+                       .x_end = x_end_.data(),
+                       .v_half = v_half_.data(),
+                       .speed = speed_.data(),
+                       .torque = torque_.data(),
+                       .capacity_end = capacity_end_.data(),
+                       .x = x_.data(),
+                       .v = v_.data(),
+                       .a = a_.data(),
+                       .required = required_.data(),
+                       .capacity = capacity_.data(),
+                       .flags = flags_.data(),
+                       .c = c,
+                       .stick_speed = w,
+                       .step = dt,
+                       .half_step = half,
+                       .damping_divisor = 1.0 / (1.0 + c * half),
+                       .tolerance = system_.tolerance,
+                       .bridge = noise_.bridge,
+                       .variance = noise_.intensity * dt,
+                       .bridge_cutoff = bridge_cutoff_};
   for (std::uint64_t s = 0; s < steps; ++s) {
     const double t0 = time();
     const double t1 = t_start_ + static_cast<double>(step_ + 1) * dt;
     // Predict every sample to the step's end in its current stage: both stages' values, then a select, so the
     // loop has no branch and packs (a stuck sample's a_ is NaN: its slip values are computed and dropped;
     // v_half_ is read only for slipping samples).
-    StepPredict predict;
-    predict.count = n;
-    predict.sticking = contact_.sticking_flags();
-    predict.direction = contact_.directions();
-    predict.x = x_.data();
-    predict.v = v_.data();
-    predict.a = a_.data();
-    predict.v_half = v_half_.data();
-    predict.x_end = x_end_.data();
-    predict.speed = speed_.data();
-    predict.stick_speed = w;
-    predict.step = dt;
-    predict_all(predict);
+    predict_all(step_block);
     noise_previous_.swap(noise_values_);
     DRILLSIM_TRY(draw_noise(step_ + 1, false));
     DRILLSIM_TRY(system_.torque(
         {n, t1, speed_.data(), contact_.sticking_flags(), static_, torque_.data(), capacity_end_.data()}, scratch_));
     // Close the step: the samples that stay in their stage without an event in one sample-inner loop, the
-    // others (transitions, reflections, bridge draws: a few per cent) one by one from their unchanged state.
-    StepClose close;
-    close.count = n;
-    close.sticking = contact_.sticking_flags();
-    close.armed = contact_.armed_flags();
-    close.direction = contact_.directions();
-    close.x_end = x_end_.data();
-    close.v_half = v_half_.data();
-    close.torque = torque_.data();
-    close.capacity_end = capacity_end_.data();
-    close.noise_start = noise_previous_.data();
-    close.noise_end = noise_values_.data();
-    close.x = x_.data();
-    close.v = v_.data();
-    close.a = a_.data();
-    close.required = required_.data();
-    close.capacity = capacity_.data();
-    close.flags = flags_.data();
-    close.c = c;
-    close.stick_speed = w;
-    close.half_step = half;
-    close.damping_divisor = damping_divisor;
-    close.tolerance = system_.tolerance;
-    close.bridge = noise_.bridge;
-    close.variance = noise_.intensity * dt;
-    close.bridge_cutoff = bridge_cutoff_;
-    if (close_common(close) > 0)
+    // others (transitions, reflections, bridge draws: 0.45 % of the base case's sample-steps at dt~ = 1e-3) one by
+    // one from their unchanged state.
+    step_block.noise_start = noise_previous_.data();  // the vectors were swapped: their buffers moved
+    step_block.noise_end = noise_values_.data();
+    if (close_common(step_block) > 0)
       for (std::size_t i = 0; i < n; ++i) {
         if (flags_[i] == 0) continue;
         bool unresolved = false;

@@ -32,7 +32,7 @@ constexpr std::size_t lanes = 8;
 
 }  // namespace
 
-void predict_all(const StepPredict& step) noexcept {
+void predict_all(const StepBlock& step) noexcept {
   switch (active_simd_level()) {
     case SimdLevel::avx512: return simd_avx512::predict_all(step);
     case SimdLevel::avx2: return simd_avx2::predict_all(step);
@@ -41,7 +41,7 @@ void predict_all(const StepPredict& step) noexcept {
   simd_sse2::predict_all(step);
 }
 
-std::size_t close_common(const StepClose& step) noexcept {
+std::size_t close_common(const StepBlock& step) noexcept {
   switch (active_simd_level()) {
     case SimdLevel::avx512: return simd_avx512::close_common(step);
     case SimdLevel::avx2: return simd_avx2::close_common(step);

@@ -24,7 +24,7 @@ template <class T, class E>
 
 // One sample (the tail of the block, and the definition every lane follows).
 template <bool bridge>
-[[gnu::always_inline]] inline bool close_sample(const StepClose& s, std::size_t i, bool no_variance) noexcept {
+[[gnu::always_inline]] inline bool close_sample(const StepBlock& s, std::size_t i, bool no_variance) noexcept {
   const double c = s.c, w = s.stick_speed, half = s.half_step, divisor = s.damping_divisor, e = s.tolerance;
   const bool stuck = s.sticking[i] != 0;
   const double xe = s.x_end[i], te = s.torque[i], ce = s.capacity_end[i];
@@ -62,7 +62,7 @@ template <bool bridge>
 }
 
 template <bool bridge>
-[[gnu::always_inline]] inline std::size_t close_common_loop(const StepClose& s) noexcept {
+[[gnu::always_inline]] inline std::size_t close_common_loop(const StepBlock& s) noexcept {
   const double c = s.c, w = s.stick_speed, half = s.half_step, divisor = s.damping_divisor, e = s.tolerance;
   const double cw = c * w, cutoff = s.bridge_cutoff;
   const bool no_variance = !(s.variance > 0.0);
@@ -128,7 +128,7 @@ template <bool bridge>
   return flagged;
 }
 
-inline void predict_all(const StepPredict& s) noexcept {
+inline void predict_all(const StepBlock& s) noexcept {
   const double w = s.stick_speed, dt = s.step, half = 0.5 * dt, stick_advance = w * dt;
   const std::size_t count = s.count;
   const std::uint8_t* __restrict sticking = s.sticking;
@@ -170,6 +170,6 @@ inline void predict_all(const StepPredict& s) noexcept {
   }
 }
 
-inline std::size_t close_common(const StepClose& step) noexcept {
+inline std::size_t close_common(const StepBlock& step) noexcept {
   return step.bridge ? close_common_loop<true>(step) : close_common_loop<false>(step);
 }
