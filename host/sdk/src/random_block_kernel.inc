@@ -20,7 +20,9 @@ inline u64v as_bits(f64v value) { return reinterpret_cast<u64v>(value); }
 /// placing the top 52 bits in the mantissa of a number in [1, 2) (no 64-bit integer conversion in AVX2).
 inline f64v open_unit(u64v word) {
   const f64v one_to_two = as_double((word >> 12) | broadcast(std::uint64_t{0x3ff0000000000000}));
-  return (one_to_two - 1.0) + 0x1.0p-53;  // both steps exact
+  // One subtraction for (one_to_two - 1) + 2^-53: the exact result is a multiple of 2^-53 in (0, 1), so
+  // representable, and IEEE subtraction returns it, as the two exact steps did.
+  return one_to_two - (1.0 - 0x1.0p-53);
 }
 
 /// Natural logarithm of x in [2^-1022, 1] (fdlibm e_log.c as in musl's log.c: x = 2^k (1 + f) with
@@ -50,16 +52,17 @@ inline f64v log_unit(f64v x) {
 /// [-pi/4, pi/4], fdlibm's k_cos.c and k_sin.c polynomials (error below 1 ulp), then the quadrant q.
 inline void cos_sin_two_pi(f64v u, f64v& cosine, f64v& sine) {
   constexpr double two_pi = 6.283185307179586476925286766559;
-  constexpr double s1 = -1.66666666666666324348e-01, s2 = 8.33333333332248946124e-03,
-                   s3 = -1.98412698298579493134e-04, s4 = 2.75573137070700676789e-06,
-                   s5 = -2.50507602534068634195e-08, s6 = 1.58969099521155010221e-10;
-  constexpr double c1 = 4.16666666666666019037e-02, c2 = -1.38888888888741095749e-03,
-                   c3 = 2.48015872894767294178e-05, c4 = -2.75573143513906633035e-07,
-                   c5 = 2.08757232129817482790e-09, c6 = -1.13596475577881948265e-11;
-  constexpr double round_magic = 0x1.8p52;  // adding it rounds 4u (< 4) to an integer in the low mantissa bits
-  const f64v shifted = 4.0 * u + round_magic;
+  constexpr double s1 = -1.66666666666666324348e-01, s2 = 8.33333333332248946124e-03, s3 = -1.98412698298579493134e-04,
+                   s4 = 2.75573137070700676789e-06, s5 = -2.50507602534068634195e-08, s6 = 1.58969099521155010221e-10;
+  constexpr double c1 = 4.16666666666666019037e-02, c2 = -1.38888888888741095749e-03, c3 = 2.48015872894767294178e-05,
+                   c4 = -2.75573143513906633035e-07, c5 = 2.08757232129817482790e-09, c6 = -1.13596475577881948265e-11;
+  // Adding 1.5 2^50 (ulp 1/4) rounds u to the nearest quarter q/4 and leaves q mod 4 in the low mantissa bits:
+  // the same rounding as 4u + 1.5 2^52 scaled by 1/4 (rounding commutes with powers of two), without the two
+  // multiplications.
+  constexpr double round_magic = 0x1.8p50;
+  const f64v shifted = u + round_magic;
   const u64v quadrant = as_bits(shifted) & broadcast(std::uint64_t{3});
-  const f64v r = u - 0.25 * (shifted - round_magic);  // exact: u and q/4 are multiples of 2^-53, |r| <= 1/8
+  const f64v r = u - (shifted - round_magic);  // exact: u and q/4 are multiples of 2^-53, |r| <= 1/8
   const f64v x = two_pi * r;
   const f64v z = x * x;
   // k_sin.c with y = 0.
@@ -73,21 +76,37 @@ inline void cos_sin_two_pi(f64v u, f64v& cosine, f64v& sine) {
   const f64v one_minus = 1.0 - hz;
   const f64v cos_x = one_minus + (((1.0 - one_minus) - hz) + z * cr);
   // Quadrant q: (cos, sin)(q pi/2 + x) = (cos x, sin x), (-sin x, cos x), (-cos x, -sin x), (sin x, -cos x).
+#if DRILLSIM_LANES == 2
+  // SSE2 has no blend: GCC would emulate the select below with twice the operations (4.6 -> 9.3 ns).
   const u64v odd = u64v{} - (quadrant & broadcast(std::uint64_t{1}));  // all ones when q is odd
   const u64v cos_bits = (as_bits(cos_x) & ~odd) | (as_bits(sin_x) & odd);
   const u64v sin_bits = (as_bits(sin_x) & ~odd) | (as_bits(cos_x) & odd);
+#else
+  // A vector select (one blend), not and/andnot/or: the same bits in fewer operations.
+  const auto odd = (quadrant & broadcast(std::uint64_t{1})) != 0;
+  const u64v cos_bits = as_bits(odd ? sin_x : cos_x);
+  const u64v sin_bits = as_bits(odd ? cos_x : sin_x);
+#endif
   cosine = as_double(cos_bits ^ (((quadrant + broadcast(std::uint64_t{1})) & broadcast(std::uint64_t{2})) << 62));
   sine = as_double(sin_bits ^ ((quadrant & broadcast(std::uint64_t{2})) << 62));
 }
 
 /// The normals of the sample pairs (groups) first_group .. first_group + lanes - 1 at `step`: the even
 /// samples' values in `even`, the odd samples' in `odd`.
-inline void normal_pairs(const u64v* key0, const u64v* key1, std::uint64_t first_group, std::uint64_t step,
-                         f64v& even, f64v& odd) {
+inline void normal_pairs(const u64v* key0, const u64v* key1, std::uint64_t first_group, std::uint64_t step, f64v& even,
+                         f64v& odd) {
   constexpr std::uint64_t low = 0xffffffff;
   const u64v mask = broadcast(low);
-  u64v group;
-  for (std::size_t l = 0; l < lanes; ++l) group[l] = first_group + l;
+  // Lane l holds group first_group + lane_group[l] (a lane's values depend on its group alone, so the order is
+  // free): with this order interleave() is an unpack within each 128-bit half, not a cross-lane permutation.
+#if DRILLSIM_LANES == 2
+  const u64v lane_group = {0, 1};
+#elif DRILLSIM_LANES == 4
+  const u64v lane_group = {0, 2, 1, 3};
+#else
+  const u64v lane_group = {0, 4, 1, 5, 2, 6, 3, 7};
+#endif
+  const u64v group = broadcast(first_group) + lane_group;
   // Philox4x32-10 (Random123's philox4x32round, ten rounds with the key bumped by the Weyl constants).
   u64v c0 = group & mask, c1 = group >> 32, c2 = broadcast(step & low), c3 = broadcast(step >> 32);
   const u64v m0 = broadcast(std::uint64_t{0xD2511F53}), m1 = broadcast(std::uint64_t{0xCD9E8D57});
@@ -96,8 +115,9 @@ inline void normal_pairs(const u64v* key0, const u64v* key1, std::uint64_t first
   // and by the final shift left: so no mask is needed inside the rounds, only on the last c1 and c3.
   for (int round = 0; round < 10; ++round) {
     const u64v p0 = DRILLSIM_MUL32(c0, m0), p1 = DRILLSIM_MUL32(c2, m1);
-    const u64v n0 = (p1 >> 32) ^ c1 ^ key0[round];
-    const u64v n2 = (p0 >> 32) ^ c3 ^ key1[round];
+    // The key is xored into the previous low word first, off the multiply-shift chain (xor is associative).
+    const u64v n0 = (p1 >> 32) ^ (c1 ^ key0[round]);
+    const u64v n2 = (p0 >> 32) ^ (c3 ^ key1[round]);
     c1 = p1;
     c3 = p0;
     c0 = n0;
@@ -111,17 +131,18 @@ inline void normal_pairs(const u64v* key0, const u64v* key1, std::uint64_t first
   odd = radius * sine;
 }
 
-/// The samples 2g, 2g + 1 of the lanes in sample order: (even[0], odd[0], even[1], odd[1], ...) in low, high.
+/// The samples 2g, 2g + 1 of the lanes in sample order (groups placed by lane_group in normal_pairs): the even
+/// lanes' pairs (even[0], odd[0], even[2], odd[2], ...) in low, the odd lanes' in high.
 inline void interleave(f64v even, f64v odd, f64v& low, f64v& high) {
 #if DRILLSIM_LANES == 2
   low = __builtin_shuffle(even, odd, u64v{0, 2});
   high = __builtin_shuffle(even, odd, u64v{1, 3});
 #elif DRILLSIM_LANES == 4
-  low = __builtin_shuffle(even, odd, u64v{0, 4, 1, 5});
-  high = __builtin_shuffle(even, odd, u64v{2, 6, 3, 7});
+  low = __builtin_shuffle(even, odd, u64v{0, 4, 2, 6});
+  high = __builtin_shuffle(even, odd, u64v{1, 5, 3, 7});
 #else
-  low = __builtin_shuffle(even, odd, u64v{0, 8, 1, 9, 2, 10, 3, 11});
-  high = __builtin_shuffle(even, odd, u64v{4, 12, 5, 13, 6, 14, 7, 15});
+  low = __builtin_shuffle(even, odd, u64v{0, 8, 2, 10, 4, 12, 6, 14});
+  high = __builtin_shuffle(even, odd, u64v{1, 9, 3, 11, 5, 13, 7, 15});
 #endif
 }
 
