@@ -93,8 +93,8 @@ inline void cos_sin_two_pi(f64v u, f64v& cosine, f64v& sine) {
 
 /// The normals of the sample pairs (groups) first_group .. first_group + lanes - 1 at `step`: the even
 /// samples' values in `even`, the odd samples' in `odd`.
-inline void normal_pairs(const u64v* key0, const u64v* key1, std::uint64_t first_group, std::uint64_t step, f64v& even,
-                         f64v& odd) {
+inline void philox_words(const u64v* key0, const u64v* key1, std::uint64_t first_group, std::uint64_t step, u64v& word1,
+                         u64v& word2) {
   constexpr std::uint64_t low = 0xffffffff;
   const u64v mask = broadcast(low);
   // Lane l holds group first_group + lane_group[l] (a lane's values depend on its group alone, so the order is
@@ -123,12 +123,24 @@ inline void normal_pairs(const u64v* key0, const u64v* key1, std::uint64_t first
     c0 = n0;
     c2 = n2;
   }
-  const f64v u1 = open_unit((c0 << 32) | (c1 & mask)), u2 = open_unit((c2 << 32) | (c3 & mask));
+  word1 = (c0 << 32) | (c1 & mask);
+  word2 = (c2 << 32) | (c3 & mask);
+}
+
+inline void box_muller(u64v word1, u64v word2, f64v& even, f64v& odd) {
+  const f64v u1 = open_unit(word1), u2 = open_unit(word2);
   const f64v radius = DRILLSIM_SQRT(-2.0 * log_unit(u1));
   f64v cosine, sine;
   cos_sin_two_pi(u2, cosine, sine);
   even = radius * cosine;
   odd = radius * sine;
+}
+
+inline void normal_pairs(const u64v* key0, const u64v* key1, std::uint64_t first_group, std::uint64_t step, f64v& even,
+                         f64v& odd) {
+  u64v word1, word2;
+  philox_words(key0, key1, first_group, step, word1, word2);
+  box_muller(word1, word2, even, odd);
 }
 
 /// The samples 2g, 2g + 1 of the lanes in sample order (groups placed by lane_group in normal_pairs): the even
@@ -176,17 +188,44 @@ inline void fill(const std::uint32_t* key0, const std::uint32_t* key1, std::uint
   // Four vectors: 1.15 ns per normal on AVX-512 against 1.64 with two and 2.5 with one; eight gain 10 % on AVX-512
   // but lose 12-15 % on AVX2 and SSE2, whose 16 registers then spill.
   constexpr std::size_t batch = 4;
-  for (; 2 * (group + batch * lanes) <= end; group += batch * lanes) {
-    f64v even[batch], odd[batch];
-#pragma GCC unroll 4
-    for (std::size_t b = 0; b < batch; ++b) normal_pairs(k0, k1, group + b * lanes, step, even[b], odd[b]);
-    double* to = out + (2 * group - first_sample);
+  const auto store = [&](std::uint64_t at, const f64v* even, const f64v* odd) {
+    double* to = out + (2 * at - first_sample);
     for (std::size_t b = 0; b < batch; ++b) {
       f64v low, high;
       interleave(even[b], odd[b], low, high);
       std::memcpy(to + 2 * b * lanes, &low, sizeof low);  // unaligned vector stores: a block may start anywhere
       std::memcpy(to + (2 * b + 1) * lanes, &high, sizeof high);
     }
+  };
+  // AVX-512 (32 registers): software-pipelined, the next batch's Philox rounds in the same basic block as this
+  // batch's Box-Muller, so the scheduler overlaps the two chains: 1.10 -> 0.92 ns per normal. With 16 registers
+  // the extra live words spill: AVX2 2.10 -> 2.19 ns, SSE2 4.6 -> 5.1 ns, so those keep the plain loop.
+  constexpr bool pipelined = lanes == 8;
+  if (!pipelined) {
+    for (; 2 * (group + batch * lanes) <= end; group += batch * lanes) {
+      f64v even[batch], odd[batch];
+#pragma GCC unroll 4
+      for (std::size_t b = 0; b < batch; ++b) normal_pairs(k0, k1, group + b * lanes, step, even[b], odd[b]);
+      store(group, even, odd);
+    }
+  } else if (2 * (group + batch * lanes) <= end) {
+    u64v word1[batch], word2[batch];
+#pragma GCC unroll 4
+    for (std::size_t b = 0; b < batch; ++b) philox_words(k0, k1, group + b * lanes, step, word1[b], word2[b]);
+    for (; 2 * (group + 2 * batch * lanes) <= end; group += batch * lanes) {
+      f64v even[batch], odd[batch];
+#pragma GCC unroll 4
+      for (std::size_t b = 0; b < batch; ++b) {
+        box_muller(word1[b], word2[b], even[b], odd[b]);
+        philox_words(k0, k1, group + (batch + b) * lanes, step, word1[b], word2[b]);
+      }
+      store(group, even, odd);
+    }
+    f64v even[batch], odd[batch];
+#pragma GCC unroll 4
+    for (std::size_t b = 0; b < batch; ++b) box_muller(word1[b], word2[b], even[b], odd[b]);
+    store(group, even, odd);
+    group += batch * lanes;
   }
   for (; 2 * group < end; group += lanes) one_vector(group);
 }
