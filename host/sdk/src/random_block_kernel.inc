@@ -91,8 +91,8 @@ inline void cos_sin_two_pi(f64v u, f64v& cosine, f64v& sine) {
   sine = as_double(sin_bits ^ ((quadrant & broadcast(std::uint64_t{2})) << 62));
 }
 
-/// The normals of the sample pairs (groups) first_group .. first_group + lanes - 1 at `step`: the even
-/// samples' values in `even`, the odd samples' in `odd`.
+/// The Philox4x32-10 output of the sample pairs (groups) first_group .. first_group + lanes - 1 at `step`, as the
+/// two 64-bit words that box_muller turns into uniforms.
 inline void philox_words(const u64v* key0, const u64v* key1, std::uint64_t first_group, std::uint64_t step, u64v& word1,
                          u64v& word2) {
   constexpr std::uint64_t low = 0xffffffff;
@@ -127,6 +127,7 @@ inline void philox_words(const u64v* key0, const u64v* key1, std::uint64_t first
   word2 = (c2 << 32) | (c3 & mask);
 }
 
+/// The two normals of each lane from its words: the even sample's in `even`, the odd sample's in `odd`.
 inline void box_muller(u64v word1, u64v word2, f64v& even, f64v& odd) {
   const f64v u1 = open_unit(word1), u2 = open_unit(word2);
   const f64v radius = DRILLSIM_SQRT(-2.0 * log_unit(u1));
@@ -136,6 +137,7 @@ inline void box_muller(u64v word1, u64v word2, f64v& even, f64v& odd) {
   odd = radius * sine;
 }
 
+/// The normals of the groups first_group .. first_group + lanes - 1 at `step` (the lanes in lane_group's order).
 inline void normal_pairs(const u64v* key0, const u64v* key1, std::uint64_t first_group, std::uint64_t step, f64v& even,
                          f64v& odd) {
   u64v word1, word2;
@@ -143,7 +145,7 @@ inline void normal_pairs(const u64v* key0, const u64v* key1, std::uint64_t first
   box_muller(word1, word2, even, odd);
 }
 
-/// The samples 2g, 2g + 1 of the lanes in sample order (groups placed by lane_group in normal_pairs): the even
+/// The samples 2g, 2g + 1 of the lanes in sample order (groups placed by lane_group in philox_words): the even
 /// lanes' pairs (even[0], odd[0], even[2], odd[2], ...) in low, the odd lanes' in high.
 inline void interleave(f64v even, f64v odd, f64v& low, f64v& high) {
 #if DRILLSIM_LANES == 2
@@ -186,7 +188,7 @@ inline void fill(const std::uint32_t* key0, const std::uint32_t* key1, std::uint
   // rounds, then log, division and square root) are independent, and with -fschedule-insns (host/CMakeLists.txt)
   // GCC interleaves them, so the CPU overlaps them.
   // Four vectors: 1.15 ns per normal on AVX-512 against 1.64 with two and 2.5 with one; eight gain 10 % on AVX-512
-  // but lose 12-15 % on AVX2 and SSE2, whose 16 registers then spill.
+  // but lose 12-15 % on AVX2 and SSE2, whose 16 registers then spill (AVX2 since normals15: 3 2.4, 5 2.2, 4 2.1 ns).
   constexpr std::size_t batch = 4;
   const auto store = [&](std::uint64_t at, const f64v* even, const f64v* odd) {
     double* to = out + (2 * at - first_sample);
