@@ -520,6 +520,9 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
       // Where the contact cannot hold (eq 4.21) a path that reaches the line slips through and the reversed friction
       // (eq 4.8) pushes it back at once, as monte_carlo integrates it: reflected, as the chapter-4 solver does.
       options.reflect_unheld = true;
+      // The mirror image: the drift-aware kernel (docs/path-integration.md 6.4) is verified only with the chapter
+      // solver's pause (Options::reflection_pause), which this system does not provide yet.
+      options.reflection_drift = false;
       path_integration::PathIntegrator march(system, grid, line, options);
       // From rest (monte_carlo's initial_state = "rest"): q = 0, q_f' = 0, stuck at theta = 0 when g = 0 and the
       // contact holds there; otherwise a point on the line that slips at the first step.
@@ -546,6 +549,7 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
       line.release_position = stick.release_position;       // eq 4.23
       path_integration::Options options;
       options.reflect_unheld = true;  // as RelativeFrame's and the chapter-4 solver's (eq 4.21 fails: reflected)
+      options.reflection_drift = false;  // the mirror image, as above
       path_integration::PathIntegrator march(system, grid, line, options);
       if (start.sd_x > 0.0) {
         std::vector<double> density(grid.node_count());

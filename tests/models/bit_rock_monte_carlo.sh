@@ -163,10 +163,11 @@ refusals)
   refused no_bit.toml "no_bit.toml:[0-9]*:[0-9]*: \[model\] plugin: .*no \[bit_rock\] table"
   # A steady-rotation start is not built for the cutting torque.
   refused "$config" "initial_state" --set solver.initial_state='"steady_rotation"'
-  # The closure does not run a bit-rock contact yet: refused at the model's plugin key, naming what serves.
+  # The closure runs a constant-cutting-torque bit-rock contact (tests/models/bit_rock_stationary.sh); without the
+  # [bit_rock] table it is refused at the model's plugin key, naming the table and what serves.
   sed -e 's/^plugin = "monte_carlo"$/plugin = "gaussian_closure"/' -e '/^contact_model\|^samples\|^duration\|^statistics_start\|^record_every/d' \
     -e '/^\[integrator\]/,/^$/d' -e '/^\[bit_rock\]/,/^$/d' "$config" >closure.toml
-  refused closure.toml "closure.toml:[0-9]*:[0-9]*: \[model\]: .*bit-rock contact .*use monte_carlo"
+  refused closure.toml "closure.toml:[0-9]*:[0-9]*: \[model\] plugin: this model has a bit-rock contact .*no \[bit_rock\] table"
   "$drillsim" check "$config" >out 2>err || fail "check refused the general-solver config: $(cat err)"
   echo "ok: check refuses a bit-rock contact without [bit_rock], a steady-rotation start, and in the closure"
   ;;
