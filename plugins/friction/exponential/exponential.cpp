@@ -40,7 +40,8 @@ class Exponential final : public drillsim::FrictionLaw {
       : static_(p.real("static_coefficient")),
         coulomb_(p.real("coulomb_coefficient")),
         decay_(p.real("decay")),
-        tolerance_(p.real("stick_tolerance")) {
+        tolerance_(p.real("stick_tolerance")),
+        finite_decay_(std::isfinite(decay_)) {
     drillsim::law_checks::enforce_ranges(schema(), p);
     if (coulomb_ > static_)
       throw std::invalid_argument("parameter 'coulomb_coefficient' = " + number(coulomb_) +
@@ -54,7 +55,10 @@ class Exponential final : public drillsim::FrictionLaw {
   void kinetic(const drillsim::FrictionRequest& request) const noexcept override {
     for (std::size_t i = 0; i < request.count; ++i) {
       const double mu_s = request.static_coefficient != nullptr ? request.static_coefficient[i] : static_;
-      const double weakening = (mu_s - coulomb_) * std::exp(-decay_ * std::abs(request.sliding_speed[i]));
+      // At v = 0 (a sticking bit's request) exp(-gamma 0) = 1 exactly: skip the libm call, same bits.
+      const double speed = std::abs(request.sliding_speed[i]);
+      const double decay = speed == 0.0 && finite_decay_ ? 1.0 : std::exp(-decay_ * speed);
+      const double weakening = (mu_s - coulomb_) * decay;
       request.coefficient[i] = coulomb_ + weakening;
       if (request.derivative != nullptr) request.derivative[i] = -decay_ * weakening;
     }
@@ -62,6 +66,7 @@ class Exponential final : public drillsim::FrictionLaw {
 
  private:
   double static_, coulomb_, decay_, tolerance_;
+  bool finite_decay_;  // gamma 0 = 0 (an infinite gamma gives NaN there, as the libm call would)
 };
 
 }  // namespace

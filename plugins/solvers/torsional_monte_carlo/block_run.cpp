@@ -15,6 +15,8 @@ namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 // Samples stepped together (bench/bench_torsional_fem.cpp: BM_integrator_only/32 against /100).
 constexpr std::size_t sub_block_samples = 32;
+// Steps a sub-block runs before the next one takes over (run_block).
+constexpr std::size_t time_tile = 256;
 namespace ss = stick_slip;
 
 /// A transition decided inside a step; logged after the step, when the bit angle at its end is known.
@@ -34,7 +36,10 @@ class BlockSimulation {
         first_(first_sample),
         count_(count),
         with_noise_(with_noise),
-        contact_(count, setup.tolerance > 0.0 ? setup.tolerance : 1.0, options.log_capacity, ss::LogGrowth::grow),
+        // A sample logs at most one transition a step, so a run of N steps never needs more than N + 1 entries;
+        // the log still grows past the reserve (nothing is dropped).
+        contact_(count, setup.tolerance > 0.0 ? setup.tolerance : 1.0,
+                 std::min(options.log_capacity, options.steps + 1), ss::LogGrowth::grow),
         torque_(count, 0.0),
         torque_previous_(count, 0.0),
         speed_(count, 0.0),
@@ -76,7 +81,11 @@ class BlockSimulation {
     }
   }
 
-  Status run(double* out);
+  Status start();
+  /// Steps [begin, end) of the force instants, recording the outputs that fall in them; `harmonic[j - begin]` is
+  /// the full harmonic cutting torque a + b sin(N omega t_j) of eq 3.5 (shared by every sub-block of a block).
+  Status advance(std::size_t begin, std::size_t end, const double* harmonic, double* out);
+  Status finish(double* out);
   void copy_log(std::vector<TransitionRecord>& log) const {
     log.clear();
     for (std::size_t k = 0; k < contact_.logged(0); ++k)
@@ -85,8 +94,7 @@ class BlockSimulation {
   }
 
  private:
-  Status start();
-  [[gnu::target_clones("avx512f", "avx2", "default")]] Status step(std::size_t j, double tau);
+  [[gnu::target_clones("avx512f", "avx2", "default")]] Status step(std::size_t j, double tau, double harmonic_cutting);
   Status draw_noise();  // the noise of step noise_step_, once per step
   Status evaluate_one(std::size_t s, double tau, double speed, bool stuck, double& torque, double& slope,
                       double& capacity) const noexcept;
@@ -318,7 +326,7 @@ Status BlockSimulation::start() {
   return Status::ok();
 }
 
-Status BlockSimulation::step(std::size_t j, double tau) {
+Status BlockSimulation::step(std::size_t j, double tau, double harmonic_cutting) {
   const IntegrationPlan& plan = *setup_.plan;
   const double dt = setup_.dt, h = plan.velocity_gain()[0], h_lock = plan.lock_gain()[0];
   const double sign = setup_.sign();
@@ -378,9 +386,8 @@ Status BlockSimulation::step(std::size_t j, double tau) {
     r.static_torque_capacity = law_capacity_.data();
     DRILLSIM_TRY(setup_.bit_law->evaluate(r));
 
-    // The full harmonic cutting torque in stick (eq 3.5) is the same for every sample at tau: one sin per step,
-    // not one per sticking sample.
-    const double harmonic_cutting = setup_.harmonic_in_stick ? setup_.stick_cutting(tau, 0.0) : 0.0;
+    // The full harmonic cutting torque in stick (eq 3.5), `harmonic_cutting`, is the same for every sample at
+    // tau: one sin per step for the whole block (run_block), not one per sticking sample or per sub-block.
     std::size_t flagged = 0;
     for (std::size_t s = 0; s < count_; ++s) {
       flags_[s] = 0;
@@ -436,8 +443,8 @@ Status BlockSimulation::step(std::size_t j, double tau) {
             const double free_acceleration = block_->free_acceleration(0)[s] +
                                              (setup_.controlled ? plan.acceleration_gain()[1] * motor_torque_[s] : 0.0);
             const double sustained = -sign * free_acceleration / plan.acceleration_gain()[0];
-            const double required =
-                sustained - setup_.stick_cutting(tau, cutting) - (options_.noise_in_stick ? noise_[s] : 0.0);
+            const double required = sustained - (setup_.harmonic_in_stick ? harmonic_cutting : cutting) -
+                                    (options_.noise_in_stick ? noise_[s] : 0.0);
             if (ss::holds(required, capacity)) {  // eqs 3.7, 4.21: the band is reached and the rock holds the bit
               pending_.push_back({s, ss::Transition::enter_stick, tau - dt + at.fraction * dt, at.fraction, 0});
               torque_[s] = free_lock_[s] / h_lock;  // locks the bit (with the impulse)
@@ -564,14 +571,13 @@ void BlockSimulation::summarise(double* out) const {
   }
 }
 
-Status BlockSimulation::run(double* out) {
-  DRILLSIM_TRY(start());
+Status BlockSimulation::advance(std::size_t begin, std::size_t end, const double* harmonic, double* out) {
   const double dt = setup_.dt;
   const std::size_t first_step = setup_.plan->force_instant() > 0.5 ? 1 : 0;
   const std::size_t stride = options_.output_stride;
-  for (std::size_t j = 0; j <= options_.steps; ++j) {
+  for (std::size_t j = begin; j < end; ++j) {
     const double tau = static_cast<double>(j) * dt;
-    if (j >= first_step) DRILLSIM_TRY(step(j, tau));
+    if (j >= first_step) DRILLSIM_TRY(step(j, tau, harmonic[j - begin]));
     if (j % stride == 0 && j >= options_.output_first) {
       const std::size_t output = (j - options_.output_first) / stride;
       if (output < options_.output_count) {
@@ -585,6 +591,10 @@ Status BlockSimulation::run(double* out) {
     if ((j & 4095) == 0 && options_.context != nullptr && options_.context->stop_requested())
       return Status::error(StatusCode::cancelled, "interrupted");
   }
+  return Status::ok();
+}
+
+Status BlockSimulation::finish(double* out) {
   if (setup_.controlled) {
     // 1' M q' at the end: the angular momentum of string and drive, for the momentum balance (tests/fem).
     const auto n = static_cast<Eigen::Index>(setup_.dofs);
@@ -611,14 +621,30 @@ Status run_block(const StringSetup& setup, const RunOptions& options, std::uint6
     // integrator state (q, q_next, d, d_old, x: 5 x 30 DOFs x 32 samples x 8 B = 38 KiB for the seed's string)
     // stays in L1 through a step, a block of 100 does not. Every sample is a pure function of its own keys, so
     // the split changes no bit (tests/fem: block sizes).
+    // The sub-blocks advance together in tiles of time_tile steps, each through the whole tile in turn (its state
+    // stays in L1 through a tile), so that the harmonic cutting torque (one sin) is evaluated once a step for the
+    // block, not once per sub-block.
     const std::size_t values = values_per_sample(options);
     const std::size_t parts = std::max<std::size_t>(1, count / sub_block_samples);
+    std::vector<std::unique_ptr<BlockSimulation>> simulations;
     for (std::size_t part = 0; part < parts; ++part) {
       const std::size_t begin = part * sub_block_samples;
       const std::size_t size = part + 1 < parts ? sub_block_samples : count - begin;
-      BlockSimulation simulation(setup, options, first_sample + begin, size, with_noise);
-      DRILLSIM_TRY(simulation.run(out + begin * values));
-      if (log != nullptr && part == 0 && size > 0) simulation.copy_log(*log);
+      simulations.push_back(std::make_unique<BlockSimulation>(setup, options, first_sample + begin, size, with_noise));
+      DRILLSIM_TRY(simulations.back()->start());
+    }
+    std::vector<double> harmonic(time_tile, 0.0);
+    for (std::size_t begin = 0; begin <= options.steps; begin += time_tile) {
+      const std::size_t end = std::min(begin + time_tile, options.steps + 1);
+      if (setup.harmonic_in_stick)
+        for (std::size_t j = begin; j < end; ++j)
+          harmonic[j - begin] = setup.stick_cutting(static_cast<double>(j) * setup.dt, 0.0);
+      for (std::size_t part = 0; part < parts; ++part)
+        DRILLSIM_TRY(simulations[part]->advance(begin, end, harmonic.data(), out + part * sub_block_samples * values));
+    }
+    for (std::size_t part = 0; part < parts; ++part) {
+      DRILLSIM_TRY(simulations[part]->finish(out + part * sub_block_samples * values));
+      if (log != nullptr && part == 0 && count > 0) simulations[part]->copy_log(*log);
     }
     return Status::ok();
   } catch (const std::exception& error) {
