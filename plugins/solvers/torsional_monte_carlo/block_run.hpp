@@ -44,8 +44,8 @@ struct RunOptions {
   std::size_t output_first = 0;   // first output instant index (a multiple of the stride)
   std::size_t output_count = 0;
   InitialState initial = InitialState::rest;
-  std::size_t log_capacity = 4096;
-  double analysis_start = 0.0;  // s: window [analysis_start, N dt] of the stick fraction and cycle statistics
+  std::size_t log_capacity = 256;  // transitions reserved per sample; the log grows beyond it
+  double analysis_start = 0.0;     // s: window [analysis_start, N dt] of the stick fraction and cycle statistics
   // The representative points (seed 3.6.2, Fig 3.7): the leave nearest `leave_reference` among the leaves in the
   // analysis window that start a main slip, one lasting at least `minimum_slip` (a negative value:
   // representative_fraction times the longest slip of the sample's own analysis window), and the entry that ends that

@@ -124,7 +124,7 @@ class TorsionalMonteCarlo final : public drillsim::Solver {
         integer("transition_log_capacity",
                 "stick/slip transitions reserved per sample; the log grows beyond it (nothing is dropped)")
             .at_least(16)
-            .otherwise(std::int64_t{4096}),
+            .otherwise(std::int64_t{256}),
     };
     schema.push_back(drillsim::boolean("sample_table",
                                        "write table `samples`: each sample's stick fraction, from which a study "
