@@ -349,9 +349,21 @@ Status BlockSimulation::step(std::size_t j, double tau, double harmonic_cutting)
   for (std::size_t s = 0; s < count_ && !any_slip; ++s) any_slip = !contact_.sticking(s);
   if (any_slip) DRILLSIM_TRY(draw_noise());
 
-  for (std::size_t s = 0; s < count_; ++s) {
-    free_speed_[s] = setup_.relative_speed(free_velocity[s]);  // u = u_free - h T
-    free_lock_[s] = setup_.relative_speed(free_lock[s]);       // u_lock = u_lock_free - h_lock T
+  {
+    // u = u_free - h T and u_lock = u_lock_free - h_lock T, relative to the rock (StringSetup::relative_speed)
+    // with the frame tested once, not per sample.
+    double* speed = free_speed_.data();
+    double* lock = free_lock_.data();
+    if (setup_.real_frame) {
+      std::copy(free_velocity, free_velocity + count_, speed);
+      std::copy(free_lock, free_lock + count_, lock);
+    } else {
+      const double omega = setup_.top_speed;
+      for (std::size_t s = 0; s < count_; ++s) {
+        speed[s] = omega - free_velocity[s];
+        lock[s] = omega - free_lock[s];
+      }
+    }
   }
   if (setup_.controlled) {  // the real frame: u is the bit's absolute speed, shifted by this step's T_m
     correct_free(free_speed_.data(), plan.velocity_gain());
@@ -366,11 +378,21 @@ Status BlockSimulation::step(std::size_t j, double tau, double harmonic_cutting)
       speed_[s] = free_speed_[s] - h * torque_[s];
     }
   } else {
-    for (std::size_t s = 0; s < count_; ++s) {
-      predicted_[s] = free_speed_[s] - h * torque_previous_[s];
-      law_speed_[s] = contact_.sticking(s)
-                          ? 0.0
-                          : std::copysign(std::abs(predicted_[s]), static_cast<double>(contact_.direction(s)));
+    {
+      // Through local pointers and with the stick/slip choice as a select, so that the loop is packed (the
+      // member vectors' pointers are otherwise reloaded after every store); the same expression per value.
+      const std::uint8_t* sticking = contact_.sticking_flags();
+      const std::int8_t* direction = contact_.directions();
+      const double* free = free_speed_.data();
+      const double* previous = torque_previous_.data();
+      double* predicted = predicted_.data();
+      double* law_speed = law_speed_.data();
+      for (std::size_t s = 0; s < count_; ++s) {
+        const double value = free[s] - h * previous[s];
+        const double slipping = std::copysign(std::abs(value), static_cast<double>(direction[s]));
+        predicted[s] = value;
+        law_speed[s] = sticking[s] != 0 ? 0.0 : slipping;
+      }
     }
     BitRockRequest r;
     r.count = count_;
@@ -465,13 +487,25 @@ Status BlockSimulation::step(std::size_t j, double tau, double harmonic_cutting)
     }
   }
 
-  for (std::size_t s = 0; s < count_; ++s) forces_[s] = sign * torque_[s];
+  {
+    const double* torque = torque_.data();
+    double* forces = forces_.data();
+    for (std::size_t s = 0; s < count_; ++s) forces[s] = sign * torque[s];
+  }
   if (setup_.controlled) std::copy(motor_torque_.begin(), motor_torque_.end(), forces_.begin() + count_);
   block_->complete(forces_.data());
   block_->displacement(setup_.bit, work_.data());
-  for (std::size_t s = 0; s < count_; ++s) {
-    angle_previous_[s] = angle_[s];
-    angle_[s] = setup_.seed_angle(work_[s], tau);
+  {
+    // The bit angle in the seed's frame (StringSetup::seed_angle), the frame tested once.
+    const double* y = work_.data();
+    double* angle = angle_.data();
+    std::copy(angle, angle + count_, angle_previous_.data());
+    if (setup_.real_frame) {
+      const double rotation = setup_.top_speed * tau;
+      for (std::size_t s = 0; s < count_; ++s) angle[s] = rotation - y[s];
+    } else {
+      std::copy(y, y + count_, angle);
+    }
   }
   for (const Pending& p : pending_) {
     const double position = ss::lerp(angle_previous_[p.sample], angle_[p.sample], p.fraction);
@@ -481,11 +515,10 @@ Status BlockSimulation::step(std::size_t j, double tau, double harmonic_cutting)
       contact_.enter_stick(p.sample, p.time, position);
   }
   if (setup_.bit_law != nullptr) block_->hold(0, contact_.sticking_flags());  // held through this step
-  for (std::size_t s = 0; s < count_; ++s) {
+  for (std::size_t s = 0; s < count_; ++s)
     if (!contact_.sticking(s)) contact_.track(s, speed_[s]);
-    speed_previous_[s] = speed_[s];
-    torque_previous_[s] = torque_[s];
-  }
+  std::copy(speed_.begin(), speed_.end(), speed_previous_.begin());
+  std::copy(torque_.begin(), torque_.end(), torque_previous_.begin());
   return Status::ok();
 }
 
