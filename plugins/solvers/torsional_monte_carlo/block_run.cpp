@@ -410,37 +410,53 @@ Status BlockSimulation::step(std::size_t j, double tau, double harmonic_cutting)
 
     // The full harmonic cutting torque in stick (eq 3.5), `harmonic_cutting`, is the same for every sample at
     // tau: one sin per step for the whole block (run_block), not one per sticking sample or per sub-block.
+    // Through local pointers: the int8 stores (flags, directions) may alias anything, so the member vectors'
+    // pointers would be reloaded after each of them. The same expressions per value as before.
+    const std::uint8_t* sticking = contact_.sticking_flags();
+    const std::uint8_t* armed = contact_.armed_flags();
+    const std::int8_t* slip_direction = contact_.directions();
+    const double tolerance = contact_.tolerance();
+    const bool harmonic_in_stick = setup_.harmonic_in_stick, noise_in_stick = options_.noise_in_stick;
+    const double *free_speed = free_speed_.data(), *free_lock_speed = free_lock_.data();
+    const double *predicted = predicted_.data(), *noise = noise_.data(), *speed_previous = speed_previous_.data();
+    const double *law_torque = law_torque_.data(), *law_slope = law_slope_.data();
+    const double* law_capacity = law_capacity_.data();
+    double *torque = torque_.data(), *speed = speed_.data(), *work = work_.data();
+    double *required_previous = required_previous_.data(), *capacity_previous = capacity_previous_.data();
+    std::uint8_t* flags = flags_.data();
+    std::int8_t* directions = directions_.data();
     std::size_t flagged = 0;
     for (std::size_t s = 0; s < count_; ++s) {
-      flags_[s] = 0;
-      if (contact_.sticking(s)) {
-        const double held = free_lock_[s] / h_lock;  // the torque that keeps u_lock = 0
+      flags[s] = 0;
+      if (sticking[s] != 0) {
+        const double held = free_lock_speed[s] / h_lock;  // the torque that keeps u_lock = 0
         // The friction the rock must transmit: the holding torque less the cutting torque (and less the noise
         // when it acts in stick: the friction then holds against it too).
-        const double cutting = setup_.harmonic_in_stick ? harmonic_cutting : law_torque_[s];
-        const double required = held - cutting - (options_.noise_in_stick ? noise_[s] : 0.0);
-        const double r0 = std::isnan(required_previous_[s]) ? required : required_previous_[s];
-        const double c0 = std::isnan(capacity_previous_[s]) ? law_capacity_[s] : capacity_previous_[s];
-        const ss::Located at = contact_.locate_stick(r0, required, c0, law_capacity_[s]);
-        torque_[s] = held;
-        speed_[s] = 0.0;
-        required_previous_[s] = required;
-        capacity_previous_[s] = law_capacity_[s];
+        const double cutting = harmonic_in_stick ? harmonic_cutting : law_torque[s];
+        const double required = held - cutting - (noise_in_stick ? noise[s] : 0.0);
+        const double r0 = std::isnan(required_previous[s]) ? required : required_previous[s];
+        const double c0 = std::isnan(capacity_previous[s]) ? law_capacity[s] : capacity_previous[s];
+        const ss::Located at = ss::locate_in_stick(r0, required, c0, law_capacity[s]);
+        torque[s] = held;
+        speed[s] = 0.0;
+        required_previous[s] = required;
+        capacity_previous[s] = law_capacity[s];
         if (at.event != ss::Event::none) {
-          flags_[s] = 1;
-          work_[s] = at.fraction;
-          directions_[s] = static_cast<std::int8_t>(at.direction);
+          flags[s] = 1;
+          work[s] = at.fraction;
+          directions[s] = static_cast<std::int8_t>(at.direction);
           ++flagged;
         }
       } else {
-        const double slope = law_slope_[s];
+        const double slope = law_slope[s];
         const double denominator = 1.0 + slope * h;
-        const double linear = law_torque_[s] + noise_[s] + slope * (free_speed_[s] - predicted_[s]);
-        torque_[s] = denominator > 0.0 ? linear / denominator : law_torque_[s] + noise_[s];
-        speed_[s] = free_speed_[s] - h * torque_[s];
-        const ss::Located at = contact_.locate_slip(s, speed_previous_[s], speed_[s]);
+        const double linear = law_torque[s] + noise[s] + slope * (free_speed[s] - predicted[s]);
+        torque[s] = denominator > 0.0 ? linear / denominator : law_torque[s] + noise[s];
+        speed[s] = free_speed[s] - h * torque[s];
+        const ss::Located at =
+            ss::locate_in_slip(speed_previous[s], speed[s], slip_direction[s], armed[s] != 0, tolerance);
         if (at.event != ss::Event::none) {
-          flags_[s] = 2;
+          flags[s] = 2;
           ++flagged;
         }
       }
