@@ -15,6 +15,8 @@ namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 // Samples stepped together (bench/bench_torsional_fem.cpp: BM_integrator_only/32 against /100).
 constexpr std::size_t sub_block_samples = 32;
+// Steps a sub-block runs before the next one takes over (run_block).
+constexpr std::size_t time_tile = 256;
 namespace ss = stick_slip;
 
 /// A transition decided inside a step; logged after the step, when the bit angle at its end is known.
@@ -34,7 +36,10 @@ class BlockSimulation {
         first_(first_sample),
         count_(count),
         with_noise_(with_noise),
-        contact_(count, setup.tolerance > 0.0 ? setup.tolerance : 1.0, options.log_capacity, ss::LogGrowth::grow),
+        // A sample logs at most one transition a step, so a run of N steps never needs more than N + 1 entries;
+        // the log still grows past the reserve (nothing is dropped).
+        contact_(count, setup.tolerance > 0.0 ? setup.tolerance : 1.0,
+                 std::min(options.log_capacity, options.steps + 1), ss::LogGrowth::grow),
         torque_(count, 0.0),
         torque_previous_(count, 0.0),
         speed_(count, 0.0),
@@ -76,7 +81,11 @@ class BlockSimulation {
     }
   }
 
-  Status run(double* out);
+  Status start();
+  /// Steps [begin, end) of the force instants, recording the outputs that fall in them; `harmonic[j - begin]` is
+  /// the full harmonic cutting torque a + b sin(N omega t_j) of eq 3.5 (shared by every sub-block of a block).
+  Status advance(std::size_t begin, std::size_t end, const double* harmonic, double* out);
+  Status finish(double* out);
   void copy_log(std::vector<TransitionRecord>& log) const {
     log.clear();
     for (std::size_t k = 0; k < contact_.logged(0); ++k)
@@ -85,8 +94,7 @@ class BlockSimulation {
   }
 
  private:
-  Status start();
-  [[gnu::target_clones("avx512f", "avx2", "default")]] Status step(std::size_t j, double tau);
+  [[gnu::target_clones("avx512f", "avx2", "default")]] Status step(std::size_t j, double tau, double harmonic_cutting);
   Status draw_noise();  // the noise of step noise_step_, once per step
   Status evaluate_one(std::size_t s, double tau, double speed, bool stuck, double& torque, double& slope,
                       double& capacity) const noexcept;
@@ -318,7 +326,7 @@ Status BlockSimulation::start() {
   return Status::ok();
 }
 
-Status BlockSimulation::step(std::size_t j, double tau) {
+Status BlockSimulation::step(std::size_t j, double tau, double harmonic_cutting) {
   const IntegrationPlan& plan = *setup_.plan;
   const double dt = setup_.dt, h = plan.velocity_gain()[0], h_lock = plan.lock_gain()[0];
   const double sign = setup_.sign();
@@ -341,9 +349,21 @@ Status BlockSimulation::step(std::size_t j, double tau) {
   for (std::size_t s = 0; s < count_ && !any_slip; ++s) any_slip = !contact_.sticking(s);
   if (any_slip) DRILLSIM_TRY(draw_noise());
 
-  for (std::size_t s = 0; s < count_; ++s) {
-    free_speed_[s] = setup_.relative_speed(free_velocity[s]);  // u = u_free - h T
-    free_lock_[s] = setup_.relative_speed(free_lock[s]);       // u_lock = u_lock_free - h_lock T
+  {
+    // u = u_free - h T and u_lock = u_lock_free - h_lock T, relative to the rock (StringSetup::relative_speed)
+    // with the frame tested once, not per sample.
+    double* speed = free_speed_.data();
+    double* lock = free_lock_.data();
+    if (setup_.real_frame) {
+      std::copy(free_velocity, free_velocity + count_, speed);
+      std::copy(free_lock, free_lock + count_, lock);
+    } else {
+      const double omega = setup_.top_speed;
+      for (std::size_t s = 0; s < count_; ++s) {
+        speed[s] = omega - free_velocity[s];
+        lock[s] = omega - free_lock[s];
+      }
+    }
   }
   if (setup_.controlled) {  // the real frame: u is the bit's absolute speed, shifted by this step's T_m
     correct_free(free_speed_.data(), plan.velocity_gain());
@@ -358,11 +378,21 @@ Status BlockSimulation::step(std::size_t j, double tau) {
       speed_[s] = free_speed_[s] - h * torque_[s];
     }
   } else {
-    for (std::size_t s = 0; s < count_; ++s) {
-      predicted_[s] = free_speed_[s] - h * torque_previous_[s];
-      law_speed_[s] = contact_.sticking(s)
-                          ? 0.0
-                          : std::copysign(std::abs(predicted_[s]), static_cast<double>(contact_.direction(s)));
+    {
+      // Through local pointers and with the stick/slip choice as a select, so that the loop is packed (the
+      // member vectors' pointers are otherwise reloaded after every store); the same expression per value.
+      const std::uint8_t* sticking = contact_.sticking_flags();
+      const std::int8_t* direction = contact_.directions();
+      const double* free = free_speed_.data();
+      const double* previous = torque_previous_.data();
+      double* predicted = predicted_.data();
+      double* law_speed = law_speed_.data();
+      for (std::size_t s = 0; s < count_; ++s) {
+        const double value = free[s] - h * previous[s];
+        const double slipping = std::copysign(std::abs(value), static_cast<double>(direction[s]));
+        predicted[s] = value;
+        law_speed[s] = sticking[s] != 0 ? 0.0 : slipping;
+      }
     }
     BitRockRequest r;
     r.count = count_;
@@ -378,40 +408,55 @@ Status BlockSimulation::step(std::size_t j, double tau) {
     r.static_torque_capacity = law_capacity_.data();
     DRILLSIM_TRY(setup_.bit_law->evaluate(r));
 
-    // The full harmonic cutting torque in stick (eq 3.5) is the same for every sample at tau: one sin per step,
-    // not one per sticking sample.
-    const double harmonic_cutting = setup_.harmonic_in_stick ? setup_.stick_cutting(tau, 0.0) : 0.0;
+    // The full harmonic cutting torque in stick (eq 3.5), `harmonic_cutting`, is the same for every sample at
+    // tau: one sin per step for the whole block (run_block), not one per sticking sample or per sub-block.
+    // Through local pointers: the int8 stores (flags, directions) may alias anything, so the member vectors'
+    // pointers would be reloaded after each of them. The same expressions per value as before.
+    const std::uint8_t* sticking = contact_.sticking_flags();
+    const std::uint8_t* armed = contact_.armed_flags();
+    const std::int8_t* slip_direction = contact_.directions();
+    const double tolerance = contact_.tolerance();
+    const bool harmonic_in_stick = setup_.harmonic_in_stick, noise_in_stick = options_.noise_in_stick;
+    const double *free_speed = free_speed_.data(), *free_lock_speed = free_lock_.data();
+    const double *predicted = predicted_.data(), *noise = noise_.data(), *speed_previous = speed_previous_.data();
+    const double *law_torque = law_torque_.data(), *law_slope = law_slope_.data();
+    const double* law_capacity = law_capacity_.data();
+    double *torque = torque_.data(), *speed = speed_.data(), *work = work_.data();
+    double *required_previous = required_previous_.data(), *capacity_previous = capacity_previous_.data();
+    std::uint8_t* flags = flags_.data();
+    std::int8_t* directions = directions_.data();
     std::size_t flagged = 0;
     for (std::size_t s = 0; s < count_; ++s) {
-      flags_[s] = 0;
-      if (contact_.sticking(s)) {
-        const double held = free_lock_[s] / h_lock;  // the torque that keeps u_lock = 0
+      flags[s] = 0;
+      if (sticking[s] != 0) {
+        const double held = free_lock_speed[s] / h_lock;  // the torque that keeps u_lock = 0
         // The friction the rock must transmit: the holding torque less the cutting torque (and less the noise
         // when it acts in stick: the friction then holds against it too).
-        const double cutting = setup_.harmonic_in_stick ? harmonic_cutting : law_torque_[s];
-        const double required = held - cutting - (options_.noise_in_stick ? noise_[s] : 0.0);
-        const double r0 = std::isnan(required_previous_[s]) ? required : required_previous_[s];
-        const double c0 = std::isnan(capacity_previous_[s]) ? law_capacity_[s] : capacity_previous_[s];
-        const ss::Located at = contact_.locate_stick(r0, required, c0, law_capacity_[s]);
-        torque_[s] = held;
-        speed_[s] = 0.0;
-        required_previous_[s] = required;
-        capacity_previous_[s] = law_capacity_[s];
+        const double cutting = harmonic_in_stick ? harmonic_cutting : law_torque[s];
+        const double required = held - cutting - (noise_in_stick ? noise[s] : 0.0);
+        const double r0 = std::isnan(required_previous[s]) ? required : required_previous[s];
+        const double c0 = std::isnan(capacity_previous[s]) ? law_capacity[s] : capacity_previous[s];
+        const ss::Located at = ss::locate_in_stick(r0, required, c0, law_capacity[s]);
+        torque[s] = held;
+        speed[s] = 0.0;
+        required_previous[s] = required;
+        capacity_previous[s] = law_capacity[s];
         if (at.event != ss::Event::none) {
-          flags_[s] = 1;
-          work_[s] = at.fraction;
-          directions_[s] = static_cast<std::int8_t>(at.direction);
+          flags[s] = 1;
+          work[s] = at.fraction;
+          directions[s] = static_cast<std::int8_t>(at.direction);
           ++flagged;
         }
       } else {
-        const double slope = law_slope_[s];
+        const double slope = law_slope[s];
         const double denominator = 1.0 + slope * h;
-        const double linear = law_torque_[s] + noise_[s] + slope * (free_speed_[s] - predicted_[s]);
-        torque_[s] = denominator > 0.0 ? linear / denominator : law_torque_[s] + noise_[s];
-        speed_[s] = free_speed_[s] - h * torque_[s];
-        const ss::Located at = contact_.locate_slip(s, speed_previous_[s], speed_[s]);
+        const double linear = law_torque[s] + noise[s] + slope * (free_speed[s] - predicted[s]);
+        torque[s] = denominator > 0.0 ? linear / denominator : law_torque[s] + noise[s];
+        speed[s] = free_speed[s] - h * torque[s];
+        const ss::Located at =
+            ss::locate_in_slip(speed_previous[s], speed[s], slip_direction[s], armed[s] != 0, tolerance);
         if (at.event != ss::Event::none) {
-          flags_[s] = 2;
+          flags[s] = 2;
           ++flagged;
         }
       }
@@ -436,8 +481,8 @@ Status BlockSimulation::step(std::size_t j, double tau) {
             const double free_acceleration = block_->free_acceleration(0)[s] +
                                              (setup_.controlled ? plan.acceleration_gain()[1] * motor_torque_[s] : 0.0);
             const double sustained = -sign * free_acceleration / plan.acceleration_gain()[0];
-            const double required =
-                sustained - setup_.stick_cutting(tau, cutting) - (options_.noise_in_stick ? noise_[s] : 0.0);
+            const double required = sustained - (setup_.harmonic_in_stick ? harmonic_cutting : cutting) -
+                                    (options_.noise_in_stick ? noise_[s] : 0.0);
             if (ss::holds(required, capacity)) {  // eqs 3.7, 4.21: the band is reached and the rock holds the bit
               pending_.push_back({s, ss::Transition::enter_stick, tau - dt + at.fraction * dt, at.fraction, 0});
               torque_[s] = free_lock_[s] / h_lock;  // locks the bit (with the impulse)
@@ -458,13 +503,25 @@ Status BlockSimulation::step(std::size_t j, double tau) {
     }
   }
 
-  for (std::size_t s = 0; s < count_; ++s) forces_[s] = sign * torque_[s];
+  {
+    const double* torque = torque_.data();
+    double* forces = forces_.data();
+    for (std::size_t s = 0; s < count_; ++s) forces[s] = sign * torque[s];
+  }
   if (setup_.controlled) std::copy(motor_torque_.begin(), motor_torque_.end(), forces_.begin() + count_);
   block_->complete(forces_.data());
   block_->displacement(setup_.bit, work_.data());
-  for (std::size_t s = 0; s < count_; ++s) {
-    angle_previous_[s] = angle_[s];
-    angle_[s] = setup_.seed_angle(work_[s], tau);
+  {
+    // The bit angle in the seed's frame (StringSetup::seed_angle), the frame tested once.
+    const double* y = work_.data();
+    double* angle = angle_.data();
+    std::copy(angle, angle + count_, angle_previous_.data());
+    if (setup_.real_frame) {
+      const double rotation = setup_.top_speed * tau;
+      for (std::size_t s = 0; s < count_; ++s) angle[s] = rotation - y[s];
+    } else {
+      std::copy(y, y + count_, angle);
+    }
   }
   for (const Pending& p : pending_) {
     const double position = ss::lerp(angle_previous_[p.sample], angle_[p.sample], p.fraction);
@@ -474,11 +531,10 @@ Status BlockSimulation::step(std::size_t j, double tau) {
       contact_.enter_stick(p.sample, p.time, position);
   }
   if (setup_.bit_law != nullptr) block_->hold(0, contact_.sticking_flags());  // held through this step
-  for (std::size_t s = 0; s < count_; ++s) {
+  for (std::size_t s = 0; s < count_; ++s)
     if (!contact_.sticking(s)) contact_.track(s, speed_[s]);
-    speed_previous_[s] = speed_[s];
-    torque_previous_[s] = torque_[s];
-  }
+  std::copy(speed_.begin(), speed_.end(), speed_previous_.begin());
+  std::copy(torque_.begin(), torque_.end(), torque_previous_.begin());
   return Status::ok();
 }
 
@@ -564,14 +620,13 @@ void BlockSimulation::summarise(double* out) const {
   }
 }
 
-Status BlockSimulation::run(double* out) {
-  DRILLSIM_TRY(start());
+Status BlockSimulation::advance(std::size_t begin, std::size_t end, const double* harmonic, double* out) {
   const double dt = setup_.dt;
   const std::size_t first_step = setup_.plan->force_instant() > 0.5 ? 1 : 0;
   const std::size_t stride = options_.output_stride;
-  for (std::size_t j = 0; j <= options_.steps; ++j) {
+  for (std::size_t j = begin; j < end; ++j) {
     const double tau = static_cast<double>(j) * dt;
-    if (j >= first_step) DRILLSIM_TRY(step(j, tau));
+    if (j >= first_step) DRILLSIM_TRY(step(j, tau, harmonic[j - begin]));
     if (j % stride == 0 && j >= options_.output_first) {
       const std::size_t output = (j - options_.output_first) / stride;
       if (output < options_.output_count) {
@@ -585,6 +640,10 @@ Status BlockSimulation::run(double* out) {
     if ((j & 4095) == 0 && options_.context != nullptr && options_.context->stop_requested())
       return Status::error(StatusCode::cancelled, "interrupted");
   }
+  return Status::ok();
+}
+
+Status BlockSimulation::finish(double* out) {
   if (setup_.controlled) {
     // 1' M q' at the end: the angular momentum of string and drive, for the momentum balance (tests/fem).
     const auto n = static_cast<Eigen::Index>(setup_.dofs);
@@ -611,14 +670,30 @@ Status run_block(const StringSetup& setup, const RunOptions& options, std::uint6
     // integrator state (q, q_next, d, d_old, x: 5 x 30 DOFs x 32 samples x 8 B = 38 KiB for the seed's string)
     // stays in L1 through a step, a block of 100 does not. Every sample is a pure function of its own keys, so
     // the split changes no bit (tests/fem: block sizes).
+    // The sub-blocks advance together in tiles of time_tile steps, each through the whole tile in turn (its state
+    // stays in L1 through a tile), so that the harmonic cutting torque (one sin) is evaluated once a step for the
+    // block, not once per sub-block.
     const std::size_t values = values_per_sample(options);
     const std::size_t parts = std::max<std::size_t>(1, count / sub_block_samples);
+    std::vector<std::unique_ptr<BlockSimulation>> simulations;
     for (std::size_t part = 0; part < parts; ++part) {
       const std::size_t begin = part * sub_block_samples;
       const std::size_t size = part + 1 < parts ? sub_block_samples : count - begin;
-      BlockSimulation simulation(setup, options, first_sample + begin, size, with_noise);
-      DRILLSIM_TRY(simulation.run(out + begin * values));
-      if (log != nullptr && part == 0 && size > 0) simulation.copy_log(*log);
+      simulations.push_back(std::make_unique<BlockSimulation>(setup, options, first_sample + begin, size, with_noise));
+      DRILLSIM_TRY(simulations.back()->start());
+    }
+    std::vector<double> harmonic(time_tile, 0.0);
+    for (std::size_t begin = 0; begin <= options.steps; begin += time_tile) {
+      const std::size_t end = std::min(begin + time_tile, options.steps + 1);
+      if (setup.harmonic_in_stick)
+        for (std::size_t j = begin; j < end; ++j)
+          harmonic[j - begin] = setup.stick_cutting(static_cast<double>(j) * setup.dt, 0.0);
+      for (std::size_t part = 0; part < parts; ++part)
+        DRILLSIM_TRY(simulations[part]->advance(begin, end, harmonic.data(), out + part * sub_block_samples * values));
+    }
+    for (std::size_t part = 0; part < parts; ++part) {
+      DRILLSIM_TRY(simulations[part]->finish(out + part * sub_block_samples * values));
+      if (log != nullptr && part == 0 && count > 0) simulations[part]->copy_log(*log);
     }
     return Status::ok();
   } catch (const std::exception& error) {
