@@ -67,6 +67,8 @@ class BlockSimulation {
   [[nodiscard]] double dt() const noexcept { return dt_; }
   [[nodiscard]] double x(std::size_t i) const noexcept { return x_[i]; }
   [[nodiscard]] double v(std::size_t i) const noexcept { return v_[i]; }
+  /// v of every sample (count entries), for a block-wide observer.
+  [[nodiscard]] const double* velocities() const noexcept { return v_.data(); }
   [[nodiscard]] bool sticking(std::size_t i) const noexcept { return contact_.sticking(i); }
   [[nodiscard]] const stick_slip::ContactBlock& contact() const noexcept { return contact_; }
   [[nodiscard]] std::uint64_t event_limit_hits() const noexcept { return event_limit_hits_; }

@@ -194,4 +194,94 @@ Severity severity_index(const double* times, const double* speeds, const std::ui
   return accumulator.result();
 }
 
+SeverityBlock::SeverityBlock(std::size_t count)
+    : count_(count),
+      whole_lowest_(count),
+      whole_highest_(count),
+      whole_integral_(count),
+      cycle_first_time_(count),
+      cycle_lowest_(count),
+      cycle_highest_(count),
+      cycle_integral_(count),
+      last_speed_(count),
+      sum_(count),
+      cycles_(count),
+      last_sticking_(count),
+      in_cycle_(count),
+      undefined_(count) {}
+
+void SeverityBlock::add(double time, double reference, const double* velocity, const std::uint8_t* sticking) noexcept {
+  const std::size_t n = count_;
+  if (points_ == 0) {
+    first_time_ = time;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double speed = sticking[i] != 0 ? 0.0 : reference - velocity[i];
+      whole_lowest_[i] = speed;
+      whole_highest_[i] = speed;
+      whole_integral_[i] = 0.0;
+      last_speed_[i] = speed;
+      last_sticking_[i] = sticking[i] != 0;
+    }
+  } else {
+    // SeverityAccumulator::add's area and Window::extend with std::min / std::max spelled as their selects. The
+    // cycle window is extended for every sample: before a sample's first leave it is never read, and the leave
+    // restarts it (close_cycle), so only the values after that count, the same as with the in_cycle_ test.
+    const double span = time - last_time_;
+    double* __restrict whole_lowest = whole_lowest_.data();
+    double* __restrict whole_highest = whole_highest_.data();
+    double* __restrict whole_integral = whole_integral_.data();
+    double* __restrict cycle_lowest = cycle_lowest_.data();
+    double* __restrict cycle_highest = cycle_highest_.data();
+    double* __restrict cycle_integral = cycle_integral_.data();
+    double* __restrict last_speed = last_speed_.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double speed = sticking[i] != 0 ? 0.0 : reference - velocity[i];
+      const double area = 0.5 * (speed + last_speed[i]) * span;
+      whole_lowest[i] = speed < whole_lowest[i] ? speed : whole_lowest[i];
+      whole_highest[i] = whole_highest[i] < speed ? speed : whole_highest[i];
+      whole_integral[i] += area;
+      cycle_lowest[i] = speed < cycle_lowest[i] ? speed : cycle_lowest[i];
+      cycle_highest[i] = cycle_highest[i] < speed ? speed : cycle_highest[i];
+      cycle_integral[i] += area;
+      last_speed[i] = speed;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool stuck = sticking[i] != 0;
+      if (last_sticking_[i] != 0 && !stuck) close_cycle(i, time, last_speed[i]);  // a leave: slip after stick
+      last_sticking_[i] = stuck;
+    }
+  }
+  last_time_ = time;
+  ++points_;
+}
+
+void SeverityBlock::close_cycle(std::size_t i, double time, double speed) noexcept {
+  if (in_cycle_[i] != 0 && undefined_[i] == 0) {
+    const SeverityAccumulator::Window cycle{cycle_first_time_[i], cycle_lowest_[i], cycle_highest_[i],
+                                            cycle_integral_[i]};
+    const double index = cycle.index(time);
+    if (std::isfinite(index)) {
+      sum_[i] += index;
+      ++cycles_[i];
+    } else {
+      undefined_[i] = 1;  // a cycle whose mean speed is not positive: the index is undefined
+    }
+  }
+  cycle_first_time_[i] = time;
+  cycle_lowest_[i] = speed;
+  cycle_highest_[i] = speed;
+  cycle_integral_[i] = 0.0;
+  in_cycle_[i] = 1;
+}
+
+Severity SeverityBlock::result(std::size_t i) const noexcept {
+  Severity out;
+  if (points_ < 2) return out;
+  out.cycles = cycles_[i];
+  if (undefined_[i] != 0) return out;
+  const SeverityAccumulator::Window whole{first_time_, whole_lowest_[i], whole_highest_[i], whole_integral_[i]};
+  out.index = cycles_[i] > 0 ? sum_[i] / static_cast<double>(cycles_[i]) : whole.index(last_time_);
+  return out;
+}
+
 }  // namespace drillsim::stick_slip

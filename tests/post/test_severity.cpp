@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "drillsim/stick_slip.hpp"
@@ -104,4 +105,45 @@ TEST_CASE("the point-by-point severity accumulator gives severity_index's bits o
       CHECK(online.index == direct.index);
     }
   }
+}
+
+TEST_CASE("the block severity accumulator gives each sample SeverityAccumulator's bits", "[post][severity]") {
+  // Six samples observed at common instants, as the ch4 Monte Carlo does: periodic stick-slip with phase
+  // offsets (some start in slip), one with an undefined (negative-mean) cycle, one always slipping (no leave,
+  // the whole-history index) and one always stuck (mean 0: undefined). Speeds are reference - v in slip.
+  const std::size_t n = 6;
+  const double reference = 9.0, T = 2.0, Ts = 0.8;
+  drillsim::stick_slip::SeverityBlock block(n);
+  std::vector<drillsim::stick_slip::SeverityAccumulator> single(n);
+  std::vector<double> v(n);
+  std::vector<std::uint8_t> stuck(n);
+  for (int k = 0; k <= 5 * 1000 + 300; ++k) {
+    const double time = k * T / 1000.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double shifted = time + 0.37 * static_cast<double>(i), phase = std::fmod(shifted, T);
+      const int cycle = static_cast<int>(shifted / T);
+      bool slipping = phase > T - Ts;
+      double speed = (7.0 + cycle) * std::sin(severity_pi * (phase - (T - Ts)) / Ts);
+      if (i == 3 && cycle == 2) speed = -3.0 * std::sin(severity_pi * (phase - (T - Ts)) / Ts);
+      if (i == 4) slipping = true, speed = 5.0 + std::sin(3.0 * time);
+      if (i == 5) slipping = false;
+      stuck[i] = slipping ? 0 : 1;
+      v[i] = slipping ? reference - speed : 0.25 * static_cast<double>(k % 7);  // v in stick is not read
+      single[i].add(time, slipping ? reference - v[i] : 0.0, !slipping);
+    }
+    block.add(time, reference, v.data(), stuck.data());
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto expected = single[i].result(), got = block.result(i);
+    CHECK(got.cycles == expected.cycles);
+    if (i == 3 || i == 5) {
+      CHECK(std::isnan(expected.index));
+      CHECK(std::isnan(got.index));
+    } else {
+      CHECK(std::isfinite(expected.index));
+      CHECK(std::memcmp(&got.index, &expected.index, sizeof(double)) == 0);  // the same bits
+    }
+  }
+  CHECK(single[0].result().cycles >= 4);
+  CHECK(single[4].result().cycles == 0);
 }

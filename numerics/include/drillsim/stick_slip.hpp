@@ -232,6 +232,7 @@ class SeverityAccumulator {
   [[nodiscard]] Severity result() const noexcept;
 
  private:
+  friend class SeverityBlock;  // the block form shares the window and its index
   /// max, min and the trapezoid integral of the speed over [first_time, last_time].
   struct Window {
     double first_time = 0.0, lowest = 0.0, highest = 0.0, integral = 0.0;
@@ -251,6 +252,30 @@ class SeverityAccumulator {
   std::size_t points_ = 0, cycles_ = 0;
   double last_time_ = 0.0, last_speed_ = 0.0, sum_ = 0.0;
   bool last_sticking_ = false, in_cycle_ = false, undefined_ = false;
+};
+
+/// SeverityAccumulator for a block of samples observed at common instants (the ch4 Monte Carlo's block of samples
+/// advanced step by step), as a structure of arrays: add() is one branch-free loop over the block that the
+/// compiler packs, a leave (slip after stick) closes that sample's cycle in a scalar pass. Per sample it does the
+/// same operations in the same order as SeverityAccumulator, so result(i) has its bits.
+class SeverityBlock {
+ public:
+  explicit SeverityBlock(std::size_t count);
+  /// The bit's speed over the rock at `time` for every sample: reference - velocity[i] in slip, 0 where
+  /// sticking[i] != 0 (the ch4 solver's u = omega~ - v).
+  void add(double time, double reference, const double* velocity, const std::uint8_t* sticking) noexcept;
+  [[nodiscard]] Severity result(std::size_t i) const noexcept;
+
+ private:
+  void close_cycle(std::size_t i, double time, double speed) noexcept;
+  std::size_t count_ = 0, points_ = 0;
+  double first_time_ = 0.0, last_time_ = 0.0;  // common to the block: whole-history window start, last instant
+  // The whole history's and the current cycle's window (max, min, trapezoid integral), per sample.
+  std::vector<double> whole_lowest_ = {}, whole_highest_ = {}, whole_integral_ = {};
+  std::vector<double> cycle_first_time_ = {}, cycle_lowest_ = {}, cycle_highest_ = {}, cycle_integral_ = {};
+  std::vector<double> last_speed_ = {}, sum_ = {};
+  std::vector<std::size_t> cycles_ = {};
+  std::vector<std::uint8_t> last_sticking_ = {}, in_cycle_ = {}, undefined_ = {};
 };
 
 }  // namespace drillsim::stick_slip

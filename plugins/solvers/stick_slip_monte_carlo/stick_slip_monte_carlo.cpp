@@ -485,12 +485,9 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
       DRILLSIM_TRY(sim.initialise());
       // The bit's speed over the rock, u = omega~ - v in slip and 0 in stick, at every node, for the severity
       // index: advancing one step at a time gives the same bits as whole stretches (the noise is keyed by step).
-      std::vector<stick_slip::SeverityAccumulator> severity(n);
+      stick_slip::SeverityBlock severity(n);
       const auto observe = [&] {
-        const double time = sim.time();
-        const std::uint8_t* stuck = sim.contact().sticking_flags();
-        for (std::size_t i = 0; i < n; ++i)
-          severity[i].add(time, stuck[i] != 0 ? 0.0 : system.stick_speed - sim.v(i), stuck[i] != 0);
+        severity.add(sim.time(), system.stick_speed, sim.velocities(), sim.contact().sticking_flags());
       };
       const auto advance_to = [&](std::uint64_t node) -> Status {
         while (sim.step() < node) {
@@ -517,7 +514,7 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
         row[layout.transitions()] = static_cast<double>(contact.transition_count(i));
         row[layout.limit_hits()] = i == 0 ? static_cast<double>(sim.event_limit_hits()) : 0.0;
         row[layout.bridge_entries()] = i == 0 ? static_cast<double>(sim.bridge_entries()) : 0.0;
-        row[layout.severity()] = severity[i].result().index;
+        row[layout.severity()] = severity.result(i).index;
         const std::size_t logged = contact.logged(i);
         for (std::size_t k = 0; k < layout.log_capacity; ++k) {
           double* entry = row + layout.log(k);
