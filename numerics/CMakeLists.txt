@@ -8,6 +8,8 @@ add_library(drillsim_numerics SHARED ${DRILLSIM_NUMERICS_SOURCES})
 # banded.cpp's block kernels have an AVX-512F clone, and AVX-512F brings FMA: without contraction every clone gives
 # the same bits (drillsim/banded.hpp).
 set_source_files_properties(src/banded.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# So do stick_slip.cpp's SeverityBlock loops (severity_kernels.inc); its other code is baseline, without FMA.
+set_source_files_properties(src/stick_slip.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 add_library(drillsim::numerics ALIAS drillsim_numerics)
 set_target_properties(drillsim_numerics PROPERTIES OUTPUT_NAME drillsim_numerics VERSION ${PROJECT_VERSION}
                                                    SOVERSION ${PROJECT_VERSION_MAJOR} CXX_VISIBILITY_PRESET default

@@ -2,6 +2,8 @@
 #include "drillsim/stick_slip.hpp"
 
 #include <algorithm>
+#include <cstring>
+#include <drillsim/random_block.hpp>
 
 namespace drillsim::stick_slip {
 
@@ -194,6 +196,42 @@ Severity severity_index(const double* times, const double* speeds, const std::ui
   return accumulator.result();
 }
 
+namespace {  // SeverityBlock's per-step loop, one copy per instruction set, picked by active_simd_level()
+
+/// The block's arrays for one observation (structure of arrays over `count` samples).
+struct SeverityLanes {
+  std::size_t count = 0;
+  double reference = 0.0, span = 0.0;  // the speed is reference - velocity in slip; span: time since the last point
+  const std::uint8_t* sticking = nullptr;
+  const double* velocity = nullptr;
+  double *whole_lowest = nullptr, *whole_highest = nullptr, *whole_integral = nullptr;
+  double *cycle_lowest = nullptr, *cycle_highest = nullptr, *cycle_integral = nullptr;
+  double* last_speed = nullptr;
+};
+
+namespace simd_sse2 {
+constexpr std::size_t lanes = 2;
+#include "severity_kernels.inc"
+}  // namespace simd_sse2
+
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace simd_avx2 {
+constexpr std::size_t lanes = 4;
+#include "severity_kernels.inc"
+}  // namespace simd_avx2
+#pragma GCC pop_options
+
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+namespace simd_avx512 {
+constexpr std::size_t lanes = 8;
+#include "severity_kernels.inc"
+}  // namespace simd_avx512
+#pragma GCC pop_options
+
+}  // namespace
+
 SeverityBlock::SeverityBlock(std::size_t count)
     : count_(count),
       whole_lowest_(count),
@@ -220,35 +258,51 @@ void SeverityBlock::add(double time, double reference, const double* velocity, c
       whole_highest_[i] = speed;
       whole_integral_[i] = 0.0;
       last_speed_[i] = speed;
-      last_sticking_[i] = sticking[i] != 0;
+      last_sticking_[i] = sticking[i];
     }
   } else {
     // SeverityAccumulator::add's area and Window::extend with std::min / std::max spelled as their selects. The
     // cycle window is extended for every sample: before a sample's first leave it is never read, and the leave
     // restarts it (close_cycle), so only the values after that count, the same as with the in_cycle_ test.
-    const double span = time - last_time_;
-    double* __restrict whole_lowest = whole_lowest_.data();
-    double* __restrict whole_highest = whole_highest_.data();
-    double* __restrict whole_integral = whole_integral_.data();
-    double* __restrict cycle_lowest = cycle_lowest_.data();
-    double* __restrict cycle_highest = cycle_highest_.data();
-    double* __restrict cycle_integral = cycle_integral_.data();
-    double* __restrict last_speed = last_speed_.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      const double speed = sticking[i] != 0 ? 0.0 : reference - velocity[i];
-      const double area = 0.5 * (speed + last_speed[i]) * span;
-      whole_lowest[i] = speed < whole_lowest[i] ? speed : whole_lowest[i];
-      whole_highest[i] = whole_highest[i] < speed ? speed : whole_highest[i];
-      whole_integral[i] += area;
-      cycle_lowest[i] = speed < cycle_lowest[i] ? speed : cycle_lowest[i];
-      cycle_highest[i] = cycle_highest[i] < speed ? speed : cycle_highest[i];
-      cycle_integral[i] += area;
-      last_speed[i] = speed;
+    // The cycle window is extended for every sample: before a sample's first leave it is never read, and the
+    // leave restarts it (close_cycle), so only the values after that count, as with SeverityAccumulator's test.
+    const SeverityLanes lanes{n,
+                              reference,
+                              time - last_time_,
+                              sticking,
+                              velocity,
+                              whole_lowest_.data(),
+                              whole_highest_.data(),
+                              whole_integral_.data(),
+                              cycle_lowest_.data(),
+                              cycle_highest_.data(),
+                              cycle_integral_.data(),
+                              last_speed_.data()};
+    switch (active_simd_level()) {
+      case SimdLevel::avx512: simd_avx512::extend_windows(lanes); break;
+      case SimdLevel::avx2: simd_avx2::extend_windows(lanes); break;
+      case SimdLevel::sse2: simd_sse2::extend_windows(lanes); break;
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      const bool stuck = sticking[i] != 0;
-      if (last_sticking_[i] != 0 && !stuck) close_cycle(i, time, last_speed[i]);  // a leave: slip after stick
-      last_sticking_[i] = stuck;
+    const double* __restrict last_speed = last_speed_.data();
+    const std::uint8_t* __restrict stuck = sticking;
+    std::uint8_t* __restrict last_sticking = last_sticking_.data();
+    // A leave (slip after stick) closes the sample's cycle. Eight flags at a time: last & ~now is nonzero in a
+    // byte where last is set and now is 0, so a zero word has no leave (a nonzero one may not: each is checked).
+    const auto leave = [&](std::size_t i) {
+      if (last_sticking[i] != 0 && stuck[i] == 0) close_cycle(i, time, last_speed[i]);
+    };
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      std::uint64_t last_word = 0, now_word = 0;
+      std::memcpy(&last_word, last_sticking + i, 8);
+      std::memcpy(&now_word, stuck + i, 8);
+      if ((last_word & ~now_word) != 0)
+        for (std::size_t k = i; k < i + 8; ++k) leave(k);
+      std::memcpy(last_sticking + i, stuck + i, 8);
+    }
+    for (; i < n; ++i) {
+      leave(i);
+      last_sticking[i] = stuck[i];
     }
   }
   last_time_ = time;

@@ -275,7 +275,8 @@ class SeverityBlock {
   std::vector<double> cycle_first_time_ = {}, cycle_lowest_ = {}, cycle_highest_ = {}, cycle_integral_ = {};
   std::vector<double> last_speed_ = {}, sum_ = {};
   std::vector<std::size_t> cycles_ = {};
-  std::vector<std::uint8_t> last_sticking_ = {}, in_cycle_ = {}, undefined_ = {};
+  std::vector<std::uint8_t> last_sticking_ = {};  // the flags as given: nonzero in stick
+  std::vector<std::uint8_t> in_cycle_ = {}, undefined_ = {};
 };
 
 }  // namespace drillsim::stick_slip
