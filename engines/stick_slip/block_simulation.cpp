@@ -165,6 +165,8 @@ Status BlockSimulation::advance(std::uint64_t steps) {
                        .half_step = half,
                        .damping_divisor = 1.0 / (1.0 + c * half),
                        .tolerance = system_.tolerance,
+                       .speed_scale = system_.speed_scale,
+                       .torque_inverse = 1.0 / system_.torque_scale,
                        .bridge = noise_.bridge,
                        .variance = noise_.intensity * dt,
                        .bridge_cutoff = bridge_cutoff_};
@@ -177,7 +179,8 @@ Status BlockSimulation::advance(std::uint64_t steps) {
     predict_all(step_block);
     noise_previous_.swap(noise_values_);
     DRILLSIM_TRY(draw_noise(step_ + 1, false));
-    DRILLSIM_TRY(system_.torque(
+    // In the law's units: predict_all wrote the speeds in rad/s and close_common scales the torques to f.
+    DRILLSIM_TRY(system_.law_torque(
         {n, t1, speed_.data(), contact_.sticking_flags(), static_, torque_.data(), capacity_end_.data()}, scratch_));
     // Close the step: the samples that stay in their stage without an event in one sample-inner loop, the
     // others (transitions, reflections, bridge draws: 0.45 % of the base case's sample-steps at dt~ = 1e-3) one by

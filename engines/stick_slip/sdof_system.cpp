@@ -75,29 +75,41 @@ Status SdofSystem::torque(const TorqueBlock& block, TorqueScratch& s) const noex
       s.speed.resize(block.count);
       s.torque.resize(block.count);
       s.capacity.resize(block.count);
-      s.weight.assign(block.count, weight_on_bit);
     }
   } catch (const std::exception& error) {
     return Status::failure(std::string("stick-slip solver: out of memory: ") + error.what());
   }
   for (std::size_t i = 0; i < block.count; ++i) s.speed[i] = block.relative_speed[i] * speed_scale;
-  BitRockRequest request;
-  request.count = block.count;
-  request.time = block.time * time_scale;
-  request.top_speed = top_speed;
-  request.angular_velocity = s.speed.data();
-  request.sticking = block.sticking;
-  request.friction = friction_;
-  request.static_coefficient = block.static_coefficient;
-  request.applied_weight_on_bit = s.weight.data();
-  request.torque_on_bit = s.torque.data();
-  request.static_torque_capacity = block.capacity != nullptr ? s.capacity.data() : nullptr;
-  DRILLSIM_TRY(bit_->evaluate(request));
+  TorqueBlock law = block;
+  law.relative_speed = s.speed.data();
+  law.torque = s.torque.data();
+  law.capacity = block.capacity != nullptr ? s.capacity.data() : nullptr;
+  DRILLSIM_TRY(law_torque(law, s));
   const double inverse = 1.0 / torque_scale;
   for (std::size_t i = 0; i < block.count; ++i) block.torque[i] = s.torque[i] * inverse;
   if (block.capacity != nullptr)
     for (std::size_t i = 0; i < block.count; ++i) block.capacity[i] = s.capacity[i] * inverse;
   return Status::ok();
+}
+
+Status SdofSystem::law_torque(const TorqueBlock& block, TorqueScratch& s) const noexcept {
+  try {
+    if (s.weight.size() < block.count) s.weight.assign(block.count, weight_on_bit);
+  } catch (const std::exception& error) {
+    return Status::failure(std::string("stick-slip solver: out of memory: ") + error.what());
+  }
+  BitRockRequest request;
+  request.count = block.count;
+  request.time = block.time * time_scale;
+  request.top_speed = top_speed;
+  request.angular_velocity = block.relative_speed;
+  request.sticking = block.sticking;
+  request.friction = friction_;
+  request.static_coefficient = block.static_coefficient;
+  request.applied_weight_on_bit = s.weight.data();
+  request.torque_on_bit = block.torque;
+  request.static_torque_capacity = block.capacity;
+  return bit_->evaluate(request);
 }
 
 std::vector<NamedValue> SdofSystem::summary() const {

@@ -64,6 +64,10 @@ class SdofSystem {
 
   /// Evaluates the bit-rock law for a block (one virtual call per 256 samples).
   [[nodiscard]] Status torque(const TorqueBlock& block, TorqueScratch& scratch) const noexcept;
+  /// The same evaluation in the law's units, for a caller that scales in its own loops (the step kernels): the
+  /// block's relative_speed in rad/s (u * speed_scale), torque and capacity out in N m (f * torque_scale; f is
+  /// their product with 1 / torque_scale). The law reads and writes the caller's arrays: no copies.
+  [[nodiscard]] Status law_torque(const TorqueBlock& block, TorqueScratch& scratch) const noexcept;
 
   /// The groups above as summary scalars (names as in docs/stick-slip.md).
   [[nodiscard]] std::vector<NamedValue> summary() const;

@@ -27,7 +27,9 @@ template <bool bridge>
 [[gnu::always_inline]] inline bool close_sample(const StepBlock& s, std::size_t i, bool no_variance) noexcept {
   const double c = s.c, w = s.stick_speed, half = s.half_step, divisor = s.damping_divisor, e = s.tolerance;
   const bool stuck = s.sticking[i] != 0;
-  const double xe = s.x_end[i], te = s.torque[i], ce = s.capacity_end[i];
+  const double xe = s.x_end[i], te = s.torque[i] * s.torque_inverse, ce = s.capacity_end[i] * s.torque_inverse;
+  s.torque[i] = te;  // f, for the scalar pass
+  s.capacity_end[i] = ce;
   // Stick (eq 4.21): holds to the step's end when neither event function r - s nor -r - s turns positive
   // (stick_slip::locate_in_stick).
   const double required_end = xe + c * w - te;
@@ -74,8 +76,9 @@ template <bool bridge>
   const std::int8_t* __restrict direction = s.direction;
   const double* __restrict x_end = s.x_end;
   const double* __restrict v_half = s.v_half;
-  const double* __restrict torque = s.torque;
-  const double* __restrict capacity_end = s.capacity_end;
+  double* __restrict torque = s.torque;
+  double* __restrict capacity_end = s.capacity_end;
+  const double inverse = s.torque_inverse;
   const double* __restrict noise_start = s.noise_start;
   const double* __restrict noise_end_values = s.noise_end;
   double* __restrict x_values = s.x;
@@ -91,8 +94,12 @@ template <bool bridge>
     const vector_mask armed = __builtin_convertvector(load<vector_byte>(armed_flags + i), vector_mask) != 0;
     const vector_double d =
         __builtin_convertvector(__builtin_convertvector(load<vector_byte>(direction + i), vector_int), vector_double);
-    const auto xe = load<vector_double>(x_end + i), te = load<vector_double>(torque + i);
-    const auto ce = load<vector_double>(capacity_end + i), noise_end = load<vector_double>(noise_end_values + i);
+    // The law's N m to f (SdofSystem::torque's scaling, folded in), kept for the scalar pass.
+    const vector_double te = load<vector_double>(torque + i) * inverse;
+    const vector_double ce = load<vector_double>(capacity_end + i) * inverse;
+    store(torque + i, te);
+    store(capacity_end + i, ce);
+    const auto xe = load<vector_double>(x_end + i), noise_end = load<vector_double>(noise_end_values + i);
     const auto x = load<vector_double>(x_values + i), v = load<vector_double>(v_values + i);
     const vector_double required_end = xe + cw - te;
     const vector_mask holds_on = ~(required_end - ce > 0.0) & ~(-required_end - ce > 0.0);
@@ -129,7 +136,7 @@ template <bool bridge>
 }
 
 inline void predict_all(const StepBlock& s) noexcept {
-  const double w = s.stick_speed, dt = s.step, half = 0.5 * dt, stick_advance = w * dt;
+  const double w = s.stick_speed, dt = s.step, half = 0.5 * dt, stick_advance = w * dt, scale = s.speed_scale;
   const std::size_t count = s.count;
   const std::uint8_t* __restrict sticking = s.sticking;
   const std::int8_t* __restrict direction = s.direction;
@@ -157,7 +164,7 @@ inline void predict_all(const StepBlock& s) noexcept {
     const vector_double x_stick = x + stick_advance;
     store(v_half_out + i, v_half);
     store(x_end_out + i, stuck != 0 ? x_stick : x_slip);
-    store(speed_out + i, stuck != 0 ? vector_double{} : speed_slip);
+    store(speed_out + i, stuck != 0 ? vector_double{} : speed_slip * scale);  // rad/s, as SdofSystem::torque
   }
   for (; i < count; ++i) {
     const double v_half = v_values[i] + half * a_values[i];
@@ -166,7 +173,7 @@ inline void predict_all(const StepBlock& s) noexcept {
         std::copysign(std::abs(w - (v_values[i] + dt * a_values[i])), static_cast<double>(direction[i]));
     v_half_out[i] = v_half;
     x_end_out[i] = sticking[i] != 0 ? x_values[i] + stick_advance : x_slip;
-    speed_out[i] = sticking[i] != 0 ? 0.0 : speed_slip;
+    speed_out[i] = sticking[i] != 0 ? 0.0 : speed_slip * scale;
   }
 }
 
