@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <drillsim/parameter_checks.hpp>
 #include <drillsim/sdk.hpp>
 #include <string>
@@ -71,6 +72,8 @@ class HarmonicCutting final : public drillsim::BitRockLaw {
           return drillsim::Status::invalid("harmonic_cutting: angular_velocity is null while the bit slips");
     const double cutting_slip = mean_ + amplitude_ * std::sin(frequency(r.top_speed) * r.time);
     const double static_default = r.friction->static_coefficient();
+    std::uint64_t mean_bits = 0;
+    std::memcpy(&mean_bits, &mean_, sizeof mean_bits);
 
     // Chunks with stack buffers: one friction call per chunk and no allocation in a noexcept hot path. Each
     // output is its own branch-free loop over the chunk (the optional pointers are tested once per chunk, the
@@ -103,17 +106,19 @@ class HarmonicCutting final : public drillsim::BitRockLaw {
         std::fill(torque, torque + n, mean_);
       } else {
         // Sign of the friction from the sign bit, so -0.0 means "about to slip backwards" (bit_rock_law.hpp).
-        for (std::size_t k = 0; k < n; ++k) {
-          const double slipping = cutting_slip + std::copysign(arm[k] * mu[k], velocity[k]);
-          torque[k] = sticking != nullptr && sticking[k] != 0 ? mean_ : slipping;
+        if (sticking == nullptr) {
+          for (std::size_t k = 0; k < n; ++k) torque[k] = cutting_slip + std::copysign(arm[k] * mu[k], velocity[k]);
+        } else {
+          for (std::size_t k = 0; k < n; ++k)
+            torque[k] = stick_select(sticking[k], mean_bits, cutting_slip + std::copysign(arm[k] * mu[k], velocity[k]));
         }
       }
       if (double* out = r.torque_on_bit_speed_slope; out != nullptr) {
         out += begin;
-        for (std::size_t k = 0; k < n; ++k) {
-          const double slipping = arm[k] * slope[k];
-          out[k] = sticking != nullptr && sticking[k] != 0 ? 0.0 : slipping;
-        }
+        if (sticking == nullptr)
+          for (std::size_t k = 0; k < n; ++k) out[k] = arm[k] * slope[k];
+        else
+          for (std::size_t k = 0; k < n; ++k) out[k] = stick_select(sticking[k], 0, arm[k] * slope[k]);
       }
       if (r.weight_on_bit != nullptr) std::copy(weight, weight + n, r.weight_on_bit + begin);
       if (r.weight_on_bit_slope != nullptr)
@@ -125,6 +130,19 @@ class HarmonicCutting final : public drillsim::BitRockLaw {
   }
 
  private:
+  /// The stick value's bits where the flag is set, `slipping` elsewhere: the `?:` of the definition as a bit
+  /// select, because GCC 12 turns that `?:` into a branch and does not vectorise the loop; this one it packs.
+  [[gnu::always_inline]] static double stick_select(std::uint8_t stuck, std::uint64_t stick_bits,
+                                                    double slipping) noexcept {
+    std::uint64_t slip_bits = 0;
+    std::memcpy(&slip_bits, &slipping, sizeof slip_bits);
+    const std::uint64_t keep = std::uint64_t{0} - static_cast<std::uint64_t>(stuck != 0);
+    const std::uint64_t bits = (stick_bits & keep) | (slip_bits & ~keep);
+    double out = 0.0;
+    std::memcpy(&out, &bits, sizeof out);
+    return out;
+  }
+
   double frequency(double top_speed) const noexcept {
     const double n = static_cast<double>(cutters_);
     return per_revolution_ ? n * top_speed / two_pi : n * top_speed;
