@@ -2,6 +2,8 @@
 #include "drillsim/stick_slip.hpp"
 
 #include <algorithm>
+#include <cstring>
+#include <drillsim/random_block.hpp>
 
 namespace drillsim::stick_slip {
 
@@ -192,6 +194,148 @@ Severity severity_index(const double* times, const double* speeds, const std::ui
   SeverityAccumulator accumulator;
   for (std::size_t k = 0; k < n; ++k) accumulator.add(times[k], speeds[k], sticking[k] != 0);
   return accumulator.result();
+}
+
+namespace {  // SeverityBlock's per-step loop, one copy per instruction set, picked by active_simd_level()
+
+/// The block's arrays for one observation (structure of arrays over `count` samples).
+struct SeverityLanes {
+  std::size_t count = 0;
+  double reference = 0.0, span = 0.0;  // the speed is reference - velocity in slip; span: time since the last point
+  const std::uint8_t* sticking = nullptr;
+  const double* velocity = nullptr;
+  double *whole_lowest = nullptr, *whole_highest = nullptr, *whole_integral = nullptr;
+  double *cycle_lowest = nullptr, *cycle_highest = nullptr, *cycle_integral = nullptr;
+  double* last_speed = nullptr;
+};
+
+namespace simd_sse2 {
+constexpr std::size_t lanes = 2;
+#include "severity_kernels.inc"
+}  // namespace simd_sse2
+
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace simd_avx2 {
+constexpr std::size_t lanes = 4;
+#include "severity_kernels.inc"
+}  // namespace simd_avx2
+#pragma GCC pop_options
+
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+namespace simd_avx512 {
+constexpr std::size_t lanes = 8;
+#include "severity_kernels.inc"
+}  // namespace simd_avx512
+#pragma GCC pop_options
+
+}  // namespace
+
+SeverityBlock::SeverityBlock(std::size_t count)
+    : count_(count),
+      whole_lowest_(count),
+      whole_highest_(count),
+      whole_integral_(count),
+      cycle_first_time_(count),
+      cycle_lowest_(count),
+      cycle_highest_(count),
+      cycle_integral_(count),
+      last_speed_(count),
+      sum_(count),
+      cycles_(count),
+      last_sticking_(count),
+      in_cycle_(count),
+      undefined_(count) {}
+
+void SeverityBlock::add(double time, double reference, const double* velocity, const std::uint8_t* sticking) noexcept {
+  const std::size_t n = count_;
+  if (points_ == 0) {
+    first_time_ = time;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double speed = sticking[i] != 0 ? 0.0 : reference - velocity[i];
+      whole_lowest_[i] = speed;
+      whole_highest_[i] = speed;
+      whole_integral_[i] = 0.0;
+      last_speed_[i] = speed;
+      last_sticking_[i] = sticking[i];
+    }
+  } else {
+    // SeverityAccumulator::add's area and Window::extend with std::min / std::max spelled as their selects. The
+    // cycle window is extended for every sample: before a sample's first leave it is never read, and the leave
+    // restarts it (close_cycle), so only the values after that count, the same as with the in_cycle_ test.
+    // The cycle window is extended for every sample: before a sample's first leave it is never read, and the
+    // leave restarts it (close_cycle), so only the values after that count, as with SeverityAccumulator's test.
+    const SeverityLanes lanes{n,
+                              reference,
+                              time - last_time_,
+                              sticking,
+                              velocity,
+                              whole_lowest_.data(),
+                              whole_highest_.data(),
+                              whole_integral_.data(),
+                              cycle_lowest_.data(),
+                              cycle_highest_.data(),
+                              cycle_integral_.data(),
+                              last_speed_.data()};
+    switch (active_simd_level()) {
+      case SimdLevel::avx512: simd_avx512::extend_windows(lanes); break;
+      case SimdLevel::avx2: simd_avx2::extend_windows(lanes); break;
+      case SimdLevel::sse2: simd_sse2::extend_windows(lanes); break;
+    }
+    const double* __restrict last_speed = last_speed_.data();
+    const std::uint8_t* __restrict stuck = sticking;
+    std::uint8_t* __restrict last_sticking = last_sticking_.data();
+    // A leave (slip after stick) closes the sample's cycle. Eight flags at a time: last & ~now is nonzero in a
+    // byte where last is set and now is 0, so a zero word has no leave (a nonzero one may not: each is checked).
+    const auto leave = [&](std::size_t i) {
+      if (last_sticking[i] != 0 && stuck[i] == 0) close_cycle(i, time, last_speed[i]);
+    };
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      std::uint64_t last_word = 0, now_word = 0;
+      std::memcpy(&last_word, last_sticking + i, 8);
+      std::memcpy(&now_word, stuck + i, 8);
+      if ((last_word & ~now_word) != 0)
+        for (std::size_t k = i; k < i + 8; ++k) leave(k);
+      std::memcpy(last_sticking + i, stuck + i, 8);
+    }
+    for (; i < n; ++i) {
+      leave(i);
+      last_sticking[i] = stuck[i];
+    }
+  }
+  last_time_ = time;
+  ++points_;
+}
+
+void SeverityBlock::close_cycle(std::size_t i, double time, double speed) noexcept {
+  if (in_cycle_[i] != 0 && undefined_[i] == 0) {
+    const SeverityAccumulator::Window cycle{cycle_first_time_[i], cycle_lowest_[i], cycle_highest_[i],
+                                            cycle_integral_[i]};
+    const double index = cycle.index(time);
+    if (std::isfinite(index)) {
+      sum_[i] += index;
+      ++cycles_[i];
+    } else {
+      undefined_[i] = 1;  // a cycle whose mean speed is not positive: the index is undefined
+    }
+  }
+  cycle_first_time_[i] = time;
+  cycle_lowest_[i] = speed;
+  cycle_highest_[i] = speed;
+  cycle_integral_[i] = 0.0;
+  in_cycle_[i] = 1;
+}
+
+Severity SeverityBlock::result(std::size_t i) const noexcept {
+  Severity out;
+  if (points_ < 2) return out;
+  out.cycles = cycles_[i];
+  if (undefined_[i] != 0) return out;
+  const SeverityAccumulator::Window whole{first_time_, whole_lowest_[i], whole_highest_[i], whole_integral_[i]};
+  out.index = cycles_[i] > 0 ? sum_[i] / static_cast<double>(cycles_[i]) : whole.index(last_time_);
+  return out;
 }
 
 }  // namespace drillsim::stick_slip
