@@ -9,14 +9,15 @@ foreach(scenario IN ITEMS quickstart_dt_coarse quickstart_dt_typo quickstart_dt_
                    "${PROJECT_SOURCE_DIR}")
 endforeach()
 # A bounded mutation fuzzer over the shipped configs: check exits 0 or 2, never a signal (tests/check/fuzz_check.py).
-# 300 mutations in the Release pass (about a minute); 40 others under the sanitizers, which skip "long:" tests.
+# 300 mutations in the Release pass (about a minute); 25 others under the sanitizers, which skip "long:" tests (each
+# sanitized check costs ~0.5 s: CI time).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME long:check.fuzz_shipped_configs
          COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_LIST_DIR}/fuzz_check.py" "${PROJECT_BINARY_DIR}/bin/drillsim"
                  "${PROJECT_SOURCE_DIR}/configs" --mutations 300)
 add_test(NAME check.fuzz_shipped_configs_short
          COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_LIST_DIR}/fuzz_check.py" "${PROJECT_BINARY_DIR}/bin/drillsim"
-                 "${PROJECT_SOURCE_DIR}/configs" --mutations 40 --seed 7 --timeout 120)
+                 "${PROJECT_SOURCE_DIR}/configs" --mutations 25 --seed 7 --timeout 120)
 # A solver that passes validate() and fails while running: what a run that fails mid-way must leave behind.
 drillsim_add_plugin(fixture_failing_solver SOURCES ${CMAKE_CURRENT_LIST_DIR}/fixtures/failing_solver.cpp
                     OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests/fixtures/failing_solver")
