@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -236,6 +237,10 @@ void kinetic_with_slope(const FrictionLaw& law, const std::vector<double>& speed
   law.kinetic(request);
 }
 
+/// mu / b of Options::reflection_pause from the slip distance's drifts just off the line (mu away from it, b > 0
+/// back towards it); NaN where the reversed friction does not push a path back (b <= 0: the pure reflection).
+double pause_ratio(double mu, double b) { return b > 0.0 ? mu / b : std::numeric_limits<double>::quiet_NaN(); }
+
 /// The drift of relative_frame's (theta, v) (see the header), the friction continued at u = 0+ above the stick line
 /// (the engine drags or reflects what crosses it, so the drift only meets u < 0 inside an RK4 step: the chapter's
 /// SdofSlip does the same).
@@ -265,6 +270,15 @@ class RelativeSystem final : public path_integration::System {
   }
   double noise_intensity() const override { return G_; }
   path_integration::Linearity linearity() const override { return path_integration::Linearity::nonlinear; }
+  /// kappa = mu / b for Options::reflection_pause (as the chapter's SdofSlip): the drifts of the slip distance
+  /// s = v_line - v = u just off the line, forward friction at u = 0+ (mu) and reversed at u = 0- (b, eq 4.8).
+  [[nodiscard]] double reflection_pause(double x, double /*time*/) const {
+    const ContactPoint& contact = s_.contacts.front();
+    const double friction = contact.normal_force * contact.lever_arm * kinetic_at(*s_.friction, 0.0);
+    const double rate = contact.ground_speed;  // q_f' on the line
+    const double without_friction = -(constant_ - c_ * rate + k_ * x) / m_;
+    return pause_ratio(-(without_friction + friction / m_), -(without_friction - friction / m_));
+  }
 
  private:
   const ModelSystem& s_;
@@ -303,6 +317,16 @@ class OneDofStickSystem final : public path_integration::System {
   }
   double noise_intensity() const override { return G_; }
   path_integration::Linearity linearity() const override { return path_integration::Linearity::nonlinear; }
+  /// kappa = mu / b for Options::reflection_pause: the drifts of the slip distance s = g - v = u just off the
+  /// line, forward friction at u = 0+ (mu) and reversed at u = 0- (b, eq 4.8), the cutting torque's slip value.
+  [[nodiscard]] double reflection_pause(double x, double time) const {
+    const ContactPoint& contact = s_.contacts.front();
+    const double friction = contact.normal_force * contact.lever_arm * kinetic_at(*s_.friction, 0.0);
+    const double cutting = cutting_torque(s_, contact, time, false);
+    if (!std::isfinite(cutting)) throw std::runtime_error("the [bit_rock] law failed at t = " + std::to_string(time));
+    const double without_friction = (constant_ + cutting - c_ * contact.ground_speed - k_ * x) / m_;
+    return pause_ratio(-(without_friction + friction / m_), -(without_friction - friction / m_));
+  }
 
  private:
   const ModelSystem& s_;
@@ -489,8 +513,20 @@ void march_to_outputs(path_integration::PathIntegrator& march, double tau, const
         side = b;
     snap.outflow_bound = snap.outflow > 0.0 ? path_integration::bound_names[side] : "";
     snap.sigma_per_node = done > 0 ? report.sigma_x_per_node : NAN;  // NaN for a nonlinear kernel
+    snap.reflection_fallbacks = march.reflection_fallbacks();
     out.push_back(snap);
   }
+}
+
+/// The stick line's crossings and reflection as the caller asks. Without the drift-aware kernel: the mirror image
+/// (its pause is a property of that kernel only). `system` outlives the march (it owns the pause's state).
+template <class LineSystem>
+void set_stick_line_options(const StickLineOptions& stick_line, const LineSystem& system,
+                            path_integration::Options& options) {
+  options.bridge_crossings = stick_line.crossings;
+  options.reflection_drift = stick_line.reflection_drift;
+  if (stick_line.reflection_drift)
+    options.reflection_pause = [&system](double x, double time) { return system.reflection_pause(x, time); };
 }
 
 }  // namespace
@@ -499,7 +535,7 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
                                              const path_integration::GridSpec& spec, double tau,
                                              const TransientStart& start,
                                              const std::vector<std::uint64_t>& output_steps,
-                                             std::vector<TransientSnapshot>& out) {
+                                             std::vector<TransientSnapshot>& out, const StickLineOptions& stick_line) {
   DRILLSIM_TRY(check_transient_path_integrable(s));
   if (s.first_order) return Status::invalid("[model] is of first order: its state is one rate, not (x, v)");
   DRILLSIM_TRY(check_output_steps(output_steps));
@@ -520,9 +556,7 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
       // Where the contact cannot hold (eq 4.21) a path that reaches the line slips through and the reversed friction
       // (eq 4.8) pushes it back at once, as monte_carlo integrates it: reflected, as the chapter-4 solver does.
       options.reflect_unheld = true;
-      // The mirror image: the drift-aware kernel (docs/path-integration.md 6.4) is verified only with the chapter
-      // solver's pause (Options::reflection_pause), which this system does not provide yet.
-      options.reflection_drift = false;
+      set_stick_line_options(stick_line, system, options);
       path_integration::PathIntegrator march(system, grid, line, options);
       // From rest (monte_carlo's initial_state = "rest"): q = 0, q_f' = 0, stuck at theta = 0 when g = 0 and the
       // contact holds there; otherwise a point on the line that slips at the first step.
@@ -549,7 +583,7 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
       line.release_position = stick.release_position;       // eq 4.23
       path_integration::Options options;
       options.reflect_unheld = true;  // as RelativeFrame's and the chapter-4 solver's (eq 4.21 fails: reflected)
-      options.reflection_drift = false;  // the mirror image, as above
+      set_stick_line_options(stick_line, system, options);
       path_integration::PathIntegrator march(system, grid, line, options);
       if (start.sd_x > 0.0) {
         std::vector<double> density(grid.node_count());

@@ -66,6 +66,9 @@ struct TransientSnapshot {
   double outflow = 0.0;            // probability that left the grid, cumulative
   std::string outflow_bound = {};  // the 2-D grid's bound most of it left through (x_min, x_max, v_min, v_max)
   double sigma_per_node = NAN;     // the kernel's resolution at the last step (first order; 2-D: x, linear only)
+  // Reflected columns where the drift-aware kernel did not hold and the mirror image was used (cumulative; 2-D with
+  // StickLineOptions::reflection_drift).
+  std::size_t reflection_fallbacks = 0;
 };
 
 /// The start: independent Gaussians (sd 0: deterministic) in x and v (first order: v is the rate, x unused).
@@ -116,6 +119,16 @@ Status path_integrate_first_order_transient(const ModelSystem& system, double S0
                                             const TransientStart& start, const std::vector<std::uint64_t>& output_steps,
                                             std::vector<TransientSnapshot>& out);
 
+/// How the 2-D march treats its stick line (the kinds of relative_frame and one_dof_line; ignored without one).
+struct StickLineOptions {
+  /// Paths that touch the line inside a step and come back (Options::bridge_crossings, docs/path-integration.md
+  /// 2.1): the Brownian-bridge share exp(-2 d0 d1 / (G tau)) of each transition joins the line.
+  bool crossings = false;
+  /// Where the line cannot hold (eq 4.21): the drift-aware reflected kernel with the reversed friction's pause
+  /// (Options::reflection_drift and reflection_pause, docs/path-integration.md 6.2, 6.4) instead of the mirror image.
+  bool reflection_drift = false;
+};
+
 /// The second-order model's (x, v) by the 2-D engine (path_integrator.hpp) from `start`, without a stick line (with
 /// one for the kind of one_dof_line: a point start on the line, mean_v = g, starts stuck there); or,
 /// for the kind of relative_frame, (theta, v) from rest (stuck at theta = 0, as monte_carlo's initial_state =
@@ -125,6 +138,7 @@ Status path_integrate_second_order_transient(const ModelSystem& system, double S
                                              const path_integration::GridSpec& grid, double tau,
                                              const TransientStart& start,
                                              const std::vector<std::uint64_t>& output_steps,
-                                             std::vector<TransientSnapshot>& out);
+                                             std::vector<TransientSnapshot>& out,
+                                             const StickLineOptions& stick_line = {});
 
 }  // namespace drillsim::model_mc

@@ -9,10 +9,10 @@ set -u
 # shellcheck source=tests/control/cli_common.sh
 source "$2/tests/control/cli_common.sh"
 models="$source/tests/models"
-compare() {  # compare CHAPTER_CONFIG GENERAL_CONFIG NAME
-  "$drillsim" run "$1" --out "chapter_$3" --quiet >chapter.log 2>&1 ||
+compare() {  # compare CHAPTER_CONFIG GENERAL_CONFIG NAME [--set ... for both solvers]
+  "$drillsim" run "$1" --out "chapter_$3" --quiet "${@:4}" >chapter.log 2>&1 ||
     { cat chapter.log >&2; fail "$3: the chapter solver did not run"; }
-  "$drillsim" run "$2" --out "general_$3" --quiet >general.log 2>&1 ||
+  "$drillsim" run "$2" --out "general_$3" --quiet "${@:4}" >general.log 2>&1 ||
     { cat general.log >&2; fail "$3: model_path_integration did not run"; }
   # Both march the same grid with one step per marked interval, so they differ only in the drift's linearisation
   # (linear in the chapter, linearised along the mean path here: the same drift for Coulomb friction in slip).
@@ -38,3 +38,12 @@ PY
 compare "$models/sdof_stick_line_chapter_pi.toml" "$models/sdof_stick_line_pi.toml" "b=0, omega~=0.1"
 compare "$models/ch4_base_case_chapter_pi.toml" "$source/configs/benchmarks/ch4_base_case_general_path_integration.toml" \
   "base case"
+# With the stick-line crossings inside a step and the drift-aware reflection with the reversed friction's pause
+# (both keys of both solvers; the chapter's pause is its default): measured 1.4e-8 apart at every instant, t13 0.51757
+# against 0.49646 without them, so a pause or bridge share computed differently from the chapter's fails the bound.
+compare "$models/ch4_base_case_chapter_pi.toml" "$source/configs/benchmarks/ch4_base_case_general_path_integration.toml" \
+  "base case with crossings and the drift-aware reflection" --set solver.stick_line_crossings=true \
+  --set solver.reflection_drift=true
+# The keys act on a 2-D stick line only: a model without one refuses them.
+refused "$source/configs/benchmarks/rigid_rotor_transient_path_integration.toml" "stick point holds what reaches it" \
+  --set solver.stick_line_crossings=true

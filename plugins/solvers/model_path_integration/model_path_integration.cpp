@@ -58,6 +58,15 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
         real("max_outside", "1", "probability that may leave the grid before the run fails naming the bound")
             .within(0.0, 1.0)
             .otherwise(1e-6),
+        drillsim::boolean("stick_line_crossings",
+                          "with a stick line: paths that touch it inside a step and return join it with the "
+                          "Brownian-bridge probability exp(-2 d0 d1 / (G tau)) (docs/path-integration.md 2.1); off: "
+                          "only what ends a step beyond the line, an O(sqrt(tau)) undercount")
+            .otherwise(false),
+        drillsim::boolean("reflection_drift",
+                          "with a stick line that cannot hold (eq 4.21): the drift-aware reflected kernel with the "
+                          "reversed friction's pause (docs/path-integration.md 6.2, 6.4); off: the mirror image")
+            .otherwise(false),
     };
     schema.insert(schema.end(), own.begin(), own.end());
     return schema;
@@ -84,6 +93,8 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
         x_cells_(p.has("x_cells") ? static_cast<std::size_t>(p.integer("x_cells")) : 0),
         order_(static_cast<std::size_t>(p.integer("gauss_points"))),
         max_outside_(p.real("max_outside")) {
+    stick_line_.crossings = p.boolean("stick_line_crossings");
+    stick_line_.reflection_drift = p.boolean("reflection_drift");
     if (!(rate_max_ > rate_min_))
       throw drillsim::ParameterError("rate_max", "rate_max is not above rate_min (rule: a grid range)");
     if (complete_x_ && !(x_max_ > x_min_))
@@ -200,6 +211,14 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     }
     if (!(start_.mean_v > rate_min_ && start_.mean_v < rate_max_))
       report.error("initial_rate", "the start lies outside [rate_min, rate_max]");
+    // The keys act on the 2-D march's stick line only; asked of anything else they would change nothing.
+    const bool two_d_line = !s.first_order && (setup.relative || !s.contacts.empty());
+    const std::string no_line =
+        std::string("this model has no stick line in a 2-D state (") +
+        (s.first_order ? "a first-order model's stick point holds what reaches it" : "no friction contact") +
+        "): set it false or leave it out";
+    if (!two_d_line && stick_line_.crossings) report.error("stick_line_crossings", no_line);
+    if (!two_d_line && stick_line_.reflection_drift) report.error("reflection_drift", no_line);
   }
 
   /// Refused below refuse_ratio, warned below warn_ratio, at `tau` (as the chapter PI at `substeps`).
@@ -236,8 +255,16 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                                                             start_, outputs, snaps));
     } else {
       DRILLSIM_TRY(mc::path_integrate_second_order_transient(s, setup.spectral_density, setup.noise_mean, grid(setup),
-                                                             tau_, start_, outputs, snaps));
+                                                             tau_, start_, outputs, snaps, stick_line_));
     }
+    sink.scalar("pi.stick_line_crossings", stick_line_.crossings ? 1.0 : 0.0);
+    sink.scalar("pi.reflection_drift", stick_line_.reflection_drift ? 1.0 : 0.0);
+    const std::size_t fallbacks = snaps.empty() ? 0 : snaps.back().reflection_fallbacks;
+    if (stick_line_.reflection_drift) sink.scalar("pi.reflection_drift_fallbacks", static_cast<double>(fallbacks));
+    if (fallbacks > 0)
+      context.warn("the drift-aware reflected kernel did not hold for " + std::to_string(fallbacks) +
+                   " reflected columns (the pause kappa >= 1 or a non-finite input), which took the mirror image "
+                   "(docs/path-integration.md 6.4)");
     sink.scalar("excitation_S0", setup.spectral_density);
     sink.scalar("tau_s", tau_);
     sink.scalar("pi.kernel_sd_over_node_gap", setup.kernel_ratio);
@@ -294,6 +321,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
   std::size_t order_;
   double max_outside_;
   mc::TransientStart start_ = {};
+  mc::StickLineOptions stick_line_ = {};
   bool has_start_x_ = false;
   std::vector<std::uint64_t> steps_ = {};
 };
