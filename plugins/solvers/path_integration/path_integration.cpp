@@ -58,6 +58,22 @@ std::string exact(double value) {
   return out.str();
 }
 
+/// Whether the law's kinetic coefficient moves with mu1 over the spread of the random static coefficient (mean +-
+/// 2 sd), probed at sliding speeds from 0.01 to 100 (the law's own speed unit, rad/s for the bit).
+bool kinetic_depends_on_static(const drillsim::FrictionLaw& friction, const drillsim::RandomInput& static_input) {
+  const double mean = static_input.mean(0.0);
+  const double spread = 2.0 * std::sqrt(std::max(static_input.variance(0.0), 0.0));
+  if (!(spread > 0.0)) return false;
+  const std::vector<double> speeds = {0.01, 0.1, 1.0, 10.0, 100.0};
+  std::vector<double> low(speeds.size()), high(speeds.size());
+  const std::vector<double> mu_low(speeds.size(), mean - spread), mu_high(speeds.size(), mean + spread);
+  friction.kinetic({speeds.size(), speeds.data(), mu_low.data(), low.data(), nullptr});
+  friction.kinetic({speeds.size(), speeds.data(), mu_high.data(), high.data(), nullptr});
+  for (std::size_t i = 0; i < speeds.size(); ++i)
+    if (std::abs(high[i] - low[i]) > 1e-9 * spread) return true;
+  return false;
+}
+
 std::string indexed(const char* stem, std::size_t k) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%s_%02zu", stem, k);
@@ -256,6 +272,19 @@ class PathIntegration final : public drillsim::Solver {
     const double nominal_static = static_input != nullptr ? static_input->mean(0.0) : friction->static_coefficient();
     const sdof::SdofSystem system(*model, *bit, *friction, nominal_static);
     auto& results = context.results();
+    // A random mu1 reaches the PI only through the starting field and the release threshold (eq 4.23); the slip
+    // stage runs with the nominal mu1. A law whose kinetic branch depends on mu1 (the exponential law, eq 3.8:
+    // mu = mu2 + (mu1 - mu2) e^{-gamma |u|}) gives every Monte Carlo sample its own slip friction, which a 2-D
+    // density of (x, x') cannot carry (docs/path-integration.md 6.5: t2..t13 std x 7-39 standard errors off).
+    if (dry && static_input != nullptr && kinetic_depends_on_static(*friction, *static_input)) {
+      const std::string message =
+          "[random.static_friction] with a friction law whose kinetic coefficient depends on mu1 (e.g. "
+          "exponential, eq 3.8): the path integration slips with the nominal mu1 " +
+          number(nominal_static) +
+          " and carries the random mu1 only in the starting field, so the slip-stage density is not the Monte "
+          "Carlo's (docs/path-integration.md 6.5)";
+      check->warning_at("random.static_friction", "plugin", message);
+    }
 
     const double dt_seconds = p_.real("time_step");
     const double dt = dt_seconds * system.natural_frequency;
