@@ -32,7 +32,9 @@ expect() {
 # (1) chapter 4: the path-integration case of the shipped config with one output time inserted in its [solver].
 ch4=$work/ch4.toml
 with_output() {  # with_output SECONDS: the config with output_times = [SECONDS] in the pi_deterministic_mu1 case
-  sed "/^\[cases.pi_deterministic_mu1.solver\]/a output_times = [$1]" "$source/configs/ch4_sdof_stick_slip.toml" >"$ch4"
+  # (without the shipped release sub-steps, which refuse an output inside the first marked interval)
+  sed -e "/^\[cases.pi_deterministic_mu1.solver\]/a output_times = [$1]" -e '/^release_substeps/d' \
+    "$source/configs/ch4_sdof_stick_slip.toml" >"$ch4"
 }
 line=$(($(grep -n '^\[cases.pi_deterministic_mu1.solver\]' "$source/configs/ch4_sdof_stick_slip.toml" | cut -d: -f1) + 1))
 # 1 us after the leave t1 (a step instant): refused, at the inserted line, with the partial step that would do.
