@@ -76,6 +76,28 @@ Status make_stick_rule(const ModelSystem& s, StickRule& rule) {
   return Status::ok();
 }
 
+std::size_t set_stick_line_crossings(const ModelSystem& s, double spectral_density, std::uint64_t seed,
+                                     std::uint64_t stream, StickRule& rule) {
+  constexpr double two_pi = 6.283185307179586476925286766559;
+  // The diffusion of the sliding speed in slip. The contact DOF is lumped (make_stick_rule), so in slip its equation
+  // is the seed's eq 4.22 in dimensional form, M_cc u' = (the DOF's net force, friction included) + xi(t), with the
+  // white noise xi of spectral density S0, E[xi(t) xi(t + s)] = 2 pi S0 delta(s): du = a dt + sqrt(2 pi S0) / M_cc dB,
+  // G = 2 pi S0 / M_cc^2 (eq 4.35's G = 2 pi S0 with M = 1). The stochastic schemes hold xi = sqrt(2 pi S0 / dt) U
+  // over the step, so the speed's noise increment over a step has variance G dt exactly. In stick (eq 4.21) the
+  // static friction takes the noise up: the bridge applies to slip only. A noise on another DOF reaches the contact
+  // through K and C only: its speed is then continuously differentiable, G = 0, and the step ends find its crossings.
+  rule.crossing_diffusion.assign(s.contacts.size(), 0.0);
+  rule.crossing_seed = seed;
+  rule.crossing_stream = stream;
+  std::size_t active = 0;
+  for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+    if (s.contacts[k].dof != s.excitation_dof || !(spectral_density > 0.0)) continue;
+    rule.crossing_diffusion[k] = two_pi * spectral_density / (rule.mass[k] * rule.mass[k]);
+    ++active;
+  }
+  return active;
+}
+
 double kinetic_at(const FrictionLaw& law, double u, const double* static_coefficient, double* slope) {
   double speed = std::abs(u), mu = 0.0;
   FrictionRequest request;
@@ -180,6 +202,8 @@ void start_stick(const ModelSystem& s, const StickRule& rule, std::size_t sample
   block.contacts.clear();
   block.required.assign(s.contacts.size() * samples, 0.0);
   block.leaving.assign(s.contacts.size() * samples, 0);
+  block.crossing_entries.assign(s.contacts.size() * samples, 0);
+  block.bridged.assign(s.contacts.size() * samples, 0);
   for (const ContactPoint& c : s.contacts) {
     block.contacts.emplace_back(samples, rule.tolerance, log_capacity, stick_slip::LogGrowth::grow);
     stick_slip::ContactBlock& contact = block.contacts.back();
@@ -194,6 +218,26 @@ void start_stick(const ModelSystem& s, const StickRule& rule, std::size_t sample
 }
 
 namespace {
+
+/// Whether an armed slipping contact whose sliding speed is beyond the band at both ends of the step (u0, u1 along its
+/// slip direction) touched the band inside it (docs/path-integration.md section 2.1). Conditioned on its end values
+/// the speed's path over the step is a Brownian bridge of variance G dt whatever its (frozen) drift, so by the
+/// reflection principle P(touch | d0, d1) = exp(-2 d0 d1 / (G dt)), d0, d1 the distances to the band |u| = e (eq
+/// 4.10). One uniform of (seed, stream, sample, step) decides: the draw depends on nothing else, so the result is the
+/// same for any thread count or block size. Beyond exponent 40 (probability 4e-18) nothing is drawn.
+bool touched_band(const StickRule& rule, std::size_t k, const stick_slip::ContactBlock& contact, std::size_t i,
+                  double u0, double u1, double dt, std::uint64_t sample, std::uint64_t step) noexcept {
+  if (rule.crossing_diffusion.empty() || !contact.armed(i)) return false;
+  const double variance = rule.crossing_diffusion[k] * dt;
+  if (!(variance > 0.0)) return false;
+  const double d = contact.direction(i);
+  const double d0 = d * u0 - rule.tolerance, d1 = d * u1 - rule.tolerance;
+  if (!(d0 > 0.0 && d1 > 0.0)) return false;
+  const double exponent = 2.0 * d0 * d1 / variance;
+  if (exponent > 40.0) return false;
+  const double u = uniforms({rule.crossing_seed, rule.crossing_stream, sample, step})[0];
+  return u < std::exp(-exponent);
+}
 
 /// The rates step_with_stick hands the stepper: the model's, corrected for per-sample friction, with the drive torque,
 /// and the stick rule between the stages: at the step's start (stage 0) the holding torque decides whether each
@@ -287,7 +331,7 @@ class StickRates final : public StochasticRates {
 
 Status step_with_stick(const ModelSystem& s, const StickRule& rule, const StochasticStepper& stepper, std::size_t B,
                        double time, double dt, double* q, double* v, const double* xi, const DriveTorque& drive,
-                       StickBlock& block, Workspace& w) noexcept {
+                       StickBlock& block, Workspace& w, std::uint64_t step) noexcept {
   try {
     const std::size_t values = s.dofs * B, contacts = s.contacts.size();
     const bool second = !s.first_order;
@@ -301,6 +345,7 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, const Stocha
     bool any_band = false;
     block.scratch_v.assign(v, v + values);
     std::vector<stick_slip::Located> band(contacts * B);
+    std::fill(block.bridged.begin(), block.bridged.end(), std::uint8_t{0});
     for (std::size_t k = 0; k < contacts; ++k) {
       const ContactPoint& c = s.contacts[k];
       stick_slip::ContactBlock& contact = block.contacts[k];
@@ -314,6 +359,16 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, const Stocha
         const stick_slip::Located at = contact.locate_slip(i, u0, u1);
         if (at.event == stick_slip::Event::reach_band) {
           band[k * B + i] = at;
+          block.scratch_v[c.dof * B + i] = c.ground_speed;
+          any_band = true;
+          continue;
+        }
+        if (at.event == stick_slip::Event::none && xi != nullptr &&
+            touched_band(rule, k, contact, i, u0, u1, dt, block.first_sample + i, step)) {
+          // Touched the band inside the step and came back: a band candidate at the step's end, like one the step
+          // ends show; the touching instant is unknown, the step's middle is its mean to the order kept here.
+          band[k * B + i] = stick_slip::Located{stick_slip::Event::reach_band, 0.5, 0};
+          block.bridged[k * B + i] = 1;
           block.scratch_v[c.dof * B + i] = c.ground_speed;
           any_band = true;
           continue;
@@ -338,6 +393,7 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, const Stocha
           contact.enter_stick(i, time + at.fraction * dt, second ? q[c.dof * B + i] : 0.0);
           v[c.dof * B + i] = c.ground_speed;
           block.required[k * B + i] = r;
+          if (block.bridged[k * B + i] != 0) ++block.crossing_entries[k * B + i];
         } else {
           contact.pass_band(i);
         }

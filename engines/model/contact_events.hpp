@@ -35,11 +35,23 @@ struct StickRule {
   std::vector<double> mass;        // M_cc of the contact DOF
   std::vector<double> slip_start;  // F_N r mu_k(0+): the friction as the DOF leaves stick
   double tolerance = 0.0;          // e of the friction law
+  // Stick-line crossings inside a step (set_stick_line_crossings; empty: off): per contact the diffusion G of its
+  // sliding speed, rad^2/s^3 (m^2/s^3 on a translation; 0: no white noise on that DOF), and the draws' stream.
+  std::vector<double> crossing_diffusion;
+  std::uint64_t crossing_seed = 0, crossing_stream = 0;
 };
 
 /// Refuses (invalid Status) a system without a friction law, two contacts on one DOF, or a contact DOF whose row
 /// of M has an off-diagonal entry.
 Status make_stick_rule(const ModelSystem& system, StickRule& rule);
+
+/// Turns on the stick-line crossings inside a step (docs/path-integration.md section 2.1) for a white noise of
+/// spectral density S0 (N^2 m^2 s on a rotation) at the model's excitation DOF: an armed slipping contact whose
+/// sliding speed stays beyond the band at both ends of a step, at distances d0 and d1 from it, touched it in between
+/// with the Brownian-bridge probability exp(-2 d0 d1 / (G dt)), drawn from one uniform of (seed, stream, sample,
+/// step). Returns how many contacts have G > 0 (none: S0 = 0, or the noise acts on another DOF).
+std::size_t set_stick_line_crossings(const ModelSystem& system, double spectral_density, std::uint64_t seed,
+                                     std::uint64_t stream, StickRule& rule);
 
 /// Stick state of a block of samples, one ContactBlock per contact.
 struct StickBlock {
@@ -50,7 +62,10 @@ struct StickBlock {
   std::vector<double> nominal_mu, sample_mu, shifted_static, magnitude;  // scratch of the friction correction
   std::vector<double> required;  // contacts x samples: r at the last step's start (for locating a leave)
   std::vector<double> scratch_v, scratch_a, old_v;
-  std::vector<std::uint8_t> leaving;  // contacts x samples
+  std::vector<std::uint8_t> leaving;            // contacts x samples
+  std::uint64_t first_sample = 0;               // the global index of the block's sample 0: the crossing draws' key
+  std::vector<std::uint64_t> crossing_entries;  // contacts x samples: entries into stick by the crossing draw alone
+  std::vector<std::uint8_t> bridged;            // contacts x samples, scratch: this step's band candidate is a crossing
 };
 
 /// Builds the block's state from (q, v) of `samples` samples: a contact at u = 0 starts in stick. `log_capacity`
@@ -109,8 +124,9 @@ Status check_lumped(const ModelSystem& system, std::size_t dof, const std::strin
 
 /// One step of `stepper` from t to t + dt with the stick rule: as step() of model_system.hpp for slipping
 /// contacts; a sticking contact DOF keeps u = 0 while |r| <= s (imposed on the rates between the stepper's stages).
+/// `step` is the step's index, the key of the stick-line crossing draws (rule.crossing_diffusion).
 Status step_with_stick(const ModelSystem& system, const StickRule& rule, const StochasticStepper& stepper,
                        std::size_t samples, double time, double dt, double* q, double* v, const double* xi,
-                       const DriveTorque& drive, StickBlock& block, Workspace& work) noexcept;
+                       const DriveTorque& drive, StickBlock& block, Workspace& work, std::uint64_t step = 0) noexcept;
 
 }  // namespace drillsim::model_mc

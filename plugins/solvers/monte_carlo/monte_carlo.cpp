@@ -50,8 +50,8 @@ constexpr std::size_t values_per_sample = window_values + 2;  // and the final x
 // With stick events: stick ratio, 1{stick-slip}, severity index, steps the drive was at a limit, and the sample's
 // static and kinetic friction coefficients (the law's own unless [static_friction] / [kinetic_friction] draw them),
 // and the slip phases in the window (mc::slip_phases): their mean duration, the first one's, how many were complete
-// and how many the window's ends cut.
-constexpr std::size_t stick_values = 10;
+// and how many the window's ends cut, and its entries into stick by the stick-line crossing draw.
+constexpr std::size_t stick_values = 11;
 
 class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
  public:
@@ -93,6 +93,12 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
              "instant t1 and slip duration) is found")
             .above(0.0)
             .otherwise(120.0),
+        drillsim::boolean("stick_line_crossings",
+                          "contact_model = stick_slip: a slipping contact whose sliding speed is beyond the stick band "
+                          "at both ends of a step enters stick with the Brownian-bridge probability exp(-2 d0 d1 / (G "
+                          "dt)), G = 2 pi S0 / M^2 (white noise on the contact DOF only; docs/path-integration.md "
+                          "2.1); off: the band is tested at the step ends only, an error of order sqrt(dt)")
+            .otherwise(false),
     };
     drillsim::adaptive::add_parameters(schema);
     add_linear_check_parameters(schema);
@@ -143,7 +149,12 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         steady_start_(p.text("initial_state") == "steady_rotation"),
         leave_start_(p.text("initial_state") == "leave_stick"),
         search_duration_(p.real("leave_stick_search_duration")),
-        sample_table_(p.boolean("sample_table")) {
+        sample_table_(p.boolean("sample_table")),
+        crossings_(p.boolean("stick_line_crossings")) {
+    if (crossings_ && !stick_)
+      throw drillsim::ParameterError("stick_line_crossings",
+                                     "the crossings enter stick: they need contact_model = "
+                                     "\"stick_slip\"");
     if (sample_table_ && p.text("contact_model") != "stick_slip")
       throw drillsim::ParameterError("sample_table",
                                      "the per-sample table holds the stick-slip values: it needs "
@@ -259,7 +270,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                    "speed, the stuck bit in this model's rotating-ground frame, and a harmonic cutting torque leaves "
                    "a periodic motion, not a steady one (docs/plugins.md)");
     if (steady_start_) steady_state(*model, report, setup);
-    if (leave_start_ && stick_) plan_leave_stick(context, report, setup);
+    if (leave_start_ && stick_) plan_leave_stick(context, report, setup);  // its deterministic cycle: no crossings
+    if (crossings_ && stick_) set_up_crossings(context, report, setup);
     if (linear_check_ && !stick_)
       report.error("linear_check", "the linear check needs contact_model = \"stick_slip\" (a friction contact)");
     const double radius = !setup.stochastic ? 0.0 : mc::step_map_radius(setup.system, setup.scheme, dt_);
@@ -377,6 +389,27 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     // The torque the drive supplies at the top: (K q + C v)_top - b_top.
     setup.steady_torque = fixed < 0 ? 0.0 : (s.stiffness.row(fixed) * q + s.damping.row(fixed) * v)(0) - s.load(fixed);
     steady_load_responses(s, fixed, rest, lu, setup);
+  }
+
+  /// stick_line_crossings: the Brownian-bridge test needs a white noise (a Markov speed) and the stochastic schemes,
+  /// whose step ends lie on the speed's path.
+  void set_up_crossings(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
+    if (!std::isfinite(setup.spectral_density))
+      return report.error("stick_line_crossings",
+                          "true needs [excitation] to be a white noise (the Brownian-bridge crossing probability "
+                          "holds for a Markov speed; this input has state or a variance not ~ 1/dt); set it to false "
+                          "for this input");
+    if (setup.structural)
+      return report.error(
+          "stick_line_crossings",
+          "true runs with the stochastic schemes (stochastic_heun, euler_maruyama) only: the structural "
+          "integrators' stick rule has no crossing test; set it to false or change [integrator]");
+    const std::size_t active = mc::set_stick_line_crossings(setup.system, setup.spectral_density, context.seed(),
+                                                            context.stream("solver.stick_line_crossings"), setup.rule);
+    if (active == 0)
+      report.warning("stick_line_crossings",
+                     "has no effect: no white noise acts on a friction-contact DOF (S0 = 0, or the excitation DOF "
+                     "carries no contact), so every sliding speed is smooth and the step ends find its crossings");
   }
 
   /// initial_state = leave_stick: where it applies, and the deterministic cycle that places t0..t13 (leave_stick.hpp).
@@ -772,6 +805,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         }
     mc::StickBlock sticks;
     mc::start_stick(system, setup.rule, count, v.data(), 64, sticks);
+    sticks.first_sample = first;
     std::vector<double> mu_s, mu_k, motor_torque(count, 0.0);
     DRILLSIM_TRY(draw_friction(context, setup, first, count, mu_s, mu_k));
     if (leave_start_) {
@@ -891,7 +925,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         }
       } else {
         DRILLSIM_TRY(mc::step_with_stick(system, setup.rule, *setup.stepper, count, time, dt_,
-                                         second ? q.data() : nullptr, v.data(), xi.data(), drive, sticks, work));
+                                         second ? q.data() : nullptr, v.data(), xi.data(), drive, sticks, work, k));
       }
       const std::uint64_t done = k + 1;
       if (next_mark < marks) capture(done);
@@ -954,6 +988,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       extra[7] = slips.first;
       extra[8] = static_cast<double>(slips.complete);
       extra[9] = static_cast<double>(slips.cut);
+      std::uint64_t crossing_entries = 0;
+      for (std::size_t k = 0; k < system.contacts.size(); ++k)
+        crossing_entries += sticks.crossing_entries[k * count + i];
+      extra[10] = static_cast<double>(crossing_entries);
       for (std::size_t m = 0; m < marks * per_mark; ++m) extra[stick_values + m] = marked[m * count + i];
       for (std::size_t j = 0; j < values_per_sample; ++j)
         if (!std::isfinite(row[j]))
@@ -1049,6 +1087,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       sink.table(std::move(table));
     }
     sink.scalar("stick_slip.contact_dof", static_cast<double>(setup.system.contacts[setup.bit_contact].dof));
+    if (crossings_) {  // entries into stick found by the crossing draw alone, over every contact and sample
+      const std::vector<double> entries = column(10);
+      sink.scalar("mc.bridge_entries", std::accumulate(entries.begin(), entries.end(), 0.0));
+    }
     report_slip_durations(context, column(6), column(7), column(8), column(9));
     report_random_friction(context, setup, column(4), column(5));
     if (setup.controller == nullptr) return;
@@ -1335,6 +1377,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   double search_duration_ = 0.0;  // s, leave_stick's deterministic run
   drillsim::adaptive::Settings adaptive_ = {};
   bool sample_table_ = false;
+  bool crossings_ = false;  // stick_line_crossings
   bool linear_check_ = false;
   double scan_min_ = 0.0, scan_max_ = 0.0;
   std::size_t scan_points_ = 0;  // 0: no speed scan
