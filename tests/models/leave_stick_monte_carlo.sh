@@ -5,10 +5,11 @@
 #   start          50 samples: the start state exactly (every sample stuck at t0 and t1, at the twist where its own
 #                  capacity is reached, eq 4.23: x(t1) = (a + W r_b mu1 - C Omega) / K for mu1 = 0.3, and with mu1
 #                  random the spread of x(t1) is W r_b std(mu1) / K of the drawn mu1), the marked spacing against the
-#                  chapter's deterministic cycle, and summary.json bit-identical for 1 and 2 threads and blocks of 7;
+#                  chapter's deterministic cycle, and summary.json bit-identical for 1 and 2 threads and blocks of 7
+#                  (with the config's stick-line crossings: their draws are keyed by sample and step);
 #   refusals       where it does not apply, check refuses it (exit 2, naming the key);
 #   deterministic  2000 samples, every marked statistic (stick mass, mean and std of x and x') within k combined SE
-#                  of the chapter solver's on the same case at the same step without stick-line crossings;
+#                  of the chapter solver's on the same case at the same step, both with stick-line crossings;
 #   random_mu1     the same with mu1 ~ N(0.3, 0.01) per sample;
 #   steady         initial_state = "steady_rotation" with the bit-rock contact (b = 0) against its closed form.
 set -u
@@ -24,13 +25,13 @@ chapter_base_case() {  # chapter_base_case OUT [EXTRA_TOML]: the chapter solver 
 chapter_base_case chapter.toml
 chapter_base_case chapter_random.toml $'\n[random.static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\n'
 
-# Like for like: both at dt = 0.5 ms, the chapter without its Brownian-bridge stick-line crossings (monte_carlo has
-# none: docs/plugins.md, "monte_carlo"). k = 3.5 combined SE for each of the 14 x 5 statistics: 70 of them, so a
-# family-wise false alarm below 70 x 4.7e-4 = 3 % (Bonferroni) if both estimate the same values; a shift of the marks
+# Like for like: both at dt = 0.5 ms, both with their Brownian-bridge stick-line crossings (docs/plugins.md,
+# "monte_carlo"; the config turns monte_carlo's on). k = 3.5 combined SE for each of the 14 x 5 statistics: 70 of
+# them, so a family-wise false alarm below 70 x 4.7e-4 = 3 % (Bonferroni) if both estimate the same values; a shift of the marks
 # by one step (0.5 ms) moves mean x' at t4..t8 by about 2 SE and is not what this catches, a wrong start state or
 # spacing (tens of SE at t2..t13) is.
 against_chapter() {  # against_chapter CHAPTER_CONFIG CASE NAME
-  run "$1" chapter --set solver.samples=2000 --set random.kinetic_friction.S0=0.0002 --set solver.stick_line_crossings=false \
+  run "$1" chapter --set solver.samples=2000 --set random.kinetic_friction.S0=0.0002 --set solver.stick_line_crossings=true \
     --set solver.time_step=0.0005 --set solver.cycles=1 --set 'output.writers=["csv"]'
   run "$config" general --case "$2" --set solver.samples=2000 --set solver.duration=1.5 --set 'output.writers=["csv"]'
   /usr/bin/python3 "$source/tests/models/leave_stick_compare.py" chapter general/summary.json "$2" 3.5 ||
@@ -96,6 +97,13 @@ refusals)
     --set solver.contact_model='"stick_slip"' \
     --set integrator.plugin='"stochastic_heun"'
   echo "ok: check refuses leave_stick without stick_slip, with a structural integrator, a short duration or search, a multi-DOF model"
+  # stick_line_crossings: the Brownian bridge needs a white noise (a Markov speed) and a stochastic scheme.
+  sed -e 's/^plugin = "white_noise"/plugin = "ornstein_uhlenbeck"\nstd = 50.0\ncorrelation_time = 0.1/' -e '/^S0 = /d' \
+    "$config" >coloured.toml
+  grep -q '^plugin = "ornstein_uhlenbeck"$' coloured.toml || fail "coloured.toml: the excitation was not replaced"
+  refused coloured.toml "stick_line_crossings.*white noise"
+  refused "$config" "stick_line_crossings.*stochastic schemes" --set integrator.plugin='"central_difference"'
+  echo "ok: check refuses stick_line_crossings with a coloured excitation and with a structural integrator"
   ;;
 steady)
   # initial_state = "steady_rotation" with the bit-rock contact (b = 0: a constant cutting torque a in slip, eq 4.7).

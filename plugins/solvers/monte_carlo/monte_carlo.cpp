@@ -151,10 +151,6 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         search_duration_(p.real("leave_stick_search_duration")),
         sample_table_(p.boolean("sample_table")),
         crossings_(p.boolean("stick_line_crossings")) {
-    if (crossings_ && !stick_)
-      throw drillsim::ParameterError("stick_line_crossings",
-                                     "the crossings enter stick: they need contact_model = "
-                                     "\"stick_slip\"");
     if (sample_table_ && p.text("contact_model") != "stick_slip")
       throw drillsim::ParameterError("sample_table",
                                      "the per-sample table holds the stick-slip values: it needs "
@@ -163,6 +159,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       throw drillsim::ParameterError("initial_state", "\"steady_rotation\" needs contact_model = \"stick_slip\"");
     if (leave_start_ && !stick_)
       throw drillsim::ParameterError("initial_state", "\"leave_stick\" needs contact_model = \"stick_slip\"");
+    if (crossings_ && !stick_)
+      throw drillsim::ParameterError("stick_line_crossings",
+                                     "the crossings enter stick: they need contact_model = "
+                                     "\"stick_slip\"");
     width_ = values_per_sample + (stick_ ? stick_values : 0);
     steps_ = drillsim::whole_count(duration_, dt_, "dt", "the number of steps duration / dt");
     if (!(start_ < duration_))
