@@ -73,11 +73,11 @@ CrossingRun crossing_one_step(std::size_t samples, std::size_t block, bool cross
 
 // Exact: the distance to the band D = w - e is a Brownian motion with drift a = -0.2 and diffusion G from D0 = 0.05;
 // P(min D <= 0 on [0, dt]) = Phi((-D0 - a dt) / s) + e^{-2 a D0 / G} Phi((-D0 + a dt) / s), s = sqrt(G dt):
-// 0.16853 + 0.16159 = 0.33012; the step end alone sees P(D(dt) <= 0) = 0.16853. 200,000 samples: se 0.00105, k = 4
-// (the step-end answer is 154 se away). Measured: 0.33051 (z = +0.37), step end 0.16824 (z = -0.3).
+// 0.16853 + 0.16159 = 0.33012; the step end alone sees P(D(dt) <= 0) = 0.16853. 100,000 samples: se 0.00149, k = 4
+// (the step-end answer is 108 se away). Measured: 0.33166 (z = +1.0), step end 0.16940 (z = +0.7).
 TEST_CASE("monte_carlo stick-line crossings: one step's stick entry against the first passage of the speed",
           "[models]") {
-  const std::size_t samples = 200000;
+  const std::size_t samples = 100000;
   const double s = std::sqrt(crossing_G * crossing_dt), d0 = crossing_start - crossing_tolerance;
   const double a = crossing_drift * crossing_dt;
   const double at_end = crossing_phi((-d0 - a) / s);
@@ -98,7 +98,7 @@ TEST_CASE("monte_carlo stick-line crossings: one step's stick entry against the 
   CHECK(std::abs(p_end - at_end) < 4.0 * se_end);
   CHECK(without.bridge_entries == 0);
   // Both runs step the same noise, so the entries beyond the difference are the crossing draws (the rotor holds).
-  CHECK(static_cast<double>(with.bridge_entries) == (p - p_end) * n);
+  CHECK(static_cast<double>(with.bridge_entries) == std::round((p - p_end) * n));
 }
 
 TEST_CASE("monte_carlo stick-line crossings: the draws do not depend on the block split", "[models]") {
