@@ -8,11 +8,12 @@ drillsim_add_model_code(stochastic_newmark_engine
           bit_linearisation.cpp
           study.cpp)
 target_include_directories(stochastic_newmark_engine PUBLIC "${PROJECT_SOURCE_DIR}")
-drillsim_add_model_code(axial_torsional_sampler SOURCES newmark_sampler.cpp monte_carlo_study.cpp)
+drillsim_add_model_code(axial_torsional_sampler SOURCES newmark_sampler.cpp sampler_kernels.cpp monte_carlo_study.cpp)
 target_include_directories(axial_torsional_sampler PUBLIC "${PROJECT_SOURCE_DIR}")
 # The controller wiring both FEM solvers share (engines/control/drive_attachment.hpp).
 target_link_libraries(stochastic_newmark_engine PUBLIC control_engine)
-# The block passes of the step, the sampler and the covariance update have AVX-512F clones, and AVX-512F brings FMA:
-# without contraction every clone gives the same bits.
-set_source_files_properties(newmark_step.cpp stochastic_newmark.cpp newmark_sampler.cpp PROPERTIES COMPILE_OPTIONS
-                                                                                                  -ffp-contract=off)
+# The block passes of the step and the covariance update have AVX-512F clones, the sampler's kernels one copy per
+# instruction set (sampler_kernels.cpp), and AVX-512F brings FMA: without contraction every copy gives the same bits
+# (tests/at/test_sampler_isa_levels.cpp fails if sampler_kernels.cpp is built with contraction).
+set_source_files_properties(newmark_step.cpp stochastic_newmark.cpp newmark_sampler.cpp sampler_kernels.cpp
+                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "right_side_sweep.hpp"
+#include "sampler_kernels.hpp"
 
 namespace drillsim::at {
 
@@ -23,99 +23,14 @@ std::string number(double value) {
   return out.str();
 }
 
-// The sampler's passes over the whole block (n DOFs x B samples, structure of arrays), cloned per instruction set.
-// The clones do the same operations in the same order (this file is compiled with -ffp-contract=off, since
-// AVX-512F has FMA), so every clone gives the same bits, and the same bits as the loops written inline before.
-
-/// The terms of eq 5.33's right side beyond the two band products, per sample (SoA) where they vary.
-struct RowTerms {
-  const double* load = nullptr;  // F0 (n)
-  double dt = 0.0, half = 0.0;
-  const double* bridge_force = nullptr;   // (C + dt/2 K) b (n), or null without the bridge term
-  const double* bridge_normal = nullptr;  // P (B)
-  std::size_t noise_dof = 0, axial = 0, torsional = 0, top = 0;
-  const double* noise = nullptr;  // w (B): dt w at the noise DOF
-  const double* wob = nullptr;    // the previous step's bit forces (B): -dt/2 WOB, -dt/2 TOB
-  const double* tob = nullptr;
-  const double* motor_torque = nullptr;  // (B), or null without a controlled top: dt T_m at the top
-};
-
-/// r = -dt [C v + K (q + dt/2 v)] + dt F0 (- c P) + dt w e_noise - dt/2 (WOB e_a + TOB e_t) (+ dt T_m e_top), then
-/// the forward sweep of the E0 solve, in one pass over the DOFs (right_side_sweep.hpp). Each value sees the
-/// operations of the former passes (mid-step, products, loads, the per-sample rows) in their order.
-[[gnu::target_clones("avx512f", "avx2", "default")]] void right_side_forward(
-    const banded::BandMatrix& damping, const banded::BandMatrix& stiffness, const banded::SymmetricBandFactor& factor,
-    const double* q, const double* v, const RowTerms& terms, double* r, std::size_t count) noexcept {
-  // Local copies: through `terms` every row write could alias the pointers, and the loops would not vectorise.
-  const double dt = terms.dt, half = terms.half;
-  const double* __restrict load = terms.load;
-  const double* __restrict bridge_force = terms.bridge_force;
-  const double* __restrict bridge_normal = terms.bridge_normal;
-  const double* __restrict noise = terms.noise;
-  const double* __restrict wob = terms.wob;
-  const double* __restrict tob = terms.tob;
-  const double* __restrict motor_torque = terms.motor_torque;
-  const std::size_t noise_dof = terms.noise_dof, axial = terms.axial, torsional = terms.torsional, top = terms.top;
-  detail::right_side_forward(
-      damping, stiffness, factor, q, v, half, r,
-      count, [&](std::size_t i, double* __restrict row) __attribute__((always_inline)) {
-        const double f = dt * load[i];
-        for (std::size_t s = 0; s < count; ++s) row[s] += f;
-        if (bridge_force != nullptr && bridge_force[i] != 0.0) {
-          const double c = bridge_force[i];
-          for (std::size_t s = 0; s < count; ++s) row[s] -= c * bridge_normal[s];
-        }
-        if (i == noise_dof)
-          for (std::size_t s = 0; s < count; ++s) row[s] += dt * noise[s];
-        if (i == axial)
-          for (std::size_t s = 0; s < count; ++s) row[s] -= half * wob[s];
-        if (i == torsional)
-          for (std::size_t s = 0; s < count; ++s) row[s] -= half * tob[s];
-        if (motor_torque != nullptr && i == top)
-          for (std::size_t s = 0; s < count; ++s) row[s] += dt * motor_torque[s];
-      });
-}
-
-/// The predictor without the new bit forces, q += dt/2 (2 v + r) + b_i P and v += r (b null: no bridge term),
-/// followed in the same pass by the corrector, the end-of-step bit forces through the fixed E0^-1 columns g_a, g_t:
-/// v -= dt/2 (g_a W + g_t T), q -= dt^2/4 (g_a W + g_t T). Each value sees the same operations in the same order as
-/// two separate passes would give it, with one pass over q and v instead of two.
-[[gnu::target_clones("avx512f", "avx2", "default")]] void predict_and_correct(
-    double* __restrict q, double* __restrict v, const double* __restrict r, const double* bridge,
-    const double* __restrict bridge_normal, const double* g_axial, const double* g_torsional,
-    const double* __restrict wob, const double* __restrict tob, double half, double quarter, std::size_t n,
-    std::size_t count) noexcept {
-  for (std::size_t i = 0; i < n; ++i) {
-    double* __restrict qi = q + i * count;
-    double* __restrict vi = v + i * count;
-    const double* __restrict ri = r + i * count;
-    const double bi = bridge != nullptr ? bridge[i] : 0.0;
-    const double ga = g_axial[i], gt = g_torsional[i];
-    if (ga == 0.0 && gt == 0.0) {
-      for (std::size_t s = 0; s < count; ++s) {
-        qi[s] += half * (2.0 * vi[s] + ri[s]) + bi * bridge_normal[s];
-        vi[s] += ri[s];
-      }
-      continue;
-    }
-    for (std::size_t s = 0; s < count; ++s) {
-      double position = qi[s], rate = vi[s];
-      position += half * (2.0 * rate + ri[s]) + bi * bridge_normal[s];
-      rate += ri[s];
-      const double response = ga * wob[s] + gt * tob[s];
-      rate -= half * response;
-      position -= quarter * response;
-      qi[s] = position;
-      vi[s] = rate;
-    }
-  }
-}
-
 }  // namespace
 
 NewmarkSampler::NewmarkSampler(const BitSystem& system, const NewmarkStep& step, const StaticState& initial,
                                SamplerSettings settings)
     : system_(system), step_(step), initial_(initial), settings_(std::move(settings)) {
+  if (!simd_level_supported(settings_.simd_level))
+    throw std::invalid_argument(std::string("NewmarkSampler: this CPU lacks the instruction set ") +
+                                simd_level_name(settings_.simd_level));
   const std::size_t n = system_.dofs;
   const double dt = step_.dt();
   g_axial_.assign(n, 0.0);
@@ -183,9 +98,10 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
   std::array<std::vector<double>, 4> bridge_draws;
   for (auto& d : bridge_draws) d.assign(B, 0.0);
   // Newton scratch.
-  std::vector<double> d_pred(B), w_pred(B), d_try(B), w_try(B), d_acc(B), w_acc(B), r1(B), r2(B), norm(B), dir_d(B),
-      dir_w(B), lambda(B), W(B), T(B), Wd(B), Td(B), Tw(B), speed(B);
-  std::vector<unsigned char> state(B);  // 0: first evaluation, 1: searching, 2: converged
+  std::vector<double> d_pred(B), w_pred(B), d_try(B), w_try(B), d_acc(B), w_acc(B), norm(B), dir_d(B), dir_w(B),
+      lambda(B), W(B), T(B), Wd(B), Td(B), Tw(B), speed(B), accepted_x(B), accepted_y(B), phase(B),
+      newton_scratch(7 * B);
+  const SimdLevel level = settings_.simd_level;
 
   RandomRequest request;
   request.seed = settings_.seed;
@@ -259,13 +175,22 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
   drive.motor_torque = motor_torque.data();
   drive.saturation_steps = saturation.data();
   std::vector<double> bit_speed(controlled ? B : 0);
-  RowTerms terms;
+  kernels::RowTerms terms;
   terms.load = F0;
   terms.dt = dt, terms.half = half;
   terms.bridge_force = bridged ? bridge_force_.data() : nullptr;
   terms.bridge_normal = bridge_normal.data();
   terms.noise_dof = settings_.noise_dof, terms.axial = ba, terms.torsional = bt, terms.top = top;
   terms.noise = noise.data(), terms.wob = wob.data(), terms.tob = tob.data();
+  kernels::NewtonBlock newton;
+  newton.count = B;
+  newton.a_aa = a_aa_, newton.a_at = a_at_, newton.b_ta = b_ta_, newton.b_tt = b_tt_;
+  newton.d_pred = d_pred.data(), newton.w_pred = w_pred.data();
+  newton.W = W.data(), newton.T = T.data(), newton.Wd = Wd.data(), newton.Td = Td.data(), newton.Tw = Tw.data();
+  newton.d_try = d_try.data(), newton.w_try = w_try.data(), newton.d_acc = d_acc.data(), newton.w_acc = w_acc.data();
+  newton.norm = norm.data(), newton.accepted_x = accepted_x.data(), newton.accepted_y = accepted_y.data();
+  newton.dir_d = dir_d.data(), newton.dir_w = dir_w.data(), newton.lambda = lambda.data();
+  newton.wob = wob.data(), newton.tob = tob.data(), newton.phase = phase.data(), newton.scratch = newton_scratch.data();
   for (std::size_t step = 1; step <= settings_.steps; ++step) {
     if (controlled) {  // the motor torque over [t_n, t_n+1] from the measurements at t_n
       measure();
@@ -290,11 +215,15 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
     }
     // Right side of eq 5.33 in the unknown v' - v, without the end-of-step bit forces, and its E0 solve.
     terms.motor_torque = controlled ? motor_torque.data() : nullptr;
-    right_side_forward(step_.damping_impulse(), step_.stiffness_impulse(), step_.effective_mass(), q.data(), v.data(),
-                       terms, r.data(), B);
-    step_.effective_mass().backward(r.data(), B);
+    kernels::right_side_forward(level, step_.damping_impulse(), step_.stiffness_impulse(), step_.effective_mass(),
+                                q.data(), v.data(), terms, r.data(), B);
+    // The backward sweep of the E0 solve as far as the bit's rows (the last of the bar's DOFs): the rows above
+    // them are swept after the bit solve, each with its predictor and corrector while it is in L1.
+    const std::size_t bit_rows = std::min(ba, bt);
+    kernels::backward_rows(level, step_.effective_mass(), r.data(), B, bit_rows, n);
     // Predictor without the new bit forces, v* = v + r, q* = q + dt/2 (v + v*) + b P: at the bit's two DOFs here
-    // (the same expressions as predict_and_correct), at every DOF with the corrector after the bit solve.
+    // (the same expressions as advance_row in sampler_kernels.inc), at every DOF with the corrector after the
+    // bit solve.
     const double bridge_axial = bridged ? bridge_[ba] : 0.0;
     // Implicit bit state: start from the predictor corrected with the previous step's forces.
     for (std::size_t s = 0; s < B; ++s) {
@@ -302,48 +231,20 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
       w_pred[s] = omega_top + (v[bt * B + s] + r[bt * B + s]);
       d_try[s] = d_pred[s] - a_aa_ * wob[s] - a_at_ * tob[s];
       w_try[s] = w_pred[s] - b_ta_ * wob[s] - b_tt_ * tob[s];
-      state[s] = 0;
+      phase[s] = 0.0;
       lambda[s] = 1.0;
     }
     bool all_done = false;
     for (std::size_t iteration = 0; iteration < settings_.max_newton_iterations && !all_done; ++iteration) {
       for (std::size_t s = 0; s < B; ++s) speed[s] = w_try[s] > 0.0 ? w_try[s] : 0.0;  // +0.0: slip torque at rest
       DRILLSIM_TRY(system_.law->evaluate(law));
-      all_done = true;
-      for (std::size_t s = 0; s < B; ++s) {
-        if (state[s] == 2) continue;
-        const double R1 = d_try[s] - d_pred[s] + a_aa_ * W[s] + a_at_ * T[s];
-        const double R2 = w_try[s] - w_pred[s] + b_ta_ * W[s] + b_tt_ * T[s];
-        // Residual norm in units of 1 nm and 1 micro-rad/s, the scales the tolerances below resolve.
-        const double size = std::hypot(R1 * 1e9, R2 * 1e6);
-        if (state[s] == 0 || size <= (1.0 - 1e-4 * lambda[s]) * norm[s]) {
-          d_acc[s] = d_try[s], w_acc[s] = w_try[s], norm[s] = size;
-          wob[s] = W[s], tob[s] = T[s];
-          if (std::abs(R1) <= 1e-14 + 1e-12 * std::abs(d_try[s]) &&
-              std::abs(R2) <= 1e-11 + 1e-12 * std::abs(w_try[s])) {
-            state[s] = 2;
-            continue;
-          }
-          const double slope_w = w_try[s] > 0.0 ? Tw[s] : 0.0;  // the slip torque is held constant below 0
-          const double j11 = 1.0 + a_aa_ * Wd[s] + a_at_ * Td[s], j12 = a_at_ * slope_w;
-          const double j21 = b_ta_ * Wd[s] + b_tt_ * Td[s], j22 = 1.0 + b_tt_ * slope_w;
-          const double det = j11 * j22 - j12 * j21;
-          dir_d[s] = -(j22 * R1 - j12 * R2) / det;
-          dir_w[s] = -(j11 * R2 - j21 * R1) / det;
-          lambda[s] = 1.0;
-          state[s] = 1;
-        } else {
-          lambda[s] *= 0.5;
-          if (lambda[s] < 1e-12)
-            return Status::error(StatusCode::not_converged,
-                                 "Monte Carlo: the implicit bit-rock solve found no descent at t = " +
-                                     number(static_cast<double>(step) * dt) + " s (sample " +
-                                     std::to_string(first_sample + s) + "); reduce [solver] dt");
-        }
-        d_try[s] = d_acc[s] + lambda[s] * dir_d[s];
-        w_try[s] = w_acc[s] + lambda[s] * dir_w[s];
-        all_done = false;
-      }
+      const kernels::NewtonPass pass = kernels::newton_pass(level, newton);
+      if (pass.failed < B)
+        return Status::error(StatusCode::not_converged,
+                             "Monte Carlo: the implicit bit-rock solve found no descent at t = " +
+                                 number(static_cast<double>(step) * dt) + " s (sample " +
+                                 std::to_string(first_sample + pass.failed) + "); reduce [solver] dt");
+      all_done = pass.all_converged;
     }
     if (!all_done)
       return Status::error(StatusCode::not_converged,
@@ -361,8 +262,14 @@ Status NewmarkSampler::run_block(std::uint64_t first_sample, std::size_t B, doub
       tob[s] = (w_pred[s] - b_ta_ * wob[s]) / b_tt_;
     }
     // Predictor at every DOF, then the corrector: the end-of-step bit forces through the fixed E0^-1 columns.
-    predict_and_correct(q.data(), v.data(), r.data(), bridged ? bridge_.data() : nullptr, bridge_normal.data(),
-                        g_axial_.data(), g_torsional_.data(), wob.data(), tob.data(), half, quarter, n, B);
+    kernels::Advance advance;
+    advance.q = q.data(), advance.v = v.data(), advance.r = r.data();
+    advance.bridge = bridged ? bridge_.data() : nullptr, advance.bridge_normal = bridge_normal.data();
+    advance.g_axial = g_axial_.data(), advance.g_torsional = g_torsional_.data();
+    advance.wob = wob.data(), advance.tob = tob.data();
+    advance.half = half, advance.quarter = quarter, advance.count = B;
+    kernels::advance_rows(level, advance, bit_rows, n);
+    kernels::backward_rows_and_advance(level, step_.effective_mass(), advance, 0, bit_rows);
     // Exact bit values (the corrector reproduces them to rounding).
     for (std::size_t s = 0; s < B; ++s) {
       q[ba * B + s] = d_acc[s];

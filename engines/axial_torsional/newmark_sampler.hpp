@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <drillsim/random_block.hpp>
 #include <drillsim/sdk.hpp>
 #include <utility>
 #include <vector>
@@ -44,6 +45,9 @@ struct SamplerSettings {
   std::size_t analysis_start_step = 0;     // the window (analysis_start_step, steps] of the per-sample summary
   const Controller* controller = nullptr;  // required with a controlled top (BitSystem::controlled)
   std::size_t bit_speed_delay_steps = 0;   // the downhole measurement's delay / dt (controller->uses_bit_speed())
+  // The instruction-set copy of the step's kernels (sampler_kernels.hpp); the results do not depend on it. A
+  // level this CPU lacks is refused by the constructor.
+  SimdLevel simd_level = active_simd_level();
 };
 
 /// Per-sample values after the records (SamplerSummary::size of them).
