@@ -148,6 +148,28 @@ void BM_MonteCarloSampleStep(benchmark::State& bench) {
 }
 BENCHMARK(BM_MonteCarloSampleStep)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
 
+/// The same at 64 samples with the sampler's kernels at instruction-set level `range(0)` (0 baseline, 1 AVX2, 2
+/// AVX-512F; sampler_kernels.hpp): what each copy is worth (the banded kernels and the normals stay at the
+/// process's level). A level this CPU lacks is skipped.
+void BM_MonteCarloSampleStepLevel(benchmark::State& bench) {
+  Seed& s = seed();
+  SamplerSettings settings = sampler_settings(s, 64);
+  settings.simd_level = static_cast<SimdLevel>(bench.range(0));
+  if (!simd_level_supported(settings.simd_level)) {
+    bench.SkipWithError("this CPU lacks the level");
+    return;
+  }
+  const NewmarkSampler sampler(s.system, *s.step, s.initial, settings);
+  std::vector<double> out(settings.block * sampler.values_per_sample());
+  for (auto _ : bench) {
+    if (!sampler.run(0, settings.block, out.data())) bench.SkipWithError("sampler failed");
+    benchmark::DoNotOptimize(out.data());
+  }
+  bench.counters["sample_steps_per_s"] = benchmark::Counter(static_cast<double>(settings.block * settings.steps),
+                                                            benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_MonteCarloSampleStepLevel)->Arg(0)->Arg(1)->Arg(2)->ArgName("level")->Unit(benchmark::kMillisecond);
+
 /// The same on `range(0)` threads, one block of 64 samples each (the host's default sample block): the Monte
 /// Carlo's thread scaling without the host's pool. Real time, since the workers' CPU time is not the main thread's.
 void BM_MonteCarloSampleStepThreads(benchmark::State& bench) {
