@@ -1,2 +1,1 @@
-drillsim_add_plugin(stick_slip_monte_carlo SOURCES stick_slip_monte_carlo.cpp phase_density.cpp
-                    LIBRARIES stick_slip_engine)
+drillsim_add_plugin(stick_slip_monte_carlo SOURCES stick_slip_monte_carlo.cpp LIBRARIES stick_slip_engine)

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <drillsim/adaptive_sampling.hpp>
+#include <drillsim/phase_density.hpp>
 #include <drillsim/sdk.hpp>
 #include <drillsim/statistics.hpp>
 #include <drillsim/stick_slip.hpp>
@@ -23,7 +24,6 @@
 #include "engines/stick_slip/block_simulation.hpp"
 #include "engines/stick_slip/reference_cycle.hpp"
 #include "engines/stick_slip/sdof_system.hpp"
-#include "phase_density.hpp"
 
 namespace {
 
@@ -714,21 +714,9 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
                              {"std_v_stderr", "1", {}}}};
       for (std::size_t r = 0; r < plan.record_nodes.size(); ++r) {
         const std::size_t at = layout.record(r);
-        const sdof::PhaseDensity d =
-            sdof::phase_density(grid_, n, out.data() + at, out.data() + at + 1, out.data() + at + 2, width);
-        // Standard errors, so that [[compare]] can state a difference in them (z-scores): a proportion
-        // sqrt(p (1 - p) / N); a mean s / sqrt(N); a std by the delta method sqrt((m4 - s^4) / (4 s^2 N)).
+        const drillsim::stats::PhaseDensity d =
+            drillsim::stats::phase_density(grid_, n, out.data() + at, out.data() + at + 1, out.data() + at + 2, width);
         const double count = static_cast<double>(n);
-        const auto std_error = [&](std::size_t offset, double mean, double sd) {
-          double m4 = 0.0;
-          for (std::size_t s = 0; s < n; ++s) {
-            const double d4 = out[s * width + at + offset] - mean;
-            m4 += d4 * d4 * d4 * d4;
-          }
-          m4 /= count;
-          const double var = sd * sd;
-          return var > 0.0 ? std::sqrt(std::max(m4 - var * var, 0.0) / (4.0 * var * count)) : 0.0;
-        };
         const std::string& name = plan.record_names[r];
         results.array({"mc/density/" + name,
                        "1",
@@ -760,11 +748,11 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
                               d.mean_v,
                               d.std_v,
                               count,
-                              std::sqrt(std::max(d.stick_mass * (1.0 - d.stick_mass), 0.0) / count),
-                              d.std_x / std::sqrt(count),
-                              std_error(0, d.mean_x, d.std_x),
-                              d.std_v / std::sqrt(count),
-                              std_error(1, d.mean_v, d.std_v)};
+                              d.stick_mass_stderr,
+                              d.mean_x_stderr,
+                              d.std_x_stderr,
+                              d.mean_v_stderr,
+                              d.std_v_stderr};
         for (std::size_t c = 0; c < 15; ++c) table.columns[c].values.push_back(row[c]);
         results.scalar("mc.stick_mass." + name, d.stick_mass);
         results.scalar("mc.outside." + name, d.outside);
@@ -877,7 +865,7 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
   }
 
   drillsim::ParameterSet p_;
-  sdof::PhaseGrid grid_;
+  drillsim::stats::PhaseGrid grid_;
   drillsim::adaptive::Settings adaptive_;
 };
 

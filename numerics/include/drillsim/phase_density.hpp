@@ -1,15 +1,21 @@
-// Monte Carlo estimate of the response density on the (x, v) grid shared with the path integration
-// (docs/stick-slip.md section 5): the slipping samples as a joint density, the stuck samples apart as a density
-// along the stick line, both normalised by the total number of samples, so that
+// Monte Carlo estimate of a one-DOF response density on a phase-plane grid (x, v), with a stick line apart
+// (seed chapter 4, Figs 4.7-4.11; docs/stick-slip.md section 5): the slipping samples as a joint density, the
+// stuck samples as a density along the stick line, both normalised by the total number of samples, so that
 //   integral of the joint density + stick mass + outside = 1,
 //   integral of the stick-line density = stick mass - stick_outside.
+// Nothing off the grid is dropped silently: it is counted in `outside` / `stick_outside`.
+//
+// In numerics, not in a solver's folder: the chapter solver stick_slip_monte_carlo and the general monte_carlo
+// (its phase maps of a one-DOF model with a friction contact) write the same maps from it, so that [[compare]]
+// sets either beside path integration, and an out-of-tree solver can write them too. It knows nothing of the
+// model: x and v are whatever coordinates the caller bins (the chapter's x = phi / 2 pi and x').
 #pragma once
 
 #include <cstddef>
 #include <stdexcept>
 #include <vector>
 
-namespace drillsim::sdof {
+namespace drillsim::stats {
 
 struct PhaseGrid {
   double x_min = 1.0, x_max = 3.5;
@@ -35,6 +41,10 @@ struct PhaseDensity {
   double outside = 0.0;            // fraction of samples slipping outside the grid
   double stick_outside = 0.0;      // fraction of samples stuck at an x outside the grid
   double mean_x = 0.0, std_x = 0.0, mean_v = 0.0, std_v = 0.0;  // over all samples
+  // Standard errors over the N samples, so that [[compare]] states a difference in them (z-scores): a proportion
+  // sqrt(p (1 - p) / N); a mean s / sqrt(N); a std by the delta method sqrt((m4 - s^4) / (4 s^2 N)), m4 the
+  // fourth central moment (0 when s = 0: every sample in one state).
+  double stick_mass_stderr = 0.0, mean_x_stderr = 0.0, std_x_stderr = 0.0, mean_v_stderr = 0.0, std_v_stderr = 0.0;
 };
 
 /// n samples with state (x[k], v[k], sticking[k]) read at stride `stride` (so a sample-major output buffer can
@@ -42,4 +52,4 @@ struct PhaseDensity {
 PhaseDensity phase_density(const PhaseGrid& grid, std::size_t n, const double* x, const double* v,
                            const double* sticking, std::size_t stride);
 
-}  // namespace drillsim::sdof
+}  // namespace drillsim::stats

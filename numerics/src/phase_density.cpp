@@ -1,8 +1,10 @@
-#include "phase_density.hpp"
+// The phase-plane density of drillsim/phase_density.hpp.
+#include "drillsim/phase_density.hpp"
 
+#include <algorithm>
 #include <cmath>
 
-namespace drillsim::sdof {
+namespace drillsim::stats {
 
 namespace {
 long cell(double value, double low, double high, std::size_t cells) noexcept {
@@ -65,9 +67,24 @@ PhaseDensity phase_density(const PhaseGrid& grid, std::size_t n, const double* x
   }
   out.std_x = n > 1 ? std::sqrt(ss_x / (total - 1.0)) : 0.0;
   out.std_v = n > 1 ? std::sqrt(ss_v / (total - 1.0)) : 0.0;
+  const auto std_error = [&](const double* values, double mean, double sd) {
+    double m4 = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double d4 = values[k * stride] - mean;
+      m4 += d4 * d4 * d4 * d4;
+    }
+    m4 /= total;
+    const double var = sd * sd;
+    return var > 0.0 ? std::sqrt(std::max(m4 - var * var, 0.0) / (4.0 * var * total)) : 0.0;
+  };
+  out.mean_x_stderr = out.std_x / std::sqrt(total);
+  out.std_x_stderr = std_error(x, out.mean_x, out.std_x);
+  out.mean_v_stderr = out.std_v / std::sqrt(total);
+  out.std_v_stderr = std_error(v, out.mean_v, out.std_v);
   out.stick_mass = static_cast<double>(stuck) / total;
   out.outside = static_cast<double>(outside) / total;
   out.stick_outside = static_cast<double>(stuck_outside) / total;
+  out.stick_mass_stderr = std::sqrt(std::max(out.stick_mass * (1.0 - out.stick_mass), 0.0) / total);
 
   const double dx = grid.dx(), dv = grid.dv();
   out.marginal_x.assign(nx, 0.0);
@@ -86,4 +103,4 @@ PhaseDensity phase_density(const PhaseGrid& grid, std::size_t n, const double* x
   return out;
 }
 
-}  // namespace drillsim::sdof
+}  // namespace drillsim::stats
