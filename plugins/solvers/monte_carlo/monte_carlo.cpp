@@ -15,7 +15,8 @@
 // central_difference or newmark the same stick-slip rule and controller run through the structural stepper
 // (engines/model/structural_stepping.hpp). With initial_state = "leave_stick" (a one-DOF model with one contact: seed
 // chapter 4) every sample leaves stick at the deterministic cycle's leave instant t1 at its own static capacity, and
-// the solver reports the stick mass and each DOF's moments at the marked instants t0..t13 (leave_stick.hpp).
+// the solver reports the stick mass and each DOF's moments at the marked instants t0..t13 (leave_stick.hpp), and with
+// the grid keys x_min..v_cells the chapter solver's phase-plane densities, marginals and statistics (phase_maps.hpp).
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -38,6 +39,7 @@
 #include "engines/model/stationary_reference.hpp"
 #include "engines/model/structural_stepping.hpp"
 #include "leave_stick.hpp"
+#include "phase_maps.hpp"
 
 namespace {
 
@@ -96,6 +98,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     };
     drillsim::adaptive::add_parameters(schema);
     add_linear_check_parameters(schema);
+    mc::add_phase_map_parameters(schema);
     schema.push_back(drillsim::boolean("sample_table",
                                        "write table `samples`: each sample's stick-slip indicator, stick ratio and "
                                        "severity index (contact_model = stick_slip), from which a study with cases "
@@ -167,6 +170,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                                      "<= the steps from statistics_start to duration)");
     adaptive_ = drillsim::adaptive::read_settings(p, samples_, adaptive_quantity_names());
     read_linear_check(p);
+    phase_maps_ = mc::read_phase_maps(p, leave_start_);
     if (adaptive_.enabled() && !stick_)
       throw drillsim::ParameterError("adaptive_quantities",
                                      "adaptive stopping in monte_carlo watches the stick-slip quantities: it needs "
@@ -206,6 +210,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     // every DOF's coordinate and rate.
     mc::LeaveStickPlan leave = {};
     std::size_t marked_columns = 0;
+    mc::PhaseMaps phase_maps = {};  // the grid keys, with omega_n from the model (phase_maps.hpp)
   };
 
   /// Every rule run_checked() relies on, before any sample is drawn.
@@ -260,6 +265,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                    "a periodic motion, not a steady one (docs/plugins.md)");
     if (steady_start_) steady_state(*model, report, setup);
     if (leave_start_ && stick_) plan_leave_stick(context, report, setup);
+    setup.phase_maps = phase_maps_;
+    mc::check_phase_maps(setup.system, report, setup.phase_maps);
     if (linear_check_ && !stick_)
       report.error("linear_check", "the linear check needs contact_model = \"stick_slip\" (a friction contact)");
     const double radius = !setup.stochastic ? 0.0 : mc::step_map_radius(setup.system, setup.scheme, dt_);
@@ -465,6 +472,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         }
       for (std::size_t c = 0; c < row.size(); ++c) table.columns[c].values.push_back(row[c]);
     }
+    if (setup.phase_maps.enabled)
+      mc::report_phase_maps(sink, setup.phase_maps, plan, results.data(), ran, width_, base, table);
     sink.table(std::move(table));
   }
 
@@ -1338,6 +1347,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   bool linear_check_ = false;
   double scan_min_ = 0.0, scan_max_ = 0.0;
   std::size_t scan_points_ = 0;  // 0: no speed scan
+  mc::PhaseMaps phase_maps_ = {};
   std::size_t width_ = values_per_sample;
 };
 
