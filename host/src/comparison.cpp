@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <string>
 
@@ -191,8 +192,11 @@ void compare_statistics(const Comparison& c, const Table& a, const Table& b, con
   }
   if (out.columns.empty())
     throw RunError("comparison '" + c.name + "': the statistics tables of '" + label + "' share no column");
-  store.tables.push_back(std::move(out));
+  // a and b live in store.tables: the z-scores read them before anything is added (a push_back may reallocate and
+  // leave them dangling), and the difference table goes in ahead of the z-score table, as it is listed.
+  const std::size_t position = store.tables.size();
   compare_z_scores(c, a, b, label, store, summary);
+  store.tables.insert(store.tables.begin() + static_cast<std::ptrdiff_t>(position), std::move(out));
 }
 
 /// One colour scale (the range of both maps) for every plot drawing a matched pair of map arrays.
