@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace drillsim::stats {
 
@@ -101,6 +102,24 @@ PhaseDensity phase_density(const PhaseGrid& grid, std::size_t n, const double* x
     out.marginal_x[i] += out.stick_line[i];
   }
   return out;
+}
+
+Plot phase_density_plot(const std::string& prefix, const std::string& name, const std::string& method,
+                        const std::string& x_label, double stick_mass) {
+  std::ostringstream mass;
+  mass.precision(6);
+  mass << stick_mass;
+  Plot map;
+  map.name = prefix + "/density_" + name;
+  map.title = method + " density at " + name;
+  map.x_label = x_label;
+  map.y_label = "x' (1)";
+  map.map_array = prefix + "/density/" + name;
+  map.x_array = prefix + "/x";
+  map.y_array = prefix + "/v";
+  map.colour_label = "density (1)";
+  map.notes = {"stick mass = " + mass.str()};
+  return map;
 }
 
 }  // namespace drillsim::stats

@@ -12,7 +12,9 @@
 #pragma once
 
 #include <cstddef>
+#include <drillsim/results.hpp>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace drillsim::stats {
@@ -51,5 +53,10 @@ struct PhaseDensity {
 /// be used directly). Throws std::invalid_argument for n = 0 or an empty grid.
 PhaseDensity phase_density(const PhaseGrid& grid, std::size_t n, const double* x, const double* v,
                            const double* sticking, std::size_t stride);
+
+/// The plot of the joint density array `<prefix>/density/<name>` over `<prefix>/x` and `<prefix>/v`, titled
+/// "<method> density at <name>", its stick mass noted (6 digits): the map every phase-density writer draws.
+Plot phase_density_plot(const std::string& prefix, const std::string& name, const std::string& method,
+                        const std::string& x_label, double stick_mass);
 
 }  // namespace drillsim::stats

@@ -22,15 +22,6 @@ std::string exact(double value) {
   return out.str();
 }
 
-Plot map_plot(std::string name, std::string title, std::string x_label, std::string y_label) {
-  Plot plot;
-  plot.name = std::move(name);
-  plot.title = std::move(title);
-  plot.x_label = std::move(x_label);
-  plot.y_label = std::move(y_label);
-  return plot;
-}
-
 }  // namespace
 
 void add_phase_map_parameters(Schema& schema) {
@@ -145,20 +136,17 @@ void report_phase_maps(ResultSink& sink, const PhaseMaps& maps, const LeaveStick
     sink.scalar("mc.stick_outside." + name, d.stick_outside);
     // Nothing slips on the grid at this instant (t0, t1): no map to draw.
     if (std::all_of(d.joint.begin(), d.joint.end(), [](double p) { return p == 0.0; })) continue;
-    Plot map = map_plot("mc/density_" + name, "Monte Carlo density at " + name, "x = q / 2 pi (1)", "x' (1)");
-    map.map_array = "mc/density/" + name;
-    map.x_array = "mc/x";
-    map.y_array = "mc/v";
-    map.colour_label = "density (1)";
-    map.notes = {"stick mass = " + exact(d.stick_mass)};
-    sink.plot(std::move(map));
+    sink.plot(stats::phase_density_plot("mc", name, "Monte Carlo", "x = q / 2 pi (1)", d.stick_mass));
   }
   sink.table(std::move(marginal_x));
   sink.table(std::move(marginal_v));
   for (Column& column : columns) marked.columns.push_back(std::move(column));
   const std::string last = "point_13";
-  Plot marginal = map_plot("mc/marginal_x_" + last, "marginal density of x at " + last + " (Fig 4.11)",
-                           "x = q / 2 pi (1)", "density (1)");
+  Plot marginal;
+  marginal.name = "mc/marginal_x_" + last;
+  marginal.title = "marginal density of x at " + last + " (Fig 4.11)";
+  marginal.x_label = "x = q / 2 pi (1)";
+  marginal.y_label = "density (1)";
   marginal.series = {{"mc/marginal_x", "x", last, "", "Monte Carlo", SeriesStyle::steps}};
   sink.plot(std::move(marginal));
 }

@@ -758,14 +758,8 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
         results.scalar("mc.outside." + name, d.outside);
         // Nothing slips on the grid at this instant (t0, t1): no map to draw.
         if (std::all_of(d.joint.begin(), d.joint.end(), [](double p) { return p == 0.0; })) continue;
-        drillsim::Plot map =
-            make_plot("mc/density_" + name, "Monte Carlo density at " + name, "x = phi / 2 pi (1)", "x' (1)");
-        map.map_array = "mc/density/" + name;
-        map.x_array = "mc/x";
-        map.y_array = "mc/v";
-        map.colour_label = "density (1)";
-        map.notes = {"stick mass = " + number(d.stick_mass)};
-        results.plot(std::move(map));
+        results.plot(
+            drillsim::stats::phase_density_plot("mc", name, "Monte Carlo", "x = phi / 2 pi (1)", d.stick_mass));
       }
       results.table(std::move(marginal_x));
       results.table(std::move(marginal_v));
