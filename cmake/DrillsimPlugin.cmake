@@ -43,3 +43,17 @@ function(drillsim_add_model_code target)
     target_precompile_headers(${target} REUSE_FROM drillsim_model_pch)
   endif()
 endfunction()
+
+# drillsim_isa_copies(<sources...>)
+#
+# Sources that compile a kernel file once per instruction-set level through <drillsim/isa_copies.inc>: compiled
+# without contraction into fused multiply-adds (AVX-512F has them, the baseline has not, so every level gives the
+# same bits), with the source's folder on the quoted include path, where isa_copies.inc finds the kernel file.
+# Call it in the folder whose CMakeLists.txt adds the sources to their target.
+function(drillsim_isa_copies)
+  foreach(source IN LISTS ARGN)
+    get_filename_component(path "${source}" ABSOLUTE)
+    get_filename_component(folder "${path}" DIRECTORY)
+    set_property(SOURCE "${source}" APPEND PROPERTY COMPILE_OPTIONS -ffp-contract=off "-iquote${folder}")
+  endforeach()
+endfunction()

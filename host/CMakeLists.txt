@@ -10,11 +10,11 @@ target_include_directories(drillsim_sdk PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT
 target_include_directories(drillsim_sdk SYSTEM PUBLIC $<BUILD_INTERFACE:${RANDOM123_INCLUDE_DIR}>)
 target_link_libraries(drillsim_sdk PUBLIC Eigen3::Eigen Boost::headers PRIVATE drillsim_warnings)
 target_compile_features(drillsim_sdk PUBLIC cxx_std_20)
-# AVX-512F brings FMA: no contraction, so every instruction-set path of the normals gives the same bits.
+# One copy of the normals per instruction-set level (drillsim/isa_copies.inc), without contraction.
 # -fschedule-insns (with register pressure in mind) interleaves the kernel's two independent vectors of pairs
 # per iteration, which GCC's x86 default does not: 2.4 -> 1.6 ns per normal on AVX-512 (docs/performance.md).
-set_source_files_properties(sdk/src/random_block.cpp PROPERTIES COMPILE_OPTIONS
-                                                                "-ffp-contract=off;-fschedule-insns;-fsched-pressure")
+set_source_files_properties(sdk/src/random_block.cpp PROPERTIES COMPILE_OPTIONS "-fschedule-insns;-fsched-pressure")
+drillsim_isa_copies(sdk/src/random_block.cpp)
 install(TARGETS drillsim_sdk EXPORT drillsimTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY sdk/include/drillsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 

@@ -5,11 +5,9 @@
 # plugin uses the same checks and integrators as the built-in ones.
 file(GLOB DRILLSIM_NUMERICS_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(drillsim_numerics SHARED ${DRILLSIM_NUMERICS_SOURCES})
-# banded.cpp's block kernels have an AVX-512F clone, and AVX-512F brings FMA: without contraction every clone gives
-# the same bits (drillsim/banded.hpp).
-set_source_files_properties(src/banded.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-# So do stick_slip.cpp's SeverityBlock loops (severity_kernels.inc); its other code is baseline, without FMA.
-set_source_files_properties(src/stick_slip.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# banded.cpp's block kernels and stick_slip.cpp's SeverityBlock loops have one copy per instruction-set level
+# (drillsim/isa_copies.inc), compiled without contraction so that every level gives the same bits.
+drillsim_isa_copies(src/banded.cpp src/stick_slip.cpp)
 add_library(drillsim::numerics ALIAS drillsim_numerics)
 set_target_properties(drillsim_numerics PROPERTIES OUTPUT_NAME drillsim_numerics VERSION ${PROJECT_VERSION}
                                                    SOVERSION ${PROJECT_VERSION_MAJOR} CXX_VISIBILITY_PRESET default

@@ -3,5 +3,5 @@
 drillsim_add_model_code(stick_slip_engine SOURCES sdof_system.cpp block_simulation.cpp reference_cycle.cpp
                         step_kernels.cpp)
 target_include_directories(stick_slip_engine PUBLIC "${PROJECT_SOURCE_DIR}")
-# One copy of the step kernel per instruction set: no contraction into FMA, so every copy gives the same bits.
-set_source_files_properties(step_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# One copy of the step kernel per instruction set (drillsim/isa_copies.inc), without contraction into FMA.
+drillsim_isa_copies(step_kernels.cpp)

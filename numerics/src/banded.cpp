@@ -34,42 +34,15 @@ void BandMatrix::multiply(const double* x, double* y, std::size_t count) const n
   multiply_add(x, y, count);
 }
 
-// The block kernels, compiled once per instruction-set level (banded_kernels.inc); which copy runs is the level
-// of drillsim/random_block.hpp's active_simd_level(), decided once when the SDK loads (DRILLSIM_ISA forces it).
-// Explicit copies rather than target_clones: an ifunc resolver picks the CPU's best and cannot be forced.
+// The block kernels, compiled once per instruction-set level (banded_kernels.inc, drillsim/isa_copies.inc); which
+// copy runs is the level of drillsim/random_block.hpp's active_simd_level() (DRILLSIM_ISA forces it).
 namespace {  // internal: the copies are not part of the library's interface
-
-namespace simd_sse2 {
-#include "banded_kernels.inc"
-}  // namespace simd_sse2
-
-#pragma GCC push_options
-#pragma GCC target("avx2")
-namespace simd_avx2 {
-#include "banded_kernels.inc"
-}  // namespace simd_avx2
-#pragma GCC pop_options
-
-#pragma GCC push_options
-#pragma GCC target("avx512f")
-namespace simd_avx512 {
-#include "banded_kernels.inc"
-}  // namespace simd_avx512
-#pragma GCC pop_options
-
+#define DRILLSIM_ISA_KERNELS "banded_kernels.inc"
+#include <drillsim/isa_copies.inc>
 }  // namespace
 
-// Calls the copy of `kernel` for the active level.
-#define DRILLSIM_BANDED_DISPATCH(kernel, ...)                        \
-  switch (active_simd_level()) {                                     \
-    case SimdLevel::avx512: return simd_avx512::kernel(__VA_ARGS__); \
-    case SimdLevel::avx2: return simd_avx2::kernel(__VA_ARGS__);     \
-    case SimdLevel::sse2: break;                                     \
-  }                                                                  \
-  return simd_sse2::kernel(__VA_ARGS__)
-
 void BandMatrix::multiply_add(const double* x, double* y, std::size_t count) const noexcept {
-  DRILLSIM_BANDED_DISPATCH(band_multiply_add, band_.data(), n_, p_, x, y, count);
+  DRILLSIM_ISA_DISPATCH(band_multiply_add, band_.data(), n_, p_, x, y, count);
 }
 
 SymmetricBandFactor::SymmetricBandFactor(const double* dense, std::size_t n, std::size_t half_bandwidth)
@@ -108,18 +81,16 @@ void SymmetricBandFactor::solve(double* x, std::size_t count) const noexcept {
 }
 
 void SymmetricBandFactor::forward(double* x, std::size_t count) const noexcept {
-  DRILLSIM_BANDED_DISPATCH(forward_sweep, lower_.data(), n_, p_, x, count);
+  DRILLSIM_ISA_DISPATCH(forward_sweep, lower_.data(), n_, p_, x, count);
 }
 
 void SymmetricBandFactor::backward(double* x, std::size_t count) const noexcept {
-  DRILLSIM_BANDED_DISPATCH(backward_plain, *this, x, count);
+  DRILLSIM_ISA_DISPATCH(backward_plain, *this, x, count);
 }
 
 void combine_forward(const BandMatrix& a, const double* y, const BandMatrix& b, const double* z, const double* f,
                      const SymmetricBandFactor& factor, double* x, std::size_t count) noexcept {
-  DRILLSIM_BANDED_DISPATCH(combine_forward_any, a, y, b, z, f, factor, x, count);
+  DRILLSIM_ISA_DISPATCH(combine_forward_any, a, y, b, z, f, factor, x, count);
 }
-
-#undef DRILLSIM_BANDED_DISPATCH
 
 }  // namespace drillsim::banded

@@ -209,26 +209,10 @@ struct SeverityLanes {
   double* last_speed = nullptr;
 };
 
-namespace simd_sse2 {
-constexpr std::size_t lanes = 2;
-#include "severity_kernels.inc"
-}  // namespace simd_sse2
+#define DRILLSIM_ISA_KERNELS "severity_kernels.inc"
+#include <drillsim/isa_copies.inc>
 
-#pragma GCC push_options
-#pragma GCC target("avx2")
-namespace simd_avx2 {
-constexpr std::size_t lanes = 4;
-#include "severity_kernels.inc"
-}  // namespace simd_avx2
-#pragma GCC pop_options
-
-#pragma GCC push_options
-#pragma GCC target("avx512f")
-namespace simd_avx512 {
-constexpr std::size_t lanes = 8;
-#include "severity_kernels.inc"
-}  // namespace simd_avx512
-#pragma GCC pop_options
+void extend_windows(const SeverityLanes& s) noexcept { DRILLSIM_ISA_DISPATCH(extend_windows, s); }
 
 }  // namespace
 
@@ -264,8 +248,6 @@ void SeverityBlock::add(double time, double reference, const double* velocity, c
     // SeverityAccumulator::add's area and Window::extend with std::min / std::max spelled as their selects. The
     // cycle window is extended for every sample: before a sample's first leave it is never read, and the leave
     // restarts it (close_cycle), so only the values after that count, the same as with the in_cycle_ test.
-    // The cycle window is extended for every sample: before a sample's first leave it is never read, and the
-    // leave restarts it (close_cycle), so only the values after that count, as with SeverityAccumulator's test.
     const SeverityLanes lanes{n,
                               reference,
                               time - last_time_,
@@ -278,11 +260,7 @@ void SeverityBlock::add(double time, double reference, const double* velocity, c
                               cycle_highest_.data(),
                               cycle_integral_.data(),
                               last_speed_.data()};
-    switch (active_simd_level()) {
-      case SimdLevel::avx512: simd_avx512::extend_windows(lanes); break;
-      case SimdLevel::avx2: simd_avx2::extend_windows(lanes); break;
-      case SimdLevel::sse2: simd_sse2::extend_windows(lanes); break;
-    }
+    extend_windows(lanes);
     const double* __restrict last_speed = last_speed_.data();
     const std::uint8_t* __restrict stuck = sticking;
     std::uint8_t* __restrict last_sticking = last_sticking_.data();

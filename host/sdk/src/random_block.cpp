@@ -1,8 +1,8 @@
 // Runtime instruction-set dispatch of the vectorised normals (drillsim/random_block.hpp). The kernel
-// (random_block_kernel.inc) is compiled three times in this file, once per `#pragma GCC target`, so one binary
-// runs on any x86-64 and uses AVX2 or AVX-512F where the CPU has them. This file is compiled with
-// -ffp-contract=off (host/CMakeLists.txt): AVX-512F brings FMA instructions, and a fused multiply-add would
-// change the AVX-512 path's bits.
+// (random_block_kernel.inc) is compiled three times in this file, once per level (drillsim/isa_copies.inc), so one
+// binary runs on any x86-64 and uses AVX2 or AVX-512F where the CPU has them. This file is compiled with
+// -ffp-contract=off (drillsim_isa_copies in host/CMakeLists.txt): AVX-512F brings FMA instructions, and a fused
+// multiply-add would change the AVX-512 path's bits.
 #include <Random123/philox.h>
 #include <immintrin.h>
 
@@ -13,46 +13,8 @@
 
 namespace drillsim {
 
-namespace simd_sse2 {
-#define DRILLSIM_LANES 2
-#define DRILLSIM_MUL32(a, b) \
-  reinterpret_cast<u64v>(_mm_mul_epu32(reinterpret_cast<__m128i>(a), reinterpret_cast<__m128i>(b)))
-#define DRILLSIM_SQRT(x) reinterpret_cast<f64v>(_mm_sqrt_pd(reinterpret_cast<__m128d>(x)))
-#include "random_block_kernel.inc"
-#undef DRILLSIM_LANES
-#undef DRILLSIM_MUL32
-#undef DRILLSIM_SQRT
-}  // namespace simd_sse2
-
-#pragma GCC push_options
-#pragma GCC target("avx2")
-namespace simd_avx2 {
-#define DRILLSIM_LANES 4
-#define DRILLSIM_MUL32(a, b) \
-  reinterpret_cast<u64v>(_mm256_mul_epu32(reinterpret_cast<__m256i>(a), reinterpret_cast<__m256i>(b)))
-#define DRILLSIM_SQRT(x) reinterpret_cast<f64v>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(x)))
-#include "random_block_kernel.inc"
-#undef DRILLSIM_LANES
-#undef DRILLSIM_MUL32
-#undef DRILLSIM_SQRT
-}  // namespace simd_avx2
-#pragma GCC pop_options
-
-#pragma GCC push_options
-#pragma GCC target("avx512f")
-namespace simd_avx512 {
-#define DRILLSIM_LANES 8
-// The zero-masked forms: GCC 12 warns that the unmasked ones' _mm512_undefined_* passthrough "may be used
-// uninitialized" (a false positive, fatal under -Werror); with an all-ones mask both give the same values.
-#define DRILLSIM_MUL32(a, b) \
-  reinterpret_cast<u64v>(_mm512_maskz_mul_epu32(0xff, reinterpret_cast<__m512i>(a), reinterpret_cast<__m512i>(b)))
-#define DRILLSIM_SQRT(x) reinterpret_cast<f64v>(_mm512_maskz_sqrt_pd(0xff, reinterpret_cast<__m512d>(x)))
-#include "random_block_kernel.inc"
-#undef DRILLSIM_LANES
-#undef DRILLSIM_MUL32
-#undef DRILLSIM_SQRT
-}  // namespace simd_avx512
-#pragma GCC pop_options
+#define DRILLSIM_ISA_KERNELS "random_block_kernel.inc"
+#include <drillsim/isa_copies.inc>
 
 namespace {
 

@@ -1,15 +1,29 @@
 // The vectorised normal generator of drillsim/random_block.hpp, written once with GCC vector extensions and
-// included by random_block.cpp once per instruction set, inside that set's namespace and `#pragma GCC target`,
-// after defining
-//   DRILLSIM_LANES        64-bit lanes of a vector (2 SSE2, 4 AVX2, 8 AVX-512F),
+// included by random_block.cpp once per instruction set through drillsim/isa_copies.inc, with
+// DRILLSIM_ISA_LANES 64-bit lanes per vector (2 SSE2, 4 AVX2, 8 AVX-512F), which picks
 //   DRILLSIM_MUL32(a, b)  the full 64-bit products of the low 32 bits of each lane (pmuludq),
 //   DRILLSIM_SQRT(x)      the correctly rounded square root of each lane.
 // Only IEEE additions, multiplications, divisions, square roots and integer operations appear, in one fixed
 // order per lane (the file is compiled with -ffp-contract=off), so every width gives the same bits.
 
-typedef std::uint64_t u64v __attribute__((vector_size(8 * DRILLSIM_LANES)));
-typedef double f64v __attribute__((vector_size(8 * DRILLSIM_LANES)));
-constexpr std::size_t lanes = DRILLSIM_LANES;
+typedef std::uint64_t u64v __attribute__((vector_size(8 * DRILLSIM_ISA_LANES)));
+typedef double f64v __attribute__((vector_size(8 * DRILLSIM_ISA_LANES)));
+
+#if DRILLSIM_ISA_LANES == 2
+#define DRILLSIM_MUL32(a, b) \
+  reinterpret_cast<u64v>(_mm_mul_epu32(reinterpret_cast<__m128i>(a), reinterpret_cast<__m128i>(b)))
+#define DRILLSIM_SQRT(x) reinterpret_cast<f64v>(_mm_sqrt_pd(reinterpret_cast<__m128d>(x)))
+#elif DRILLSIM_ISA_LANES == 4
+#define DRILLSIM_MUL32(a, b) \
+  reinterpret_cast<u64v>(_mm256_mul_epu32(reinterpret_cast<__m256i>(a), reinterpret_cast<__m256i>(b)))
+#define DRILLSIM_SQRT(x) reinterpret_cast<f64v>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(x)))
+#else
+// The zero-masked forms: GCC 12 warns that the unmasked ones' _mm512_undefined_* passthrough "may be used
+// uninitialized" (a false positive, fatal under -Werror); with an all-ones mask both give the same values.
+#define DRILLSIM_MUL32(a, b) \
+  reinterpret_cast<u64v>(_mm512_maskz_mul_epu32(0xff, reinterpret_cast<__m512i>(a), reinterpret_cast<__m512i>(b)))
+#define DRILLSIM_SQRT(x) reinterpret_cast<f64v>(_mm512_maskz_sqrt_pd(0xff, reinterpret_cast<__m512d>(x)))
+#endif
 
 inline f64v broadcast(double value) { return f64v{} + value; }
 inline u64v broadcast(std::uint64_t value) { return u64v{} + value; }
@@ -76,7 +90,7 @@ inline void cos_sin_two_pi(f64v u, f64v& cosine, f64v& sine) {
   const f64v one_minus = 1.0 - hz;
   const f64v cos_x = one_minus + (((1.0 - one_minus) - hz) + z * cr);
   // Quadrant q: (cos, sin)(q pi/2 + x) = (cos x, sin x), (-sin x, cos x), (-cos x, -sin x), (sin x, -cos x).
-#if DRILLSIM_LANES == 2
+#if DRILLSIM_ISA_LANES == 2
   // SSE2 has no blend: GCC would emulate the select below with twice the operations (4.6 -> 9.3 ns).
   const u64v odd = u64v{} - (quadrant & broadcast(std::uint64_t{1}));  // all ones when q is odd
   const u64v cos_bits = (as_bits(cos_x) & ~odd) | (as_bits(sin_x) & odd);
@@ -99,9 +113,9 @@ inline void philox_words(const u64v* key0, const u64v* key1, std::uint64_t first
   const u64v mask = broadcast(low);
   // Lane l holds group first_group + lane_group[l] (a lane's values depend on its group alone, so the order is
   // free): with this order interleave() is an unpack within each 128-bit half, not a cross-lane permutation.
-#if DRILLSIM_LANES == 2
+#if DRILLSIM_ISA_LANES == 2
   const u64v lane_group = {0, 1};
-#elif DRILLSIM_LANES == 4
+#elif DRILLSIM_ISA_LANES == 4
   const u64v lane_group = {0, 2, 1, 3};
 #else
   const u64v lane_group = {0, 4, 1, 5, 2, 6, 3, 7};
@@ -148,10 +162,10 @@ inline void normal_pairs(const u64v* key0, const u64v* key1, std::uint64_t first
 /// The samples 2g, 2g + 1 of the lanes in sample order (groups placed by lane_group in philox_words): the even
 /// lanes' pairs (even[0], odd[0], even[2], odd[2], ...) in low, the odd lanes' in high.
 inline void interleave(f64v even, f64v odd, f64v& low, f64v& high) {
-#if DRILLSIM_LANES == 2
+#if DRILLSIM_ISA_LANES == 2
   low = __builtin_shuffle(even, odd, u64v{0, 2});
   high = __builtin_shuffle(even, odd, u64v{1, 3});
-#elif DRILLSIM_LANES == 4
+#elif DRILLSIM_ISA_LANES == 4
   low = __builtin_shuffle(even, odd, u64v{0, 4, 2, 6});
   high = __builtin_shuffle(even, odd, u64v{1, 5, 3, 7});
 #else
@@ -231,3 +245,6 @@ inline void fill(const std::uint32_t* key0, const std::uint32_t* key1, std::uint
   }
   for (; 2 * group < end; group += lanes) one_vector(group);
 }
+
+#undef DRILLSIM_MUL32
+#undef DRILLSIM_SQRT
