@@ -12,7 +12,8 @@ drillsim_add_model_code(axial_torsional_sampler SOURCES newmark_sampler.cpp mont
 target_include_directories(axial_torsional_sampler PUBLIC "${PROJECT_SOURCE_DIR}")
 # The controller wiring both FEM solvers share (engines/control/drive_attachment.hpp).
 target_link_libraries(stochastic_newmark_engine PUBLIC control_engine)
-# The block passes of the step, the sampler and the covariance update have AVX-512F clones, and AVX-512F brings FMA:
-# without contraction every clone gives the same bits.
-set_source_files_properties(newmark_step.cpp stochastic_newmark.cpp newmark_sampler.cpp PROPERTIES COMPILE_OPTIONS
-                                                                                                  -ffp-contract=off)
+# The block passes of the step and the covariance update have one copy per instruction-set level
+# (drillsim/isa_copies.inc), the sampler's AVX-512F clones; AVX-512F brings FMA: without contraction every copy
+# gives the same bits.
+drillsim_isa_copies(newmark_step.cpp stochastic_newmark.cpp)
+set_source_files_properties(newmark_sampler.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

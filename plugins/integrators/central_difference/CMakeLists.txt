@@ -1,3 +1,3 @@
 drillsim_add_plugin(central_difference SOURCES central_difference.cpp)
-# The banded sweeps have an AVX-512F clone, and AVX-512F brings FMA: no contraction, so every clone gives the same bits.
-set_source_files_properties(central_difference.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The sweeps have one copy per instruction-set level (central_difference_kernels.inc), compiled without contraction.
+drillsim_isa_copies(central_difference.cpp)

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <drillsim/banded.hpp>
+#include <drillsim/random_block.hpp>
 #include <drillsim/sdk.hpp>
 #include <drillsim/time_integrator.hpp>
 #include <memory>
@@ -30,21 +31,14 @@ namespace banded = drillsim::banded;
 
 class NewmarkPlan;
 
-/// Backward sweep fused with the update a = x, q += beta dt^2 a, v += gamma dt a (AVX2 and baseline clones).
-[[gnu::target_clones("avx2", "default")]] void backward_and_update(const banded::SymmetricBandFactor& factor, double* x,
-                                                                   double* a, double* q, double* v, double qa,
-                                                                   double va, std::size_t count) noexcept {
-  banded::backward_rows(factor, x, count, [&](std::size_t i) {
-    const double* __restrict xi = x + i * count;
-    double* __restrict ai = a + i * count;
-    double* __restrict qi = q + i * count;
-    double* __restrict vi = v + i * count;
-    for (std::size_t s = 0; s < count; ++s) {
-      ai[s] = xi[s];
-      qi[s] += qa * xi[s];
-      vi[s] += va * xi[s];
-    }
-  });
+// One copy per instruction-set level (newmark_kernels.inc), picked by drillsim/random_block.hpp's
+// active_simd_level() (DRILLSIM_ISA forces it).
+#define DRILLSIM_ISA_KERNELS "newmark_kernels.inc"
+#include <drillsim/isa_copies.inc>
+
+void backward_and_update(const banded::SymmetricBandFactor& factor, double* x, double* a, double* q, double* v,
+                         double qa, double va, std::size_t count) noexcept {
+  DRILLSIM_ISA_DISPATCH(backward_and_update, factor, x, a, q, v, qa, va, count);
 }
 
 class NewmarkBlock final : public drillsim::IntegratorBlock,

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <drillsim/random_block.hpp>
 #include <drillsim/stick_slip.hpp>
 #include <limits>
 #include <memory>
@@ -26,6 +27,34 @@ struct Pending {
   double time, fraction;
   int direction;
 };
+
+/// What close_samples() reads and writes: the step's gains, the per-step flags and the per-sample arrays.
+struct CloseLanes {
+  std::size_t count = 0;
+  double h = 0.0, h_lock = 0.0, harmonic_cutting = 0.0, tolerance = 0.0;
+  bool harmonic_in_stick = false, noise_in_stick = false;
+  const std::uint8_t* sticking = nullptr;
+  const std::uint8_t* armed = nullptr;
+  const std::int8_t* slip_direction = nullptr;
+  const double *free_speed = nullptr, *free_lock_speed = nullptr, *predicted = nullptr, *noise = nullptr;
+  const double *speed_previous = nullptr, *law_torque = nullptr, *law_slope = nullptr, *law_capacity = nullptr;
+  double *torque = nullptr, *speed = nullptr, *work = nullptr, *required_previous = nullptr;
+  double* capacity_previous = nullptr;
+  std::uint8_t* flags = nullptr;
+  std::int8_t* directions = nullptr;
+};
+
+// The per-sample passes of a step, one copy per instruction-set level (block_run_kernels.inc), picked by
+// drillsim/random_block.hpp's active_simd_level() (DRILLSIM_ISA forces it).
+#define DRILLSIM_ISA_KERNELS "block_run_kernels.inc"
+#include <drillsim/isa_copies.inc>
+
+void predict_law_speeds(std::size_t count, double h, const std::uint8_t* sticking, const std::int8_t* direction,
+                        const double* free, const double* previous, double* predicted, double* law_speed) noexcept {
+  DRILLSIM_ISA_DISPATCH(predict_law_speeds, count, h, sticking, direction, free, previous, predicted, law_speed);
+}
+
+std::size_t close_samples(const CloseLanes& lanes) noexcept { DRILLSIM_ISA_DISPATCH(close_samples, lanes); }
 
 class BlockSimulation {
  public:
@@ -94,7 +123,7 @@ class BlockSimulation {
   }
 
  private:
-  [[gnu::target_clones("avx512f", "avx2", "default")]] Status step(std::size_t j, double tau, double harmonic_cutting);
+  Status step(std::size_t j, double tau, double harmonic_cutting);
   Status draw_noise();  // the noise of step noise_step_, once per step
   Status evaluate_one(std::size_t s, double tau, double speed, bool stuck, double& torque, double& slope,
                       double& capacity) const noexcept;
@@ -378,22 +407,8 @@ Status BlockSimulation::step(std::size_t j, double tau, double harmonic_cutting)
       speed_[s] = free_speed_[s] - h * torque_[s];
     }
   } else {
-    {
-      // Through local pointers and with the stick/slip choice as a select, so that the loop is packed (the
-      // member vectors' pointers are otherwise reloaded after every store); the same expression per value.
-      const std::uint8_t* sticking = contact_.sticking_flags();
-      const std::int8_t* direction = contact_.directions();
-      const double* free = free_speed_.data();
-      const double* previous = torque_previous_.data();
-      double* predicted = predicted_.data();
-      double* law_speed = law_speed_.data();
-      for (std::size_t s = 0; s < count_; ++s) {
-        const double value = free[s] - h * previous[s];
-        const double slipping = std::copysign(std::abs(value), static_cast<double>(direction[s]));
-        predicted[s] = value;
-        law_speed[s] = sticking[s] != 0 ? 0.0 : slipping;
-      }
-    }
+    predict_law_speeds(count_, h, contact_.sticking_flags(), contact_.directions(), free_speed_.data(),
+                       torque_previous_.data(), predicted_.data(), law_speed_.data());
     BitRockRequest r;
     r.count = count_;
     r.time = tau;
@@ -410,57 +425,31 @@ Status BlockSimulation::step(std::size_t j, double tau, double harmonic_cutting)
 
     // The full harmonic cutting torque in stick (eq 3.5), `harmonic_cutting`, is the same for every sample at
     // tau: one sin per step for the whole block (run_block), not one per sticking sample or per sub-block.
-    // Through local pointers: the int8 stores (flags, directions) may alias anything, so the member vectors'
-    // pointers would be reloaded after each of them. The same expressions per value as before.
-    const std::uint8_t* sticking = contact_.sticking_flags();
-    const std::uint8_t* armed = contact_.armed_flags();
-    const std::int8_t* slip_direction = contact_.directions();
-    const double tolerance = contact_.tolerance();
-    const bool harmonic_in_stick = setup_.harmonic_in_stick, noise_in_stick = options_.noise_in_stick;
-    const double *free_speed = free_speed_.data(), *free_lock_speed = free_lock_.data();
-    const double *predicted = predicted_.data(), *noise = noise_.data(), *speed_previous = speed_previous_.data();
-    const double *law_torque = law_torque_.data(), *law_slope = law_slope_.data();
-    const double* law_capacity = law_capacity_.data();
-    double *torque = torque_.data(), *speed = speed_.data(), *work = work_.data();
-    double *required_previous = required_previous_.data(), *capacity_previous = capacity_previous_.data();
-    std::uint8_t* flags = flags_.data();
-    std::int8_t* directions = directions_.data();
-    std::size_t flagged = 0;
-    for (std::size_t s = 0; s < count_; ++s) {
-      flags[s] = 0;
-      if (sticking[s] != 0) {
-        const double held = free_lock_speed[s] / h_lock;  // the torque that keeps u_lock = 0
-        // The friction the rock must transmit: the holding torque less the cutting torque (and less the noise
-        // when it acts in stick: the friction then holds against it too).
-        const double cutting = harmonic_in_stick ? harmonic_cutting : law_torque[s];
-        const double required = held - cutting - (noise_in_stick ? noise[s] : 0.0);
-        const double r0 = std::isnan(required_previous[s]) ? required : required_previous[s];
-        const double c0 = std::isnan(capacity_previous[s]) ? law_capacity[s] : capacity_previous[s];
-        const ss::Located at = ss::locate_in_stick(r0, required, c0, law_capacity[s]);
-        torque[s] = held;
-        speed[s] = 0.0;
-        required_previous[s] = required;
-        capacity_previous[s] = law_capacity[s];
-        if (at.event != ss::Event::none) {
-          flags[s] = 1;
-          work[s] = at.fraction;
-          directions[s] = static_cast<std::int8_t>(at.direction);
-          ++flagged;
-        }
-      } else {
-        const double slope = law_slope[s];
-        const double denominator = 1.0 + slope * h;
-        const double linear = law_torque[s] + noise[s] + slope * (free_speed[s] - predicted[s]);
-        torque[s] = denominator > 0.0 ? linear / denominator : law_torque[s] + noise[s];
-        speed[s] = free_speed[s] - h * torque[s];
-        const ss::Located at =
-            ss::locate_in_slip(speed_previous[s], speed[s], slip_direction[s], armed[s] != 0, tolerance);
-        if (at.event != ss::Event::none) {
-          flags[s] = 2;
-          ++flagged;
-        }
-      }
-    }
+    const std::size_t flagged = close_samples({count_,
+                                               h,
+                                               h_lock,
+                                               harmonic_cutting,
+                                               contact_.tolerance(),
+                                               setup_.harmonic_in_stick,
+                                               options_.noise_in_stick,
+                                               contact_.sticking_flags(),
+                                               contact_.armed_flags(),
+                                               contact_.directions(),
+                                               free_speed_.data(),
+                                               free_lock_.data(),
+                                               predicted_.data(),
+                                               noise_.data(),
+                                               speed_previous_.data(),
+                                               law_torque_.data(),
+                                               law_slope_.data(),
+                                               law_capacity_.data(),
+                                               torque_.data(),
+                                               speed_.data(),
+                                               work_.data(),
+                                               required_previous_.data(),
+                                               capacity_previous_.data(),
+                                               flags_.data(),
+                                               directions_.data()});
 
     if (flagged > 0) {
       for (std::size_t s = 0; s < count_; ++s) {
