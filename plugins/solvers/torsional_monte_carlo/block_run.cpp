@@ -56,6 +56,14 @@ void predict_law_speeds(std::size_t count, double h, const std::uint8_t* stickin
 
 std::size_t close_samples(const CloseLanes& lanes) noexcept { DRILLSIM_ISA_DISPATCH(close_samples, lanes); }
 
+void subtract_from(std::size_t count, double value, const double* in, double* out) noexcept {
+  DRILLSIM_ISA_DISPATCH(subtract_from, count, value, in, out);
+}
+
+void scale(std::size_t count, double factor, const double* in, double* out) noexcept {
+  DRILLSIM_ISA_DISPATCH(scale, count, factor, in, out);
+}
+
 class BlockSimulation {
  public:
   BlockSimulation(const StringSetup& setup, const RunOptions& options, std::uint64_t first_sample, std::size_t count,
@@ -387,11 +395,8 @@ Status BlockSimulation::step(std::size_t j, double tau, double harmonic_cutting)
       std::copy(free_velocity, free_velocity + count_, speed);
       std::copy(free_lock, free_lock + count_, lock);
     } else {
-      const double omega = setup_.top_speed;
-      for (std::size_t s = 0; s < count_; ++s) {
-        speed[s] = omega - free_velocity[s];
-        lock[s] = omega - free_lock[s];
-      }
+      subtract_from(count_, setup_.top_speed, free_velocity, speed);
+      subtract_from(count_, setup_.top_speed, free_lock, lock);
     }
   }
   if (setup_.controlled) {  // the real frame: u is the bit's absolute speed, shifted by this step's T_m
@@ -492,11 +497,7 @@ Status BlockSimulation::step(std::size_t j, double tau, double harmonic_cutting)
     }
   }
 
-  {
-    const double* torque = torque_.data();
-    double* forces = forces_.data();
-    for (std::size_t s = 0; s < count_; ++s) forces[s] = sign * torque[s];
-  }
+  scale(count_, sign, torque_.data(), forces_.data());
   if (setup_.controlled) std::copy(motor_torque_.begin(), motor_torque_.end(), forces_.begin() + count_);
   block_->complete(forces_.data());
   block_->displacement(setup_.bit, work_.data());
@@ -506,8 +507,7 @@ Status BlockSimulation::step(std::size_t j, double tau, double harmonic_cutting)
     double* angle = angle_.data();
     std::copy(angle, angle + count_, angle_previous_.data());
     if (setup_.real_frame) {
-      const double rotation = setup_.top_speed * tau;
-      for (std::size_t s = 0; s < count_; ++s) angle[s] = rotation - y[s];
+      subtract_from(count_, setup_.top_speed * tau, y, angle);
     } else {
       std::copy(y, y + count_, angle);
     }

@@ -71,3 +71,13 @@ std::size_t close_samples(const CloseLanes& c) noexcept {
   }
   return flagged;
 }
+
+/// out = value - in (a speed or angle relative to the rotating frame).
+void subtract_from(std::size_t count, double value, const double* __restrict in, double* __restrict out) noexcept {
+  for (std::size_t s = 0; s < count; ++s) out[s] = value - in[s];
+}
+
+/// out = factor in.
+void scale(std::size_t count, double factor, const double* __restrict in, double* __restrict out) noexcept {
+  for (std::size_t s = 0; s < count; ++s) out[s] = factor * in[s];
+}
