@@ -56,6 +56,11 @@ void predict_law_speeds(std::size_t count, double h, const std::uint8_t* stickin
 
 std::size_t close_samples(const CloseLanes& lanes) noexcept { DRILLSIM_ISA_DISPATCH(close_samples, lanes); }
 
+void linear_torques(std::size_t count, double h, const double* noise, const double* free_speed, double* torque,
+                    double* speed) noexcept {
+  DRILLSIM_ISA_DISPATCH(linear_torques, count, h, noise, free_speed, torque, speed);
+}
+
 void subtract_from(std::size_t count, double value, const double* in, double* out) noexcept {
   DRILLSIM_ISA_DISPATCH(subtract_from, count, value, in, out);
 }
@@ -407,10 +412,7 @@ Status BlockSimulation::step(std::size_t j, double tau, double harmonic_cutting)
   pending_.clear();
   if (setup_.bit_law == nullptr) {
     // A linear string: the bit torque is the random input alone.
-    for (std::size_t s = 0; s < count_; ++s) {
-      torque_[s] = noise_[s];
-      speed_[s] = free_speed_[s] - h * torque_[s];
-    }
+    linear_torques(count_, h, noise_.data(), free_speed_.data(), torque_.data(), speed_.data());
   } else {
     predict_law_speeds(count_, h, contact_.sticking_flags(), contact_.directions(), free_speed_.data(),
                        torque_previous_.data(), predicted_.data(), law_speed_.data());

@@ -72,6 +72,15 @@ std::size_t close_samples(const CloseLanes& c) noexcept {
   return flagged;
 }
 
+/// A linear string: the bit torque is the random input alone, and u = u_free - h T.
+void linear_torques(std::size_t count, double h, const double* __restrict noise, const double* __restrict free_speed,
+                    double* __restrict torque, double* __restrict speed) noexcept {
+  for (std::size_t s = 0; s < count; ++s) {
+    torque[s] = noise[s];
+    speed[s] = free_speed[s] - h * torque[s];
+  }
+}
+
 /// out = value - in (a speed or angle relative to the rotating frame).
 void subtract_from(std::size_t count, double value, const double* __restrict in, double* __restrict out) noexcept {
   for (std::size_t s = 0; s < count; ++s) out[s] = value - in[s];
