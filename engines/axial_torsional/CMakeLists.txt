@@ -12,8 +12,8 @@ drillsim_add_model_code(axial_torsional_sampler SOURCES newmark_sampler.cpp samp
 target_include_directories(axial_torsional_sampler PUBLIC "${PROJECT_SOURCE_DIR}")
 # The controller wiring both FEM solvers share (engines/control/drive_attachment.hpp).
 target_link_libraries(stochastic_newmark_engine PUBLIC control_engine)
-# The block passes of the step and the covariance update have AVX-512F clones, the sampler's kernels one copy per
-# instruction set (sampler_kernels.cpp), and AVX-512F brings FMA: without contraction every copy gives the same bits
+# The block passes of the step, the covariance update and the sampler's kernels have one copy per instruction-set
+# level (drillsim/isa_copies.inc), and AVX-512F brings FMA: without contraction every copy gives the same bits
 # (tests/at/test_sampler_isa_levels.cpp fails if sampler_kernels.cpp is built with contraction).
-set_source_files_properties(newmark_step.cpp stochastic_newmark.cpp newmark_sampler.cpp sampler_kernels.cpp
-                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+drillsim_isa_copies(newmark_step.cpp stochastic_newmark.cpp sampler_kernels.cpp)
+set_source_files_properties(newmark_sampler.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -69,39 +69,8 @@ struct RowHook {
   std::size_t noise_dof, axial, torsional, top, count;
 };
 
-namespace simd_sse2 {
-constexpr std::size_t lanes = 2;
-#define DRILLSIM_PACKED_SQRT _mm_sqrt_pd
-#define DRILLSIM_PACKED_TYPE __m128d
-#include "sampler_kernels.inc"
-#undef DRILLSIM_PACKED_SQRT
-#undef DRILLSIM_PACKED_TYPE
-}  // namespace simd_sse2
-
-#pragma GCC push_options
-#pragma GCC target("avx2")
-namespace simd_avx2 {
-constexpr std::size_t lanes = 4;
-#define DRILLSIM_PACKED_SQRT _mm256_sqrt_pd
-#define DRILLSIM_PACKED_TYPE __m256d
-#include "sampler_kernels.inc"
-#undef DRILLSIM_PACKED_SQRT
-#undef DRILLSIM_PACKED_TYPE
-}  // namespace simd_avx2
-#pragma GCC pop_options
-
-#pragma GCC push_options
-#pragma GCC target("avx512f")
-namespace simd_avx512 {
-constexpr std::size_t lanes = 8;
-#define DRILLSIM_PACKED_SQRT(x) \
-  _mm512_maskz_sqrt_pd(static_cast<__mmask8>(0xff), x)  // _mm512_sqrt_pd: -Wmaybe-uninitialized
-#define DRILLSIM_PACKED_TYPE __m512d
-#include "sampler_kernels.inc"
-#undef DRILLSIM_PACKED_SQRT
-#undef DRILLSIM_PACKED_TYPE
-}  // namespace simd_avx512
-#pragma GCC pop_options
+#define DRILLSIM_ISA_KERNELS "sampler_kernels.inc"
+#include <drillsim/isa_copies.inc>
 
 }  // namespace
 

@@ -1,8 +1,9 @@
 // The kernels of sampler_kernels.hpp, written once and included by sampler_kernels.cpp once per instruction set
-// inside that set's namespace and `#pragma GCC target`, with `lanes` doubles per vector (2, 4, 8). The band passes
-// are plain loops over the samples (GCC vectorises them); the Newton pass uses GCC vector extensions, since GCC 12
-// turns the selects of a plain loop back into branches. The file is compiled with -ffp-contract=off: no copy fuses
-// a multiply and an add, and each lane does the IEEE operations of the scalar tail in the same order.
+// through drillsim/isa_copies.inc (that set's namespace and `#pragma GCC target`), with `lanes` doubles per
+// vector (2, 4, 8). The band passes are plain loops over the samples (GCC vectorises them); the Newton pass uses
+// GCC vector extensions, since GCC 12 turns the selects of a plain loop back into branches. The file is compiled
+// with -ffp-contract=off: no copy fuses a multiply and an add, and each lane does the IEEE operations of the
+// scalar tail in the same order.
 
 using vector_double = double __attribute__((vector_size(8 * lanes)));
 using vector_mask = std::int64_t __attribute__((vector_size(8 * lanes)));
@@ -17,7 +18,20 @@ using vector_mask = std::int64_t __attribute__((vector_size(8 * lanes)));
   std::memcpy(p, &value, sizeof value);
 }
 
-/// The packed square root (correctly rounded, as std::sqrt): the copy's intrinsic, named by sampler_kernels.cpp.
+// The copy's packed square root intrinsic (drillsim/isa_copies.inc defines DRILLSIM_ISA_LANES per copy).
+#if DRILLSIM_ISA_LANES == 2
+#define DRILLSIM_PACKED_SQRT _mm_sqrt_pd
+#define DRILLSIM_PACKED_TYPE __m128d
+#elif DRILLSIM_ISA_LANES == 4
+#define DRILLSIM_PACKED_SQRT _mm256_sqrt_pd
+#define DRILLSIM_PACKED_TYPE __m256d
+#else
+#define DRILLSIM_PACKED_SQRT(x) \
+  _mm512_maskz_sqrt_pd(static_cast<__mmask8>(0xff), x)  // _mm512_sqrt_pd: -Wmaybe-uninitialized
+#define DRILLSIM_PACKED_TYPE __m512d
+#endif
+
+/// The packed square root (correctly rounded, as std::sqrt).
 [[gnu::always_inline]] inline vector_double square_root(const vector_double& x) noexcept {
   return reinterpret_cast<vector_double>(DRILLSIM_PACKED_SQRT(reinterpret_cast<DRILLSIM_PACKED_TYPE>(x)));
 }
@@ -249,3 +263,6 @@ NewtonPass newton_pass(const NewtonBlock& b) noexcept {
   for (s = 0; s < n; ++s) result.all_converged = result.all_converged && b.phase[s] == 2.0;
   return result;
 }
+
+#undef DRILLSIM_PACKED_SQRT
+#undef DRILLSIM_PACKED_TYPE
