@@ -14,6 +14,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <drillsim/random_block.hpp>
 #include <drillsim/sdk.hpp>
 #include <map>
@@ -45,8 +46,9 @@ class NestedWhiteNoise final : public drillsim::RandomInput {
     const double ratio = request.dt / finest_step_;
     const auto r = static_cast<std::uint64_t>(std::llround(ratio));
     // The steps differ from exact multiples by the reference cycle's dependence on the step (1e-4 relative for
-    // the Coulomb law, 1.6e-3 for the exponential law at 4 steps per interval).
-    if (r < 1 || std::abs(ratio - static_cast<double>(r)) > 5e-3 * ratio)
+    // the Coulomb law, 1.6e-3 for the exponential law at 4 steps per interval, 5.5e-3 at 2). The scale below uses
+    // the request's own step, so the law is exact whatever the mismatch; only the pairing of the paths loosens.
+    if (r < 1 || std::abs(ratio - static_cast<double>(r)) > 1e-2 * ratio)
       return drillsim::Status::invalid("nested noise: step " + std::to_string(request.dt) + " is not a multiple of " +
                                        std::to_string(finest_step_));
     const double scale = std::sqrt(two_pi * spectral_density_ / request.dt / static_cast<double>(r));
@@ -67,8 +69,11 @@ class NestedWhiteNoise final : public drillsim::RandomInput {
 
 constexpr double noise_density = 2e-4;  // S0 of the base case (eq 4.22)
 
+constexpr int marked_count = 13;  // t1..t13 (t0 is before the leave)
+
 struct LevelRun {
   double stick_mass = 0.0;
+  std::vector<double> masses;       // mc.stick_mass.point_01..13
   std::vector<std::uint8_t> stuck;  // per sample: entered stick by t13
   std::vector<double> slip;         // per sample: first slip duration (s)
 };
@@ -113,6 +118,8 @@ LevelRun run_level(std::int64_t samples, int per_interval, int finest_per_interv
   const MemoryResults& r = study.sink;
   LevelRun out;
   out.stick_mass = r.at("mc.stick_mass.point_13");
+  for (int k = 1; k <= marked_count; ++k)
+    out.masses.push_back(r.at("mc.stick_mass.point_" + std::string(k < 10 ? "0" : "") + std::to_string(k)));
   // t13 - t1 = the deterministic slip duration.
   const double window = r.at("deterministic.slip_duration_s");
   out.slip = r.set_named("slip_duration_s").values;
@@ -279,4 +286,185 @@ TEST_CASE("long: path integration's stick mass converges at first order in its s
 // The short twin for the sanitizer pass: the hardest case (ratio 2.09 at the first halving), 1, 2, 4 steps.
 TEST_CASE("path integration's stick mass converges at first order in its step (one drift, 1-4 steps)", "[pi]") {
   check_first_order(ramp_errors(RampCase{0.15, 0.6, -1.5}, 4));
+}
+
+namespace {
+
+/// Type-7 quantile of `values` at level p.
+double quantile_of(std::vector<double> values, double p) {
+  std::sort(values.begin(), values.end());
+  const double h = p * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+/// Quantile difference q_p(a) - q_p(b) of paired samples and its standard error from `batches` batches.
+Difference paired_quantile(const std::vector<double>& a, const std::vector<double>& b, double p, int batches) {
+  const double whole = quantile_of(a, p) - quantile_of(b, p);
+  const std::size_t size = a.size() / static_cast<std::size_t>(batches);
+  double sum = 0.0, square = 0.0;
+  for (int j = 0; j < batches; ++j) {
+    const auto first = a.begin() + static_cast<std::ptrdiff_t>(j * size);
+    const auto first_b = b.begin() + static_cast<std::ptrdiff_t>(j * size);
+    const double d = quantile_of({first, first + static_cast<std::ptrdiff_t>(size)}, p) -
+                     quantile_of({first_b, first_b + static_cast<std::ptrdiff_t>(size)}, p);
+    sum += d;
+    square += d * d;
+  }
+  const double mean = sum / batches;
+  return {whole, std::sqrt(std::max(square / batches - mean * mean, 0.0) / (batches - 1.0))};
+}
+
+/// A quantity's errors against the finest level at each coarser level (paired, common paths).
+struct QuantityErrors {
+  std::string name;
+  std::vector<Difference> errors;
+};
+
+/// Stick mass at t13 (as the paired stuck indicators), slip-duration p10, p50, p90 (standard errors from 20
+/// batches of the paired samples) and mean slip duration of each run against the last (finest) run.
+std::vector<QuantityErrors> level_errors(const std::vector<LevelRun>& runs) {
+  std::vector<QuantityErrors> out{
+      {"stick mass t13", {}}, {"slip p10", {}}, {"slip p50", {}}, {"slip p90", {}}, {"slip mean", {}}};
+  const LevelRun& fine = runs.back();
+  for (std::size_t j = 0; j + 1 < runs.size(); ++j) {
+    out[0].errors.push_back(paired(runs[j].stuck, fine.stuck));
+    out[1].errors.push_back(paired_quantile(runs[j].slip, fine.slip, 0.1, 20));
+    out[2].errors.push_back(paired_quantile(runs[j].slip, fine.slip, 0.5, 20));
+    out[3].errors.push_back(paired_quantile(runs[j].slip, fine.slip, 0.9, 20));
+    out[4].errors.push_back(paired(runs[j].slip, fine.slip));
+  }
+  return out;
+}
+
+struct OrderFit {
+  double order = 0.0, constant = 0.0, chi2 = 0.0;
+};
+
+/// The order p of e(n) = C (n^-p - nf^-p), the error of n steps per interval against nf (the finest level, itself
+/// in error by C nf^-p): weighted least squares in C (weights 1 / se^2) for each p of 0.10, 0.11, ..., 4.00.
+OrderFit fit_order(const std::vector<int>& levels, int finest, const std::vector<Difference>& errors) {
+  OrderFit best;
+  best.chi2 = INFINITY;
+  for (int step = 10; step <= 400; ++step) {
+    const double p = 0.01 * step;
+    double gg = 0.0, ge = 0.0;
+    std::vector<double> g(errors.size());
+    for (std::size_t j = 0; j < errors.size(); ++j) {
+      g[j] = std::pow(levels[j], -p) - std::pow(finest, -p);
+      const double w = 1.0 / (errors[j].se * errors[j].se);
+      gg += w * g[j] * g[j];
+      ge += w * g[j] * errors[j].value;
+    }
+    const double c = ge / gg;
+    double chi2 = 0.0;
+    for (std::size_t j = 0; j < errors.size(); ++j) chi2 += std::pow((errors[j].value - c * g[j]) / errors[j].se, 2);
+    if (chi2 < best.chi2) best = {p, c, chi2};
+  }
+  return best;
+}
+
+/// The runs of one law at `levels` steps per interval (the last the finest), on one set of Brownian paths.
+std::vector<LevelRun> order_runs(Law law, bool crossings, std::int64_t samples, const std::vector<int>& levels) {
+  const double interval = marked_interval(law);
+  std::vector<LevelRun> runs;
+  // 5 s from t0 holds every sample's first entry, so the slip vectors pair up (at 2 s, 31 of 40,000 Coulomb
+  // samples had passed the band and not yet entered, at 3 s one).
+  for (int n : levels) runs.push_back(run_level(samples, n, levels.back(), crossings, interval, law));
+  return runs;
+}
+
+/// The stick mass at t1 (the leave instant: every sample on the line) and t2..t12 (first passages there are
+/// rare: at most 5e-5 measured) agree between every level and the finest within k = 3 standard errors of the
+/// difference (the binomial variances of both, floored at one sample).
+void check_early_instants(const std::vector<LevelRun>& runs, std::int64_t samples) {
+  const double n = static_cast<double>(samples);
+  for (const LevelRun& run : runs) {
+    CHECK(run.masses[0] == 1.0);
+    for (int k = 1; k + 1 < marked_count; ++k) {
+      const double a = run.masses[k], b = runs.back().masses[k];
+      const double se = std::sqrt((std::max(a, 1.0 / n) + std::max(b, 1.0 / n)) / n);
+      INFO("t" << k + 1);
+      CHECK(std::abs(a - b) <= 3.0 * se);
+    }
+  }
+}
+
+/// Prints one line per quantity and level for docs/figures (DRILLSIM_PRINT_ORDERS set): law, crossings,
+/// quantity, n, error, se, fitted order.
+void print_orders(const char* law, bool crossings, const std::vector<int>& levels,
+                  const std::vector<QuantityErrors>& quantities, const std::vector<OrderFit>& fits) {
+  if (std::getenv("DRILLSIM_PRINT_ORDERS") == nullptr) return;
+  for (std::size_t q = 0; q < quantities.size(); ++q)
+    for (std::size_t j = 0; j < quantities[q].errors.size(); ++j)
+      std::printf("%s %s \"%s\" %d %.4e %.2e %.2f\n", law, crossings ? "on" : "off", quantities[q].name.c_str(),
+                  levels[j], quantities[q].errors[j].value, quantities[q].errors[j].se, fits[q].order);
+}
+
+std::vector<OrderFit> fit_all(const std::vector<int>& levels, const std::vector<QuantityErrors>& quantities) {
+  std::vector<OrderFit> fits;
+  for (const QuantityErrors& q : quantities) {
+    fits.push_back(fit_order(levels, levels.back(), q.errors));
+    INFO(q.name << ": order " << fits.back().order << ", chi2 " << fits.back().chi2);
+    for (const Difference& e : q.errors) INFO(e.value << " (" << e.se << ")");
+  }
+  return fits;
+}
+
+}  // namespace
+
+// Orders in the step of the Monte Carlo's first passage on common Brownian paths (docs/path-integration.md section
+// 6.6): each quantity's errors at n = 2, 4, 8, 16 steps per interval against n = 32, fitted by e(n) = C (n^-p -
+// 32^-p) with weights 1 / se^2 (paired standard errors of 40,000 samples: 0.8-1.7e-3 for the stick mass, 1-2e-4 for
+// the quantiles, 1-4e-5 for the exponential mean). First order or better: p >= 0.9. Measured with the crossings:
+// Coulomb stick mass t13 1.27, mean slip duration 1.14; exponential p10 1.49, p50 1.26, p90 1.61, mean 1.19, stick
+// mass 2.82. Without them (the half-order scheme the issue found): Coulomb stick mass 0.45, mean 0.10; exponential
+// p10 0.75, p50 0.58, mean 0.78, so the checks below fail for it, and the test asserts that they do.
+// Not asserted: the Coulomb quantiles (p50 within 1 se of the finest from 2 steps on: no error to fit; p10 and p90
+// not monotone in the step, e.g. p90 +1.7e-3 at 8 steps, 8 se, against +1.1e-3 at 4) and the exponential p90
+// without the crossings (0.92: it does not separate the schemes).
+TEST_CASE("long: MC stick mass t1..t13 and slip-duration quantiles converge at first order in the step, both laws",
+          "[pi][long]") {
+  constexpr std::int64_t samples = 40000;
+  const std::vector<int> levels{2, 4, 8, 16, 32};
+  for (Law law : {Law::coulomb, Law::exponential})
+    for (bool crossings : {true, false}) {
+      const char* name = law == Law::coulomb ? "coulomb" : "exponential";
+      CAPTURE(name, crossings);
+      const std::vector<LevelRun> runs = order_runs(law, crossings, samples, levels);
+      const std::vector<QuantityErrors> q = level_errors(runs);
+      const std::vector<OrderFit> fit = fit_all(levels, q);
+      print_orders(name, crossings, levels, q, fit);
+      if (crossings) check_early_instants(runs, samples);
+      // 0 stick mass t13, 1 p10, 2 p50, 3 p90, 4 mean slip duration.
+      const std::vector<std::size_t> asserted =
+          law == Law::coulomb ? std::vector<std::size_t>{0, 4} : std::vector<std::size_t>{1, 2, 3, 4, 0};
+      for (std::size_t k : asserted) {
+        INFO(q[k].name << ": fitted order " << fit[k].order << ", chi2 " << fit[k].chi2);
+        if (crossings) CHECK(fit[k].order >= 0.9);
+        // The half-order scheme fails the same check (the exponential stick mass and p90 excepted, above).
+        else if (k != 0 && k != 3)
+          CHECK(fit[k].order < 0.9);
+        else if (law == Law::coulomb)
+          CHECK(fit[k].order < 0.9);
+      }
+    }
+}
+
+// The short twin for the sanitizer pass: the exponential law with the crossings, 10,000 samples, 2, 4, 8 steps
+// per interval against 16; the mean and median slip duration (paired se 2-8e-5 and 1-3e-4).
+TEST_CASE("MC slip-duration median and mean converge at first order in the step (exponential law, 2-16 steps)",
+          "[pi]") {
+  constexpr std::int64_t samples = 10000;
+  const std::vector<int> levels{2, 4, 8, 16};
+  const std::vector<LevelRun> runs = order_runs(Law::exponential, true, samples, levels);
+  const std::vector<QuantityErrors> q = level_errors(runs);
+  const std::vector<OrderFit> fit = fit_all(levels, q);
+  print_orders("exponential-short", true, levels, q, fit);
+  check_early_instants(runs, samples);
+  for (std::size_t k : {std::size_t{2}, std::size_t{4}}) {
+    INFO(q[k].name << ": fitted order " << fit[k].order << ", chi2 " << fit[k].chi2);
+    CHECK(fit[k].order >= 0.9);
+  }
 }
