@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <drillsim/random_block.hpp>
 #include <drillsim/sdk.hpp>
+#include <drillsim/statistics.hpp>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -290,13 +291,10 @@ TEST_CASE("path integration's stick mass converges at first order in its step (o
 
 namespace {
 
-/// Type-7 quantile of `values` at level p.
+/// Type-7 quantile of `values` at level p (the percentiles post-processor's, drillsim::stats::percentile).
 double quantile_of(std::vector<double> values, double p) {
   std::sort(values.begin(), values.end());
-  const double h = p * static_cast<double>(values.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, values.size() - 1);
-  return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
+  return drillsim::stats::percentile(values.data(), values.size(), p);
 }
 
 /// Quantile difference q_p(a) - q_p(b) of paired samples and its standard error from `batches` batches.
