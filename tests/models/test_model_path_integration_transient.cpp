@@ -90,7 +90,7 @@ void advance_monte_carlo(const mc::ModelSystem& system, const mc::StickRule& rul
     drillsim::standard_normals_across_samples({20261225, stream, 0, step}, samples, xi.data());
     for (double& value : xi) value *= amplitude;
     REQUIRE(mc::step_with_stick(system, rule, mc::builtin_stepper(mc::Scheme::heun), samples,
-                                static_cast<double>(step) * dt, dt, q, v, xi.data(), {}, sticks, work));
+                                static_cast<double>(step) * dt, dt, q, v, xi.data(), {}, sticks, work, step));
   }
 }
 
@@ -202,8 +202,12 @@ TEST_CASE("transient path integration: a rotor released from stick against monte
 // with the stick events, within k = 3 SE. The run stops before the re-stuck probability is released again: a release
 // inside a step leaves the engine a kernel of the rest of the step, which falls between the nodes when that rest is
 // short (docs/path-integration.md section 9).
-TEST_CASE("long: transient path integration: the stick-slip pendulum's stick line against monte_carlo's Heun",
-          "[models][long]") {
+namespace {
+
+/// The pendulum case below; `corrected`: both methods count stick-line crossings inside a step (PI: the bridge
+/// share and the drift-aware reflection with the reversed friction's pause; MC: the bridge draws) and the means are
+/// held to `mean_bias` beyond 3 SE.
+void pendulum_against_monte_carlo(bool corrected, std::size_t samples, double mean_bias) {
   auto friction = make_plugin<drillsim::FrictionLaw>(
       "coulomb", {{"static_coefficient", 1.0}, {"kinetic_coefficient", 0.5}, {"stick_tolerance", 0.01}});
   auto pendulum = make_plugin<drillsim::ElementModel>("two_inertia_pendulum", {{"top_inertia", 1.0},
@@ -224,11 +228,14 @@ TEST_CASE("long: transient path integration: the stick-slip pendulum's stick lin
   grid.v_min = 1.0 - 3.0, grid.v_max = 1.0 + 1.0, grid.v_cells = 80;  // v = Omega - bit speed, bit in [-1, 3]
   const std::vector<std::uint64_t> steps = {2, 4, 8, 16, 20, 24, 26};
   std::vector<mc::TransientSnapshot> snaps;
-  REQUIRE(mc::path_integrate_second_order_transient(system, S0, 0.0, grid, tau, {}, steps, snaps));
+  mc::StickLineOptions line_options;
+  line_options.crossings = corrected, line_options.reflection_drift = corrected;
+  REQUIRE(mc::path_integrate_second_order_transient(system, S0, 0.0, grid, tau, {}, steps, snaps, line_options));
 
   mc::StickRule rule;
   REQUIRE(mc::make_stick_rule(system, rule));
-  const std::size_t samples = 2000, n = 2;
+  if (corrected) REQUIRE(mc::set_stick_line_crossings(system, S0, 20261225, 4, rule) == 1);
+  const std::size_t n = 2;
   const double dt = 1e-3;
   std::vector<double> q(n * samples), v(n * samples), xi(samples);
   mc::start_at_rest(system, samples, q.data(), v.data());
@@ -263,8 +270,24 @@ TEST_CASE("long: transient path integration: the stick-slip pendulum's stick lin
     // window grid). Measured: |PI - MC| <= 0.011 rad in the twist, 0.013 rad/s in the bit speed, the same at
     // MC's dt = 2.5e-4 s (so not MC's step); the linear solution without the reversal is the PI's to 4e-4.
     // Bound: 3 SE plus that measured bias rounded up to 0.015.
-    CHECK(std::abs(s.mean_v - mean) < 3.0 * mean_se + 0.015);
-    CHECK(std::abs(s.mean_x - mean_twist) < 3.0 * twist_se + 0.015);
+    CHECK(std::abs(s.mean_v - mean) < 3.0 * mean_se + mean_bias);
+    CHECK(std::abs(s.mean_x - mean_twist) < 3.0 * twist_se + mean_bias);
     CHECK(s.outflow < 1e-5);
   }
+}
+
+}  // namespace
+
+TEST_CASE("long: transient path integration: the stick-slip pendulum's stick line against monte_carlo's Heun",
+          "[models][long]") {
+  pendulum_against_monte_carlo(false, 2000, 0.015);
+}
+
+// The same with the stick-line corrections on in both methods (docs/path-integration.md sections 2.1, 6.4 and 9),
+// 4000 samples: the PI's stick probability at 6.37 s moves 0.4385 -> 0.4680 with them, the MC's 0.453 -> 0.464
+// (+- 0.008); measured |PI - MC| 0.004 there, and the means' largest difference 0.003 rad (the twist at 1.96 s,
+// 2.9 SE), so the release bias the uncorrected comparison allows (0.015) shrinks to a bound of 0.005.
+TEST_CASE("long: transient path integration: the pendulum's stick line with crossings in both methods",
+          "[models][long]") {
+  pendulum_against_monte_carlo(true, 4000, 0.005);
 }
