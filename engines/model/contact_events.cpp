@@ -239,6 +239,19 @@ bool touched_band(const StickRule& rule, std::size_t k, const stick_slip::Contac
   return u < std::exp(-exponent);
 }
 
+/// Whether an unarmed slipping contact (just left stick, or passed the band because the contact could not hold it)
+/// with speeds s0 = max(0, d u0), s1 = d u1 along its slip direction d is a candidate for the reflection at u = 0
+/// (docs/path-integration.md section 2.2): the bridge from s0 to s1 may reach 0 (exponent 2 s0 s1 / (G dt) <= 40).
+bool may_reach_zero(const StickRule& rule, std::size_t k, const stick_slip::ContactBlock& contact, std::size_t i,
+                    double u0, double u1, double dt) noexcept {
+  if (rule.crossing_diffusion.empty() || contact.armed(i)) return false;
+  const double variance = rule.crossing_diffusion[k] * dt;
+  if (!(variance > 0.0)) return false;
+  const double d = contact.direction(i);
+  const double s0 = std::max(0.0, d * u0), s1 = d * u1;
+  return !(s1 > 0.0 && 2.0 * s0 * s1 > 40.0 * variance);
+}
+
 /// The rates step_with_stick hands the stepper: the model's, corrected for per-sample friction, with the drive torque,
 /// and the stick rule between the stages: at the step's start (stage 0) the holding torque decides whether each
 /// sticking contact still holds (eq 4.23; held: a_c = 0, leaving: the kinetic friction at 0+ in the new direction),
@@ -327,6 +340,74 @@ class StickRates final : public StochasticRates {
   double drive_inverse_mass_ = 0.0;
 };
 
+/// The reversal at u = 0 where the contact cannot hold (docs/path-integration.md section 2.2, the chapter solver's
+/// reflect_at_zero). For each candidate of may_reach_zero, `block.scratch_a` holding the rates at the step's end with
+/// the candidates on the ground speed: if the contact cannot hold there (|r| > s, eq 4.21) and the friction reversed
+/// below u = 0 (eq 4.8) pushes the path back (drift b of s = d u below the line > 0), then b >> sqrt(G / dt) at the
+/// step's scale and u = 0 reflects: testing the sign at the step's ends only misses the excursions inside it, an
+/// O(sqrt(dt)) error. The step becomes the Skorokhod reflection of the Brownian bridge from s0 to s1 (frozen drift,
+/// as in touched_band): the bridge's minimum m, drawn exactly from P(m < y) = exp(-2 (s0 - y)(s1 - y) / (G dt)) by
+/// the second uniform of the crossing key (seed, stream, sample, step) (the first is the band draw of an armed
+/// contact), gives the push L = max(0, -m) and the end s1 + L. The finite b delivers L below the line in a time
+/// L / b during which the forward drift mu of s is missing (a pause at the line): the end is s1 + L - mu L / b.
+/// The displacement keeps the stepper's end: x' = ground speed at the line either way, so the pause and the push
+/// move it by O(L dt) on these steps only. Where the contact can hold, or b <= 0 (the reversed friction does not
+/// push back: a real back rotation), the step is as without crossings (the located reversal at the step's end).
+Status reflect_at_zero(const ModelSystem& s, const StickRule& rule, std::size_t B, double time, double dt,
+                       const double* q, double* v, const StickRates& rates, const std::vector<std::uint8_t>& reflect,
+                       StickBlock& block, Workspace& w, std::uint64_t step) {
+  const std::size_t values = s.dofs * B;
+  // The drifts of the sliding speed just off the line on either side (eq 4.22 without the noise): forward, friction
+  // against the slip direction d; reversed, friction along it.
+  std::vector<double> forward_v(block.scratch_v), reversed_v(block.scratch_v), forward_a(values), reversed_a(values);
+  for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+    const ContactPoint& c = s.contacts[k];
+    const double just_off_line = 1e-12 * (1.0 + std::abs(c.ground_speed));
+    for (std::size_t i = 0; i < B; ++i) {
+      if (reflect[k * B + i] == 0) continue;
+      const double d = block.contacts[k].direction(i);
+      forward_v[c.dof * B + i] = c.ground_speed + d * just_off_line;
+      reversed_v[c.dof * B + i] = c.ground_speed - d * just_off_line;
+    }
+  }
+  DRILLSIM_TRY(model_mc::rates(s, B, time + dt, q, forward_v.data(), nullptr, forward_a.data(), w));
+  correct_sample_friction(s, rule, B, forward_v.data(), forward_a.data(), block);
+  rates.add_drive(forward_a.data());
+  DRILLSIM_TRY(model_mc::rates(s, B, time + dt, q, reversed_v.data(), nullptr, reversed_a.data(), w));
+  correct_sample_friction(s, rule, B, reversed_v.data(), reversed_a.data(), block);
+  rates.add_drive(reversed_a.data());
+  for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+    const ContactPoint& c = s.contacts[k];
+    stick_slip::ContactBlock& contact = block.contacts[k];
+    for (std::size_t i = 0; i < B; ++i) {
+      if (reflect[k * B + i] == 0) continue;
+      const std::size_t at = c.dof * B + i;
+      const double d = contact.direction(i);
+      const double u0 = block.old_v[at] - c.ground_speed, u1 = v[at] - c.ground_speed;
+      const double capacity = !block.capacity.empty() ? block.capacity[k * B + i] : rule.capacity[k];
+      const double r = rule.mass[k] * block.scratch_a[at];
+      const double mu = d * forward_a[at], b = d * reversed_a[at];
+      if (stick_slip::holds(r, capacity) || !(b > 0.0)) {  // as without the crossings
+        if (block.leaving[k * B + i] == 0 && contact.locate_slip(i, u0, u1).event == stick_slip::Event::reverse)
+          contact.reverse(i);
+        contact.track(i, u1);
+        continue;
+      }
+      const double s0 = std::max(0.0, d * u0), s1 = d * u1;  // s0 clamped: a contact that has just left starts on 0
+      const double variance = rule.crossing_diffusion[k] * dt;
+      const double uniform = uniforms({rule.crossing_seed, rule.crossing_stream, block.first_sample + i, step})[1];
+      const double minimum = 0.5 * (s0 + s1 - std::sqrt((s1 - s0) * (s1 - s0) - 2.0 * variance * std::log(uniform)));
+      if (minimum < 0.0) {
+        const double push = -minimum;  // L (Skorokhod)
+        const double s_end = std::max(0.0, s1 + push - mu * push / b);
+        v[at] = c.ground_speed + d * s_end;
+      }  // else the bridge stayed above 0: the free end, whatever the sign of its smooth part
+      contact.track(i, v[at] - c.ground_speed);
+    }
+  }
+  return Status::ok();
+}
+
 }  // namespace
 
 Status step_with_stick(const ModelSystem& s, const StickRule& rule, const StochasticStepper& stepper, std::size_t B,
@@ -345,6 +426,8 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, const Stocha
     bool any_band = false;
     block.scratch_v.assign(v, v + values);
     std::vector<stick_slip::Located> band(contacts * B);
+    std::vector<std::uint8_t> reflect(contacts * B, 0);  // the reflection at u = 0 may apply (section 2.2)
+    bool any_reflect = false;
     std::fill(block.bridged.begin(), block.bridged.end(), std::uint8_t{0});
     for (std::size_t k = 0; k < contacts; ++k) {
       const ContactPoint& c = s.contacts[k];
@@ -352,6 +435,13 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, const Stocha
       for (std::size_t i = 0; i < B; ++i) {
         if (contact.sticking(i)) continue;
         const double u0 = block.old_v[c.dof * B + i] - c.ground_speed, u1 = v[c.dof * B + i] - c.ground_speed;
+        if (xi != nullptr && may_reach_zero(rule, k, contact, i, u0, u1, dt)) {
+          // Decided below, once the holding torque and the drifts at u = 0 are known.
+          reflect[k * B + i] = 1;
+          block.scratch_v[c.dof * B + i] = c.ground_speed;
+          any_reflect = true;
+          continue;
+        }
         if (block.leaving[k * B + i] != 0) {
           contact.track(i, u1);
           continue;
@@ -377,11 +467,12 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, const Stocha
         contact.track(i, u1);
       }
     }
-    if (!any_band) return Status::ok();
+    if (!any_band && !any_reflect) return Status::ok();
     // The holding torque at the step's end with the candidates moved onto the ground speed (no friction, no noise).
     block.scratch_a.resize(values);
     DRILLSIM_TRY(model_mc::rates(s, B, time + dt, q, block.scratch_v.data(), nullptr, block.scratch_a.data(), w));
     rates.add_drive(block.scratch_a.data());
+    if (any_reflect) DRILLSIM_TRY(reflect_at_zero(s, rule, B, time, dt, q, v, rates, reflect, block, w, step));
     for (std::size_t k = 0; k < contacts; ++k) {
       const ContactPoint& c = s.contacts[k];
       stick_slip::ContactBlock& contact = block.contacts[k];

@@ -1,0 +1,154 @@
+// [models] monte_carlo's reflection at u = 0 where the contact cannot hold (engines/model/contact_events.cpp,
+// reflect_at_zero; docs/path-integration.md section 2.2, eqs 4.8, 4.21), on one Euler-Maruyama step of the rigid
+// rotor J w' = T0 - F_N r mu_k sgn w + xi whose contact cannot hold (T0 > F_N r mu_s). In slip forwards the speed is
+// a Brownian motion with the constant drift mu = (T0 - F_N r mu_k) / J and diffusion G (Euler-Maruyama's step end is
+// exactly that), and below u = 0 the reversed friction pushes it back with b = (T0 + F_N r mu_k) / J. The scheme's
+// end is max(0, s1 + L (1 - mu / b)), L = max(0, -min): its mean is a quadrature of the joint law of the end and the
+// minimum of a drifted Brownian motion (the reflection principle), checked itself at mu / b = 0 against the closed form
+// of the reflected Brownian motion with drift, P(R_h <= y) = Phi((y - s0 - mu h) / s) - e^{2 mu y / G}
+// Phi((-y - s0 - mu h) / s), s = sqrt(G h).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <drillsim/random.hpp>
+#include <drillsim/sdk.hpp>
+#include <vector>
+
+#include "engines/model/contact_events.hpp"
+#include "engines/model/model_system.hpp"
+#include "support/plugin_fixture.hpp"
+
+namespace {
+
+namespace mc = drillsim::model_mc;
+constexpr double reflection_pi = 3.141592653589793238462643383279502884;
+
+// J = 2 kg m^2, T0 = 0.8 N m, F_N r = 1 N m, mu_s = 0.6 (capacity 0.6 N m < T0: cannot hold), mu_k = 0.5:
+// mu = 0.15 rad/s^2, b = 0.65 rad/s^2; G = 0.25 rad^2/s^3, dt = 0.01 s: sqrt(G dt) = 0.05 rad/s, e = 0.01 rad/s.
+constexpr double reflection_inertia = 2.0, reflection_torque = 0.8, reflection_tolerance = 0.01, reflection_G = 0.25;
+constexpr double reflection_dt = 0.01, reflection_mu = 0.15, reflection_b = 0.65;
+
+double reflection_phi(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+/// Simpson's rule of f over [a, b] with n (even) intervals.
+template <class F>
+double reflection_simpson(F f, double a, double b, int n) {
+  const double h = (b - a) / n;
+  double sum = f(a) + f(b);
+  for (int j = 1; j < n; ++j) sum += (j % 2 == 1 ? 4.0 : 2.0) * f(a + j * h);
+  return sum * h / 3.0;
+}
+
+/// E[max(0, s1 + c L)] for the Brownian motion with drift mu and diffusion G from s0 over h: s1 ~ N(s0 + mu h, G h)
+/// and, given s1, P(L > l) = exp(-2 (s0 + l)(s1 + l) / (G h)) for l >= max(0, -s1); so E[. | s1] = max(0, s1) +
+/// c int_{l0}^inf P(L > l) dl, l0 = max(0, -s1 / c), a Gaussian integral in l.
+double reflection_scheme_mean(double s0, double c) {
+  const double h = reflection_dt, variance = reflection_G * h, s = std::sqrt(variance), mean = s0 + reflection_mu * h;
+  const double k = 2.0 / variance;
+  const auto given_end = [&](double s1) {
+    const double l0 = std::max(0.0, -s1 / c), a = 0.5 * (s0 + s1);
+    const double tail = 0.5 * std::sqrt(reflection_pi / k) * std::exp(k * (s1 - s0) * (s1 - s0) / 4.0) *
+                        std::erfc(std::sqrt(k) * (l0 + a));
+    const double density = std::exp(-0.5 * (s1 - mean) * (s1 - mean) / variance) / (s * std::sqrt(2.0 * reflection_pi));
+    return density * (std::max(0.0, s1) + c * tail);
+  };
+  return reflection_simpson(given_end, mean - 10.0 * s, mean + 10.0 * s, 4000);
+}
+
+/// E[R_h] of the reflected Brownian motion with drift from s0, from its distribution function.
+double reflected_mean_closed_form(double s0) {
+  const double h = reflection_dt, s = std::sqrt(reflection_G * h), m = s0 + reflection_mu * h;
+  const auto above = [&](double y) {
+    return 1.0 - (reflection_phi((y - m) / s) -
+                  std::exp(2.0 * reflection_mu * y / reflection_G) * reflection_phi((-y - m) / s));
+  };
+  return reflection_simpson(above, 0.0, m + 12.0 * s, 4000);
+}
+
+/// The end speeds of one step of `samples` samples from w0 (0: stuck, leaves in the step), in blocks of `block`.
+std::vector<double> reflection_one_step(double w0, std::size_t samples, std::size_t block, bool crossings,
+                                        mc::Scheme scheme = mc::Scheme::euler_maruyama) {
+  auto friction = drillsim::test::make_plugin<drillsim::FrictionLaw>(
+      "coulomb",
+      {{"static_coefficient", 0.6}, {"kinetic_coefficient", 0.5}, {"stick_tolerance", reflection_tolerance}});
+  auto rotor =
+      drillsim::test::make_plugin<drillsim::ElementModel>("rigid_rotor", {{"inertia", reflection_inertia},
+                                                                          {"damping", 0.0},
+                                                                          {"applied_torque", reflection_torque},
+                                                                          {"normal_force", 1.0}});
+  mc::ModelSystem system;
+  REQUIRE(mc::make_system(*rotor, friction.get(), system));
+  mc::StickRule rule;
+  REQUIRE(mc::make_stick_rule(system, rule));
+  const double S0 = reflection_G * reflection_inertia * reflection_inertia / (2.0 * reflection_pi);
+  const std::uint64_t seed = 20261225, noise_stream = 5, crossing_stream = 6;
+  if (crossings) REQUIRE(mc::set_stick_line_crossings(system, S0, seed, crossing_stream, rule) == 1);
+  const double amplitude = std::sqrt(2.0 * reflection_pi * S0 / reflection_dt);  // xi = sqrt(2 pi S0 / dt) U
+  std::vector<double> out;
+  for (std::size_t first = 0; first < samples; first += block) {
+    const std::size_t count = std::min(block, samples - first);
+    std::vector<double> v(count, w0), xi(count);
+    mc::StickBlock sticks;
+    mc::start_stick(system, rule, count, v.data(), 4, sticks);
+    sticks.first_sample = first;
+    drillsim::standard_normals_across_samples({seed, noise_stream, first, 0}, count, xi.data());
+    for (double& value : xi) value *= amplitude;
+    mc::Workspace work;
+    REQUIRE(mc::step_with_stick(system, rule, mc::builtin_stepper(scheme), count, 0.0, reflection_dt, nullptr, v.data(),
+                                xi.data(), {}, sticks, work, 0));
+    for (std::size_t i = 0; i < count; ++i) {
+      REQUIRE_FALSE(sticks.contacts[0].sticking(i));
+      out.push_back(v[i]);
+    }
+  }
+  return out;
+}
+
+struct ReflectionMoments {
+  double mean = 0.0, se = 0.0;
+};
+
+ReflectionMoments reflection_moments(const std::vector<double>& values) {
+  double sum = 0.0, squares = 0.0;
+  for (double value : values) sum += value;
+  const double n = static_cast<double>(values.size()), mean = sum / n;
+  for (double value : values) squares += (value - mean) * (value - mean);
+  return {mean, std::sqrt(squares / (n - 1.0) / n)};
+}
+
+}  // namespace
+
+// 200,000 samples, k = 4 se. From stuck (s0 = 0, the leave) and from an unarmed slip inside the band (s0 = 0.005
+// rad/s): without the pause the mean is 0.23 E[L] (about 100 se) higher, without the reflection (the free end) about
+// 500 se lower.
+TEST_CASE("monte_carlo reflection at u = 0: one step's mean end speed against the reflected Brownian motion",
+          "[models]") {
+  const double c = 1.0 - reflection_mu / reflection_b;
+  for (const double s0 : {0.0, 0.005}) {
+    const double pure = reflection_scheme_mean(s0, 1.0), closed = reflected_mean_closed_form(s0);
+    INFO("s0 = " << s0 << ": E[s1 + L] by quadrature " << pure << ", closed form " << closed);
+    CHECK(std::abs(pure - closed) < 1e-9);
+    const double expected = reflection_scheme_mean(s0, c);
+    const ReflectionMoments with = reflection_moments(reflection_one_step(s0, 200000, 200000, true));
+    const ReflectionMoments without = reflection_moments(reflection_one_step(s0, 200000, 200000, false));
+    const ReflectionMoments heun = reflection_moments(reflection_one_step(s0, 200000, 200000, true, mc::Scheme::heun));
+    INFO("scheme mean " << expected << " (pure reflection " << pure << "), Monte Carlo " << with.mean << " +- "
+                        << with.se << " (z = " << (with.mean - expected) / with.se << "); without crossings "
+                        << without.mean << "; stochastic Heun " << heun.mean
+                        << " (z = " << (heun.mean - expected) / heun.se << ")");
+    CHECK(std::abs(with.mean - expected) < 4.0 * with.se);
+    CHECK(std::abs(without.mean - expected) > 40.0 * with.se);
+    WARN("s0 = " << s0 << ": expected " << expected << ", MC " << with.mean << " z " << (with.mean - expected) / with.se
+                 << ", heun z " << (heun.mean - expected) / heun.se << ", without " << without.mean);
+  }
+}
+
+TEST_CASE("monte_carlo reflection at u = 0: the draws do not depend on the block split", "[models]") {
+  const std::vector<double> whole = reflection_one_step(0.0, 2000, 2000, true),
+                            sevens = reflection_one_step(0.0, 2000, 7, true);
+  CHECK(whole == sevens);
+  const std::vector<double> free_end = reflection_one_step(0.0, 2000, 2000, false);
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < whole.size(); ++i) changed += whole[i] != free_end[i] ? 1 : 0;
+  CHECK(changed > 1000);  // most paths from the line reach it again: the test sees the reflection
+}
