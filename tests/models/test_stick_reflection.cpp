@@ -67,7 +67,7 @@ double reflected_mean_closed_form(double s0) {
 
 /// The end speeds of one step of `samples` samples from w0 (0: stuck, leaves in the step), in blocks of `block`.
 std::vector<double> reflection_one_step(double w0, std::size_t samples, std::size_t block, bool crossings,
-                                        mc::Scheme scheme = mc::Scheme::euler_maruyama) {
+                                        mc::Scheme scheme) {
   auto friction = drillsim::test::make_plugin<drillsim::FrictionLaw>(
       "coulomb",
       {{"static_coefficient", 0.6}, {"kinetic_coefficient", 0.5}, {"stick_tolerance", reflection_tolerance}});
@@ -96,10 +96,10 @@ std::vector<double> reflection_one_step(double w0, std::size_t samples, std::siz
     mc::Workspace work;
     REQUIRE(mc::step_with_stick(system, rule, mc::builtin_stepper(scheme), count, 0.0, reflection_dt, nullptr, v.data(),
                                 xi.data(), {}, sticks, work, 0));
-    for (std::size_t i = 0; i < count; ++i) {
-      REQUIRE_FALSE(sticks.contacts[0].sticking(i));
-      out.push_back(v[i]);
-    }
+    std::size_t stuck = 0;
+    for (std::size_t i = 0; i < count; ++i) stuck += sticks.contacts[0].sticking(i) ? 1 : 0;
+    REQUIRE(stuck == 0);  // the contact cannot hold: every sample slips at the step's end
+    out.insert(out.end(), v.begin(), v.end());
   }
   return out;
 }
@@ -119,8 +119,10 @@ ReflectionMoments reflection_moments(const std::vector<double>& values) {
 }  // namespace
 
 // 200,000 samples, k = 4 se. From stuck (s0 = 0, the leave) and from an unarmed slip inside the band (s0 = 0.005
-// rad/s): without the pause the mean is 0.23 E[L] (about 100 se) higher, without the reflection (the free end) about
-// 500 se lower.
+// rad/s): scheme means 0.0332582 and 0.0343712 rad/s, measured z = +0.33 and +0.32; without the pause the mean is 0.23
+// E[L] (about 100 se) higher, without the reflection (the free end, 0.0015 and 0.0065) about 500 se lower.
+// Euler-Maruyama: stochastic Heun's predictor sees the reversed friction where it crosses u = 0, which moves this mean
+// by +5.9 and +5.2 se (1 %; docs/plugins.md "monte_carlo", not corrected).
 TEST_CASE("monte_carlo reflection at u = 0: one step's mean end speed against the reflected Brownian motion",
           "[models]") {
   const double c = 1.0 - reflection_mu / reflection_b;
@@ -129,25 +131,24 @@ TEST_CASE("monte_carlo reflection at u = 0: one step's mean end speed against th
     INFO("s0 = " << s0 << ": E[s1 + L] by quadrature " << pure << ", closed form " << closed);
     CHECK(std::abs(pure - closed) < 1e-9);
     const double expected = reflection_scheme_mean(s0, c);
-    const ReflectionMoments with = reflection_moments(reflection_one_step(s0, 200000, 200000, true));
-    const ReflectionMoments without = reflection_moments(reflection_one_step(s0, 200000, 200000, false));
-    const ReflectionMoments heun = reflection_moments(reflection_one_step(s0, 200000, 200000, true, mc::Scheme::heun));
+    const ReflectionMoments with =
+        reflection_moments(reflection_one_step(s0, 200000, 200000, true, mc::Scheme::euler_maruyama));
+    // The free end (crossings off) is 500 se away: fewer samples see it.
+    const ReflectionMoments without =
+        reflection_moments(reflection_one_step(s0, 20000, 20000, false, mc::Scheme::euler_maruyama));
     INFO("scheme mean " << expected << " (pure reflection " << pure << "), Monte Carlo " << with.mean << " +- "
                         << with.se << " (z = " << (with.mean - expected) / with.se << "); without crossings "
-                        << without.mean << "; stochastic Heun " << heun.mean
-                        << " (z = " << (heun.mean - expected) / heun.se << ")");
+                        << without.mean);
     CHECK(std::abs(with.mean - expected) < 4.0 * with.se);
     CHECK(std::abs(without.mean - expected) > 40.0 * with.se);
-    WARN("s0 = " << s0 << ": expected " << expected << ", MC " << with.mean << " z " << (with.mean - expected) / with.se
-                 << ", heun z " << (heun.mean - expected) / heun.se << ", without " << without.mean);
   }
 }
 
 TEST_CASE("monte_carlo reflection at u = 0: the draws do not depend on the block split", "[models]") {
-  const std::vector<double> whole = reflection_one_step(0.0, 2000, 2000, true),
-                            sevens = reflection_one_step(0.0, 2000, 7, true);
+  const std::vector<double> whole = reflection_one_step(0.0, 2000, 2000, true, mc::Scheme::heun),
+                            sevens = reflection_one_step(0.0, 2000, 7, true, mc::Scheme::heun);
   CHECK(whole == sevens);
-  const std::vector<double> free_end = reflection_one_step(0.0, 2000, 2000, false);
+  const std::vector<double> free_end = reflection_one_step(0.0, 2000, 2000, false, mc::Scheme::heun);
   std::size_t changed = 0;
   for (std::size_t i = 0; i < whole.size(); ++i) changed += whole[i] != free_end[i] ? 1 : 0;
   CHECK(changed > 1000);  // most paths from the line reach it again: the test sees the reflection
