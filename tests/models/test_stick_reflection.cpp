@@ -119,8 +119,8 @@ ReflectionMoments reflection_moments(const std::vector<double>& values) {
 }  // namespace
 
 // 200,000 samples, k = 4 se. From stuck (s0 = 0, the leave) and from an unarmed slip inside the band (s0 = 0.005
-// rad/s): scheme means 0.0332582 and 0.0343712 rad/s, measured z = +0.33 and +0.32; without the pause the mean is 0.23
-// E[L] (about 100 se) higher, without the reflection (the free end, 0.0015 and 0.0065) about 500 se lower.
+// rad/s): scheme means 0.0332582 and 0.0343712 rad/s, measured z = +0.33 and +0.32; mutations: without the pause (0.23
+// E[L] higher) z = +109 and +95, without the reflection (the free end, near 0.0015 and 0.0065) z = -283 and -249.
 // Euler-Maruyama: stochastic Heun's predictor sees the reversed friction where it crosses u = 0, which moves this mean
 // by +5.9 and +5.2 se (1 %; docs/plugins.md "monte_carlo", not corrected).
 TEST_CASE("monte_carlo reflection at u = 0: one step's mean end speed against the reflected Brownian motion",
@@ -133,7 +133,7 @@ TEST_CASE("monte_carlo reflection at u = 0: one step's mean end speed against th
     const double expected = reflection_scheme_mean(s0, c);
     const ReflectionMoments with =
         reflection_moments(reflection_one_step(s0, 200000, 200000, true, mc::Scheme::euler_maruyama));
-    // The free end (crossings off) is 500 se away: fewer samples see it.
+    // The free end (crossings off) is 250 se away: fewer samples see it.
     const ReflectionMoments without =
         reflection_moments(reflection_one_step(s0, 20000, 20000, false, mc::Scheme::euler_maruyama));
     INFO("scheme mean " << expected << " (pure reflection " << pure << "), Monte Carlo " << with.mean << " +- "
