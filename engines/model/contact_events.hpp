@@ -49,7 +49,9 @@ Status make_stick_rule(const ModelSystem& system, StickRule& rule);
 /// spectral density S0 (N^2 m^2 s on a rotation) at the model's excitation DOF: an armed slipping contact whose
 /// sliding speed stays beyond the band at both ends of a step, at distances d0 and d1 from it, touched it in between
 /// with the Brownian-bridge probability exp(-2 d0 d1 / (G dt)), drawn from one uniform of (seed, stream, sample,
-/// step). Returns how many contacts have G > 0 (none: S0 = 0, or the noise acts on another DOF).
+/// step). It also turns on the reflection at u = 0 of an unarmed slipping contact that cannot hold (section 2.2,
+/// eqs 4.8, 4.21): the bridge minimum from the second uniform of that key, the end s1 + L - mu L / b. Returns how many
+/// contacts have G > 0 (none: S0 = 0, or the noise acts on another DOF).
 std::size_t set_stick_line_crossings(const ModelSystem& system, double spectral_density, std::uint64_t seed,
                                      std::uint64_t stream, StickRule& rule);
 

@@ -29,7 +29,9 @@ chapter_base_case chapter_random.toml $'\n[random.static_friction]\nplugin = "ga
 # "monte_carlo"; the config turns monte_carlo's on). k = 3.5 combined SE for each of the 14 x 5 statistics: 70 of
 # them, so a family-wise false alarm below 70 x 4.7e-4 = 3 % (Bonferroni) if both estimate the same values; a shift of the marks
 # by one step (0.5 ms) moves mean x' at t4..t8 by about 2 SE and is not what this catches, a wrong start state or
-# spacing (tens of SE at t2..t13) is.
+# spacing (tens of SE at t2..t13) is. Both crossings include the reflection at u = 0 where the contact cannot hold
+# (docs/path-integration.md 2.2): measured largest z 2.19 (deterministic mu1; its t2 mean twist z = 2.05, 2.96 before
+# monte_carlo had the reflection) and 1.84 (random mu1).
 against_chapter() {  # against_chapter CHAPTER_CONFIG CASE NAME
   run "$1" chapter --set solver.samples=2000 --set random.kinetic_friction.S0=0.0002 --set solver.stick_line_crossings=true \
     --set solver.time_step=0.0005 --set solver.cycles=1 --set 'output.writers=["csv"]'
