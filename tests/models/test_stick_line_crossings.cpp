@@ -8,18 +8,13 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
-#include <drillsim/random.hpp>
-#include <drillsim/sdk.hpp>
 #include <vector>
 
-#include "engines/model/contact_events.hpp"
-#include "engines/model/model_system.hpp"
-#include "support/plugin_fixture.hpp"
+#include "models/rigid_rotor_step.hpp"
 
 namespace {
 
 namespace mc = drillsim::model_mc;
-constexpr double crossing_pi = 3.141592653589793238462643383279502884;
 
 double crossing_phi(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 
@@ -29,44 +24,17 @@ double crossing_phi(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 constexpr double crossing_inertia = 2.0, crossing_drift = -0.2, crossing_tolerance = 0.01, crossing_G = 0.25;
 constexpr double crossing_dt = 0.01, crossing_start = crossing_tolerance + 0.05;  // w0: d0 = 0.05 from the band
 
-struct CrossingRun {
-  std::vector<std::uint8_t> stuck;
-  std::uint64_t bridge_entries = 0;
-};
+using CrossingRun = drillsim::test::RigidRotorRun;
 
 /// One step of `samples` samples from w0 = crossing_start, in blocks of `block` samples.
 CrossingRun crossing_one_step(std::size_t samples, std::size_t block, bool crossings) {
-  auto friction = drillsim::test::make_plugin<drillsim::FrictionLaw>(
-      "coulomb", {{"static_coefficient", 0.6}, {"kinetic_coefficient", 0.5}, {"stick_tolerance", crossing_tolerance}});
-  auto rotor = drillsim::test::make_plugin<drillsim::ElementModel>(
-      "rigid_rotor", {{"inertia", crossing_inertia}, {"damping", 0.0}, {"applied_torque", 0.1}, {"normal_force", 1.0}});
-  mc::ModelSystem system;
-  REQUIRE(mc::make_system(*rotor, friction.get(), system));
-  mc::StickRule rule;
-  REQUIRE(mc::make_stick_rule(system, rule));
-  const double S0 = crossing_G * crossing_inertia * crossing_inertia / (2.0 * crossing_pi);
-  const std::uint64_t seed = 20261225, noise_stream = 3, crossing_stream = 4;
-  if (crossings) REQUIRE(mc::set_stick_line_crossings(system, S0, seed, crossing_stream, rule) == 1);
-  REQUIRE((crossings ? rule.crossing_diffusion.at(0) : crossing_G) == Approx(crossing_G).epsilon(1e-14));
-  CrossingRun out;
-  const double amplitude = std::sqrt(2.0 * crossing_pi * S0 / crossing_dt);  // xi = sqrt(2 pi S0 / dt) U
-  for (std::size_t first = 0; first < samples; first += block) {
-    const std::size_t count = std::min(block, samples - first);
-    std::vector<double> v(count, crossing_start), xi(count);
-    mc::StickBlock sticks;
-    mc::start_stick(system, rule, count, v.data(), 4, sticks);
-    sticks.first_sample = first;
-    drillsim::standard_normals_across_samples({seed, noise_stream, first, 0}, count, xi.data());
-    for (double& value : xi) value *= amplitude;
-    mc::Workspace work;
-    REQUIRE(mc::step_with_stick(system, rule, mc::builtin_stepper(mc::Scheme::heun), count, 0.0, crossing_dt, nullptr,
-                                v.data(), xi.data(), {}, sticks, work, 0));
-    for (std::size_t i = 0; i < count; ++i) {
-      out.stuck.push_back(sticks.contacts[0].sticking(i) ? 1 : 0);
-      out.bridge_entries += sticks.crossing_entries[i];
-    }
-  }
-  return out;
+  const drillsim::test::RigidRotorStep step{.inertia = crossing_inertia,
+                                            .tolerance = crossing_tolerance,
+                                            .diffusion = crossing_G,
+                                            .dt = crossing_dt,
+                                            .start_speed = crossing_start,
+                                            .crossings = crossings};
+  return drillsim::test::rigid_rotor_step(step, samples, block);
 }
 
 }  // namespace

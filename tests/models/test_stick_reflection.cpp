@@ -10,13 +10,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
-#include <drillsim/random.hpp>
-#include <drillsim/sdk.hpp>
 #include <vector>
 
-#include "engines/model/contact_events.hpp"
-#include "engines/model/model_system.hpp"
-#include "support/plugin_fixture.hpp"
+#include "models/rigid_rotor_step.hpp"
 
 namespace {
 
@@ -68,40 +64,23 @@ double reflected_mean_closed_form(double s0) {
 /// The end speeds of one step of `samples` samples from w0 (0: stuck, leaves in the step), in blocks of `block`.
 std::vector<double> reflection_one_step(double w0, std::size_t samples, std::size_t block, bool crossings,
                                         mc::Scheme scheme) {
-  auto friction = drillsim::test::make_plugin<drillsim::FrictionLaw>(
-      "coulomb",
-      {{"static_coefficient", 0.6}, {"kinetic_coefficient", 0.5}, {"stick_tolerance", reflection_tolerance}});
-  auto rotor =
-      drillsim::test::make_plugin<drillsim::ElementModel>("rigid_rotor", {{"inertia", reflection_inertia},
-                                                                          {"damping", 0.0},
-                                                                          {"applied_torque", reflection_torque},
-                                                                          {"normal_force", 1.0}});
-  mc::ModelSystem system;
-  REQUIRE(mc::make_system(*rotor, friction.get(), system));
-  mc::StickRule rule;
-  REQUIRE(mc::make_stick_rule(system, rule));
-  const double S0 = reflection_G * reflection_inertia * reflection_inertia / (2.0 * reflection_pi);
-  const std::uint64_t seed = 20261225, noise_stream = 5, crossing_stream = 6;
-  if (crossings) REQUIRE(mc::set_stick_line_crossings(system, S0, seed, crossing_stream, rule) == 1);
-  const double amplitude = std::sqrt(2.0 * reflection_pi * S0 / reflection_dt);  // xi = sqrt(2 pi S0 / dt) U
-  std::vector<double> out;
-  for (std::size_t first = 0; first < samples; first += block) {
-    const std::size_t count = std::min(block, samples - first);
-    std::vector<double> v(count, w0), xi(count);
-    mc::StickBlock sticks;
-    mc::start_stick(system, rule, count, v.data(), 4, sticks);
-    sticks.first_sample = first;
-    drillsim::standard_normals_across_samples({seed, noise_stream, first, 0}, count, xi.data());
-    for (double& value : xi) value *= amplitude;
-    mc::Workspace work;
-    REQUIRE(mc::step_with_stick(system, rule, mc::builtin_stepper(scheme), count, 0.0, reflection_dt, nullptr, v.data(),
-                                xi.data(), {}, sticks, work, 0));
-    std::size_t stuck = 0;
-    for (std::size_t i = 0; i < count; ++i) stuck += sticks.contacts[0].sticking(i) ? 1 : 0;
-    REQUIRE(stuck == 0);  // the contact cannot hold: every sample slips at the step's end
-    out.insert(out.end(), v.begin(), v.end());
-  }
-  return out;
+  // The fields in order: inertia, torque, tolerance, G, dt, start speed, crossings, scheme, seed, streams.
+  const drillsim::test::RigidRotorStep step{reflection_inertia,
+                                            reflection_torque,
+                                            reflection_tolerance,
+                                            reflection_G,
+                                            reflection_dt,
+                                            w0,
+                                            crossings,
+                                            scheme,
+                                            20261225,
+                                            5,
+                                            6};
+  const drillsim::test::RigidRotorRun run = drillsim::test::rigid_rotor_step(step, samples, block);
+  std::size_t stuck = 0;
+  for (std::uint8_t flag : run.stuck) stuck += flag;
+  REQUIRE(stuck == 0);  // the contact cannot hold: every sample slips at the step's end
+  return run.speed;
 }
 
 struct ReflectionMoments {
