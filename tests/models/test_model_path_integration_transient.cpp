@@ -284,9 +284,11 @@ TEST_CASE("long: transient path integration: the stick-slip pendulum's stick lin
 }
 
 // The same with the stick-line corrections on in both methods (docs/path-integration.md sections 2.1, 6.4 and 9),
-// 4000 samples: the PI's stick probability at 6.37 s moves 0.4385 -> 0.4680 with them, the MC's 0.453 -> 0.464
-// (+- 0.008); measured |PI - MC| 0.004 there, and the means' largest difference 0.003 rad (the twist at 1.96 s,
-// 2.9 SE), so the release bias the uncorrected comparison allows (0.015) shrinks to a bound of 0.005.
+// 4000 samples: the PI's stick probability at 6.37 s moves 0.4385 -> 0.4680 with them, the MC's (crossings and the
+// reflection at u = 0) 0.453 -> 0.457 (+- 0.008): 1.4 SE apart. The means' largest difference is the twist at 1.96 s,
+// one slip period after the release: PI 1.5855, MC 1.5780 +- 0.0010 (0.0075 rad, 7 SE; 0.0030 before the MC's
+// reflection at u = 0, whose stochastic-Heun predictor overshoots by ~1 % per reflected step, docs/plugins.md), so
+// the release bias the uncorrected comparison allows (0.015) is bounded here by 0.005 beyond 3 SE.
 TEST_CASE("long: transient path integration: the pendulum's stick line with crossings in both methods",
           "[models][long]") {
   pendulum_against_monte_carlo(true, 4000, 0.005);
