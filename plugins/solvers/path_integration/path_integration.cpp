@@ -95,6 +95,32 @@ struct Output {
   double time = 0.0;  // dimensionless absolute
 };
 
+/// The first-passage (slip-duration) distribution F(t): probability that has entered stick since the leave t1
+/// (entered once: the run refuses to march past the first re-release), after every path-integration step.
+/// Between steps F is taken linear in t: F is known only at the step instants, so a quantile carries an error of
+/// order the step (the chord against the true curve), besides the path integration's own.
+struct FirstPassage {
+  std::vector<double> time, mass;
+  void record(double t, double m) {
+    time.push_back(t);
+    mass.push_back(m);
+  }
+  /// The first t with F(t) = level on the piecewise-linear curve; NaN if it never reaches it.
+  [[nodiscard]] double quantile(double level) const {
+    for (std::size_t k = 1; k < time.size(); ++k)
+      if (mass[k] >= level && mass[k] > mass[k - 1])
+        return time[k - 1] + (level - mass[k - 1]) / (mass[k] - mass[k - 1]) * (time[k] - time[k - 1]);
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  /// start + integral of 1 - F over the recorded times (trapezoids: exact for the piecewise-linear F).
+  [[nodiscard]] double mean_after(double start) const {
+    double mean = start;
+    for (std::size_t k = 1; k < time.size(); ++k)
+      mean += (time[k] - time[k - 1]) * (1.0 - 0.5 * (mass[k] + mass[k - 1]));
+    return mean;
+  }
+};
+
 /// What is written for one output instant.
 struct Snapshot {
   std::vector<double> density, stick_line, marginal_x, marginal_v;
@@ -170,6 +196,14 @@ class PathIntegration final : public drillsim::Solver {
                           "the line, which leaves out what the drift does to the paths that touch it (eqs 4.8, "
                           "4.21, 4.22, docs/path-integration.md 6.4)")
             .otherwise(true),
+        real("first_passage_end", "s",
+             "0: off; t > 0: march on to t after the leave t1 (past t13 if need be) and report the first-passage "
+             "(slip-duration) distribution from the mass entered into stick after every step: pi.slip_duration_s "
+             "p10, p50, p90 (and the mean if at most 1e-3 has not entered by then); refused if the distribution has "
+             "not reached 0.9 by t or if entered mass would be released again before t (docs/path-integration.md "
+             "6.6)")
+            .at_least(0.0)
+            .otherwise(0.0),
         real("max_outside", "1",
              "probability that may leave the grid (cumulative) before the run fails naming the bound to widen "
              "(1: never fails, e.g. for a grid that covers only the first marked points)")
@@ -529,13 +563,20 @@ class PathIntegration final : public drillsim::Solver {
       snap.outside = state.outflow();
       snap.moments = state.total_moments();
     };
-    const double end_time = outputs[order.back()].time;
+    // First passage (slip duration): the curve F(t) of the mass that has entered stick since the leave t1.
+    const double passage_seconds = p_.real("first_passage_end");
+    const bool passage = passage_seconds > 0.0;
+    const double passage_end = t1 + passage_seconds / system.time_scale;
+    FirstPassage curve;
+    curve.record(t1, 0.0);  // at t1 everything leaves: nothing has entered yet
+    const double end_time = std::max(outputs[order.back()].time, passage ? passage_end : t0);
     std::size_t next = 0;
+    auto still_marching = [&] { return next < order.size() || (passage && integrator.time() < end_time - 1e-9 * tau); };
     std::size_t window_fallbacks = 0;  // the release window's (Options::reflection_drift)
     // t0 itself.
     while (next < order.size() && outputs[order[next]].time <= t0 + 1e-12 * delta)
       take(integrator, snapshots[order[next++]]);
-    while (next < order.size()) {
+    while (still_marching()) {
       if (context.stop_requested()) return Status::error(drillsim::StatusCode::cancelled, "path_integration: stopped");
       const double t_now = integrator.time();
       double t_next = t_now + tau;
@@ -551,13 +592,16 @@ class PathIntegration final : public drillsim::Solver {
         }
         ++next;
       }
-      if (next >= order.size()) break;
+      if (!still_marching()) break;
       if (window && std::abs(t_now - t1) <= 1e-9 * delta) {
         // t1 -> t2 in release_substeps steps on the window grid, then its state as point masses on the main grid.
         pi::PathIntegrator fine(slip, *window, line, options, parallel);
         fine.start_points(integrator.state_as_points(), integrator.stuck(), t_now, integrator.outflow());
         const double h = delta / static_cast<double>(release_substeps);
-        for (std::size_t k = 0; k < release_substeps; ++k) fine.step(h);
+        for (std::size_t k = 0; k < release_substeps; ++k) {
+          fine.step(h);
+          curve.record(fine.time(), stuck_total(fine.stuck()));
+        }
         window_fallbacks = fine.reflection_fallbacks();
         const double window_outflow = fine.outflow() - integrator.outflow();
         results.scalar("pi.release_window_outflow", window_outflow);
@@ -568,7 +612,18 @@ class PathIntegration final : public drillsim::Solver {
         continue;
       }
       const double outflow_before = integrator.outflow();
+      // Mass that entered stick after t1 and is released again in this step would leave F(t): the curve is the
+      // first passage only up to the first re-release.
+      if (passage && t_now > t1 + 1e-9 * delta && t_now < passage_end - 1e-9 * tau &&
+          re_released(integrator, t_next - t_now))
+        return Status::invalid_key(
+            "first_passage_end",
+            "mass that entered stick after the leave reaches the release position x0 again by t = " +
+                number((t_next - t1) * system.time_scale) + " s after t1, before first_passage_end = " +
+                number(passage_seconds) + " s (rule: first_passage_end at most " +
+                number((t_now - t1) * system.time_scale) + " s, or the curve would not be the first passage)");
       const pi::StepReport report = integrator.step(t_next - t_now);
+      if (t_now >= t1 - 1e-9 * delta) curve.record(integrator.time(), stuck_total(integrator.stuck()));
       ++step_count;
       const double values[] = {static_cast<double>(step_count),
                                report.time,
@@ -626,6 +681,51 @@ class PathIntegration final : public drillsim::Solver {
     }
     results.table(std::move(balance));
     report(grid, system, outputs, snapshots, results);
+    if (passage) {
+      DRILLSIM_TRY(report_first_passage(curve, t1, system.time_scale, results));
+    }
+    return Status::ok();
+  }
+
+  /// Stuck probability: after t1 every stuck mass entered the line once since the leave.
+  static double stuck_total(const std::vector<pi::StuckMass>& stuck) {
+    double total = 0.0;
+    for (const pi::StuckMass& s : stuck) total += s.mass;
+    return total;
+  }
+
+  /// Whether a step of tau would release stuck mass (it reaches its release position, the engine's rule).
+  static bool re_released(const pi::PathIntegrator& state, double tau) {
+    const pi::StickLine& line = *state.stick_line();
+    for (const pi::StuckMass& s : state.stuck()) {
+      const double release = std::isnan(s.release) ? line.release_position : s.release;
+      if (s.mass > 0.0 && s.x + line.velocity * tau >= release - 1e-12 * std::max(1.0, std::abs(release)))
+        return true;
+    }
+    return false;
+  }
+
+  /// pi.slip_duration_s.p10/p50/p90 (s after t1) from the curve linear between steps, and the mean only when the
+  /// curve has reached 1 - 1e-3; a quantile the curve does not reach by first_passage_end is refused.
+  static Status report_first_passage(const FirstPassage& curve, double t1, double time_scale,
+                                     drillsim::ResultSink& results) {
+    const double reached = curve.mass.back();
+    // The curve runs to first_passage_end or t13, whichever is later.
+    const double end_seconds = (curve.time.back() - t1) * time_scale;
+    results.scalar("pi.slip_duration_s.entered", reached);
+    results.scalar("pi.slip_duration_s.end", end_seconds);
+    results.scalar("pi.slip_duration_s.steps", static_cast<double>(curve.time.size() - 1));
+    for (const auto& [name, level] : {std::pair<const char*, double>{"p10", 0.1}, {"p50", 0.5}, {"p90", 0.9}}) {
+      const double t = curve.quantile(level);
+      if (!std::isfinite(t))
+        return Status::invalid_key("first_passage_end",
+                                   "the first-passage distribution reaches only " + number(reached) + " by " +
+                                       number(end_seconds) + " s after the leave t1, below the " + name +
+                                       " level " + number(level) + ": lengthen first_passage_end");
+      results.scalar(std::string("pi.slip_duration_s.") + name, (t - t1) * time_scale);
+    }
+    // The mean is the integral of 1 - F (exact for F linear between steps); with mass not entered it is truncated.
+    if (1.0 - reached <= 1e-3) results.scalar("pi.slip_duration_s.mean", (curve.mean_after(t1) - t1) * time_scale);
     return Status::ok();
   }
 
