@@ -568,7 +568,9 @@ class PathIntegration final : public drillsim::Solver {
     const bool passage = passage_seconds > 0.0;
     const double passage_end = t1 + passage_seconds / system.time_scale;
     FirstPassage curve;
-    curve.record(t1, 0.0);  // at t1 everything leaves: nothing has entered yet
+    double re_released = 0.0;                   // entered after t1 and released again (counted once in F)
+    constexpr double passage_tolerance = 1e-6;  // the most of it that may be re-released (and might enter twice)
+    curve.record(t1, 0.0);                      // at t1 everything leaves: nothing has entered yet
     const double end_time = std::max(outputs[order.back()].time, passage ? passage_end : t0);
     std::size_t next = 0;
     auto still_marching = [&] { return next < order.size() || (passage && integrator.time() < end_time - 1e-9 * tau); };
@@ -612,18 +614,22 @@ class PathIntegration final : public drillsim::Solver {
         continue;
       }
       const double outflow_before = integrator.outflow();
-      // Mass that entered stick after t1 and is released again in this step would leave F(t): the curve is the
-      // first passage only up to the first re-release.
-      if (passage && t_now > t1 + 1e-9 * delta && t_now < passage_end - 1e-9 * tau &&
-          re_released(integrator, t_next - t_now))
-        return Status::invalid_key(
-            "first_passage_end",
-            "mass that entered stick after the leave reaches the release position x0 again by t = " +
-                number((t_next - t1) * system.time_scale) + " s after t1, before first_passage_end = " +
-                number(passage_seconds) + " s (rule: first_passage_end at most " +
-                number((t_now - t1) * system.time_scale) + " s, or the curve would not be the first passage)");
+      // Mass that entered stick after t1 and is released in this step has passed once: it stays counted in F(t)
+      // (re_released), and whatever of it enters again would be counted twice, so at most passage_tolerance of it
+      // may be re-released before first_passage_end.
+      if (passage && t_now > t1 + 1e-9 * delta) {
+        re_released += releasing_mass(integrator, t_next - t_now);
+        if (re_released > passage_tolerance && t_now < passage_end - 1e-9 * tau)
+          return Status::invalid_key(
+              "first_passage_end",
+              "probability " + number(re_released) + " that entered stick after the leave is released again by t = " +
+                  number((t_next - t1) * system.time_scale) + " s after t1, before first_passage_end = " +
+                  number(passage_seconds) + " s (rule: at most " + number(passage_tolerance) +
+                  " released again, else its second entries would count twice: first_passage_end at most " +
+                  number((t_now - t1) * system.time_scale) + " s)");
+      }
       const pi::StepReport report = integrator.step(t_next - t_now);
-      if (t_now >= t1 - 1e-9 * delta) curve.record(integrator.time(), stuck_total(integrator.stuck()));
+      if (t_now >= t1 - 1e-9 * delta) curve.record(integrator.time(), stuck_total(integrator.stuck()) + re_released);
       ++step_count;
       const double values[] = {static_cast<double>(step_count),
                                report.time,
@@ -682,7 +688,7 @@ class PathIntegration final : public drillsim::Solver {
     results.table(std::move(balance));
     report(grid, system, outputs, snapshots, results);
     if (passage) {
-      DRILLSIM_TRY(report_first_passage(curve, t1, system.time_scale, results));
+      DRILLSIM_TRY(report_first_passage(curve, re_released, t1, system.time_scale, results));
     }
     return Status::ok();
   }
@@ -694,20 +700,20 @@ class PathIntegration final : public drillsim::Solver {
     return total;
   }
 
-  /// Whether a step of tau would release stuck mass (it reaches its release position, the engine's rule).
-  static bool re_released(const pi::PathIntegrator& state, double tau) {
+  /// Stuck mass a step of tau releases (it reaches its release position: the engine's rule).
+  static double releasing_mass(const pi::PathIntegrator& state, double tau) {
     const pi::StickLine& line = *state.stick_line();
+    double released = 0.0;
     for (const pi::StuckMass& s : state.stuck()) {
       const double release = std::isnan(s.release) ? line.release_position : s.release;
-      if (s.mass > 0.0 && s.x + line.velocity * tau >= release - 1e-12 * std::max(1.0, std::abs(release)))
-        return true;
+      if (s.x + line.velocity * tau >= release - 1e-12 * std::max(1.0, std::abs(release))) released += s.mass;
     }
-    return false;
+    return released;
   }
 
   /// pi.slip_duration_s.p10/p50/p90 (s after t1) from the curve linear between steps, and the mean only when the
   /// curve has reached 1 - 1e-3; a quantile the curve does not reach by first_passage_end is refused.
-  static Status report_first_passage(const FirstPassage& curve, double t1, double time_scale,
+  static Status report_first_passage(const FirstPassage& curve, double re_released, double t1, double time_scale,
                                      drillsim::ResultSink& results) {
     const double reached = curve.mass.back();
     // The curve runs to first_passage_end or t13, whichever is later.
@@ -715,13 +721,14 @@ class PathIntegration final : public drillsim::Solver {
     results.scalar("pi.slip_duration_s.entered", reached);
     results.scalar("pi.slip_duration_s.end", end_seconds);
     results.scalar("pi.slip_duration_s.steps", static_cast<double>(curve.time.size() - 1));
+    results.scalar("pi.slip_duration_s.re_released", re_released);
     for (const auto& [name, level] : {std::pair<const char*, double>{"p10", 0.1}, {"p50", 0.5}, {"p90", 0.9}}) {
       const double t = curve.quantile(level);
       if (!std::isfinite(t))
-        return Status::invalid_key("first_passage_end",
-                                   "the first-passage distribution reaches only " + number(reached) + " by " +
-                                       number(end_seconds) + " s after the leave t1, below the " + name +
-                                       " level " + number(level) + ": lengthen first_passage_end");
+        return Status::invalid_key("first_passage_end", "the first-passage distribution reaches only " +
+                                                            number(reached) + " by " + number(end_seconds) +
+                                                            " s after the leave t1, below the " + name + " level " +
+                                                            number(level) + ": lengthen first_passage_end");
       results.scalar(std::string("pi.slip_duration_s.") + name, (t - t1) * time_scale);
     }
     // The mean is the integral of 1 - F (exact for F linear between steps); with mass not entered it is truncated.
