@@ -122,3 +122,46 @@ TEST_CASE("path_integration first_passage_end: refused when too short for p10 or
   REQUIRE_FALSE(late.status);
   CHECK(late.status.message().find("released again") != std::string::npos);
 }
+
+// Substeps 1, 2, 4 of the marked interval (0.101 s, 0.051 s, 0.025 s) on one grid whose x nodes resolve the
+// shortest step's kernel (520 cells on [1.7, 2.8]: sigma_x / node gap >= 0.6 at substeps 4, docs/path-integration.md
+// 8.1). Measured (s): p10 1.131063, 1.169103, 1.172267; p50 1.208861, 1.210537, 1.210999; p90 1.293809, 1.259140,
+// 1.256913: changes per halving shrink by 12.0, 3.63 and 15.6 (linear interpolation of a smooth F is O(step^2) once
+// the step is below the distribution's width, 0.03-0.04 s; the substeps-1 step is wider than that). Asserted: ratio
+// >= 1.9 (first order or better), and the first-order extrapolation 2 q(4) - q(2), whose error a first-order method
+// bounds, within k = 2 standard errors (Monte Carlo quantile se, 10,000 samples) of the Monte Carlo at the shipped
+// step 0.0015 s. Measured: 1.17543 / 1.21146 / 1.25469 against 1.17608 (0.00042) / 1.21109 (0.00038) / 1.25417
+// (0.00064) from the shipped config (1.5, 1.0, 0.8 se). Substeps 4 alone is 9 se (p10) and 4 se (p90) off.
+TEST_CASE(
+    "long: path_integration slip-duration quantiles converge at first order in the step and meet the Monte "
+    "Carlo",
+    "[pi][long]") {
+  double q[3][3] = {};  // [substeps 1, 2, 4][p10, p50, p90], s
+  for (int level = 0; level < 3; ++level) {
+    QuantileRun r;
+    run_case(r, "path_integration", pi_settings(520, 100, std::int64_t{1} << level, 1.3));
+    INFO(r.status.message());
+    REQUIRE(r.status);
+    CHECK(r.study.sink.at("pi.slip_duration_s.re_released") <= 1e-6);
+    for (int k = 0; k < 3; ++k) q[level][k] = r.study.sink.at(std::string("pi.slip_duration_s.") + levels[k]);
+  }
+  QuantileRun mc;
+  // 5 s: every sample enters stick again (slip durations 1.1-2.9 s), so the first slip durations are one per sample.
+  run_case(
+      mc, "stick_slip_monte_carlo",
+      {{"samples", std::int64_t{10000}}, {"duration", 5.0}, {"time_step", 0.0015}, {"stick_line_crossings", true}});
+  INFO(mc.status.message());
+  REQUIRE(mc.status);
+  const auto& slip = mc.study.sink.set_named("slip_duration_s").values;
+  REQUIRE(slip.size() == 10000);
+  const drillsim::stats::Percentiles p =
+      drillsim::stats::percentiles(slip.data(), slip.size(), {level_values[0], level_values[1], level_values[2]});
+  for (int k = 0; k < 3; ++k) {
+    INFO(levels[k] << ": PI " << q[0][k] << " " << q[1][k] << " " << q[2][k] << ", MC " << p.values[k] << " +- "
+                   << p.standard_errors[k]);
+    const double first = q[1][k] - q[0][k], second = q[2][k] - q[1][k];
+    CHECK(std::abs(first) >= 1.9 * std::abs(second));
+    const double extrapolated = 2.0 * q[2][k] - q[1][k];
+    CHECK(std::abs(extrapolated - p.values[k]) <= 2.0 * p.standard_errors[k]);
+  }
+}
