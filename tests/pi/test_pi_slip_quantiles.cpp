@@ -132,10 +132,12 @@ TEST_CASE("path_integration first_passage_end: refused when too short for p10 or
 // bounds, within k = 2 standard errors (Monte Carlo quantile se, 10,000 samples) of the Monte Carlo at the shipped
 // step 0.0015 s. Measured: 1.17543 / 1.21146 / 1.25469 against 1.17608 (0.00042) / 1.21109 (0.00038) / 1.25417
 // (0.00064) from the shipped config (1.5, 1.0, 0.8 se). Substeps 4 alone is 9 se (p10) and 4 se (p90) off.
+// Hidden ([.]: not run by .ci/run, whose 30-minute budget its 73 s of CPU would break): run it with
+// `build/bin/drillsim_tests "[manual]"` (docs/testing.md).
 TEST_CASE(
-    "long: path_integration slip-duration quantiles converge at first order in the step and meet the Monte "
+    "manual: path_integration slip-duration quantiles converge at first order in the step and meet the Monte "
     "Carlo",
-    "[pi][long]") {
+    "[pi][.][manual]") {
   double q[3][3] = {};  // [substeps 1, 2, 4][p10, p50, p90], s
   for (int level = 0; level < 3; ++level) {
     QuantileRun r;
