@@ -3,6 +3,7 @@
 // step (0.006 s, omega_n dt = 0.0188).
 //   BM_SolverBaseCase      the stick_slip_monte_carlo plugin end to end (reference cycle, Monte Carlo,
 //                          densities and statistics) on a 2-thread study context;
+//   BM_SolverShippedStep   the same at the shipped config's step (0.0015 s), stick_line_crossings off and on;
 //   BM_Blocked/threads     the Monte Carlo kernel alone: blocks of 512 samples, one virtual call per block per
 //                          step for the noise and the laws;
 //   BM_Scalar              the same method one sample at a time (one virtual call per sample per step), the
@@ -19,6 +20,7 @@
 #include <drillsim/random_block.hpp>
 #include <drillsim/sdk.hpp>
 #include <functional>
+#include <map>
 #include <thread>
 #include <vector>
 
@@ -201,10 +203,12 @@ class TwoThreadStudy final : public drillsim::StudyContext {
   void warn(const std::string& message) override { inner.warn(message); }
 };
 
-void BM_SolverBaseCase(benchmark::State& state) {
+/// The solver on the base case with `parameters` (samples and cycles always the base case's), 2 threads.
+void run_solver_base_case(benchmark::State& state, std::map<std::string, drillsim::Value> parameters) {
   const Setup& s = setup();
-  auto solver = drillsim::test::make_plugin<drillsim::Solver>(
-      "stick_slip_monte_carlo", {{"samples", std::int64_t{10000}}, {"cycles", std::int64_t{periods}}});
+  parameters["samples"] = std::int64_t{10000};
+  parameters["cycles"] = std::int64_t{periods};
+  auto solver = drillsim::test::make_plugin<drillsim::Solver>("stick_slip_monte_carlo", parameters);
   for (auto _ : state) {
     TwoThreadStudy study;
     study.inner.single["model"] = s.base.model;
@@ -216,7 +220,22 @@ void BM_SolverBaseCase(benchmark::State& state) {
   // Whole samples (20 periods each, plus the solver's reference cycle and statistics), as drillsim's runs count them.
   state.counters["samples_per_s"] = benchmark::Counter(10000.0, benchmark::Counter::kIsIterationInvariantRate);
 }
+
+/// At the solver's default step, 0.006 s: the step issue 15's 0.15 s target is defined on.
+void BM_SolverBaseCase(benchmark::State& state) { run_solver_base_case(state, {}); }
 BENCHMARK(BM_SolverBaseCase)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// At the step configs/ch4_sdof_stick_slip.toml ships since #19, 0.0015 s (4x the steps of BM_SolverBaseCase),
+/// with its stick_line_crossings off (0) or on (1, the shipped setting: bridge entries and the reflection at u = 0).
+void BM_SolverShippedStep(benchmark::State& state) {
+  run_solver_base_case(state, {{"time_step", 0.0015}, {"stick_line_crossings", state.range(0) != 0}});
+}
+BENCHMARK(BM_SolverShippedStep)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("stick_line_crossings")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 
