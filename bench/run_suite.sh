@@ -74,7 +74,11 @@ units = {"samples_per_s": "samples/s", "steps_per_s": "steps/s", "sample_steps_p
 # ">=" or "<=", value, the target as the issue states it). A benchmark not listed has none ("-").
 targets = [
     (r"^BM_Normals/level:", "values_per_s", ">=", 5e8, "<= 2 ns per normal"),
-    (r"^BM_SolverBaseCase", "seconds", "<=", 0.15, "<= 0.15 s (2 threads)"),
+    (r"^BM_SolverBaseCase/", "seconds", "<=", 0.15, "<= 0.15 s (2 threads)"),
+    # The same target at the step configs/ch4_sdof_stick_slip.toml ships (0.0015 s, #19): 4x the steps of the
+    # 0.006 s the issue's 0.15 s was set on, so 4 x 0.15 s (the solver shortens both steps slightly to divide the
+    # marked spacing, so the step ratio is 4 within 0.1 %).
+    (r"^BM_SolverShippedStep/", "seconds", "<=", 0.6, "<= 0.6 s (2 threads; 0.15 s x 4 steps)"),
     (r"^BM_block_run/100/", "sample_steps_per_s", ">=", 5e7, ">= 5e7 sample-steps/s"),
     (r"^BM_MonteCarloSampleStep/64", "sample_steps_per_s", ">=", 1e7, ">= 1e7 sample-steps/s"),
     # 0.5 of the stochastic Newmark step's L2 bound, 59 k steps/s (docs/performance.md, roofline).
@@ -283,7 +287,11 @@ fi
 # The same sample-steps (10,000 samples x 20 cycles at dt = 3.1946e-4 s, 1e-3 in the seed's dimensionless time)
 # in drillsim on 1 thread and in the straightforward numpy script; the rates are compared only once both give
 # the same mean stick ratio (eq 4.40) within 4 combined standard errors. Debian's python3 (python3-numpy), not
-# whichever python3 comes first on PATH.
+# whichever python3 comes first on PATH. Both run the same method: the stick band tested at the step ends only
+# (drillsim's solver.stick_line_crossings = false, the peer's --stick-line-crossings off). The shipped config's
+# crossings (a Brownian bridge on the noise path's points and the reflection at u = 0, docs/stick-slip.md) are
+# not what the peer does (its bridge is on the node values and it has no reflection), and with them on the two
+# stick ratios differ by 4.6 standard errors (docs/performance.md, "Issue 15: where each target stands").
 peer_python=${DRILLSIM_PEER_PYTHON:-/usr/bin/python3}
 if ((quick)); then peer_samples=1000; peer_cycles=4; else peer_samples=10000; peer_cycles=20; fi
 peer_step=3.1946e-4
@@ -291,12 +299,13 @@ if ! "$peer_python" -c 'import numpy' 2>/dev/null; then
   printf '%s\t%s\t%s\t%s\n' "ch4 MC vs numpy" "$peer_python bench/peers/ch4_numpy.py" "not run: numpy missing (apt-get install python3-numpy)" - >>"$rows"
 else
   out="$work/ch4-peer-drillsim"
-  peer_args=(--set "solver.samples=$peer_samples" --set "solver.cycles=$peer_cycles" --set "solver.time_step=$peer_step")
+  peer_args=(--set "solver.samples=$peer_samples" --set "solver.cycles=$peer_cycles" --set "solver.time_step=$peer_step"
+    --set solver.stick_line_crossings=false)
   echo "run_suite.sh: ch4 MC at dt = $peer_step s, drillsim 1 thread vs numpy" >&2
   if run_timed "$out" "$drillsim" run "$repo/configs/ch4_sdof_stick_slip.toml" --quiet --case deterministic_mu1 \
     "${peer_args[@]}" --set 'output.writers=["csv"]' --threads 1 &&
     timeout --kill-after=10 "$limit" "$peer_python" "$repo/bench/peers/ch4_numpy.py" --samples "$peer_samples" \
-      --cycles "$peer_cycles" --time-step "$peer_step" >"$work/ch4-peer-numpy.json" 2>"$work/ch4-peer-numpy.log"; then
+      --cycles "$peer_cycles" --time-step "$peer_step" --stick-line-crossings off >"$work/ch4-peer-numpy.json" 2>"$work/ch4-peer-numpy.log"; then
     python3 - "$out/summary.json" "$out/run.json" "$work/ch4-peer-numpy.json" >>"$rows" <<'PY'
 import json, math, sys
 summary, run, peer = (json.load(open(p)) for p in sys.argv[1:4])
@@ -312,7 +321,8 @@ agree = abs(z) <= 4.0
 ratio = f"{np_ns / ds_ns:.2f}x numpy (CPU: {numpy_line['cpu_ns_per_sample_step'] / ds_ns:.2f}x)"
 verdict = ratio if agree else f"the stick ratios DIFFER (|z| > 4), so not validated: {ratio}"
 print(f"ch4 MC vs numpy, {samples} samples x {steps} steps, 1 thread\t`drillsim run configs/ch4_sdof_stick_slip.toml "
-      f"--case deterministic_mu1 --set solver.time_step=3.1946e-4 --threads 1` vs `bench/peers/ch4_numpy.py`\t"
+      f"--case deterministic_mu1 --set solver.time_step=3.1946e-4 --set solver.stick_line_crossings=false --threads 1` "
+      f"vs `bench/peers/ch4_numpy.py --stick-line-crossings off` (both: the stick band tested at the step ends)\t"
       f"drillsim {ds_ns:.3g} ns/sample-step (Monte Carlo {mc['wall_time_s']:.3g} s), numpy {np_ns:.3g} "
       f"(CPU {numpy_line['cpu_ns_per_sample_step']:.3g}); R = {r['mean']:.5f} +- {r['mean_stderr']:.5f} vs "
       f"{numpy_line['stick_ratio_mean']:.5f} +- {numpy_line['stick_ratio_mean_stderr']:.5f} (z = {z:.2f})\t{verdict}\t"

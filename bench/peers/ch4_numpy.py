@@ -36,6 +36,10 @@ def main():
     p.add_argument("--time-step", type=float, default=3.1946e-4, help="s (drillsim's solver.time_step)")
     p.add_argument("--cycles", type=int, default=20, help="deterministic stick-slip periods")
     p.add_argument("--seed", type=int, default=20180127)
+    p.add_argument("--stick-line-crossings", choices=["on", "off"], default="on",
+                   help="on: the Brownian-bridge entries below (on the node values, without drillsim's reflection at "
+                        "u = 0); off: the band tested at the step ends only, the method of drillsim's "
+                        "solver.stick_line_crossings = false")
     a = p.parse_args()
 
     # configs/ch4_sdof_stick_slip.toml, [model], [bit_rock], [friction], [random.kinetic_friction].
@@ -61,6 +65,7 @@ def main():
     noise_scale = math.sqrt(2.0 * math.pi * S0 / dt)
     G = 2.0 * math.pi * S0
     rng = np.random.default_rng(a.seed)
+    crossings = a.stick_line_crossings == "on"
 
     x = np.full(n, f_a + f_s - c * w - w * lead)  # eq 4.23's x0, moved back along the stick line
     v = np.full(n, w)
@@ -93,8 +98,11 @@ def main():
         # stays outside the band at both ends touched it in between with the Brownian-bridge probability
         # exp(-2 d0 d1 / (G dt)), G = 2 pi S0 (docs/path-integration.md section 2.1); it enters at the step's end.
         d0, d1 = u_old - e, u_new - e
-        bridge = ~stuck & armed & ~reach & (d0 > 0.0) & (d1 > 0.0)
-        bridge &= rng.random(n) < np.exp(-2.0 * np.maximum(d0, 0.0) * np.maximum(d1, 0.0) / (G * dt))
+        if crossings:
+            bridge = ~stuck & armed & ~reach & (d0 > 0.0) & (d1 > 0.0)
+            bridge &= rng.random(n) < np.exp(-2.0 * np.maximum(d0, 0.0) * np.maximum(d1, 0.0) / (G * dt))
+        else:
+            bridge = np.zeros(n, dtype=bool)
         reach |= bridge
         holds = np.abs(x_slip + c * w - f_a) <= f_s
         enter = reach & holds
@@ -150,6 +158,7 @@ def main():
         "stick_ratio_mean_stderr": float(ratio.std(ddof=1) / math.sqrt(ratio.size)),
         "stick_ratio_count": int(ratio.size),
         "fraction_with_stick_slip": float(complete.mean()),
+        "stick_line_crossings": a.stick_line_crossings,
     }))
 
 
