@@ -10,7 +10,9 @@ Model (dimensionless, seed eqs 4.12-4.23; docs/stick-slip.md sections 2-3):
   stick: x' = omega~, friction needed r = x + c omega~ - f_a; leaves when r > f_s (eq 4.23), d = +1
   entry (eq 4.10): an armed slipping sample (|u| > e~ since its leave) whose d u falls to e~ enters stick if
   |x + c omega~ - f_a| <= f_s, otherwise passes the band (u changes sign: d reverses at u = 0); a step whose
-  ends are both outside the band touched it with the Brownian-bridge probability (stick_line_crossings).
+  ends are both outside the band touched it with the Brownian-bridge probability (--stick-line-crossings on, the
+  default; bench/run_suite.sh runs it off, with drillsim's solver.stick_line_crossings = false, because drillsim's
+  crossings are a different method: the bridge on the noise path's points and a reflection at u = 0).
 Central difference as kick-drift-kick with the damping averaged over the step, the noise at the nodes
 W_n = sqrt(2 pi S0 / dt) U_n (eq 4.39). Transitions switch the stage at the node after them; their instants are
 interpolated linearly inside the step for the stick durations. Every sample starts in stick shortly before
@@ -37,9 +39,9 @@ def main():
     p.add_argument("--cycles", type=int, default=20, help="deterministic stick-slip periods")
     p.add_argument("--seed", type=int, default=20180127)
     p.add_argument("--stick-line-crossings", choices=["on", "off"], default="on",
-                   help="on: the Brownian-bridge entries below (on the node values, without drillsim's reflection at "
-                        "u = 0); off: the band tested at the step ends only, the method of drillsim's "
-                        "solver.stick_line_crossings = false")
+                   help="on: Brownian-bridge entries between the step's node values (drillsim's crossings use the "
+                        "noise path's points and add a reflection at u = 0, so they differ); off: the band tested "
+                        "at the step ends only, as drillsim's solver.stick_line_crossings = false (bench/run_suite.sh)")
     a = p.parse_args()
 
     # configs/ch4_sdof_stick_slip.toml, [model], [bit_rock], [friction], [random.kinetic_friction].
