@@ -14,10 +14,11 @@ Model (dimensionless, seed eqs 4.12-4.23; docs/stick-slip.md sections 2-3):
   default; bench/run_suite.sh runs it off, with drillsim's solver.stick_line_crossings = false, because drillsim's
   crossings are a different method: the bridge on the noise path's points and a reflection at u = 0).
 Central difference as kick-drift-kick with the damping averaged over the step, the noise at the nodes
-W_n = sqrt(2 pi S0 / dt) U_n (eq 4.39). Transitions switch the stage at the node after them; their instants are
-interpolated linearly inside the step for the stick durations. Every sample starts in stick shortly before
-the deterministic cycle's leave instant t1 (phase omega_1 t1 = 3.570113 rad, docs/stick-slip.md section 4), as
-drillsim's `initial_state = "leave_stick"` does.
+W_n = sqrt(2 pi S0 / dt) U_n (eq 4.39). The band is tested at the smooth part's end and after the node's
+impulse, the two points drillsim's step tests. Transitions switch the stage at the node after them; their
+instants are interpolated linearly inside the step for the stick durations. Every sample starts in stick
+shortly before the deterministic cycle's leave instant t1 (phase omega_1 t1 = 3.570113 rad, docs/stick-slip.md
+section 4), as drillsim's `initial_state = "leave_stick"` does.
 
 Prints one JSON line: samples, steps, seconds of the Monte Carlo loop, the stick ratio R = stick time / period
 over each sample's complete cycles, first leave to last leave (eq 4.40; the stick fraction of the whole run for a
@@ -92,10 +93,17 @@ def main():
         v_half = v + half * acc
         x_slip = x + dt * v_half
         force = f_a + f0 * math.sin(omega_1 * t_end) + d * f_k
-        v_slip = (v_half + half * (force - x_slip + noise)) * divisor
-        u_old, u_new = d * (w - v), d * (w - v_slip)
-        armed_now = armed | (u_new > e)
-        reach = ~stuck & armed_now & (u_new <= e)
+        # The band is tested where drillsim tests it: at the smooth part's end (before the node's noise impulse)
+        # and at the node after it. Testing the node only missed the paths that reach the band in the step and
+        # are pushed back by the impulse (R 0.00015 low at 10,000 samples x 4 cycles).
+        v_smooth = (v_half + half * (force - x_slip)) * divisor
+        v_slip = v_smooth + half * noise * divisor
+        u_old, u_mid, u_new = d * (w - v), d * (w - v_smooth), d * (w - v_slip)
+        armed_mid = armed | (u_mid > e)
+        reach_smooth = ~stuck & armed & (u_mid <= e)
+        reach_node = ~stuck & ~reach_smooth & armed_mid & (u_new <= e)  # entered at the impulse, at t + dt
+        armed_now = armed_mid | (u_new > e)
+        reach = reach_smooth | reach_node
         # Stick-line crossings inside the step (the config's stick_line_crossings = true): a speed path that
         # stays outside the band at both ends touched it in between with the Brownian-bridge probability
         # exp(-2 d0 d1 / (G dt)), G = 2 pi S0 (docs/path-integration.md section 2.1); it enters at the step's end.
@@ -115,7 +123,8 @@ def main():
         leave = stuck & (r_new > f_s)
         # Stick time inside the step: whole steps in stick, the interpolated parts of the switching steps.
         frac_leave = np.clip((f_s - r_old) / np.where(leave, r_new - r_old, 1.0), 0.0, 1.0)
-        frac_enter = np.where(bridge, 1.0, np.clip((u_old - e) / np.where(enter, u_old - u_new, 1.0), 0.0, 1.0))
+        frac_enter = np.where(bridge | reach_node, 1.0,
+                              np.clip((u_old - e) / np.where(enter, u_old - u_mid, 1.0), 0.0, 1.0))
         stick_time += np.where(stuck & ~leave, dt, 0.0) + np.where(leave, frac_leave * dt, 0.0) + np.where(
             enter, (1.0 - frac_enter) * dt, 0.0)
         t_leave = t + frac_leave * dt
