@@ -11,6 +11,7 @@
 #include "engines/model/contact_events.hpp"
 #include "engines/path_integration/first_order_transient.hpp"
 #include "engines/path_integration/path_integrator.hpp"
+#include "engines/path_integration/release_window.hpp"
 #include "engines/path_integration/system.hpp"
 
 namespace drillsim::model_mc {
@@ -488,15 +489,76 @@ Status path_integrate_first_order_transient(const ModelSystem& s, double S0, dou
 
 namespace {
 
+/// The drift's linear slopes a_x = K / M, a_v = C / M of the kernel-resolution rule (kernel_resolution.hpp).
+struct LinearSlopes {
+  double a_x = 0.0, a_v = 0.0;
+};
+
+/// The start's leave from the stick line, for the release window: the step it happens at and where.
+struct Leave {
+  bool stuck_start = false;  // the start is stuck on the line (else there is no leave to resolve)
+  double time = 0.0;         // s after the start: (release position - start x) / line speed, 0 if already beyond
+  double x = 0.0;            // where it leaves: the release position (or the start, if beyond it)
+};
+
+/// The step count of the leave, refused (invalid) when it is not a step instant (within 1e-9 of a step): the
+/// window replaces exactly one step of the main march.
+Status leave_step(const Leave& leave, double tau, std::uint64_t& step) {
+  if (!leave.stuck_start)
+    return Status::invalid(
+        "the release window resolves the interval from the leave of a start stuck on the stick line (a point start "
+        "at the line's speed, initial_rate = the ground speed, initial_rate_sd = 0); this start is not stuck");
+  const double steps = leave.time / tau;
+  if (!(std::abs(steps - std::round(steps)) <= 1e-9 * std::max(1.0, steps)))
+    return Status::invalid("the start's leave from stick at " + std::to_string(leave.time) +
+                           " s after the start is not a step instant (steps of tau = " + std::to_string(tau) +
+                           " s): put the release position a whole number of steps along the line from the start");
+  step = static_cast<std::uint64_t>(std::llround(steps));
+  return Status::ok();
+}
+
 /// Steps a started 2-D march to each output step and takes its moments there: x as is, the rate as
 /// rate_offset + rate_sign v (the pendulum's q_f' = Omega - v; a one-DOF model's v), the stick line's probability,
-/// the outflow and the bound most of it left through.
-void march_to_outputs(path_integration::PathIntegrator& march, double tau, const std::vector<std::uint64_t>& steps,
-                      double rate_offset, double rate_sign, std::vector<TransientSnapshot>& out) {
-  std::uint64_t done = 0;
+/// the outflow and the bound most of it left through. With release.substeps > 0 the step from the leave (at
+/// step `leave`) is taken on the release window (engines/path_integration/release_window.hpp).
+void march_to_outputs(path_integration::PathIntegrator& march, const path_integration::System& system,
+                      const path_integration::Options& options, const path_integration::ParallelFor& parallel,
+                      const StickLineOptions& stick_line, const Leave& leave, const LinearSlopes& slopes, double tau,
+                      const std::vector<std::uint64_t>& steps, double rate_offset, double rate_sign,
+                      std::vector<TransientSnapshot>& out) {
+  std::uint64_t done = 0, leave_at = 0;
+  const path_integration::ReleaseWindowSpec& release = stick_line.release;
+  if (release.substeps > 0) {
+    const Status on_step = leave_step(leave, tau, leave_at);
+    if (!on_step) throw std::invalid_argument(on_step.message());
+  }
   path_integration::StepReport report;
+  path_integration::ReleaseWindowReport window_report;
   for (std::uint64_t target : steps) {
-    for (; done < target; ++done) report = march.step(tau);
+    for (; done < target; ++done) {
+      if (release.substeps > 0 && done == leave_at) {
+        const path_integration::GridSpec spec =
+            path_integration::release_window_grid(march, 0, tau, leave.x, leave.x, release);
+        const path_integration::KernelResolution r = path_integration::release_window_resolution(
+            spec, system.noise_intensity(), tau, release.substeps, slopes.a_x, slopes.a_v);
+        if (r.ratio < path_integration::refuse_ratio)
+          throw std::invalid_argument(
+              "release_x_cells: " +
+              path_integration::describe(r, "release sub-step (tau / release_substeps)", "release_x_cells"));
+        const path_integration::Grid window(spec);
+        window_report =
+            path_integration::step_on_release_window(march, system, window, options, parallel, release.substeps, tau);
+        if (window_report.outflow > path_integration::release_window_max_outflow)
+          throw std::invalid_argument("release_x_cells: the release window lost " +
+                                      std::to_string(window_report.outflow) + " of the probability (rule: at most " +
+                                      std::to_string(path_integration::release_window_max_outflow) +
+                                      "): widen it with more release_v_cells or fewer release_substeps");
+        report = march.balance();
+        report.sigma_x_per_node = NAN;
+      } else {
+        report = march.step(tau);
+      }
+    }
     const path_integration::Gaussian g = march.total_moments();
     TransientSnapshot snap;
     snap.time = static_cast<double>(done) * tau;
@@ -513,7 +575,8 @@ void march_to_outputs(path_integration::PathIntegrator& march, double tau, const
         side = b;
     snap.outflow_bound = snap.outflow > 0.0 ? path_integration::bound_names[side] : "";
     snap.sigma_per_node = done > 0 ? report.sigma_x_per_node : NAN;  // NaN for a nonlinear kernel
-    snap.reflection_fallbacks = march.reflection_fallbacks();
+    snap.reflection_fallbacks = march.reflection_fallbacks() + window_report.reflection_fallbacks;
+    snap.release_window_outflow = window_report.outflow;
     out.push_back(snap);
   }
 }
@@ -529,19 +592,16 @@ void set_stick_line_options(const StickLineOptions& stick_line, const LineSystem
     options.reflection_pause = [&system](double x, double time) { return system.reflection_pause(x, time); };
 }
 
-}  // namespace
-
-Status path_integrate_second_order_transient(const ModelSystem& s, double S0, double noise_mean,
-                                             const path_integration::GridSpec& spec, double tau,
-                                             const TransientStart& start,
-                                             const std::vector<std::uint64_t>& output_steps,
-                                             std::vector<TransientSnapshot>& out, const StickLineOptions& stick_line) {
-  DRILLSIM_TRY(check_transient_path_integrable(s));
-  if (s.first_order) return Status::invalid("[model] is of first order: its state is one rate, not (x, v)");
-  DRILLSIM_TRY(check_output_steps(output_steps));
+/// The march of the kinds with a stick line (relative_frame, one_dof_line), started, handed to
+/// body(march, system, options, leave, slopes, rate_offset, rate_sign); `handled` false for a model of neither kind.
+template <class Body>
+Status with_stick_line_march(const ModelSystem& s, double S0, double noise_mean, const path_integration::GridSpec& spec,
+                             const TransientStart& start, const StickLineOptions& stick_line,
+                             const path_integration::ParallelFor& parallel, bool& handled, Body&& body) {
+  handled = false;
   RelativeFrame frame;
   if (s.dofs == 2 && relative_frame(s, frame)) {
-    out.clear();
+    handled = true;
     return guarded([&] {
       const RelativeSystem system(s, frame, S0, noise_mean);
       const path_integration::Grid grid(spec);
@@ -557,21 +617,24 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
       // (eq 4.8) pushes it back at once, as monte_carlo integrates it: reflected, as the chapter-4 solver does.
       options.reflect_unheld = true;
       set_stick_line_options(stick_line, system, options);
-      path_integration::PathIntegrator march(system, grid, line, options);
+      path_integration::PathIntegrator march(system, grid, line, options, parallel);
       // From rest (monte_carlo's initial_state = "rest"): q = 0, q_f' = 0, stuck at theta = 0 when g = 0 and the
       // contact holds there; otherwise a point on the line that slips at the first step.
-      if (contact.ground_speed == 0.0 && frame.release_position > 0.0)
+      Leave leave;
+      if (contact.ground_speed == 0.0 && frame.release_position > 0.0) {
         march.start_stuck({{0.0, 1.0}}, 0.0);
-      else
+        leave = {true, frame.release_position / line.velocity, frame.release_position};
+      } else {
         march.start_point(0.0, frame.omega, 0.0);
-      march_to_outputs(march, tau, output_steps, frame.omega, -1.0, out);  // q_f' = Omega - v
+      }
+      const auto f = static_cast<Eigen::Index>(frame.free);
+      const LinearSlopes slopes{s.stiffness(f, f) / s.mass(f, f), s.damping(f, f) / s.mass(f, f)};
+      body(march, system, options, leave, slopes, frame.omega, -1.0);  // q_f' = Omega - v
     });
   }
-  if ((start.sd_x > 0.0) != (start.sd_v > 0.0))
-    return Status::invalid("the start is a point (both sd 0) or a 2-D Gaussian (both sd > 0), not a line");
   OneDofLine stick;
   if (!s.contacts.empty() && one_dof_line(s, stick)) {
-    out.clear();
+    handled = true;
     return guarded([&] {
       const OneDofStickSystem system(s, S0, noise_mean);
       const path_integration::Grid grid(spec);
@@ -584,7 +647,8 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
       path_integration::Options options;
       options.reflect_unheld = true;  // as RelativeFrame's and the chapter-4 solver's (eq 4.21 fails: reflected)
       set_stick_line_options(stick_line, system, options);
-      path_integration::PathIntegrator march(system, grid, line, options);
+      path_integration::PathIntegrator march(system, grid, line, options, parallel);
+      Leave leave;
       if (start.sd_x > 0.0) {
         std::vector<double> density(grid.node_count());
         for (std::size_t a = 0; a < grid.x_nodes(); ++a)
@@ -596,17 +660,76 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
         march.start_density(density, start.time);
       } else if (std::abs(start.mean_v - stick.ground) <= 1e-9 * stick.ground) {
         march.start_stuck({{start.mean_x, 1.0}}, start.time);  // on the line: stuck, released at x_r
+        const double ahead = std::max(stick.release_position - start.mean_x, 0.0);
+        leave = {true, ahead / stick.ground, std::max(stick.release_position, start.mean_x)};
       } else {
         march.start_point(start.mean_x, start.mean_v, start.time);
       }
-      march_to_outputs(march, tau, output_steps, 0.0, 1.0, out);
+      const LinearSlopes slopes{s.stiffness(0, 0) / s.mass(0, 0), s.damping(0, 0) / s.mass(0, 0)};
+      body(march, system, options, leave, slopes, 0.0, 1.0);
     });
   }
+  return Status::ok();
+}
+
+}  // namespace
+
+Status release_window_plan(const ModelSystem& s, double S0, double noise_mean, const path_integration::GridSpec& spec,
+                           double tau, const TransientStart& start, const StickLineOptions& stick_line,
+                           ReleaseWindowPlan& plan) {
+  DRILLSIM_TRY(check_transient_path_integrable(s));
+  if ((start.sd_x > 0.0) != (start.sd_v > 0.0))
+    return Status::invalid("the start is a point (both sd 0) or a 2-D Gaussian (both sd > 0), not a line");
+  if (stick_line.release.substeps == 0) return Status::invalid("release_substeps is 0: no release window");
+  Status on_step = Status::ok();
+  bool handled = false;
+  const Status built = with_stick_line_march(
+      s, S0, noise_mean, spec, start, stick_line, path_integration::serial_for(), handled,
+      [&](path_integration::PathIntegrator& march, const path_integration::System& system,
+          const path_integration::Options&, const Leave& leave, const LinearSlopes& slopes, double, double) {
+        on_step = leave_step(leave, tau, plan.leave_step);
+        if (!on_step) return;
+        // The march to the leave holds only stuck mass; the grid needs one full step from it (the engine's trial).
+        plan.grid =
+            path_integration::release_window_grid(march, plan.leave_step, tau, leave.x, leave.x, stick_line.release);
+        plan.resolution = path_integration::release_window_resolution(
+            plan.grid, system.noise_intensity(), tau, stick_line.release.substeps, slopes.a_x, slopes.a_v);
+      });
+  DRILLSIM_TRY(built);
+  if (!handled)
+    return Status::invalid("the model has no stick line in a 2-D state: there is no leave from stick to resolve");
+  return on_step;
+}
+
+Status path_integrate_second_order_transient(const ModelSystem& s, double S0, double noise_mean,
+                                             const path_integration::GridSpec& spec, double tau,
+                                             const TransientStart& start,
+                                             const std::vector<std::uint64_t>& output_steps,
+                                             std::vector<TransientSnapshot>& out, const StickLineOptions& stick_line,
+                                             const path_integration::ParallelFor& parallel) {
+  DRILLSIM_TRY(check_transient_path_integrable(s));
+  if (s.first_order) return Status::invalid("[model] is of first order: its state is one rate, not (x, v)");
+  DRILLSIM_TRY(check_output_steps(output_steps));
+  const bool pendulum = s.dofs == 2;
+  if (!pendulum && (start.sd_x > 0.0) != (start.sd_v > 0.0))
+    return Status::invalid("the start is a point (both sd 0) or a 2-D Gaussian (both sd > 0), not a line");
   out.clear();
+  bool handled = false;
+  const Status lined =
+      with_stick_line_march(s, S0, noise_mean, spec, start, stick_line, parallel, handled,
+                            [&](path_integration::PathIntegrator& march, const path_integration::System& system,
+                                const path_integration::Options& options, const Leave& leave,
+                                const LinearSlopes& slopes, double rate_offset, double rate_sign) {
+                              march_to_outputs(march, system, options, parallel, stick_line, leave, slopes, tau,
+                                               output_steps, rate_offset, rate_sign, out);
+                            });
+  if (handled) return lined;
+  if (stick_line.release.substeps > 0)
+    return Status::invalid("the model has no stick line in a 2-D state: there is no leave from stick to resolve");
   return guarded([&] {
     const SecondOrderSystem system(s, S0, noise_mean);
     const path_integration::Grid grid(spec);
-    path_integration::PathIntegrator march(system, grid, std::nullopt);
+    path_integration::PathIntegrator march(system, grid, std::nullopt, {}, parallel);
     if (start.sd_x > 0.0) {
       std::vector<double> density(grid.node_count());
       for (std::size_t a = 0; a < grid.x_nodes(); ++a)
@@ -618,7 +741,7 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
     } else {
       march.start_point(start.mean_x, start.mean_v, 0.0);
     }
-    march_to_outputs(march, tau, output_steps, 0.0, 1.0, out);
+    march_to_outputs(march, system, {}, parallel, {}, {}, {}, tau, output_steps, 0.0, 1.0, out);
   });
 }
 

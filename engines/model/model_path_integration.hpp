@@ -23,6 +23,9 @@
 #include "engines/model/model_system.hpp"
 #include "engines/path_integration/first_order.hpp"
 #include "engines/path_integration/grid.hpp"
+#include "engines/path_integration/kernel_resolution.hpp"
+#include "engines/path_integration/path_integrator.hpp"
+#include "engines/path_integration/release_window.hpp"
 
 namespace drillsim::model_mc {
 
@@ -69,6 +72,7 @@ struct TransientSnapshot {
   // Reflected columns where the drift-aware kernel did not hold and the mirror image was used (cumulative; 2-D with
   // StickLineOptions::reflection_drift).
   std::size_t reflection_fallbacks = 0;
+  double release_window_outflow = 0.0;  // probability the release window lost (StickLineOptions::release)
 };
 
 /// The start: independent Gaussians (sd 0: deterministic) in x and v (first order: v is the rate, x unused).
@@ -127,18 +131,34 @@ struct StickLineOptions {
   /// Where the line cannot hold (eq 4.21): the drift-aware reflected kernel with the reversed friction's pause
   /// (Options::reflection_drift and reflection_pause, docs/path-integration.md 6.2, 6.4) instead of the mirror image.
   bool reflection_drift = false;
+  /// The step from the leave of a start stuck on the line (it must be a step instant) on a fine window grid in
+  /// release.substeps sub-steps, as the chapter-4 solver's first marked interval (engines/path_integration/
+  /// release_window.hpp, docs/path-integration.md 6.5); substeps 0: that step like any other.
+  path_integration::ReleaseWindowSpec release = {};
 };
+
+/// The release window of a march (StickLineOptions::release) as `check` needs it: the leave's step, the window
+/// grid and its sub-step kernel against the window's x nodes (the rule of docs/path-integration.md 8.1).
+struct ReleaseWindowPlan {
+  std::uint64_t leave_step = 0;
+  path_integration::GridSpec grid = {};
+  path_integration::KernelResolution resolution = {};
+};
+/// Marches the start to its leave and one step on (the engine's trial) to find the window; refused (invalid, why)
+/// for a model without a 2-D stick line, a start not stuck on it, or a leave that is not a step instant.
+Status release_window_plan(const ModelSystem& system, double S0, double noise_mean,
+                           const path_integration::GridSpec& grid, double tau, const TransientStart& start,
+                           const StickLineOptions& stick_line, ReleaseWindowPlan& plan);
 
 /// The second-order model's (x, v) by the 2-D engine (path_integrator.hpp) from `start`, without a stick line (with
 /// one for the kind of one_dof_line: a point start on the line, mean_v = g, starts stuck there); or,
 /// for the kind of relative_frame, (theta, v) from rest (stuck at theta = 0, as monte_carlo's initial_state =
 /// "rest") with the stick line, `grid` in (theta, v = Omega - q_f'), `start` unused; the snapshots then hold theta
 /// as x and the free DOF's speed q_f' as the rate.
-Status path_integrate_second_order_transient(const ModelSystem& system, double S0, double noise_mean,
-                                             const path_integration::GridSpec& grid, double tau,
-                                             const TransientStart& start,
-                                             const std::vector<std::uint64_t>& output_steps,
-                                             std::vector<TransientSnapshot>& out,
-                                             const StickLineOptions& stick_line = {});
+Status path_integrate_second_order_transient(
+    const ModelSystem& system, double S0, double noise_mean, const path_integration::GridSpec& grid, double tau,
+    const TransientStart& start, const std::vector<std::uint64_t>& output_steps, std::vector<TransientSnapshot>& out,
+    const StickLineOptions& stick_line = {},
+    const path_integration::ParallelFor& parallel = path_integration::serial_for());
 
 }  // namespace drillsim::model_mc

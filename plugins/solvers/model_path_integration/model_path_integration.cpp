@@ -67,6 +67,21 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                           "with a stick line that cannot hold (eq 4.21): the drift-aware reflected kernel with the "
                           "reversed friction's pause (docs/path-integration.md 6.2, 6.4); off: the mirror image")
             .otherwise(false),
+        // The chapter-4 path_integration's keys, with its meaning (engines/path_integration/release_window.hpp).
+        integer("release_substeps",
+                "0: the step from the leave of a start stuck on the stick line like any other; n > 0: in n steps on "
+                "a fine window grid around the leave point, handed to the main grid as point masses one tau later. "
+                "Right after the leave most paths return to the stick speed inside the first step (velocity-"
+                "weakening law: 80-90 %) and the reversed friction (eq 4.8) pushes them back, which one step cannot "
+                "resolve (docs/path-integration.md 6.1, 6.5); the leave must be a step instant")
+            .within(0, 64)
+            .otherwise(std::int64_t{0}),
+        integer("release_x_cells", "cells along x of the release window grid (release_substeps > 0)")
+            .at_least(1)
+            .otherwise(std::int64_t{400}),
+        integer("release_v_cells", "cells along the rate of the release window grid (release_substeps > 0)")
+            .at_least(1)
+            .otherwise(std::int64_t{110}),
     };
     schema.insert(schema.end(), own.begin(), own.end());
     return schema;
@@ -95,6 +110,9 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
         max_outside_(p.real("max_outside")) {
     stick_line_.crossings = p.boolean("stick_line_crossings");
     stick_line_.reflection_drift = p.boolean("reflection_drift");
+    stick_line_.release.substeps = static_cast<std::size_t>(p.integer("release_substeps"));
+    stick_line_.release.x_cells = static_cast<std::size_t>(p.integer("release_x_cells"));
+    stick_line_.release.v_cells = static_cast<std::size_t>(p.integer("release_v_cells"));
     if (!(rate_max_ > rate_min_))
       throw drillsim::ParameterError("rate_max", "rate_max is not above rate_min (rule: a grid range)");
     if (complete_x_ && !(x_max_ > x_min_))
@@ -120,9 +138,10 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
  private:
   struct Setup : mc::ModelSetup {
     double kernel_ratio = NAN;  // the step's kernel sd over the widest node gap (x for second order, rate first)
-    bool relative = false;      // the lumped stick-slip pendulum (mc::relative_frame): x is the twist theta
-    double omega = 0.0;         // its top speed
-    std::size_t free = 0;       // its free DOF (0 for a one-DOF model)
+    double release_kernel_ratio = NAN;  // the release window's sub-step kernel, the same ratio on its x nodes
+    bool relative = false;              // the lumped stick-slip pendulum (mc::relative_frame): x is the twist theta
+    double omega = 0.0;                 // its top speed
+    std::size_t free = 0;               // its free DOF (0 for a one-DOF model)
   };
 
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
@@ -215,10 +234,28 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     const bool two_d_line = !s.first_order && (setup.relative || !s.contacts.empty());
     const std::string no_line =
         std::string("this model has no stick line in a 2-D state (") +
-        (s.first_order ? "a first-order model's stick point holds what reaches it" : "no friction contact") +
-        "): set it false or leave it out";
-    if (!two_d_line && stick_line_.crossings) report.error("stick_line_crossings", no_line);
-    if (!two_d_line && stick_line_.reflection_drift) report.error("reflection_drift", no_line);
+        (s.first_order ? "a first-order model's stick point holds what reaches it" : "no friction contact") + "): ";
+    if (!two_d_line && stick_line_.crossings)
+      report.error("stick_line_crossings", no_line + "set it false or leave it out");
+    if (!two_d_line && stick_line_.reflection_drift)
+      report.error("reflection_drift", no_line + "set it false or leave it out");
+    if (!two_d_line && stick_line_.release.substeps > 0)
+      report.error("release_substeps", no_line + "no leave from stick to resolve: set it 0 or leave it out");
+    if (two_d_line && stick_line_.release.substeps > 0) {
+      // The window from the one-step moments after the leave (the engine's trial, as the chapter PI's), held to the
+      // rule of section 8.1 at its sub-step: refused below 0.45, warned below 0.6, at release_x_cells.
+      mc::ReleaseWindowPlan plan;
+      const Status planned = mc::release_window_plan(s, setup.spectral_density, setup.noise_mean, grid(setup), tau_,
+                                                     start_, stick_line_, plan);
+      if (!planned) return report.error("release_substeps", planned.message());
+      setup.release_kernel_ratio = plan.resolution.ratio;
+      const std::string what = "release sub-step (tau / release_substeps)";
+      if (plan.resolution.ratio < pi::refuse_ratio)
+        report.error("release_x_cells", pi::describe(plan.resolution, what, "release_x_cells"));
+      else if (plan.resolution.ratio < pi::warn_ratio)
+        report.warning("release_x_cells", pi::describe(plan.resolution, what, "release_x_cells") +
+                                              " (an error above the step's bias is likely)");
+    }
   }
 
   /// Refused below refuse_ratio, warned below warn_ratio, at `tau` (as the chapter PI at `substeps`).
@@ -254,8 +291,9 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       DRILLSIM_TRY(mc::path_integrate_first_order_transient(s, setup.spectral_density, setup.noise_mean, g, tau_,
                                                             start_, outputs, snaps));
     } else {
-      DRILLSIM_TRY(mc::path_integrate_second_order_transient(s, setup.spectral_density, setup.noise_mean, grid(setup),
-                                                             tau_, start_, outputs, snaps, stick_line_));
+      DRILLSIM_TRY(mc::path_integrate_second_order_transient(
+          s, setup.spectral_density, setup.noise_mean, grid(setup), tau_, start_, outputs, snaps, stick_line_,
+          [&context](std::size_t count, const auto& body) { context.parallel_for(count, body); }));
     }
     sink.scalar("pi.stick_line_crossings", stick_line_.crossings ? 1.0 : 0.0);
     sink.scalar("pi.reflection_drift", stick_line_.reflection_drift ? 1.0 : 0.0);
@@ -265,6 +303,11 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       context.warn("the drift-aware reflected kernel did not hold for " + std::to_string(fallbacks) +
                    " reflected columns (the pause kappa >= 1 or a non-finite input), which took the mirror image "
                    "(docs/path-integration.md 6.4)");
+    sink.scalar("pi.release_substeps", static_cast<double>(stick_line_.release.substeps));
+    if (stick_line_.release.substeps > 0) {
+      sink.scalar("pi.release_x_kernel_sd_over_node_gap", setup.release_kernel_ratio);
+      sink.scalar("pi.release_window_outflow", snaps.empty() ? 0.0 : snaps.back().release_window_outflow);
+    }
     sink.scalar("excitation_S0", setup.spectral_density);
     sink.scalar("tau_s", tau_);
     sink.scalar("pi.kernel_sd_over_node_gap", setup.kernel_ratio);

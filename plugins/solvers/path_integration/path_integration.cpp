@@ -28,6 +28,7 @@
 #include "engines/path_integration/grid.hpp"
 #include "engines/path_integration/kernel_resolution.hpp"
 #include "engines/path_integration/path_integrator.hpp"
+#include "engines/path_integration/release_window.hpp"
 #include "engines/stick_slip/reference_cycle.hpp"
 #include "engines/stick_slip/sdof_system.hpp"
 #include "sdof_slip.hpp"
@@ -481,29 +482,20 @@ class PathIntegration final : public drillsim::Solver {
     pi::PathIntegrator integrator(slip, grid, line, options, parallel);
     integrator.start_stuck(start, t0);
 
-    // The first marked interval on a fine window around the leave point (release_substeps): its extent from the
-    // one-step moments at t2 on the main grid (+-8 sd, and the leave points' x range), up to just above the line.
-    const auto release_substeps = static_cast<std::size_t>(p_.integer("release_substeps"));
+    // The first marked interval on a fine window around the leave point (release_substeps, the engine's rule:
+    // engines/path_integration/release_window.hpp), from the one-step moments at t2 on the main grid.
+    pi::ReleaseWindowSpec release;
+    release.substeps = static_cast<std::size_t>(p_.integer("release_substeps"));
+    release.x_cells = static_cast<std::size_t>(p_.integer("release_x_cells"));
+    release.v_cells = static_cast<std::size_t>(p_.integer("release_v_cells"));
     std::optional<pi::Grid> window;
-    if (release_substeps > 0) {
-      pi::PathIntegrator trial = integrator;
-      trial.step(delta);
-      trial.step(delta);
-      const pi::Gaussian at_t2 = trial.total_moments();
-      const double sx = std::sqrt(at_t2.var_x), sv = std::sqrt(at_t2.var_v);
-      pi::GridSpec fine;
-      fine.x_min = std::min(x0 - truncation * x0_std, at_t2.mean_x - 8.0 * sx) - 1e-3;
-      fine.x_max = std::max(x0 + truncation * x0_std, at_t2.mean_x + 8.0 * sx) + 1e-3;
-      fine.v_min = std::min(system.stick_speed, at_t2.mean_v) - 8.0 * sv;
-      fine.v_max = system.stick_speed + 0.02;
-      fine.x_cells = static_cast<std::size_t>(p_.integer("release_x_cells"));
-      fine.v_cells = static_cast<std::size_t>(p_.integer("release_v_cells"));
-      fine.order = spec_.order;
+    if (release.substeps > 0) {
+      const pi::GridSpec fine =
+          pi::release_window_grid(integrator, 1, delta, x0 - truncation * x0_std, x0 + truncation * x0_std, release);
       window.emplace(fine);
       // The window's sub-step kernel against its x nodes, by the main grid's rule (docs/path-integration.md 8.1).
-      const double h = delta / static_cast<double>(release_substeps);
-      const pi::KernelResolution fine_resolution = pi::x_kernel_resolution(
-          G, h, 1.0, system.c, window->x(), window->order(), window->dx(), fine.x_max - fine.x_min);
+      const pi::KernelResolution fine_resolution =
+          pi::release_window_resolution(fine, G, delta, release.substeps, 1.0, system.c);
       results.scalar("pi.release_x_kernel_sd_over_node_gap", fine_resolution.ratio);
       if (fine_resolution.ratio < pi::refuse_ratio)
         return Status::invalid_key("release_x_cells", pi::describe(fine_resolution,
@@ -597,20 +589,15 @@ class PathIntegration final : public drillsim::Solver {
       if (!still_marching()) break;
       if (window && std::abs(t_now - t1) <= 1e-9 * delta) {
         // t1 -> t2 in release_substeps steps on the window grid, then its state as point masses on the main grid.
-        pi::PathIntegrator fine(slip, *window, line, options, parallel);
-        fine.start_points(integrator.state_as_points(), integrator.stuck(), t_now, integrator.outflow());
-        const double h = delta / static_cast<double>(release_substeps);
-        for (std::size_t k = 0; k < release_substeps; ++k) {
-          fine.step(h);
-          curve.record(fine.time(), stuck_total(fine.stuck()));
-        }
-        window_fallbacks = fine.reflection_fallbacks();
-        const double window_outflow = fine.outflow() - integrator.outflow();
-        results.scalar("pi.release_window_outflow", window_outflow);
-        if (window_outflow > 1e-6)
-          return Status::invalid_key("release_x_cells", "the release window lost " + number(window_outflow) +
-                                                            " of the probability (rule: at most 1e-6)");
-        integrator.start_points(fine.state_as_points(), fine.stuck(), t1 + delta, fine.outflow());
+        const pi::ReleaseWindowReport released = pi::step_on_release_window(
+            integrator, slip, *window, options, parallel, release.substeps, delta,
+            [&](const pi::PathIntegrator& fine) { curve.record(fine.time(), stuck_total(fine.stuck())); });
+        window_fallbacks = released.reflection_fallbacks;
+        results.scalar("pi.release_window_outflow", released.outflow);
+        if (released.outflow > pi::release_window_max_outflow)
+          return Status::invalid_key("release_x_cells", "the release window lost " + number(released.outflow) +
+                                                            " of the probability (rule: at most " +
+                                                            number(pi::release_window_max_outflow) + ")");
         continue;
       }
       const double outflow_before = integrator.outflow();
