@@ -4,7 +4,7 @@
 # the same grid, step and start: the stick probability at each of the 14 instants t0..t13, on the base case without
 # the harmonic at omega~ = 0.1 (tests/models/sdof_stick_line_pi.toml and its twin sdof_stick_line_chapter_pi.toml) and
 # on the base case itself (configs/benchmarks/ch4_base_case_general_path_integration.toml, started at the chapter's t0
-# in the harmonic's phase; twin tests/models/ch4_base_case_chapter_pi.toml). Usage: bit_rock_path_integration.sh DRILLSIM SOURCE_DIR
+# in the harmonic's phase; twin tests/models/ch4_base_case_chapter_pi.toml), and with the release window. Usage: bit_rock_path_integration.sh DRILLSIM SOURCE_DIR
 set -u
 # shellcheck source=tests/control/cli_common.sh
 source "$2/tests/control/cli_common.sh"
@@ -44,6 +44,55 @@ compare "$models/ch4_base_case_chapter_pi.toml" "$source/configs/benchmarks/ch4_
 compare "$models/ch4_base_case_chapter_pi.toml" "$source/configs/benchmarks/ch4_base_case_general_path_integration.toml" \
   "base case with crossings and the drift-aware reflection" --set solver.stick_line_crossings=true \
   --set solver.reflection_drift=true
+# With the shipped chapter-4 PI settings: crossings, the drift-aware reflection and the step from the leave in 8 release
+# sub-steps on the window grid (release_substeps, engines/path_integration/release_window.hpp, one function for both
+# solvers), on a coarse grid (130 x 40 main, 170 x 40 window cells; about 0.9 s a run). Every marked instant's stick
+# mass and the mean and std of x and x' (the chapter's units: x = q / 2 pi, x' = q' / (2 pi omega_n)) are compared.
+# Measured: stick mass 2.8e-8 apart (t13), moments 4.6e-9; with release_substeps left out of the general run only
+# (the sub-steps ignored) 1.6e-3 (t13 stick mass) and 3.4e-4 (t5 mean x), so the bounds 1e-6 and 1e-7 fail then.
+window=(--set solver.stick_line_crossings=true --set solver.reflection_drift=true --set solver.release_substeps=8
+  --set solver.x_cells=130 --set solver.release_x_cells=170 --set solver.release_v_cells=40)
+"$drillsim" run "$models/ch4_base_case_chapter_pi.toml" --out chapter_window --quiet "${window[@]}" \
+  --set solver.v_cells=40 >chapter.log 2>&1 || { cat chapter.log >&2; fail "release window: the chapter solver did not run"; }
+"$drillsim" run "$source/configs/benchmarks/ch4_base_case_general_path_integration.toml" --out general_window --quiet \
+  "${window[@]}" --set solver.rate_cells=40 >general.log 2>&1 ||
+  { cat general.log >&2; fail "release window: model_path_integration did not run"; }
+/usr/bin/python3 - chapter_window general_window <<'PY' || fail "release window: model_path_integration against the chapter"
+import csv, json, math, sys
+rows = [{k.split(" [")[0]: float(v) for k, v in r.items()} for r in csv.DictReader(open(sys.argv[1] + "/pi/marked_points.csv"))]
+omega_n = json.load(open(sys.argv[1] + "/summary.json"))["base"]["omega_n_rad_s"]
+summary = json.load(open(sys.argv[2] + "/summary.json"))["base"]
+general = summary["transient"]
+ok = general["instants"] == 14 and len(rows) == 14 and summary["pi"]["release_substeps"] == 8
+worst = {}
+for k in range(14):
+    t = general[str(k)]
+    values = {"stick_mass": t["stick_probability"],
+              "mean_x": t["displacement"]["mean_rad"] / (2 * math.pi),
+              "std_x": math.sqrt(t["displacement"]["variance_rad2"]) / (2 * math.pi),
+              "mean_v": t["rate"]["mean_rad_per_s"] / (2 * math.pi * omega_n),
+              "std_v": math.sqrt(max(t["rate"]["variance_rad2_per_s2"], 0.0)) / (2 * math.pi * omega_n)}
+    for name, value in values.items():
+        bound = 1e-6 if name == "stick_mass" else 1e-7
+        difference = abs(value - rows[k][name])
+        worst[name] = max(worst.get(name, 0.0), difference)
+        if not difference <= bound:
+            print("%s at t%d: model_path_integration %r vs the chapter's %r (bound %g)" % (name, k, value, rows[k][name], bound),
+                  file=sys.stderr)
+            ok = False
+print("ok: release window: t0..t13 stick mass and moments as the chapter's (largest differences %s)"
+      % ", ".join("%s %.1e" % item for item in worst.items()))
+sys.exit(0 if ok else 1)
+PY
+# The release window resolves the leave of a start stuck on the line at a step instant; `check` refuses a start that
+# is not stuck, a leave between the steps and a window too coarse for its sub-step's kernel (section 8.1).
+general_config="$source/configs/benchmarks/ch4_base_case_general_path_integration.toml"
+refused "$general_config" "this start is not stuck" --set solver.release_substeps=8 --set solver.initial_rate=7.0
+refused "$general_config" "is not a step instant" --set solver.release_substeps=8 --set solver.initial_displacement=15.6
+refused "$general_config" "release_x_cells of at least" --set solver.release_substeps=8 --set solver.release_x_cells=60 \
+  --set solver.x_cells=130 --set solver.rate_cells=40
+refused "$source/configs/benchmarks/rigid_rotor_transient_path_integration.toml" "no leave from stick" \
+  --set solver.release_substeps=4
 # The keys act on a 2-D stick line only: a model without one refuses them.
 refused "$source/configs/benchmarks/rigid_rotor_transient_path_integration.toml" "stick point holds what reaches it" \
   --set solver.stick_line_crossings=true
