@@ -56,6 +56,12 @@ if(DRILLSIM_TEST_UNITY)
   endforeach()
 endif()
 target_link_libraries(drillsim_tests PRIVATE drillsim_host drillsim::numerics Catch2::Catch2 drillsim_warnings ${DRILLSIM_TEST_EXTRA_LIBRARIES})
+# ctest runs every Catch2 test case as its own process, so the binary's start-up is paid ~400 times per stage. As a
+# position-independent executable the sanitized binary (180 MB: the engines' objects and the sanitizers'
+# metadata) has 1.7 million relative relocations to apply at each start, 0.13 s of CPU; linked at a fixed address
+# it has 5 thousand. Measured on the sanitized build: 0.33 -> 0.20 s CPU per start (docs/performance.md, "Build
+# and CI time"). Nothing is lost: a test binary is never loaded as a library, and ASLR of a test runner buys nothing.
+target_link_options(drillsim_tests PRIVATE -no-pie)
 target_compile_definitions(drillsim_tests PRIVATE DRILLSIM_TEST_PLUGIN_DIR="${DRILLSIM_PLUGIN_OUTPUT_DIR}"
                                                   DRILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                   DRILLSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -141,26 +141,50 @@ std::vector<fs::path> PluginRegistry::search_path(const fs::path& builtin, const
   return dirs;
 }
 
+std::vector<fs::path> PluginRegistry::plugin_files(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw PluginError("plugin folder '" + dir.string() + "' does not exist or is not a folder");
+  std::vector<fs::path> files;
+  for (const auto& item : fs::directory_iterator(dir)) {
+    if (!item.is_regular_file()) continue;
+    const std::string name = item.path().filename().string();
+    if (ends_with(name, plugin_suffix))
+      files.push_back(item.path());
+    else if (item.path().extension() == ".so")
+      not_plugins_.push_back(item.path());  // not ours by name: never opened, so never run
+  }
+  std::sort(files.begin(), files.end());  // deterministic order, so duplicate errors are stable
+  return files;
+}
+
 void PluginRegistry::load_directories(const std::vector<fs::path>& directories) {
-  for (const auto& dir : directories) {
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec))
-      throw PluginError("plugin folder '" + dir.string() + "' does not exist or is not a folder");
-    std::vector<fs::path> files;
-    for (const auto& item : fs::directory_iterator(dir)) {
-      if (!item.is_regular_file()) continue;
-      const std::string name = item.path().filename().string();
-      if (ends_with(name, plugin_suffix))
-        files.push_back(item.path());
-      else if (item.path().extension() == ".so")
-        not_plugins_.push_back(item.path());  // not ours by name: never opened, so never run
-    }
-    std::sort(files.begin(), files.end());  // deterministic order, so duplicate errors are stable
-    for (const auto& file : files) load_library(file);
+  for (const auto& dir : directories)
+    for (const auto& file : plugin_files(dir)) load_library(file);
+}
+
+void PluginRegistry::index_builtin_directory(const fs::path& directory) {
+  for (const auto& file : plugin_files(directory)) {
+    const std::string stem = file.filename().string();
+    indexed_.emplace(stem.substr(0, stem.size() - std::strlen(plugin_suffix)), file);
   }
 }
 
-void PluginRegistry::load_library(const fs::path& file) {
+void PluginRegistry::open_indexed(const std::string& name) const {
+  const auto it = indexed_.find(name);
+  if (it == indexed_.end()) return;
+  const fs::path file = it->second;
+  indexed_.erase(it);  // before opening: a library that fails to open is reported once, not at every lookup
+  open(file, true);
+}
+
+void PluginRegistry::open_all_indexed() const {
+  while (!indexed_.empty()) open_indexed(indexed_.begin()->first);
+}
+
+void PluginRegistry::load_library(const fs::path& file) { open(file, false); }
+
+void PluginRegistry::open(const fs::path& file, bool named_after_plugin) const {
   std::error_code ec;
   const fs::path canonical = fs::weakly_canonical(file, ec);
   const std::string key = ec ? file.string() : canonical.string();
@@ -218,6 +242,10 @@ void PluginRegistry::load_library(const fs::path& file) {
   PluginEntry entry;
   entry.kind = info->kind;
   entry.name = as_text(info->name);
+  if (named_after_plugin && file.filename().string() != entry.name + plugin_suffix)
+    throw PluginError("built-in plugin library '" + file.string() + "' declares the name '" + entry.name +
+                      "': a built-in plugin's file is named <name>" + plugin_suffix +
+                      " (the host opens it by that name; rebuild drillsim)");
   entry.version = as_text(info->version);
   entry.summary = as_text(info->summary);
   entry.path = file;
@@ -237,6 +265,7 @@ void PluginRegistry::load_library(const fs::path& file) {
 }
 
 const PluginEntry& PluginRegistry::find(PluginKind kind, const std::string& name) const {
+  open_indexed(name);
   if (auto it = entries_.find({kind, name}); it != entries_.end()) return it->second;
   const auto valid = names(kind);
   std::string message = "unknown " + std::string(to_string(kind)) + " plugin '" + name + "'" +
@@ -252,12 +281,22 @@ const PluginEntry& PluginRegistry::find(PluginKind kind, const std::string& name
 }
 
 const PluginEntry* PluginRegistry::find_any_kind(const std::string& name) const {
+  open_indexed(name);
   for (const auto& [id, entry] : entries_)
     if (id.second == name) return &entry;
   return nullptr;
 }
 
+std::vector<const PluginEntry*> PluginRegistry::entries_named(const std::string& name) const {
+  open_indexed(name);
+  std::vector<const PluginEntry*> out;
+  for (const auto& [id, entry] : entries_)
+    if (id.second == name) out.push_back(&entry);
+  return out;
+}
+
 std::vector<std::string> PluginRegistry::names(PluginKind kind) const {
+  open_all_indexed();
   std::vector<std::string> out;
   for (const auto& [id, entry] : entries_)
     if (id.first == kind) out.push_back(id.second);
@@ -265,6 +304,7 @@ std::vector<std::string> PluginRegistry::names(PluginKind kind) const {
 }
 
 std::vector<const PluginEntry*> PluginRegistry::entries() const {
+  open_all_indexed();
   std::vector<const PluginEntry*> out;
   for (const auto& [id, entry] : entries_) out.push_back(&entry);
   return out;
@@ -273,6 +313,7 @@ std::vector<const PluginEntry*> PluginRegistry::entries() const {
 void PluginRegistry::add_in_process(PluginEntry entry) {
   if (!entry.make || !entry.owned_description || !valid_kind(entry.kind))
     throw PluginError("in-process plugin '" + entry.name + "': needs a kind, a factory and a description");
+  open_all_indexed();  // a law defined in Python cannot shadow a built-in one, opened or not
   entry.description = entry.owned_description.get();
   const auto id = std::make_pair(entry.kind, entry.name);
   if (auto existing = entries_.find(id); existing != entries_.end())

@@ -2,7 +2,12 @@
 //
 // Search order: the built-in folder next to the executable, `[plugins] paths` of the config (relative to
 // the config file), then DRILLSIM_PLUGIN_PATH (colon-separated). Only files named *.drillsim.so are opened
-// (a plugin folder may hold other libraries). Every library is opened once with RTLD_NOW | RTLD_LOCAL
+// (a plugin folder may hold other libraries). The built-in folder can be indexed instead of loaded: its
+// libraries are named after their plugins (<name>.drillsim.so, checked when one is opened), so a lookup by name
+// opens only that file, and listing the names opens the rest. A run or check then opens the few plugins its
+// config names, not all of them (under the sanitizers each library costs milliseconds of relocations at
+// startup). Every other folder is loaded whole, because a third party's file may be named otherwise (its
+// plugin's name is known only once it is open). Every library is opened once with RTLD_NOW | RTLD_LOCAL
 // (which runs its static initialisers: opening a library runs its code). Before drillsim_plugin_info is
 // called, its ELF symbol must be the pointer BOOST_DLL_ALIAS exports, defined in the library and pointing to
 // code in the library; the record it returns must lie in the library, and is checked (ABI version, size,
@@ -60,6 +65,10 @@ class PluginRegistry {
   /// Loads every *.drillsim.so in the folders (a missing folder named by the user is an error); other *.so
   /// files are not opened, and are named if a plugin is then not found.
   void load_directories(const std::vector<std::filesystem::path>& directories);
+  /// Lists the *.drillsim.so files of the built-in folder without opening them; a lookup of a name opens
+  /// <name>.drillsim.so there (which must declare that name), a listing opens them all. Call it before
+  /// load_directories for the other folders, so a duplicate name is found as when every folder is loaded.
+  void index_builtin_directory(const std::filesystem::path& directory);
   /// Loads one library file; throws PluginError naming the file on any problem.
   void load_library(const std::filesystem::path& file);
 
@@ -67,9 +76,13 @@ class PluginRegistry {
   /// plugin of that kind already has its name (a law defined in Python cannot shadow a built-in one).
   void add_in_process(PluginEntry entry);
 
-  /// Throws PluginError listing the valid names of that kind and the nearest one.
+  /// Throws PluginError listing the valid names of that kind and the nearest one. The lookups and listings
+  /// below open indexed built-in libraries on first use, so they are not safe to call from several threads at
+  /// once (the host calls them while it reads a config; runs only call `create`).
   [[nodiscard]] const PluginEntry& find(PluginKind kind, const std::string& name) const;
   [[nodiscard]] const PluginEntry* find_any_kind(const std::string& name) const;
+  /// Every plugin of that name, of any kind (a name may serve two kinds), in kind order.
+  [[nodiscard]] std::vector<const PluginEntry*> entries_named(const std::string& name) const;
   [[nodiscard]] std::vector<std::string> names(PluginKind kind) const;
   [[nodiscard]] std::vector<const PluginEntry*> entries() const;
 
@@ -77,9 +90,17 @@ class PluginRegistry {
   [[nodiscard]] std::shared_ptr<Plugin> create(const PluginEntry& entry, const ParameterSet& parameters) const;
 
  private:
-  std::map<std::pair<PluginKind, std::string>, PluginEntry> entries_;
-  std::map<std::string, std::shared_ptr<boost::dll::shared_library>> opened_;  // by canonical path
-  std::vector<std::filesystem::path> not_plugins_;  // *.so files in the folders not named *.drillsim.so
+  std::vector<std::filesystem::path> plugin_files(const std::filesystem::path& directory);
+  void open(const std::filesystem::path& file, bool named_after_plugin) const;
+  void open_indexed(const std::string& name) const;  // the indexed built-in library of that name, if any
+  void open_all_indexed() const;
+
+  // Mutable: an indexed built-in library is opened by the first lookup that needs it (a cache of the folder's
+  // contents, not state a caller can observe other than through the time a lookup takes).
+  mutable std::map<std::pair<PluginKind, std::string>, PluginEntry> entries_;
+  mutable std::map<std::string, std::shared_ptr<boost::dll::shared_library>> opened_;  // by canonical path
+  mutable std::map<std::string, std::filesystem::path> indexed_;  // built-in files not yet opened, by plugin name
+  std::vector<std::filesystem::path> not_plugins_;                // *.so files in the folders not named *.drillsim.so
 };
 
 }  // namespace drillsim::host

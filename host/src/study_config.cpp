@@ -403,9 +403,8 @@ const ParamSpec* spec_for(const toml::table& tree, const std::vector<std::string
   if (table == nullptr || !table->is_table()) return nullptr;
   const auto* plugin = table->as_table()->get_as<std::string>("plugin");
   if (plugin == nullptr) return nullptr;
-  for (const PluginEntry* entry : registry.entries())
-    if (entry->name == plugin->get())
-      if (const ParamSpec* spec = find_in(entry->description->parameters)) return spec;
+  for (const PluginEntry* entry : registry.entries_named(plugin->get()))
+    if (const ParamSpec* spec = find_in(entry->description->parameters)) return spec;
   return nullptr;
 }
 
@@ -467,8 +466,7 @@ bool unknown_to_plugin(const toml::table& tree, const Override& override, const 
   if (table == nullptr || !table->is_table() || table->as_table()->contains(parts.back())) return false;
   const auto* plugin = table->as_table()->get_as<std::string>("plugin");
   if (plugin == nullptr) return false;
-  for (const PluginEntry* entry : registry.entries())
-    if (entry->name == plugin->get()) return spec_for(tree, parts, registry) == nullptr;
+  if (!registry.entries_named(plugin->get()).empty()) return spec_for(tree, parts, registry) == nullptr;
   return false;
 }
 
@@ -576,11 +574,10 @@ std::optional<ComponentConfig> validate_component(const toml::node& node, const 
   }
   const toml::table& table = *node.as_table();
   const toml::node* plugin_node = table.get("plugin");
-  const std::vector<std::string> valid = registry.names(kind);
   if (plugin_node == nullptr || !plugin_node->is_string()) {
     log.add(plugin_node ? plugin_node->source() : table.source(), table_path, "plugin",
             std::string(plugin_node ? "expected a string" : "missing required key") + " (the name of a " +
-                to_string(kind) + " plugin; valid names: " + sorted_list(valid) + ")");
+                to_string(kind) + " plugin; valid names: " + sorted_list(registry.names(kind)) + ")");
     return std::nullopt;
   }
   const std::string name = plugin_node->as_string()->get();

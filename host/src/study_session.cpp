@@ -14,7 +14,12 @@ PluginRegistry load_registry(const StudySource& source, const fs::path& builtin_
     dir = fs::absolute(source.file).parent_path();
   }
   PluginRegistry registry;
-  registry.load_directories(PluginRegistry::search_path(builtin_directory, dir, paths));
+  // The built-in folder (first in the search path) is indexed, opened plugin by plugin as the config names them;
+  // the others are loaded whole (plugin_registry.hpp says why).
+  std::vector<fs::path> folders = PluginRegistry::search_path(builtin_directory, dir, paths);
+  registry.index_builtin_directory(folders.front());
+  folders.erase(folders.begin());
+  registry.load_directories(folders);
   return registry;
 }
 

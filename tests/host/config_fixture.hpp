@@ -15,7 +15,7 @@ namespace drillsim::test {
 inline const host::PluginRegistry& builtin_registry() {
   static const host::PluginRegistry registry = [] {
     host::PluginRegistry r;
-    r.load_directories({DRILLSIM_TEST_PLUGIN_DIR});
+    r.index_builtin_directory(DRILLSIM_TEST_PLUGIN_DIR);  // as the host does: opens the plugins a test names
     return r;
   }();
   return registry;

@@ -1,5 +1,10 @@
-// One fixture per loader error: each message must name the file and say what is wrong.
+// One fixture per loader error: each message must name the file and say what is wrong; and the indexed built-in
+// folder (opened plugin by plugin) keeps the checks of a folder loaded whole.
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
 
 #include "plugin_registry.hpp"
 #include "support/text_search.hpp"
@@ -93,4 +98,73 @@ TEST_CASE("an unknown plugin lists the valid names and the nearest", "[host][loa
     CHECK(contains(e, "gaussian"));
   }
   CHECK(contains(load_error({"/nonexistent/plugins"}), "plugin folder '/nonexistent/plugins' does not exist"));
+}
+
+namespace {
+/// A scratch built-in folder: white_noise.drillsim.so copied from the test build, under `file_name`, and a file
+/// that is no library, named like a plugin (opening it fails).
+std::filesystem::path scratch_builtin(const std::string& tag, const std::string& file_name) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("drillsim-indexed-" + tag + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(fs::path(DRILLSIM_TEST_PLUGIN_DIR) / "white_noise.drillsim.so", dir / file_name);
+  std::FILE* garbage = std::fopen((dir / "garbage.drillsim.so").c_str(), "w");
+  REQUIRE(garbage != nullptr);
+  std::fputs("not a library\n", garbage);
+  std::fclose(garbage);
+  return dir;
+}
+}  // namespace
+
+TEST_CASE("an indexed built-in folder opens a library only when its name is looked up", "[host][loader]") {
+  const auto dir = scratch_builtin("lazy", "white_noise.drillsim.so");
+  PluginRegistry registry;
+  registry.index_builtin_directory(dir);  // opens nothing: the garbage file is not touched yet
+  CHECK(registry.find(drillsim::PluginKind::random_input, "white_noise").version == "1.0.0");
+  CHECK(registry.entries_named("white_noise").size() == 1);
+  // Listing the names opens the rest, so the broken file is reported, as when the folder is loaded whole.
+  try {
+    (void)registry.names(drillsim::PluginKind::random_input);
+    FAIL("the broken library was not opened by the listing");
+  } catch (const PluginError& error) {
+    CHECK(contains(error.what(), "cannot load plugin library"));
+    CHECK(contains(error.what(), "garbage.drillsim.so"));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("an indexed built-in library must be named after its plugin", "[host][loader]") {
+  const auto dir = scratch_builtin("named", "noise.drillsim.so");
+  PluginRegistry registry;
+  registry.index_builtin_directory(dir);
+  try {
+    (void)registry.find(drillsim::PluginKind::random_input, "noise");
+    FAIL("a library named otherwise than its plugin was accepted");
+  } catch (const PluginError& error) {
+    CHECK(contains(error.what(), "noise.drillsim.so' declares the name 'white_noise'"));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("a duplicate of an indexed built-in plugin in another folder is refused when the name is looked up",
+          "[host][loader]") {
+  PluginRegistry registry;
+  registry.index_builtin_directory(DRILLSIM_TEST_PLUGIN_DIR);
+  registry.load_directories({fixtures + "/duplicate"});
+  try {
+    (void)registry.find(drillsim::PluginKind::random_input, "white_noise");
+    FAIL("the duplicate was not found");
+  } catch (const PluginError& error) {
+    CHECK(contains(error.what(), "two random_input plugins are named 'white_noise'"));
+    CHECK(contains(error.what(), "duplicate/fixture_duplicate.drillsim.so"));
+  }
+}
+
+TEST_CASE("every built-in plugin's library is named after the plugin", "[host][loader]") {
+  PluginRegistry registry;
+  registry.index_builtin_directory(DRILLSIM_TEST_PLUGIN_DIR);
+  const auto all = registry.entries();  // opens each through the index, which checks the file name
+  CHECK(all.size() >= 40);
+  for (const auto* entry : all) CHECK(entry->path.filename().string() == entry->name + ".drillsim.so");
 }
