@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace drillsim::stats {
 
@@ -12,6 +15,13 @@ long cell(double value, double low, double high, std::size_t cells) noexcept {
   if (!(value >= low && value < high)) return -1;
   const auto k = static_cast<long>(std::floor((value - low) / (high - low) * static_cast<double>(cells)));
   return k < static_cast<long>(cells) ? k : static_cast<long>(cells) - 1;
+}
+/// All 17 digits: an attribute that results.h5 stores as a number reads back as the double itself.
+std::string exact(double value) {
+  std::ostringstream out;
+  out.precision(17);
+  out << value;
+  return out.str();
 }
 std::vector<double> centres(double low, double high, std::size_t cells) {
   std::vector<double> out(cells);
@@ -120,6 +130,52 @@ Plot phase_density_plot(const std::string& prefix, const std::string& name, cons
   map.colour_label = "density (1)";
   map.notes = {"stick mass = " + mass.str()};
   return map;
+}
+
+void write_phase_maps(ResultSink& sink, const PhaseGrid& grid, const PhaseMapAxes& axes,
+                      const std::vector<PhaseMapInstant>& instants, const std::vector<PhaseDensity>& densities,
+                      const std::string& marginal) {
+  if (instants.size() != densities.size())
+    throw std::invalid_argument("write_phase_maps: " + std::to_string(instants.size()) + " instants, " +
+                                std::to_string(densities.size()) + " densities");
+  const std::vector<double> xs = grid.x_centres(), vs = grid.v_centres();
+  sink.array({"mc/x", "1", "cell centres along " + axes.x_doc, {xs.size()}, {"x"}, xs, {}});
+  sink.array({"mc/v", "1", "cell centres along " + axes.v_doc, {vs.size()}, {"v"}, vs, {}});
+  Table marginal_x{"mc/marginal_x", "marginal density of x, stick line included", {{"x", "1", xs}}};
+  Table marginal_v{"mc/marginal_v", "marginal density of x' of the slipping samples", {{"v", "1", vs}}};
+  for (std::size_t k = 0; k < instants.size(); ++k) {
+    const PhaseMapInstant& at = instants[k];
+    const PhaseDensity& d = densities[k];
+    sink.array({"mc/density/" + at.name,
+                "1",
+                "joint density of (x, x') of the slipping samples, normalised by all samples",
+                {grid.v_cells, grid.x_cells},
+                {"v", "x"},
+                d.joint,
+                // Numbers with their units, all 17 digits: results.h5 reads an attribute back as the double itself.
+                {{"time", exact(at.time)}, {"time_unit", "1"}, {"time_s", exact(at.time_s)}, {"time_s_unit", "s"}}});
+    sink.array({"mc/stick_line/" + at.name,
+                "1",
+                "density along x of the stuck samples (per unit x)",
+                {grid.x_cells},
+                {"x"},
+                d.stick_line,
+                {}});
+    marginal_x.columns.push_back({at.name, "1", d.marginal_x});
+    marginal_v.columns.push_back({at.name, "1", d.marginal_v});
+    // Nothing slips on the grid at this instant (t0, t1): no map to draw.
+    if (std::all_of(d.joint.begin(), d.joint.end(), [](double p) { return p == 0.0; })) continue;
+    sink.plot(phase_density_plot("mc", at.name, "Monte Carlo", axes.x_label, d.stick_mass));
+  }
+  sink.table(std::move(marginal_x));
+  sink.table(std::move(marginal_v));
+  Plot plot;
+  plot.name = "mc/marginal_x_" + marginal;
+  plot.title = "marginal density of x at " + marginal + " (Fig 4.11)";
+  plot.x_label = axes.x_label;
+  plot.y_label = "density (1)";
+  plot.series = {{"mc/marginal_x", "x", marginal, "", "Monte Carlo", SeriesStyle::steps}};
+  sink.plot(std::move(plot));
 }
 
 }  // namespace drillsim::stats

@@ -59,4 +59,29 @@ PhaseDensity phase_density(const PhaseGrid& grid, std::size_t n, const double* x
 Plot phase_density_plot(const std::string& prefix, const std::string& name, const std::string& method,
                         const std::string& x_label, double stick_mass);
 
+/// What differs between the Monte Carlo solvers that write the phase maps: the words for the axes.
+struct PhaseMapAxes {
+  std::string x_doc;    // of mc/x, after "cell centres along ": "x = q / 2 pi"
+  std::string v_doc;    // of mc/v, after "cell centres along ": "x' = q' / (2 pi omega_n)"
+  std::string x_label;  // of the density and marginal plots' x axis: "x = q / 2 pi (1)"
+};
+
+/// One instant of the maps: its name (the arrays' and columns' key, "point_05") and when it is, in the seed's
+/// dimensionless time (the `time` attribute) and in seconds (`time_s`), each as the caller counts it.
+struct PhaseMapInstant {
+  std::string name;
+  double time = 0.0;
+  double time_s = 0.0;
+};
+
+/// The Monte Carlo phase maps of `densities[k]` at `instants[k]` (seed Figs 4.7-4.11; docs/stick-slip.md section 5),
+/// under the names both solvers share: arrays mc/x, mc/v, mc/density/<name> (with the instant's time attributes),
+/// mc/stick_line/<name>; tables mc/marginal_x and mc/marginal_v (a column per instant); the plot
+/// mc/density_<name> of each instant with slipping samples on the grid; the Fig 4.11 plot mc/marginal_x_<marginal>
+/// of the instant named `marginal`. The scalars and the statistics table are each solver's own: it writes them from
+/// the same densities. Throws std::invalid_argument when the two lists differ in length.
+void write_phase_maps(ResultSink& sink, const PhaseGrid& grid, const PhaseMapAxes& axes,
+                      const std::vector<PhaseMapInstant>& instants, const std::vector<PhaseDensity>& densities,
+                      const std::string& marginal);
+
 }  // namespace drillsim::stats

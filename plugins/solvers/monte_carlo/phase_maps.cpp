@@ -1,8 +1,6 @@
 #include "phase_maps.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,14 +11,6 @@ namespace {
 
 constexpr double two_pi = 6.283185307179586476925286766559;
 const char* const grid_keys[] = {"x_min", "x_max", "x_cells", "v_min", "v_max", "v_cells"};
-
-/// All 17 digits: an attribute that results.h5 stores as a number reads back as the double itself.
-std::string exact(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
 
 }  // namespace
 
@@ -78,19 +68,11 @@ void check_phase_maps(const ModelSystem& system, ConfigReport& report, PhaseMaps
 
 void report_phase_maps(ResultSink& sink, const PhaseMaps& maps, const LeaveStickPlan& plan, const double* rows,
                        std::size_t samples, std::size_t width, std::size_t base, Table& marked) {
-  const stats::PhaseGrid& grid = maps.grid;
   const double omega_n = maps.natural_frequency;
-  const std::vector<double> xs = grid.x_centres(), vs = grid.v_centres();
-  sink.array({"mc/x", "1", "cell centres along x = q / 2 pi", {xs.size()}, {"x"}, xs, {}});
-  sink.array({"mc/v", "1", "cell centres along x' = q' / (2 pi omega_n)", {vs.size()}, {"v"}, vs, {}});
-  Table marginal_x{"mc/marginal_x", "marginal density of x, stick line included", {{"x", "1", xs}}};
-  Table marginal_v{"mc/marginal_v", "marginal density of x' of the slipping samples", {{"v", "1", vs}}};
-  const char* names[] = {"t",       "outside",       "mean_x",       "std_x",         "mean_v",      "std_v",
-                         "samples", "mean_x_stderr", "std_x_stderr", "mean_v_stderr", "std_v_stderr"};
-  std::vector<Column> columns;
-  for (const char* name : names) columns.push_back({name, "1", {}});
   const std::size_t per_mark = 3;  // stick flag, coordinate, rate of the one DOF
   std::vector<double> scaled(3 * samples);
+  std::vector<stats::PhaseMapInstant> instants;
+  std::vector<stats::PhaseDensity> densities;
   for (std::size_t m = 0; m < leave_stick_marks; ++m) {
     // Eq 4.15: x = q / 2 pi, x' = q' / (2 pi omega_n); the flag as it is.
     for (std::size_t s = 0; s < samples; ++s) {
@@ -99,28 +81,22 @@ void report_phase_maps(ResultSink& sink, const PhaseMaps& maps, const LeaveStick
       scaled[3 * s + 1] = at[2] / (two_pi * omega_n);
       scaled[3 * s + 2] = at[0];
     }
-    const stats::PhaseDensity d =
-        stats::phase_density(grid, samples, scaled.data(), scaled.data() + 1, scaled.data() + 2, 3);
-    const std::string name = std::string(m < 10 ? "point_0" : "point_") + std::to_string(m);
+    densities.push_back(
+        stats::phase_density(maps.grid, samples, scaled.data(), scaled.data() + 1, scaled.data() + 2, 3));
+    // The instant after t0 in the seed's dimensionless time t~ = omega_n t and in seconds.
     const double t_s = plan.mark_times[m];
-    sink.array({"mc/density/" + name,
-                "1",
-                "joint density of (x, x') of the slipping samples, normalised by all samples",
-                {grid.v_cells, grid.x_cells},
-                {"v", "x"},
-                d.joint,
-                // The instant after t0 in the seed's dimensionless time and in seconds, numbers with units.
-                {{"time", exact(omega_n * t_s)}, {"time_unit", "1"}, {"time_s", exact(t_s)}, {"time_s_unit", "s"}}});
-    sink.array({"mc/stick_line/" + name,
-                "1",
-                "density along x of the stuck samples (per unit x)",
-                {grid.x_cells},
-                {"x"},
-                d.stick_line,
-                {}});
-    marginal_x.columns.push_back({name, "1", d.marginal_x});
-    marginal_v.columns.push_back({name, "1", d.marginal_v});
-    const double row[] = {omega_n * t_s,
+    instants.push_back({std::string(m < 10 ? "point_0" : "point_") + std::to_string(m), omega_n * t_s, t_s});
+  }
+  stats::write_phase_maps(sink, maps.grid, {"x = q / 2 pi", "x' = q' / (2 pi omega_n)", "x = q / 2 pi (1)"}, instants,
+                          densities, instants.back().name);
+
+  const char* names[] = {"t",       "outside",       "mean_x",       "std_x",         "mean_v",      "std_v",
+                         "samples", "mean_x_stderr", "std_x_stderr", "mean_v_stderr", "std_v_stderr"};
+  std::vector<Column> columns;
+  for (const char* name : names) columns.push_back({name, "1", {}});
+  for (std::size_t m = 0; m < leave_stick_marks; ++m) {
+    const stats::PhaseDensity& d = densities[m];
+    const double row[] = {instants[m].time,
                           d.outside,
                           d.mean_x,
                           d.std_x,
@@ -132,23 +108,10 @@ void report_phase_maps(ResultSink& sink, const PhaseMaps& maps, const LeaveStick
                           d.mean_v_stderr,
                           d.std_v_stderr};
     for (std::size_t c = 0; c < columns.size(); ++c) columns[c].values.push_back(row[c]);
-    sink.scalar("mc.outside." + name, d.outside);
-    sink.scalar("mc.stick_outside." + name, d.stick_outside);
-    // Nothing slips on the grid at this instant (t0, t1): no map to draw.
-    if (std::all_of(d.joint.begin(), d.joint.end(), [](double p) { return p == 0.0; })) continue;
-    sink.plot(stats::phase_density_plot("mc", name, "Monte Carlo", "x = q / 2 pi (1)", d.stick_mass));
+    sink.scalar("mc.outside." + instants[m].name, d.outside);
+    sink.scalar("mc.stick_outside." + instants[m].name, d.stick_outside);
   }
-  sink.table(std::move(marginal_x));
-  sink.table(std::move(marginal_v));
   for (Column& column : columns) marked.columns.push_back(std::move(column));
-  const std::string last = "point_13";
-  Plot marginal;
-  marginal.name = "mc/marginal_x_" + last;
-  marginal.title = "marginal density of x at " + last + " (Fig 4.11)";
-  marginal.x_label = "x = q / 2 pi (1)";
-  marginal.y_label = "density (1)";
-  marginal.series = {{"mc/marginal_x", "x", last, "", "Monte Carlo", SeriesStyle::steps}};
-  sink.plot(std::move(marginal));
 }
 
 }  // namespace drillsim::model_mc

@@ -45,14 +45,6 @@ std::string number(double value) {
   return out.str();
 }
 
-/// All 17 digits: an attribute that results.h5 stores as a number reads back as the double itself.
-std::string exact(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
-
 std::string indexed(const std::string& stem, std::size_t k) { return stem + (k < 10 ? "_0" : "_") + std::to_string(k); }
 
 drillsim::Plot make_plot(std::string name, std::string title, std::string x_label, std::string y_label) {
@@ -690,11 +682,18 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
 
     // Densities at the records (Figs 4.7-4.11).
     if (!plan.record_nodes.empty()) {
-      const std::vector<double> xs = grid_.x_centres(), vs = grid_.v_centres();
-      results.array({"mc/x", "1", "cell centres along x = phi / 2 pi", {xs.size()}, {"x"}, xs, {}});
-      results.array({"mc/v", "1", "cell centres along x'", {vs.size()}, {"v"}, vs, {}});
-      drillsim::Table marginal_x{"mc/marginal_x", "marginal density of x, stick line included", {{"x", "1", xs}}};
-      drillsim::Table marginal_v{"mc/marginal_v", "marginal density of x' of the slipping samples", {{"v", "1", vs}}};
+      std::vector<drillsim::stats::PhaseMapInstant> instants;
+      std::vector<drillsim::stats::PhaseDensity> densities;
+      for (std::size_t r = 0; r < plan.record_nodes.size(); ++r) {
+        const std::size_t at = layout.record(r);
+        densities.push_back(
+            drillsim::stats::phase_density(grid_, n, out.data() + at, out.data() + at + 1, out.data() + at + 2, width));
+        // The instant in the seed's dimensionless time and in seconds.
+        instants.push_back({plan.record_names[r], plan.record_times[r], plan.record_times[r] * ts});
+      }
+      const std::string& last = plan.record_names[std::min<std::size_t>(13, plan.record_names.size() - 1)];
+      drillsim::stats::write_phase_maps(results, grid_, {"x = phi / 2 pi", "x'", "x = phi / 2 pi (1)"}, instants,
+                                        densities, last);
       drillsim::Table table{"mc/marked_points",
                             "Monte Carlo statistics at the marked instants and output times",
                             {{"index", "1", {}},
@@ -713,62 +712,27 @@ class StickSlipMonteCarlo final : public drillsim::Solver {
                              {"mean_v_stderr", "1", {}},
                              {"std_v_stderr", "1", {}}}};
       for (std::size_t r = 0; r < plan.record_nodes.size(); ++r) {
-        const std::size_t at = layout.record(r);
-        const drillsim::stats::PhaseDensity d =
-            drillsim::stats::phase_density(grid_, n, out.data() + at, out.data() + at + 1, out.data() + at + 2, width);
-        const double count = static_cast<double>(n);
-        const std::string& name = plan.record_names[r];
-        results.array({"mc/density/" + name,
-                       "1",
-                       "joint density of (x, x') of the slipping samples, normalised by all samples",
-                       {grid_.v_cells, grid_.x_cells},
-                       {"v", "x"},
-                       d.joint,
-                       // The instant in the seed's dimensionless time and in seconds, numbers with units.
-                       {{"time", exact(plan.record_times[r])},
-                        {"time_unit", "1"},
-                        {"time_s", exact(plan.record_times[r] * ts)},
-                        {"time_s_unit", "s"}}});
-        results.array({"mc/stick_line/" + name,
-                       "1",
-                       "density along x of the stuck samples (per unit x)",
-                       {grid_.x_cells},
-                       {"x"},
-                       d.stick_line,
-                       {}});
-        marginal_x.columns.push_back({name, "1", d.marginal_x});
-        marginal_v.columns.push_back({name, "1", d.marginal_v});
+        const drillsim::stats::PhaseDensity& d = densities[r];
         const double row[] = {static_cast<double>(r),
-                              plan.record_times[r],
-                              plan.record_times[r] * ts,
+                              instants[r].time,
+                              instants[r].time_s,
                               d.stick_mass,
                               d.outside,
                               d.mean_x,
                               d.std_x,
                               d.mean_v,
                               d.std_v,
-                              count,
+                              static_cast<double>(n),
                               d.stick_mass_stderr,
                               d.mean_x_stderr,
                               d.std_x_stderr,
                               d.mean_v_stderr,
                               d.std_v_stderr};
         for (std::size_t c = 0; c < 15; ++c) table.columns[c].values.push_back(row[c]);
-        results.scalar("mc.stick_mass." + name, d.stick_mass);
-        results.scalar("mc.outside." + name, d.outside);
-        // Nothing slips on the grid at this instant (t0, t1): no map to draw.
-        if (std::all_of(d.joint.begin(), d.joint.end(), [](double p) { return p == 0.0; })) continue;
-        results.plot(
-            drillsim::stats::phase_density_plot("mc", name, "Monte Carlo", "x = phi / 2 pi (1)", d.stick_mass));
+        results.scalar("mc.stick_mass." + instants[r].name, d.stick_mass);
+        results.scalar("mc.outside." + instants[r].name, d.outside);
       }
-      results.table(std::move(marginal_x));
-      results.table(std::move(marginal_v));
       results.table(std::move(table));
-      const std::string last = plan.record_names[std::min<std::size_t>(13, plan.record_names.size() - 1)];
-      drillsim::Plot marginal = make_plot("mc/marginal_x_" + last, "marginal density of x at " + last + " (Fig 4.11)",
-                                          "x = phi / 2 pi (1)", "density (1)");
-      marginal.series = {{"mc/marginal_x", "x", last, "", "Monte Carlo", drillsim::SeriesStyle::steps}};
-      results.plot(std::move(marginal));
     }
 
     // Cycles per sample (Figs 4.12, 4.13, 4.17-4.24).
