@@ -138,6 +138,9 @@ void write_phase_maps(ResultSink& sink, const PhaseGrid& grid, const PhaseMapAxe
   if (instants.size() != densities.size())
     throw std::invalid_argument("write_phase_maps: " + std::to_string(instants.size()) + " instants, " +
                                 std::to_string(densities.size()) + " densities");
+  // The Fig 4.11 plot reads its column from mc/marginal_x: a name that is not there would draw nothing.
+  if (std::none_of(instants.begin(), instants.end(), [&](const PhaseMapInstant& at) { return at.name == marginal; }))
+    throw std::invalid_argument("write_phase_maps: the marginal plot's instant '" + marginal + "' is not an instant");
   const std::vector<double> xs = grid.x_centres(), vs = grid.v_centres();
   sink.array({"mc/x", "1", "cell centres along " + axes.x_doc, {xs.size()}, {"x"}, xs, {}});
   sink.array({"mc/v", "1", "cell centres along " + axes.v_doc, {vs.size()}, {"v"}, vs, {}});

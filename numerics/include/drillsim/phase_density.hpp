@@ -79,7 +79,8 @@ struct PhaseMapInstant {
 /// mc/stick_line/<name>; tables mc/marginal_x and mc/marginal_v (a column per instant); the plot
 /// mc/density_<name> of each instant with slipping samples on the grid; the Fig 4.11 plot mc/marginal_x_<marginal>
 /// of the instant named `marginal`. The scalars and the statistics table are each solver's own: it writes them from
-/// the same densities. Throws std::invalid_argument when the two lists differ in length.
+/// the same densities. Throws std::invalid_argument when the two lists differ in length or `marginal` names
+/// no instant.
 void write_phase_maps(ResultSink& sink, const PhaseGrid& grid, const PhaseMapAxes& axes,
                       const std::vector<PhaseMapInstant>& instants, const std::vector<PhaseDensity>& densities,
                       const std::string& marginal);
