@@ -400,6 +400,64 @@ void print_orders(const char* law, bool crossings, const std::vector<int>& level
                   levels[j], quantities[q].errors[j].value, quantities[q].errors[j].se, fits[q].order);
 }
 
+/// Prints (DRILLSIM_PRINT_ORDERS set), per level, the largest share of slip durations in one 1/2000 of the step's
+/// phase (the atom of the bridge entries at a step's middle, or of the node-impulse entries at a step instant) and
+/// where it sits, and the step phase of p10, p50, p90 (docs/path-integration.md 6.6, the Coulomb quantiles).
+void print_phases(const char* law, bool crossings, const std::vector<LevelRun>& runs, const std::vector<int>& levels,
+                  double interval) {
+  if (std::getenv("DRILLSIM_PRINT_ORDERS") == nullptr) return;
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    const double h = interval / levels[j];
+    std::vector<double> bins(2000, 0.0);
+    for (double d : runs[j].slip)
+      bins[std::min<std::size_t>(1999, static_cast<std::size_t>((d / h - std::floor(d / h)) * 2000.0))] += 1.0;
+    const auto top = std::max_element(bins.begin(), bins.end());
+    std::printf("phases %s %s n=%d atom %.4f at phase %.4f", law, crossings ? "on" : "off", levels[j],
+                *top / static_cast<double>(runs[j].slip.size()), static_cast<double>(top - bins.begin()) / 2000.0);
+    for (double p : {0.1, 0.5, 0.9}) {
+      const double q = quantile_of(runs[j].slip, p);
+      std::printf(" p%02d %.6f phase %.3f", static_cast<int>(std::lround(100 * p)), q, q / h - std::floor(q / h));
+    }
+    std::printf("\n");
+  }
+}
+
+/// The first-order constant C of e(n) = C (h_n - h_f) (h the step, h_f the finest's) by weighted least squares
+/// (weights 1 / se^2) and its standard error (the errors taken independent; they share the finest run, so the se is
+/// a little low).
+Difference first_order_constant(const std::vector<int>& levels, double interval, const std::vector<Difference>& e) {
+  double gg = 0.0, ge = 0.0;
+  for (std::size_t j = 0; j < e.size(); ++j) {
+    const double g = interval / levels[j] - interval / levels.back(), w = 1.0 / (e[j].se * e[j].se);
+    gg += w * g * g;
+    ge += w * g * e[j].value;
+  }
+  return {ge / gg, 1.0 / std::sqrt(gg)};
+}
+
+/// The Coulomb law's slip-duration quantiles with the crossings (docs/path-integration.md 6.6): the distribution of
+/// every run has atoms on its step lattice (the bridge entries, put at a step's middle: 2.3 % of the samples at 2
+/// steps per interval, 24 % at 32), so a quantile's error depends on where the level falls against the lattice
+/// (sign changes, not a power of the step). p50: every error within k = 3 standard errors of zero and the
+/// first-order constant within 3 of its se of zero (measured C = -0.0025 +- 0.0031). p10, p90: each sample's entry
+/// time is within one step of its path's first passage (a bridge entry within half a step, an interpolated one
+/// within the step where the path points cross), so |e(n)| <= h_n + h_32 + 3 se (measured at most 0.14 h_n).
+void check_coulomb_quantiles(const std::vector<int>& levels, double interval, const std::vector<QuantityErrors>& q) {
+  const Difference median = first_order_constant(levels, interval, q[2].errors);
+  INFO("p50 first-order constant " << median.value << " (" << median.se << ")");
+  CHECK(std::abs(median.value) <= 3.0 * median.se);
+  for (std::size_t j = 0; j < q[2].errors.size(); ++j) {
+    INFO("p50 at n = " << levels[j] << ": " << q[2].errors[j].value << " (" << q[2].errors[j].se << ")");
+    CHECK(std::abs(q[2].errors[j].value) <= 3.0 * q[2].errors[j].se);
+  }
+  for (std::size_t k : {std::size_t{1}, std::size_t{3}})
+    for (std::size_t j = 0; j < q[k].errors.size(); ++j) {
+      const double bound = interval / levels[j] + interval / levels.back() + 3.0 * q[k].errors[j].se;
+      INFO(q[k].name << " at n = " << levels[j] << ": " << q[k].errors[j].value << ", bound " << bound);
+      CHECK(std::abs(q[k].errors[j].value) <= bound);
+    }
+}
+
 std::vector<OrderFit> fit_all(const std::vector<int>& levels, const std::vector<QuantityErrors>& quantities) {
   std::vector<OrderFit> fits;
   for (const QuantityErrors& q : quantities) {
@@ -434,7 +492,10 @@ TEST_CASE("long: MC stick mass t1..t13 and slip-duration quantiles converge at f
       const std::vector<QuantityErrors> q = level_errors(runs);
       const std::vector<OrderFit> fit = fit_all(levels, q);
       print_orders(name, crossings, levels, q, fit);
+      const double interval = marked_interval(law);
+      print_phases(name, crossings, runs, levels, interval);
       if (crossings) check_early_instants(runs, samples);
+      if (crossings && law == Law::coulomb) check_coulomb_quantiles(levels, interval, q);
       // 0 stick mass t13, 1 p10, 2 p50, 3 p90, 4 mean slip duration.
       const std::vector<std::size_t> asserted =
           law == Law::coulomb ? std::vector<std::size_t>{0, 4} : std::vector<std::size_t>{1, 2, 3, 4, 0};
