@@ -167,3 +167,35 @@ TEST_CASE(
     CHECK(std::abs(extrapolated - p.values[k]) <= 2.0 * p.standard_errors[k]);
   }
 }
+
+// The same order on grids cheap enough for .ci/run's Release pass: each level on the coarsest x grid that resolves
+// its own step's kernel (130, 260, 420 cells on [1.7, 2.8]: sigma_x / node gap 0.55, 0.60, 0.51; the last warns,
+// above the 0.45 refusal, docs/path-integration.md 8.1) and 40 x' cells. Measured (s): p10 1.130817, 1.169024,
+// 1.172025 (changes per halving shrink by 12.7; 12.0 on the 520 x 100 grid of the manual test), p90 1.293452,
+// 1.258832, 1.256756 (16.7; 15.6 there). The grid error, against the 520 x 100 values, is at most 2.5e-4 (p10) and
+// 3.6e-4 (p90), a twelfth and a sixth of the last change (3.0e-3, 2.1e-3): asserted below a quarter of it, so the
+// ratio is the step's. Not resolved here: p50 (grid errors -1.2e-3, -5.7e-4, -2.9e-4 against changes of 2.3e-3 and
+// 7.5e-4) and the stick mass at t13 (grid error about 9e-3 against step changes of 1e-3; docs 6.6). The sanitizer
+// pass runs the same code (the solver's quantile read-out) through the 80 x 40 tests above.
+TEST_CASE("long: path_integration slip-duration p10 and p90 converge at first order in the step on cheap grids",
+          "[pi][long]") {
+  const std::int64_t x_cells[3] = {130, 260, 420};
+  // The 520 x 100 grid's quantiles (the manual test's runs, docs/path-integration.md 6.6): [substeps][p10, p90].
+  constexpr double fine[3][2] = {{1.131063, 1.293809}, {1.169103, 1.259140}, {1.172267, 1.256913}};
+  double q[3][2] = {};  // [substeps 1, 2, 4][p10, p90], s
+  for (int level = 0; level < 3; ++level) {
+    QuantileRun r;
+    run_case(r, "path_integration", pi_settings(x_cells[level], 40, std::int64_t{1} << level, 1.3));
+    INFO(r.status.message());
+    REQUIRE(r.status);
+    CHECK(r.study.sink.at("pi.slip_duration_s.re_released") <= 1e-6);
+    q[level][0] = r.study.sink.at("pi.slip_duration_s.p10");
+    q[level][1] = r.study.sink.at("pi.slip_duration_s.p90");
+  }
+  for (int k = 0; k < 2; ++k) {
+    INFO((k == 0 ? "p10" : "p90") << ": " << q[0][k] << " " << q[1][k] << " " << q[2][k]);
+    const double first = q[1][k] - q[0][k], second = q[2][k] - q[1][k];
+    CHECK(std::abs(first) >= 1.9 * std::abs(second));  // first order or better: p = log2(ratio) >= 0.93
+    for (int level = 0; level < 3; ++level) CHECK(std::abs(q[level][k] - fine[level][k]) <= 0.25 * std::abs(second));
+  }
+}
