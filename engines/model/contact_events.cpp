@@ -204,6 +204,9 @@ void start_stick(const ModelSystem& s, const StickRule& rule, std::size_t sample
   block.leaving.assign(s.contacts.size() * samples, 0);
   block.crossing_entries.assign(s.contacts.size() * samples, 0);
   block.bridged.assign(s.contacts.size() * samples, 0);
+  block.leave_lag.assign(s.contacts.size() * samples, 0.0);
+  block.leave_rate.assign(s.contacts.size() * samples, 0.0);
+  block.previous_xi.assign(samples, 0.0);
   for (const ContactPoint& c : s.contacts) {
     block.contacts.emplace_back(samples, rule.tolerance, log_capacity, stick_slip::LogGrowth::grow);
     stick_slip::ContactBlock& contact = block.contacts.back();
@@ -285,6 +288,7 @@ class StickRates final : public StochasticRates {
           const std::size_t dof = s_.contacts[k].dof;
           for (std::size_t i = 0; i < B_; ++i)
             if (block_.contacts[k].sticking(i) && block_.leaving[k * B_ + i] == 0) a[dof * B_ + i] = 0.0;
+          unreverse_predictor(k, v, a);
         }
       }
       return Status::ok();
@@ -294,6 +298,34 @@ class StickRates final : public StochasticRates {
   }
 
  private:
+  // A predictor (stage 1) whose sliding speed has crossed u = 0 against the slip direction d: rates() gave it the
+  // reversed friction (eq 4.8 with sgn u = -d), which the corrector then averages in. But the path reaches the band
+  // before u = 0 (an armed contact: it sticks there if it can hold, eqs 4.10, 4.21) or is reflected at u = 0 where it
+  // cannot hold (an unarmed one with the crossings on, docs/path-integration.md 2.2): either way it never sees the
+  // reversed friction inside the step, and with it the step's end bounced back off the line (at 6 ms a slip step from
+  // just outside the band to 5 bands beyond it, an entry missed) or overshot the reflection's free end. So the
+  // predictor keeps the friction of its slip direction, -F_N r mu_i(|u|) d; the step's end then shows the crossing
+  // and step_with_stick locates it. An unarmed contact without the crossings reverses for real: left as it is.
+  void unreverse_predictor(std::size_t k, const double* v, double* rate) const {
+    const ContactPoint& c = s_.contacts[k];
+    const stick_slip::ContactBlock& contact = block_.contacts[k];
+    const bool per_sample = !block_.static_coefficient.empty();
+    const double scale = c.normal_force * c.lever_arm / rule_.mass[k];
+    for (std::size_t i = 0; i < B_; ++i) {
+      if (contact.sticking(i)) continue;
+      const double d = contact.direction(i), u = v[c.dof * B_ + i] - c.ground_speed;
+      if (!(d * u < 0.0) || !(contact.armed(i) || !rule_.crossing_diffusion.empty())) continue;
+      double mu = 0.0;
+      if (per_sample) {
+        const double shifted = block_.static_coefficient[i] - block_.kinetic_shift[i];
+        mu = kinetic_at(*s_.friction, u, &shifted) + block_.kinetic_shift[i];
+      } else {
+        mu = kinetic_at(*s_.friction, u);
+      }
+      rate[c.dof * B_ + i] -= 2.0 * d * scale * mu;  // from +F_N r mu d / M (reversed) to -F_N r mu d / M
+    }
+  }
+
   // Stick phase: the holding torque at the step's start decides whether the contact still holds (eq 4.23).
   void hold_or_leave(double time, const double* q, double* rate) {
     const bool per_sample = !block_.capacity.empty();
@@ -315,12 +347,16 @@ class StickRates final : public StochasticRates {
         const double r = rule_.mass[k] * a[i] - (excited ? xi_[i] : 0.0);
         const stick_slip::Located at = contact.locate_stick(required[i], r, capacity, capacity);
         if (at.event == stick_slip::Event::leave_stick) {
-          const double instant = std::max(0.0, time - (1.0 - at.fraction) * dt_);
+          // Located linearly in r inside the previous step (eq 4.23): the contact has slipped for the lag since.
+          const double lag = std::min(dt_, (1.0 - at.fraction) * dt_);
+          const double instant = std::max(0.0, time - lag);
           contact.leave_stick(i, instant, q != nullptr ? q[c.dof * B_ + i] : 0.0, at.direction);
           leaving[i] = 1;
           const double start = per_sample ? block_.slip_start[k * B_ + i] : rule_.slip_start[k];
           a[i] -= start * at.direction / rule_.mass[k];  // friction opposes the new slip (eq 4.8)
           a[i] += leave_cutting / rule_.mass[k];         // a bit's cutting torque from its stick to its slip value
+          block_.leave_lag[k * B_ + i] = time > 0.0 ? lag : 0.0;
+          block_.leave_rate[k * B_ + i] = a[i] - (excited ? xi_[i] / rule_.mass[k] : 0.0);
         } else {
           a[i] = 0.0;  // held: the reaction is -r
           required[i] = r;
@@ -394,7 +430,9 @@ Status reflect_at_zero(const ModelSystem& s, const StickRule& rule, std::size_t 
         continue;
       }
       const double s0 = std::max(0.0, d * u0), s1 = d * u1;  // s0 clamped: a contact that has just left starts on 0
-      const double variance = rule.crossing_diffusion[k] * dt;
+      // The bridge spans the part of the step in slip: after a leave located in the previous step, its lag too.
+      const double lag = block.leaving[k * B + i] != 0 ? block.leave_lag[k * B + i] : 0.0;
+      const double variance = rule.crossing_diffusion[k] * (dt + lag);
       const double uniform = uniforms({rule.crossing_seed, rule.crossing_stream, block.first_sample + i, step})[1];
       const double minimum = 0.5 * (s0 + s1 - std::sqrt((s1 - s0) * (s1 - s0) - 2.0 * variance * std::log(uniform)));
       if (minimum < 0.0) {
@@ -420,8 +458,25 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, const Stocha
       return !block.capacity.empty() ? block.capacity[k * B + i] : rule.capacity[k];
     };
     block.old_v.assign(v, v + values);
+    if (second) block.old_q.assign(q, q + values);
     StickRates rates(s, rule, B, dt, xi, drive, block, w);
     DRILLSIM_TRY(stepper.step(rates, stochastic_step(s, B, time, dt, q, v, w)));
+    // A leave located inside the previous step (hold_or_leave, eq 4.23) slipped for the lag (1 - f) dt before this
+    // step began: its speed at this step's start was the rate at u = 0+ (eq 4.8) plus the previous step's held noise
+    // (eq 4.22) times the lag, and its position that times half the lag. Carried over the step to first order.
+    for (std::size_t k = 0; k < contacts; ++k) {
+      const ContactPoint& c = s.contacts[k];
+      const bool excited = xi != nullptr && s.excitation_dof == c.dof;
+      for (std::size_t i = 0; i < B; ++i) {
+        if (block.leaving[k * B + i] == 0) continue;
+        const double lag = block.leave_lag[k * B + i];
+        const double noise = excited ? block.previous_xi[i] / rule.mass[k] : 0.0;
+        const double gained = (block.leave_rate[k * B + i] + noise) * lag;
+        v[c.dof * B + i] += gained;
+        if (second) q[c.dof * B + i] += gained * (dt + 0.5 * lag);
+      }
+    }
+    if (xi != nullptr) block.previous_xi.assign(xi, xi + B);
     // Slip phase: a sliding speed that reaches the band sticks if the contact can hold it there (eqs 4.10, 4.21).
     bool any_band = false;
     block.scratch_v.assign(v, v + values);
@@ -435,7 +490,8 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, const Stocha
       for (std::size_t i = 0; i < B; ++i) {
         if (contact.sticking(i)) continue;
         const double u0 = block.old_v[c.dof * B + i] - c.ground_speed, u1 = v[c.dof * B + i] - c.ground_speed;
-        if (xi != nullptr && may_reach_zero(rule, k, contact, i, u0, u1, dt)) {
+        const double slipped = dt + (block.leaving[k * B + i] != 0 ? block.leave_lag[k * B + i] : 0.0);
+        if (xi != nullptr && may_reach_zero(rule, k, contact, i, u0, u1, slipped)) {
           // Decided below, once the holding torque and the drifts at u = 0 are known.
           reflect[k * B + i] = 1;
           block.scratch_v[c.dof * B + i] = c.ground_speed;
@@ -468,9 +524,27 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, const Stocha
       }
     }
     if (!any_band && !any_reflect) return Status::ok();
+    // A band candidate that holds entered stick at the located fraction f of the step (linear in u, locate_slip; the
+    // step's middle for a crossing drawn by the bridge) and moved with the ground for the rest of it (eq 4.21): its
+    // position is the Hermite interpolant of the step's ends at f plus Omega (1 - f) dt, as the chapter solver's.
+    if (second) {
+      block.scratch_q.assign(q, q + values);
+      for (std::size_t k = 0; k < contacts; ++k) {
+        const ContactPoint& c = s.contacts[k];
+        for (std::size_t i = 0; i < B; ++i) {
+          const stick_slip::Located& at = band[k * B + i];
+          if (at.event != stick_slip::Event::reach_band) continue;
+          const std::size_t j = c.dof * B + i;
+          const double f = std::clamp(at.fraction, 0.0, 1.0);
+          block.scratch_q[j] =
+              stick_slip::hermite(block.old_q[j], block.old_v[j], q[j], v[j], dt, f) + c.ground_speed * (1.0 - f) * dt;
+        }
+      }
+    }
+    const double* q_held = second ? block.scratch_q.data() : q;
     // The holding torque at the step's end with the candidates moved onto the ground speed (no friction, no noise).
     block.scratch_a.resize(values);
-    DRILLSIM_TRY(model_mc::rates(s, B, time + dt, q, block.scratch_v.data(), nullptr, block.scratch_a.data(), w));
+    DRILLSIM_TRY(model_mc::rates(s, B, time + dt, q_held, block.scratch_v.data(), nullptr, block.scratch_a.data(), w));
     rates.add_drive(block.scratch_a.data());
     if (any_reflect) DRILLSIM_TRY(reflect_at_zero(s, rule, B, time, dt, q, v, rates, reflect, block, w, step));
     for (std::size_t k = 0; k < contacts; ++k) {
@@ -481,7 +555,10 @@ Status step_with_stick(const ModelSystem& s, const StickRule& rule, const Stocha
         if (at.event != stick_slip::Event::reach_band) continue;
         const double r = rule.mass[k] * block.scratch_a[c.dof * B + i];
         if (stick_slip::holds(r, capacity(k, i))) {
-          contact.enter_stick(i, time + at.fraction * dt, second ? q[c.dof * B + i] : 0.0);
+          const double f = std::clamp(at.fraction, 0.0, 1.0);
+          const double entered_at = second ? q_held[c.dof * B + i] - c.ground_speed * (1.0 - f) * dt : 0.0;
+          contact.enter_stick(i, time + f * dt, entered_at);
+          if (second) q[c.dof * B + i] = q_held[c.dof * B + i];
           v[c.dof * B + i] = c.ground_speed;
           block.required[k * B + i] = r;
           if (block.bridged[k * B + i] != 0) ++block.crossing_entries[k * B + i];

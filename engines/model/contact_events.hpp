@@ -13,9 +13,13 @@
 // the diagonal (a lumped contact DOF: the two-inertia pendulum, the single-DOF models); make_stick_rule refuses
 // any other model.
 //
-// Accuracy: transitions are detected at the ends of steps and located inside the step by linear interpolation for
-// the log (O(dt^2) in the logged instant); the state switches at the step's end, so the trajectory carries an O(dt)
-// error per transition (the chapter solvers' sub-stepping removes it; a test bounds the difference to them).
+// Accuracy: transitions are detected at the ends of steps and located inside the step linearly (in the sliding speed
+// u for an entry, in the holding torque r for a leave: O(dt^2) in the instant), and the state is moved to the located
+// transition (step_with_stick), so no O(dt) switching error is left per transition: an entry at fraction f of the
+// step puts the contact DOF at its Hermite position at f plus the ground's motion over the rest of the step (in stick,
+// eq 4.21); a leave located at fraction f of the step before the one it is detected in adds the slip of the lag
+// (1 - f) dt at the rate at u = 0+ (eq 4.8) and the held noise of that step (eq 4.22) to the step's end. The other
+// DOFs of a multi-DOF model keep the stepper's end (they feel the switch through K and C only: O(dt^2)).
 #pragma once
 
 #include <cstddef>
@@ -63,8 +67,12 @@ struct StickBlock {
   std::vector<double> capacity, slip_start;               // contacts x samples, as StickRule's per sample
   std::vector<double> nominal_mu, sample_mu, shifted_static, magnitude;  // scratch of the friction correction
   std::vector<double> required;  // contacts x samples: r at the last step's start (for locating a leave)
-  std::vector<double> scratch_v, scratch_a, old_v;
-  std::vector<std::uint8_t> leaving;            // contacts x samples
+  std::vector<double> scratch_v, scratch_a, scratch_q, old_v, old_q;
+  std::vector<std::uint8_t> leaving;  // contacts x samples
+  // contacts x samples, set with `leaving`: the part of the previous step after the located leave, s (the lag the
+  // leave detected at this step's start carries), and the slip rate at 0+ without the noise, rad/s^2 (or m/s^2).
+  std::vector<double> leave_lag, leave_rate;
+  std::vector<double> previous_xi;              // samples: the previous step's held noise (0 before the first)
   std::uint64_t first_sample = 0;               // the global index of the block's sample 0: the crossing draws' key
   std::vector<std::uint64_t> crossing_entries;  // contacts x samples: entries into stick by the crossing draw alone
   std::vector<std::uint8_t> bridged;            // contacts x samples, scratch: this step's band candidate is a crossing

@@ -11,6 +11,8 @@
 #   deterministic  2000 samples, every marked statistic (stick mass, mean and std of x and x') within k combined SE
 #                  of the chapter solver's on the same case at the same step, both with stick-line crossings;
 #   random_mu1     the same with mu1 ~ N(0.3, 0.01) per sample;
+#   located        the deterministic cycle at the seed's 6 ms step against the chapter's converged one (located
+#                  transitions, contact_events.hpp);
 #   steady         initial_state = "steady_rotation" with the bit-rock contact (b = 0) against its closed form.
 set -u
 # shellcheck source=tests/control/cli_common.sh
@@ -133,6 +135,24 @@ steady)
   # The harmonic (b != 0) leaves no steady state: refused, naming it.
   refused "$general" "initial_state.*varies in time" --set solver.initial_state='"steady_rotation"'
   echo "ok: check refuses steady_rotation with the harmonic b sin(omega_1 t)"
+  ;;
+located)
+  # Located transitions (contact_events.hpp): at the seed's 6 ms step the deterministic cycle monte_carlo finds itself
+  # (leave -> entry -> leave, no noise) against the chapter solver's at 0.5 ms (its located transitions and cubic
+  # refinement: 1.2126729 s, converged to 4e-6 s there). Before the located transitions the slip duration was 2.8e-3 s
+  # off and the period 6.5e-4 s (a leave lagging by up to dt, and Heun's predictor bouncing a slip step from just
+  # outside the band back off the line: an entry missed, 3 steps late); now 4.5e-5 s and 5e-5 s (measured). The bound
+  # 3e-4 s sits between: it fails with neither fix (2.8e-3 s) and with the leave alone (1.7e-2 s at 6 ms).
+  run chapter.toml chapter --set solver.time_step=0.0005 --set solver.cycles=1 --set solver.settle_periods=150
+  cs=$(value chapter/summary.json deterministic.slip_duration_s)
+  cp=$(value chapter/summary.json deterministic.period_s)
+  run "$config" six --case deterministic_mu1 --set solver.samples=2 --set cases.deterministic_mu1.solver.samples=2 \
+    --set solver.dt=0.006 --set solver.duration=1.5 --set solver.stick_line_crossings=false
+  gs=$(value six/summary.json leave_stick.slip_duration_s deterministic_mu1)
+  gp=$(value six/summary.json leave_stick.period_s deterministic_mu1)
+  within "$gs" "$cs" 3e-4 && within "$gp" "$cp" 3e-4 ||
+    fail "dt = 6 ms: slip $gs s, period $gp s; the chapter's at 0.5 ms $cs s, $cp s (bound 3e-4 s)"
+  echo "ok: dt = 6 ms: slip duration $gs s and period $gp s within 3e-4 s of the chapter's $cs s, $cp s"
   ;;
 deterministic) against_chapter chapter.toml deterministic_mu1 "deterministic mu1" ;;
 random_mu1) against_chapter chapter_random.toml random_mu1 "random mu1" ;;
