@@ -27,16 +27,17 @@ chapter_base_case() {  # chapter_base_case OUT [EXTRA_TOML]: the chapter solver 
 chapter_base_case chapter.toml
 chapter_base_case chapter_random.toml $'\n[random.static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\n'
 
-# Like for like: both at dt = 0.5 ms, both with their Brownian-bridge stick-line crossings (docs/plugins.md,
-# "monte_carlo"; the config turns monte_carlo's on). k = 3.5 combined SE for each of the 14 x 5 statistics: 70 of
+# Like for like: both at the config's dt = 1.5 ms (the shipped chapter config's step), both with their
+# Brownian-bridge stick-line crossings (docs/plugins.md, "monte_carlo"; the config turns monte_carlo's on). k = 3.5 combined SE for each of the 14 x 5 statistics: 70 of
 # them, so a family-wise false alarm below 70 x 4.7e-4 = 3 % (Bonferroni) if both estimate the same values; a shift of the marks
-# by one step (0.5 ms) moves mean x' at t4..t8 by about 2 SE and is not what this catches, a wrong start state or
+# by one 0.5 ms step moves mean x' at t4..t8 by about 2 SE and is not what this catches, a wrong start state or
 # spacing (tens of SE at t2..t13) is. Both crossings include the reflection at u = 0 where the contact cannot hold
-# (docs/path-integration.md 2.2): measured largest z 2.19 (deterministic mu1; its t2 mean twist z = 2.05, 2.96 before
-# monte_carlo had the reflection) and 1.84 (random mu1).
+# (docs/path-integration.md 2.2). Measured at 1.5 ms with monte_carlo's located transitions (contact_events.hpp):
+# largest z 3.09 (deterministic mu1) and 2.84 (random mu1); at 10,000 samples 2.13 and 1.98 (docs/plugins.md). At
+# 0.5 ms, before the located transitions: 2.19 and 1.84; at 1.5 ms before them 9.5 (10,000 samples, t2 mean x).
 against_chapter() {  # against_chapter CHAPTER_CONFIG CASE NAME
   run "$1" chapter --set solver.samples=2000 --set random.kinetic_friction.S0=0.0002 --set solver.stick_line_crossings=true \
-    --set solver.time_step=0.0005 --set solver.cycles=1 --set 'output.writers=["csv"]'
+    --set solver.time_step=0.0015 --set solver.cycles=1 --set 'output.writers=["csv"]'
   run "$config" general --case "$2" --set solver.samples=2000 --set solver.duration=1.5 --set 'output.writers=["csv"]'
   /usr/bin/python3 "$source/tests/models/leave_stick_compare.py" chapter general/summary.json "$2" 3.5 ||
     fail "$3: marked statistics differ from the chapter solver's"
@@ -65,7 +66,7 @@ start)
   delta=$(value $s leave_stick.marked_interval_s $c)
   awk -v q1="$q1" -v q0="$q0" -v d="$delta" 'BEGIN { J = 137.689; K = 1349.2; C = 0.1 * J + 0.1 * K
     W = 2.0e5; rb = 0.22; a = 1.0e4; om = 2 * 3.141592653589793 * 75.127647 / 60
-    qL = (a + W * rb * 0.3 - C * om) / K; e1 = q1 - (qL - om * 1e-6 * 0.0005); e0 = q0 - (qL - om * (d + 1e-6 * 0.0005))
+    qL = (a + W * rb * 0.3 - C * om) / K; e1 = q1 - (qL - om * 1e-6 * 0.0015); e0 = q0 - (qL - om * (d + 1e-6 * 0.0015))
     if (e1 < 0) e1 = -e1; if (e0 < 0) e0 = -e0; exit !(e1 < 1e-9 && e0 < 1e-9) }' ||
     fail "x(t1) = $q1 rad, x(t0) = $q0 rad: not the twist at capacity (eq 4.23)"
   within "$(value $s marked.point_01.bit_rotation.std_rad $c)" 0 0 || fail "deterministic mu1: the start state has a spread"

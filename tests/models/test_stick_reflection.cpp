@@ -7,6 +7,7 @@
 // minimum of a drifted Brownian motion (the reflection principle), checked itself at mu / b = 0 against the closed form
 // of the reflected Brownian motion with drift, P(R_h <= y) = Phi((y - s0 - mu h) / s) - e^{2 mu y / G}
 // Phi((-y - s0 - mu h) / s), s = sqrt(G h).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
@@ -101,7 +102,7 @@ ReflectionMoments reflection_moments(const std::vector<double>& values) {
 // rad/s): scheme means 0.0332582 and 0.0343712 rad/s, measured z = +0.33 and +0.32; mutations: without the pause (0.23
 // E[L] higher) z = +109 and +95, without the reflection (the free end, near 0.0015 and 0.0065) z = -283 and -249.
 // Euler-Maruyama: stochastic Heun's predictor sees the reversed friction where it crosses u = 0, which moves this mean
-// by +5.9 and +5.2 se (1 %; docs/plugins.md "monte_carlo", not corrected).
+// by +5.9 and +5.2 se (1 %) before its predictor kept the slip direction's friction (the next test).
 TEST_CASE("monte_carlo reflection at u = 0: one step's mean end speed against the reflected Brownian motion",
           "[models]") {
   const double c = 1.0 - reflection_mu / reflection_b;
@@ -131,4 +132,20 @@ TEST_CASE("monte_carlo reflection at u = 0: the draws do not depend on the block
   std::size_t changed = 0;
   for (std::size_t i = 0; i < whole.size(); ++i) changed += whole[i] != free_end[i] ? 1 : 0;
   CHECK(changed > 1000);  // most paths from the line reach it again: the test sees the reflection
+}
+
+// Stochastic Heun's predictor keeps the friction of the slip direction where it crosses u = 0 (contact_events.cpp,
+// unreverse_predictor): the path is reflected there, so it never sees the reversed friction inside the step. With the
+// rotor's constant drift the corrector's mean rate is then the predictor's, and Heun's step ends are Euler-Maruyama's
+// (whose mean the test above checks against the quadrature) to rounding. Before, the predictor saw the reversed
+// friction and the mean end speed was +5.9 and +5.2 se (200,000 samples; 1 %) above the scheme's.
+TEST_CASE("monte_carlo reflection at u = 0: Heun's predictor keeps the slip direction's friction", "[models]") {
+  for (const double s0 : {0.0, 0.005}) {
+    const std::vector<double> heun = reflection_one_step(s0, 20000, 20000, true, mc::Scheme::heun),
+                              euler = reflection_one_step(s0, 20000, 20000, true, mc::Scheme::euler_maruyama);
+    double largest = 0.0;
+    for (std::size_t i = 0; i < heun.size(); ++i) largest = std::max(largest, std::abs(heun[i] - euler[i]));
+    INFO("s0 = " << s0 << ": largest |Heun - Euler-Maruyama| end speed " << largest << " rad/s");
+    CHECK(largest < 1e-12);
+  }
 }
