@@ -94,7 +94,7 @@ start)
 refusals)
   refused "$config" "initial_state.*needs contact_model" --set solver.contact_model='"slip_only"'
   refused "$config" "initial_state.*stochastic schemes" --set integrator.plugin='"central_difference"'
-  refused "$config" "duration.*before the last marked instant" --set solver.duration=1.0
+  refused "$config" "duration.*before the last marked instant" --set solver.duration=1.2
   refused "$config" "initial_state.*left stick [0-2] times" --set solver.leave_stick_search_duration=2.0
   # A model with more DOFs than the contact's: the two-inertia pendulum (top drive + BHA) at a prescribed speed.
   pendulum="$source/configs/benchmarks/pendulum_friction_central_difference.toml"
