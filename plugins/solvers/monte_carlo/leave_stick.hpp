@@ -4,7 +4,7 @@
 // when [static_friction] draws it). t1 and the marked spacing Delta = T_slip / 12 (t1 the leave, t13 = t1 + T_slip the
 // deterministic entry) come from the deterministic stick-slip cycle of the same model, stepped by the same stepper
 // and step from rest over the model contract (not the chapter solver's own cycle search, which knows only
-// sdof_torsional): the same numerics as the samples, so its O(dt) switch lag at a transition is theirs too.
+// sdof_torsional): the same numerics as the samples, so its located transitions (contact_events.hpp) are theirs too.
 //
 // In stick the contact DOF moves with the ground, q(t) = q(t0) + Omega (t - t0), and the torque it must hold is
 // r(q, t) = M_cc q'' with no friction and no noise (contact_events.hpp). For a one-DOF linear model r is affine in q,
