@@ -11,6 +11,8 @@
 #   deterministic  2000 samples, every marked statistic (stick mass, mean and std of x and x') within k combined SE
 #                  of the chapter solver's on the same case at the same step, both with stick-line crossings;
 #   random_mu1     the same with mu1 ~ N(0.3, 0.01) per sample;
+#   located        the deterministic cycle at the seed's 6 ms step against the chapter's converged one (located
+#                  transitions, contact_events.hpp);
 #   steady         initial_state = "steady_rotation" with the bit-rock contact (b = 0) against its closed form.
 set -u
 # shellcheck source=tests/control/cli_common.sh
@@ -25,16 +27,17 @@ chapter_base_case() {  # chapter_base_case OUT [EXTRA_TOML]: the chapter solver 
 chapter_base_case chapter.toml
 chapter_base_case chapter_random.toml $'\n[random.static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\n'
 
-# Like for like: both at dt = 0.5 ms, both with their Brownian-bridge stick-line crossings (docs/plugins.md,
-# "monte_carlo"; the config turns monte_carlo's on). k = 3.5 combined SE for each of the 14 x 5 statistics: 70 of
+# Like for like: both at the config's dt = 1.5 ms (the shipped chapter config's step), both with their
+# Brownian-bridge stick-line crossings (docs/plugins.md, "monte_carlo"; the config turns monte_carlo's on). k = 3.5 combined SE for each of the 14 x 5 statistics: 70 of
 # them, so a family-wise false alarm below 70 x 4.7e-4 = 3 % (Bonferroni) if both estimate the same values; a shift of the marks
-# by one step (0.5 ms) moves mean x' at t4..t8 by about 2 SE and is not what this catches, a wrong start state or
+# by one 0.5 ms step moves mean x' at t4..t8 by about 2 SE and is not what this catches, a wrong start state or
 # spacing (tens of SE at t2..t13) is. Both crossings include the reflection at u = 0 where the contact cannot hold
-# (docs/path-integration.md 2.2): measured largest z 2.19 (deterministic mu1; its t2 mean twist z = 2.05, 2.96 before
-# monte_carlo had the reflection) and 1.84 (random mu1).
+# (docs/path-integration.md 2.2). Measured at 1.5 ms with monte_carlo's located transitions (contact_events.hpp):
+# largest z 3.09 (deterministic mu1) and 2.84 (random mu1); at 10,000 samples 2.13 and 1.98 (docs/plugins.md). At
+# 0.5 ms, before the located transitions: 2.19 and 1.84; at 1.5 ms before them 9.5 (10,000 samples, t2 mean x).
 against_chapter() {  # against_chapter CHAPTER_CONFIG CASE NAME
   run "$1" chapter --set solver.samples=2000 --set random.kinetic_friction.S0=0.0002 --set solver.stick_line_crossings=true \
-    --set solver.time_step=0.0005 --set solver.cycles=1 --set 'output.writers=["csv"]'
+    --set solver.time_step=0.0015 --set solver.cycles=1 --set 'output.writers=["csv"]'
   run "$config" general --case "$2" --set solver.samples=2000 --set solver.duration=1.5 --set 'output.writers=["csv"]'
   /usr/bin/python3 "$source/tests/models/leave_stick_compare.py" chapter general/summary.json "$2" 3.5 ||
     fail "$3: marked statistics differ from the chapter solver's"
@@ -63,7 +66,7 @@ start)
   delta=$(value $s leave_stick.marked_interval_s $c)
   awk -v q1="$q1" -v q0="$q0" -v d="$delta" 'BEGIN { J = 137.689; K = 1349.2; C = 0.1 * J + 0.1 * K
     W = 2.0e5; rb = 0.22; a = 1.0e4; om = 2 * 3.141592653589793 * 75.127647 / 60
-    qL = (a + W * rb * 0.3 - C * om) / K; e1 = q1 - (qL - om * 1e-6 * 0.0005); e0 = q0 - (qL - om * (d + 1e-6 * 0.0005))
+    qL = (a + W * rb * 0.3 - C * om) / K; e1 = q1 - (qL - om * 1e-6 * 0.0015); e0 = q0 - (qL - om * (d + 1e-6 * 0.0015))
     if (e1 < 0) e1 = -e1; if (e0 < 0) e0 = -e0; exit !(e1 < 1e-9 && e0 < 1e-9) }' ||
     fail "x(t1) = $q1 rad, x(t0) = $q0 rad: not the twist at capacity (eq 4.23)"
   within "$(value $s marked.point_01.bit_rotation.std_rad $c)" 0 0 || fail "deterministic mu1: the start state has a spread"
@@ -91,7 +94,7 @@ start)
 refusals)
   refused "$config" "initial_state.*needs contact_model" --set solver.contact_model='"slip_only"'
   refused "$config" "initial_state.*stochastic schemes" --set integrator.plugin='"central_difference"'
-  refused "$config" "duration.*before the last marked instant" --set solver.duration=1.0
+  refused "$config" "duration.*before the last marked instant" --set solver.duration=1.2
   refused "$config" "initial_state.*left stick [0-2] times" --set solver.leave_stick_search_duration=2.0
   # A model with more DOFs than the contact's: the two-inertia pendulum (top drive + BHA) at a prescribed speed.
   pendulum="$source/configs/benchmarks/pendulum_friction_central_difference.toml"
@@ -133,6 +136,24 @@ steady)
   # The harmonic (b != 0) leaves no steady state: refused, naming it.
   refused "$general" "initial_state.*varies in time" --set solver.initial_state='"steady_rotation"'
   echo "ok: check refuses steady_rotation with the harmonic b sin(omega_1 t)"
+  ;;
+located)
+  # Located transitions (contact_events.hpp): at the seed's 6 ms step the deterministic cycle monte_carlo finds itself
+  # (leave -> entry -> leave, no noise) against the chapter solver's at 0.5 ms (its located transitions and cubic
+  # refinement: 1.2126729 s, converged to 4e-6 s there). Before the located transitions the slip duration was 2.8e-3 s
+  # off and the period 6.5e-4 s (a leave lagging by up to dt, and Heun's predictor bouncing a slip step from just
+  # outside the band back off the line: an entry missed, 3 steps late); now 4.5e-5 s and 5e-5 s (measured). The bound
+  # 3e-4 s sits between: it fails with neither fix (2.8e-3 s) and with the leave alone (1.7e-2 s at 6 ms).
+  run chapter.toml chapter --set solver.time_step=0.0005 --set solver.cycles=1 --set solver.settle_periods=150
+  cs=$(value chapter/summary.json deterministic.slip_duration_s)
+  cp=$(value chapter/summary.json deterministic.period_s)
+  run "$config" six --case deterministic_mu1 --set solver.samples=2 --set cases.deterministic_mu1.solver.samples=2 \
+    --set solver.dt=0.006 --set solver.duration=1.5 --set solver.stick_line_crossings=false
+  gs=$(value six/summary.json leave_stick.slip_duration_s deterministic_mu1)
+  gp=$(value six/summary.json leave_stick.period_s deterministic_mu1)
+  within "$gs" "$cs" 3e-4 && within "$gp" "$cp" 3e-4 ||
+    fail "dt = 6 ms: slip $gs s, period $gp s; the chapter's at 0.5 ms $cs s, $cp s (bound 3e-4 s)"
+  echo "ok: dt = 6 ms: slip duration $gs s and period $gp s within 3e-4 s of the chapter's $cs s, $cp s"
   ;;
 deterministic) against_chapter chapter.toml deterministic_mu1 "deterministic mu1" ;;
 random_mu1) against_chapter chapter_random.toml random_mu1 "random mu1" ;;
