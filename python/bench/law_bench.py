@@ -1,10 +1,10 @@
 """The cost of a Python law (docs/python.md, "Cost"): one run of the chapter 4 single-DOF study, case
 deterministic_mu1, N samples x 20 cycles, one thread, with the C++ plugins (`cpp`), a Python Coulomb friction law
 (`python`) or a Python copy of the harmonic_cutting bit-rock law (`bit`, the one tests/python checks bit for bit),
-which prints its calls and the wall time inside them. Time them as whole processes, paired:
+which prints its calls and the wall time inside them. Time them as whole processes, in pairs (A B A B ..., the ratio pair by pair):
 
-  PYTHONPATH=build/python farm-bench -n 5 --vs "python3 python/bench/law_bench.py cpp 400" -- \\
-      python3 python/bench/law_bench.py python 400
+  PYTHONPATH=build/python /usr/bin/time -f '%U %S' python3 python/bench/law_bench.py cpp 400
+  PYTHONPATH=build/python /usr/bin/time -f '%U %S' python3 python/bench/law_bench.py python 400
 """
 import sys
 from pathlib import Path

@@ -3,10 +3,10 @@ Monte Carlo benchmark (configs/benchmarks/linear_oscillator_monte_carlo.toml), N
 steps, one draw per block of samples per step), one thread, with the C++ white_noise plugin (`cpp`) or the Python
 white noise below (`python`, tests/python/test_python_random_input.py's, which gives the same bits; not imported from
 there, as that would import pytest into the timing), which prints its calls and the
-wall time inside them. Time them as whole processes, paired:
+wall time inside them. Time them as whole processes, in pairs (A B A B ..., the ratio pair by pair):
 
-  PYTHONPATH=build/python farm-bench -n 5 --vs "python3 python/bench/random_bench.py cpp 64" -- \\
-      python3 python/bench/random_bench.py python 64
+  PYTHONPATH=build/python /usr/bin/time -f '%U %S' python3 python/bench/random_bench.py cpp 64
+  PYTHONPATH=build/python /usr/bin/time -f '%U %S' python3 python/bench/random_bench.py python 64
 """
 import math
 import sys

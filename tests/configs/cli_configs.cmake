@@ -15,8 +15,8 @@ add_test(NAME long:configs.quickstart_closed_form COMMAND bash "${CMAKE_CURRENT_
                                                      "${PROJECT_BINARY_DIR}/bin/drillsim" "${PROJECT_SOURCE_DIR}")
 # Every sweep config's sweep.csv names a unit in every column (issue 17 item 6), a few seconds per config (a "long:"
 # test: the sanitizer stage runs the same sweep code in configs.smoke_*, and 50 s of output checks there buy nothing); and,
-# as a "long:" test (the ch4 sweeps draw about 200 plots each, ~15 min on one core), its plots with labelled
-# axes and no gnuplot warning (item 4).
+# as a "long:" test, its plots with labelled axes and no gnuplot warning (item 4), for one sweep config per family
+# (sweep_outputs.sh says why; a ch4 sweep draws about 200 plots).
 add_test(NAME long:configs.sweep_units COMMAND bash "${CMAKE_CURRENT_LIST_DIR}/sweep_outputs.sh" units
                                           "${PROJECT_BINARY_DIR}/bin/drillsim" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(long:configs.sweep_units PROPERTIES TIMEOUT 600)
