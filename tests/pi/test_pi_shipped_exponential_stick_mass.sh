@@ -2,9 +2,9 @@
 # The shipped exponential-law config's PI case (substeps = 2, 240 x' cells: docs/path-integration.md 6.5) puts the
 # t13 stick mass within k = 3 standard errors of the independent fine reference of tests/pi/fine_reference.csv
 # (exponential,13,stick_mass_mc19: 0.54536 +- 0.00111, exact transitions at interval / 1024, 200,000 paths). The
-# x grid is narrowed to [1.7, 3.0] at the shipped node gap (the stick mass moves by 1e-6 with it: 6.5), to halve
-# the run time a little (15.4 -> 13 s of CPU). Without the fix the PI is -5.1 se off (substeps 1, 120 x' cells), -4.4 (substeps 1) and -3.1 (120
-# x' cells; the first two measured on this grid: -5.05, -4.35); with it -2.26.
+# x grid is narrowed to [1.7, 3.0] at the shipped node gap (the stick mass moves by 1e-6 with it: 6.5), which cuts
+# the run time a little (15.4 -> 13 s of CPU). Without the fix the PI is off by -5.05 se (substeps 1, 120 x' cells)
+# and -4.35 (substeps 1), both measured on this grid, and -3.06 (120 x' cells, the shipped grid); with it -2.26.
 # Usage: test_pi_shipped_exponential_stick_mass.sh DRILLSIM SOURCE_DIR [extra --set arguments]
 set -u
 drillsim=$1 source=$2
