@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engines/model/contact_events.hpp"
@@ -577,7 +578,13 @@ void march_to_outputs(path_integration::PathIntegrator& march, const path_integr
     snap.sigma_per_node = done > 0 ? report.sigma_x_per_node : NAN;  // NaN for a nonlinear kernel
     snap.reflection_fallbacks = march.reflection_fallbacks() + window_report.reflection_fallbacks;
     snap.release_window_outflow = window_report.outflow;
-    out.push_back(snap);
+    if (stick_line.phase_maps) {
+      snap.density = march.density_map();
+      snap.stick_line = march.line_marginal();
+      snap.marginal_x = march.x_marginal();
+      snap.marginal_v = march.v_marginal();
+    }
+    out.push_back(std::move(snap));
   }
 }
 

@@ -73,6 +73,10 @@ struct TransientSnapshot {
   // StickLineOptions::reflection_drift).
   std::size_t reflection_fallbacks = 0;
   double release_window_outflow = 0.0;  // probability the release window lost (StickLineOptions::release)
+  // With StickLineOptions::phase_maps, the engine's maps in its own units (x, v) (path_integrator.hpp): the slipping
+  // density {v_cells, x_cells} per unit x per unit v, the line's probability per unit x, the x marginal of all
+  // (line included) per unit x and the v marginal of the slipping part per unit v; empty otherwise.
+  std::vector<double> density = {}, stick_line = {}, marginal_x = {}, marginal_v = {};
 };
 
 /// The start: independent Gaussians (sd 0: deterministic) in x and v (first order: v is the rate, x unused).
@@ -135,6 +139,8 @@ struct StickLineOptions {
   /// release.substeps sub-steps, as the chapter-4 solver's first marked interval (engines/path_integration/
   /// release_window.hpp, docs/path-integration.md 6.5); substeps 0: that step like any other.
   path_integration::ReleaseWindowSpec release = {};
+  /// Take the density maps at each instant (TransientSnapshot::density and the marginals): the chapter-4 phase maps.
+  bool phase_maps = false;
 };
 
 /// The release window of a march (StickLineOptions::release) as `check` needs it: the leave's step, the window

@@ -141,25 +141,26 @@ void write_phase_maps(ResultSink& sink, const PhaseGrid& grid, const PhaseMapAxe
   // The Fig 4.11 plot reads its column from mc/marginal_x: a name that is not there would draw nothing.
   if (std::none_of(instants.begin(), instants.end(), [&](const PhaseMapInstant& at) { return at.name == marginal; }))
     throw std::invalid_argument("write_phase_maps: the marginal plot's instant '" + marginal + "' is not an instant");
+  const std::string& p = axes.prefix;
   const std::vector<double> xs = grid.x_centres(), vs = grid.v_centres();
-  sink.array({"mc/x", "1", "cell centres along " + axes.x_doc, {xs.size()}, {"x"}, xs, {}});
-  sink.array({"mc/v", "1", "cell centres along " + axes.v_doc, {vs.size()}, {"v"}, vs, {}});
-  Table marginal_x{"mc/marginal_x", "marginal density of x, stick line included", {{"x", "1", xs}}};
-  Table marginal_v{"mc/marginal_v", "marginal density of x' of the slipping samples", {{"v", "1", vs}}};
+  sink.array({p + "/x", "1", "cell centres along " + axes.x_doc, {xs.size()}, {"x"}, xs, {}});
+  sink.array({p + "/v", "1", "cell centres along " + axes.v_doc, {vs.size()}, {"v"}, vs, {}});
+  Table marginal_x{p + "/marginal_x", "marginal density of x, stick line included", {{"x", "1", xs}}};
+  Table marginal_v{p + "/marginal_v", "marginal density of x' of " + axes.slipping, {{"v", "1", vs}}};
   for (std::size_t k = 0; k < instants.size(); ++k) {
     const PhaseMapInstant& at = instants[k];
     const PhaseDensity& d = densities[k];
-    sink.array({"mc/density/" + at.name,
+    sink.array({p + "/density/" + at.name,
                 "1",
-                "joint density of (x, x') of the slipping samples, normalised by all samples",
+                "joint density of (x, x') of " + axes.slipping + ", normalised by " + axes.all,
                 {grid.v_cells, grid.x_cells},
                 {"v", "x"},
                 d.joint,
                 // Numbers with their units, all 17 digits: results.h5 reads an attribute back as the double itself.
                 {{"time", exact(at.time)}, {"time_unit", "1"}, {"time_s", exact(at.time_s)}, {"time_s_unit", "s"}}});
-    sink.array({"mc/stick_line/" + at.name,
+    sink.array({p + "/stick_line/" + at.name,
                 "1",
-                "density along x of the stuck samples (per unit x)",
+                "density along x of what is on the stick line (per unit x)",
                 {grid.x_cells},
                 {"x"},
                 d.stick_line,
@@ -168,16 +169,16 @@ void write_phase_maps(ResultSink& sink, const PhaseGrid& grid, const PhaseMapAxe
     marginal_v.columns.push_back({at.name, "1", d.marginal_v});
     // Nothing slips on the grid at this instant (t0, t1): no map to draw.
     if (std::all_of(d.joint.begin(), d.joint.end(), [](double p) { return p == 0.0; })) continue;
-    sink.plot(phase_density_plot("mc", at.name, "Monte Carlo", axes.x_label, d.stick_mass));
+    sink.plot(phase_density_plot(p, at.name, axes.method, axes.x_label, d.stick_mass));
   }
   sink.table(std::move(marginal_x));
   sink.table(std::move(marginal_v));
   Plot plot;
-  plot.name = "mc/marginal_x_" + marginal;
+  plot.name = p + "/marginal_x_" + marginal;
   plot.title = "marginal density of x at " + marginal + " (Fig 4.11)";
   plot.x_label = axes.x_label;
   plot.y_label = "density (1)";
-  plot.series = {{"mc/marginal_x", "x", marginal, "", "Monte Carlo", SeriesStyle::steps}};
+  plot.series = {{p + "/marginal_x", "x", marginal, "", axes.method, SeriesStyle::steps}};
   sink.plot(std::move(plot));
 }
 

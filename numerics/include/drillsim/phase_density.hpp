@@ -59,11 +59,17 @@ PhaseDensity phase_density(const PhaseGrid& grid, std::size_t n, const double* x
 Plot phase_density_plot(const std::string& prefix, const std::string& name, const std::string& method,
                         const std::string& x_label, double stick_mass);
 
-/// What differs between the Monte Carlo solvers that write the phase maps: the words for the axes.
+/// What differs between the solvers that write the phase maps: the words for the axes, and which method's maps they
+/// are (the Monte Carlo solvers' "mc/" of samples, or a path integration's "pi/" of probability, whose maps
+/// [[compare]] sets beside them under the same names).
 struct PhaseMapAxes {
-  std::string x_doc;    // of mc/x, after "cell centres along ": "x = q / 2 pi"
-  std::string v_doc;    // of mc/v, after "cell centres along ": "x' = q' / (2 pi omega_n)"
-  std::string x_label;  // of the density and marginal plots' x axis: "x = q / 2 pi (1)"
+  std::string x_doc;                              // of mc/x, after "cell centres along ": "x = q / 2 pi"
+  std::string v_doc;                              // of mc/v, after "cell centres along ": "x' = q' / (2 pi omega_n)"
+  std::string x_label;                            // of the density and marginal plots' x axis: "x = q / 2 pi (1)"
+  std::string prefix = "mc";                      // of every name written: "<prefix>/density/<name>"
+  std::string method = "Monte Carlo";             // of the plots' titles and series
+  std::string slipping = "the slipping samples";  // what the joint density is of
+  std::string all = "all samples";                // what it is normalised by
 };
 
 /// One instant of the maps: its name (the arrays' and columns' key, "point_05") and when it is, in the seed's
@@ -74,13 +80,14 @@ struct PhaseMapInstant {
   double time_s = 0.0;
 };
 
-/// The Monte Carlo phase maps of `densities[k]` at `instants[k]` (seed Figs 4.7-4.11; docs/stick-slip.md section 5),
-/// under the names both solvers share: arrays mc/x, mc/v, mc/density/<name> (with the instant's time attributes),
-/// mc/stick_line/<name>; tables mc/marginal_x and mc/marginal_v (a column per instant); the plot
-/// mc/density_<name> of each instant with slipping samples on the grid; the Fig 4.11 plot mc/marginal_x_<marginal>
-/// of the instant named `marginal`. The scalars and the statistics table are each solver's own: it writes them from
-/// the same densities. Throws std::invalid_argument when the two lists differ in length or `marginal` names
-/// no instant.
+/// The phase maps of `densities[k]` at `instants[k]` (seed Figs 4.7-4.11; docs/stick-slip.md section 5), under the
+/// names every writer shares (mc/ standing for axes.prefix): arrays mc/x, mc/v, mc/density/<name> (with the
+/// instant's time attributes), mc/stick_line/<name>; tables mc/marginal_x and mc/marginal_v (a column per instant);
+/// the plot mc/density_<name> of each instant with slipping probability on the grid; the Fig 4.11 plot
+/// mc/marginal_x_<marginal> of the instant named `marginal`. Only the densities' joint, stick_line, marginal_x,
+/// marginal_v and stick_mass are read: a path integration fills those from its own density. The scalars and the
+/// statistics table are each solver's own: it writes them from the same densities. Throws std::invalid_argument when
+/// the two lists differ in length or `marginal` names no instant.
 void write_phase_maps(ResultSink& sink, const PhaseGrid& grid, const PhaseMapAxes& axes,
                       const std::vector<PhaseMapInstant>& instants, const std::vector<PhaseDensity>& densities,
                       const std::string& marginal);

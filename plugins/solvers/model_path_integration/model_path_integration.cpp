@@ -24,6 +24,7 @@
 #include "engines/model/model_system.hpp"
 #include "engines/path_integration/grid.hpp"
 #include "engines/path_integration/kernel_resolution.hpp"
+#include "phase_maps.hpp"
 
 namespace {
 
@@ -82,6 +83,14 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
         integer("release_v_cells", "cells along the rate of the release window grid (release_substeps > 0)")
             .at_least(1)
             .otherwise(std::int64_t{110}),
+        drillsim::boolean("phase_maps",
+                          "write the chapter-4 path_integration's outputs under its names, columns and dimensionless "
+                          "units (x = q / 2 pi, x' = q' / (2 pi omega_n), t = omega_n t_s): pi/marked_points, "
+                          "pi/marginal_x, pi/marginal_v, pi/density/point_KK, pi/stick_line/point_KK, "
+                          "pi/density/evolution and pi.stick_mass.point_KK, instant KK = 0 the start; for a one-DOF "
+                          "rotation model (unit rad, K > 0) with a stick line only, refused otherwise "
+                          "(docs/path-integration.md 9)")
+            .otherwise(false),
     };
     schema.insert(schema.end(), own.begin(), own.end());
     return schema;
@@ -113,6 +122,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     stick_line_.release.substeps = static_cast<std::size_t>(p.integer("release_substeps"));
     stick_line_.release.x_cells = static_cast<std::size_t>(p.integer("release_x_cells"));
     stick_line_.release.v_cells = static_cast<std::size_t>(p.integer("release_v_cells"));
+    stick_line_.phase_maps = p.boolean("phase_maps");
     if (!(rate_max_ > rate_min_))
       throw drillsim::ParameterError("rate_max", "rate_max is not above rate_min (rule: a grid range)");
     if (complete_x_ && !(x_max_ > x_min_))
@@ -142,6 +152,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     bool relative = false;              // the lumped stick-slip pendulum (mc::relative_frame): x is the twist theta
     double omega = 0.0;                 // its top speed
     std::size_t free = 0;               // its free DOF (0 for a one-DOF model)
+    double natural_frequency = NAN;     // omega_n = sqrt(K / M) of the chapter-4 phase maps (phase_maps)
   };
 
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
@@ -241,6 +252,10 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       report.error("reflection_drift", no_line + "set it false or leave it out");
     if (!two_d_line && stick_line_.release.substeps > 0)
       report.error("release_substeps", no_line + "no leave from stick to resolve: set it 0 or leave it out");
+    if (stick_line_.phase_maps) {
+      const Status mapped = drillsim::model_pi::phase_map_frequency(s, setup.unit, setup.natural_frequency);
+      if (!mapped) report.error("phase_maps", mapped.message());
+    }
     if (two_d_line && stick_line_.release.substeps > 0) {
       // The window from the one-step moments after the leave (the engine's trial, as the chapter PI's), held to the
       // rule of section 8.1 at its sub-step: refused below 0.45, warned below 0.6, at release_x_cells.
@@ -352,6 +367,8 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                      {"stick_probability", "1", columns[5]},
                      {"outside", "1", columns[6]}};
     sink.table(std::move(table));
+    if (stick_line_.phase_maps)
+      drillsim::model_pi::write_chapter_phase_maps(sink, grid(setup), setup.natural_frequency, start_.time, snaps);
     for (const auto& [name, value] : s.model->derived_quantities()) sink.scalar("model." + name, value);
     return Status::ok();
   }
