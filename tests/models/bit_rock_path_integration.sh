@@ -4,7 +4,7 @@
 # the same grid, step and start: the stick probability at each of the 14 instants t0..t13, on the base case without
 # the harmonic at omega~ = 0.1 (tests/models/sdof_stick_line_pi.toml and its twin sdof_stick_line_chapter_pi.toml) and
 # on the base case itself (configs/benchmarks/ch4_base_case_general_path_integration.toml, started at the chapter's t0
-# in the harmonic's phase; twin tests/models/ch4_base_case_chapter_pi.toml), and with the release window. Usage: bit_rock_path_integration.sh DRILLSIM SOURCE_DIR
+# in the harmonic's phase; twin tests/models/ch4_base_case_chapter_pi.toml), with the release window, and the chapter tables phase_maps = true writes. Usage: bit_rock_path_integration.sh DRILLSIM SOURCE_DIR
 set -u
 # shellcheck source=tests/control/cli_common.sh
 source "$2/tests/control/cli_common.sh"
@@ -55,7 +55,7 @@ window=(--set solver.stick_line_crossings=true --set solver.reflection_drift=tru
 "$drillsim" run "$models/ch4_base_case_chapter_pi.toml" --out chapter_window --quiet "${window[@]}" \
   --set solver.v_cells=40 >chapter.log 2>&1 || { cat chapter.log >&2; fail "release window: the chapter solver did not run"; }
 "$drillsim" run "$source/configs/benchmarks/ch4_base_case_general_path_integration.toml" --out general_window --quiet \
-  "${window[@]}" --set solver.rate_cells=40 >general.log 2>&1 ||
+  "${window[@]}" --set solver.rate_cells=40 --set solver.phase_maps=true --set 'output.writers=["csv"]' >general.log 2>&1 ||
   { cat general.log >&2; fail "release window: model_path_integration did not run"; }
 /usr/bin/python3 - chapter_window general_window <<'PY' || fail "release window: model_path_integration against the chapter"
 import csv, json, math, sys
@@ -84,6 +84,45 @@ print("ok: release window: t0..t13 stick mass and moments as the chapter's (larg
       % ", ".join("%s %.1e" % item for item in worst.items()))
 sys.exit(0 if ok else 1)
 PY
+# The same general run with phase_maps = true writes the chapter's own tables (plugins/solvers/model_path_integration/
+# phase_maps.hpp): pi/marked_points, pi/marginal_x and pi/marginal_v with the chapter's names, columns and units
+# (x = q / 2 pi, x' = q' / (2 pi omega_n), t = omega_n t_s), read as a [[compare]] reads them. Measured on this grid:
+# marked points within 2.8e-8 (stick mass) and 4.6e-9 (moments), t within 3e-14, the marginals' L1 difference
+# within 1e-6 per instant. Bounds: 1e-6 / 1e-7 as above, t and t_s 1e-9, marginals' L1 1e-5; a column or a density
+# scaled by 2 pi or omega_n = 3.13 too much or too little (or a marginal per unit q) is off by O(1) and fails.
+/usr/bin/python3 - chapter_window general_window <<'PY' || fail "phase maps: model_path_integration's pi/ tables against the chapter's"
+import csv, sys
+def table(folder, name):
+    rows = list(csv.reader(open(folder + "/pi/" + name + ".csv")))
+    return {h.split(" [")[0]: [float(r[i]) for r in rows[1:]] for i, h in enumerate(rows[0])}
+ok, worst = True, {}
+for name, axis in (("marked_points", None), ("marginal_x", "x"), ("marginal_v", "v")):
+    chapter, general = table(sys.argv[1], name), table(sys.argv[2], name)
+    if sorted(chapter) != sorted(general) or any(len(chapter[k]) != len(general[k]) for k in chapter):
+        print("%s: columns %s vs the chapter's %s" % (name, sorted(general), sorted(chapter)), file=sys.stderr)
+        ok = False
+        continue
+    for column, values in chapter.items():
+        if axis is None:
+            bound = {"stick_mass": 1e-6, "t": 1e-9 * max(map(abs, values)), "t_s": 1e-9 * max(map(abs, values))}.get(column, 1e-7)
+            difference = max(abs(a - b) for a, b in zip(values, general[column]))
+        elif column == axis:
+            bound, difference = 1e-9, max(abs(a - b) for a, b in zip(values, general[column]))
+        else:  # the L1 distance of the two densities over the cells
+            width = chapter[axis][1] - chapter[axis][0]
+            bound, difference = 1e-5, sum(abs(a - b) for a, b in zip(values, general[column])) * width
+            column = name + "." + column
+        worst[column] = difference
+        if not difference <= bound:
+            print("%s: model_path_integration differs from the chapter's by %g (bound %g)" % (column, difference, bound),
+                  file=sys.stderr)
+            ok = False
+ok = ok and len(worst) == 9 + 2 * 15
+print("ok: phase maps: pi/marked_points and the marginals as the chapter's (largest: stick_mass %.1e, mean_x %.1e, "
+      "marginal_x L1 %.1e, marginal_v L1 %.1e)" % (worst.get("stick_mass", -1), worst.get("mean_x", -1),
+      max(v for k, v in worst.items() if k.startswith("marginal_x.")), max(v for k, v in worst.items() if k.startswith("marginal_v."))))
+sys.exit(0 if ok else 1)
+PY
 # The release window resolves the leave of a start stuck on the line at a step instant; `check` refuses a start that
 # is not stuck, a leave between the steps and a window too coarse for its sub-step's kernel (section 8.1).
 general_config="$source/configs/benchmarks/ch4_base_case_general_path_integration.toml"
@@ -96,3 +135,8 @@ refused "$source/configs/benchmarks/rigid_rotor_transient_path_integration.toml"
 # The keys act on a 2-D stick line only: a model without one refuses them.
 refused "$source/configs/benchmarks/rigid_rotor_transient_path_integration.toml" "stick point holds what reaches it" \
   --set solver.stick_line_crossings=true
+# The chapter's tables are of a one-DOF rotation model with a stick line only: any other kind refuses phase_maps.
+refused "$source/configs/benchmarks/rigid_rotor_transient_path_integration.toml" \
+  "the chapter-4 phase maps are of a one-DOF second-order model with a stick line" --set solver.phase_maps=true
+refused "$source/configs/benchmarks/pendulum_stick_slip_transient_path_integration.toml" \
+  "the chapter-4 phase maps are of a one-DOF second-order model with a stick line" --set solver.phase_maps=true
