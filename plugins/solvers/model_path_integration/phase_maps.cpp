@@ -49,17 +49,10 @@ void write_chapter_phase_maps(ResultSink& sink, const path_integration::GridSpec
                                  grid.v_min / per_v, grid.v_max / per_v, grid.v_cells};
   std::vector<stats::PhaseMapInstant> instants;
   std::vector<stats::PhaseDensity> densities;
-  Table marked{"pi/marked_points",
-               "path-integration statistics at the marked instants",
-               {{"index", "1", {}},
-                {"t", "1", {}},
-                {"t_s", "s", {}},
-                {"stick_mass", "1", {}},
-                {"outside", "1", {}},
-                {"mean_x", "1", {}},
-                {"std_x", "1", {}},
-                {"mean_v", "1", {}},
-                {"std_v", "1", {}}}};
+  // The chapter PI's columns, in its order: all dimensionless but t_s.
+  Table marked{"pi/marked_points", "path-integration statistics at the marked instants", {}};
+  for (const char* column : {"index", "t", "t_s", "stick_mass", "outside", "mean_x", "std_x", "mean_v", "std_v"})
+    marked.columns.push_back({column, std::string(column) == "t_s" ? "s" : "1", {}});
   std::vector<double> evolution(grid.x_cells * grid.v_cells, 0.0);
   for (std::size_t k = 0; k < snaps.size(); ++k) {
     const model_mc::TransientSnapshot& snap = snaps[k];
