@@ -7,7 +7,9 @@
 //     diffuse (the static friction takes up the noise, as W(t) of eq 4.22 acts in slip only), the rule monte_carlo
 //     applies with contact_model = "stick_slip" (engines/model/contact_events.hpp);
 //   second order (x, v; linear_oscillator, nonlinear_oscillator) without a contact: the 2-D engine
-//     (engines/path_integration/path_integrator.hpp, seed section 4.5.2).
+//     (engines/path_integration/path_integrator.hpp, seed section 4.5.2);
+//   with phase_maps = true, for a one-DOF rotation model with a stick line, also the chapter-4 path_integration's
+//     tables and maps in its dimensionless units (phase_maps.hpp), for a config's [[compare]] against a Monte Carlo.
 //
 // Its own plugin, not a mode of `stationary_path_integration`: that one has no start, no instants and starts the
 // 2-D march from the Gaussian closure; keys such as `duration` and `reference = "fokker_planck"` mean nothing here,
