@@ -535,20 +535,26 @@ void march_to_outputs(path_integration::PathIntegrator& march, const path_integr
   }
   path_integration::StepReport report;
   path_integration::ReleaseWindowReport window_report;
+  const double window_interval = static_cast<double>(stick_line.release_steps) * tau;
   for (std::uint64_t target : steps) {
+    if (release.substeps > 0 && target > leave_at && target < leave_at + stick_line.release_steps)
+      throw std::invalid_argument("output_times: output step " + std::to_string(target) +
+                                  " falls inside the release window (steps " + std::to_string(leave_at) + " to " +
+                                  std::to_string(leave_at + stick_line.release_steps) + ")");
     for (; done < target; ++done) {
       if (release.substeps > 0 && done == leave_at) {
         const path_integration::GridSpec spec =
-            path_integration::release_window_grid(march, 0, tau, leave.x, leave.x, release);
+            path_integration::release_window_grid(march, 0, window_interval, leave.x, leave.x, release);
         const path_integration::KernelResolution r = path_integration::release_window_resolution(
-            spec, system.noise_intensity(), tau, release.substeps, slopes.a_x, slopes.a_v);
+            spec, system.noise_intensity(), window_interval, release.substeps, slopes.a_x, slopes.a_v);
         if (r.ratio < path_integration::refuse_ratio)
           throw std::invalid_argument(
               "release_x_cells: " +
               path_integration::describe(r, "release sub-step (tau / release_substeps)", "release_x_cells"));
         const path_integration::Grid window(spec);
-        window_report =
-            path_integration::step_on_release_window(march, system, window, options, parallel, release.substeps, tau);
+        window_report = path_integration::step_on_release_window(march, system, window, options, parallel,
+                                                                 release.substeps, window_interval);
+        done += stick_line.release_steps - 1;  // the loop counts the last of the window's main steps
         if (window_report.outflow > path_integration::release_window_max_outflow)
           throw std::invalid_argument("release_x_cells: the release window lost " +
                                       std::to_string(window_report.outflow) + " of the probability (rule: at most " +
@@ -696,11 +702,13 @@ Status release_window_plan(const ModelSystem& s, double S0, double noise_mean, c
           const path_integration::Options&, const Leave& leave, const LinearSlopes& slopes, double, double) {
         on_step = leave_step(leave, tau, plan.leave_step);
         if (!on_step) return;
-        // The march to the leave holds only stuck mass; the grid needs one full step from it (the engine's trial).
-        plan.grid =
-            path_integration::release_window_grid(march, plan.leave_step, tau, leave.x, leave.x, stick_line.release);
+        // The march to the leave holds only stuck mass; the grid needs one full window interval from it (the
+        // engine's trial), taken from the march stepped to the leave by tau as the run steps it.
+        const double interval = static_cast<double>(stick_line.release_steps) * tau;
+        for (std::uint64_t k = 0; k < plan.leave_step; ++k) march.step(tau);
+        plan.grid = path_integration::release_window_grid(march, 0, interval, leave.x, leave.x, stick_line.release);
         plan.resolution = path_integration::release_window_resolution(
-            plan.grid, system.noise_intensity(), tau, stick_line.release.substeps, slopes.a_x, slopes.a_v);
+            plan.grid, system.noise_intensity(), interval, stick_line.release.substeps, slopes.a_x, slopes.a_v);
       });
   DRILLSIM_TRY(built);
   if (!handled)

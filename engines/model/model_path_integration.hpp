@@ -139,6 +139,9 @@ struct StickLineOptions {
   /// release.substeps sub-steps, as the chapter-4 solver's first marked interval (engines/path_integration/
   /// release_window.hpp, docs/path-integration.md 6.5); substeps 0: that step like any other.
   path_integration::ReleaseWindowSpec release = {};
+  /// Main steps (tau) the release window spans: the chapter solver's window spans its marked interval, which is
+  /// `substeps` of its steps (docs/path-integration.md 6.5); no output instant may fall inside it.
+  std::size_t release_steps = 1;
   /// Take the density maps at each instant (TransientSnapshot::density and the marginals): the chapter-4 phase maps.
   bool phase_maps = false;
 };

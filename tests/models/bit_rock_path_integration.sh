@@ -140,3 +140,6 @@ refused "$source/configs/benchmarks/rigid_rotor_transient_path_integration.toml"
   "the chapter-4 phase maps are of a one-DOF second-order model with a stick line" --set solver.phase_maps=true
 refused "$source/configs/benchmarks/pendulum_stick_slip_transient_path_integration.toml" \
   "the chapter-4 phase maps are of a one-DOF second-order model with a stick line" --set solver.phase_maps=true
+# release_steps (the window over several main steps, the chapter's substeps) needs the window and no output inside it.
+refused "$general_config" "it needs release_substeps > 0" --set solver.release_steps=2
+refused "$general_config" "falls inside the release window" --set solver.release_substeps=8 --set solver.release_steps=2

@@ -85,6 +85,12 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
         integer("release_v_cells", "cells along the rate of the release window grid (release_substeps > 0)")
             .at_least(1)
             .otherwise(std::int64_t{110}),
+        integer("release_steps",
+                "main steps (tau) the release window spans (release_substeps > 0): the chapter-4 path_integration's "
+                "window spans its marked interval, which is its `substeps` steps, so its substeps = n is tau = marked "
+                "interval / n with release_steps = n here; no output instant may fall inside the window")
+            .within(1, 64)
+            .otherwise(std::int64_t{1}),
         drillsim::boolean("phase_maps",
                           "write the chapter-4 path_integration's outputs under its names, columns and dimensionless "
                           "units (x = q / 2 pi, x' = q' / (2 pi omega_n), t = omega_n t_s): pi/marked_points, "
@@ -125,6 +131,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     stick_line_.release.x_cells = static_cast<std::size_t>(p.integer("release_x_cells"));
     stick_line_.release.v_cells = static_cast<std::size_t>(p.integer("release_v_cells"));
     stick_line_.phase_maps = p.boolean("phase_maps");
+    stick_line_.release_steps = static_cast<std::size_t>(p.integer("release_steps"));
     if (!(rate_max_ > rate_min_))
       throw drillsim::ParameterError("rate_max", "rate_max is not above rate_min (rule: a grid range)");
     if (complete_x_ && !(x_max_ > x_min_))
@@ -258,6 +265,10 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       const Status mapped = drillsim::model_pi::phase_map_frequency(s, setup.unit, setup.natural_frequency);
       if (!mapped) report.error("phase_maps", mapped.message());
     }
+    if (stick_line_.release_steps != 1 && stick_line_.release.substeps == 0)
+      report.error("release_steps",
+                   "release_steps spans the release window: it needs release_substeps > 0 (rule: "
+                   "leave it out, or give release_substeps)");
     if (two_d_line && stick_line_.release.substeps > 0) {
       // The window from the one-step moments after the leave (the engine's trial, as the chapter PI's), held to the
       // rule of section 8.1 at its sub-step: refused below 0.45, warned below 0.6, at release_x_cells.
@@ -266,6 +277,14 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                                                      start_, stick_line_, plan);
       if (!planned) return report.error("release_substeps", planned.message());
       setup.release_kernel_ratio = plan.resolution.ratio;
+      for (std::uint64_t step : steps_)
+        if (step > plan.leave_step && step < plan.leave_step + stick_line_.release_steps)
+          report.error("output_times", "output step " + std::to_string(step) +
+                                           " (t = " + std::to_string(static_cast<double>(step) * tau_) +
+                                           " s) falls inside the release window, steps " +
+                                           std::to_string(plan.leave_step) + " to " +
+                                           std::to_string(plan.leave_step + stick_line_.release_steps) +
+                                           " (rule: no output instant inside the window's release_steps steps)");
       const std::string what = "release sub-step (tau / release_substeps)";
       if (plan.resolution.ratio < pi::refuse_ratio)
         report.error("release_x_cells", pi::describe(plan.resolution, what, "release_x_cells"));
