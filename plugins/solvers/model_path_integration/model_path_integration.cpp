@@ -7,7 +7,9 @@
 //     diffuse (the static friction takes up the noise, as W(t) of eq 4.22 acts in slip only), the rule monte_carlo
 //     applies with contact_model = "stick_slip" (engines/model/contact_events.hpp);
 //   second order (x, v; linear_oscillator, nonlinear_oscillator) without a contact: the 2-D engine
-//     (engines/path_integration/path_integrator.hpp, seed section 4.5.2).
+//     (engines/path_integration/path_integrator.hpp, seed section 4.5.2);
+//   with phase_maps = true, for a one-DOF rotation model with a stick line, also the chapter-4 path_integration's
+//     tables and maps in its dimensionless units (phase_maps.hpp), for a config's [[compare]] against a Monte Carlo.
 //
 // Its own plugin, not a mode of `stationary_path_integration`: that one has no start, no instants and starts the
 // 2-D march from the Gaussian closure; keys such as `duration` and `reference = "fokker_planck"` mean nothing here,
@@ -24,6 +26,7 @@
 #include "engines/model/model_system.hpp"
 #include "engines/path_integration/grid.hpp"
 #include "engines/path_integration/kernel_resolution.hpp"
+#include "phase_maps.hpp"
 
 namespace {
 
@@ -82,6 +85,20 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
         integer("release_v_cells", "cells along the rate of the release window grid (release_substeps > 0)")
             .at_least(1)
             .otherwise(std::int64_t{110}),
+        integer("release_steps",
+                "main steps (tau) the release window spans (release_substeps > 0): the chapter-4 path_integration's "
+                "window spans its marked interval, which is its `substeps` steps, so its substeps = n is tau = marked "
+                "interval / n with release_steps = n here; no output instant may fall inside the window")
+            .within(1, 64)
+            .otherwise(std::int64_t{1}),
+        drillsim::boolean("phase_maps",
+                          "write the chapter-4 path_integration's outputs under its names, columns and dimensionless "
+                          "units (x = q / 2 pi, x' = q' / (2 pi omega_n), t = omega_n t_s): pi/marked_points, "
+                          "pi/marginal_x, pi/marginal_v, pi/density/point_KK, pi/stick_line/point_KK, "
+                          "pi/density/evolution and pi.stick_mass.point_KK, instant KK = 0 the start; for a one-DOF "
+                          "rotation model (unit rad, K > 0) with a stick line only, refused otherwise "
+                          "(docs/path-integration.md 9)")
+            .otherwise(false),
     };
     schema.insert(schema.end(), own.begin(), own.end());
     return schema;
@@ -113,6 +130,8 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     stick_line_.release.substeps = static_cast<std::size_t>(p.integer("release_substeps"));
     stick_line_.release.x_cells = static_cast<std::size_t>(p.integer("release_x_cells"));
     stick_line_.release.v_cells = static_cast<std::size_t>(p.integer("release_v_cells"));
+    stick_line_.phase_maps = p.boolean("phase_maps");
+    stick_line_.release_steps = static_cast<std::size_t>(p.integer("release_steps"));
     if (!(rate_max_ > rate_min_))
       throw drillsim::ParameterError("rate_max", "rate_max is not above rate_min (rule: a grid range)");
     if (complete_x_ && !(x_max_ > x_min_))
@@ -142,6 +161,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     bool relative = false;              // the lumped stick-slip pendulum (mc::relative_frame): x is the twist theta
     double omega = 0.0;                 // its top speed
     std::size_t free = 0;               // its free DOF (0 for a one-DOF model)
+    double natural_frequency = NAN;     // omega_n = sqrt(K / M) of the chapter-4 phase maps (phase_maps)
   };
 
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
@@ -241,6 +261,14 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       report.error("reflection_drift", no_line + "set it false or leave it out");
     if (!two_d_line && stick_line_.release.substeps > 0)
       report.error("release_substeps", no_line + "no leave from stick to resolve: set it 0 or leave it out");
+    if (stick_line_.phase_maps) {
+      const Status mapped = drillsim::model_pi::phase_map_frequency(s, setup.unit, setup.natural_frequency);
+      if (!mapped) report.error("phase_maps", mapped.message());
+    }
+    if (stick_line_.release_steps != 1 && stick_line_.release.substeps == 0)
+      report.error("release_steps",
+                   "release_steps spans the release window: it needs release_substeps > 0 (rule: "
+                   "leave it out, or give release_substeps)");
     if (two_d_line && stick_line_.release.substeps > 0) {
       // The window from the one-step moments after the leave (the engine's trial, as the chapter PI's), held to the
       // rule of section 8.1 at its sub-step: refused below 0.45, warned below 0.6, at release_x_cells.
@@ -249,6 +277,14 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                                                      start_, stick_line_, plan);
       if (!planned) return report.error("release_substeps", planned.message());
       setup.release_kernel_ratio = plan.resolution.ratio;
+      for (std::uint64_t step : steps_)
+        if (step > plan.leave_step && step < plan.leave_step + stick_line_.release_steps)
+          report.error("output_times", "output step " + std::to_string(step) +
+                                           " (t = " + std::to_string(static_cast<double>(step) * tau_) +
+                                           " s) falls inside the release window, steps " +
+                                           std::to_string(plan.leave_step) + " to " +
+                                           std::to_string(plan.leave_step + stick_line_.release_steps) +
+                                           " (rule: no output instant inside the window's release_steps steps)");
       const std::string what = "release sub-step (tau / release_substeps)";
       if (plan.resolution.ratio < pi::refuse_ratio)
         report.error("release_x_cells", pi::describe(plan.resolution, what, "release_x_cells"));
@@ -352,6 +388,8 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                      {"stick_probability", "1", columns[5]},
                      {"outside", "1", columns[6]}};
     sink.table(std::move(table));
+    if (stick_line_.phase_maps)
+      drillsim::model_pi::write_chapter_phase_maps(sink, grid(setup), setup.natural_frequency, start_.time, snaps);
     for (const auto& [name, value] : s.model->derived_quantities()) sink.scalar("model." + name, value);
     return Status::ok();
   }
