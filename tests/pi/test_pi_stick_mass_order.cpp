@@ -152,14 +152,14 @@ LevelValues run_levels(const LevelGrid& g) {
 // against 240 cells: -3.5e-3 at every level), but nearly the same at every level, so the changes per halving are
 // resolved where the values are not (100 cells are not: their bounds reach below sqrt(2)); the x cells do not
 // matter (130 against 420 at substeps 1: 4e-6). Grid error of each change: its distance from the same change on 240
-// x' cells (constants, docs/path-integration.md 6.6). Measured: ratio 1.76 in [1.62, 1.91] (240 cells: 1.62; 100
-// cells: 1.64), an order between 0.70 and 0.93: faster than the half order of the uncorrected scheme (sqrt(2) =
+// x' cells (constants, docs/path-integration.md 6.6). Measured: ratio 1.81 in [1.65, 1.98] (240 cells: 1.65; 100
+// cells: 1.64), an order between 0.72 and 0.98: faster than the half order of the uncorrected scheme (sqrt(2) =
 // 1.41) but not shown to be 0.9 or better at these steps. Asserted: the lower bound >= 1.5 (order >= 0.58, which a
 // half-order error fails) and the upper bound >= 1.866 (order 0.9 not excluded).
 TEST_CASE("long: path_integration stick mass at t13 converges faster than half order in the step (Coulomb law)",
           "[pi][long]") {
   const LevelGrid grid{OrderLaw::coulomb, 2.8, {130, 260, 420}, -0.65, 120, 0.0};
-  constexpr double fine[3] = {0.5194402309226808, 0.5203072458310747, 0.5208410960994481};  // 240 x' cells
+  constexpr double fine[3] = {0.5194308841945579, 0.5203120901407252, 0.5208446837106808};  // 240 x' cells
   const LevelValues v = run_levels(grid);
   const HalvingRatio r = halving_ratio(v.stick_mass, fine);
   INFO(std::setprecision(12) << "t13 stick mass " << v.stick_mass[0] << " " << v.stick_mass[1] << " " << v.stick_mass[2]
@@ -190,11 +190,16 @@ TEST_CASE(
   INFO("t13 stick mass " << v.stick_mass[0] << " " << v.stick_mass[1] << " " << v.stick_mass[2] << ", ratio " << r.ratio
                          << " in [" << r.lower << ", " << r.upper << "]");
   CHECK(r.lower >= first_order_ratio);
+  // The quantiles' changes against the same levels on 600 x 100 cells (x' in [-0.8, 0.45]; docs 6.6), s.
+  constexpr double fine_quantiles[3][3] = {
+      {1.128043, 1.167248, 1.171844}, {1.202648, 1.206083, 1.207190}, {1.289205, 1.252261, 1.245555}};
   const char* const names[] = {"p10", "p50", "p90"};
   for (int k = 0; k < 3; ++k) {
     const double q[3] = {v.quantile[0][k], v.quantile[1][k], v.quantile[2][k]};
-    INFO(names[k] << ": " << q[0] << " " << q[1] << " " << q[2] << ", ratio " << halving_ratio(q, q).ratio);
-    CHECK(halving_ratio(q, q).ratio >= first_order_ratio);
+    const HalvingRatio qr = halving_ratio(q, fine_quantiles[k]);
+    INFO(std::setprecision(9) << names[k] << ": " << q[0] << " " << q[1] << " " << q[2] << ", ratio " << qr.ratio
+                              << " in [" << qr.lower << ", " << qr.upper << "]");
+    CHECK(qr.lower >= first_order_ratio);
   }
 }
 
