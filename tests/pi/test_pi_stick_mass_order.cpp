@@ -184,7 +184,7 @@ TEST_CASE(
     "(exponential law)",
     "[pi][.][manual]") {
   const LevelGrid grid{OrderLaw::exponential, 3.0, {154, 308, 496}, -0.65, 120, 1.3};
-  constexpr double fine[3] = {0.5421906387498643, 0.544303490026029, 0.5452165619728491};  // 240 x' cells
+  constexpr double fine[3] = {0.5421232386534527, 0.5444361055344926, 0.5451612003474434};  // 240 x' cells
   const LevelValues v = run_levels(grid);
   const HalvingRatio r = halving_ratio(v.stick_mass, fine);
   INFO("t13 stick mass " << v.stick_mass[0] << " " << v.stick_mass[1] << " " << v.stick_mass[2] << ", ratio " << r.ratio
