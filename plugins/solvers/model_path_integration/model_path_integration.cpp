@@ -26,6 +26,7 @@
 #include "engines/model/model_system.hpp"
 #include "engines/path_integration/grid.hpp"
 #include "engines/path_integration/kernel_resolution.hpp"
+#include "leave_stick.hpp"
 #include "phase_maps.hpp"
 
 namespace {
@@ -41,17 +42,39 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     using drillsim::integer;
     using drillsim::real;
     drillsim::Schema schema = mc::path_integration_grid_keys();
+    // initial_state = "leave_stick" takes tau from the deterministic cycle search: given, it is refused
+    // (leave_stick.hpp).
+    for (drillsim::ParamSpec& spec : schema)
+      if (spec.name == "tau") {
+        spec.doc += " (leave it out with initial_state = \"leave_stick\")";
+        spec.optional_without_default();
+      }
     const drillsim::Schema own = {
-        drillsim::reals("output_times", "s", "marked instants after the start, each a whole number of tau steps"),
+        drillsim::reals("output_times", "s",
+                        "marked instants after the start, each a whole number of tau steps (initial_state = "
+                        "\"given\" only)")
+            .optional_without_default(),
+        drillsim::choice("initial_state", {"given", "leave_stick"},
+                         "given: the start, tau, start_time and output_times as the keys give them; leave_stick: "
+                         "from the chapter-4 deterministic cycle search at dt (the chapter's time_step) of a one-DOF "
+                         "torsional model with a bit-rock and a friction law, the start stuck at t0 = t1 - delta on "
+                         "the stick line, tau = delta / marked_substeps, the outputs t1..t13, and the chapter's "
+                         "deterministic.* keys (docs/path-integration.md 9)")
+            .otherwise(std::string("given")),
+        integer("marked_substeps",
+                "initial_state = \"leave_stick\": path-integration steps per marked interval delta (the chapter "
+                "path_integration's substeps)")
+            .within(1, 64)
+            .optional_without_default(),
         real("start_time", "s",
              "the model's time at the start (the phase of a time-dependent bit-rock torque; one-DOF model with a "
-             "contact only)")
-            .otherwise(0.0),
+             "contact only; 0 when left out)")
+            .optional_without_default(),
         integer("gauss_points", "Gauss-Legendre nodes per cell and axis").within(1, 8).otherwise(std::int64_t{4}),
-        real("initial_rate", "m/s or rad/s", "mean of the start's rate").otherwise(0.0),
-        real("initial_rate_sd", "m/s or rad/s", "sd of the start's rate (0: deterministic)")
+        real("initial_rate", "m/s or rad/s", "mean of the start's rate (0 when left out)").optional_without_default(),
+        real("initial_rate_sd", "m/s or rad/s", "sd of the start's rate (0 when left out: deterministic)")
             .at_least(0.0)
-            .otherwise(0.0),
+            .optional_without_default(),
         real("initial_displacement", "m or rad", "mean of the start's displacement (second-order models only)")
             .optional_without_default(),
         real("initial_displacement_sd", "m or rad",
@@ -114,7 +137,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
 
   explicit ModelPathIntegration(const drillsim::ParameterSet& p)
       : dt_(p.real("dt")),
-        tau_(p.real("tau")),
+        tau_(p.has("tau") ? p.real("tau") : NAN),
         rate_min_(p.real("rate_min")),
         rate_max_(p.real("rate_max")),
         rate_cells_(static_cast<std::size_t>(p.integer("rate_cells"))),
@@ -136,13 +159,15 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       throw drillsim::ParameterError("rate_max", "rate_max is not above rate_min (rule: a grid range)");
     if (complete_x_ && !(x_max_ > x_min_))
       throw drillsim::ParameterError("x_max", "x_max is not above x_min (rule: a grid range)");
-    start_.mean_v = p.real("initial_rate");
-    start_.sd_v = p.real("initial_rate_sd");
+    refuse_leave_stick_conflicts(p);
+    start_.mean_v = p.has("initial_rate") ? p.real("initial_rate") : 0.0;
+    start_.sd_v = p.has("initial_rate_sd") ? p.real("initial_rate_sd") : 0.0;
     has_start_x_ = p.has("initial_displacement") || p.has("initial_displacement_sd");
     start_.mean_x = p.has("initial_displacement") ? p.real("initial_displacement") : 0.0;
     start_.sd_x = p.has("initial_displacement_sd") ? p.real("initial_displacement_sd") : 0.0;
-    start_.time = p.real("start_time");
-    const std::vector<double>& times = p.reals("output_times");
+    start_.time = p.has("start_time") ? p.real("start_time") : 0.0;
+    if (leave_stick_) return;  // tau, the start and the outputs come from the cycle search (plan_leave_stick)
+    const std::vector<double> times = p.has("output_times") ? p.reals("output_times") : std::vector<double>{};
     if (times.empty()) throw drillsim::ParameterError("output_times", "at least one output instant");
     for (std::size_t k = 0; k < times.size(); ++k) {
       if (k > 0 && !(times[k] > times[k - 1]))
@@ -162,6 +187,11 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     double omega = 0.0;                 // its top speed
     std::size_t free = 0;               // its free DOF (0 for a one-DOF model)
     double natural_frequency = NAN;     // omega_n = sqrt(K / M) of the chapter-4 phase maps (phase_maps)
+    // The step, the start and the output steps: the keys', or the cycle search's (initial_state = leave_stick).
+    double tau = NAN;
+    mc::TransientStart start = {};
+    std::vector<std::uint64_t> steps = {};
+    drillsim::model_pi::LeaveStickStart leave = {};
   };
 
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
@@ -174,6 +204,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                              "integration needs a Markov state, which a coloured input is not; give white_noise, or "
                              "run monte_carlo, which serves any input");
     if (!mc::set_up_model(context, report, {"model_path_integration", "", true, false, true, true}, dt_, setup)) return;
+    setup.tau = tau_, setup.start = start_, setup.steps = steps_;
     const mc::ModelSystem& s = setup.system;
     const bool pendulum = s.dofs == 2 && s.driven_dofs.size() == 1;
     if (s.dofs != 1 && !pendulum) {
@@ -194,13 +225,14 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       setup.free = frame.free;
       setup.relative = true;
       setup.unit = mc::coordinate_unit(*model, frame.free);
-      if (start_.mean_v != 0.0 || start_.sd_v != 0.0 || start_.mean_x != 0.0 || start_.sd_x != 0.0)
+      if (setup.start.mean_v != 0.0 || setup.start.sd_v != 0.0 || setup.start.mean_x != 0.0 || setup.start.sd_x != 0.0)
         report.error("initial_rate",
                      "the pendulum with a prescribed top speed starts from rest (stuck, no twist), as monte_carlo's "
                      "initial_state = \"rest\": leave the initial_* keys out");
     }
+    if (leave_stick_ && !plan_leave_stick(report, setup)) return;
     mc::OneDofLine line;
-    if (start_.time != 0.0 && !(s.contacts.size() == 1 && mc::one_dof_line(s, line)))
+    if (setup.start.time != 0.0 && !(s.contacts.size() == 1 && mc::one_dof_line(s, line)))
       report.error("start_time",
                    "only a one-DOF second-order model with a contact has a time-dependent drift here (its bit-rock "
                    "torque); the other kinds are autonomous: leave start_time out");
@@ -226,21 +258,21 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       // The chapter PI's kernel-resolution rule (kernel_resolution.hpp, docs/path-integration.md 8.1) at the step.
       const double cell = (rate_max_ - rate_min_) / static_cast<double>(rate_cells_);
       const pi::KernelResolution r =
-          pi::rate_kernel_resolution(G, tau_, s.damping(0, 0) / m, order_, cell, rate_max_ - rate_min_);
+          pi::rate_kernel_resolution(G, setup.tau, s.damping(0, 0) / m, order_, cell, rate_max_ - rate_min_);
       setup.kernel_ratio = r.ratio;
       judge(report, r, "rate_cells");
     } else {
       if (!complete_x_) return report.error("x_cells", "a second-order model needs x_min, x_max and x_cells");
-      if ((start_.sd_x > 0.0) != (start_.sd_v > 0.0))
+      if ((setup.start.sd_x > 0.0) != (setup.start.sd_v > 0.0))
         report.error("initial_displacement_sd",
                      "the start is a point (both sd 0) or a 2-D Gaussian (both sd > 0), not a line");
       pi::GridSpec spec = grid(setup);
       const pi::Grid g(spec);
-      const pi::KernelResolution r = pi::x_kernel_resolution(G, tau_, s.stiffness(fi, fi) / m, s.damping(fi, fi) / m,
-                                                             g.x(), order_, g.dx(), x_max_ - x_min_);
+      const pi::KernelResolution r = pi::x_kernel_resolution(
+          G, setup.tau, s.stiffness(fi, fi) / m, s.damping(fi, fi) / m, g.x(), order_, g.dx(), x_max_ - x_min_);
       setup.kernel_ratio = r.ratio;
       judge(report, r, "x_cells");
-      if (!(start_.mean_x > x_min_ && start_.mean_x < x_max_))
+      if (!(setup.start.mean_x > x_min_ && setup.start.mean_x < x_max_))
         report.error("initial_displacement", "the start lies outside [x_min, x_max]");
       if (setup.relative || !s.contacts.empty()) {
         const double ground = s.contacts.front().ground_speed;
@@ -248,7 +280,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
           report.error("rate_min", "the contact's ground speed (the stick line) is outside [rate_min, rate_max)");
       }
     }
-    if (!(start_.mean_v > rate_min_ && start_.mean_v < rate_max_))
+    if (!(setup.start.mean_v > rate_min_ && setup.start.mean_v < rate_max_))
       report.error("initial_rate", "the start lies outside [rate_min, rate_max]");
     // The keys act on the 2-D march's stick line only; asked of anything else they would change nothing.
     const bool two_d_line = !s.first_order && (setup.relative || !s.contacts.empty());
@@ -273,14 +305,14 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       // The window from the one-step moments after the leave (the engine's trial, as the chapter PI's), held to the
       // rule of section 8.1 at its sub-step: refused below 0.45, warned below 0.6, at release_x_cells.
       mc::ReleaseWindowPlan plan;
-      const Status planned = mc::release_window_plan(s, setup.spectral_density, setup.noise_mean, grid(setup), tau_,
-                                                     start_, stick_line_, plan);
+      const Status planned = mc::release_window_plan(s, setup.spectral_density, setup.noise_mean, grid(setup),
+                                                     setup.tau, setup.start, stick_line_, plan);
       if (!planned) return report.error("release_substeps", planned.message());
       setup.release_kernel_ratio = plan.resolution.ratio;
-      for (std::uint64_t step : steps_)
+      for (std::uint64_t step : setup.steps)
         if (step > plan.leave_step && step < plan.leave_step + stick_line_.release_steps)
           report.error("output_times", "output step " + std::to_string(step) +
-                                           " (t = " + std::to_string(static_cast<double>(step) * tau_) +
+                                           " (t = " + std::to_string(static_cast<double>(step) * setup.tau) +
                                            " s) falls inside the release window, steps " +
                                            std::to_string(plan.leave_step) + " to " +
                                            std::to_string(plan.leave_step + stick_line_.release_steps) +
@@ -292,6 +324,44 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
         report.warning("release_x_cells", pi::describe(plan.resolution, what, "release_x_cells") +
                                               " (an error above the step's bias is likely)");
     }
+  }
+
+  /// With initial_state = "leave_stick" the keys that the cycle search sets are refused when given (none is ignored).
+  void refuse_leave_stick_conflicts(const drillsim::ParameterSet& p) {
+    leave_stick_ = p.text("initial_state") == "leave_stick";
+    if (!leave_stick_) {
+      if (p.has("marked_substeps"))
+        throw drillsim::ParameterError("marked_substeps",
+                                       "marked_substeps divides the deterministic cycle's marked "
+                                       "interval: it needs initial_state = \"leave_stick\"");
+      if (!p.has("tau"))
+        throw drillsim::ParameterError("tau", "tau is missing (or set initial_state = \"leave_stick\")");
+      return;
+    }
+    marked_substeps_ = p.has("marked_substeps") ? static_cast<std::size_t>(p.integer("marked_substeps")) : 1;
+    for (const char* key : {"tau", "output_times", "start_time", "initial_displacement", "initial_displacement_sd",
+                            "initial_rate", "initial_rate_sd"})
+      if (p.has(key))
+        throw drillsim::ParameterError(key, std::string(key) +
+                                                " is set by the deterministic cycle search with initial_state = "
+                                                "\"leave_stick\" (docs/path-integration.md 9): leave it out, or "
+                                                "give the numbers with initial_state = \"given\"");
+  }
+
+  /// initial_state = "leave_stick": tau, the start and the outputs from the chapter's cycle search (leave_stick.hpp).
+  bool plan_leave_stick(drillsim::ConfigReport& report, Setup& setup) const {
+    if (setup.relative) {
+      report.error("initial_state",
+                   "\"leave_stick\" starts the chapter-4 one-DOF model; the pendulum starts from rest");
+      return false;
+    }
+    const Status planned = drillsim::model_pi::plan_leave_stick_start(setup.system, dt_, marked_substeps_, setup.leave);
+    if (!planned) {
+      report.error("initial_state", planned.message());
+      return false;
+    }
+    setup.tau = setup.leave.tau, setup.start = setup.leave.start, setup.steps = setup.leave.steps;
+    return true;
   }
 
   /// Refused below refuse_ratio, warned below warn_ratio, at `tau` (as the chapter PI at `substeps`).
@@ -318,17 +388,17 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     const mc::ModelSystem& s = setup.system;
     const std::string& u = setup.unit;
     std::vector<std::uint64_t> outputs = {0};
-    outputs.insert(outputs.end(), steps_.begin(), steps_.end());
+    outputs.insert(outputs.end(), setup.steps.begin(), setup.steps.end());
     std::vector<mc::TransientSnapshot> snaps;
     if (s.first_order) {
       pi::ScalarGridSpec g;
       g.low = rate_min_, g.high = rate_max_, g.cells = rate_cells_, g.order = order_;
       g.break_point = NAN;
-      DRILLSIM_TRY(mc::path_integrate_first_order_transient(s, setup.spectral_density, setup.noise_mean, g, tau_,
-                                                            start_, outputs, snaps));
+      DRILLSIM_TRY(mc::path_integrate_first_order_transient(s, setup.spectral_density, setup.noise_mean, g, setup.tau,
+                                                            setup.start, outputs, snaps));
     } else {
       DRILLSIM_TRY(mc::path_integrate_second_order_transient(
-          s, setup.spectral_density, setup.noise_mean, grid(setup), tau_, start_, outputs, snaps, stick_line_,
+          s, setup.spectral_density, setup.noise_mean, grid(setup), setup.tau, setup.start, outputs, snaps, stick_line_,
           [&context](std::size_t count, const auto& body) { context.parallel_for(count, body); }));
     }
     sink.scalar("pi.stick_line_crossings", stick_line_.crossings ? 1.0 : 0.0);
@@ -345,7 +415,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       sink.scalar("pi.release_window_outflow", snaps.empty() ? 0.0 : snaps.back().release_window_outflow);
     }
     sink.scalar("excitation_S0", setup.spectral_density);
-    sink.scalar("tau_s", tau_);
+    sink.scalar("tau_s", setup.tau);
     sink.scalar("pi.kernel_sd_over_node_gap", setup.kernel_ratio);
     sink.scalar("pi.has_stick_point", s.contacts.empty() ? 0.0 : 1.0);
     sink.scalar("transient.instants", static_cast<double>(snaps.size()));
@@ -389,8 +459,9 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                      {"outside", "1", columns[6]}};
     sink.table(std::move(table));
     if (stick_line_.phase_maps)
-      drillsim::model_pi::write_chapter_phase_maps(sink, grid(setup), setup.natural_frequency, start_.time, snaps);
+      drillsim::model_pi::write_chapter_phase_maps(sink, grid(setup), setup.natural_frequency, setup.start.time, snaps);
     for (const auto& [name, value] : s.model->derived_quantities()) sink.scalar("model." + name, value);
+    if (leave_stick_) drillsim::model_pi::write_leave_stick_keys(setup.leave, *s.model, sink);
     return Status::ok();
   }
 
@@ -405,6 +476,8 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
   mc::StickLineOptions stick_line_ = {};
   bool has_start_x_ = false;
   std::vector<std::uint64_t> steps_ = {};
+  bool leave_stick_ = false;
+  std::size_t marked_substeps_ = 1;
 };
 
 }  // namespace

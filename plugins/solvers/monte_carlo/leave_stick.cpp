@@ -110,4 +110,17 @@ double leave_stick_start(const LeaveStickPlan& plan, double capacity, double dt)
   return leave - plan.ground_speed * (plan.delta + 1e-6 * dt);
 }
 
+void plan_chapter_cycle(const ModelSystem& s, const RandomInput* static_input, double dt, sdof::ChapterCycle& chapter,
+                        std::string& why) {
+  chapter = sdof::ChapterCycle{};
+  // mu1 as the chapter Monte Carlo takes it: the mean of a random static coefficient, else the law's own (NaN).
+  const double mu1 = static_input != nullptr ? static_input->mean(0.0) : std::nan("");
+  why = sdof::chapter_cycle_refusal(s.model, s.bit_rock, s.friction, mu1);
+  if (!why.empty()) return;
+  sdof::ChapterCycleSettings settings;
+  settings.time_step_s = dt;
+  const Status found = sdof::find_chapter_cycle(*s.model, *s.bit_rock, *s.friction, mu1, settings, chapter);
+  if (!found) why = found.message();
+}
+
 }  // namespace drillsim::model_mc

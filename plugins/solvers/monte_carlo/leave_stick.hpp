@@ -20,6 +20,7 @@
 
 #include "engines/model/contact_events.hpp"
 #include "engines/model/model_system.hpp"
+#include "engines/model/reference_cycle_keys.hpp"
 
 namespace drillsim::model_mc {
 
@@ -54,5 +55,12 @@ Status plan_leave_stick(const ModelSystem& system, const StickRule& rule, const 
 /// `capacity` (the 1e-6 dt keeps every sample just stuck at the node t1 instead of rounding deciding, as the chapter
 /// solver does).
 [[nodiscard]] double leave_stick_start(const LeaveStickPlan& plan, double capacity, double dt) noexcept;
+
+/// The chapter-4 deterministic cycle of the same model (engines/model/reference_cycle_keys.hpp: the chapter solvers'
+/// own search, at this run's step dt in s, mu1 the mean of `static_input` or the law's own) whose keys and tables the
+/// run writes beside its own leave_stick.* ones. Empty `why`: found; otherwise why not (the model is not the
+/// chapter's one-DOF torsional model with a bit-rock law, or the search refused the step).
+void plan_chapter_cycle(const ModelSystem& system, const RandomInput* static_input, double dt,
+                        sdof::ChapterCycle& chapter, std::string& why);
 
 }  // namespace drillsim::model_mc

@@ -220,6 +220,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     // between two steps (leave_stick.hpp); the per-sample columns of the marked states: per mark the stick flag and
     // every DOF's coordinate and rate.
     mc::LeaveStickPlan leave = {};
+    drillsim::sdof::ChapterCycle chapter = {};  // the chapter-4 cycle whose keys it also writes (null system: none)
     std::size_t marked_columns = 0;
     mc::PhaseMaps phase_maps = {};  // the grid keys, with omega_n from the model (phase_maps.hpp)
   };
@@ -446,6 +447,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                                           " s ends before the last marked instant t13 = t0 + " +
                                           std::to_string(plan.mark_times.back()) + " s (rule: duration beyond it)");
     setup.marked_columns = mc::leave_stick_marks * (1 + 2 * setup.system.dofs);
+    std::string no_chapter;
+    mc::plan_chapter_cycle(setup.system, setup.static_input, dt_, setup.chapter, no_chapter);
+    if (!no_chapter.empty() && setup.system.bit_rock != nullptr)
+      report.warning("initial_state", "the chapter-4 deterministic.* keys are not written: " + no_chapter);
   }
 
   /// summary.json of the marked instants (leave_stick): at t0..t13, the stick mass (the fraction of samples in stick)
@@ -460,6 +465,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     sink.scalar("leave_stick.marked_interval_s", plan.delta);
     sink.scalar("leave_stick.period_s", plan.period);
     sink.scalar("leave_stick.slip_duration_s", plan.slip_duration);
+    if (setup.chapter.system) drillsim::sdof::write_chapter_cycle_keys(setup.chapter, model, true, sink);
     const std::size_t n = setup.system.dofs, per_mark = 1 + 2 * n, ran = results.size() / width_;
     const std::size_t base = values_per_sample + stick_values;
     const std::vector<drillsim::DofInfo> infos = model.dofs();
