@@ -14,7 +14,8 @@
 #                    keys without it, and a model the search cannot serve.
 # Both sides run the same search (engines/stick_slip/reference_cycle.hpp) at the same step, 1.5 ms, so the keys are
 # expected bit-equal; the bound 1e-9 relative fails on a wrong unit (a factor omega_n = 3.13 or 2 pi), on a cycle found
-# at another step (the slip duration moves by about 1e-5 between 1.5 and 6 ms) or of another mu1.
+# at another step (measured: at 1 ms instead of 1.5 ms the slip duration moves by 1.0e-7 relative, strobe_x_00 by
+# 6.2e-7) or of another mu1.
 set -u
 # shellcheck source=tests/control/cli_common.sh
 source "$2/tests/control/cli_common.sh"
