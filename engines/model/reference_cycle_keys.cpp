@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <drillsim/parameter_checks.hpp>
 #include <drillsim/stick_slip.hpp>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -16,12 +16,7 @@ namespace drillsim::sdof {
 
 namespace {
 
-std::string number(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
+using law_checks::number;
 
 std::string indexed(const std::string& stem, std::size_t k) { return stem + (k < 10 ? "_0" : "_") + std::to_string(k); }
 
