@@ -44,9 +44,14 @@ std::map<std::string, FineReference> read_fine_references() {
   return out;
 }
 
-/// The mc19 reference's standard error (200,000 paths) scaled to 40,000 samples, the Monte Carlo's sample count.
-double mc19_se_of_40000(const std::map<std::string, FineReference>& refs, const std::string& law) {
-  return refs.at(law + ",13,stick_mass_mc19").se * std::sqrt(200000.0 / 40000.0);
+/// The t13 stick mass of the converged reference (the fine-step reference extrapolated in its own step,
+/// docs/path-integration.md 6.1) and the standard error of 40,000 samples at that mass, sqrt(p (1 - p) / 40,000): the
+/// bound is the issue's (PI and MC agree within 2 se at 40,000 samples), so the reference's own uncertainty (0.00106,
+/// 0.00123) is not the unit here; tests/pi/test_pi_shipped_exponential_stick_mass.sh holds the shipped exponential PI
+/// to that tighter one.
+FineReference converged_t13_with_se_of_40000(const std::map<std::string, FineReference>& refs, const std::string& law) {
+  const double p = refs.at(law + ",13,stick_mass_converged").value;
+  return FineReference{p, std::sqrt(p * (1.0 - p) / 40000.0)};
 }
 
 }  // namespace
@@ -67,10 +72,12 @@ TEST_CASE("long: PI against the fine references: Coulomb stick mass at t2..t13 a
   const auto& mass = column(study.sink.table_named("pi/marked_points"), "stick_mass");
   const FineReference early = refs.at("coulomb,2-12,stick_mass");
   for (std::size_t k = 2; k <= 12; ++k) CHECK(std::abs(mass[k] - early.value) < 2.0 * early.se);
-  // With the drift-aware reflection (docs/path-integration.md 6.4) the t13 stick mass (0.5176: z = -1.3 in
-  // 40,000-sample se against mc19) and the t2 speed moments agree too. Not asserted: the t2 mean x (z = +8.3) and
-  // std x (+3.3), which one step from the leave point cannot resolve (8 release sub-steps do, below).
-  CHECK(std::abs(mass[13] - refs.at("coulomb,13,stick_mass_mc19").value) < 2.0 * mc19_se_of_40000(refs, "coulomb"));
+  // With the drift-aware reflection (docs/path-integration.md 6.4) the t13 stick mass (0.5178: z = -1.34 in
+  // 40,000-sample se against the converged reference) and the t2 speed moments agree too. Not asserted: the t2
+  // mean x (z = +8.3) and std x (+3.3), which one step from the leave point cannot resolve (8 release sub-steps do,
+  // below).
+  const FineReference coulomb_t13 = converged_t13_with_se_of_40000(refs, "coulomb");
+  CHECK(std::abs(mass[13] - coulomb_t13.value) < 2.0 * coulomb_t13.se);
   const auto& marks = study.sink.table_named("pi/marked_points");
   for (const std::string q : {"mean_v", "std_v"}) {
     const FineReference r = refs.at("coulomb,2," + q);
@@ -110,6 +117,7 @@ TEST_CASE(
     const FineReference early = refs.at(law + ",2-12,stick_mass");
     for (std::size_t k = 2; k <= 12; ++k) CHECK(std::abs(mass[k] - early.value) < 2.0 * early.se);
     INFO("t13 stick mass " << mass[13]);
-    CHECK(std::abs(mass[13] - refs.at(law + ",13,stick_mass_mc19").value) < 2.0 * mc19_se_of_40000(refs, law));
+    const FineReference t13 = converged_t13_with_se_of_40000(refs, law);
+    CHECK(std::abs(mass[13] - t13.value) < 2.0 * t13.se);
   }
 }
