@@ -11,6 +11,8 @@
 # Usage: /usr/bin/python3 tests/pi/stick_mass_reference.py coulomb|exponential leave_phase_rad marked_interval
 #        paths seed steps_per_interval... (finest first, each a divisor of the first)
 #   e.g. coulomb 3.570113 0.316338 100000 7 2048 512 128
+# Measured (docs/path-integration.md 6.1, "Converged reference"): the exponential law's t13 stick mass still moves by
+# 3.6e-4 from interval / 1024 to / 2048 (order 1.34), so fine_reference.csv holds it extrapolated; Coulomb's does not move.
 # Prints, per step count, the stick mass at t1..t13 and, between consecutive step counts, the paired differences
 # with their standard errors.
 import sys
