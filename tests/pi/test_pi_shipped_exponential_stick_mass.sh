@@ -7,7 +7,7 @@
 # catch the missing fix (one sub-step is -1.83 of it). The x grid is narrowed to [1.7, 3.0] at the shipped node gap
 # (the stick mass moves by 1e-5 with it: 0.542213 here, 0.542202 on the shipped grid), which cuts the run time a
 # little (15.4 -> 13 s of CPU). Measured (session 15): z = -1.83; without the fix it fails: substeps 1 -3.71,
-# stick_line_crossings off -3.54.
+# stick_line_crossings off -3.55.
 # Usage: test_pi_shipped_exponential_stick_mass.sh DRILLSIM SOURCE_DIR [extra --set arguments]
 set -u
 drillsim=$1 source=$2
