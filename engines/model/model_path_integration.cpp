@@ -13,6 +13,7 @@
 #include "engines/path_integration/first_order_transient.hpp"
 #include "engines/path_integration/path_integrator.hpp"
 #include "engines/path_integration/release_window.hpp"
+#include "engines/path_integration/stuck_start.hpp"
 #include "engines/path_integration/system.hpp"
 
 namespace drillsim::model_mc {
@@ -364,6 +365,18 @@ Status one_dof_line(const ModelSystem& s, OneDofLine& line) {
   return Status::ok();
 }
 
+Status random_leave(const ModelSystem& s, double mu_mean, double mu_sd, LeaveSpread& leave) {
+  OneDofLine line;
+  DRILLSIM_TRY(one_dof_line(s, line));
+  if (!std::isfinite(mu_mean) || !(mu_sd >= 0.0) || !std::isfinite(mu_sd))
+    return Status::invalid("the static friction coefficient's mean and sd must be finite, sd >= 0");
+  const ContactPoint& contact = s.contacts.front();
+  const double per_coefficient = contact.normal_force * contact.lever_arm / s.stiffness(0, 0);  // dx_r / dmu_s
+  leave.mean = line.release_position + (mu_mean - s.friction->static_coefficient()) * per_coefficient;
+  leave.sd = per_coefficient * mu_sd;
+  return Status::ok();
+}
+
 Status relative_frame(const ModelSystem& s, RelativeFrame& frame) {
   if (!(s.dofs == 2 && s.driven_dofs.size() == 1 && s.free_dofs.size() == 1))
     return Status::invalid("[model] is not two DOFs of which one is driven at a prescribed speed");
@@ -500,6 +513,8 @@ struct Leave {
   bool stuck_start = false;  // the start is stuck on the line (else there is no leave to resolve)
   double time = 0.0;         // s after the start: (release position - start x) / line speed, 0 if already beyond
   double x = 0.0;            // where it leaves: the release position (or the start, if beyond it)
+  // The leave points' range: x for a point; +-truncation sd about the mean for a random mu_s (random_leave).
+  double low = 0.0, high = 0.0;
 };
 
 /// The step count of the leave, refused (invalid) when it is not a step instant (within 1e-9 of a step): the
@@ -544,7 +559,7 @@ void march_to_outputs(path_integration::PathIntegrator& march, const path_integr
     for (; done < target; ++done) {
       if (release.substeps > 0 && done == leave_at) {
         const path_integration::GridSpec spec =
-            path_integration::release_window_grid(march, 0, window_interval, leave.x, leave.x, release);
+            path_integration::release_window_grid(march, 0, window_interval, leave.low, leave.high, release);
         const path_integration::KernelResolution r = path_integration::release_window_resolution(
             spec, system.noise_intensity(), window_interval, release.substeps, slopes.a_x, slopes.a_v);
         if (r.ratio < path_integration::refuse_ratio)
@@ -594,6 +609,47 @@ void march_to_outputs(path_integration::PathIntegrator& march, const path_integr
   }
 }
 
+/// The starting field of a random static friction (TransientStart::static_friction_sd > 0) for a point start stuck
+/// on one_dof_line's line: the leave points' Gaussian (random_leave) as stuck masses at the grid's x nodes, each
+/// `lead` = mean leave - start x behind its own leave point (engines/path_integration/stuck_start.hpp).
+struct RandomLeave {
+  std::vector<path_integration::StuckMass> stuck;
+  double mean = 0.0, low = 0.0, high = 0.0, lead = 0.0;
+};
+/// nullopt for a deterministic mu_s; throws std::invalid_argument for a field the grid cannot hold (the chapter-4
+/// solver's rules: +-truncation sd inside [x_min, x_max], sd at least the x node spacing) or a start ahead of the
+/// mean leave point.
+std::optional<RandomLeave> random_leave_start(const ModelSystem& s, const path_integration::Grid& grid,
+                                              const TransientStart& start, double truncation) {
+  if (!(start.static_friction_sd > 0.0)) return std::nullopt;
+  LeaveSpread spread;
+  const Status leaves = random_leave(s, start.static_friction_mean, start.static_friction_sd, spread);
+  if (!leaves) throw std::invalid_argument(leaves.message());
+  RandomLeave field;
+  field.mean = spread.mean;
+  field.low = spread.mean - truncation * spread.sd;
+  field.high = spread.mean + truncation * spread.sd;
+  field.lead = spread.mean - start.mean_x;
+  const path_integration::GridSpec& spec = grid.spec();
+  if (field.low < spec.x_min || field.high > spec.x_max)
+    throw std::invalid_argument("the leave points of the random static friction, " + std::to_string(spread.mean) +
+                                " +- " + std::to_string(truncation) + " x " + std::to_string(spread.sd) +
+                                ", leave the grid's x range [x_min, x_max] = [" + std::to_string(spec.x_min) + ", " +
+                                std::to_string(spec.x_max) + "]: widen it");
+  const double spacing = grid.dx() / static_cast<double>(grid.order());
+  if (spread.sd < spacing)
+    throw std::invalid_argument("the leave points' sd " + std::to_string(spread.sd) +
+                                " (from the static friction's sd " + std::to_string(start.static_friction_sd) +
+                                ") is below the x node spacing " + std::to_string(spacing) +
+                                ": raise x_cells, or make mu_s deterministic");
+  if (!(field.lead >= 0.0))
+    throw std::invalid_argument("initial_displacement " + std::to_string(start.mean_x) +
+                                " lies beyond the mean leave point " + std::to_string(spread.mean) +
+                                " of the random static friction: start behind it on the line");
+  field.stuck = path_integration::gaussian_stuck_start(grid, spread.mean, spread.sd, truncation, field.lead);
+  return field;
+}
+
 /// The stick line's crossings and reflection as the caller asks. Without the drift-aware kernel: the mirror image
 /// (its pause is a property of that kernel only). `system` outlives the march (it owns the pause's state).
 template <class LineSystem>
@@ -636,7 +692,8 @@ Status with_stick_line_march(const ModelSystem& s, double S0, double noise_mean,
       Leave leave;
       if (contact.ground_speed == 0.0 && frame.release_position > 0.0) {
         march.start_stuck({{0.0, 1.0}}, 0.0);
-        leave = {true, frame.release_position / line.velocity, frame.release_position};
+        leave = {true, frame.release_position / line.velocity, frame.release_position, frame.release_position,
+                 frame.release_position};
       } else {
         march.start_point(0.0, frame.omega, 0.0);
       }
@@ -660,9 +717,19 @@ Status with_stick_line_march(const ModelSystem& s, double S0, double noise_mean,
       path_integration::Options options;
       options.reflect_unheld = true;  // as RelativeFrame's and the chapter-4 solver's (eq 4.21 fails: reflected)
       set_stick_line_options(stick_line, system, options);
+      const bool on_line = start.sd_x == 0.0 && std::abs(start.mean_v - stick.ground) <= 1e-9 * stick.ground;
+      const std::optional<RandomLeave> spread =
+          on_line ? random_leave_start(s, grid, start, options.truncation) : std::nullopt;
+      // Probability dragged back onto the line near the leave slips on (it left stick there, eq 4.21 no longer
+      // holds): the lowest threshold in the starting field keeps a random mu_s's samples from re-sticking (as the
+      // chapter-4 solver's line).
+      if (spread) line.release_position = spread->low;
       path_integration::PathIntegrator march(system, grid, line, options, parallel);
       Leave leave;
-      if (start.sd_x > 0.0) {
+      if (spread) {
+        march.start_stuck(spread->stuck, start.time);
+        leave = {true, spread->lead / stick.ground, spread->mean, spread->low, spread->high};
+      } else if (start.sd_x > 0.0) {
         std::vector<double> density(grid.node_count());
         for (std::size_t a = 0; a < grid.x_nodes(); ++a)
           for (std::size_t b = 0; b < grid.v_nodes(); ++b) {
@@ -674,7 +741,8 @@ Status with_stick_line_march(const ModelSystem& s, double S0, double noise_mean,
       } else if (std::abs(start.mean_v - stick.ground) <= 1e-9 * stick.ground) {
         march.start_stuck({{start.mean_x, 1.0}}, start.time);  // on the line: stuck, released at x_r
         const double ahead = std::max(stick.release_position - start.mean_x, 0.0);
-        leave = {true, ahead / stick.ground, std::max(stick.release_position, start.mean_x)};
+        const double at = std::max(stick.release_position, start.mean_x);
+        leave = {true, ahead / stick.ground, at, at, at};
       } else {
         march.start_point(start.mean_x, start.mean_v, start.time);
       }
@@ -706,7 +774,8 @@ Status release_window_plan(const ModelSystem& s, double S0, double noise_mean, c
         // engine's trial), taken from the march stepped to the leave by tau as the run steps it.
         const double interval = static_cast<double>(stick_line.release_steps) * tau;
         for (std::uint64_t k = 0; k < plan.leave_step; ++k) march.step(tau);
-        plan.grid = path_integration::release_window_grid(march, 0, interval, leave.x, leave.x, stick_line.release);
+        plan.grid =
+            path_integration::release_window_grid(march, 0, interval, leave.low, leave.high, stick_line.release);
         plan.resolution = path_integration::release_window_resolution(
             plan.grid, system.noise_intensity(), interval, stick_line.release.substeps, slopes.a_x, slopes.a_v);
       });

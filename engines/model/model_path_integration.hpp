@@ -85,6 +85,12 @@ struct TransientStart {
   // s: the drift's time at the start (a time-dependent bit-rock torque: the harmonic's phase, eq 4.7); the snapshots'
   // times stay relative to it. Only the kind of one_dof_line uses it.
   double time = 0.0;
+  // A Gaussian static friction coefficient mu_s ~ N(static_friction_mean, static_friction_sd^2) (the solver's
+  // [static_friction] input; sd 0: the [friction] law's own mu_s): a point start stuck on the stick line then leaves
+  // it at each mu_s's own twist at capacity, a Gaussian along the line (random_leave), all of it at the instant the
+  // mean leaves (seed eq 4.23, Fig 4.4; as the chapter-4 path_integration's [random.static_friction]). Only the kind
+  // of one_dof_line; the slip drift keeps the law's kinetic branch, which must not depend on mu_s.
+  double static_friction_mean = NAN, static_friction_sd = 0.0;
 };
 
 /// The lumped stick-slip pendulum's kind (two_inertia_pendulum with top_drive = "speed"): two DOFs, one driven at
@@ -115,6 +121,14 @@ struct OneDofLine {
 };
 /// Whether `system` is of that kind (the reason in the Status when not).
 Status one_dof_line(const ModelSystem& system, OneDofLine& line);
+
+/// The leave point of one_dof_line's kind for a static coefficient mu_s ~ N(mu_mean, mu_sd^2): x_r is linear in mu_s,
+/// x_r = (F_N r mu_s + b + T_stick - C g) / K (eq 4.23: the seed's x0 = f_a + f_s - c omega~, f_s = W r_b mu1 / 2 pi
+/// K), so it is Gaussian with mean x_r(mu_mean) and sd F_N r mu_sd / K.
+struct LeaveSpread {
+  double mean = 0.0, sd = 0.0;
+};
+Status random_leave(const ModelSystem& system, double mu_mean, double mu_sd, LeaveSpread& leave);
 
 /// Refuses (invalid, saying why and what would serve) a system the transient runs cannot represent: those of
 /// check_path_integrable (but the kinds of relative_frame and one_dof_line), more than one contact.

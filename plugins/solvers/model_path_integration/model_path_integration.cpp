@@ -17,6 +17,7 @@
 // `path_integration` either: that one is welded to the sdof stick-slip model and its marked cycle.
 #include "engines/model/model_path_integration.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <drillsim/sdk.hpp>
 #include <string>
@@ -27,6 +28,7 @@
 #include "engines/path_integration/grid.hpp"
 #include "engines/path_integration/kernel_resolution.hpp"
 #include "phase_maps.hpp"
+#include "static_friction.hpp"
 
 namespace {
 
@@ -109,6 +111,12 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     slots.push_back({"bit_rock", drillsim::PluginKind::bit_rock_law, false, false,
                      "the law of the model's bit-rock contact (sdof_torsional): a cutting torque plus the [friction] "
                      "law's W r_b mu sgn (harmonic_cutting, eqs 4.7-4.8)"});
+    slots.push_back({"static_friction", drillsim::PluginKind::random_input, false, false,
+                     "the friction law's static coefficient mu_s (mu1) as a Gaussian random variable (gaussian, "
+                     "untruncated, unit \"1\"), eq 4.23: the start stuck on the stick line leaves it along a "
+                     "Gaussian of twists at capacity (Fig 4.4; one-DOF model with a contact, as monte_carlo's "
+                     "[static_friction])",
+                     drillsim::RandomNature::variable});
     return slots;
   }
 
@@ -162,6 +170,8 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     double omega = 0.0;                 // its top speed
     std::size_t free = 0;               // its free DOF (0 for a one-DOF model)
     double natural_frequency = NAN;     // omega_n = sqrt(K / M) of the chapter-4 phase maps (phase_maps)
+    mc::TransientStart start = {};      // the start, with [static_friction]'s mu_s (check_static_friction)
+    mc::LeaveSpread leave = {};         // the leave point's mean and sd along the line (random mu_s; sd 0 without)
   };
 
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
@@ -187,6 +197,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     }
     const Status fits = mc::check_transient_path_integrable(s);
     if (!fits) return report.error_at("model", "plugin", fits.message());
+    check_static_friction(context, report, setup);
     if (pendulum) {
       mc::RelativeFrame frame;
       (void)mc::relative_frame(s, frame);
@@ -274,7 +285,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
       // rule of section 8.1 at its sub-step: refused below 0.45, warned below 0.6, at release_x_cells.
       mc::ReleaseWindowPlan plan;
       const Status planned = mc::release_window_plan(s, setup.spectral_density, setup.noise_mean, grid(setup), tau_,
-                                                     start_, stick_line_, plan);
+                                                     setup.start, stick_line_, plan);
       if (!planned) return report.error("release_substeps", planned.message());
       setup.release_kernel_ratio = plan.resolution.ratio;
       for (std::uint64_t step : steps_)
@@ -292,6 +303,70 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
         report.warning("release_x_cells", pi::describe(plan.resolution, what, "release_x_cells") +
                                               " (an error above the step's bias is likely)");
     }
+  }
+
+  /// [static_friction]: mu_s as a Gaussian variable (seed eq 4.23), into setup.start and setup.leave. Served where
+  /// it reaches the density only through the starting field, as in the chapter-4 path_integration: a point start
+  /// stuck on a one-DOF model's stick line, a friction law whose kinetic branch does not depend on mu_s (a 2-D
+  /// density cannot carry a slip friction per sample), and an untruncated Gaussian, recognised by its draws.
+  void check_static_friction(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
+    setup.start = start_;
+    const auto* input = context.get<drillsim::RandomInput>("static_friction");
+    if (input == nullptr) return;
+    const mc::ModelSystem& s = setup.system;
+    mc::OneDofLine line;
+    if (s.first_order || s.dofs != 1 || s.contacts.size() != 1 || !mc::one_dof_line(s, line))
+      return report.error_at("static_friction", "plugin",
+                             "a random static friction reaches this path integration only as the starting field "
+                             "along a one-DOF second-order model's stick line (sdof_torsional with its bit-rock "
+                             "contact); monte_carlo with contact_model = \"stick_slip\" serves this model");
+    if (std::string(input->unit()) != "1")
+      return report.error_at("static_friction", "unit",
+                             std::string("unit = \"") + input->unit() +
+                                 "\": a friction coefficient is dimensionless (expected unit = \"1\")");
+    if (!drillsim::model_pi::untruncated_gaussian(*input))
+      return report.error_at("static_friction", "plugin",
+                             "the input is not an untruncated Gaussian (its draws are not mean + sd N(0, 1) of the "
+                             "SDK's normal): the starting field along the line is the Gaussian of the leave twists "
+                             "(eq 4.23, Fig 4.4); give plugin = \"gaussian\" without lower / upper, or run "
+                             "monte_carlo, which serves any law");
+    const double mean = input->mean(0.0), sd = std::sqrt(std::max(input->variance(0.0), 0.0));
+    const std::string dependent = drillsim::model_pi::kinetic_follows_static(*s.friction, mean, sd);
+    if (!dependent.empty())
+      return report.error_at("static_friction", "plugin",
+                             "the [friction] law's kinetic coefficient depends on mu_s (" + dependent +
+                                 "): each sample would slip with its own friction, which a 2-D density of (x, v) "
+                                 "cannot carry (docs/path-integration.md 6.5, 9); use a law whose kinetic branch "
+                                 "is its own (coulomb), or run monte_carlo");
+    const bool stuck =
+        start_.sd_x == 0.0 && start_.sd_v == 0.0 && std::abs(start_.mean_v - line.ground) <= 1e-9 * line.ground;
+    if (!stuck)
+      return report.error("initial_rate",
+                          "a random static friction needs a point start stuck on the stick line (initial_rate = the "
+                          "contact's ground speed " +
+                              std::to_string(line.ground) +
+                              ", initial_rate_sd = 0, initial_displacement_sd = 0): its mu_s acts through the "
+                              "leave from stick only");
+    const Status spread = mc::random_leave(s, mean, sd, setup.leave);
+    if (!spread) return report.error_at("static_friction", "plugin", spread.message());
+    setup.start.static_friction_mean = mean;
+    setup.start.static_friction_sd = sd;
+    if (!(sd > 0.0)) return;
+    // The chapter-4 solver's rules for the field (at the grid keys): +-4 sd inside the grid (the kernel's
+    // truncation), the sd at least the x node spacing; the start behind the mean leave point.
+    if (!complete_x_) return;
+    const pi::Grid g(grid(setup));
+    const double reach = pi::Options{}.truncation * setup.leave.sd, spacing = g.dx() / static_cast<double>(order_);
+    if (setup.leave.mean - reach < x_min_ || setup.leave.mean + reach > x_max_)
+      report.error("x_min", "the leave points of the random static friction, " + std::to_string(setup.leave.mean) +
+                                " +- 4 x " + std::to_string(setup.leave.sd) + ", leave [x_min, x_max]: widen it");
+    if (setup.leave.sd < spacing)
+      report.error("x_cells", "the leave points' sd " + std::to_string(setup.leave.sd) +
+                                  " is below the x node spacing " + std::to_string(spacing) +
+                                  " (rule: a field of several nodes): raise x_cells");
+    if (!(start_.mean_x <= setup.leave.mean))
+      report.error("initial_displacement", "the start lies beyond the mean leave point " +
+                                               std::to_string(setup.leave.mean) + ": start behind it on the line");
   }
 
   /// Refused below refuse_ratio, warned below warn_ratio, at `tau` (as the chapter PI at `substeps`).
@@ -328,7 +403,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                                                             start_, outputs, snaps));
     } else {
       DRILLSIM_TRY(mc::path_integrate_second_order_transient(
-          s, setup.spectral_density, setup.noise_mean, grid(setup), tau_, start_, outputs, snaps, stick_line_,
+          s, setup.spectral_density, setup.noise_mean, grid(setup), tau_, setup.start, outputs, snaps, stick_line_,
           [&context](std::size_t count, const auto& body) { context.parallel_for(count, body); }));
     }
     sink.scalar("pi.stick_line_crossings", stick_line_.crossings ? 1.0 : 0.0);
@@ -390,8 +465,22 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     sink.table(std::move(table));
     if (stick_line_.phase_maps)
       drillsim::model_pi::write_chapter_phase_maps(sink, grid(setup), setup.natural_frequency, start_.time, snaps);
+    write_leave(sink, setup);
     for (const auto& [name, value] : s.model->derived_quantities()) sink.scalar("model." + name, value);
     return Status::ok();
+  }
+
+  /// pi.leave_x and pi.leave_x_std, the chapter solver's keys: the leave point along the line and its sd (0 for a
+  /// deterministic mu_s), in the chapter's x = q / 2 pi with phase_maps, else in the DOF's unit.
+  void write_leave(drillsim::ResultSink& sink, const Setup& setup) const {
+    const mc::ModelSystem& s = setup.system;
+    mc::OneDofLine line;
+    if (s.first_order || s.dofs != 1 || s.contacts.size() != 1 || !mc::one_dof_line(s, line)) return;
+    if (!(start_.sd_x == 0.0 && std::abs(start_.mean_v - line.ground) <= 1e-9 * line.ground)) return;  // not stuck
+    const double scale = stick_line_.phase_maps ? 1.0 / two_pi : 1.0;
+    const double mean = setup.start.static_friction_sd > 0.0 ? setup.leave.mean : line.release_position;
+    sink.scalar("pi.leave_x", mean * scale);
+    sink.scalar("pi.leave_x_std", setup.start.static_friction_sd > 0.0 ? setup.leave.sd * scale : 0.0);
   }
 
   double dt_, tau_, rate_min_, rate_max_;

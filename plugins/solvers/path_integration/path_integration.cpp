@@ -29,6 +29,7 @@
 #include "engines/path_integration/kernel_resolution.hpp"
 #include "engines/path_integration/path_integrator.hpp"
 #include "engines/path_integration/release_window.hpp"
+#include "engines/path_integration/stuck_start.hpp"
 #include "engines/stick_slip/reference_cycle.hpp"
 #include "engines/stick_slip/sdof_system.hpp"
 #include "sdof_slip.hpp"
@@ -430,11 +431,7 @@ class PathIntegration final : public drillsim::Solver {
     if (x0_std == 0.0) {
       start.push_back({x0 - system.stick_speed * delta, 1.0, x0});
     } else {
-      for (std::size_t a = 0; a < grid.x_nodes(); ++a) {
-        const double z = (grid.x()[a] - x0) / x0_std;
-        if (std::abs(z) > truncation) continue;
-        start.push_back({grid.x()[a] - system.stick_speed * delta, grid.wx()[a] * std::exp(-0.5 * z * z), grid.x()[a]});
-      }
+      start = pi::gaussian_stuck_start(grid, x0, x0_std, truncation, system.stick_speed * delta);
     }
 
     // One step's x-kernel against the x nodes (docs/path-integration.md 8.1), in eq 4.22's units: x'' + c x' + x.
