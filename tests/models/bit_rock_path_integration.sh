@@ -143,3 +143,74 @@ refused "$source/configs/benchmarks/pendulum_stick_slip_transient_path_integrati
 # release_steps (the window over several main steps, the chapter's substeps) needs the window and no output inside it.
 refused "$general_config" "it needs release_substeps > 0" --set solver.release_steps=2
 refused "$general_config" "falls inside the release window" --set solver.release_substeps=8 --set solver.release_steps=2
+# A random static friction mu1 ~ N(0.3, 0.01) (the chapter's pi_random_mu1, seed eq 4.23, Fig 4.4): the chapter solver
+# with [random.static_friction], model_path_integration with monte_carlo's form, [static_friction]; both start stuck
+# on the line and leave at t1 along the Gaussian of twists at capacity (engines/path_integration/stuck_start.hpp), with
+# crossings, the drift-aware reflection and 2 release sub-steps on a coarse grid (150 x 30 main, 200 x 40 window
+# cells; about 0.2 s CPU a run). Measured: stick mass 1.9e-8 apart (t13 0.49307), moments 2.7e-9, marginals' L1
+# 1.5e-7; with the general run's std 10 % too large (0.011) std x at t0 is 5.2e-3 off and the t13 stick mass 1.1e-4,
+# with mu1 deterministic there (std 0) std x 5.2e-2: the bounds 1e-6 (stick mass), 1e-7 (moments) and 1e-5 (L1)
+# fail both. pi.leave_x_std (the chapter's 0.05190 in x = q / 2 pi) must agree to 1e-12 relative.
+cp "$models/ch4_base_case_chapter_pi.toml" chapter_random.toml
+printf '\n[random.static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\n' >>chapter_random.toml
+cp "$general_config" general_random.toml
+printf '\n[static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\nunit = "1"\n' >>general_random.toml
+random_window=(--set solver.stick_line_crossings=true --set solver.reflection_drift=true --set solver.release_substeps=2
+  --set solver.x_cells=150 --set solver.release_x_cells=200 --set solver.release_v_cells=40)
+"$drillsim" run chapter_random.toml --out chapter_random --quiet "${random_window[@]}" --set solver.v_cells=30 \
+  >chapter.log 2>&1 || { cat chapter.log >&2; fail "random mu1: the chapter solver did not run"; }
+"$drillsim" run general_random.toml --out general_random --quiet "${random_window[@]}" --set solver.rate_cells=30 \
+  --set solver.phase_maps=true --set 'output.writers=["csv"]' >general.log 2>&1 ||
+  { cat general.log >&2; fail "random mu1: model_path_integration did not run"; }
+/usr/bin/python3 - chapter_random general_random <<'PY' || fail "random mu1: model_path_integration against the chapter"
+import csv, json, sys
+def table(folder, name):
+    rows = list(csv.reader(open(folder + "/pi/" + name + ".csv")))
+    return {h.split(" [")[0]: [float(r[i]) for r in rows[1:]] for i, h in enumerate(rows[0])}
+chapter_pi = json.load(open(sys.argv[1] + "/summary.json"))["base"]["pi"]
+general_pi = json.load(open(sys.argv[2] + "/summary.json"))["base"]["pi"]
+ok = chapter_pi["leave_x_std"] > 0.05 and abs(general_pi["leave_x_std"] / chapter_pi["leave_x_std"] - 1) <= 1e-12
+if not ok:
+    print("pi.leave_x_std: %r vs the chapter's %r" % (general_pi["leave_x_std"], chapter_pi["leave_x_std"]), file=sys.stderr)
+worst = {}
+for name, axis in (("marked_points", None), ("marginal_x", "x"), ("marginal_v", "v")):
+    chapter, general = table(sys.argv[1], name), table(sys.argv[2], name)
+    if sorted(chapter) != sorted(general) or any(len(chapter[k]) != len(general[k]) for k in chapter):
+        print("%s: columns %s vs the chapter's %s" % (name, sorted(general), sorted(chapter)), file=sys.stderr)
+        ok = False
+        continue
+    for column, values in chapter.items():
+        if column in ("index", "t", "t_s", "x", "v"):
+            continue
+        if axis is None:
+            bound = 1e-6 if column == "stick_mass" else 1e-7
+            difference = max(abs(a - b) for a, b in zip(values, general[column]))
+        else:  # the L1 distance of the two densities over the cells
+            bound = 1e-5
+            difference = sum(abs(a - b) for a, b in zip(values, general[column])) * (chapter[axis][1] - chapter[axis][0])
+            column = name + "." + column
+        worst[column] = difference
+        if not difference <= bound:
+            print("random mu1: %s differs from the chapter's by %g (bound %g)" % (column, difference, bound), file=sys.stderr)
+            ok = False
+ok = ok and len(worst) == 6 + 2 * 14 and table(sys.argv[1], "marked_points")["std_x"][0] > 0.05
+print("ok: random mu1: pi/marked_points and the marginals as the chapter's (largest: stick_mass %.1e, std_x %.1e, "
+      "marginal_x L1 %.1e)" % (worst.get("stick_mass", -1), worst.get("std_x", -1),
+      max([v for k, v in worst.items() if k.startswith("marginal_x.")] or [-1])))
+sys.exit(0 if ok else 1)
+PY
+# [static_friction] is served where mu1 acts through the starting field only: `check` refuses (exit 2, at the table)
+# another law than an untruncated Gaussian, a unit, a friction law whose kinetic branch moves with mu1, a start not
+# stuck on the line and a model without a 2-D stick line.
+refused general_random.toml "is not an untruncated Gaussian" --set static_friction.lower=0.25
+sed 's/^plugin = "gaussian"$/plugin = "uniform"/; s/^mean = 0.3$/lower = 0.28/; s/^std = 0.01$/upper = 0.32/' \
+  general_random.toml >general_uniform.toml
+refused general_uniform.toml "is not an untruncated Gaussian"
+refused general_random.toml "a friction coefficient is dimensionless" --set static_friction.unit=N
+refused general_random.toml "needs a point start stuck on the stick line" --set solver.initial_rate=7.0
+sed 's/^plugin = "coulomb"$/plugin = "exponential"/; s/^kinetic_coefficient = 0.21$/coulomb_coefficient = 0.21\ndecay = 1.0/' \
+  general_random.toml >general_exponential.toml
+refused general_exponential.toml "kinetic coefficient depends on mu_s"
+cp "$source/configs/benchmarks/rigid_rotor_transient_path_integration.toml" rotor_random.toml
+printf '\n[static_friction]\nplugin = "gaussian"\nmean = 0.3\nstd = 0.01\nunit = "1"\n' >>rotor_random.toml
+refused rotor_random.toml "only as the starting field along a one-DOF second-order model's stick line"
