@@ -541,7 +541,13 @@ void march_to_outputs(path_integration::PathIntegrator& march, const path_integr
                       const path_integration::Options& options, const path_integration::ParallelFor& parallel,
                       const StickLineOptions& stick_line, const Leave& leave, const LinearSlopes& slopes, double tau,
                       const std::vector<std::uint64_t>& steps, double rate_offset, double rate_sign,
-                      std::vector<TransientSnapshot>& out) {
+                      std::vector<TransientSnapshot>& out, MarchDiagnostics* diagnostics) {
+  if (diagnostics != nullptr) {
+    *diagnostics = MarchDiagnostics{};
+    diagnostics->noise_intensity = system.noise_intensity();
+    if (options.reflection_pause && leave.stuck_start)
+      diagnostics->pause_at_leave = options.reflection_pause(leave.x, march.time() + leave.time);
+  }
   std::uint64_t done = 0, leave_at = 0;
   const path_integration::ReleaseWindowSpec& release = stick_line.release;
   if (release.substeps > 0) {
@@ -567,6 +573,7 @@ void march_to_outputs(path_integration::PathIntegrator& march, const path_integr
               "release_x_cells: " +
               path_integration::describe(r, "release sub-step (tau / release_substeps)", "release_x_cells"));
         const path_integration::Grid window(spec);
+        if (diagnostics != nullptr) diagnostics->window = true, diagnostics->window_grid = spec;
         window_report = path_integration::step_on_release_window(march, system, window, options, parallel,
                                                                  release.substeps, window_interval);
         done += stick_line.release_steps - 1;  // the loop counts the last of the window's main steps
@@ -578,7 +585,12 @@ void march_to_outputs(path_integration::PathIntegrator& march, const path_integr
         report = march.balance();
         report.sigma_x_per_node = NAN;
       } else {
+        const double outflow_before = march.outflow();
         report = march.step(tau);
+        if (diagnostics != nullptr) {
+          diagnostics->steps.push_back(report);
+          diagnostics->step_outflow.push_back(report.outflow - outflow_before);
+        }
       }
     }
     const path_integration::Gaussian g = march.total_moments();
@@ -785,12 +797,10 @@ Status release_window_plan(const ModelSystem& s, double S0, double noise_mean, c
   return on_step;
 }
 
-Status path_integrate_second_order_transient(const ModelSystem& s, double S0, double noise_mean,
-                                             const path_integration::GridSpec& spec, double tau,
-                                             const TransientStart& start,
-                                             const std::vector<std::uint64_t>& output_steps,
-                                             std::vector<TransientSnapshot>& out, const StickLineOptions& stick_line,
-                                             const path_integration::ParallelFor& parallel) {
+Status path_integrate_second_order_transient(
+    const ModelSystem& s, double S0, double noise_mean, const path_integration::GridSpec& spec, double tau,
+    const TransientStart& start, const std::vector<std::uint64_t>& output_steps, std::vector<TransientSnapshot>& out,
+    const StickLineOptions& stick_line, const path_integration::ParallelFor& parallel, MarchDiagnostics* diagnostics) {
   DRILLSIM_TRY(check_transient_path_integrable(s));
   if (s.first_order) return Status::invalid("[model] is of first order: its state is one rate, not (x, v)");
   DRILLSIM_TRY(check_output_steps(output_steps));
@@ -805,7 +815,7 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
                                 const path_integration::Options& options, const Leave& leave,
                                 const LinearSlopes& slopes, double rate_offset, double rate_sign) {
                               march_to_outputs(march, system, options, parallel, stick_line, leave, slopes, tau,
-                                               output_steps, rate_offset, rate_sign, out);
+                                               output_steps, rate_offset, rate_sign, out, diagnostics);
                             });
   if (handled) return lined;
   if (stick_line.release.substeps > 0)
@@ -825,7 +835,7 @@ Status path_integrate_second_order_transient(const ModelSystem& s, double S0, do
     } else {
       march.start_point(start.mean_x, start.mean_v, 0.0);
     }
-    march_to_outputs(march, system, {}, parallel, {}, {}, {}, tau, output_steps, 0.0, 1.0, out);
+    march_to_outputs(march, system, {}, parallel, {}, {}, {}, tau, output_steps, 0.0, 1.0, out, diagnostics);
   });
 }
 

@@ -160,6 +160,17 @@ struct StickLineOptions {
   bool phase_maps = false;
 };
 
+/// What the 2-D march did, step by step: the chapter-4 path_integration's diagnostics (docs/path-integration.md 4, 9),
+/// in the march's units (x, v; SI), for path_integrate_second_order_transient's optional output.
+struct MarchDiagnostics {
+  double noise_intensity = NAN;                          // G of the march's v, (rate unit)^2 / s
+  std::vector<path_integration::StepReport> steps = {};  // the balance after each main step (not the window's)
+  std::vector<double> step_outflow = {};                 // each main step's own outflow (steps' order)
+  bool window = false;                                   // the release window was taken
+  path_integration::GridSpec window_grid = {};           // its grid
+  double pause_at_leave = NAN;  // kappa = mu / b at the leave point and instant (reflection_drift, a stuck start)
+};
+
 /// The release window of a march (StickLineOptions::release) as `check` needs it: the leave's step, the window
 /// grid and its sub-step kernel against the window's x nodes (the rule of docs/path-integration.md 8.1).
 struct ReleaseWindowPlan {
@@ -182,6 +193,7 @@ Status path_integrate_second_order_transient(
     const ModelSystem& system, double S0, double noise_mean, const path_integration::GridSpec& grid, double tau,
     const TransientStart& start, const std::vector<std::uint64_t>& output_steps, std::vector<TransientSnapshot>& out,
     const StickLineOptions& stick_line = {},
-    const path_integration::ParallelFor& parallel = path_integration::serial_for());
+    const path_integration::ParallelFor& parallel = path_integration::serial_for(),
+    MarchDiagnostics* diagnostics = nullptr);
 
 }  // namespace drillsim::model_mc

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "diagnostics.hpp"
 #include "engines/model/model_setup.hpp"
 #include "engines/model/model_system.hpp"
 #include "engines/path_integration/grid.hpp"
@@ -395,6 +396,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     std::vector<std::uint64_t> outputs = {0};
     outputs.insert(outputs.end(), steps_.begin(), steps_.end());
     std::vector<mc::TransientSnapshot> snaps;
+    mc::MarchDiagnostics diagnostics;
     if (s.first_order) {
       pi::ScalarGridSpec g;
       g.low = rate_min_, g.high = rate_max_, g.cells = rate_cells_, g.order = order_;
@@ -404,7 +406,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     } else {
       DRILLSIM_TRY(mc::path_integrate_second_order_transient(
           s, setup.spectral_density, setup.noise_mean, grid(setup), tau_, setup.start, outputs, snaps, stick_line_,
-          [&context](std::size_t count, const auto& body) { context.parallel_for(count, body); }));
+          [&context](std::size_t count, const auto& body) { context.parallel_for(count, body); }, &diagnostics));
     }
     sink.scalar("pi.stick_line_crossings", stick_line_.crossings ? 1.0 : 0.0);
     sink.scalar("pi.reflection_drift", stick_line_.reflection_drift ? 1.0 : 0.0);
@@ -466,6 +468,11 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     if (stick_line_.phase_maps)
       drillsim::model_pi::write_chapter_phase_maps(sink, grid(setup), setup.natural_frequency, start_.time, snaps);
     write_leave(sink, setup);
+    if (!s.first_order) {
+      drillsim::model_pi::write_chapter_diagnostics(
+          sink, diagnostics, stick_line_.phase_maps ? setup.natural_frequency : NAN, stick_line_.reflection_drift);
+      sink.scalar("pi.x_kernel_sd_over_node_gap", setup.kernel_ratio);  // the chapter's name of the same ratio
+    }
     for (const auto& [name, value] : s.model->derived_quantities()) sink.scalar("model." + name, value);
     return Status::ok();
   }
