@@ -193,6 +193,26 @@ for name, axis in (("marked_points", None), ("marginal_x", "x"), ("marginal_v", 
         if not difference <= bound:
             print("random mu1: %s differs from the chapter's by %g (bound %g)" % (column, difference, bound), file=sys.stderr)
             ok = False
+# The chapter's diagnostics under its names and units (plugins/solvers/model_path_integration/diagnostics.hpp), and
+# pi/balance row by row, relative 1e-6 (the window's bounds, from the trial step's moments: 1e-6 absolute, its cells
+# are about 4e-3 wide). Measured: 2e-8 relative, 1.3e-8 absolute for the window's v_min; a value in SI (x 2 pi times
+# the chapter's, G 1211 times) or a step counted twice fails.
+for key in ("S0", "noise_intensity", "steps", "max_step_outflow", "outside_total", "outflow_v_min", "x_kernel_sd_over_node_gap",
+            "reflection_pause", "reflection_pause_kappa_at_leave", "release_window_x_min", "release_window_x_max",
+            "release_window_v_min", "unresolved"):
+    a, b = chapter_pi[key], general_pi.get(key, float("nan"))
+    if not abs(a - b) <= (1e-6 if key.startswith("release_window") else 1e-6 * abs(a) + 1e-15):
+        print("pi.%s: model_path_integration %r vs the chapter's %r" % (key, b, a), file=sys.stderr)
+        ok = False
+balance = (table(sys.argv[1], "balance"), table(sys.argv[2], "balance"))
+if sorted(balance[0]) != sorted(balance[1]) or len(balance[0]["step"]) != len(balance[1]["step"]):
+    print("pi/balance: columns or rows differ from the chapter's", file=sys.stderr)
+    ok = False
+else:
+    for column, values in balance[0].items():
+        if max(abs(a - b) for a, b in zip(values, balance[1][column])) > 1e-6 * max(1.0, max(map(abs, values))):
+            print("pi/balance %s differs from the chapter's" % column, file=sys.stderr)
+            ok = False
 ok = ok and len(worst) == 6 + 2 * 14 and table(sys.argv[1], "marked_points")["std_x"][0] > 0.05
 print("ok: random mu1: pi/marked_points and the marginals as the chapter's (largest: stick_mass %.1e, std_x %.1e, "
       "marginal_x L1 %.1e)" % (worst.get("stick_mass", -1), worst.get("std_x", -1),
