@@ -90,18 +90,18 @@ PY
 # marked points within 2.8e-8 (stick mass) and 4.6e-9 (moments), t within 3e-14, the marginals' L1 difference
 # within 1e-6 per instant. Bounds: 1e-6 / 1e-7 as above, t and t_s 1e-9, marginals' L1 1e-5; a column or a density
 # scaled by 2 pi or omega_n = 3.13 too much or too little (or a marginal per unit q) is off by O(1) and fails.
-/usr/bin/python3 - chapter_window general_window <<'PY' || fail "phase maps: model_path_integration's pi/ tables against the chapter's"
-import csv, sys
-def table(folder, name):
-    rows = list(csv.reader(open(folder + "/pi/" + name + ".csv")))
-    return {h.split(" [")[0]: [float(r[i]) for r in rows[1:]] for i, h in enumerate(rows[0])}
+/usr/bin/python3 - chapter_window general_window "$models" <<'PY' || fail "phase maps: model_path_integration's pi/ tables against the chapter's"
+import sys
+sys.dont_write_bytecode = True  # nothing written into the source tree
+sys.path.insert(0, sys.argv[3])
+from pi_tables import pair
 ok, worst = True, {}
 for name, axis in (("marked_points", None), ("marginal_x", "x"), ("marginal_v", "v")):
-    chapter, general = table(sys.argv[1], name), table(sys.argv[2], name)
-    if sorted(chapter) != sorted(general) or any(len(chapter[k]) != len(general[k]) for k in chapter):
-        print("%s: columns %s vs the chapter's %s" % (name, sorted(general), sorted(chapter)), file=sys.stderr)
+    tables = pair(sys.argv[1], sys.argv[2], name)
+    if tables is None:
         ok = False
         continue
+    chapter, general = tables
     for column, values in chapter.items():
         if axis is None:
             bound = {"stick_mass": 1e-6, "t": 1e-9 * max(map(abs, values)), "t_s": 1e-9 * max(map(abs, values))}.get(column, 1e-7)
@@ -162,11 +162,11 @@ random_window=(--set solver.stick_line_crossings=true --set solver.reflection_dr
 "$drillsim" run general_random.toml --out general_random --quiet "${random_window[@]}" --set solver.rate_cells=30 \
   --set solver.phase_maps=true --set 'output.writers=["csv"]' >general.log 2>&1 ||
   { cat general.log >&2; fail "random mu1: model_path_integration did not run"; }
-/usr/bin/python3 - chapter_random general_random <<'PY' || fail "random mu1: model_path_integration against the chapter"
-import csv, json, sys
-def table(folder, name):
-    rows = list(csv.reader(open(folder + "/pi/" + name + ".csv")))
-    return {h.split(" [")[0]: [float(r[i]) for r in rows[1:]] for i, h in enumerate(rows[0])}
+/usr/bin/python3 - chapter_random general_random "$models" <<'PY' || fail "random mu1: model_path_integration against the chapter"
+import json, sys
+sys.dont_write_bytecode = True  # nothing written into the source tree
+sys.path.insert(0, sys.argv[3])
+from pi_tables import pair, table
 chapter_pi = json.load(open(sys.argv[1] + "/summary.json"))["base"]["pi"]
 general_pi = json.load(open(sys.argv[2] + "/summary.json"))["base"]["pi"]
 ok = chapter_pi["leave_x_std"] > 0.05 and abs(general_pi["leave_x_std"] / chapter_pi["leave_x_std"] - 1) <= 1e-12
@@ -174,11 +174,11 @@ if not ok:
     print("pi.leave_x_std: %r vs the chapter's %r" % (general_pi["leave_x_std"], chapter_pi["leave_x_std"]), file=sys.stderr)
 worst = {}
 for name, axis in (("marked_points", None), ("marginal_x", "x"), ("marginal_v", "v")):
-    chapter, general = table(sys.argv[1], name), table(sys.argv[2], name)
-    if sorted(chapter) != sorted(general) or any(len(chapter[k]) != len(general[k]) for k in chapter):
-        print("%s: columns %s vs the chapter's %s" % (name, sorted(general), sorted(chapter)), file=sys.stderr)
+    tables = pair(sys.argv[1], sys.argv[2], name)
+    if tables is None:
         ok = False
         continue
+    chapter, general = tables
     for column, values in chapter.items():
         if column in ("index", "t", "t_s", "x", "v"):
             continue
@@ -204,9 +204,8 @@ for key in ("S0", "noise_intensity", "steps", "max_step_outflow", "outside_total
     if not abs(a - b) <= (1e-6 if key.startswith("release_window") else 1e-6 * abs(a) + 1e-15):
         print("pi.%s: model_path_integration %r vs the chapter's %r" % (key, b, a), file=sys.stderr)
         ok = False
-balance = (table(sys.argv[1], "balance"), table(sys.argv[2], "balance"))
-if sorted(balance[0]) != sorted(balance[1]) or len(balance[0]["step"]) != len(balance[1]["step"]):
-    print("pi/balance: columns or rows differ from the chapter's", file=sys.stderr)
+balance = pair(sys.argv[1], sys.argv[2], "balance")
+if balance is None or len(balance[0]["step"]) != 12:
     ok = False
 else:
     for column, values in balance[0].items():
