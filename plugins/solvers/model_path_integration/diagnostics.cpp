@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "engines/path_integration/balance_table.hpp"
+
 namespace drillsim::model_pi {
 
 namespace {
@@ -30,40 +32,13 @@ void write_chapter_diagnostics(ResultSink& sink, const model_mc::MarchDiagnostic
     sink.scalar("pi.release_window_x_max", d.window_grid.x_max * x_scale);
     sink.scalar("pi.release_window_v_min", d.window_grid.v_min * v_scale);
   }
-  Table balance{"pi/balance",
-                "probability balance after every path-integration step",
-                {{"step", "1", {}},
-                 {"t", chapter ? "1" : "s", {}},
-                 {"density", "1", {}},
-                 {"line", "1", {}},
-                 {"stick", "1", {}},
-                 {"outflow", "1", {}},
-                 {"total", "1", {}},
-                 {"step_error", "1", {}},
-                 {"step_outflow", "1", {}},
-                 {"outflow_x_min", "1", {}},
-                 {"outflow_x_max", "1", {}},
-                 {"outflow_v_min", "1", {}},
-                 {"outflow_v_max", "1", {}}}};
+  Table balance = pi::balance_table(chapter ? "1" : "s");
   double worst_step = 0.0, worst_total = 0.0, worst_outflow = 0.0;
   double resolution_x = std::numeric_limits<double>::infinity(), resolution_v = resolution_x;
   bool all_linear = true;
   for (std::size_t k = 0; k < d.steps.size(); ++k) {
     const pi::StepReport& r = d.steps[k];
-    const double row[] = {static_cast<double>(k + 1),
-                          r.time * t_scale,
-                          r.density_mass,
-                          r.line_mass,
-                          r.stick_mass,
-                          r.outflow,
-                          r.total,
-                          r.step_error,
-                          d.step_outflow[k],
-                          r.outflow_by_bound[0],
-                          r.outflow_by_bound[1],
-                          r.outflow_by_bound[2],
-                          r.outflow_by_bound[3]};
-    for (std::size_t c = 0; c < 13; ++c) balance.columns[c].values.push_back(row[c]);
+    pi::add_balance_row(balance, k + 1, r.time * t_scale, r, d.step_outflow[k]);
     worst_step = std::max(worst_step, r.step_error);
     worst_total = std::max(worst_total, std::abs(r.total - 1.0));
     worst_outflow = std::max(worst_outflow, d.step_outflow[k]);

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "engines/path_integration/balance_table.hpp"
 #include "engines/path_integration/grid.hpp"
 #include "engines/path_integration/kernel_resolution.hpp"
 #include "engines/path_integration/path_integrator.hpp"
@@ -522,21 +523,7 @@ class PathIntegration final : public drillsim::Solver {
                      [&](std::size_t a, std::size_t b) { return outputs[a].time < outputs[b].time; });
 
     std::vector<Snapshot> snapshots(outputs.size());
-    drillsim::Table balance{"pi/balance",
-                            "probability balance after every path-integration step",
-                            {{"step", "1", {}},
-                             {"t", "1", {}},
-                             {"density", "1", {}},
-                             {"line", "1", {}},
-                             {"stick", "1", {}},
-                             {"outflow", "1", {}},
-                             {"total", "1", {}},
-                             {"step_error", "1", {}},
-                             {"step_outflow", "1", {}},
-                             {"outflow_x_min", "1", {}},
-                             {"outflow_x_max", "1", {}},
-                             {"outflow_v_min", "1", {}},
-                             {"outflow_v_max", "1", {}}}};
+    drillsim::Table balance = pi::balance_table("1");
     const double max_outside = p_.real("max_outside");
     double worst_step_outflow = 0.0;
     std::size_t step_count = 0;
@@ -615,20 +602,7 @@ class PathIntegration final : public drillsim::Solver {
       const pi::StepReport report = integrator.step(t_next - t_now);
       if (t_now >= t1 - 1e-9 * delta) curve.record(integrator.time(), stuck_total(integrator.stuck()) + re_released);
       ++step_count;
-      const double values[] = {static_cast<double>(step_count),
-                               report.time,
-                               report.density_mass,
-                               report.line_mass,
-                               report.stick_mass,
-                               report.outflow,
-                               report.total,
-                               report.step_error,
-                               report.outflow - outflow_before,
-                               report.outflow_by_bound[0],
-                               report.outflow_by_bound[1],
-                               report.outflow_by_bound[2],
-                               report.outflow_by_bound[3]};
-      for (std::size_t c = 0; c < 13; ++c) balance.columns[c].values.push_back(values[c]);
+      pi::add_balance_row(balance, step_count, report.time, report, report.outflow - outflow_before);
       worst_step_outflow = std::max(worst_step_outflow, report.outflow - outflow_before);
       if (max_outside < 1.0 && report.outflow > max_outside)
         return left_grid(report, t1, delta, system.time_scale, max_outside);
