@@ -94,14 +94,10 @@ PY
 import sys
 sys.dont_write_bytecode = True  # nothing written into the source tree
 sys.path.insert(0, sys.argv[3])
-from pi_tables import pair
-ok, worst = True, {}
-for name, axis in (("marked_points", None), ("marginal_x", "x"), ("marginal_v", "v")):
-    tables = pair(sys.argv[1], sys.argv[2], name)
-    if tables is None:
-        ok = False
-        continue
-    chapter, general = tables
+from pi_tables import chapter_tables
+worst = {}
+tables, ok = chapter_tables(sys.argv[1], sys.argv[2])
+for name, axis, chapter, general in tables:
     for column, values in chapter.items():
         if axis is None:
             bound = {"stick_mass": 1e-6, "t": 1e-9 * max(map(abs, values)), "t_s": 1e-9 * max(map(abs, values))}.get(column, 1e-7)
@@ -166,19 +162,16 @@ random_window=(--set solver.stick_line_crossings=true --set solver.reflection_dr
 import json, sys
 sys.dont_write_bytecode = True  # nothing written into the source tree
 sys.path.insert(0, sys.argv[3])
-from pi_tables import pair, table
+from pi_tables import chapter_tables, pair, table
 chapter_pi = json.load(open(sys.argv[1] + "/summary.json"))["base"]["pi"]
 general_pi = json.load(open(sys.argv[2] + "/summary.json"))["base"]["pi"]
 ok = chapter_pi["leave_x_std"] > 0.05 and abs(general_pi["leave_x_std"] / chapter_pi["leave_x_std"] - 1) <= 1e-12
 if not ok:
     print("pi.leave_x_std: %r vs the chapter's %r" % (general_pi["leave_x_std"], chapter_pi["leave_x_std"]), file=sys.stderr)
 worst = {}
-for name, axis in (("marked_points", None), ("marginal_x", "x"), ("marginal_v", "v")):
-    tables = pair(sys.argv[1], sys.argv[2], name)
-    if tables is None:
-        ok = False
-        continue
-    chapter, general = tables
+tables, complete = chapter_tables(sys.argv[1], sys.argv[2])
+ok = ok and complete
+for name, axis, chapter, general in tables:
     for column, values in chapter.items():
         if column in ("index", "t", "t_s", "x", "v"):
             continue

@@ -16,3 +16,16 @@ def pair(chapter_folder, general_folder, name):
         print("%s: columns %s vs the chapter's %s" % (name, sorted(general), sorted(chapter)), file=sys.stderr)
         return None
     return chapter, general
+
+
+def chapter_tables(chapter_folder, general_folder):
+    """(name, axis, chapter, general) of pi/marked_points (axis None), pi/marginal_x and pi/marginal_v, and whether all
+    three have the same columns and lengths in both runs (those that do not are left out, said on stderr)."""
+    found, complete = [], True
+    for name, axis in (("marked_points", None), ("marginal_x", "x"), ("marginal_v", "v")):
+        tables = pair(chapter_folder, general_folder, name)
+        if tables is None:
+            complete = False
+        else:
+            found.append((name, axis) + tables)
+    return found, complete
