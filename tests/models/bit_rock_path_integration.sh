@@ -206,8 +206,8 @@ else:
             print("pi/balance %s differs from the chapter's" % column, file=sys.stderr)
             ok = False
 ok = ok and len(worst) == 6 + 2 * 14 and table(sys.argv[1], "marked_points")["std_x"][0] > 0.05
-print("ok: random mu1: pi/marked_points and the marginals as the chapter's (largest: stick_mass %.1e, std_x %.1e, "
-      "marginal_x L1 %.1e)" % (worst.get("stick_mass", -1), worst.get("std_x", -1),
+print("%s: random mu1: pi/marked_points and the marginals against the chapter's (largest: stick_mass %.1e, std_x %.1e, "
+      "marginal_x L1 %.1e)" % ("ok" if ok else "failed", worst.get("stick_mass", -1), worst.get("std_x", -1),
       max([v for k, v in worst.items() if k.startswith("marginal_x.")] or [-1])))
 sys.exit(0 if ok else 1)
 PY
