@@ -17,17 +17,20 @@
 // `path_integration` either: that one is welded to the sdof stick-slip model and its marked cycle.
 #include "engines/model/model_path_integration.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <drillsim/sdk.hpp>
 #include <string>
 #include <vector>
 
+#include "diagnostics.hpp"
 #include "engines/model/model_setup.hpp"
 #include "engines/model/model_system.hpp"
 #include "engines/path_integration/grid.hpp"
 #include "engines/path_integration/kernel_resolution.hpp"
 #include "leave_stick.hpp"
 #include "phase_maps.hpp"
+#include "static_friction.hpp"
 
 namespace {
 
@@ -132,6 +135,12 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     slots.push_back({"bit_rock", drillsim::PluginKind::bit_rock_law, false, false,
                      "the law of the model's bit-rock contact (sdof_torsional): a cutting torque plus the [friction] "
                      "law's W r_b mu sgn (harmonic_cutting, eqs 4.7-4.8)"});
+    slots.push_back({"static_friction", drillsim::PluginKind::random_input, false, false,
+                     "the friction law's static coefficient mu_s (mu1) as a Gaussian random variable (gaussian, "
+                     "untruncated, unit \"1\"), eq 4.23: the start stuck on the stick line leaves it along a "
+                     "Gaussian of twists at capacity (Fig 4.4; one-DOF model with a contact, as monte_carlo's "
+                     "[static_friction])",
+                     drillsim::RandomNature::variable});
     return slots;
   }
 
@@ -191,7 +200,8 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     double tau = NAN;
     mc::TransientStart start = {};
     std::vector<std::uint64_t> steps = {};
-    drillsim::model_pi::LeaveStickStart leave = {};
+    drillsim::model_pi::LeaveStickStart cycle = {};  // the cycle search's plan
+    mc::LeaveSpread leave = {};  // the leave point's mean and sd along the line (random mu_s; sd 0 without)
   };
 
   void check_rules(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
@@ -231,6 +241,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                      "initial_state = \"rest\": leave the initial_* keys out");
     }
     if (leave_stick_ && !plan_leave_stick(report, setup)) return;
+    check_static_friction(context, report, setup);
     mc::OneDofLine line;
     if (setup.start.time != 0.0 && !(s.contacts.size() == 1 && mc::one_dof_line(s, line)))
       report.error("start_time",
@@ -355,13 +366,78 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
                    "\"leave_stick\" starts the chapter-4 one-DOF model; the pendulum starts from rest");
       return false;
     }
-    const Status planned = drillsim::model_pi::plan_leave_stick_start(setup.system, dt_, marked_substeps_, setup.leave);
+    const Status planned = drillsim::model_pi::plan_leave_stick_start(setup.system, dt_, marked_substeps_, setup.cycle);
     if (!planned) {
       report.error("initial_state", planned.message());
       return false;
     }
-    setup.tau = setup.leave.tau, setup.start = setup.leave.start, setup.steps = setup.leave.steps;
+    setup.tau = setup.cycle.tau, setup.start = setup.cycle.start, setup.steps = setup.cycle.steps;
     return true;
+  }
+
+  /// [static_friction]: mu_s as a Gaussian variable (seed eq 4.23), into setup.start and setup.leave. Served where
+  /// it reaches the density only through the starting field, as in the chapter-4 path_integration: a point start
+  /// stuck on a one-DOF model's stick line, a friction law whose kinetic branch does not depend on mu_s (a 2-D
+  /// density cannot carry a slip friction per sample), and an untruncated Gaussian, recognised by its draws.
+  /// setup.start is the keys' start or the cycle search's (plan_leave_stick runs first).
+  void check_static_friction(drillsim::StudyContext& context, drillsim::ConfigReport& report, Setup& setup) const {
+    const auto* input = context.get<drillsim::RandomInput>("static_friction");
+    if (input == nullptr) return;
+    const mc::ModelSystem& s = setup.system;
+    mc::OneDofLine line;
+    if (s.first_order || s.dofs != 1 || s.contacts.size() != 1 || !mc::one_dof_line(s, line))
+      return report.error_at("static_friction", "plugin",
+                             "a random static friction reaches this path integration only as the starting field "
+                             "along a one-DOF second-order model's stick line (sdof_torsional with its bit-rock "
+                             "contact); monte_carlo with contact_model = \"stick_slip\" serves this model");
+    if (std::string(input->unit()) != "1")
+      return report.error_at("static_friction", "unit",
+                             std::string("unit = \"") + input->unit() +
+                                 "\": a friction coefficient is dimensionless (expected unit = \"1\")");
+    if (!drillsim::model_pi::untruncated_gaussian(*input))
+      return report.error_at("static_friction", "plugin",
+                             "the input is not an untruncated Gaussian (its draws are not mean + sd N(0, 1) of the "
+                             "SDK's normal): the starting field along the line is the Gaussian of the leave twists "
+                             "(eq 4.23, Fig 4.4); give plugin = \"gaussian\" without lower / upper, or run "
+                             "monte_carlo, which serves any law");
+    const double mean = input->mean(0.0), sd = std::sqrt(std::max(input->variance(0.0), 0.0));
+    const std::string dependent = drillsim::model_pi::kinetic_follows_static(*s.friction, mean, sd);
+    if (!dependent.empty())
+      return report.error_at("static_friction", "plugin",
+                             "the [friction] law's kinetic coefficient depends on mu_s (" + dependent +
+                                 "): each sample would slip with its own friction, which a 2-D density of (x, v) "
+                                 "cannot carry (docs/path-integration.md 6.5, 9); use a law whose kinetic branch "
+                                 "is its own (coulomb), or run monte_carlo");
+    const mc::TransientStart& start = setup.start;
+    const bool stuck =
+        start.sd_x == 0.0 && start.sd_v == 0.0 && std::abs(start.mean_v - line.ground) <= 1e-9 * line.ground;
+    if (!stuck)
+      return report.error("initial_rate",
+                          "a random static friction needs a point start stuck on the stick line (initial_rate = the "
+                          "contact's ground speed " +
+                              std::to_string(line.ground) +
+                              ", initial_rate_sd = 0, initial_displacement_sd = 0): its mu_s acts through the "
+                              "leave from stick only");
+    const Status spread = mc::random_leave(s, mean, sd, setup.leave);
+    if (!spread) return report.error_at("static_friction", "plugin", spread.message());
+    setup.start.static_friction_mean = mean;
+    setup.start.static_friction_sd = sd;
+    if (!(sd > 0.0)) return;
+    // The chapter-4 solver's rules for the field (at the grid keys): +-4 sd inside the grid (the kernel's
+    // truncation), the sd at least the x node spacing; the start behind the mean leave point.
+    if (!complete_x_) return;
+    const pi::Grid g(grid(setup));
+    const double reach = pi::Options{}.truncation * setup.leave.sd, spacing = g.dx() / static_cast<double>(order_);
+    if (setup.leave.mean - reach < x_min_ || setup.leave.mean + reach > x_max_)
+      report.error("x_min", "the leave points of the random static friction, " + std::to_string(setup.leave.mean) +
+                                " +- 4 x " + std::to_string(setup.leave.sd) + ", leave [x_min, x_max]: widen it");
+    if (setup.leave.sd < spacing)
+      report.error("x_cells", "the leave points' sd " + std::to_string(setup.leave.sd) +
+                                  " is below the x node spacing " + std::to_string(spacing) +
+                                  " (rule: a field of several nodes): raise x_cells");
+    if (!(start.mean_x <= setup.leave.mean))
+      report.error("initial_displacement", "the start lies beyond the mean leave point " +
+                                               std::to_string(setup.leave.mean) + ": start behind it on the line");
   }
 
   /// Refused below refuse_ratio, warned below warn_ratio, at `tau` (as the chapter PI at `substeps`).
@@ -390,6 +466,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     std::vector<std::uint64_t> outputs = {0};
     outputs.insert(outputs.end(), setup.steps.begin(), setup.steps.end());
     std::vector<mc::TransientSnapshot> snaps;
+    mc::MarchDiagnostics diagnostics;
     if (s.first_order) {
       pi::ScalarGridSpec g;
       g.low = rate_min_, g.high = rate_max_, g.cells = rate_cells_, g.order = order_;
@@ -399,7 +476,7 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     } else {
       DRILLSIM_TRY(mc::path_integrate_second_order_transient(
           s, setup.spectral_density, setup.noise_mean, grid(setup), setup.tau, setup.start, outputs, snaps, stick_line_,
-          [&context](std::size_t count, const auto& body) { context.parallel_for(count, body); }));
+          [&context](std::size_t count, const auto& body) { context.parallel_for(count, body); }, &diagnostics));
     }
     sink.scalar("pi.stick_line_crossings", stick_line_.crossings ? 1.0 : 0.0);
     sink.scalar("pi.reflection_drift", stick_line_.reflection_drift ? 1.0 : 0.0);
@@ -460,9 +537,30 @@ class ModelPathIntegration final : public mc::ContractSolver<ModelPathIntegratio
     sink.table(std::move(table));
     if (stick_line_.phase_maps)
       drillsim::model_pi::write_chapter_phase_maps(sink, grid(setup), setup.natural_frequency, setup.start.time, snaps);
+    write_leave(sink, setup);
+    if (!s.first_order) {
+      drillsim::model_pi::write_chapter_diagnostics(
+          sink, diagnostics, stick_line_.phase_maps ? setup.natural_frequency : NAN, stick_line_.reflection_drift);
+      sink.scalar("pi.x_kernel_sd_over_node_gap", setup.kernel_ratio);  // the chapter's name of the same ratio
+    }
     for (const auto& [name, value] : s.model->derived_quantities()) sink.scalar("model." + name, value);
-    if (leave_stick_) drillsim::model_pi::write_leave_stick_keys(setup.leave, *s.model, sink);
+    if (leave_stick_) drillsim::model_pi::write_leave_stick_keys(setup.cycle, *s.model, sink);
     return Status::ok();
+  }
+
+  /// pi.leave_x and pi.leave_x_std, the chapter solver's keys: the leave point along the line and its sd (0 for a
+  /// deterministic mu_s), in the chapter's x = q / 2 pi with phase_maps, else in the DOF's unit.
+  void write_leave(drillsim::ResultSink& sink, const Setup& setup) const {
+    const mc::ModelSystem& s = setup.system;
+    mc::OneDofLine line;
+    if (s.first_order || s.dofs != 1 || s.contacts.size() != 1 || !mc::one_dof_line(s, line)) return;
+    const mc::TransientStart& start = setup.start;
+    if (!(start.sd_x == 0.0 && std::abs(start.mean_v - line.ground) <= 1e-9 * line.ground)) return;  // not stuck
+    // The cycle search writes pi.leave_x in the chapter's x (write_leave_stick_keys), so the sd follows its unit.
+    const double scale = stick_line_.phase_maps || leave_stick_ ? 1.0 / two_pi : 1.0;
+    const double mean = setup.start.static_friction_sd > 0.0 ? setup.leave.mean : line.release_position;
+    if (!leave_stick_) sink.scalar("pi.leave_x", mean * scale);
+    sink.scalar("pi.leave_x_std", setup.start.static_friction_sd > 0.0 ? setup.leave.sd * scale : 0.0);
   }
 
   double dt_, tau_, rate_min_, rate_max_;

@@ -25,10 +25,12 @@
 #include <string>
 #include <vector>
 
+#include "engines/path_integration/balance_table.hpp"
 #include "engines/path_integration/grid.hpp"
 #include "engines/path_integration/kernel_resolution.hpp"
 #include "engines/path_integration/path_integrator.hpp"
 #include "engines/path_integration/release_window.hpp"
+#include "engines/path_integration/stuck_start.hpp"
 #include "engines/stick_slip/reference_cycle.hpp"
 #include "engines/stick_slip/sdof_system.hpp"
 #include "sdof_slip.hpp"
@@ -430,11 +432,7 @@ class PathIntegration final : public drillsim::Solver {
     if (x0_std == 0.0) {
       start.push_back({x0 - system.stick_speed * delta, 1.0, x0});
     } else {
-      for (std::size_t a = 0; a < grid.x_nodes(); ++a) {
-        const double z = (grid.x()[a] - x0) / x0_std;
-        if (std::abs(z) > truncation) continue;
-        start.push_back({grid.x()[a] - system.stick_speed * delta, grid.wx()[a] * std::exp(-0.5 * z * z), grid.x()[a]});
-      }
+      start = pi::gaussian_stuck_start(grid, x0, x0_std, truncation, system.stick_speed * delta);
     }
 
     // One step's x-kernel against the x nodes (docs/path-integration.md 8.1), in eq 4.22's units: x'' + c x' + x.
@@ -525,21 +523,7 @@ class PathIntegration final : public drillsim::Solver {
                      [&](std::size_t a, std::size_t b) { return outputs[a].time < outputs[b].time; });
 
     std::vector<Snapshot> snapshots(outputs.size());
-    drillsim::Table balance{"pi/balance",
-                            "probability balance after every path-integration step",
-                            {{"step", "1", {}},
-                             {"t", "1", {}},
-                             {"density", "1", {}},
-                             {"line", "1", {}},
-                             {"stick", "1", {}},
-                             {"outflow", "1", {}},
-                             {"total", "1", {}},
-                             {"step_error", "1", {}},
-                             {"step_outflow", "1", {}},
-                             {"outflow_x_min", "1", {}},
-                             {"outflow_x_max", "1", {}},
-                             {"outflow_v_min", "1", {}},
-                             {"outflow_v_max", "1", {}}}};
+    drillsim::Table balance = pi::balance_table("1");
     const double max_outside = p_.real("max_outside");
     double worst_step_outflow = 0.0;
     std::size_t step_count = 0;
@@ -618,20 +602,7 @@ class PathIntegration final : public drillsim::Solver {
       const pi::StepReport report = integrator.step(t_next - t_now);
       if (t_now >= t1 - 1e-9 * delta) curve.record(integrator.time(), stuck_total(integrator.stuck()) + re_released);
       ++step_count;
-      const double values[] = {static_cast<double>(step_count),
-                               report.time,
-                               report.density_mass,
-                               report.line_mass,
-                               report.stick_mass,
-                               report.outflow,
-                               report.total,
-                               report.step_error,
-                               report.outflow - outflow_before,
-                               report.outflow_by_bound[0],
-                               report.outflow_by_bound[1],
-                               report.outflow_by_bound[2],
-                               report.outflow_by_bound[3]};
-      for (std::size_t c = 0; c < 13; ++c) balance.columns[c].values.push_back(values[c]);
+      pi::add_balance_row(balance, step_count, report.time, report, report.outflow - outflow_before);
       worst_step_outflow = std::max(worst_step_outflow, report.outflow - outflow_before);
       if (max_outside < 1.0 && report.outflow > max_outside)
         return left_grid(report, t1, delta, system.time_scale, max_outside);
