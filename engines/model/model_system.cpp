@@ -105,6 +105,7 @@ Status bit_rock_as_friction(const BitRockLaw& law, const FrictionLaw& friction, 
 
 double cutting_torque(const ModelSystem& s, const ContactPoint& c, double time, bool sticking) noexcept {
   if (c.law != ContactPoint::Law::bit_rock || s.bit_rock == nullptr) return 0.0;
+  if (s.harmonic_in_stick) sticking = false;  // eq 3.9: T0 = a + b sin(N omega t) in stick too
   double torque = 0.0;
   const double speed = sticking ? 0.0 : s.bit_reference_speed;
   const Status status =

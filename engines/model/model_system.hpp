@@ -44,6 +44,9 @@ struct ModelSystem {
   double bit_top_speed = 0.0;              // rad/s
   double bit_reference_speed = 0.0;        // rad/s
   double bit_reference_coefficient = 0.0;  // mu(bit_reference_speed)
+  // Bit-rock contacts: the cutting torque in stick is the slip one, a + b sin(omega_1 t) (seed chapter 3, eq 3.9: T0
+  // in both stages, monte_carlo's stick_cutting_torque = "harmonic"), not the law's stick value a (eq 4.7).
+  bool harmonic_in_stick = false;
 };
 
 /// Assembles the system; refuses (invalid Status) what these schemes cannot run: a bit-rock contact without a
@@ -53,8 +56,8 @@ Status make_system(const ElementModel& model, const FrictionLaw* friction, Model
                    const BitRockLaw* bit_rock = nullptr);
 
 /// The cutting torque of a bit-rock contact at time t (N m, on its DOF, positive along the ground's rotation): the
-/// law's torque without its friction part, in stick (eq 4.7: a) or in slip (a + b sin(omega_1 t)). 0 for a friction
-/// contact. NaN if the law fails.
+/// law's torque without its friction part, in stick (eq 4.7: a; with system.harmonic_in_stick the slip value, eq 3.9)
+/// or in slip (a + b sin(omega_1 t)). 0 for a friction contact. NaN if the law fails.
 [[nodiscard]] double cutting_torque(const ModelSystem& system, const ContactPoint& contact, double time,
                                     bool sticking) noexcept;
 

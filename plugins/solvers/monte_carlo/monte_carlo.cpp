@@ -25,6 +25,7 @@
 #include <drillsim/statistics.hpp>
 #include <drillsim/stick_slip.hpp>
 #include <drillsim/time_integrator.hpp>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <tuple>
@@ -52,8 +53,9 @@ constexpr std::size_t values_per_sample = window_values + 2;  // and the final x
 // With stick events: stick ratio, 1{stick-slip}, severity index, steps the drive was at a limit, and the sample's
 // static and kinetic friction coefficients (the law's own unless [static_friction] / [kinetic_friction] draw them),
 // and the slip phases in the window (mc::slip_phases): their mean duration, the first one's, how many were complete
-// and how many the window's ends cut, and its entries into stick by the stick-line crossing draw.
-constexpr std::size_t stick_values = 11;
+// and how many the window's ends cut, its entries into stick by the stick-line crossing draw, and its stick fraction
+// (time in stick over the window, the FEM chapter's stick_fraction).
+constexpr std::size_t stick_values = 12;
 
 class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
  public:
@@ -105,6 +107,11 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     drillsim::adaptive::add_parameters(schema);
     add_linear_check_parameters(schema);
     mc::add_phase_map_parameters(schema);
+    schema.push_back(drillsim::choice("stick_cutting_torque", {"law", "harmonic"},
+                                      "a bit-rock contact's cutting torque in stick: law: the law's stick value a (eq "
+                                      "4.7, seed chapter 4); harmonic: a + b sin(N omega t) in both stages (eq 3.9, "
+                                      "seed chapter 3; contact_model = stick_slip)")
+                         .otherwise(std::string("law")));
     schema.push_back(drillsim::boolean("sample_table",
                                        "write table `samples`: each sample's stick-slip indicator, stick ratio and "
                                        "severity index (contact_model = stick_slip), from which a study with cases "
@@ -153,7 +160,12 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         leave_start_(p.text("initial_state") == "leave_stick"),
         search_duration_(p.real("leave_stick_search_duration")),
         sample_table_(p.boolean("sample_table")),
-        crossings_(p.boolean("stick_line_crossings")) {
+        crossings_(p.boolean("stick_line_crossings")),
+        harmonic_in_stick_(p.text("stick_cutting_torque") == "harmonic") {
+    if (harmonic_in_stick_ && !stick_)
+      throw drillsim::ParameterError("stick_cutting_torque",
+                                     "\"harmonic\" sets the cutting torque in stick: it needs contact_model = "
+                                     "\"stick_slip\"");
     if (sample_table_ && p.text("contact_model") != "stick_slip")
       throw drillsim::ParameterError("sample_table",
                                      "the per-sample table holds the stick-slip values: it needs "
@@ -230,6 +242,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       return;
     const drillsim::ElementModel* model = setup.system.model;
     auto* excitation = context.get<drillsim::RandomInput>("excitation");
+    setup.system.harmonic_in_stick = harmonic_in_stick_;
+    if (harmonic_in_stick_ && setup.system.bit_rock == nullptr)
+      report.error("stick_cutting_torque",
+                   "\"harmonic\" needs a model with a bit-rock contact and a [bit_rock] law (this config has none)");
     choose_integrator(context, report, *excitation, setup);
 
     // contact_model = slip_only: slip forces without a stick state (engines/model/model_system.hpp), right only
@@ -301,7 +317,9 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   /// The rules of contact_model = stick_slip and of a [controller].
   void check_stick(const drillsim::ElementModel& model, drillsim::StudyContext& context, drillsim::ConfigReport& report,
                    Setup& setup) const {
-    const Status rule = mc::make_stick_rule(setup.system, setup.rule);
+    // The structural path holds a stick from the integrator's gains, so its contact DOF may be coupled through M.
+    const Status rule = setup.structural ? mc::make_structural_stick_rule(setup.system, setup.rule)
+                                         : mc::make_stick_rule(setup.system, setup.rule);
     if (!rule) return report.failed("model", rule);
     if (setup.system.contacts.empty())
       report.error("contact_model", "\"stick_slip\" needs a model with a friction contact (this one has none)");
@@ -1001,6 +1019,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       for (std::size_t k = 0; k < system.contacts.size(); ++k)
         crossing_entries += sticks.crossing_entries[k * count + i];
       extra[10] = static_cast<double>(crossing_entries);
+      const double window = t0 + duration_ - window_start;
+      extra[11] = window > 0.0 ? cycles.stick_time / window : std::numeric_limits<double>::quiet_NaN();
       for (std::size_t m = 0; m < marks * per_mark; ++m) extra[stick_values + m] = marked[m * count + i];
       for (std::size_t j = 0; j < values_per_sample; ++j)
         if (!std::isfinite(row[j]))
@@ -1077,6 +1097,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                 std::sqrt(stalled * (1.0 - stalled) / static_cast<double>(ran)));
     publish("stick_slip.stick_ratio", ratio);
     publish("stick_slip.severity_index", column(2));
+    publish("stick_slip.stick_fraction", column(11));  // time in stick over the window (torsional_monte_carlo's)
     if (sample_table_) {
       // One row per sample, by global sample index (NaN: undefined for that sample, as the estimates leave it out).
       drillsim::Table table;
@@ -1386,7 +1407,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   double search_duration_ = 0.0;  // s, leave_stick's deterministic run
   drillsim::adaptive::Settings adaptive_ = {};
   bool sample_table_ = false;
-  bool crossings_ = false;  // stick_line_crossings
+  bool crossings_ = false;          // stick_line_crossings
+  bool harmonic_in_stick_ = false;  // stick_cutting_torque = "harmonic"
   bool linear_check_ = false;
   double scan_min_ = 0.0, scan_max_ = 0.0;
   std::size_t scan_points_ = 0;  // 0: no speed scan
