@@ -43,20 +43,6 @@ std::string structural_refusal(const ModelSystem& s, const std::string& integrat
   return "";
 }
 
-Status make_structural_stick_rule(const ModelSystem& s, StickRule& rule) {
-  // make_stick_rule's rule on a copy whose contact DOFs are uncoupled in M: its lumped-row test is the stochastic
-  // path's (r = M_cc a_c), which the gains of the structural path replace (the header of this file).
-  ModelSystem uncoupled = s;
-  for (const ContactPoint& contact : s.contacts) {
-    const auto i = static_cast<Eigen::Index>(contact.dof);
-    const double diagonal = s.mass(i, i);
-    uncoupled.mass.row(i).setZero();
-    uncoupled.mass.col(i).setZero();
-    uncoupled.mass(i, i) = diagonal;
-  }
-  return make_stick_rule(uncoupled, rule);
-}
-
 Status plan_structural(const ModelSystem& s, const TimeIntegrator& integrator, double dt, const std::string& dt_key,
                        double force_scale, StructuralPlan& out) {
   try {

@@ -62,12 +62,6 @@ namespace drillsim::model_mc {
 [[nodiscard]] std::string structural_refusal(const ModelSystem& system, const std::string& integrator,
                                              bool stick_events);
 
-/// The stick rule of the structural path (make_stick_rule's capacity, leaving friction and tolerance) for a contact
-/// DOF that M couples to its neighbours (a consistent mass, eq 3.2): this path reads the holding torque and the lock
-/// speed from the integrator's gains, not from M_cc, so it needs no lumped row (rule.mass is the diagonal entry,
-/// unused here). The stochastic path's make_stick_rule keeps refusing such a DOF.
-Status make_structural_stick_rule(const ModelSystem& system, StickRule& rule);
-
 struct StructuralPlan {
   std::shared_ptr<const IntegrationPlan> plan = {};
   std::vector<std::size_t> free = {};             // the integrator's DOF k is the model's DOF free[k]

@@ -83,14 +83,18 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                          "slip_only: contact forces without a stick state (white noise on the contact DOF only); "
                          "stick_slip: the contacts stick and slip by the seed's rule (eqs 4.10, 4.21-4.23)")
             .otherwise(std::string("slip_only")),
-        drillsim::choice("initial_state", {"rest", "steady_rotation", "leave_stick"},
-                         "rest: every DOF at rest but the driven ones; steady_rotation (contact_model = stick_slip): "
-                         "every DOF turning at the model's top speed (in a rotating-ground model without a top DOF, "
-                         "sdof_torsional: with the fixed top), the string wound to carry the steady torque, the "
-                         "contacts slipping (the state a linear stability analysis perturbs); leave_stick "
-                         "(contact_model = stick_slip, a one-DOF model with one contact): every sample on the stick "
-                         "line at t0, leaving stick at the deterministic cycle's leave instant t1 at its own static "
-                         "capacity (eq 4.23, Fig 4.4), with the state reported at the marked instants t0..t13")
+        drillsim::choice(
+            "initial_state", {"rest", "steady_rotation", "leave_stick", "string_at_rest"},
+            "rest: every DOF at rest but the driven ones; steady_rotation (contact_model = stick_slip): "
+            "every DOF turning at the model's top speed (in a rotating-ground model without a top DOF, "
+            "sdof_torsional: with the fixed top), the string wound to carry the steady torque, the "
+            "contacts slipping (the state a linear stability analysis perturbs); leave_stick "
+            "(contact_model = stick_slip, a one-DOF model with one contact): every sample on the stick "
+            "line at t0, leaving stick at the deterministic cycle's leave instant t1 at its own static "
+            "capacity (eq 4.23, Fig 4.4), with the state reported at the marked instants t0..t13; string_at_rest "
+            "(contact_model = stick_slip): the string at rest in the ground's frame, the top started "
+            "at full speed, the contacts stuck (seed chapter 3's start; in a rotating-ground model, "
+            "torsional_bar's frame = seed, every free DOF turns with the rock)")
             .otherwise(std::string("rest")),
         real("leave_stick_search_duration", "s",
              "initial_state = leave_stick: the deterministic run from rest in which the stick-slip cycle (its leave "
@@ -158,6 +162,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         stick_(p.text("contact_model") == "stick_slip"),
         steady_start_(p.text("initial_state") == "steady_rotation"),
         leave_start_(p.text("initial_state") == "leave_stick"),
+        string_rest_(p.text("initial_state") == "string_at_rest"),
         search_duration_(p.real("leave_stick_search_duration")),
         sample_table_(p.boolean("sample_table")),
         crossings_(p.boolean("stick_line_crossings")),
@@ -172,6 +177,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                                      "contact_model = \"stick_slip\"");
     if (steady_start_ && !stick_)
       throw drillsim::ParameterError("initial_state", "\"steady_rotation\" needs contact_model = \"stick_slip\"");
+    if (string_rest_ && !stick_)
+      throw drillsim::ParameterError("initial_state", "\"string_at_rest\" needs contact_model = \"stick_slip\"");
     if (leave_start_ && !stick_)
       throw drillsim::ParameterError("initial_state", "\"leave_stick\" needs contact_model = \"stick_slip\"");
     if (crossings_ && !stick_)
@@ -218,7 +225,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     std::size_t bit_speed_delay_steps = 0;  // the downhole measurement's delay / dt (controller->uses_bit_speed())
     std::vector<double> steady_q = {}, steady_v = {};  // initial_state = steady_rotation: one sample's state
     double steady_torque = 0.0;                        // the top's torque at steady rotation, N m
-    double steady_speed = 0.0;  // the DOFs' speed at steady rotation in the model's frame, rad/s (0: ground frame)
+    double steady_speed = 0.0;       // the DOFs' speed at steady rotation in the model's frame, rad/s (0: ground frame)
+    double ground_rest_speed = 0.0;  // initial_state = string_at_rest: the free DOFs' speed, rad/s
     // Random friction coefficients per sample (null: the law's own).
     const drillsim::RandomInput* static_input = nullptr;
     const drillsim::RandomInput* kinetic_input = nullptr;
@@ -291,6 +299,19 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                    "speed, the stuck bit in this model's rotating-ground frame, and a harmonic cutting torque leaves "
                    "a periodic motion, not a steady one (docs/plugins.md)");
     if (steady_start_) steady_state(*model, report, setup);
+    if (string_rest_) {
+      const drillsim::OperatingPoint point = model->operating_point();
+      const bool rotating = point.frame == drillsim::OperatingPoint::Frame::rotating_ground;
+      if (rotating && !(point.top_speed > 0.0))
+        report.error("initial_state", "\"string_at_rest\" in a rotating-ground model needs its top speed");
+      setup.ground_rest_speed = rotating ? point.top_speed : 0.0;
+      for (const drillsim::ContactPoint& c : setup.system.contacts)
+        if (c.ground_speed != setup.ground_rest_speed)
+          report.error("initial_state", "\"string_at_rest\": the contact at DOF " + std::to_string(c.dof) +
+                                            " has ground speed " + std::to_string(c.ground_speed) +
+                                            " rad/s, not the frame's " + std::to_string(setup.ground_rest_speed) +
+                                            " rad/s, so it would not start stuck");
+    }
     if (leave_start_ && stick_) plan_leave_stick(context, report, setup);  // its deterministic cycle: no crossings
     if (crossings_ && stick_) set_up_crossings(context, report, setup);
     setup.phase_maps = phase_maps_;
@@ -317,10 +338,16 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   /// The rules of contact_model = stick_slip and of a [controller].
   void check_stick(const drillsim::ElementModel& model, drillsim::StudyContext& context, drillsim::ConfigReport& report,
                    Setup& setup) const {
-    // The structural path holds a stick from the integrator's gains, so its contact DOF may be coupled through M.
-    const Status rule = setup.structural ? mc::make_structural_stick_rule(setup.system, setup.rule)
-                                         : mc::make_stick_rule(setup.system, setup.rule);
-    if (!rule) return report.failed("model", rule);
+    const Status rule = mc::make_stick_rule(setup.system, setup.rule);
+    // A contact DOF coupled through M (torsional_bar's consistent mass, eq 3.2) is refused on both paths: on the
+    // structural one the rule ran with that row uncoupled, but its deterministic FEM cycle then missed the re-stick
+    // after each short slip (stick fraction 0.165 against torsional_monte_carlo's 0.209 over [10, 20] s, both
+    // converged in dt), while the lumped mass agrees to 5e-7 (docs/architecture.md).
+    if (!rule)
+      return report.error_at("model", "plugin",
+                             rule.message() +
+                                 "; a lumped model serves (torsional_bar: mass = \"lumped\"): the stick rule with a "
+                                 "mass-coupled contact DOF does not reproduce the chapter solver's cycle");
     if (setup.system.contacts.empty())
       report.error("contact_model", "\"stick_slip\" needs a model with a friction contact (this one has none)");
     for (std::size_t k = 0; k < setup.system.contacts.size(); ++k)
@@ -830,6 +857,9 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
           if (second) q[j * count + i] = setup.steady_q[j];
           v[j * count + i] = setup.steady_v[j];
         }
+    if (string_rest_)  // at rest in the ground's frame: q' = Omega in a rotating-ground model (the rock's speed)
+      for (std::size_t j : system.free_dofs)
+        for (std::size_t i = 0; i < count; ++i) v[j * count + i] = setup.ground_rest_speed;
     mc::StickBlock sticks;
     mc::start_stick(system, setup.rule, count, v.data(), 64, sticks);
     sticks.first_sample = first;
@@ -1404,6 +1434,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   std::string response_role_, reference_;
   bool stick_, steady_start_;
   bool leave_start_ = false;
+  bool string_rest_ = false;      // initial_state = string_at_rest
   double search_duration_ = 0.0;  // s, leave_stick's deterministic run
   drillsim::adaptive::Settings adaptive_ = {};
   bool sample_table_ = false;
