@@ -31,6 +31,20 @@ bool set_up_model(StudyContext& context, ConfigReport& report, const SetupNeeds&
     report.failed("model", built);
     return false;
   }
+  // A fixed-ground model turning at a top speed needs a drive that carries it: without one the string would stand
+  // still, a silent wrong answer. torsional_bar's frame = "real" with a prescribed top is that case: its moving clamped
+  // top loads the free DOFs with C Omega 1 + K 1 Omega t, which its chapter solver adds and the contract (static_load,
+  // drives) cannot state.
+  const OperatingPoint point = model->operating_point();
+  if (point.frame == OperatingPoint::Frame::fixed_ground && point.top_speed > 0.0 && model->drives().empty()) {
+    report.error_at(
+        "model", "plugin",
+        "this model turns its top at " + std::to_string(point.top_speed) +
+            " rad/s in the fixed-ground frame but declares no boundary drive that carries it (torsional_bar "
+            "frame = \"real\": the prescribed top's load C Omega 1 + K 1 Omega t is outside the model "
+            "contract); write frame = \"seed\" (the same relative motion) or top_drive = \"controller\"");
+    return false;
+  }
   if (!needs.controller) {
     const Status uncontrolled = require_no_controller(out.system, needs.solver);
     if (!uncontrolled) {

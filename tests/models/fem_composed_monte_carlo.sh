@@ -6,11 +6,10 @@
 #   deterministic  S0 = 0, 20 s, window [10, 20] s: the stick fraction and the stick ratio R against the chapter's
 #                  deterministic case to 1e-5 (measured: 4.4e-7 and 5.0e-7; a start not stuck, or the law's a alone
 #                  in stick, moves them by 0.04 and more, a consistent-mass hold by 0.044);
-#   random         S0 = 15 (N m)^2 s, 8 samples of each, 10 s, window [5, 10] s: the mean stick fraction within
-#                  k = 3 combined standard errors (the two solvers draw independent noise: stream "excitation"
-#                  against "bit_torque"), SE from the 8 samples of each;
-#   refusals       check refuses the consistent mass (a mass-coupled contact DOF) and stick_cutting_torque without
-#                  stick-slip, exit 2, naming what serves.
+#   refusals       check refuses the consistent mass (a mass-coupled contact DOF), stick_cutting_torque without
+#                  stick-slip, the real frame (its prescribed top is no drive of the contract) and the random bit
+#                  torque (S0 > 0: its statistics disagree with the chapter solver's, docs/architecture.md), exit 2,
+#                  naming what serves.
 set -u
 # shellcheck source=tests/control/cli_common.sh
 source "$2/tests/control/cli_common.sh"
@@ -27,33 +26,21 @@ case "$part" in
 deterministic)
   # shellcheck disable=SC2046
   run "$chapter" chapter --case w10_rad_s $(chapter_window 20 10)
-  run "$composed" general --case w10_rad_s_random --set solver.samples=2 --set excitation.S0=0 \
-    --set solver.duration=20 --set solver.statistics_start=10
+  run "$composed" general --case w10_rad_s --set solver.duration=20 --set solver.statistics_start=10
   for pair in "stick_fraction stick_slip.stick_fraction" "stick_ratio stick_slip.stick_ratio"; do
     set -- $pair
     a=$(value chapter/summary.json "$1" w10_rad_s)
-    b=$(value general/summary.json "$2" w10_rad_s_random)
+    b=$(value general/summary.json "$2" w10_rad_s)
     within "$a" "$b" 1e-5 || fail "$1: chapter $a, composed $b (tolerance 1e-5)"
     echo "ok: $1 chapter $a composed $b"
   done
-  ;;
-random)
-  # shellcheck disable=SC2046
-  run "$chapter" chapter --case w10_rad_s_random --set solver.samples=8 $(chapter_window 10 5)
-  run "$composed" general --case w10_rad_s_random --set solver.samples=8 --set solver.duration=10 \
-    --set solver.statistics_start=5
-  a=$(value chapter/summary.json stick_fraction w10_rad_s_random)
-  sa=$(value chapter/summary.json stick_fraction_stderr w10_rad_s_random)
-  b=$(value general/summary.json stick_slip.stick_fraction w10_rad_s_random)
-  sb=$(value general/summary.json stick_slip.stick_fraction_stderr w10_rad_s_random)
-  z=$(awk -v a="$a" -v b="$b" -v sa="$sa" -v sb="$sb" 'BEGIN { print (b - a) / sqrt(sa * sa + sb * sb) }')
-  awk -v z="$z" 'BEGIN { exit !(z <= 3 && z >= -3) }' || fail "stick fraction: chapter $a +- $sa, composed $b +- $sb, z = $z"
-  echo "ok: stick fraction chapter $a +- $sa composed $b +- $sb z = $z"
   ;;
 refusals)
   refused "$composed" 'mass = "lumped"' --set model.mass=consistent
   refused "$composed" 'needs contact_model = \"stick_slip\"' --set solver.contact_model=slip_only \
     --set solver.initial_state=rest
+  refused "$composed" 'declares no boundary drive' --set model.frame=real
+  refused "$composed" "does not reproduce torsional_monte_carlo's statistics" --set excitation.S0=15
   echo "ok: refusals"
   ;;
 *) fail "unknown part $part" ;;
