@@ -25,6 +25,7 @@
 #include <drillsim/statistics.hpp>
 #include <drillsim/stick_slip.hpp>
 #include <drillsim/time_integrator.hpp>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <tuple>
@@ -52,8 +53,9 @@ constexpr std::size_t values_per_sample = window_values + 2;  // and the final x
 // With stick events: stick ratio, 1{stick-slip}, severity index, steps the drive was at a limit, and the sample's
 // static and kinetic friction coefficients (the law's own unless [static_friction] / [kinetic_friction] draw them),
 // and the slip phases in the window (mc::slip_phases): their mean duration, the first one's, how many were complete
-// and how many the window's ends cut, and its entries into stick by the stick-line crossing draw.
-constexpr std::size_t stick_values = 11;
+// and how many the window's ends cut, its entries into stick by the stick-line crossing draw, and its stick fraction
+// (time in stick over the window, the FEM chapter's stick_fraction).
+constexpr std::size_t stick_values = 12;
 
 class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
  public:
@@ -81,14 +83,18 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                          "slip_only: contact forces without a stick state (white noise on the contact DOF only); "
                          "stick_slip: the contacts stick and slip by the seed's rule (eqs 4.10, 4.21-4.23)")
             .otherwise(std::string("slip_only")),
-        drillsim::choice("initial_state", {"rest", "steady_rotation", "leave_stick"},
-                         "rest: every DOF at rest but the driven ones; steady_rotation (contact_model = stick_slip): "
-                         "every DOF turning at the model's top speed (in a rotating-ground model without a top DOF, "
-                         "sdof_torsional: with the fixed top), the string wound to carry the steady torque, the "
-                         "contacts slipping (the state a linear stability analysis perturbs); leave_stick "
-                         "(contact_model = stick_slip, a one-DOF model with one contact): every sample on the stick "
-                         "line at t0, leaving stick at the deterministic cycle's leave instant t1 at its own static "
-                         "capacity (eq 4.23, Fig 4.4), with the state reported at the marked instants t0..t13")
+        drillsim::choice(
+            "initial_state", {"rest", "steady_rotation", "leave_stick", "string_at_rest"},
+            "rest: every DOF at rest but the driven ones; steady_rotation (contact_model = stick_slip): "
+            "every DOF turning at the model's top speed (in a rotating-ground model without a top DOF, "
+            "sdof_torsional: with the fixed top), the string wound to carry the steady torque, the "
+            "contacts slipping (the state a linear stability analysis perturbs); leave_stick "
+            "(contact_model = stick_slip, a one-DOF model with one contact): every sample on the stick "
+            "line at t0, leaving stick at the deterministic cycle's leave instant t1 at its own static "
+            "capacity (eq 4.23, Fig 4.4), with the state reported at the marked instants t0..t13; string_at_rest "
+            "(contact_model = stick_slip): the string at rest in the ground's frame, the top started "
+            "at full speed, the contacts stuck (seed chapter 3's start; in a rotating-ground model, "
+            "torsional_bar's frame = seed, every free DOF turns with the rock)")
             .otherwise(std::string("rest")),
         real("leave_stick_search_duration", "s",
              "initial_state = leave_stick: the deterministic run from rest in which the stick-slip cycle (its leave "
@@ -105,6 +111,11 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     drillsim::adaptive::add_parameters(schema);
     add_linear_check_parameters(schema);
     mc::add_phase_map_parameters(schema);
+    schema.push_back(drillsim::choice("stick_cutting_torque", {"law", "harmonic"},
+                                      "a bit-rock contact's cutting torque in stick: law: the law's stick value a (eq "
+                                      "4.7, seed chapter 4); harmonic: a + b sin(N omega t) in both stages (eq 3.9, "
+                                      "seed chapter 3; contact_model = stick_slip)")
+                         .otherwise(std::string("law")));
     schema.push_back(drillsim::boolean("sample_table",
                                        "write table `samples`: each sample's stick-slip indicator, stick ratio and "
                                        "severity index (contact_model = stick_slip), from which a study with cases "
@@ -151,15 +162,23 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         stick_(p.text("contact_model") == "stick_slip"),
         steady_start_(p.text("initial_state") == "steady_rotation"),
         leave_start_(p.text("initial_state") == "leave_stick"),
+        string_rest_(p.text("initial_state") == "string_at_rest"),
         search_duration_(p.real("leave_stick_search_duration")),
         sample_table_(p.boolean("sample_table")),
-        crossings_(p.boolean("stick_line_crossings")) {
+        crossings_(p.boolean("stick_line_crossings")),
+        harmonic_in_stick_(p.text("stick_cutting_torque") == "harmonic") {
+    if (harmonic_in_stick_ && !stick_)
+      throw drillsim::ParameterError("stick_cutting_torque",
+                                     "\"harmonic\" sets the cutting torque in stick: it needs contact_model = "
+                                     "\"stick_slip\"");
     if (sample_table_ && p.text("contact_model") != "stick_slip")
       throw drillsim::ParameterError("sample_table",
                                      "the per-sample table holds the stick-slip values: it needs "
                                      "contact_model = \"stick_slip\"");
     if (steady_start_ && !stick_)
       throw drillsim::ParameterError("initial_state", "\"steady_rotation\" needs contact_model = \"stick_slip\"");
+    if (string_rest_ && !stick_)
+      throw drillsim::ParameterError("initial_state", "\"string_at_rest\" needs contact_model = \"stick_slip\"");
     if (leave_start_ && !stick_)
       throw drillsim::ParameterError("initial_state", "\"leave_stick\" needs contact_model = \"stick_slip\"");
     if (crossings_ && !stick_)
@@ -206,7 +225,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     std::size_t bit_speed_delay_steps = 0;  // the downhole measurement's delay / dt (controller->uses_bit_speed())
     std::vector<double> steady_q = {}, steady_v = {};  // initial_state = steady_rotation: one sample's state
     double steady_torque = 0.0;                        // the top's torque at steady rotation, N m
-    double steady_speed = 0.0;  // the DOFs' speed at steady rotation in the model's frame, rad/s (0: ground frame)
+    double steady_speed = 0.0;       // the DOFs' speed at steady rotation in the model's frame, rad/s (0: ground frame)
+    double ground_rest_speed = 0.0;  // initial_state = string_at_rest: the free DOFs' speed, rad/s
     // Random friction coefficients per sample (null: the law's own).
     const drillsim::RandomInput* static_input = nullptr;
     const drillsim::RandomInput* kinetic_input = nullptr;
@@ -231,6 +251,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       return;
     const drillsim::ElementModel* model = setup.system.model;
     auto* excitation = context.get<drillsim::RandomInput>("excitation");
+    setup.system.harmonic_in_stick = harmonic_in_stick_;
+    if (harmonic_in_stick_ && setup.system.bit_rock == nullptr)
+      report.error("stick_cutting_torque",
+                   "\"harmonic\" needs a model with a bit-rock contact and a [bit_rock] law (this config has none)");
     choose_integrator(context, report, *excitation, setup);
 
     // contact_model = slip_only: slip forces without a stick state (engines/model/model_system.hpp), right only
@@ -270,12 +294,35 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                                 "slip: this one varies in time (a harmonic b sin(omega_1 t), eq 4.7), so there is no "
                                 "steady state; use \"rest\" or \"leave_stick\", or harmonic_amplitude = 0");
     }
+    // Measured against torsional_monte_carlo (docs/architecture.md, "Seed chapter 3 in monte_carlo"): deterministic,
+    // a structural integrator's multi-DOF bit-rock cycle agrees to 1e-6; under a random bit torque it does not (z =
+    // -7.8 in the stick fraction, a spread 24 times the chapter's), so it is not run until that is understood.
+    if (bit_rock && setup.structural && stick_ && setup.system.dofs > 1 && excitation->variance(dt_) > 0.0)
+      report.error_at("excitation", "plugin",
+                      "a random bit torque on a multi-DOF model's bit-rock contact stepped by a structural integrator "
+                      "(central_difference, "
+                      "newmark) does not reproduce torsional_monte_carlo's statistics (stick fraction z = -7.8, docs/"
+                      "architecture.md): run the FEM study's random cases with torsional_monte_carlo, or this "
+                      "one deterministic (S0 = 0)");
     if (bit_rock && linear_check_)
       report.error("linear_check",
                    "the linear check does not run a bit-rock contact: it linearises about every DOF at the top "
                    "speed, the stuck bit in this model's rotating-ground frame, and a harmonic cutting torque leaves "
                    "a periodic motion, not a steady one (docs/plugins.md)");
     if (steady_start_) steady_state(*model, report, setup);
+    if (string_rest_) {
+      const drillsim::OperatingPoint point = model->operating_point();
+      const bool rotating = point.frame == drillsim::OperatingPoint::Frame::rotating_ground;
+      if (rotating && !(point.top_speed > 0.0))
+        report.error("initial_state", "\"string_at_rest\" in a rotating-ground model needs its top speed");
+      setup.ground_rest_speed = rotating ? point.top_speed : 0.0;
+      for (const drillsim::ContactPoint& c : setup.system.contacts)
+        if (c.ground_speed != setup.ground_rest_speed)
+          report.error("initial_state", "\"string_at_rest\": the contact at DOF " + std::to_string(c.dof) +
+                                            " has ground speed " + std::to_string(c.ground_speed) +
+                                            " rad/s, not the frame's " + std::to_string(setup.ground_rest_speed) +
+                                            " rad/s, so it would not start stuck");
+    }
     if (leave_start_ && stick_) plan_leave_stick(context, report, setup);  // its deterministic cycle: no crossings
     if (crossings_ && stick_) set_up_crossings(context, report, setup);
     setup.phase_maps = phase_maps_;
@@ -303,7 +350,15 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   void check_stick(const drillsim::ElementModel& model, drillsim::StudyContext& context, drillsim::ConfigReport& report,
                    Setup& setup) const {
     const Status rule = mc::make_stick_rule(setup.system, setup.rule);
-    if (!rule) return report.failed("model", rule);
+    // A contact DOF coupled through M (torsional_bar's consistent mass, eq 3.2) is refused on both paths: on the
+    // structural one the rule ran with that row uncoupled, but its deterministic FEM cycle then missed the re-stick
+    // after each short slip (stick fraction 0.165 against torsional_monte_carlo's 0.209 over [10, 20] s, both
+    // converged in dt), while the lumped mass agrees to 5e-7 (docs/architecture.md).
+    if (!rule)
+      return report.error_at("model", "plugin",
+                             rule.message() +
+                                 "; a lumped model serves (torsional_bar: mass = \"lumped\"): the stick rule with a "
+                                 "mass-coupled contact DOF does not reproduce the chapter solver's cycle");
     if (setup.system.contacts.empty())
       report.error("contact_model", "\"stick_slip\" needs a model with a friction contact (this one has none)");
     for (std::size_t k = 0; k < setup.system.contacts.size(); ++k)
@@ -818,6 +873,9 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
           if (second) q[j * count + i] = setup.steady_q[j];
           v[j * count + i] = setup.steady_v[j];
         }
+    if (string_rest_)  // at rest in the ground's frame: q' = Omega in a rotating-ground model (the rock's speed)
+      for (std::size_t j : system.free_dofs)
+        for (std::size_t i = 0; i < count; ++i) v[j * count + i] = setup.ground_rest_speed;
     mc::StickBlock sticks;
     mc::start_stick(system, setup.rule, count, v.data(), 64, sticks);
     sticks.first_sample = first;
@@ -1007,6 +1065,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       for (std::size_t k = 0; k < system.contacts.size(); ++k)
         crossing_entries += sticks.crossing_entries[k * count + i];
       extra[10] = static_cast<double>(crossing_entries);
+      const double window = t0 + duration_ - window_start;
+      extra[11] = window > 0.0 ? cycles.stick_time / window : std::numeric_limits<double>::quiet_NaN();
       for (std::size_t m = 0; m < marks * per_mark; ++m) extra[stick_values + m] = marked[m * count + i];
       for (std::size_t j = 0; j < values_per_sample; ++j)
         if (!std::isfinite(row[j]))
@@ -1083,6 +1143,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                 std::sqrt(stalled * (1.0 - stalled) / static_cast<double>(ran)));
     publish("stick_slip.stick_ratio", ratio);
     publish("stick_slip.severity_index", column(2));
+    publish("stick_slip.stick_fraction", column(11));  // time in stick over the window (torsional_monte_carlo's)
     if (sample_table_) {
       // One row per sample, by global sample index (NaN: undefined for that sample, as the estimates leave it out).
       drillsim::Table table;
@@ -1389,10 +1450,12 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   std::string response_role_, reference_;
   bool stick_, steady_start_;
   bool leave_start_ = false;
+  bool string_rest_ = false;      // initial_state = string_at_rest
   double search_duration_ = 0.0;  // s, leave_stick's deterministic run
   drillsim::adaptive::Settings adaptive_ = {};
   bool sample_table_ = false;
-  bool crossings_ = false;  // stick_line_crossings
+  bool crossings_ = false;          // stick_line_crossings
+  bool harmonic_in_stick_ = false;  // stick_cutting_torque = "harmonic"
   bool linear_check_ = false;
   double scan_min_ = 0.0, scan_max_ = 0.0;
   std::size_t scan_points_ = 0;  // 0: no speed scan
