@@ -1,7 +1,7 @@
 #Any ElementModel under the model contract as ODEs stepped by stochastic schemes, and the exact stationary
 #references(Fokker - Planck, Lyapunov) : monte_carlo, linear_covariance, the[models] tests.
 drillsim_add_model_code(model_engine SOURCES model_system.cpp model_setup.cpp stationary_reference.cpp structural_stepping.cpp
-                        contact_events.cpp gaussian_closure.cpp closed_loop_linearisation.cpp)
+                        contact_events.cpp event_statistics.cpp gaussian_closure.cpp closed_loop_linearisation.cpp)
     target_include_directories(model_engine PUBLIC "${PROJECT_SOURCE_DIR}")
 # Path integration of a one-DOF contract model (stationary_path_integration, the [models] tests); link it with
 # model_engine and path_integration_engine (object libraries: each final target links all three).

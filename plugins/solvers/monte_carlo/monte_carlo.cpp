@@ -17,6 +17,9 @@
 // chapter 4) every sample leaves stick at the deterministic cycle's leave instant t1 at its own static capacity, and
 // the solver reports the stick mass and each DOF's moments at the marked instants t0..t13 (leave_stick.hpp), and with
 // the grid keys x_min..v_cells the chapter solver's phase-plane densities, marginals and statistics (phase_maps.hpp).
+// With event_statistics = true it also writes the chapter solver's per-sample event statistics (period, slip and stick
+// durations, R, the entry position x = q / 2 pi, the severity sampled at every step) as its sample sets, mc.* keys and
+// density tables (engines/model/event_statistics.hpp).
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -33,6 +36,7 @@
 
 #include "engines/model/closed_loop_linearisation.hpp"
 #include "engines/model/contact_events.hpp"
+#include "engines/model/event_statistics.hpp"
 #include "engines/model/model_setup.hpp"
 #include "engines/model/model_system.hpp"
 #include "engines/model/moment_keys.hpp"
@@ -105,6 +109,15 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     drillsim::adaptive::add_parameters(schema);
     add_linear_check_parameters(schema);
     mc::add_phase_map_parameters(schema);
+    schema.push_back(drillsim::boolean(
+                         "event_statistics",
+                         "contact_model = stick_slip: the chapter-4 Monte Carlo's per-sample event statistics of the "
+                         "reported contact over the window (seed Figs 4.12-4.14, 4.17-4.24): sample sets and mc.* keys "
+                         "period_s, slip_duration_s, stick_duration_s, mean_period_s (s), stick_ratio (1, eq 4.40), "
+                         "stick_entry_x (1: revolutions q / 2 pi of a rotation DOF, the seed's x; not written for a "
+                         "translation), stick_slip_severity_1 (1, sampled at every step), their mc/*_density tables, "
+                         "mc.samples, mc.fraction_with_stick_slip, mc.fraction_never_stuck (docs/plugins.md)")
+                         .otherwise(false));
     schema.push_back(drillsim::boolean("sample_table",
                                        "write table `samples`: each sample's stick-slip indicator, stick ratio and "
                                        "severity index (contact_model = stick_slip), from which a study with cases "
@@ -153,7 +166,12 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         leave_start_(p.text("initial_state") == "leave_stick"),
         search_duration_(p.real("leave_stick_search_duration")),
         sample_table_(p.boolean("sample_table")),
-        crossings_(p.boolean("stick_line_crossings")) {
+        crossings_(p.boolean("stick_line_crossings")),
+        event_statistics_(p.boolean("event_statistics")) {
+    if (event_statistics_ && !stick_)
+      throw drillsim::ParameterError("event_statistics",
+                                     "the event statistics are of the stick-slip transitions: they need "
+                                     "contact_model = \"stick_slip\"");
     if (sample_table_ && p.text("contact_model") != "stick_slip")
       throw drillsim::ParameterError("sample_table",
                                      "the per-sample table holds the stick-slip values: it needs "
@@ -166,7 +184,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       throw drillsim::ParameterError("stick_line_crossings",
                                      "the crossings enter stick: they need contact_model = "
                                      "\"stick_slip\"");
-    width_ = values_per_sample + (stick_ ? stick_values : 0);
+    width_ = values_per_sample + (stick_ ? stick_values : 0) + (event_statistics_ ? mc::event_values : 0);
     steps_ = drillsim::whole_count(duration_, dt_, "dt", "the number of steps duration / dt");
     if (!(start_ < duration_))
       throw drillsim::ParameterError("statistics_start", "statistics_start = " + std::to_string(start_) +
@@ -222,6 +240,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     mc::LeaveStickPlan leave = {};
     std::size_t marked_columns = 0;
     mc::PhaseMaps phase_maps = {};  // the grid keys, with omega_n from the model (phase_maps.hpp)
+    mc::EventReport events = {};    // event_statistics: the contact DOF a rotation, omega_n of a one-DOF model
+    // event_statistics: the severity's sliding speed is reference - v of the contact DOF times this sign (+1 in a
+    // rotating-ground frame, u = Omega - v as the chapter's u = omega~ - v; -1 where the ground is fixed, u = v).
+    double severity_sign = 1.0;
   };
 
   /// Every rule run_checked() relies on, before any sample is drawn.
@@ -245,6 +267,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                               "acting on that DOF (no stick phase of finite length: docs/benchmarks.md); write "
                               "contact_model = \"stick_slip\" for stick-slip under other inputs");
     if (stick_) check_stick(*model, context, report, setup);
+    if (event_statistics_ && stick_ && !setup.system.contacts.empty()) check_events(*model, report, setup);
     check_random_friction(context, report, setup);
     if (!stick_ && context.get<drillsim::Controller>("controller") != nullptr)
       report.error("contact_model",
@@ -296,6 +319,21 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     drillsim::require_memory(report, adaptive_.enabled() ? "max_samples" : "samples",
                              8.0 * static_cast<double>(most) * static_cast<double>(width_ + setup.marked_columns),
                              std::to_string(most) + " samples x " + std::to_string(width_) + " values");
+  }
+
+  /// event_statistics: where its quantities have a meaning, said at check (never silently left out).
+  void check_events(const drillsim::ElementModel& model, drillsim::ConfigReport& report, Setup& setup) const {
+    const mc::ModelSystem& s = setup.system;
+    const std::size_t dof = s.contacts[setup.bit_contact].dof;
+    setup.events.rotation = mc::coordinate_unit(model, dof) == "rad";
+    if (!setup.events.rotation)
+      report.warning("event_statistics",
+                     "the contact DOF's coordinate has unit '" + mc::coordinate_unit(model, dof) +
+                         "', not a rotation: stick_entry_x (x = q / 2 pi, revolutions) is not written");
+    if (s.dofs == 1 && s.stiffness(0, 0) > 0.0 && s.mass(0, 0) > 0.0)
+      setup.events.natural_frequency = std::sqrt(s.stiffness(0, 0) / s.mass(0, 0));
+    setup.severity_sign =
+        model.operating_point().frame == drillsim::OperatingPoint::Frame::rotating_ground ? 1.0 : -1.0;
   }
 
   /// The rules of contact_model = stick_slip and of a [controller].
@@ -671,7 +709,8 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     const bool process = excitation->is_process(), second = !system.first_order;
     const std::uint64_t seed = context.seed(), stream = context.stream("excitation");
     const std::uint64_t recorded = (steps_ - first_recorded_) / record_every_ + 1;
-    width_ = values_per_sample + (stick_ ? stick_values : 0) + setup.marked_columns;
+    width_ = values_per_sample + (stick_ ? stick_values : 0) + setup.marked_columns +
+             (event_statistics_ ? mc::event_values : 0);
 
     auto kernel = [&](std::uint64_t first, std::size_t count, double* out) -> Status {
       if (stick_) return stick_kernel(context, setup, first, count, out);
@@ -786,6 +825,9 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     sink.samples(std::move(final_rate));
     if (stick_) report_stick(context, setup, results);
     if (leave_start_) report_marked(context, setup, results);
+    if (event_statistics_)
+      mc::report_events(sink, results.data(), ran, width_, values_per_sample + stick_values + setup.marked_columns,
+                        setup.events);
     return Status::ok();
   }
 
@@ -870,6 +912,17 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     std::vector<std::uint8_t> stuck(recorded * count);
     std::vector<std::uint8_t> stuck_at_window(count, 0);
     std::vector<std::size_t> log_at_window(count, 0);
+    // event_statistics: the severity of the bit's sliding speed at every step of the window, streamed (the chapter
+    // solver's SeverityBlock, so its bits), not from the recorded steps.
+    std::vector<double> signed_speed(event_statistics_ ? count : 0);
+    stick_slip::SeverityBlock every_step(event_statistics_ ? count : 0);
+    const auto observe = [&](double time) {
+      const double* bit_v = v.data() + bit.dof * count;
+      if (setup.severity_sign > 0.0)
+        return every_step.add(time, bit.ground_speed, bit_v, sticks.contacts[setup.bit_contact].sticking_flags());
+      for (std::size_t i = 0; i < count; ++i) signed_speed[i] = -bit_v[i];
+      every_step.add(time, -bit.ground_speed, signed_speed.data(), sticks.contacts[setup.bit_contact].sticking_flags());
+    };
     // The controller: its state, measurements and torque, one entry per sample.
     drillsim::Controller* controller = setup.controller;
     std::vector<double> control_state, top_speed(count), surface_torque(count);
@@ -938,6 +991,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       }
       const std::uint64_t done = k + 1;
       if (next_mark < marks) capture(done);
+      if (event_statistics_ && done >= first_recorded_) observe(t0 + static_cast<double>(done) * dt_);
       if (done == first_recorded_)
         for (std::size_t i = 0; i < count; ++i) {
           stuck_at_window[i] = sticks.contacts[setup.bit_contact].sticking(i) ? 1 : 0;
@@ -1002,6 +1056,11 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         crossing_entries += sticks.crossing_entries[k * count + i];
       extra[10] = static_cast<double>(crossing_entries);
       for (std::size_t m = 0; m < marks * per_mark; ++m) extra[stick_values + m] = marked[m * count + i];
+      if (event_statistics_)
+        mc::sample_events(contact.log_times(i) + from, contact.log_kinds(i) + from, contact.log_positions(i) + from,
+                          logged - from, stuck_at_window[i] != 0, window_start, t0 + duration_, setup.events.rotation,
+                          every_step.result(i).index)
+            .write(extra + stick_values + marks * per_mark);
       for (std::size_t j = 0; j < values_per_sample; ++j)
         if (!std::isfinite(row[j]))
           return Status::error(drillsim::StatusCode::diverged, "sample " + std::to_string(first + i) +
@@ -1387,6 +1446,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   drillsim::adaptive::Settings adaptive_ = {};
   bool sample_table_ = false;
   bool crossings_ = false;  // stick_line_crossings
+  bool event_statistics_ = false;
   bool linear_check_ = false;
   double scan_min_ = 0.0, scan_max_ = 0.0;
   std::size_t scan_points_ = 0;  // 0: no speed scan
