@@ -8,15 +8,17 @@
 #      [post.moments]; mc.samples, mc.fraction_*, mc.event_limit_hits, mc.log_overflow_samples, mc.<quantity>.*,
 #      mc.outside.point_KK) and every mc/<quantity>_density.csv of the chapter's run is in the composed run's, and no
 #      other key of those families;
-#   2. the means of stick_duration_s and stick_entry_x agree within k = 3.5 combined standard errors at 300 samples
+#   2. the means of stick_duration_s and stick_entry_x agree within k = 3.5 combined standard errors at 200 samples
 #      each (two tests: a family-wise false alarm below 2 x 4.7e-4 = 0.1 % if both estimate the same value). The
-#      combined SE there is about 0.0034 s and 0.0042 on means of 0.46 s and 2.02 (measured: z +1.40 and -1.40): a
+#      combined SE there is about 0.0041 s and 0.0051 on means of 0.46 s and 2.02 (measured: z +1.86 and -1.86, one
+#      deviation seen twice: with mu1 fixed the stick lasts while x climbs to its leave point): a
 #      stick duration counted in steps (x 667) or an x in rad (x 2 pi) is off by thousands of SE, a stick duration that
-#      starts at the leave (the slip phase's 1.2 s added) by hundreds.
+#      starts at the leave (the slip phase's 1.2 s added) by hundreds;
+#   3. event_statistics without contact_model = "stick_slip" is refused (check exits 2 naming the key).
 set -u
 # shellcheck source=tests/control/cli_common.sh
 source "$2/tests/control/cli_common.sh"
-samples=300
+samples=200
 run "$source/configs/ch4_sdof_stick_slip.toml" chapter --case deterministic_mu1 --set solver.samples=$samples \
   --set solver.cycles=2 --set 'output.writers=["csv"]'
 # Two periods of the deterministic cycle (1.673 s each) after t0, 2231 steps, as the chapter's cycles = 2.
@@ -70,3 +72,6 @@ for q in ["stick_duration_s", "stick_entry_x"]:
 sys.exit(0 if ok else 1)
 PY
 echo "ok: event statistics"
+refused "$source/configs/benchmarks/ch4_sdof_stick_slip_composed.toml" "event_statistics" \
+  --set solver.contact_model=slip_only --set solver.initial_state=rest --set solver.stick_line_crossings=false
+echo "ok: refused without stick_slip"

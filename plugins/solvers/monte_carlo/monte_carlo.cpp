@@ -168,10 +168,6 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
         sample_table_(p.boolean("sample_table")),
         crossings_(p.boolean("stick_line_crossings")),
         event_statistics_(p.boolean("event_statistics")) {
-    if (event_statistics_ && !stick_)
-      throw drillsim::ParameterError("event_statistics",
-                                     "the event statistics are of the stick-slip transitions: they need "
-                                     "contact_model = \"stick_slip\"");
     if (sample_table_ && p.text("contact_model") != "stick_slip")
       throw drillsim::ParameterError("sample_table",
                                      "the per-sample table holds the stick-slip values: it needs "
@@ -184,6 +180,10 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       throw drillsim::ParameterError("stick_line_crossings",
                                      "the crossings enter stick: they need contact_model = "
                                      "\"stick_slip\"");
+    if (event_statistics_ && !stick_)
+      throw drillsim::ParameterError("event_statistics",
+                                     "the event statistics are of the stick-slip transitions: they need "
+                                     "contact_model = \"stick_slip\"");
     width_ = values_per_sample + (stick_ ? stick_values : 0) + (event_statistics_ ? mc::event_values : 0);
     steps_ = drillsim::whole_count(duration_, dt_, "dt", "the number of steps duration / dt");
     if (!(start_ < duration_))
