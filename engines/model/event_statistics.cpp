@@ -1,10 +1,10 @@
 #include "event_statistics.hpp"
 
 #include <cmath>
+#include <drillsim/sample_sets.hpp>
 #include <drillsim/statistics.hpp>
 #include <drillsim/stick_slip.hpp>
 #include <limits>
-#include <sstream>
 #include <utility>
 
 namespace drillsim::model_mc {
@@ -13,13 +13,6 @@ namespace {
 
 constexpr double two_pi = 6.283185307179586476925286766559;
 constexpr double undefined = std::numeric_limits<double>::quiet_NaN();
-
-std::string number(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
 
 }  // namespace
 
@@ -107,7 +100,7 @@ void report_events(ResultSink& sink, const double* rows, std::size_t samples, st
     plot.x_label = name + " (" + unit + ")";
     plot.y_label = "density (" + per + ")";
     plot.series = {{"mc/" + stem + "_density", name, "density", "", "Monte Carlo", SeriesStyle::boxes}};
-    plot.notes = {"mean = " + number(m.mean), "n = " + std::to_string(m.count)};
+    plot.notes = {"mean = " + post::short_number(m.mean), "n = " + std::to_string(m.count)};
     sink.plot(std::move(plot));
     sink.samples({name, unit, doc, std::move(values)});
   };
