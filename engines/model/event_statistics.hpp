@@ -1,7 +1,8 @@
 // Seed chapter 4's per-sample stick-slip event statistics (Figs 4.12-4.14, 4.17-4.24) for any model with a friction
 // contact, from one contact's transition log (drillsim/stick_slip.hpp's ContactBlock), under the names, definitions
 // and units of the chapter solver stick_slip_monte_carlo, so that `[post.moments]` and the density tables give the same
-// keys and files for both (monte_carlo's event_statistics = true; docs/plugins.md "monte_carlo").
+// keys and files for both (monte_carlo's event_statistics = true; docs/architecture.md, "monte_carlo's event
+// statistics").
 //
 // A cycle is leave_k -> enter_k -> leave_{k+1} of stick_slip::summarize_cycles over the window [begin, end]:
 //   period_s          leave_1 -> leave_2, the first complete cycle (Fig 4.12), s;

@@ -116,7 +116,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                          "period_s, slip_duration_s, stick_duration_s, mean_period_s (s), stick_ratio (1, eq 4.40), "
                          "stick_entry_x (1: revolutions q / 2 pi of a rotation DOF, the seed's x; not written for a "
                          "translation), stick_slip_severity_1 (1, sampled at every step), their mc/*_density tables, "
-                         "mc.samples, mc.fraction_with_stick_slip, mc.fraction_never_stuck (docs/plugins.md)")
+                         "mc.samples, mc.fraction_with_stick_slip, mc.fraction_never_stuck (docs/architecture.md)")
                          .otherwise(false));
     schema.push_back(drillsim::boolean("sample_table",
                                        "write table `samples`: each sample's stick-slip indicator, stick ratio and "
