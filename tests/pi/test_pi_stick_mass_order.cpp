@@ -124,6 +124,11 @@ struct LevelValues {
   double quantile[3][3] = {};  // [level][p10, p50, p90], s
 };
 
+/// The exponential law's p10, p50, p90 (s) at substeps 1, 2, 4 on 600 x 100 cells (x in [1.7, 3.0], x' in [-0.8,
+/// 0.45]; measured once by the CLI, docs/path-integration.md 6.6): the fine grid whose changes bound the grid error.
+constexpr double exponential_fine_quantiles[3][3] = {
+    {1.128043, 1.167248, 1.171844}, {1.202648, 1.206083, 1.207190}, {1.289205, 1.252261, 1.245555}};
+
 LevelValues run_levels(const LevelGrid& g) {
   LevelValues out;
   for (int level = 0; level < g.levels; ++level) {
@@ -190,16 +195,41 @@ TEST_CASE(
   INFO("t13 stick mass " << v.stick_mass[0] << " " << v.stick_mass[1] << " " << v.stick_mass[2] << ", ratio " << r.ratio
                          << " in [" << r.lower << ", " << r.upper << "]");
   CHECK(r.lower >= first_order_ratio);
-  // The quantiles' changes against the same levels on 600 x 100 cells (x' in [-0.8, 0.45]; docs 6.6), s.
-  constexpr double fine_quantiles[3][3] = {
-      {1.128043, 1.167248, 1.171844}, {1.202648, 1.206083, 1.207190}, {1.289205, 1.252261, 1.245555}};
+  // The quantiles' changes against the same levels on 600 x 100 cells (docs 6.6).
   const char* const names[] = {"p10", "p50", "p90"};
   for (int k = 0; k < 3; ++k) {
     const double q[3] = {v.quantile[0][k], v.quantile[1][k], v.quantile[2][k]};
-    const HalvingRatio qr = halving_ratio(q, fine_quantiles[k]);
+    const HalvingRatio qr = halving_ratio(q, exponential_fine_quantiles[k]);
     INFO(std::setprecision(9) << names[k] << ": " << q[0] << " " << q[1] << " " << q[2] << ", ratio " << qr.ratio
                               << " in [" << qr.lower << ", " << qr.upper << "]");
     CHECK(qr.lower >= first_order_ratio);
+  }
+}
+
+// Exponential law, the slip-duration quantiles alone, on the cheap grid whose x' cells do not resolve the stick
+// mass (40 cells: its second change changes sign) but do resolve the quantiles' changes: substeps 1, 2, 4 on x in
+// [1.7, 3.0] in 154, 308, 496 cells (each level's fewest, 8.1) and x' in [-0.8, 0.45] in 40 cells, first_passage_end
+// = 1.3 s. Grid error of each change: its distance from the same change on 600 x 100 cells (the manual test's
+// constants). Measured by the CLI on this grid (docs/path-integration.md 6.6): lower bounds 8.5 (p10), 2.1 (p50), 4.9
+// (p90) against 1.866 (order 0.9); the p50 bound is the tight one (its changes' grid errors 7e-4 and 2.6e-4).
+TEST_CASE(
+    "long: path_integration slip-duration p10/p50/p90 converge at first order in the step on cheap grids "
+    "(exponential law)",
+    "[pi][long]") {
+  const LevelGrid grid{OrderLaw::exponential, 3.0, {154, 308, 496}, -0.8, 40, 1.3};
+  const LevelValues v = run_levels(grid);
+  const char* const names[] = {"p10", "p50", "p90"};
+  for (int k = 0; k < 3; ++k) {
+    const double q[3] = {v.quantile[0][k], v.quantile[1][k], v.quantile[2][k]};
+    const HalvingRatio qr = halving_ratio(q, exponential_fine_quantiles[k]);
+    INFO(std::setprecision(9) << names[k] << ": " << q[0] << " " << q[1] << " " << q[2] << ", ratio " << qr.ratio
+                              << " in [" << qr.lower << ", " << qr.upper << "]");
+    CHECK(qr.lower >= first_order_ratio);
+    // A half-order sequence with the same first change (ratio sqrt(2)) fails the bound.
+    const double half[3] = {q[0], q[1], q[1] + (q[1] - q[0]) / std::sqrt(2.0)};
+    const double* f = exponential_fine_quantiles[k];
+    const double half_fine[3] = {f[0], f[1], f[1] + (f[1] - f[0]) / std::sqrt(2.0)};
+    CHECK(halving_ratio(half, half_fine).lower < first_order_ratio);
   }
 }
 
@@ -214,4 +244,27 @@ TEST_CASE("path_integration stick mass at t13, substeps 1 and 2 on a coarse grid
   INFO(std::setprecision(12) << v.stick_mass[0] << " " << v.stick_mass[1]);
   constexpr double measured[2] = {0.469970041587, 0.474042689233};
   for (int level = 0; level < 2; ++level) CHECK(v.stick_mass[level] == Approx(measured[level]).margin(1e-9));
+}
+
+// The exponential law's short twin: the quantile long test's law, levels and read-out (first_passage_end, the
+// p10/p50/p90 of each level) at substeps 1 and 2 on a grid too coarse in x' to resolve anything (12 cells, no
+// release window), against its own values measured once. It fails if the law, a level's step or the quantile
+// read-out changes, not if the order is lost: that is the long test's.
+TEST_CASE(
+    "path_integration slip-duration quantiles of the exponential law at substeps 1 and 2 on a coarse grid: the order "
+    "test's machinery",
+    "[pi]") {
+  LevelGrid grid{OrderLaw::exponential, 3.0, {154, 308, 0}, -0.8, 12, 1.3, 0};
+  grid.levels = 2;
+  const LevelValues v = run_levels(grid);
+  INFO(std::setprecision(12) << v.stick_mass[0] << " " << v.stick_mass[1] << " | " << v.quantile[0][0] << " "
+                             << v.quantile[0][1] << " " << v.quantile[0][2] << " | " << v.quantile[1][0] << " "
+                             << v.quantile[1][1] << " " << v.quantile[1][2]);
+  constexpr double measured_stick_mass[2] = {0.520829577913, 0.503092521602};
+  constexpr double measured_quantiles[2][3] = {{1.12875659543, 1.20621377819, 1.29013018179},
+                                               {1.16808160301, 1.20992378462, 1.2529424513}};
+  for (int level = 0; level < 2; ++level) {
+    CHECK(v.stick_mass[level] == Approx(measured_stick_mass[level]).margin(1e-9));
+    for (int k = 0; k < 3; ++k) CHECK(v.quantile[level][k] == Approx(measured_quantiles[level][k]).margin(1e-9));
+  }
 }
