@@ -150,6 +150,24 @@ LevelValues run_levels(const LevelGrid& g) {
   return out;
 }
 
+/// Each quantile's ratio per halving against the 600 x 100 changes: its lower bound >= 2^0.9, and a half-order
+/// sequence with the same first change (second change / sqrt(2)) fails the bound.
+void check_quantile_orders(const LevelValues& v) {
+  const char* const names[] = {"p10", "p50", "p90"};
+  for (int k = 0; k < 3; ++k) {
+    const double q[3] = {v.quantile[0][k], v.quantile[1][k], v.quantile[2][k]};
+    const HalvingRatio qr = halving_ratio(q, exponential_fine_quantiles[k]);
+    INFO(std::setprecision(9) << names[k] << ": " << q[0] << " " << q[1] << " " << q[2] << ", ratio " << qr.ratio
+                              << " in [" << qr.lower << ", " << qr.upper << "]");
+    CHECK(qr.lower >= first_order_ratio);
+    // A half-order sequence with the same first change (ratio sqrt(2)) fails the bound.
+    const double half[3] = {q[0], q[1], q[1] + (q[1] - q[0]) / std::sqrt(2.0)};
+    const double* f = exponential_fine_quantiles[k];
+    const double half_fine[3] = {f[0], f[1], f[1] + (f[1] - f[0]) / std::sqrt(2.0)};
+    CHECK(halving_ratio(half, half_fine).lower < first_order_ratio);
+  }
+}
+
 }  // namespace stick_mass_order
 
 // Coulomb law: substeps 1, 2, 4 of the marked interval (0.101, 0.051, 0.025 s) on x in [1.7, 2.8] in 130, 260, 420
@@ -182,7 +200,7 @@ TEST_CASE("long: path_integration stick mass at t13 converges faster than half o
 // Exponential law, with the slip-duration quantiles from the same runs (first_passage_end = 1.3 s: F reaches
 // 0.9997 by 1.31 s and nothing is released again): substeps 1, 2, 4 on x in [1.7, 3.0] (x_max 3.0: at 2.8, 0.0215
 // of the probability leaves by t3) in 154, 308, 496 cells and x' in [-0.65, 0.45] in 120 cells. Grid error of each
-// stick-mass change: its distance from the same change on 240 x' cells. Hidden ([.]: EXP_CPU s of CPU, over what
+// stick-mass change: its distance from the same change on 240 x' cells. Hidden ([.]: 71 s of CPU, over what
 // .ci/run's budget leaves a `long:` test); run it with `build/bin/drillsim_tests "[manual]"` (docs/testing.md).
 TEST_CASE(
     "manual: path_integration stick mass at t13 and slip-duration quantiles converge at first order in the step "
@@ -196,41 +214,23 @@ TEST_CASE(
                          << " in [" << r.lower << ", " << r.upper << "]");
   CHECK(r.lower >= first_order_ratio);
   // The quantiles' changes against the same levels on 600 x 100 cells (docs 6.6).
-  const char* const names[] = {"p10", "p50", "p90"};
-  for (int k = 0; k < 3; ++k) {
-    const double q[3] = {v.quantile[0][k], v.quantile[1][k], v.quantile[2][k]};
-    const HalvingRatio qr = halving_ratio(q, exponential_fine_quantiles[k]);
-    INFO(std::setprecision(9) << names[k] << ": " << q[0] << " " << q[1] << " " << q[2] << ", ratio " << qr.ratio
-                              << " in [" << qr.lower << ", " << qr.upper << "]");
-    CHECK(qr.lower >= first_order_ratio);
-  }
+  check_quantile_orders(v);
 }
 
 // Exponential law, the slip-duration quantiles alone, on the cheap grid whose x' cells do not resolve the stick
 // mass (40 cells: its second change changes sign) but do resolve the quantiles' changes: substeps 1, 2, 4 on x in
 // [1.7, 3.0] in 154, 308, 496 cells (each level's fewest, 8.1) and x' in [-0.8, 0.45] in 40 cells, first_passage_end
 // = 1.3 s. Grid error of each change: its distance from the same change on 600 x 100 cells (the manual test's
-// constants). Measured by the CLI on this grid (docs/path-integration.md 6.6): lower bounds 8.5 (p10), 2.1 (p50), 4.9
-// (p90) against 1.866 (order 0.9); the p50 bound is the tight one (its changes' grid errors 7e-4 and 2.6e-4).
+// constants). Measured in the test (docs/path-integration.md 6.6): ratios 8.92, 2.98, 5.30, lower bounds 8.53
+// (p10), 2.23 (p50), 5.11 (p90) against 1.866 (order 0.9); p50's is the tight one (its changes' grid
+// errors 5.1e-4, 2.2e-4).
 TEST_CASE(
     "long: path_integration slip-duration p10/p50/p90 converge at first order in the step on cheap grids "
     "(exponential law)",
     "[pi][long]") {
   const LevelGrid grid{OrderLaw::exponential, 3.0, {154, 308, 496}, -0.8, 40, 1.3};
   const LevelValues v = run_levels(grid);
-  const char* const names[] = {"p10", "p50", "p90"};
-  for (int k = 0; k < 3; ++k) {
-    const double q[3] = {v.quantile[0][k], v.quantile[1][k], v.quantile[2][k]};
-    const HalvingRatio qr = halving_ratio(q, exponential_fine_quantiles[k]);
-    INFO(std::setprecision(9) << names[k] << ": " << q[0] << " " << q[1] << " " << q[2] << ", ratio " << qr.ratio
-                              << " in [" << qr.lower << ", " << qr.upper << "]");
-    CHECK(qr.lower >= first_order_ratio);
-    // A half-order sequence with the same first change (ratio sqrt(2)) fails the bound.
-    const double half[3] = {q[0], q[1], q[1] + (q[1] - q[0]) / std::sqrt(2.0)};
-    const double* f = exponential_fine_quantiles[k];
-    const double half_fine[3] = {f[0], f[1], f[1] + (f[1] - f[0]) / std::sqrt(2.0)};
-    CHECK(halving_ratio(half, half_fine).lower < first_order_ratio);
-  }
+  check_quantile_orders(v);
 }
 
 // The short twin (the sanitizer pass): the long test's levels and read-out (run_levels, the substeps, the t13 stick
