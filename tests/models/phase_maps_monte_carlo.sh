@@ -89,8 +89,10 @@ refusals)
   echo "ok: check refuses a partial grid, x_max <= x_min and a grid without leave_stick"
   ;;
 compare)
+  # The release window of the PI cases reduced as in the chapter config's smoke run (tests/configs/reduced_settings.txt).
   run "$maps" maps --set solver.samples=20 --set solver.leave_stick_search_duration=40 --set solver.x_cells=150 \
-    --set solver.v_cells=30 --set 'output.writers=["csv"]'
+    --set solver.v_cells=30 --set solver.release_substeps=2 --set solver.release_x_cells=200 \
+    --set solver.release_v_cells=40 --set 'output.writers=["csv"]'
   /usr/bin/python3 - maps/summary.json <<'PY' || fail "the comparisons of the maps config are incomplete"
 import json, math, sys
 comparisons = json.load(open(sys.argv[1]))["comparisons"]
