@@ -187,7 +187,10 @@ int main(int argc, char** argv) {
     const auto t2 = std::chrono::steady_clock::now();
 
     // Every component of every case and point is built and every solver rule checked, in check and in run alike.
-    const std::vector<std::string> validation_warnings = drillsim::host::check_plan(plan, registry);
+    // A run keeps the validated solver objects and runs them (what validate() found is not computed again).
+    drillsim::host::ValidatedSolvers validated;
+    const std::vector<std::string> validation_warnings =
+        drillsim::host::check_plan(plan, registry, check->parsed() ? nullptr : &validated);
     if (mpi.is_root())
       for (const auto& note : plan.notes) std::cerr << "note: " << note << "\n";
     strict = strict || plan.strict;
@@ -221,6 +224,7 @@ int main(int argc, char** argv) {
     options.force = force;
     options.strict = strict;
     options.validation_warnings = validation_warnings;
+    options.validated = &validated;
     options.sample_block = sample_block;
     options.stop = &stop_requested;
     options.stop_signal = &stop_signal;

@@ -287,11 +287,19 @@ void refuse_unread_inputs(const ResolvedStudy& study,
 
 }  // namespace
 
-std::vector<std::string> check_plan(const StudyPlan& plan, const PluginRegistry&) {
+std::shared_ptr<Plugin> ValidatedSolvers::take(std::size_t case_index, std::size_t point) noexcept {
+  if (case_index >= objects.size() || point >= objects[case_index].size()) return nullptr;
+  return std::move(objects[case_index][point]);
+}
+
+std::vector<std::string> check_plan(const StudyPlan& plan, const PluginRegistry&, ValidatedSolvers* keep) {
   std::vector<ConfigIssue> issues;
   std::set<std::string> seen;
   std::vector<std::string> warnings;
-  for (const CasePlan& case_plan : plan.cases) {
+  if (keep != nullptr) keep->objects.assign(plan.cases.size(), {});
+  for (std::size_t case_index = 0; case_index < plan.cases.size(); ++case_index) {
+    const CasePlan& case_plan = plan.cases[case_index];
+    if (keep != nullptr) keep->objects[case_index].resize(case_plan.points.size());
     for (std::size_t p = 0; p < case_plan.points.size(); ++p) {
       const ResolvedStudy& study = case_plan.points[p].study;
       std::string label = plan.has_cases || plan.has_sweep ? "case " + case_plan.name : std::string();
@@ -326,6 +334,7 @@ std::vector<std::string> check_plan(const StudyPlan& plan, const PluginRegistry&
       for (const auto& w : context.warnings) collector.warning_at("", "", w);
       if (status && issues.size() == issues_before && context.asked_for_components)
         refuse_unread_inputs(study, probes, collector);
+      if (keep != nullptr) keep->objects[case_index][p] = std::move(solver_object);
     }
   }
   if (!issues.empty()) throw ConfigError(issues);

@@ -4,6 +4,8 @@
 // refused up front (exit 2), every problem at its file:line:column.
 #pragma once
 
+#include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,8 +14,21 @@
 
 namespace drillsim::host {
 
+/// The solver objects check_plan validated, per case and sweep point of the plan ([case][point]), for `run` to run:
+/// what a solver's validate() found (monte_carlo's leave_stick cycle) is not computed a second time. Only the solver
+/// is kept; its run() gets components built anew from the same tables. One object per point stays alive until its
+/// point runs (the runner takes it), so `check` keeps none.
+struct ValidatedSolvers {
+  std::vector<std::vector<std::shared_ptr<Plugin>>> objects = {};
+
+  /// The object of (case_index, point), taken out (null: none kept there).
+  std::shared_ptr<Plugin> take(std::size_t case_index, std::size_t point) noexcept;
+};
+
 /// Throws ConfigError listing every problem of every case and point; returns the warnings (a method used
-/// outside its validity), each prefixed with its case and location.
-std::vector<std::string> check_plan(const StudyPlan& plan, const PluginRegistry& registry);
+/// outside its validity), each prefixed with its case and location. With `keep`, the validated solver objects go
+/// there.
+std::vector<std::string> check_plan(const StudyPlan& plan, const PluginRegistry& registry,
+                                    ValidatedSolvers* keep = nullptr);
 
 }  // namespace drillsim::host

@@ -371,7 +371,8 @@ RunOutcome run_checked(const StudyPlan& plan, const PluginRegistry& registry, co
     std::shared_ptr<Plugin> solver_object;
     std::vector<std::shared_ptr<Plugin>> post_objects;
     try {
-      solver_object = registry.create(*study.solver.plugin, study.solver.parameters);
+      if (options.validated != nullptr) solver_object = options.validated->take(case_index, p);
+      if (solver_object == nullptr) solver_object = registry.create(*study.solver.plugin, study.solver.parameters);
       for (const auto& c : study.components) components.push_back({&c, registry.create(*c.plugin, c.parameters)});
       for (const auto& c : study.post) post_objects.push_back(registry.create(*c.plugin, c.parameters));
     } catch (const PluginError& error) {

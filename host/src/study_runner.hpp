@@ -14,6 +14,7 @@
 #include "mpi_layer.hpp"
 #include "plugin_registry.hpp"
 #include "results_folder.hpp"
+#include "study_check.hpp"
 #include "study_config.hpp"
 
 namespace drillsim::host {
@@ -41,6 +42,8 @@ struct RunOptions {
   bool publish = true;
   // Called with every progress update the bar receives (from worker threads, whether or not the bar draws).
   std::function<void(const std::string& label, double fraction)> on_progress = {};
+  // check_plan's solver objects, each run in place of a new one (taken as its point runs); null: new objects.
+  ValidatedSolvers* validated = nullptr;
 };
 
 /// A run that started but failed (exit code 3); the message says why.

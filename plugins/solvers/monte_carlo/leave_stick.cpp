@@ -105,6 +105,49 @@ Status plan_leave_stick(const ModelSystem& s, const StickRule& rule, const Stoch
   return Status::ok();
 }
 
+namespace {
+
+/// What the search depends on, as numbers: the step and the search's length, the contact's stick rule, the holding
+/// torque in stick at two twists, and one noise-free step of the stepper from a forward and a backward slip at an
+/// instant where a harmonic cutting torque is not zero (the slip dynamics: friction law, cutting torque, damping,
+/// the scheme). A guard against taking the plan over other inputs than it was searched for (the host builds a run's
+/// components from the tables it validated), not a proof that two inputs step the same cycle.
+Status fingerprint(const ModelSystem& s, const StickRule& rule, const StochasticStepper& stepper, double dt,
+                   double search_duration, std::vector<double>& key) {
+  const std::size_t dof = s.contacts[0].dof;
+  key = {dt, search_duration, rule.capacity.at(0), rule.mass.at(0), rule.slip_start.at(0), rule.tolerance, 0.0, 0.0};
+  DRILLSIM_TRY(holding_torque(s, dof, 0.0, 0.0, key[6]));
+  DRILLSIM_TRY(holding_torque(s, dof, 1.0, 0.0, key[7]));
+  Workspace work;
+  for (const double slip : {0.5, -0.5}) {  // rad/s (m/s) of sliding, ten stick bands and more beyond stick
+    std::vector<double> q(s.dofs, 0.0), v(s.dofs, 0.0), xi(1, 0.0);
+    q[dof] = 1.0;
+    v[dof] = s.contacts[0].ground_speed + slip;
+    DRILLSIM_TRY(step(s, stepper, 1, 0.37, dt, q.data(), v.data(), xi.data(), work));
+    key.push_back(q[dof]);
+    key.push_back(v[dof]);
+  }
+  return Status::ok();
+}
+
+}  // namespace
+
+Status LeaveStickSearch::plan(const ModelSystem& system, const StickRule& rule, const StochasticStepper& stepper,
+                              double dt, double search_duration, LeaveStickPlan& plan) {
+  std::vector<double> key;
+  DRILLSIM_TRY(fingerprint(system, rule, stepper, dt, search_duration, key));
+  reused_ = !key_.empty() && key == key_;
+  if (reused_) {
+    plan = kept_;
+    return Status::ok();
+  }
+  key_.clear();
+  DRILLSIM_TRY(plan_leave_stick(system, rule, stepper, dt, search_duration, plan));
+  kept_ = plan;
+  key_ = std::move(key);
+  return Status::ok();
+}
+
 double leave_stick_start(const LeaveStickPlan& plan, double capacity, double dt) noexcept {
   const double leave = (plan.leave_sign * capacity - plan.holding_at_zero) / plan.holding_slope;
   return leave - plan.ground_speed * (plan.delta + 1e-6 * dt);

@@ -50,6 +50,24 @@ struct LeaveStickPlan {
 Status plan_leave_stick(const ModelSystem& system, const StickRule& rule, const StochasticStepper& stepper, double dt,
                         double search_duration, LeaveStickPlan& plan);
 
+/// plan_leave_stick once per solver object: its validate() searches, and its run() -- the host runs the object it
+/// validated (host/src/study_check.hpp) -- takes the kept plan when the inputs are those it was searched for (the
+/// fingerprint below), so the search of leave_stick_search_duration / dt steps runs once per case. A run over other
+/// inputs, or of an object never validated, searches again. The object's own state, never shared between objects.
+class LeaveStickSearch {
+ public:
+  Status plan(const ModelSystem& system, const StickRule& rule, const StochasticStepper& stepper, double dt,
+              double search_duration, LeaveStickPlan& plan);
+  /// Whether the last plan() took the kept plan instead of searching (summary.json leave_stick.run_searches is 0
+  /// then: the run used the cycle validate() found).
+  [[nodiscard]] bool reused() const noexcept { return reused_; }
+
+ private:
+  std::vector<double> key_ = {};  // the fingerprint of the kept plan's inputs (empty: none kept)
+  LeaveStickPlan kept_ = {};
+  bool reused_ = false;
+};
+
 /// Sample i's coordinate at t0: on the stick line, Omega (Delta + 1e-6 dt) before its leave twist for capacity
 /// `capacity` (the 1e-6 dt keeps every sample just stuck at the node t1 instead of rounding deciding, as the chapter
 /// solver does).

@@ -432,7 +432,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       return report.error("initial_state", "\"leave_stick\" starts a model whose top is fixed: no [controller]");
     if (setup.rule.capacity.empty()) return;  // the stick rule was refused (reported by check_stick)
     const Status planned =
-        mc::plan_leave_stick(setup.system, setup.rule, *setup.stepper, dt_, search_duration_, setup.leave);
+        leave_search_.plan(setup.system, setup.rule, *setup.stepper, dt_, search_duration_, setup.leave);
     if (!planned) return report.error("initial_state", planned.message());
     const mc::LeaveStickPlan& plan = setup.leave;
     if (std::abs(plan.period - plan.previous_period) > 2.0 * dt_)
@@ -460,6 +460,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     sink.scalar("leave_stick.marked_interval_s", plan.delta);
     sink.scalar("leave_stick.period_s", plan.period);
     sink.scalar("leave_stick.slip_duration_s", plan.slip_duration);
+    sink.scalar("leave_stick.run_searches", leave_search_.reused() ? 0.0 : 1.0);  // 0: validate()'s cycle
     const std::size_t n = setup.system.dofs, per_mark = 1 + 2 * n, ran = results.size() / width_;
     const std::size_t base = values_per_sample + stick_values;
     const std::vector<drillsim::DofInfo> infos = model.dofs();
@@ -1384,6 +1385,9 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   bool stick_, steady_start_;
   bool leave_start_ = false;
   double search_duration_ = 0.0;  // s, leave_stick's deterministic run
+  // Its plan, searched by validate() and kept for run() (the host runs the object it validated): a cache of this
+  // object's own, filled from check_rules(), which is const because every other rule there is.
+  mutable mc::LeaveStickSearch leave_search_ = {};
   drillsim::adaptive::Settings adaptive_ = {};
   bool sample_table_ = false;
   bool crossings_ = false;  // stick_line_crossings
