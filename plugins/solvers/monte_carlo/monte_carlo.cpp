@@ -526,7 +526,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
       return report.error("initial_state", "\"leave_stick\" starts a model whose top is fixed: no [controller]");
     if (setup.rule.capacity.empty()) return;  // the stick rule was refused (reported by check_stick)
     const Status planned =
-        mc::plan_leave_stick(setup.system, setup.rule, *setup.stepper, dt_, search_duration_, setup.leave);
+        leave_search_.plan(setup.system, setup.rule, *setup.stepper, dt_, search_duration_, setup.leave);
     if (!planned) return report.error("initial_state", planned.message());
     const mc::LeaveStickPlan& plan = setup.leave;
     if (std::abs(plan.period - plan.previous_period) > 2.0 * dt_)
@@ -558,6 +558,7 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
     sink.scalar("leave_stick.marked_interval_s", plan.delta);
     sink.scalar("leave_stick.period_s", plan.period);
     sink.scalar("leave_stick.slip_duration_s", plan.slip_duration);
+    sink.scalar("leave_stick.run_searches", leave_search_.reused() ? 0.0 : 1.0);  // 0: validate()'s cycle
     if (setup.chapter.system) drillsim::sdof::write_chapter_cycle_keys(setup.chapter, model, true, sink);
     const std::size_t n = setup.system.dofs, per_mark = 1 + 2 * n, ran = results.size() / width_;
     const std::size_t base = values_per_sample + stick_values;
@@ -1511,6 +1512,9 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
   bool leave_start_ = false;
   bool string_rest_ = false;      // initial_state = string_at_rest
   double search_duration_ = 0.0;  // s, leave_stick's deterministic run
+  // Its plan, searched by validate() and kept for run() (the host runs the object it validated): a cache of this
+  // object's own, filled from check_rules(), which is const because every other rule there is.
+  mutable mc::LeaveStickSearch leave_search_ = {};
   drillsim::adaptive::Settings adaptive_ = {};
   bool sample_table_ = false;
   bool crossings_ = false;          // stick_line_crossings
