@@ -297,6 +297,7 @@ std::vector<std::string> check_plan(const StudyPlan& plan, const PluginRegistry&
   std::set<std::string> seen;
   std::vector<std::string> warnings;
   if (keep != nullptr) keep->objects.assign(plan.cases.size(), {});
+  std::size_t kept = 0;
   for (std::size_t case_index = 0; case_index < plan.cases.size(); ++case_index) {
     const CasePlan& case_plan = plan.cases[case_index];
     if (keep != nullptr) keep->objects[case_index].resize(case_plan.points.size());
@@ -334,7 +335,10 @@ std::vector<std::string> check_plan(const StudyPlan& plan, const PluginRegistry&
       for (const auto& w : context.warnings) collector.warning_at("", "", w);
       if (status && issues.size() == issues_before && context.asked_for_components)
         refuse_unread_inputs(study, probes, collector);
-      if (keep != nullptr) keep->objects[case_index][p] = std::move(solver_object);
+      if (keep != nullptr && kept < ValidatedSolvers::limit) {
+        keep->objects[case_index][p] = std::move(solver_object);
+        ++kept;
+      }
     }
   }
   if (!issues.empty()) throw ConfigError(issues);

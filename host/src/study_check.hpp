@@ -17,8 +17,11 @@ namespace drillsim::host {
 /// The solver objects check_plan validated, per case and sweep point of the plan ([case][point]), for `run` to run:
 /// what a solver's validate() found (monte_carlo's leave_stick cycle) is not computed a second time. Only the solver
 /// is kept; its run() gets components built anew from the same tables. One object per point stays alive until its
-/// point runs (the runner takes it), so `check` keeps none.
+/// point runs (the runner takes it), so `check` keeps none. At most `limit` objects are kept, so that a sweep of up
+/// to a million points does not hold a million solvers: the points past it build their solver anew (the same
+/// results; their validate() work is done twice, as before).
 struct ValidatedSolvers {
+  static constexpr std::size_t limit = 1024;
   std::vector<std::vector<std::shared_ptr<Plugin>>> objects = {};
 
   /// The object of (case_index, point), taken out (null: none kept there).
