@@ -15,7 +15,13 @@ GridSpec release_window_grid(const PathIntegrator& state, std::size_t steps_to_l
   const Gaussian after = trial.total_moments();
   const double sx = std::sqrt(after.var_x), sv = std::sqrt(after.var_v);
   const Grid& main = state.grid();
-  const double x_pad = 0.08 * main.dx(), v_above = 1.5 * main.dv();
+  // Margins as shares of the main grid's extent, not of its cells: the window is its own grid (release_x_cells,
+  // release_v_cells), so refining the main grid must not move it. On the chapter's [1, 3.5] x [-0.8, 0.8] these are
+  // its pre-engine 1e-3 and 0.02 at any cell count (issue 19: tied to the cells, 420 x 240 halved them and the
+  // exponential t13 stick mass moved by 6.4e-4).
+  constexpr double x_pad_share = 1e-3 / 2.5, v_above_share = 0.02 / 1.6;
+  const double x_pad = x_pad_share * (main.spec().x_max - main.spec().x_min);
+  const double v_above = v_above_share * (main.spec().v_max - main.spec().v_min);
   GridSpec fine;
   fine.x_min = std::min(leave_low, after.mean_x - 8.0 * sx) - x_pad;
   fine.x_max = std::max(leave_high, after.mean_x + 8.0 * sx) + x_pad;

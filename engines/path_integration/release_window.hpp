@@ -28,9 +28,10 @@ inline constexpr double release_window_max_outflow = 1e-6;
 
 /// The window grid for the interval of `interval` from the leave. `state` is the main march `steps_to_leave`
 /// intervals before the leave (0: at it); a copy of it is stepped to one interval after the leave, and the window
-/// covers that state's mean +- 8 sd in x and the leave points' range [leave_low, leave_high], widened by 0.08 of a
-/// main-grid x cell on each side; in v from min(line, mean v) - 8 sd up to 1.5 main-grid v cells above the stick
-/// line (for the chapter's grid: 1e-3 and 0.02 in its dimensionless units). Gauss points as the main grid's.
+/// covers that state's mean +- 8 sd in x and the leave points' range [leave_low, leave_high], widened by 4e-4 of the
+/// main grid's x extent on each side; in v from min(line, mean v) - 8 sd up to 0.0125 of its v extent above the
+/// stick line (for the chapter's grid: 1e-3 and 0.02 in its dimensionless units, whatever its cell counts). Gauss
+/// points as the main grid's.
 GridSpec release_window_grid(const PathIntegrator& state, std::size_t steps_to_leave, double interval, double leave_low,
                              double leave_high, const ReleaseWindowSpec& window);
 
