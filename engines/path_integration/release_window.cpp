@@ -18,7 +18,9 @@ GridSpec release_window_grid(const PathIntegrator& state, std::size_t steps_to_l
   // Margins as shares of the main grid's extent, not of its cells: the window is its own grid (release_x_cells,
   // release_v_cells), so refining the main grid must not move it. On the chapter's [1, 3.5] x [-0.8, 0.8] these are
   // its pre-engine 1e-3 and 0.02 at any cell count (issue 19: tied to the cells, 420 x 240 halved them and the
-  // exponential t13 stick mass moved by 6.4e-4).
+  // exponential t13 stick mass moved by 6.4e-4, mostly the window's own grid error at its 400 x 110 default cells:
+  // 800 x 220 and 1600 x 440 windows give 0.542019 and 0.542030 with these margins, 0.542258 and 0.542259 with
+  // the halved ones).
   constexpr double x_pad_share = 1e-3 / 2.5, v_above_share = 0.02 / 1.6;
   const double x_pad = x_pad_share * (main.spec().x_max - main.spec().x_min);
   const double v_above = v_above_share * (main.spec().v_max - main.spec().v_min);
