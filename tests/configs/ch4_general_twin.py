@@ -5,7 +5,9 @@ of `drillsim run` over all four cases. Usage: ch4_general_twin.py SHIPPED_DIR TW
 
 Checks (exit 1 on any failure, every failure printed):
   (a) every case and every summary key of the shipped run exists in the twin's, but for KEY_EXCEPTIONS;
-  (b) every output file of the shipped run exists in the twin's and each csv table has the shipped table's columns;
+  (b) every output file of the shipped run exists in the twin's, each csv table has the shipped table's columns, and
+      every dataset of results.h5 (the hdf5 writer: the density maps and the tables) exists, the arrays with their
+      shapes;
   (c) the numbers:
       - deterministic: every key that does not depend on the samples (the model's derived quantities, the
         chapter's deterministic cycle deterministic.*, the top-level f0..xi, the steps, pi.leave_*, ...) and the
@@ -22,6 +24,8 @@ import json
 import math
 import os
 import re
+import shutil
+import subprocess
 import sys
 
 CASES = ["deterministic_mu1", "random_mu1", "pi_deterministic_mu1", "pi_random_mu1"]
@@ -134,6 +138,26 @@ def main():
                 if name not in hb:
                     fail(f"{rel}: column {name} missing in the twin")
     print(f"files: {len(fa)} shipped, {len(fb)} in the twin, {len(fa - fb)} missing")
+    # the hdf5 writer's arrays (mc/density/*, mc/stick_line/*, pi/density/*, ...: the maps the compares set on one
+    # colour scale) with their shapes, and every table column; the tables' lengths are not compared (the sample sets'
+    # automatic histogram bins follow the samples)
+    if "results.h5" in fa:
+        if shutil.which("h5ls") is None:
+            fail("results.h5 written but h5ls (hdf5-tools) is not installed, so its datasets cannot be checked")
+        else:
+            def datasets(root):
+                listing = subprocess.run(["h5ls", "-r", os.path.join(root, "results.h5")], capture_output=True,
+                                         text=True, check=True).stdout.splitlines()
+                return dict(line.split(None, 1) for line in listing if " Dataset " in line)
+            da, db = datasets(shipped_dir), datasets(twin_dir)
+            if len(da) < 100:
+                fail(f"the shipped results.h5 has only {len(da)} datasets")
+            for path in sorted(da):
+                if path not in db:
+                    fail(f"results.h5: dataset {path} missing in the twin")
+                elif not path.startswith("/tables/") and da[path] != db[path]:
+                    fail(f"results.h5: dataset {path} is {db[path]} in the twin, {da[path]} shipped")
+            print(f"results.h5: {len(da)} datasets shipped, {len(db)} in the twin")
     # (c) numbers
     groups = {}  # group -> (largest value, where)
 
