@@ -5,9 +5,10 @@
 # docs/path-integration.md 6.1). The unit is the reference's own uncertainty, not a 40,000-sample se (0.00249): the PI
 # is deterministic, so the reference's uncertainty is all the noise there is, and the 40,000-sample se is too wide to
 # catch the missing fix (one sub-step is -1.83 of it). The x grid is narrowed to [1.7, 3.0] at the shipped node gap
-# (the stick mass moves by 1e-5 with it: 0.542213 here, 0.542202 on the shipped grid), which cuts the run time a
-# little (15.4 -> 13 s of CPU). Measured (session 15): z = -1.83; without the fix it fails: substeps 1 -3.71,
-# stick_line_crossings off -3.55.
+# (the stick mass moves by 1e-5 with it: 0.542856 here, 0.542843 on the shipped grid), which cuts the run time a
+# little (15.4 -> 13 s of CPU). Measured (session 15, after the release window's margins became shares of the grid's
+# extent, docs/path-integration.md 6.1): z = -1.30 (before that fix -1.83); it fails with one sub-step or no crossings:
+# substeps 1 -3.71, stick_line_crossings off -3.55 (measured before the margin fix).
 # Usage: test_pi_shipped_exponential_stick_mass.sh DRILLSIM SOURCE_DIR [extra --set arguments]
 set -u
 drillsim=$1 source=$2
