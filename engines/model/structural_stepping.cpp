@@ -141,6 +141,9 @@ Status StructuralBlock::start(const ModelSystem& system, const StructuralPlan& p
     mu_.assign(samples, 0.0);
     slope_.assign(samples, 0.0);
     zero_.assign(samples, 0.0);
+    direction_.assign(samples, 0.0);
+    lock_.assign(samples, 0.0);
+    select_.assign(samples, 0);
     slipping_.assign(samples, 0);
     friction_.assign(samples, 0.0);
   }
@@ -303,9 +306,16 @@ Status StructuralBlock::solve_contacts(double time) {
       for (std::size_t k = 0; k < m; ++k) u += Gv[c * m + k] * next_[k * B + s];
       target_[s] = u;
     }
-    DRILLSIM_TRY(slip_friction(contact, c, time));
-    if (stick_.block != nullptr) {
-      stick_contact(k, c);
+    // The direction the friction opposes: sgn(u0) for the slip-only rule (set-valued at u = 0); with stick events a
+    // slipping sample's slip direction (the kinetic friction of eq 3.7, see slip_friction), a sticking one's is unused.
+    const stick_slip::ContactBlock* state = stick_.block != nullptr ? &stick_.block->contacts[k] : nullptr;
+    for (std::size_t s = 0; s < B; ++s) {
+      direction_[s] = state != nullptr ? static_cast<double>(state->direction(s)) : (target_[s] > 0.0 ? 1.0 : -1.0);
+      select_[s] = state == nullptr || (converged_[s] == 0 && !state->sticking(s)) ? 1 : 0;
+    }
+    DRILLSIM_TRY(slip_friction(k, c, time, state == nullptr));
+    if (state != nullptr) {
+      DRILLSIM_TRY(stick_contact(k, c, time));
       continue;
     }
     for (std::size_t s = 0; s < B; ++s) next_[c * B + s] += friction_[s];
@@ -313,7 +323,7 @@ Status StructuralBlock::solve_contacts(double time) {
   return Status::ok();
 }
 
-void StructuralBlock::stick_contact(std::size_t k, std::size_t c) {
+Status StructuralBlock::stick_contact(std::size_t k, std::size_t c, double time) {
   const std::size_t m = plan_->interfaces.size(), B = count_;
   const ContactPoint& contact = system_->contacts[k];
   const stick_slip::ContactBlock& state = stick_.block->contacts[k];
@@ -366,10 +376,28 @@ void StructuralBlock::stick_contact(std::size_t k, std::size_t c) {
             static_cast<std::uint8_t>(event.event == stick_slip::Event::reverse ? Decision::reverse : Decision::slip);
       }
     }
-    const auto decision = static_cast<Decision>(mode_[at]);
-    lock_end_[at] = decision == Decision::hold || decision == Decision::enter ? 0.0 : lock + lock_gain * friction;
-    next_[c * B + s] += friction;
+    friction_[s] = friction;
+    lock_[s] = lock;
   }
+  // A reversal (u crossed zero in slip, disarmed): the friction changes sign with u within the step (eq 3.7's
+  // sgn(u)), the kinetic friction along the new direction solved again, as torsional_monte_carlo does; the step
+  // that kept the old direction's friction would push the bit on past zero by 2 h S mu (0.25 rad/s here at dt =
+  // 2e-4 s), arming it for a slip the noise alone started.
+  bool reversed = false;
+  for (std::size_t s = 0; s < B; ++s) {
+    select_[s] = converged_[s] == 0 && static_cast<Decision>(mode_[k * B + s]) == Decision::reverse ? 1 : 0;
+    if (select_[s] != 0) direction_[s] = -direction_[s], reversed = true;
+  }
+  if (reversed) DRILLSIM_TRY(slip_friction(k, c, time, false));
+  for (std::size_t s = 0; s < B; ++s) {
+    if (converged_[s] != 0) continue;
+    const std::size_t at = k * B + s;
+    const auto decision = static_cast<Decision>(mode_[at]);
+    lock_end_[at] =
+        decision == Decision::hold || decision == Decision::enter ? 0.0 : lock_[s] + lock_gain * friction_[s];
+    next_[c * B + s] += friction_[s];
+  }
+  return Status::ok();
 }
 
 Status StructuralBlock::commit_events(double time) {
@@ -418,10 +446,10 @@ Status StructuralBlock::commit_events(double time) {
   return Status::ok();
 }
 
-Status StructuralBlock::slip_friction(const ContactPoint& contact, std::size_t c, double time) {
+Status StructuralBlock::slip_friction(std::size_t k, std::size_t c, double time, bool set_valued) {
+  const ContactPoint& contact = system_->contacts[k];
   const std::size_t m = plan_->interfaces.size(), B = count_;
   const double h = plan_->plan->velocity_gain()[c * m + c], scale = contact.normal_force * contact.lever_arm;
-  for (std::size_t s = 0; s < B; ++s) slip_[s] = std::abs(target_[s]);  // Newton's start on the slip branch: |u0|
   FrictionRequest request;
   request.count = B;
   request.coefficient = mu_.data();
@@ -437,7 +465,17 @@ Status StructuralBlock::slip_friction(const ContactPoint& contact, std::size_t c
       for (std::size_t s = 0; s < B; ++s) mu_[s] += stick_.block->kinetic_shift[s];
   };
   evaluate();
-  for (std::size_t s = 0; s < B; ++s) slipping_[s] = std::abs(target_[s]) > h * scale * mu_[s] ? 1 : 0;
+  // Per selected sample, with d = direction_ and the speed along it a = d u0, the branch: 0 static (set_valued and
+  // a <= h S mu(0+): the set-valued friction holds u = 0), 1 slip along d (w = a - h S mu(w) > 0, u = d w), 2 slip
+  // past zero (not set_valued and a <= h S mu(0+): w = h S mu(w) - a > 0, u = -d w). Not set_valued is the kinetic
+  // friction -d S mu2(|u|) of eq 3.7 with contact_model = "stick_slip": a static branch there would hold a slipping
+  // bit whenever |r + xi| <= S mu(0+), a stick with the noise xi in its hold test (eq 3.9's xi acting in stick),
+  // which the held-stick rule keeps out (eq 4.22) and the contact state does not count as stick.
+  for (std::size_t s = 0; s < B; ++s) {
+    const double capacity = h * scale * mu_[s], along = direction_[s] * target_[s];
+    slipping_[s] = select_[s] == 0 ? 0 : (along > capacity ? 1 : (set_valued ? 0 : 2));
+    slip_[s] = along > capacity ? along : capacity - along;  // Newton's start: the root at mu = mu(0+)
+  }
   request.sliding_speed = slip_.data();
   bool moved = true;
   for (int iteration = 0; iteration < max_iterations && moved; ++iteration) {
@@ -445,10 +483,14 @@ Status StructuralBlock::slip_friction(const ContactPoint& contact, std::size_t c
     moved = false;
     for (std::size_t s = 0; s < B; ++s) {
       if (slipping_[s] == 0) continue;
-      const double w = slip_[s], residual = w - std::abs(target_[s]) + h * scale * mu_[s];
-      // Newton on w - |u0| + h S mu(w); the step is kept inside (w / 2, ...) so w stays on the slip branch.
-      const double next = std::max(w - residual / std::max(1.0 + h * scale * slope_[s], 0.5), 0.5 * w);
-      if (std::abs(next - w) > relative_tolerance * std::abs(target_[s])) moved = true;
+      const double branch = slipping_[s] == 1 ? 1.0 : -1.0, along = direction_[s] * target_[s];
+      const double w = slip_[s], residual = w - branch * (along - h * scale * mu_[s]);
+      // Newton on w - branch (a - h S mu(w)); the step is kept inside (w / 2, ...) so w stays on its branch.
+      const double next = std::max(w - residual / std::max(1.0 + branch * h * scale * slope_[s], 0.5), 0.5 * w);
+      // The scale of the speeds: |u0| on the slip branch (the slip-only rule's); past zero |u0| + w >= h S mu2(w)
+      // (w alone vanishes where a nears h S mu(0+), below the rounding of a).
+      if (std::abs(next - w) > relative_tolerance * (std::abs(target_[s]) + (slipping_[s] == 1 ? 0.0 : w)))
+        moved = true;
       slip_[s] = next;
     }
   }
@@ -458,10 +500,8 @@ Status StructuralBlock::slip_friction(const ContactPoint& contact, std::size_t c
                              " did not converge at t = " + std::to_string(time) +
                              " s (h F_N r |mu'| >= 1: the step is too long for the law's slope): reduce dt");
   evaluate();  // mu at the root
-  for (std::size_t s = 0; s < B; ++s) {
-    const double direction = target_[s] > 0.0 ? 1.0 : -1.0;
-    friction_[s] = slipping_[s] != 0 ? -scale * mu_[s] * direction : -target_[s] / h;
-  }
+  for (std::size_t s = 0; s < B; ++s)
+    if (select_[s] != 0) friction_[s] = slipping_[s] != 0 ? -scale * mu_[s] * direction_[s] : -target_[s] / h;
   return Status::ok();
 }
 

@@ -107,12 +107,14 @@ class StructuralBlock {
   [[nodiscard]] double driven_speed(std::size_t dof) const noexcept;
   /// g at each contact DOF given the other interface forces (the implicit friction rule above).
   Status solve_contacts(double time);
-  /// The slip-only rule's friction at contact slot c for every sample, from target_ (the sliding speed without it).
-  Status slip_friction(const ContactPoint& contact, std::size_t c, double time);
+  /// The friction at contact k (slot c) of the samples in select_, from target_ (the sliding speed without it) and
+  /// direction_ (the sign of the speed it opposes): set-valued at u = 0 (the slip-only rule above), or the kinetic
+  /// friction along direction_ (stick events, in slip).
+  Status slip_friction(std::size_t k, std::size_t c, double time, bool set_valued);
   /// contact_model = "stick_slip": the held-stick rule above at contact k (slot c), given its slip-only friction;
   /// commit_events() logs the decisions of the converged iterate.
   enum class Decision : std::uint8_t;
-  void stick_contact(std::size_t k, std::size_t c);
+  Status stick_contact(std::size_t k, std::size_t c, double time);
   Status commit_events(double time);
 
   const ModelSystem* system_ = nullptr;
@@ -123,8 +125,9 @@ class StructuralBlock {
   double instant_time_ = 0.0;      // s: the force instant of the last completed step
   std::vector<double> load_ = {};  // the free DOFs' load at the current force instant
   std::vector<double> forces_ = {}, next_ = {}, free_q_ = {}, free_v_ = {}, q_ = {}, v_ = {}, f_ = {};
-  std::vector<double> slip_ = {}, target_ = {}, mu_ = {}, slope_ = {}, zero_ = {};  // per sample: the contact solve
-  std::vector<std::uint8_t> converged_ = {}, slipping_ = {};
+  std::vector<double> slip_ = {}, target_ = {}, mu_ = {}, slope_ = {}, zero_ = {}, direction_ = {},
+                      lock_ = {};  // per sample: the contact solve
+  std::vector<std::uint8_t> converged_ = {}, slipping_ = {}, select_ = {};
   std::vector<double> friction_ = {};  // per sample: the contact's friction force of the current iterate
   // contact_model = "stick_slip": per contact x sample, the decision of the last iterate and what it logs.
   StructuralStick stick_ = {};

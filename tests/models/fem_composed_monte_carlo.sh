@@ -7,9 +7,8 @@
 #                  deterministic case to 1e-5 (measured: 4.4e-7 and 5.0e-7; a start not stuck, or the law's a alone
 #                  in stick, moves them by 0.04 and more, a consistent-mass hold by 0.044);
 #   refusals       check refuses the consistent mass (a mass-coupled contact DOF), stick_cutting_torque without
-#                  stick-slip, the real frame (its prescribed top is no drive of the contract) and the random bit
-#                  torque (S0 > 0: its statistics disagree with the chapter solver's, docs/architecture.md), exit 2,
-#                  naming what serves.
+#                  stick-slip and the real frame (its prescribed top is no drive of the contract), exit 2, naming
+#                  what serves.
 set -u
 # shellcheck source=tests/control/cli_common.sh
 source "$2/tests/control/cli_common.sh"
@@ -40,7 +39,6 @@ refusals)
   refused "$composed" 'needs contact_model = \"stick_slip\"' --set solver.contact_model=slip_only \
     --set solver.initial_state=rest
   refused "$composed" 'declares no boundary drive' --set model.frame=real
-  refused "$composed" "does not reproduce torsional_monte_carlo's statistics" --set excitation.S0=15
   echo "ok: refusals"
   ;;
 *) fail "unknown part $part" ;;

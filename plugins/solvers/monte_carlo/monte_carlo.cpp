@@ -317,16 +317,6 @@ class MonteCarlo final : public mc::ContractSolver<MonteCarlo> {
                                 "slip: this one varies in time (a harmonic b sin(omega_1 t), eq 4.7), so there is no "
                                 "steady state; use \"rest\" or \"leave_stick\", or harmonic_amplitude = 0");
     }
-    // Measured against torsional_monte_carlo (docs/architecture.md, "Seed chapter 3 in monte_carlo"): deterministic,
-    // a structural integrator's multi-DOF bit-rock cycle agrees to 1e-6; under a random bit torque it does not (z =
-    // -7.8 in the stick fraction, a spread 24 times the chapter's), so it is not run until that is understood.
-    if (bit_rock && setup.structural && stick_ && setup.system.dofs > 1 && excitation->variance(dt_) > 0.0)
-      report.error_at("excitation", "plugin",
-                      "a random bit torque on a multi-DOF model's bit-rock contact stepped by a structural integrator "
-                      "(central_difference, "
-                      "newmark) does not reproduce torsional_monte_carlo's statistics (stick fraction z = -7.8, docs/"
-                      "architecture.md): run the FEM study's random cases with torsional_monte_carlo, or this "
-                      "one deterministic (S0 = 0)");
     if (bit_rock && linear_check_)
       report.error("linear_check",
                    "the linear check does not run a bit-rock contact: it linearises about every DOF at the top "
