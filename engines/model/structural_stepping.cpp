@@ -380,9 +380,9 @@ Status StructuralBlock::stick_contact(std::size_t k, std::size_t c, double time)
     lock_[s] = lock;
   }
   // A reversal (u crossed zero in slip, disarmed): the friction changes sign with u within the step (eq 3.7's
-  // sgn(u)), the kinetic friction along the new direction solved again, as torsional_monte_carlo does; the step
-  // that kept the old direction's friction would push the bit on past zero by 2 h S mu (0.25 rad/s here at dt =
-  // 2e-4 s), arming it for a slip the noise alone started.
+  // sgn(u)), the kinetic friction along the new direction solved again, as torsional_monte_carlo does; a step that
+  // kept the old direction's friction would push the bit on past zero (0.42 rad/s of lock speed in one step on the
+  // chapter 3 FEM at dt = 2e-4 s), arming it for a slip the noise alone started.
   bool reversed = false;
   for (std::size_t s = 0; s < B; ++s) {
     select_[s] = converged_[s] == 0 && static_cast<Decision>(mode_[k * B + s]) == Decision::reverse ? 1 : 0;

@@ -31,8 +31,11 @@
 //   stick:  while |r| <= s = F_N r mu_s (eq 4.21) the friction is the constraint force that holds l at the ground
 //           speed (the stick phase as a constraint on the contact DOF, no odd-even oscillation); once |r| > s
 //           (eq 4.23) the DOF leaves in the direction of r with the kinetic friction at 0+ over the step (eq 4.8);
-//   slip:   the implicit friction rule above; if l would fall into the band and r is within s the step holds
-//           instead (enter stick), else the contact passes the band (disarmed until |l| > e again) or reverses.
+//   slip:   the kinetic friction -d S mu(|u|) along the contact's slip direction d (eq 3.7's sgn(u) T1), implicit
+//           in |u| like the rule above but with no static branch (which would hold a slipping DOF whenever |r + xi|
+//           <= s, the noise in a hold test: issue 14) and free to carry u past zero; if l would fall into the band
+//           and r is within s the step holds instead (enter stick), else the contact passes the band (disarmed until
+//           |l| > e again) or reverses, the friction then solved again along -d in the same step.
 // Random friction coefficients per sample (StickBlock's set_sample_friction, [static_friction] / [kinetic_friction]):
 // each sample's capacity, its leaving friction and its slip law are its own, as on the stochastic path.
 // A per-sample torque on a lumped free DOF (a controller's motor torque, held over the step) adds to that DOF's
