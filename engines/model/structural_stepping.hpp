@@ -31,8 +31,11 @@
 //   stick:  while |r| <= s = F_N r mu_s (eq 4.21) the friction is the constraint force that holds l at the ground
 //           speed (the stick phase as a constraint on the contact DOF, no odd-even oscillation); once |r| > s
 //           (eq 4.23) the DOF leaves in the direction of r with the kinetic friction at 0+ over the step (eq 4.8);
-//   slip:   the implicit friction rule above; if l would fall into the band and r is within s the step holds
-//           instead (enter stick), else the contact passes the band (disarmed until |l| > e again) or reverses.
+//   slip:   the kinetic friction -d S mu(|u|) along the contact's slip direction d (eq 3.7's sgn(u) T1), implicit
+//           in |u| like the rule above but with no static branch (which would hold a slipping DOF whenever |r + xi|
+//           <= s, the noise in a hold test: issue 14) and free to carry u past zero; if l would fall into the band
+//           and r is within s the step holds instead (enter stick), else the contact passes the band (disarmed until
+//           |l| > e again) or reverses, the friction then solved again along -d in the same step.
 // Random friction coefficients per sample (StickBlock's set_sample_friction, [static_friction] / [kinetic_friction]):
 // each sample's capacity, its leaving friction and its slip law are its own, as on the stochastic path.
 // A per-sample torque on a lumped free DOF (a controller's motor torque, held over the step) adds to that DOF's
@@ -107,12 +110,14 @@ class StructuralBlock {
   [[nodiscard]] double driven_speed(std::size_t dof) const noexcept;
   /// g at each contact DOF given the other interface forces (the implicit friction rule above).
   Status solve_contacts(double time);
-  /// The slip-only rule's friction at contact slot c for every sample, from target_ (the sliding speed without it).
-  Status slip_friction(const ContactPoint& contact, std::size_t c, double time);
+  /// The friction at contact k (slot c) of the samples in select_, from target_ (the sliding speed without it) and
+  /// direction_ (the sign of the speed it opposes): set-valued at u = 0 (the slip-only rule above), or the kinetic
+  /// friction along direction_ (stick events, in slip).
+  Status slip_friction(std::size_t k, std::size_t c, double time, bool set_valued);
   /// contact_model = "stick_slip": the held-stick rule above at contact k (slot c), given its slip-only friction;
   /// commit_events() logs the decisions of the converged iterate.
   enum class Decision : std::uint8_t;
-  void stick_contact(std::size_t k, std::size_t c);
+  Status stick_contact(std::size_t k, std::size_t c, double time);
   Status commit_events(double time);
 
   const ModelSystem* system_ = nullptr;
@@ -123,8 +128,9 @@ class StructuralBlock {
   double instant_time_ = 0.0;      // s: the force instant of the last completed step
   std::vector<double> load_ = {};  // the free DOFs' load at the current force instant
   std::vector<double> forces_ = {}, next_ = {}, free_q_ = {}, free_v_ = {}, q_ = {}, v_ = {}, f_ = {};
-  std::vector<double> slip_ = {}, target_ = {}, mu_ = {}, slope_ = {}, zero_ = {};  // per sample: the contact solve
-  std::vector<std::uint8_t> converged_ = {}, slipping_ = {};
+  std::vector<double> slip_ = {}, target_ = {}, mu_ = {}, slope_ = {}, zero_ = {}, direction_ = {},
+                      lock_ = {};  // per sample: the contact solve
+  std::vector<std::uint8_t> converged_ = {}, slipping_ = {}, select_ = {};
   std::vector<double> friction_ = {};  // per sample: the contact's friction force of the current iterate
   // contact_model = "stick_slip": per contact x sample, the decision of the last iterate and what it logs.
   StructuralStick stick_ = {};
