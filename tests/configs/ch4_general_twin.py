@@ -28,6 +28,9 @@ import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from summary_json import flat  # noqa: E402
+
 CASES = ["deterministic_mu1", "random_mu1", "pi_deterministic_mu1", "pi_random_mu1"]
 COMPARES = ["pi_vs_mc_deterministic_mu1", "pi_vs_mc_random_mu1"]
 # Shipped keys the twin does not write, each with its reason (docs/path-integration.md 9).
@@ -60,16 +63,6 @@ failures = []
 def fail(message):
     failures.append(message)
     print("FAIL:", message)
-
-
-def flat(d, prefix=""):
-    out = {}
-    for key, value in d.items():
-        if isinstance(value, dict):
-            out.update(flat(value, prefix + key + "."))
-        else:
-            out[prefix + key] = value
-    return out
 
 
 def number(v):

@@ -25,17 +25,11 @@ run "$source/configs/ch4_sdof_stick_slip.toml" chapter --case deterministic_mu1 
 run "$source/configs/benchmarks/ch4_sdof_stick_slip_composed.toml" general --case deterministic_mu1 \
   --set solver.samples=$samples --set solver.duration=3.3465 --set solver.leave_stick_search_duration=40 \
   --set 'output.writers=["csv"]'
-/usr/bin/python3 - chapter general deterministic_mu1 3.5 <<'PY' || fail "the event statistics differ from the chapter's"
+/usr/bin/python3 - chapter general deterministic_mu1 3.5 "$source/tests/support" <<'PY' || fail "the event statistics differ from the chapter's"
 import json, math, os, re, sys
 chapter, general, case, k = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
-def flat(d, prefix=""):
-    out = {}
-    for key, value in d.items():
-        if isinstance(value, dict):
-            out.update(flat(value, prefix + key + "."))
-        else:
-            out[prefix + key] = value
-    return out
+sys.path.insert(0, sys.argv[5])
+from summary_json import flat
 def load(folder):
     for root, _, files in os.walk(folder):
         if "summary.json" in files:
